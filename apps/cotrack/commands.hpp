@@ -1,0 +1,28 @@
+#pragma once
+// The subcommands of `cotrack`. Each registers its options on a CLI11 app and runs.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cotrack/sim/scenario.hpp"
+
+namespace cotrack::cli {
+
+/// Options shared by commands that read a scenario.
+struct ScenarioArgs {
+  std::string path;                ///< empty: the embedded paper scenario
+  std::vector<std::string> sets;   ///< --set KEY=VALUE
+};
+
+/// Loads the scenario named by the arguments (the embedded paper scenario if none).
+Scenario load_scenario(const ScenarioArgs& args);
+
+/// A subcommand's action, run after parsing; returns the exit status.
+using Action = std::function<int()>;
+
+Action add_run_command(CLI::App& app);
+Action add_validate_command(CLI::App& app);
+
+}  // namespace cotrack::cli

@@ -1,0 +1,55 @@
+// cotrack: distributed formation tracking of unicycle robots over directed graphs.
+//
+// Exit status: 0 success; 1 the run diverged or an internal error; 2 bad input (the one
+// line printed names the file, the line and the key).
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <map>
+
+#include "commands.hpp"
+#include "cotrack/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "cotrack — distributed formation tracking of unicycle robots over directed graphs.\n"
+      "Implements the continuous law (cont-00) and the sampled-data law (cont-000) of\n"
+      "Xu, Su, Cai, \"Cooperative global K-exponential tracking control of multiple mobile\n"
+      "robots\". Start with:  cotrack run      (the paper's example, built in)",
+      "cotrack"};
+  app.require_subcommand(1);
+  app.footer("Exit status: 0 ok, 1 diverged or internal error, 2 bad input.\n"
+             "Run `cotrack COMMAND --help` for each command.");
+
+  std::map<CLI::App*, cotrack::cli::Action> actions;
+  auto add = [&](cotrack::cli::Action (*adder)(CLI::App&)) {
+    cotrack::cli::Action action = adder(app);
+    actions[app.get_subcommands({}).back()] = std::move(action);  // the one just added
+  };
+  add(&cotrack::cli::add_run_command);
+  add(&cotrack::cli::add_validate_command);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "cotrack: error: %s (see `cotrack --help`)\n", e.what());
+    return 2;
+  }
+
+  try {
+    for (auto& [sub, action] : actions)
+      if (sub->parsed()) return action();
+  } catch (const cotrack::InputError& e) {
+    std::fprintf(stderr, "cotrack: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cotrack: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,47 @@
+#include "plotting.hpp"
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace cotrack::cli {
+namespace {
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// Where python/cotrack lives: $COTRACK_PYTHONPATH, else the source tree it was built from.
+std::string python_dir() {
+  if (const char* env = std::getenv("COTRACK_PYTHONPATH")) return env;
+  return COTRACK_PYTHON_DIR;
+}
+
+}  // namespace
+
+bool render_plots(const std::filesystem::path& folder) {
+  const char* python = "/usr/bin/python3";
+  if (!std::filesystem::exists(python)) {
+    std::fprintf(stderr,
+                 "cotrack: cannot plot: %s not found; install Debian's packages:\n"
+                 "  apt-get install python3 python3-numpy python3-matplotlib python3-pil\n"
+                 "The CSV outputs are in %s.\n", python, folder.c_str());
+    return false;
+  }
+  const std::string cmd = "PYTHONPATH=" + shell_quote(python_dir()) + " " + python +
+                          " -m cotrack.plot " + shell_quote(folder.string());
+  std::fflush(stdout);
+  const int status = std::system(cmd.c_str());
+  if (status != 0) {
+    std::fprintf(stderr, "cotrack: plotting failed (status %d); the CSV outputs are in %s\n",
+                 WIFEXITED(status) ? WEXITSTATUS(status) : status, folder.c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace cotrack::cli

@@ -1,0 +1,13 @@
+#include "commands.hpp"
+#include "cotrack/embedded_scenarios.hpp"
+#include "cotrack/io/scenario_file.hpp"
+
+namespace cotrack::cli {
+
+Scenario load_scenario(const ScenarioArgs& args) {
+  if (args.path.empty())
+    return load_scenario_text(embedded::kPaperScenario, "<embedded paper scenario>", args.sets);
+  return load_scenario_file(args.path, args.sets);
+}
+
+}  // namespace cotrack::cli

@@ -1,0 +1,65 @@
+#pragma once
+// The communication graph Ḡ = (V̄, Ē) of Section II, leader as node 0.
+//
+// An edge (j, i) with weight a_ij > 0 means robot i receives from j (j = 0: the leader;
+// a_i0 > 0 is robot i's pinning gain). From the weights, (CL-00) defines
+//
+//     H = [h_ij] ∈ R^{N×N},   h_ij = −a_ij (i ≠ j),   h_ii = Σ_{j=0}^{N} a_ij ,
+//
+// the Laplacian of the followers' subgraph plus diag(a_10, …, a_N0). Assumption 3 asks
+// that Ḡ contains a directed spanning tree rooted at node 0, i.e. every robot can be
+// reached from the leader along edges; then every eigenvalue of H has a positive real
+// part (H is a nonsingular M-matrix).
+//
+// Construction validates only structural invariants (indices in range, weights > 0, no
+// self-loops or duplicates) and throws std::invalid_argument; the io layer checks user
+// files first and reports them with file, line and key.
+
+#include <Eigen/Dense>
+#include <span>
+#include <vector>
+
+namespace cotrack {
+
+/// A directed edge `from → to` with weight a_{to,from} > 0: `to` receives from `from`.
+struct Edge {
+  int from = 0;
+  int to = 0;
+  double weight = 1.0;
+};
+
+/// One entry of robot i's in-neighbour list: neighbour j (0 = leader) and weight a_ij.
+struct InNeighbour {
+  int j = 0;
+  double weight = 0.0;
+};
+
+class Digraph {
+ public:
+  Digraph() = default;
+  /// Robots are numbered 1..num_robots, the leader is 0.
+  Digraph(int num_robots, std::vector<Edge> edges);
+
+  int num_robots() const noexcept { return num_robots_; }
+  const std::vector<Edge>& edges() const noexcept { return edges_; }
+
+  /// In-neighbours of robot i (1..N), ordered by j ascending: CSR storage.
+  std::span<const InNeighbour> in_neighbours(int i) const;
+  /// a_i0: the weight with which robot i hears the leader (0 if it does not).
+  double pinning_gain(int i) const;
+
+  /// H of (CL-00).
+  Eigen::MatrixXd H() const;
+
+  /// Robots (ids 1..N) not reachable from the leader; empty iff Assumption 3 holds.
+  std::vector<int> unreachable_from_leader() const;
+  bool has_spanning_tree_from_leader() const { return unreachable_from_leader().empty(); }
+
+ private:
+  int num_robots_ = 0;
+  std::vector<Edge> edges_;
+  std::vector<int> row_start_;           // CSR: in-neighbours of i at [row_start_[i-1], row_start_[i])
+  std::vector<InNeighbour> neighbours_;  // CSR payload
+};
+
+}  // namespace cotrack

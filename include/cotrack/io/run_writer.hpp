@@ -1,0 +1,57 @@
+#pragma once
+// Writes the outputs of one run: trajectory.csv, errors.csv and summary.json.
+//
+// trajectory.csv  t,robot,x,y,theta,v,omega          robot 0 is the leader; world frame
+// errors.csv      t,robot,ex,ey,etheta,xbar,ybar,thetabar   robots 1..N, where
+//                 (ex, ey, etheta) = (x_i − x_0 − p^x_i0, y_i − y_0 − p^y_i0, θ_i − θ_0) and
+//                 (xbar, ybar, thetabar) are the (error-sys) coordinates of the shifted pose.
+// Numbers are printed in the shortest form that reads back to the same double.
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/scenario.hpp"
+
+namespace cotrack {
+
+/// A buffered text file; throws InputError naming the file if it cannot be written.
+class TextFile {
+ public:
+  explicit TextFile(const std::filesystem::path& path);
+  TextFile(const TextFile&) = delete;
+  TextFile& operator=(const TextFile&) = delete;
+  ~TextFile();
+  void write(const std::string& text);
+  void close();
+
+ private:
+  std::filesystem::path path_;
+  std::FILE* file_ = nullptr;
+};
+
+class RunWriter {
+ public:
+  RunWriter(const Scenario& scenario, const std::filesystem::path& folder);
+  void add(const Sample& sample);
+  void close();
+
+ private:
+  const Scenario& scenario_;
+  TextFile trajectory_;
+  TextFile errors_;
+  std::string buffer_;
+};
+
+/// summary.json of a run (also what `cotrack run` prints as a table).
+nlohmann::ordered_json summary_json(const Scenario& scenario, const RunSummary& summary,
+                            bool diverged, const std::string& diverged_reason);
+
+/// Writes `value` as indented JSON to `path`.
+void write_json(const std::filesystem::path& path, const nlohmann::ordered_json& value);
+
+}  // namespace cotrack

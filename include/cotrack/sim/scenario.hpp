@@ -1,0 +1,58 @@
+#pragma once
+// A scenario: everything needed to simulate one closed loop, as plain data.
+//
+// Built by the io layer from a YAML file (see docs/scenario-format.md) or directly in code.
+// Robots are stored in id order: robots[i-1] has id i, i = 1..N.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cotrack/control/laws.hpp"
+#include "cotrack/graph/digraph.hpp"
+#include "cotrack/leader/reference.hpp"
+#include "cotrack/model/pose.hpp"
+
+namespace cotrack {
+
+struct RobotSpec {
+  int id = 0;            ///< 1..N
+  Pose initial_pose;     ///< world pose at t = 0 (not shifted)
+  Offset offset;         ///< formation offset p_i0 (Remark 1)
+};
+
+struct ControllerSpec {
+  Law law = Law::sampled;
+  Gains gains;
+  double period_s = 0.04;  ///< T0 of (cont-000); ignored by the continuous law
+};
+
+struct SimulationSpec {
+  double t_final_s = 100.0;
+  double output_period_s = 0.04;
+  double abs_tolerance = 1e-12;  ///< error control of the integrator (per step, absolute)
+  double rel_tolerance = 1e-12;  ///< error control of the integrator (per step, relative)
+};
+
+/// Optional settings of `cotrack analyze`.
+struct AnalysisSpec {
+  std::optional<double> pe_window_s;  ///< T of Assumption 2's PE condition
+};
+
+struct Scenario {
+  std::string name;
+  LeaderReference leader;
+  std::vector<RobotSpec> robots;
+  Digraph graph;
+  ControllerSpec controller;
+  SimulationSpec simulation;
+  AnalysisSpec analysis;
+  std::string source;  ///< where it came from (file name or "<embedded paper scenario>")
+
+  int num_robots() const { return static_cast<int>(robots.size()); }
+};
+
+/// "continuous" | "sampled" | "naive-hold".
+const char* law_name(Law law);
+
+}  // namespace cotrack

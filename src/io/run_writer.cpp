@@ -1,0 +1,109 @@
+#include "cotrack/io/run_writer.hpp"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "cotrack/error.hpp"
+#include "cotrack/model/error_coordinates.hpp"
+
+namespace cotrack {
+
+TextFile::TextFile(const std::filesystem::path& path) : path_(path) {
+  file_ = std::fopen(path.c_str(), "wb");
+  if (!file_)
+    throw InputError({path.string(), 0, "--out"},
+                     std::string("cannot open for writing: ") + std::strerror(errno));
+}
+
+TextFile::~TextFile() {
+  if (file_) std::fclose(file_);
+}
+
+void TextFile::write(const std::string& text) {
+  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size())
+    throw InputError({path_.string(), 0, "--out"},
+                     std::string("write failed: ") + std::strerror(errno));
+}
+
+void TextFile::close() {
+  if (file_ && std::fclose(file_) != 0) {
+    file_ = nullptr;
+    throw InputError({path_.string(), 0, "--out"},
+                     std::string("write failed: ") + std::strerror(errno));
+  }
+  file_ = nullptr;
+}
+
+RunWriter::RunWriter(const Scenario& scenario, const std::filesystem::path& folder)
+    : scenario_(scenario),
+      trajectory_(folder / "trajectory.csv"),
+      errors_(folder / "errors.csv") {
+  trajectory_.write("t,robot,x,y,theta,v,omega\n");
+  errors_.write("t,robot,ex,ey,etheta,xbar,ybar,thetabar\n");
+}
+
+void RunWriter::add(const Sample& s) {
+  buffer_.clear();
+  auto out = std::back_inserter(buffer_);
+  for (std::size_t i = 0; i < s.poses.size(); ++i) {
+    const int id = i == 0 ? 0 : scenario_.robots[i - 1].id;
+    fmt::format_to(out, "{},{},{},{},{},{},{}\n", s.t, id, s.poses[i].x, s.poses[i].y,
+                   s.poses[i].theta, s.inputs[i].v, s.inputs[i].omega);
+  }
+  trajectory_.write(buffer_);
+  buffer_.clear();
+  const Pose& leader = s.shifted_poses[0];
+  for (std::size_t i = 1; i < s.poses.size(); ++i) {
+    const FormationError e = formation_error(s.shifted_poses[i], leader);
+    const ErrorCoordinates c = error_coordinates(s.shifted_poses[i], leader);
+    fmt::format_to(out, "{},{},{},{},{},{},{},{}\n", s.t, scenario_.robots[i - 1].id, e.ex, e.ey,
+                   e.etheta, c.xbar, c.ybar, c.thetabar);
+  }
+  errors_.write(buffer_);
+}
+
+void RunWriter::close() {
+  trajectory_.close();
+  errors_.close();
+}
+
+nlohmann::ordered_json summary_json(const Scenario& scenario, const RunSummary& summary, bool diverged,
+                            const std::string& diverged_reason) {
+  using json = nlohmann::ordered_json;
+  json robots = json::array();
+  for (const RobotFinalError& r : summary.final_errors)
+    robots.push_back({{"robot", r.id}, {"ex", r.error.ex}, {"ey", r.error.ey},
+                      {"etheta", r.error.etheta}, {"norm", r.norm}});
+  json offsets = json::array();
+  for (const RobotSpec& r : scenario.robots) offsets.push_back({r.offset.px, r.offset.py});
+  json j = {
+      {"name", scenario.name},
+      {"source", scenario.source},
+      {"law", law_name(scenario.controller.law)},
+      {"kv", scenario.controller.gains.kv},
+      {"komega", scenario.controller.gains.komega},
+      {"period", scenario.controller.period_s},
+      {"t_final", summary.t_final_s},
+      {"num_robots", scenario.num_robots()},
+      {"offsets", offsets},
+      {"final_max_error", summary.final_max_error},
+      {"peak_max_error", summary.peak_max_error},
+      {"final_errors", robots},
+      {"settling_threshold", 1e-3},
+      {"settling_time", summary.settling_time_s ? json(*summary.settling_time_s) : json(nullptr)},
+      {"decay_rate", summary.decay_rate_per_s ? json(*summary.decay_rate_per_s) : json(nullptr)},
+      {"diverged", diverged},
+  };
+  if (diverged) j["diverged_reason"] = diverged_reason;
+  return j;
+}
+
+void write_json(const std::filesystem::path& path, const nlohmann::ordered_json& value) {
+  TextFile f(path);
+  f.write(value.dump(2) + "\n");
+  f.close();
+}
+
+}  // namespace cotrack

@@ -1,0 +1,780 @@
+// Scenario files: YAML text → validated Scenario, every user error located.
+//
+// Three stages, in the order a user wants to hear about problems:
+//   1. the --set overrides are parsed and checked against the schema (no file needed),
+//   2. the text is parsed as YAML and the overrides are applied to the tree,
+//   3. the tree is read section by section. In each map, unknown keys are reported
+//      before missing ones, missing ones before bad values; sections in file order,
+//      the graph after the robots it names, the simulation after the controller
+//      whose period is its default output period.
+// Errors inside a subtree set by an override are reported at file "--set", line 0.
+
+#include "cotrack/io/scenario_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <utility>
+
+#include "cotrack/leader/expression.hpp"
+
+namespace cotrack {
+namespace {
+
+constexpr const char* kOverrideFile = "--set";
+
+// ---- the schema ------------------------------------------------------------------
+// One list of every key drives the unknown-key checks of each map, the key lists in
+// messages and the validation of --set keys, so they cannot disagree.
+
+const std::vector<std::string> kSchema = {
+    "name",
+    "leader", "leader.pose", "leader.pose[]", "leader.v", "leader.omega",
+    "robots", "robots[]", "robots[].id", "robots[].pose", "robots[].pose[]",
+    "robots[].offset", "robots[].offset[]",
+    "graph", "graph.edges", "graph.edges[]", "graph.edges[][]",
+    "controller", "controller.law", "controller.kv", "controller.komega", "controller.period",
+    "simulation", "simulation.t_final", "simulation.output_period", "simulation.tolerances",
+    "simulation.tolerances.abs", "simulation.tolerances.rel",
+    "analysis", "analysis.pe_window",
+};
+
+/// "robots[2].pose[1]" → "robots[].pose[]".
+std::string pattern_of(const std::string& key) {
+  std::string out;
+  bool in_index = false;
+  for (char c : key) {
+    if (c == '[') in_index = true, out += '[';
+    else if (c == ']') in_index = false, out += ']';
+    else if (!in_index) out += c;
+  }
+  return out;
+}
+
+bool in_schema(const std::string& pattern) {
+  return std::find(kSchema.begin(), kSchema.end(), pattern) != kSchema.end();
+}
+
+/// The key names allowed directly inside the map at `pattern` ("" is the document).
+std::vector<std::string> children_of(const std::string& pattern) {
+  const std::string prefix = pattern.empty() ? "" : pattern + ".";
+  std::vector<std::string> names;
+  for (const std::string& key : kSchema) {
+    if (key.size() <= prefix.size() || key.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = key.substr(prefix.size());
+    if (rest.find_first_of(".[") == std::string::npos) names.push_back(rest);
+  }
+  return names;
+}
+
+// ---- text helpers ----------------------------------------------------------------
+
+std::string join(const std::vector<std::string>& parts, const std::string& sep) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
+  return out;
+}
+
+/// User text inside a message: quoted, on one line (the CLI prints one line), not too long.
+std::string in_quotes(std::string_view text) {
+  constexpr std::size_t kMax = 60;
+  std::string out = "'";
+  for (std::size_t i = 0; i < text.size() && i < kMax; ++i) {
+    const char c = text[i];
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (static_cast<unsigned char>(c) < 0x20) out += '?';
+    else out += c;
+  }
+  if (text.size() > kMax) out += "...";
+  return out + "'";
+}
+
+/// A foreign exception message, flattened to one line.
+std::string one_line(std::string text) {
+  std::replace_if(text.begin(), text.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+  return text;
+}
+
+bool has_control_characters(std::string_view text) {
+  return std::any_of(text.begin(), text.end(),
+                     [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+}
+
+std::string format_number(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+/// " (did you mean 'period'?)" if one candidate is a plausible typo of `name`, else "".
+std::string suggestion(std::string_view name, const std::vector<std::string>& candidates) {
+  const std::string* best = nullptr;
+  std::size_t best_distance = 3;  // a typo is at most two edits away
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(name, c);
+    if (d < best_distance && d < name.size()) best = &c, best_distance = d;
+  }
+  return best ? " (did you mean '" + *best + "'?)" : "";
+}
+
+/// "a map", "a list of 2 items", "'abc'", "nothing (null)".
+std::string describe(const YAML::Node& node) {
+  if (!node.IsDefined()) return "nothing";
+  switch (node.Type()) {
+    case YAML::NodeType::Null: return "nothing (null)";
+    case YAML::NodeType::Scalar: return in_quotes(node.Scalar());
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(node.size()) + (node.size() == 1 ? " item" : " items");
+    case YAML::NodeType::Map: return "a map";
+    default: return "nothing";
+  }
+}
+
+std::string child_key(const std::string& key, const std::string& name) {
+  return key.empty() ? name : key + "." + name;
+}
+
+std::string item_key(const std::string& key, std::size_t index) {
+  return key + "[" + std::to_string(index) + "]";
+}
+
+std::optional<double> parse_plain_double(std::string_view text, bool* out_of_range) {
+  double value = 0.0;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (result.ptr != text.data() + text.size() || text.empty()) return std::nullopt;
+  if (result.ec == std::errc::result_out_of_range) *out_of_range = true;
+  else if (result.ec != std::errc()) return std::nullopt;
+  return value;
+}
+
+/// YAML 1.1/1.2 spellings of infinity and not-a-number, which muparser does not know.
+bool is_yaml_non_finite(std::string_view text) {
+  static const std::vector<std::string_view> kSpellings = {
+      ".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF", "-.inf", "-.Inf", "-.INF",
+      ".nan", ".NaN", ".NAN"};
+  return std::find(kSpellings.begin(), kSpellings.end(), text) != kSpellings.end();
+}
+
+// ---- the reader: typed access to the tree, with locations ----------------------
+
+class Reader {
+ public:
+  Reader(std::string file, std::vector<std::string> overridden)
+      : file_(std::move(file)), overridden_(std::move(overridden)) {}
+
+  SourceLocation at(const std::string& key, const YAML::Node& node) const {
+    if (is_overridden(key)) return {kOverrideFile, 0, key};
+    if (node.IsDefined() && node.IsNull()) {
+      // yaml-cpp marks an empty value (`kv:`) at the next token, often the next line.
+      const auto it = null_value_lines_.find(key);
+      if (it != null_value_lines_.end()) return {file_, it->second, key};
+    }
+    const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
+    return {file_, mark.is_null() ? 0 : mark.line + 1, key};
+  }
+
+  [[noreturn]] void fail(const std::string& key, const YAML::Node& node,
+                         const std::string& message) const {
+    throw InputError(at(key, node), message);
+  }
+
+  /// `node` is a map whose keys are all in the schema at `key`, each written once.
+  void expect_map(const YAML::Node& node, const std::string& key) const {
+    const std::vector<std::string> names = children_of(pattern_of(key));
+    if (!node.IsMap())
+      fail(key, node, "expected a map with keys " + join(names, ", ") + ", got " + describe(node));
+    std::map<std::string, int> seen;  // name → line
+    for (const auto& entry : node) {
+      const YAML::Node& k = entry.first;
+      if (!k.IsScalar()) fail(key, k, "expected a key name, got " + describe(k));
+      const std::string name = k.Scalar();
+      if (std::find(names.begin(), names.end(), name) == names.end())
+        fail(child_key(key, name), k,
+             "unknown key " + in_quotes(name) + suggestion(name, names) + "; expected one of " +
+                 join(names, ", "));
+      const int line = at(child_key(key, name), k).line;
+      if (entry.second.IsNull()) null_value_lines_[child_key(key, name)] = line;
+      if (!seen.emplace(name, line).second)
+        fail(child_key(key, name), k,
+             "duplicate key " + in_quotes(name) + " (first on line " +
+                 std::to_string(seen[name]) + ")");
+    }
+  }
+
+  /// Like expect_map, but a missing or empty (`key:` with no value) section is fine.
+  bool optional_map(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsDefined() || node.IsNull()) return false;
+    expect_map(node, key);
+    return true;
+  }
+
+  /// Throws "missing required key" unless `map` has `name`.
+  void require(const YAML::Node& map, const std::string& key, const std::string& name,
+               const std::string& expected) const {
+    if (!map[name].IsDefined())
+      fail(child_key(key, name), map,
+           "missing required key " + in_quotes(name) + "; expected " + expected);
+  }
+
+  std::string text(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar() || node.Scalar().empty())
+      fail(key, node, "expected a non-empty text, got " + describe(node));
+    return node.Scalar();
+  }
+
+  /// A finite number, written plainly (0.04, 1e-12) or as a constant expression (-pi/6).
+  double number(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar())
+      fail(key, node, "expected a number, got " + describe(node));
+    const std::string& s = node.Scalar();
+    if (has_control_characters(s))
+      fail(key, node, "expected a number on one line, got " + in_quotes(s));
+    if (is_yaml_non_finite(s))
+      fail(key, node, in_quotes(s) + " is not finite; expected a finite number");
+    bool out_of_range = false;
+    if (const auto plain = parse_plain_double(s, &out_of_range)) {
+      if (out_of_range || !std::isfinite(*plain))
+        fail(key, node, in_quotes(s) + " is not a finite double; expected a finite number");
+      return *plain;
+    }
+    return evaluate_constant(s, at(key, node));  // exact for plain literals inside, e.g. 2*pi/3
+  }
+
+  double positive(const YAML::Node& node, const std::string& key, const std::string& what) const {
+    const double value = number(node, key);
+    if (!(value > 0.0))
+      fail(key, node, "expected " + what + " > 0, got " + shown(node, value));
+    return value;
+  }
+
+  int integer(const YAML::Node& node, const std::string& key, const std::string& what) const {
+    if (!node.IsScalar()) fail(key, node, "expected " + what + " (an integer), got " + describe(node));
+    const std::string& s = node.Scalar();
+    int value = 0;
+    const auto result = std::from_chars(s.data(), s.data() + s.size(), value);
+    if (s.empty() || result.ec != std::errc() || result.ptr != s.data() + s.size())
+      fail(key, node, "expected " + what + " (an integer), got " + in_quotes(s));
+    return value;
+  }
+
+  /// A list of exactly `names.size()` numbers, e.g. [x, y, theta].
+  std::vector<double> numbers(const YAML::Node& node, const std::string& key,
+                              const std::vector<std::string>& names) const {
+    const std::string shape = "a list of " + std::to_string(names.size()) + " numbers [" +
+                              join(names, ", ") + "]";
+    if (!node.IsSequence() || node.size() != names.size())
+      fail(key, node, "expected " + shape + ", got " + describe(node));
+    std::vector<double> values;
+    for (std::size_t i = 0; i < names.size(); ++i) values.push_back(number(node[i], item_key(key, i)));
+    return values;
+  }
+
+  Pose pose(const YAML::Node& node, const std::string& key) const {
+    const std::vector<double> p = numbers(node, key, {"x", "y", "theta"});
+    return {p[0], p[1], p[2]};
+  }
+
+  /// A function of t (a plain number is a constant function).
+  Expression expression(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar())
+      fail(key, node,
+           "expected an expression of t such as \"0.8 + 0.4*sin(t)\" or a number, got " +
+               describe(node));
+    const std::string& s = node.Scalar();
+    if (has_control_characters(s))
+      fail(key, node, "expected an expression on one line, got " + in_quotes(s));
+    return Expression::of_time(s, at(key, node));
+  }
+
+ private:
+  /// "-1", or "'-pi/6' = -0.5235987755982988" when the text was an expression.
+  static std::string shown(const YAML::Node& node, double value) {
+    bool out_of_range = false;
+    if (parse_plain_double(node.Scalar(), &out_of_range)) return node.Scalar();
+    return in_quotes(node.Scalar()) + " = " + format_number(value);
+  }
+
+  bool is_overridden(const std::string& key) const {
+    for (const std::string& o : overridden_) {
+      if (key == o) return true;
+      if (key.size() > o.size() && key.compare(0, o.size(), o) == 0 &&
+          (key[o.size()] == '.' || key[o.size()] == '['))
+        return true;
+    }
+    return false;
+  }
+
+  std::string file_;
+  std::vector<std::string> overridden_;
+  mutable std::map<std::string, int> null_value_lines_;  // key → line of `key:` with no value
+};
+
+// ---- the sections ----------------------------------------------------------------
+
+LeaderReference read_leader(const Reader& r, const YAML::Node& node) {
+  const std::string key = "leader";
+  r.expect_map(node, key);
+  r.require(node, key, "pose", "the leader's initial pose [x, y, theta]");
+  r.require(node, key, "v", "the leader's speed v0(t), an expression of t");
+  r.require(node, key, "omega", "the leader's turn rate omega0(t), an expression of t");
+  const Pose pose = r.pose(node["pose"], "leader.pose");
+  Expression v = r.expression(node["v"], "leader.v");
+  Expression omega = r.expression(node["omega"], "leader.omega");
+  return LeaderReference(pose, std::move(v), std::move(omega));
+}
+
+/// Robots in id order. Ids must be 1..N, each once: with N entries it suffices that
+/// each is in range and none repeats.
+std::vector<RobotSpec> read_robots(const Reader& r, const YAML::Node& node) {
+  if (!node.IsSequence())
+    r.fail("robots", node,
+           "expected a list of robots, each {id, pose, offset}, got " + describe(node));
+  if (node.size() == 0) r.fail("robots", node, "expected at least one robot, got an empty list");
+  const int n = static_cast<int>(node.size());
+  std::vector<RobotSpec> robots(node.size());
+  std::vector<std::string> id_seen_at(node.size());  // id-1 → "robots[k] (line L)"
+  for (std::size_t k = 0; k < node.size(); ++k) {
+    const YAML::Node robot = node[k];
+    const std::string key = item_key("robots", k);
+    r.expect_map(robot, key);
+    r.require(robot, key, "id", "the robot's id, an integer 1.." + std::to_string(n));
+    r.require(robot, key, "pose", "the robot's initial pose [x, y, theta]");
+    const std::string id_key = key + ".id";
+    const int id = r.integer(robot["id"], id_key, "a robot id");
+    if (id < 1 || id > n)
+      r.fail(id_key, robot["id"],
+             "robot id " + std::to_string(id) + " is out of range: with " + std::to_string(n) +
+                 (n == 1 ? " robot the id must be 1" : " robots the ids must be 1.." + std::to_string(n)) +
+                 ", each once");
+    std::string& seen = id_seen_at[static_cast<std::size_t>(id - 1)];
+    if (!seen.empty())
+      r.fail(id_key, robot["id"], "duplicate robot id " + std::to_string(id) + " (also " + seen + ")");
+    seen = key + " (line " + std::to_string(r.at(id_key, robot["id"]).line) + ")";
+    RobotSpec& spec = robots[static_cast<std::size_t>(id - 1)];
+    spec.id = id;
+    spec.initial_pose = r.pose(robot["pose"], key + ".pose");
+    if (robot["offset"].IsDefined()) {
+      const std::vector<double> p = r.numbers(robot["offset"], key + ".offset", {"px", "py"});
+      spec.offset = {p[0], p[1]};
+    }
+  }
+  return robots;
+}
+
+/// One [from, to, weight?] entry; structural checks that need only this edge.
+Edge read_edge(const Reader& r, const YAML::Node& node, const std::string& key, int n) {
+  if (!node.IsSequence() || node.size() < 2 || node.size() > 3)
+    r.fail(key, node, "expected an edge [from, to] or [from, to, weight], got " + describe(node));
+  const std::string nodes = "(nodes are 0 = leader, 1.." + std::to_string(n) + " = robots)";
+  Edge edge;
+  edge.from = r.integer(node[0], key, "the edge's 'from' node");
+  edge.to = r.integer(node[1], key, "the edge's 'to' node");
+  const std::string arrow = std::to_string(edge.from) + " -> " + std::to_string(edge.to);
+  if (edge.from < 0 || edge.from > n)
+    r.fail(key, node[0], "edge " + arrow + " starts at unknown node " + std::to_string(edge.from) +
+                             " " + nodes);
+  if (edge.to == 0)
+    r.fail(key, node[1], "edge " + arrow + " ends at the leader (node 0), which listens to no "
+                         "one; 'to' must be a robot 1.." + std::to_string(n));
+  if (edge.to < 0 || edge.to > n)
+    r.fail(key, node[1], "edge " + arrow + " ends at unknown node " + std::to_string(edge.to) +
+                             " " + nodes);
+  if (edge.from == edge.to)
+    r.fail(key, node, "self-loop " + arrow + "; an edge must join two different nodes");
+  if (node.size() == 3) edge.weight = r.positive(node[2], key, "the edge weight a_ij");
+  return edge;
+}
+
+Digraph read_graph(const Reader& r, const YAML::Node& node, int n) {
+  r.expect_map(node, "graph");
+  r.require(node, "graph", "edges", "a list of edges [from, to, weight]");
+  const YAML::Node edges_node = node["edges"];
+  if (!edges_node.IsSequence())
+    r.fail("graph.edges", edges_node,
+           "expected a list of edges [from, to, weight], got " + describe(edges_node));
+  std::vector<Edge> edges;
+  std::map<std::pair<int, int>, std::string> seen;  // (from, to) → "graph.edges[k] (line L)"
+  for (std::size_t k = 0; k < edges_node.size(); ++k) {
+    const std::string key = item_key("graph.edges", k);
+    const Edge edge = read_edge(r, edges_node[k], key, n);
+    const std::string here = key + " (line " + std::to_string(r.at(key, edges_node[k]).line) + ")";
+    const auto [it, fresh] = seen.emplace(std::pair{edge.from, edge.to}, here);
+    if (!fresh)
+      r.fail(key, edges_node[k], "duplicate edge " + std::to_string(edge.from) + " -> " +
+                                     std::to_string(edge.to) + " (also " + it->second + ")");
+    edges.push_back(edge);
+  }
+  Digraph graph;
+  try {
+    graph = Digraph(n, edges);
+  } catch (const std::exception& e) {  // unreachable after the checks above; kept as a net
+    r.fail("graph.edges", edges_node, one_line(e.what()));
+  }
+  const std::vector<int> unreachable = graph.unreachable_from_leader();
+  if (!unreachable.empty()) {
+    std::vector<std::string> ids;
+    for (int i : unreachable) ids.push_back(std::to_string(i));
+    const bool one = ids.size() == 1;
+    r.fail("graph.edges", edges_node,
+           std::string(one ? "robot " : "robots ") + join(ids, ", ") +
+               " cannot be reached from the leader (node 0); "
+               "Assumption 3 needs a directed spanning tree rooted at the leader: add edges so "
+               "that a path leads from node 0 to every robot");
+  }
+  return graph;
+}
+
+Law read_law(const Reader& r, const YAML::Node& node) {
+  const std::vector<std::string> names = {"continuous", "sampled", "naive-hold"};
+  const std::string name = r.text(node, "controller.law");
+  if (name == "continuous") return Law::continuous;
+  if (name == "sampled") return Law::sampled;
+  if (name == "naive-hold") return Law::naive_hold;
+  r.fail("controller.law", node,
+         "unknown law " + in_quotes(name) + suggestion(name, names) + "; expected one of " +
+             join(names, ", "));
+}
+
+/// The controller, and its period if the file gives one (the default output period).
+std::pair<ControllerSpec, std::optional<double>> read_controller(const Reader& r,
+                                                                 const YAML::Node& node) {
+  const std::string key = "controller";
+  r.expect_map(node, key);
+  r.require(node, key, "law", "continuous, sampled or naive-hold");
+  ControllerSpec spec;
+  spec.law = read_law(r, node["law"]);
+  r.require(node, key, "kv", "the speed gain k_v > 0");
+  r.require(node, key, "komega", "the heading gain k_omega > 0");
+  if (spec.law != Law::continuous)
+    r.require(node, key, "period",
+              std::string("the sampling period T0 > 0 in seconds (the ") + law_name(spec.law) +
+                  " law samples)");
+  spec.gains.kv = r.positive(node["kv"], "controller.kv", "a gain k_v");
+  spec.gains.komega = r.positive(node["komega"], "controller.komega", "a gain k_omega");
+  std::optional<double> period;
+  if (node["period"].IsDefined()) {
+    period = r.positive(node["period"], "controller.period", "a sampling period T0 (seconds)");
+    spec.period_s = *period;
+  }
+  return {spec, period};
+}
+
+SimulationSpec read_simulation(const Reader& r, const YAML::Node& node,
+                               std::optional<double> controller_period) {
+  const std::string key = "simulation";
+  r.expect_map(node, key);
+  r.require(node, key, "t_final", "the simulated duration in seconds, > 0");
+  SimulationSpec spec;
+  spec.t_final_s = r.positive(node["t_final"], "simulation.t_final", "a duration t_final (seconds)");
+  const YAML::Node out = node["output_period"];
+  if (out.IsDefined()) {
+    spec.output_period_s = r.positive(out, "simulation.output_period", "an output period (seconds)");
+    if (spec.output_period_s > spec.t_final_s)
+      r.fail("simulation.output_period", out,
+             "output_period " + format_number(spec.output_period_s) + " is longer than t_final " +
+                 format_number(spec.t_final_s) + "; expected 0 < output_period <= t_final");
+  } else {
+    spec.output_period_s = controller_period.value_or(0.04);
+    if (spec.output_period_s > spec.t_final_s)
+      r.fail("simulation.output_period", node,
+             "the default output_period " + format_number(spec.output_period_s) + " (" +
+                 (controller_period ? "the controller period" : "0.04 s") +
+                 ") is longer than t_final " + format_number(spec.t_final_s) +
+                 "; set simulation.output_period <= t_final");
+  }
+  const YAML::Node tol = node["tolerances"];
+  if (r.optional_map(tol, "simulation.tolerances")) {
+    if (tol["abs"].IsDefined())
+      spec.abs_tolerance = r.positive(tol["abs"], "simulation.tolerances.abs", "a tolerance");
+    if (tol["rel"].IsDefined())
+      spec.rel_tolerance = r.positive(tol["rel"], "simulation.tolerances.rel", "a tolerance");
+  }
+  return spec;
+}
+
+AnalysisSpec read_analysis(const Reader& r, const YAML::Node& node) {
+  AnalysisSpec spec;
+  if (r.optional_map(node, "analysis") && node["pe_window"].IsDefined())
+    spec.pe_window_s = r.positive(node["pe_window"], "analysis.pe_window", "a window T (seconds)");
+  return spec;
+}
+
+Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::string& source) {
+  r.expect_map(root, "");
+  r.require(root, "", "name", "a name for the scenario");
+  r.require(root, "", "leader", "a map with pose, v, omega");
+  r.require(root, "", "robots", "a list of robots, each {id, pose, offset}");
+  r.require(root, "", "graph", "a map with edges");
+  r.require(root, "", "controller", "a map with law, kv, komega, period");
+  r.require(root, "", "simulation", "a map with t_final");
+  std::string name = r.text(root["name"], "name");
+  LeaderReference leader = read_leader(r, root["leader"]);
+  std::vector<RobotSpec> robots = read_robots(r, root["robots"]);
+  Digraph graph = read_graph(r, root["graph"], static_cast<int>(robots.size()));
+  auto [controller, period] = read_controller(r, root["controller"]);
+  const SimulationSpec simulation = read_simulation(r, root["simulation"], period);
+  const AnalysisSpec analysis = read_analysis(r, root["analysis"]);
+  return Scenario{std::move(name), std::move(leader), std::move(robots), std::move(graph),
+                  controller, simulation, analysis, source};
+}
+
+// ---- overrides ---------------------------------------------------------------------
+
+/// One step of a dotted key: a map key, or a list position.
+struct Step {
+  std::string name;        // empty for a list position
+  std::size_t index = 0;
+  bool is_index() const { return name.empty(); }
+};
+
+struct Override {
+  std::string key;  // canonical dotted key, e.g. "robots[0].pose"
+  std::vector<Step> steps;
+  YAML::Node value;
+};
+
+[[noreturn]] void fail_override(const std::string& key, const std::string& message) {
+  throw InputError({kOverrideFile, 0, key}, message);
+}
+
+/// "robots[0].pose" → [robots, 0, pose]; nullopt if it is not of that shape.
+std::optional<std::vector<Step>> parse_steps(std::string_view key) {
+  std::vector<Step> steps;
+  std::size_t i = 0;
+  const auto is_name_char = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  };
+  while (true) {
+    const std::size_t start = i;
+    while (i < key.size() && is_name_char(key[i])) ++i;
+    if (i == start) return std::nullopt;
+    steps.push_back({std::string(key.substr(start, i - start)), 0});
+    while (i < key.size() && key[i] == '[') {
+      const std::size_t digits = ++i;
+      while (i < key.size() && std::isdigit(static_cast<unsigned char>(key[i]))) ++i;
+      if (i == digits || i >= key.size() || key[i] != ']') return std::nullopt;
+      Step step;
+      const auto result = std::from_chars(key.data() + digits, key.data() + i, step.index);
+      if (result.ec != std::errc()) return std::nullopt;
+      steps.push_back(step);
+      ++i;
+    }
+    if (i == key.size()) return steps;
+    if (key[i] != '.') return std::nullopt;
+    ++i;
+  }
+}
+
+std::string canonical_key(const std::vector<Step>& steps) {
+  std::string key;
+  for (const Step& s : steps)
+    key = s.is_index() ? item_key(key, s.index) : child_key(key, s.name);
+  return key;
+}
+
+/// Names the first step of the key that leaves the schema.
+void check_override_key(const std::vector<Step>& steps, const std::string& key) {
+  std::vector<Step> prefix;
+  for (const Step& step : steps) {
+    const std::string parent = canonical_key(prefix);
+    prefix.push_back(step);
+    if (in_schema(pattern_of(canonical_key(prefix)))) continue;
+    if (step.is_index())
+      fail_override(key, "unknown key: " + parent + " is not a list, so it has no position [" +
+                             std::to_string(step.index) + "]");
+    const std::vector<std::string> names = children_of(pattern_of(parent));
+    if (names.empty())
+      fail_override(key, "unknown key " + in_quotes(step.name) + ": " + parent +
+                             " holds a value, not keys");
+    const std::string where = parent.empty() ? "at the top level" : "in " + parent;
+    fail_override(key, "unknown key " + in_quotes(step.name) + " " + where +
+                           suggestion(step.name, names) + "; expected one of " + join(names, ", "));
+  }
+}
+
+Override parse_override(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos)
+    fail_override("", in_quotes(text) + " is not KEY=VALUE; expected e.g. controller.period=0.1");
+  const std::string raw_key = text.substr(0, eq);
+  const auto steps = parse_steps(raw_key);
+  if (!steps)
+    fail_override(raw_key, in_quotes(raw_key) + " is not a key; expected names joined by '.', "
+                           "list positions as [0], e.g. robots[0].pose");
+  Override o{canonical_key(*steps), *steps, {}};
+  check_override_key(o.steps, o.key);
+  const std::string value = text.substr(eq + 1);
+  try {
+    o.value = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    fail_override(o.key, "value " + in_quotes(value) + " is not valid YAML: " + one_line(e.msg));
+  }
+  return o;
+}
+
+std::string kind_of(const YAML::Node& node) {
+  if (node.IsMap()) return "a map";
+  if (node.IsSequence()) return "a list";
+  if (node.IsScalar()) return "a value";
+  return "empty";
+}
+
+/// Sets o.value in the tree; records in `set_keys` every key whose subtree now comes
+/// from the command line (the key itself and maps created on the way).
+void apply_override(YAML::Node root, const Override& o, std::vector<std::string>& set_keys,
+                    const std::string& file) {
+  YAML::Node cur;
+  cur.reset(root);  // reset, not =, which would overwrite the node cur refers to
+  std::vector<Step> walked;
+  const auto here = [&] { return canonical_key(walked); };
+  const auto line_of = [&](const YAML::Node& n) {
+    return file + " line " + std::to_string(n.Mark().line + 1);
+  };
+  for (std::size_t i = 0; i < o.steps.size(); ++i) {
+    const Step& step = o.steps[i];
+    const bool last = i + 1 == o.steps.size();
+    const YAML::Node& view = cur;  // const access never inserts keys
+    if (step.is_index()) {
+      if (!view.IsSequence())
+        fail_override(o.key, "cannot set " + o.key + ": " + here() + " is " + kind_of(view) +
+                                 " in " + line_of(view) + ", not a list");
+      if (step.index >= view.size())
+        fail_override(o.key, "cannot set " + o.key + ": " + here() + " has " +
+                                 std::to_string(view.size()) + " entries in " + line_of(view) +
+                                 " (positions start at 0)");
+      walked.push_back(step);
+      if (last) cur[step.index] = o.value;
+      else cur.reset(cur[step.index]);
+      continue;
+    }
+    if (!view.IsMap())
+      fail_override(o.key, "cannot set " + o.key + ": " + (walked.empty() ? "the document" : here()) +
+                               " is " + kind_of(view) + " in " + line_of(view) + ", not a map");
+    const YAML::Node existing = view[step.name];
+    walked.push_back(step);
+    if (last) {
+      cur[step.name] = o.value;
+      break;
+    }
+    if (!existing.IsDefined() || existing.IsNull()) {
+      if (o.steps[i + 1].is_index())
+        fail_override(o.key, "cannot set " + o.key + ": " + here() + " is not in the file");
+      cur[step.name] = YAML::Node(YAML::NodeType::Map);
+      set_keys.push_back(here());
+    }
+    cur.reset(cur[step.name]);
+  }
+  set_keys.push_back(o.key);
+}
+
+// ---- parsing the document ------------------------------------------------------------
+
+YAML::Node parse_document(std::string_view yaml, const std::string& source) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(std::string(yaml));
+  } catch (const YAML::Exception& e) {
+    const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
+    const std::string column = e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")";
+    throw InputError({source, line, ""}, "malformed YAML: " + one_line(e.msg) + column);
+  }
+  const std::string expected =
+      "expected a scenario: a map with keys " + join(children_of(""), ", ");
+  if (documents.empty() || documents.front().IsNull())
+    throw InputError({source, documents.empty() ? 0 : documents.front().Mark().line + 1, ""},
+                     "the scenario is empty; " + expected);
+  if (documents.size() > 1)
+    throw InputError({source, documents[1].Mark().line + 1, ""},
+                     "expected one YAML document, found a second one (a '---' line?)");
+  return documents.front();
+}
+
+Scenario load_unchecked(std::string_view yaml, const std::string& source,
+                        const std::vector<std::string>& override_texts) {
+  std::vector<Override> overrides;
+  for (const std::string& text : override_texts) overrides.push_back(parse_override(text));
+  YAML::Node root = parse_document(yaml, source);
+  const Reader plain(source, {});
+  plain.expect_map(root, "");  // the tree must be a map before overrides can go into it
+  std::vector<std::string> set_keys;
+  for (const Override& o : overrides) apply_override(root, o, set_keys, source);
+  return read_scenario(Reader(source, set_keys), root, source);
+}
+
+/// Turns whatever escaped the checks into an InputError, so nothing foreign reaches the user.
+template <typename F>
+auto guarded(const std::string& source, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError&) {
+    throw;
+  } catch (const YAML::Exception& e) {
+    throw InputError({source, e.mark.is_null() ? 0 : e.mark.line + 1, ""},
+                     "cannot read the scenario: " + one_line(e.msg));
+  } catch (const std::exception& e) {
+    throw InputError({source, 0, ""}, "cannot read the scenario: " + one_line(e.what()));
+  } catch (...) {
+    throw InputError({source, 0, ""}, "cannot read the scenario: unknown error");
+  }
+}
+
+std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError({path, 0, ""}, "cannot open the scenario file: it is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int error = errno;
+    throw InputError({path, 0, ""}, std::string("cannot open the scenario file: ") +
+                                        (error ? std::strerror(error) : "unknown reason"));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError({path, 0, ""}, "cannot read the scenario file");
+  return text.str();
+}
+
+}  // namespace
+
+const std::vector<std::string>& scenario_schema_keys() { return kSchema; }
+
+Scenario load_scenario_text(std::string_view yaml, const std::string& source_name,
+                            const std::vector<std::string>& overrides) {
+  return guarded(source_name, [&] { return load_unchecked(yaml, source_name, overrides); });
+}
+
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+  return guarded(path, [&] { return load_unchecked(read_file(path), path, overrides); });
+}
+
+}  // namespace cotrack

@@ -1,0 +1,88 @@
+#include "cotrack/leader/expression.hpp"
+
+#include <muParser.h>
+
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+namespace cotrack {
+
+struct Expression::Impl {
+  mu::Parser parser;
+  mutable double t = 0.0;
+
+  explicit Impl(const std::string& text) {
+    parser.DefineConst("pi", std::numbers::pi);
+    parser.DefineConst("e", std::numbers::e);
+    parser.DefineVar("t", &t);
+    parser.SetExpr(text);
+  }
+};
+
+namespace {
+std::string describe(const mu::Parser::exception_type& e) {
+  return "expression '" + e.GetExpr() + "' does not parse: " + e.GetMsg() +
+         " (expected a formula in t using + - * / ^, sqrt, sin, cos, exp, pi, ...)";
+}
+}  // namespace
+
+Expression::Expression(std::string text, SourceLocation where)
+    : text_(std::move(text)), where_(std::move(where)) {
+  try {
+    impl_ = std::make_unique<Impl>(text_);
+    impl_->parser.Eval();  // forces parsing now, so errors surface at load time
+  } catch (const mu::Parser::exception_type& e) {
+    throw InputError(where_, describe(e));
+  }
+}
+
+Expression Expression::of_time(const std::string& text, const SourceLocation& where) {
+  Expression expr(text, where);
+  const double v0 = expr(0.0);
+  if (!std::isfinite(v0)) {
+    throw InputError(where, "expression '" + text + "' is not finite at t = 0 (value " +
+                                std::to_string(v0) + "); expected a finite function of t");
+  }
+  return expr;
+}
+
+Expression::Expression(const Expression& other) : Expression(other.text_, other.where_) {}
+Expression& Expression::operator=(const Expression& other) {
+  if (this != &other) *this = Expression(other);
+  return *this;
+}
+Expression::Expression(Expression&&) noexcept = default;
+Expression& Expression::operator=(Expression&&) noexcept = default;
+Expression::~Expression() = default;
+
+double Expression::operator()(double t) const {
+  impl_->t = t;
+  return impl_->parser.Eval();
+}
+
+double Expression::derivative(double t) const {
+  impl_->t = t;
+  return impl_->parser.Diff(&impl_->t, t);
+}
+
+double evaluate_constant(const std::string& text, const SourceLocation& where) {
+  double value = 0.0;
+  try {
+    mu::Parser parser;
+    parser.DefineConst("pi", std::numbers::pi);
+    parser.DefineConst("e", std::numbers::e);
+    parser.SetExpr(text);
+    value = parser.Eval();
+  } catch (const mu::Parser::exception_type& e) {
+    throw InputError(where, "'" + text + "' is not a number or a constant expression: " +
+                                e.GetMsg() + " (expected e.g. 0.5, -pi/6, 2*sqrt(2))");
+  }
+  if (!std::isfinite(value)) {
+    throw InputError(where, "'" + text + "' evaluates to " + std::to_string(value) +
+                                "; expected a finite number");
+  }
+  return value;
+}
+
+}  // namespace cotrack

@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every tests/<layer>/*_test.cpp becomes part of one GoogleTest binary per layer.
+set(COTRACK_TEST_LAYERS model leader graph control sim analysis io cli)
+foreach(layer IN LISTS COTRACK_TEST_LAYERS)
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
+  if(layer_sources)
+    add_executable(test_${layer} ${layer_sources})
+    target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(test_${layer} PRIVATE cotrack GTest::gtest_main)
+    target_compile_definitions(test_${layer} PRIVATE
+      COTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      COTRACK_CLI="$<TARGET_FILE:cotrack_cli>")
+    add_dependencies(test_${layer} cotrack_cli)
+    gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
+endforeach()
+
+# Python checks (figures, independent computations) run with Debian's interpreter.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
+endif()
+
+# A layer may add non-GoogleTest checks (e.g. an independent NumPy computation).
+foreach(layer IN LISTS COTRACK_TEST_LAYERS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/extra.cmake)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/${layer}/extra.cmake)
+  endif()
+endforeach()

@@ -1,0 +1,34 @@
+#pragma once
+// The paper's numerical example (Section IV, Table I) built in code, so the model/sim
+// tests do not depend on the io layer. scenarios/paper.yaml says the same; a test in
+// tests/io checks that the two agree.
+
+#include <cmath>
+#include <numbers>
+
+#include "cotrack/sim/scenario.hpp"
+
+namespace cotrack::testing {
+
+inline constexpr const char* kPaperV0 = "4 + 1/sqrt(100*t + 200)";
+inline constexpr const char* kPaperOmega0 = "0.8 - 1/sqrt(400*t + 800)";
+
+inline Scenario paper_scenario(Law law, const char* v0 = kPaperV0, const char* omega0 = kPaperOmega0) {
+  constexpr double pi = std::numbers::pi;
+  Scenario s{
+      "paper",
+      LeaderReference({0.0, -6.25, 0.0}, Expression::of_time(v0, {"test", 0, "leader.v"}),
+                      Expression::of_time(omega0, {"test", 0, "leader.omega"})),
+      {{1, {-0.33, -0.4, -pi / 6}, {-1, 0}},
+       {2, {0.92, 0.2, pi / 3}, {0, 1}},
+       {3, {-0.15, 0.88, 2 * pi / 3}, {1, 0}},
+       {4, {-1.18, 1.0, pi / 2}, {0, -1}}},
+      Digraph(4, {{0, 1, 1.0}, {1, 2, 1.0}, {2, 3, 1.0}, {3, 4, 1.0}, {4, 1, 1.0}, {1, 3, 1.0}}),
+      ControllerSpec{law, Gains{1.0, 0.5}, 0.04},
+      SimulationSpec{100.0, 0.04, 1e-12, 1e-12},
+      AnalysisSpec{},
+      "tests/support/paper_scenario.hpp"};
+  return s;
+}
+
+}  // namespace cotrack::testing
