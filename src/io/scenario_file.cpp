@@ -11,6 +11,8 @@
 
 #include "cotrack/io/scenario_file.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -529,6 +531,18 @@ AnalysisSpec read_analysis(const Reader& r, const YAML::Node& node) {
   return spec;
 }
 
+/// The name also names the output folder (cotrack-out/<name>), so it must be one plain
+/// path component: no separators, not "." or "..", on one line.
+std::string read_name(const Reader& r, const YAML::Node& node) {
+  std::string name = r.text(node, "name");
+  if (name.find_first_of("/\\") != std::string::npos || name == "." || name == ".." ||
+      has_control_characters(name))
+    r.fail("name", node,
+           "expected a name usable as a folder name (no '/', '\\', line breaks, not '.' or "
+           "'..'), got " + in_quotes(name));
+  return name;
+}
+
 Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::string& source) {
   r.expect_map(root, "");
   r.require(root, "", "name", "a name for the scenario");
@@ -537,7 +551,7 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   r.require(root, "", "graph", "a map with edges");
   r.require(root, "", "controller", "a map with law, kv, komega, period");
   r.require(root, "", "simulation", "a map with t_final");
-  std::string name = r.text(root["name"], "name");
+  std::string name = read_name(r, root["name"]);
   LeaderReference leader = read_leader(r, root["leader"]);
   std::vector<RobotSpec> robots = read_robots(r, root["robots"]);
   Digraph graph = read_graph(r, root["graph"], static_cast<int>(robots.size()));
@@ -699,24 +713,63 @@ void apply_override(YAML::Node root, const Override& o, std::vector<std::string>
 
 // ---- parsing the document ------------------------------------------------------------
 
-YAML::Node parse_document(std::string_view yaml, const std::string& source) {
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
-    const std::string column = e.mark.is_null() ? "" : " (column " + std::to_string(e.mark.column + 1) + ")";
-    throw InputError({source, line, ""}, "malformed YAML: " + one_line(e.msg) + column);
+/// Records where each document starts; nothing else.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+[[noreturn]] void fail_malformed(const std::string& source, const YAML::Mark& mark,
+                                 const std::string& what) {
+  const int line = mark.is_null() ? 0 : mark.line + 1;
+  const std::string column = mark.is_null() ? "" : " (column " + std::to_string(mark.column + 1) + ")";
+  throw InputError({source, line, ""}, "malformed YAML: " + one_line(what) + column);
+}
+
+/// Throws unless `text` holds exactly one YAML document. Counting with the event parser,
+/// not YAML::LoadAll, because yaml-cpp 0.7 does not advance past a stray ',' at block level
+/// and LoadAll then collects empty documents until memory runs out.
+void expect_one_document(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  while (counter.starts.size() < 2 && parser.HandleNextDocument(counter)) {
   }
-  const std::string expected =
-      "expected a scenario: a map with keys " + join(children_of(""), ", ");
-  if (documents.empty() || documents.front().IsNull())
-    throw InputError({source, documents.empty() ? 0 : documents.front().Mark().line + 1, ""},
-                     "the scenario is empty; " + expected);
-  if (documents.size() > 1)
-    throw InputError({source, documents[1].Mark().line + 1, ""},
-                     "expected one YAML document, found a second one (a '---' line?)");
-  return documents.front();
+  if (counter.starts.size() < 2) return;
+  const YAML::Mark& second = counter.starts[1];
+  if (second.pos == counter.starts[0].pos) {
+    const auto pos = static_cast<std::size_t>(second.pos);
+    const std::string found = pos < text.size() ? " " + in_quotes(text.substr(pos, 1)) : "";
+    fail_malformed(source, second, "unexpected character" + found);
+  }
+  throw InputError({source, second.line + 1, ""},
+                   "expected one YAML document, found a second one (a '---' line?)");
+}
+
+YAML::Node parse_document(std::string_view yaml, const std::string& source) {
+  const std::string text(yaml);
+  YAML::Node root;
+  try {
+    expect_one_document(text, source);
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    fail_malformed(source, e.mark, e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull())
+    throw InputError({source, 0, ""}, "the scenario is empty; expected a scenario: a map with keys " +
+                                          join(children_of(""), ", "));
+  return root;
 }
 
 Scenario load_unchecked(std::string_view yaml, const std::string& source,

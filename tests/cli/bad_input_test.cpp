@@ -1,0 +1,232 @@
+// Bad input through the command line: `cotrack run FILE --out DIR` and `cotrack validate
+// FILE` must print exactly one line on stderr naming the file, the line and the key, exit
+// with status 2, and leave no output behind (the CLI stages outputs and renames on success).
+
+#include <gtest/gtest.h>
+#include <stdlib.h>  // mkdtemp
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A valid scenario, one key per line (the cases below name these line numbers).
+const std::string kValid =
+    "name: cli-test\n"                                  // 1
+    "leader:\n"                                         // 2
+    "  pose: [0, 0, 0]\n"                               // 3
+    "  v: \"1 + 0.1*sin(t)\"\n"                         // 4
+    "  omega: \"0.5\"\n"                                // 5
+    "robots:\n"                                         // 6
+    "  - {id: 1, pose: [1, 0, 0]}\n"                    // 7
+    "  - {id: 2, pose: [0, 1, 0], offset: [0, 1]}\n"    // 8
+    "graph:\n"                                          // 9
+    "  edges:\n"                                        // 10
+    "    - [0, 1]\n"                                    // 11
+    "    - [1, 2, 2.0]\n"                               // 12
+    "controller:\n"                                     // 13
+    "  law: sampled\n"                                  // 14
+    "  kv: 1\n"                                         // 15
+    "  komega: 0.5\n"                                   // 16
+    "  period: 0.1\n"                                   // 17
+    "simulation:\n"                                     // 18
+    "  t_final: 1\n";                                   // 19
+
+std::string edit(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t pos = text.find(from);
+  if (pos == std::string::npos) {
+    ADD_FAILURE() << "no '" << from << "' in the scenario";
+    return text;
+  }
+  return text.replace(pos, from.size(), to);
+}
+
+struct BadInput {
+  std::string name;      // also the file name: <name>.yaml
+  std::string yaml;
+  int line;
+  std::string key;       // empty: the error has no key (malformed YAML)
+  std::string fragment;  // part of the message
+};
+
+std::vector<BadInput> bad_inputs() {
+  return {
+      {"malformed_yaml", edit(kValid, "  kv: 1\n", "  kv: 1: 2\n"), 15, "", "malformed YAML"},
+      {"unknown_key", edit(kValid, "  period: 0.1", "  perod: 0.1"), 17, "controller.perod",
+       "did you mean 'period'"},
+      {"wrong_type", edit(kValid, "  kv: 1\n", "  kv: fast\n"), 15, "controller.kv", "'fast'"},
+      {"missing_field", edit(kValid, "  omega: \"0.5\"\n", ""), 3, "leader.omega",
+       "missing required key 'omega'"},
+      {"period_not_positive", edit(kValid, "  period: 0.1", "  period: 0"), 17, "controller.period",
+       "> 0"},
+      {"non_finite", edit(kValid, "  t_final: 1", "  t_final: .inf"), 19, "simulation.t_final",
+       "not finite"},
+      {"edge_unknown_robot", edit(kValid, "[1, 2, 2.0]", "[3, 2, 2.0]"), 12, "graph.edges[1]",
+       "unknown node 3"},
+      {"self_loop", edit(kValid, "[1, 2, 2.0]", "[2, 2, 2.0]"), 12, "graph.edges[1]", "self-loop"},
+      {"duplicate_edge", edit(kValid, "    - [1, 2, 2.0]\n", "    - [1, 2, 2.0]\n    - [1, 2]\n"), 13,
+       "graph.edges[2]", "duplicate edge 1 -> 2"},
+      {"duplicate_id", edit(kValid, "{id: 2,", "{id: 1,"), 8, "robots[1].id", "duplicate robot id 1"},
+      {"no_spanning_tree", edit(kValid, "    - [0, 1]\n", "    - [2, 1]\n"), 11, "graph.edges",
+       "robots 1, 2 cannot be reached from the leader (node 0)"},
+      {"bad_expression", edit(kValid, "  v: \"1 + 0.1*sin(t)\"", "  v: \"1 + \""), 4, "leader.v",
+       "does not parse"},
+      {"non_finite_expression", edit(kValid, "  v: \"1 + 0.1*sin(t)\"", "  v: \"1/t\""), 4,
+       "leader.v", "not finite at t = 0"},
+  };
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+struct Result {
+  int status = -1;     // exit status, -1 if the process did not exit normally
+  std::string stderr_text;
+};
+
+/// Runs the CLI with `args`, capturing stderr only (stdout goes to /dev/null).
+Result run_cli(const std::vector<std::string>& args) {
+  std::string command = shell_quote(COTRACK_CLI);
+  for (const std::string& a : args) command += " " + shell_quote(a);
+  command += " 2>&1 1>/dev/null";
+  Result result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) {
+    ADD_FAILURE() << "popen failed for " << command;
+    return result;
+  }
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.stderr_text.append(buffer, n);
+  const int wait_status = pclose(pipe);
+  if (wait_status != -1 && WIFEXITED(wait_status)) result.status = WEXITSTATUS(wait_status);
+  return result;
+}
+
+/// stderr is exactly one line "cotrack: error: ..." containing every fragment.
+::testing::AssertionResult one_error_line(const std::string& text,
+                                          const std::vector<std::string>& fragments) {
+  if (std::count(text.begin(), text.end(), '\n') != 1 || text.back() != '\n')
+    return ::testing::AssertionFailure() << "expected exactly one line on stderr, got:\n" << text;
+  if (text.rfind("cotrack: error: ", 0) != 0)
+    return ::testing::AssertionFailure() << "expected 'cotrack: error: ...', got: " << text;
+  for (const std::string& f : fragments)
+    if (text.find(f) == std::string::npos)
+      return ::testing::AssertionFailure() << "'" << f << "' is not in: " << text;
+  return ::testing::AssertionSuccess();
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "cotrack-cli-XXXXXX").string();
+    if (mkdtemp(pattern.data()) == nullptr) ADD_FAILURE() << "mkdtemp failed";
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+  /// Names of everything in the folder.
+  std::vector<std::string> entries() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+ private:
+  fs::path path_;
+};
+
+fs::path write_file(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path path = dir / name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::vector<std::string> location_fragments(const fs::path& file, const BadInput& c) {
+  // format_location: "file:line: key: message"
+  std::vector<std::string> f = {file.string() + ":" + std::to_string(c.line) + ":", c.fragment};
+  if (!c.key.empty()) f.push_back(": " + c.key + ": ");
+  return f;
+}
+
+class BadInputCli : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(BadInputCli, RunExitsTwoWithOneLineAndNoOutput) {
+  const BadInput& c = GetParam();
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), c.name + ".yaml", c.yaml);
+  const fs::path out = tmp.path() / "out";
+  const Result r = run_cli({"run", file.string(), "--out", out.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_error_line(r.stderr_text, location_fragments(file, c)));
+  EXPECT_FALSE(fs::exists(out));
+  // Nothing half-written either: no staging folder left beside `out`.
+  EXPECT_EQ(tmp.entries(), std::vector<std::string>{c.name + ".yaml"});
+}
+
+TEST_P(BadInputCli, ValidateExitsTwoWithTheSameLine) {
+  const BadInput& c = GetParam();
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), c.name + ".yaml", c.yaml);
+  const Result validate = run_cli({"validate", file.string()});
+  EXPECT_EQ(validate.status, 2);
+  EXPECT_TRUE(one_error_line(validate.stderr_text, location_fragments(file, c)));
+  const Result run = run_cli({"run", file.string(), "--out", (tmp.path() / "out").string()});
+  EXPECT_EQ(validate.stderr_text, run.stderr_text);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, BadInputCli, ::testing::ValuesIn(bad_inputs()),
+                         [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
+
+TEST(BadInputCliOther, TheValidBaseRunsSoTheCasesTestOneThingEach) {
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), "valid.yaml", kValid);
+  const Result r = run_cli({"validate", file.string()});
+  EXPECT_EQ(r.status, 0) << r.stderr_text;
+}
+
+TEST(BadInputCliOther, UnwritableOutputFolder) {
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), "valid.yaml", kValid);
+  const std::string out = "/proc/cotrack-nope/x";  // cannot be created, even by root
+  const Result r = run_cli({"run", file.string(), "--out", out});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_error_line(r.stderr_text, {"/proc/cotrack-nope"}));
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(tmp.entries(), std::vector<std::string>{"valid.yaml"});
+}
+
+TEST(BadInputCliOther, UnknownSetKeyNamesTheOverride) {
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), "valid.yaml", kValid);
+  const fs::path out = tmp.path() / "out";
+  const Result r = run_cli({"run", file.string(), "--out", out.string(), "--set", "controller.perod=0.1"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_error_line(r.stderr_text, {"--set: controller.perod: ", "did you mean 'period'"}));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(BadInputCliOther, MissingScenarioFile) {
+  TempDir tmp;
+  const fs::path file = tmp.path() / "nope.yaml";
+  const Result r = run_cli({"validate", file.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_error_line(r.stderr_text, {file.string() + ": cannot open the scenario file"}));
+}
+
+}  // namespace
