@@ -24,5 +24,7 @@ using Action = std::function<int()>;
 
 Action add_run_command(CLI::App& app);
 Action add_validate_command(CLI::App& app);
+Action add_analyze_command(CLI::App& app);
+Action add_sweep_command(CLI::App& app);
 
 }  // namespace cotrack::cli

@@ -4,9 +4,12 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 
 #include "commands.hpp"
+#include "cotrack/analysis/lyapunov_monitor.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/io/analysis_json.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/sim/closed_loop.hpp"
@@ -20,7 +23,67 @@ struct RunArgs {
   ScenarioArgs scenario;
   std::string out;
   bool plot = false;
+  bool lyapunov = false;
 };
+
+/// lyapunov.csv and the checks of the paper's claims along the run (--lyapunov).
+class LyapunovOutput {
+ public:
+  LyapunovOutput(const Scenario& s, const std::filesystem::path& folder)
+      : analysis_(analysis::analyze_scenario(s, no_empirical())) {
+    if (!analysis_.constants) {
+      for (const std::string& u : analysis_.unavailable) reason_ += (reason_.empty() ? "" : "; ") + u;
+      return;
+    }
+    monitor_.emplace(s, analysis_);
+    csv_.emplace(folder / "lyapunov.csv");
+    csv_->write("t,V0,V1,W1,W3,Omega,norm,kexp_bound\n");
+  }
+  void add(const Sample& sample) {
+    if (!monitor_) return;
+    const analysis::LyapunovRow r = monitor_->add(sample);
+    csv_->write(fmt::format("{},{},{},{},{},{},{},{}\n", r.t, r.V0, r.V1, r.W1, r.W3, r.Omega,
+                            r.norm, r.kexp_bound));
+  }
+  /// Closes the CSV and adds the checks to the summary; returns the number of violations.
+  std::size_t finish(nlohmann::ordered_json& summary) {
+    if (!monitor_) {
+      summary["lyapunov"] = {{"available", false}, {"reason", reason_}};
+      summary["violations"] = 0;
+      fmt::print(stderr, "cotrack: --lyapunov: not available: {}\n", reason_);
+      return 0;
+    }
+    csv_->close();
+    nlohmann::ordered_json j = lyapunov_checks_json(monitor_->checks());
+    j["available"] = true;
+    summary["lyapunov"] = j;
+    summary["violations"] = monitor_->checks().violations();
+    return monitor_->checks().violations();
+  }
+  const analysis::LyapunovChecks* checks() const { return monitor_ ? &monitor_->checks() : nullptr; }
+
+ private:
+  static analysis::AnalyzeOptions no_empirical() {
+    analysis::AnalyzeOptions o;
+    o.empirical_limit = false;
+    return o;
+  }
+  analysis::ScenarioAnalysis analysis_;
+  std::optional<analysis::LyapunovMonitor> monitor_;
+  std::optional<TextFile> csv_;
+  std::string reason_;
+};
+
+void print_claim(const char* what, const analysis::ClaimCheck& c) {
+  if (!c.applies) {
+    fmt::print("  {:<34} not checked: {}\n", what, c.why_not);
+  } else if (c.violations == 0) {
+    fmt::print("  {:<34} holds (worst margin {:.3g} at t = {:.4g} s)\n", what, c.worst_margin, c.worst_at_s);
+  } else {
+    fmt::print("  {:<34} VIOLATED {} times (worst margin {:.3g} at t = {:.4g} s)  <-- a bug, or an error in the paper\n",
+               what, c.violations, c.worst_margin, c.worst_at_s);
+  }
+}
 
 std::string format_optional(const nlohmann::ordered_json& v, const char* unit) {
   return v.is_null() ? std::string("never") : fmt::format("{:.4g}{}", v.get<double>(), unit);
@@ -58,12 +121,16 @@ int run(const RunArgs& args) {
   SimulationOptions options;
   options.progress = [&](double f) { bar.update(f); };
 
+  std::optional<LyapunovOutput> lyapunov;
+  if (args.lyapunov) lyapunov.emplace(scenario, staged.staging());
+
   bool diverged = false;
   std::string reason;
   try {
     simulate(scenario, [&](const Sample& s) {
       writer.add(s);
       metrics.add(s);
+      if (lyapunov) lyapunov->add(s);
     }, options);
   } catch (const SimulationDiverged& e) {
     diverged = true;  // keep what was computed up to the divergence: it is a result too
@@ -71,10 +138,19 @@ int run(const RunArgs& args) {
   }
   bar.finish();
   writer.close();
-  const nlohmann::ordered_json summary = summary_json(scenario, metrics.summary(), diverged, reason);
+  nlohmann::ordered_json summary = summary_json(scenario, metrics.summary(), diverged, reason);
+  if (lyapunov) lyapunov->finish(summary);
   write_json(staged.file("summary.json"), summary);
   staged.commit();
   print_summary(summary, folder);
+  if (lyapunov && lyapunov->checks()) {
+    const analysis::LyapunovChecks& c = *lyapunov->checks();
+    fmt::print("Lyapunov checks along the run (lyapunov.csv; tolerance relative 1e-9):\n");
+    print_claim("Ω non-increasing (der-omega)", c.omega_nonincreasing);
+    print_claim("V0(t_k+1) ≤ ϱ² V0(t_k) (sp-rho)", c.v0_contraction);
+    print_claim("‖x̄,ȳ,θ̄‖ ≤ M0 e^(−C3 t) (eq-Kexp)", c.kexp_bound);
+    if (c.violations() > 0) fmt::print("  *** {} VIOLATIONS ***\n", c.violations());
+  }
 
   if (args.plot) render_plots(folder);
   return diverged ? 1 : 0;
@@ -98,6 +174,9 @@ Action add_run_command(CLI::App& app) {
                   "Override a scenario key, e.g. --set controller.period=0.1 "
                   "--set leader.omega='0.8+0.4*sin(t)' (repeatable)")
       ->type_name("KEY=VALUE");
+  cmd->add_flag("--lyapunov", args->lyapunov,
+                "Also write lyapunov.csv (V0, V1, W1, W3, Ω, the norm and the K-exponential "
+                "envelope) and check the paper's claims along the run");
   cmd->add_flag("--plot", args->plot,
                 "Render the run's figures with Debian's python3-matplotlib after simulating");
   cmd->footer(

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 
 #include "cotrack/error.hpp"
@@ -10,15 +13,19 @@
 
 namespace cotrack {
 
-TextFile::TextFile(const std::filesystem::path& path) : path_(path) {
-  file_ = std::fopen(path.c_str(), "wb");
+TextFile::TextFile(const std::filesystem::path& path)
+    : path_(path), temporary_(path.string() + ".tmp-" + std::to_string(::getpid())) {
+  file_ = std::fopen(temporary_.c_str(), "wb");
   if (!file_)
     throw InputError({path.string(), 0, "--out"},
                      std::string("cannot open for writing: ") + std::strerror(errno));
 }
 
 TextFile::~TextFile() {
-  if (file_) std::fclose(file_);
+  if (file_) {  // not closed: a failed write; leave nothing behind
+    std::fclose(file_);
+    std::remove(temporary_.c_str());
+  }
 }
 
 void TextFile::write(const std::string& text) {
@@ -28,12 +35,14 @@ void TextFile::write(const std::string& text) {
 }
 
 void TextFile::close() {
-  if (file_ && std::fclose(file_) != 0) {
-    file_ = nullptr;
-    throw InputError({path_.string(), 0, "--out"},
-                     std::string("write failed: ") + std::strerror(errno));
-  }
+  if (!file_) return;
+  const bool ok = std::fclose(file_) == 0;
   file_ = nullptr;
+  if (!ok || std::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(temporary_.c_str());
+    throw InputError({path_.string(), 0, "--out"}, "write failed: " + why);
+  }
 }
 
 RunWriter::RunWriter(const Scenario& scenario, const std::filesystem::path& folder)

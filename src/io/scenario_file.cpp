@@ -191,8 +191,9 @@ bool is_yaml_non_finite(std::string_view text) {
 
 class Reader {
  public:
-  Reader(std::string file, std::vector<std::string> overridden)
-      : file_(std::move(file)), overridden_(std::move(overridden)) {}
+  Reader(std::string file, std::vector<std::string> overridden, LoadOptions options = {})
+      : file_(std::move(file)), overridden_(std::move(overridden)), options_(options) {}
+  const LoadOptions& options() const { return options_; }
 
   SourceLocation at(const std::string& key, const YAML::Node& node) const {
     if (is_overridden(key)) return {kOverrideFile, 0, key};
@@ -338,6 +339,7 @@ class Reader {
 
   std::string file_;
   std::vector<std::string> overridden_;
+  LoadOptions options_;
   mutable std::map<std::string, int> null_value_lines_;  // key → line of `key:` with no value
 };
 
@@ -443,7 +445,7 @@ Digraph read_graph(const Reader& r, const YAML::Node& node, int n) {
     r.fail("graph.edges", edges_node, one_line(e.what()));
   }
   const std::vector<int> unreachable = graph.unreachable_from_leader();
-  if (!unreachable.empty()) {
+  if (!unreachable.empty() && r.options().require_spanning_tree) {
     std::vector<std::string> ids;
     for (int i : unreachable) ids.push_back(std::to_string(i));
     const bool one = ids.size() == 1;
@@ -773,7 +775,7 @@ YAML::Node parse_document(std::string_view yaml, const std::string& source) {
 }
 
 Scenario load_unchecked(std::string_view yaml, const std::string& source,
-                        const std::vector<std::string>& override_texts) {
+                        const std::vector<std::string>& override_texts, const LoadOptions& options) {
   std::vector<Override> overrides;
   for (const std::string& text : override_texts) overrides.push_back(parse_override(text));
   YAML::Node root = parse_document(yaml, source);
@@ -781,7 +783,7 @@ Scenario load_unchecked(std::string_view yaml, const std::string& source,
   plain.expect_map(root, "");  // the tree must be a map before overrides can go into it
   std::vector<std::string> set_keys;
   for (const Override& o : overrides) apply_override(root, o, set_keys, source);
-  return read_scenario(Reader(source, set_keys), root, source);
+  return read_scenario(Reader(source, set_keys, options), root, source);
 }
 
 /// Turns whatever escaped the checks into an InputError, so nothing foreign reaches the user.
@@ -822,12 +824,13 @@ std::string read_file(const std::string& path) {
 const std::vector<std::string>& scenario_schema_keys() { return kSchema; }
 
 Scenario load_scenario_text(std::string_view yaml, const std::string& source_name,
-                            const std::vector<std::string>& overrides) {
-  return guarded(source_name, [&] { return load_unchecked(yaml, source_name, overrides); });
+                            const std::vector<std::string>& overrides, const LoadOptions& options) {
+  return guarded(source_name, [&] { return load_unchecked(yaml, source_name, overrides, options); });
 }
 
-Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
-  return guarded(path, [&] { return load_unchecked(read_file(path), path, overrides); });
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides,
+                            const LoadOptions& options) {
+  return guarded(path, [&] { return load_unchecked(read_file(path), path, overrides, options); });
 }
 
 }  // namespace cotrack

@@ -19,7 +19,9 @@
 
 namespace cotrack {
 
-/// A buffered text file; throws InputError naming the file if it cannot be written.
+/// A buffered text file written under a temporary name and renamed onto its path by
+/// close(), so readers never see it half-written; throws InputError naming the file if it
+/// cannot be written. Destroyed without close(), it removes the temporary.
 class TextFile {
  public:
   explicit TextFile(const std::filesystem::path& path);
@@ -31,6 +33,7 @@ class TextFile {
 
  private:
   std::filesystem::path path_;
+  std::string temporary_;
   std::FILE* file_ = nullptr;
 };
 
@@ -51,7 +54,7 @@ class RunWriter {
 nlohmann::ordered_json summary_json(const Scenario& scenario, const RunSummary& summary,
                             bool diverged, const std::string& diverged_reason);
 
-/// Writes `value` as indented JSON to `path`.
+/// Writes `value` as indented JSON to `path` (atomically, as TextFile).
 void write_json(const std::filesystem::path& path, const nlohmann::ordered_json& value);
 
 }  // namespace cotrack

@@ -27,16 +27,24 @@
 
 namespace cotrack {
 
+struct LoadOptions {
+  /// Reject a graph without a directed spanning tree rooted at the leader (Assumption 3).
+  /// `cotrack analyze` turns this off to *report* the failed assumption instead.
+  bool require_spanning_tree = true;
+};
+
 /// Loads and validates a scenario. `overrides` are "dotted.key=VALUE" strings from
 /// `cotrack run --set` applied to the YAML tree before validation (VALUE is parsed as YAML,
 /// so `--set controller.law=continuous`, `--set controller.period=0.1`,
 /// `--set leader.omega="0.8+0.4*sin(t)"`, `--set robots[0].pose=[0,0,0]` all work;
 /// an override of a key that does not exist in the schema is an InputError with file "--set").
-Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {});
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {},
+                            const LoadOptions& options = {});
 
 /// Same, from text; `source_name` is used as the file in error messages.
 Scenario load_scenario_text(std::string_view yaml, const std::string& source_name,
-                            const std::vector<std::string>& overrides = {});
+                            const std::vector<std::string>& overrides = {},
+                            const LoadOptions& options = {});
 
 /// Every key of the format as a dotted pattern, "[]" standing for any list index
 /// ("robots[].pose", "graph.edges[][]"), in the order docs/scenario-format.md lists them.

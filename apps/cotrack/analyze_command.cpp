@@ -1,0 +1,192 @@
+// `cotrack analyze`: the paper's assumptions and certificates for a scenario, and the
+// real sampling limit found by simulation.
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "cotrack/analysis/sampling_limit.hpp"
+#include "cotrack/analysis/scenario_analysis.hpp"
+#include "cotrack/error.hpp"
+#include "cotrack/io/analysis_json.hpp"
+#include "cotrack/io/run_writer.hpp"
+#include "cotrack/io/scenario_file.hpp"
+#include "terminal.hpp"
+
+namespace cotrack::cli {
+namespace {
+
+struct AnalyzeArgs {
+  ScenarioArgs scenario;
+  std::string json_path;
+  std::string sweep;  ///< A:B:N
+  std::string out;
+  bool no_empirical = false;
+};
+
+const char* mark(bool pass) { return pass ? "pass" : "FAIL"; }
+
+void print_report(const Scenario& s, const analysis::ScenarioAnalysis& a) {
+  const auto& A = a.assumptions;
+  fmt::print("{} — {} law, kv = {}, kω = {}, T0 = {} s, horizon {} s\n", s.name,
+             law_name(s.controller.law), s.controller.gains.kv, s.controller.gains.komega,
+             s.controller.period_s, s.simulation.t_final_s);
+  fmt::print("Assumptions (measured on [0, {}] s):\n", s.simulation.t_final_s);
+  fmt::print("  1  M  = {:.6g}   (max |x0|, |y0| on the leader's path)          {}\n", A.M.value, mark(A.M.pass));
+  fmt::print("  2  ω̄  = {:.6g}   (sup|ω0| = {:.6g}, sup|ω̇0| = {:.6g})        {}\n", A.omega_bar.value,
+             A.omega_bar.sup_omega0, A.omega_bar.sup_omega0_dot, mark(A.omega_bar.pass));
+  fmt::print("  2  T  = {:.6g} s ({}),  μ = inf ∫_t^(t+T) ω0² = {:.6g}   {}\n", A.pe.T,
+             A.pe_window_from_scenario ? "analysis.pe_window" : "default 2π/ω̄", A.pe.value, mark(A.pe.pass));
+  if (A.spanning_tree) {
+    fmt::print("  3  directed spanning tree rooted at the leader                        pass\n");
+  } else {
+    std::string ids;
+    for (int i : A.unreachable) ids += (ids.empty() ? "" : ", ") + std::to_string(i);
+    fmt::print("  3  no spanning tree: robots {} cannot be reached from the leader    FAIL\n", ids);
+  }
+  for (const std::string& u : a.unavailable) fmt::print("  unavailable: {}\n", u);
+  if (a.graph) {
+    const auto& g = *a.graph;
+    fmt::print("Graph (D = diag(ξ/η), η = H⁻¹1, ξ = H⁻ᵀ1):\n");
+    fmt::print("  λ(H) =");
+    for (Eigen::Index k = 0; k < g.eigenvalues_H.size(); ++k)
+      fmt::print(" {:.5g}{:+.5g}i", g.eigenvalues_H[k].real(), g.eigenvalues_H[k].imag());
+    fmt::print("\n  D = diag(");
+    for (Eigen::Index k = 0; k < g.D.rows(); ++k) fmt::print("{}{:.6g}", k ? ", " : "", g.D(k, k));
+    fmt::print(")\n  λmin(Q) = {:.6g}, λmin(D) = {:.6g}, λmax(D) = {:.6g}, ‖H‖ = {:.6g}, ‖DH‖ = {:.6g}\n",
+               g.lambda_min_Q, g.lambda_min_D, g.lambda_max_D, g.norm_H, g.norm_DH);
+  }
+  if (a.constants) {
+    const auto& c = *a.constants;
+    fmt::print("Constants (Claim 1, Theorems 1–3; smallest allowed γ and σ):\n");
+    fmt::print("  ε = {:.6g}  γ = {:.6g}  C0 = {:.6g}  C̄0 = {:.6g}  C1 = {:.6g}  C2 = {:.6g}\n",
+               c.epsilon, c.gamma, c.C0, c.C0bar, c.C1, c.C2);
+    fmt::print("  C3 = {:.6g}  C4 = {:.6g}  C5 = {:.6g}  L3 = {:.6g}  σ = {:.6g}  h1 = {:.6g}  h2 = {:.6g}\n",
+               c.C3, c.C4, c.C5, c.L3, c.sigma, c.h1, c.h2);
+  }
+  fmt::print("Sampling period:\n");
+  if (a.sampling) {
+    const auto& b = *a.sampling;
+    fmt::print("  T1* = {:.6g} s  T2* = {:.6g} s  T* = min = {:.6g} s   (Theorem 3)\n", b.T1_star,
+               b.T2_star, b.T_star);
+    fmt::print("  T0 = {} s is {} by Theorem 3; ϱ(T0) = {:.6g}\n", s.controller.period_s,
+               b.T0_admissible ? "admissible" : "NOT covered", b.rho);
+  }
+  if (a.theta_limit)
+    fmt::print("  θ-limit  = {:.6g} s   (exact: ρ(I − kω T0 H) < 1)\n", *a.theta_limit);
+  if (a.empirical)
+    fmt::print("  empirical limit = {:.6g} s (fails at {:.6g} s; {} simulations)\n"
+               "    criterion: from the scenario's initial state over [0, t_final] the sampled loop\n"
+               "    stays finite and ends with max formation error < 1e-3; bisection to 1%\n",
+               a.empirical->limit_s, a.empirical->failing_s, a.empirical->trials.size());
+  if (a.sampling && a.theta_limit)
+    fmt::print("  θ-limit / T* = {:.4g}", *a.theta_limit / a.sampling->T_star);
+  if (a.sampling && a.empirical)
+    fmt::print("   empirical / T* = {:.4g}", a.empirical->limit_s / a.sampling->T_star);
+  if (a.sampling) fmt::print("\n");
+  if (a.kexp) {
+    fmt::print("K-exponential bound (Theorem 2): r0 = {:.6g}, M0(r0) = {:.6g}, C3 = {:.6g}\n",
+               a.kexp->r0, a.kexp->M0, a.kexp->C3);
+    if (std::isinf(a.kexp->M0))
+      fmt::print("  M0(r0) overflows a double (δ2 grows like exp(c·r0²), δ2 = {:.3g}): the bound is vacuous here\n",
+                 a.kexp->delta2);
+  }
+}
+
+/// "A:B:N" → (A, B, N), with a message naming --sweep-period on failure.
+std::tuple<double, double, int> parse_sweep(const std::string& text) {
+  const SourceLocation where{"--sweep-period", 0, "--sweep-period"};
+  double a = 0, b = 0;
+  int n = 0;
+  char c1 = 0, c2 = 0;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%lf%c%lf%c%d%c", &a, &c1, &b, &c2, &n, &rest) != 5 || c1 != ':' || c2 != ':')
+    throw InputError(where, "'" + text + "' is not A:B:N (expected e.g. 0.01:2:40)");
+  if (!(a > 0) || !(b > a) || n < 2 || !std::isfinite(b))
+    throw InputError(where, "'" + text + "': expected 0 < A < B and N ≥ 2");
+  return {a, b, n};
+}
+
+void write_sweep(const Scenario& s, const analysis::ScenarioAnalysis& a, const std::string& spec,
+                 const std::filesystem::path& folder) {
+  const auto [lo, hi, n] = parse_sweep(spec);
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) throw InputError({folder.string(), 0, "--out"}, "cannot create the folder: " + ec.message());
+  TextFile csv(folder / "sampling.csv");
+  csv.write("period,final_error,max_error,converged\n");
+  ProgressBar bar("sweeping T0");
+  const std::vector<double> periods = analysis::log_spaced(lo, hi, n);
+  for (std::size_t k = 0; k < periods.size(); ++k) {
+    const analysis::PeriodTrial t = analysis::try_period(s, periods[k]);
+    csv.write(fmt::format("{},{},{},{}\n", t.period_s, t.final_error,
+                          std::isfinite(t.max_error) ? fmt::format("{}", t.max_error) : std::string("inf"),
+                          t.converged ? 1 : 0));
+    bar.update(static_cast<double>(k + 1) / static_cast<double>(periods.size()));
+  }
+  bar.finish();
+  csv.close();
+  using json = nlohmann::ordered_json;
+  auto opt = [](bool has, double v) { return has && std::isfinite(v) ? json(v) : json(nullptr); };
+  write_json(folder / "sampling.json",
+             {{"name", s.name},
+              {"T_star", opt(a.sampling.has_value(), a.sampling ? a.sampling->T_star : 0)},
+              {"theta_limit", opt(a.theta_limit.has_value(), a.theta_limit.value_or(0))},
+              {"empirical_limit", opt(a.empirical.has_value(), a.empirical ? a.empirical->limit_s : 0)}});
+  fmt::print("sampling sweep: {} periods in [{}, {}] s written to {}\n", n, lo, hi,
+             (folder / "sampling.csv").string());
+}
+
+int analyze(const AnalyzeArgs& args) {
+  LoadOptions load;
+  load.require_spanning_tree = false;  // a failed Assumption 3 is reported, not refused
+  const Scenario s = args.scenario.path.empty()
+                         ? load_scenario(args.scenario)
+                         : load_scenario_file(args.scenario.path, args.scenario.sets, load);
+  if (!args.sweep.empty()) parse_sweep(args.sweep);  // bad input fails before the long work
+  analysis::AnalyzeOptions options;
+  options.empirical_limit = !args.no_empirical;
+  const analysis::ScenarioAnalysis a = analysis::analyze_scenario(s, options);
+  print_report(s, a);
+  if (!args.json_path.empty()) {
+    write_json(args.json_path, analysis_json(s, a));
+    fmt::print("report written to {}\n", args.json_path);
+  }
+  if (!args.sweep.empty()) {
+    const std::filesystem::path folder =
+        args.out.empty() ? std::filesystem::path("cotrack-out") / s.name : std::filesystem::path(args.out);
+    write_sweep(s, a, args.sweep, folder);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Action add_analyze_command(CLI::App& app) {
+  auto args = std::make_shared<AnalyzeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "analyze",
+      "Evaluate the paper's assumptions and certificates for a scenario: M, ω̄, the PE\n"
+      "window T and μ, the spanning tree; D, Q and the spectral norms; every constant of\n"
+      "Claim 1 and Theorems 1–3; the admissible sampling period T* = min(T1*, T2*); the exact\n"
+      "limit of the heading subsystem; and the empirical limit of the whole sampled loop,\n"
+      "found by bisection over simulations. With no SCENARIO, the paper's example.\n\n"
+      "Examples:\n"
+      "  cotrack analyze\n"
+      "  cotrack analyze scenarios/paper.yaml --json report.json\n"
+      "  cotrack analyze --sweep-period 0.01:2:40 --out results/paper   # sampling.csv for a plot");
+  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML)");
+  cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
+  cmd->add_option("--json", args->json_path, "Also write the report as JSON to FILE")->type_name("FILE");
+  cmd->add_option("--sweep-period", args->sweep,
+                  "Run the sampled law at N periods spaced logarithmically in [A, B] and write "
+                  "DIR/sampling.csv (period,final_error,max_error,converged) and DIR/sampling.json")
+      ->type_name("A:B:N");
+  cmd->add_option("--out", args->out, "Folder for --sweep-period (default cotrack-out/<name>)");
+  cmd->add_flag("--no-empirical", args->no_empirical, "Skip the bisection for the empirical limit");
+  return [args] { return analyze(*args); };
+}
+
+}  // namespace cotrack::cli

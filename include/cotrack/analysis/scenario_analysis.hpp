@@ -1,0 +1,75 @@
+#pragma once
+// `cotrack analyze`: the paper's assumptions measured for a scenario, and every
+// certificate constant that follows from them — plain data, no printing.
+//
+// Measured over the scenario's horizon [0, t_final]:
+//   Assumption 1  M  = max_t max(|x0(t)|, |y0(t)|)   on the leader's path (sim/leader_path)
+//   Assumption 2  ω̄  = max(sup|ω0|, sup|ω̇0|);  μ = inf_t ∫_t^{t+T} ω0²  with T the
+//                 scenario's analysis.pe_window or 2π/ω̄ (the report says which)
+//   Assumption 3  a directed spanning tree rooted at the leader
+//
+// φ(t) of (SLF-nominal) integrates ω0 over [t − T, t], before t = 0 for t < T. cotrack holds
+// ω0 at ω0(0) before the start (the leader was turning as at t = 0), and measures μ over
+// every window of that extended signal, t ∈ [−T, t_final − T], so that Claim 1's use of
+// μ in φ̇ ≤ 2ω̄² − 2μ/T holds at every t ≥ 0 along a run.
+//
+// A failed assumption is reported, not thrown: the certificates that need it are left
+// empty and `unavailable` says why.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cotrack/analysis/assumptions.hpp"
+#include "cotrack/analysis/certificates.hpp"
+#include "cotrack/analysis/lyapunov.hpp"
+#include "cotrack/analysis/sampling_limit.hpp"
+#include "cotrack/sim/scenario.hpp"
+
+namespace cotrack::analysis {
+
+struct AnalyzeOptions {
+  bool empirical_limit = true;      ///< bisect for the empirical sampling limit (simulations)
+  EmpiricalLimitOptions empirical;  ///< its criterion and tolerance
+  double leader_step_s = 0.01;      ///< grid on which M is measured
+};
+
+struct AssumptionsReport {
+  MCheck M;
+  OmegaBarCheck omega_bar;
+  PECheck pe;
+  bool pe_window_from_scenario = false;  ///< else the default 2π/ω̄
+  bool spanning_tree = false;
+  std::vector<int> unreachable;  ///< robots the leader cannot reach
+  bool all_pass() const { return M.pass && omega_bar.pass && pe.pass && spanning_tree; }
+};
+
+struct ScenarioAnalysis {
+  AssumptionsReport assumptions;
+  CertificateInputs inputs;                 ///< what the constants were computed from
+  std::optional<GraphCertificate> graph;    ///< needs Assumption 3
+  std::optional<Constants> constants;       ///< needs all assumptions
+  std::optional<SamplingBounds> sampling;   ///< needs all assumptions
+  std::optional<double> theta_limit;        ///< needs Assumption 3
+  std::optional<EmpiricalLimit> empirical;  ///< needs Assumption 3 (simulation)
+  std::optional<KExpBound> kexp;            ///< needs all assumptions
+  double r0 = 0.0;                          ///< ‖[x̄(0), ȳ(0), θ̄(0)]‖ of the scenario
+  std::vector<std::string> unavailable;     ///< "constants: Assumption 2 (PE) fails", …
+};
+
+ScenarioAnalysis analyze_scenario(const Scenario& scenario, const AnalyzeOptions& options = {});
+
+/// ω0 extended before t = 0 by ω0(0) (see the header comment).
+TimeFunction omega0_held_before_start(const Scenario& scenario);
+
+/// Stacked error coordinates (x̄, ȳ, θ̄) of (error-sys) of offset-shifted poses (leader first).
+struct ErrorVectors {
+  Eigen::VectorXd xbar, ybar, thetabar;
+  double norm() const;
+};
+ErrorVectors error_vectors(std::span<const Pose> shifted_poses);
+
+/// The Lyapunov parameters (D, γ, σ, T, φ with ω0 held before 0) of an analysis.
+LyapunovParameters lyapunov_parameters(const ScenarioAnalysis& a);
+
+}  // namespace cotrack::analysis

@@ -1,0 +1,23 @@
+#pragma once
+// The leader's own path (re-01), alone: ẋ0 = v0 cos θ0, ẏ0 = v0 sin θ0, θ̇0 = ω0,
+// integrated by the dense-output Dormand–Prince stepper and sampled on a uniform grid.
+// Used to measure Assumption 1 (the bound M on |x0|, |y0|) without simulating a fleet.
+
+#include <vector>
+
+#include "cotrack/leader/reference.hpp"
+#include "cotrack/model/pose.hpp"
+
+namespace cotrack {
+
+struct LeaderPathOptions {
+  double step_s = 0.01;          ///< sampling grid of the returned poses
+  double abs_tolerance = 1e-12;
+  double rel_tolerance = 1e-12;
+};
+
+/// Leader poses at t = k·step_s, k = 0 … ⌊horizon/step⌋, plus t = horizon if not on the grid.
+std::vector<Pose> leader_path(const LeaderReference& leader, double horizon_s,
+                              const LeaderPathOptions& options = {});
+
+}  // namespace cotrack

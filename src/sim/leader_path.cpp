@@ -1,0 +1,40 @@
+#include "cotrack/sim/leader_path.hpp"
+
+#include <array>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+
+namespace cotrack {
+
+std::vector<Pose> leader_path(const LeaderReference& leader, double horizon_s,
+                              const LeaderPathOptions& options) {
+  namespace odeint = boost::numeric::odeint;
+  using State = std::array<double, 3>;
+  auto rhs = [&](const State& x, State& dx, double t) {  // (re-01)
+    const double v = leader.v0(t);
+    dx = {v * std::cos(x[2]), v * std::sin(x[2]), leader.omega0(t)};
+  };
+  const Pose& p0 = leader.initial_pose();
+  State x{p0.x, p0.y, p0.theta};
+  auto stepper = odeint::make_dense_output(options.abs_tolerance, options.rel_tolerance,
+                                           odeint::runge_kutta_dopri5<State>());
+  stepper.initialize(x, 0.0, std::min(1e-3, options.step_s));
+  std::vector<Pose> out;
+  const auto n = static_cast<std::size_t>(std::floor(horizon_s / options.step_s + 1e-9));
+  State s;
+  for (std::size_t k = 0; k <= n + 1; ++k) {
+    double t = static_cast<double>(k) * options.step_s;
+    if (k == n + 1) {
+      if (t - options.step_s >= horizon_s) break;
+      t = horizon_s;
+    }
+    t = std::min(t, horizon_s);
+    while (stepper.current_time() < t) stepper.do_step(rhs);
+    if (t == stepper.current_time()) s = stepper.current_state();
+    else stepper.calc_state(t, s);
+    out.push_back({s[0], s[1], s[2]});
+  }
+  return out;
+}
+
+}  // namespace cotrack
