@@ -22,13 +22,18 @@ PeriodTrial try_period(const Scenario& scenario, double period_s,
     s.simulation.output_period_s = s.simulation.t_final_s;
   PeriodTrial trial{period_s, 0.0, 0.0, false};
   bool finished = true;
+  SimulationOptions options;
+  // A diverging loop spins ever faster; stop it once it is clearly lost, in state or in cost.
+  options.max_abs_state = criterion.blowup_error;
+  const double intervals = s.simulation.t_final_s / period_s;
+  options.max_steps = static_cast<std::size_t>(std::max(2e5, 50 * intervals));
   try {
     simulate(s, [&](const Sample& sample) {
       const double e = max_formation_error(sample);
       trial.final_error = e;
       trial.max_error = std::max(trial.max_error, std::isfinite(e) ? e : HUGE_VAL);
       if (!(e <= criterion.blowup_error)) throw BlowUp{};
-    });
+    }, options);
   } catch (const BlowUp&) {
     finished = false;
   } catch (const SimulationDiverged&) {

@@ -104,7 +104,7 @@ class Simulator {
   }
 
   void emit(const State& x, double t) {
-    check_finite(x, t);
+    check_state(x, t);
     compute_inputs(x, t);
     for (std::size_t i = 0; i <= n_; ++i) {
       world_[i] = pose_at(x, i);
@@ -114,10 +114,18 @@ class Simulator {
     if (options_.progress) options_.progress(t / s_.simulation.t_final_s);
   }
 
-  static void check_finite(const State& x, double t) {
-    for (double v : x)
+  /// Called at every output and after every accepted step (`step` true).
+  void check_state(const State& x, double t, bool step = false) {
+    for (double v : x) {
       if (!std::isfinite(v))
         throw SimulationDiverged(t, "the state became non-finite at t = " + std::to_string(t) + " s");
+      if (std::abs(v) > options_.max_abs_state)
+        throw SimulationDiverged(t, "the state exceeded " + std::to_string(options_.max_abs_state) +
+                                        " at t = " + std::to_string(t) + " s");
+    }
+    if (step && ++steps_ > options_.max_steps)
+      throw SimulationDiverged(t, "the step budget of " + std::to_string(options_.max_steps) +
+                                      " steps ran out at t = " + std::to_string(t) + " s");
   }
 
   void run_continuous(State& x) {
@@ -131,7 +139,7 @@ class Simulator {
       const double t = output_time(j);
       while (stepper.current_time() < t) {
         stepper.do_step(system);
-        check_finite(stepper.current_state(), stepper.current_time());
+        check_state(stepper.current_state(), stepper.current_time(), true);
       }
       if (t == stepper.current_time()) out = stepper.current_state();
       else stepper.calc_state(t, out);
@@ -181,7 +189,7 @@ class Simulator {
       if (stepper.try_step(system, x, t_try, h) == odeint::success) {
         t = last ? t_end : t_try;  // land exactly on t_end, whatever the rounding of t + h
         dt = last ? std::max(dt, h) : h;  // a step clipped to land must not shrink the next
-        check_finite(x, t);
+        check_state(x, t, true);
       } else {
         dt = h;  // the controller proposes a smaller step
         if (!(dt > 1e-14 * std::max(1.0, std::abs(t))))
@@ -201,6 +209,7 @@ class Simulator {
   FleetViews views_;
   std::size_t n_;
   std::size_t num_outputs_ = 0;
+  std::size_t steps_ = 0;
   std::vector<ConsensusFeedback> latched_;
   LeaderBroadcast held_;
   std::vector<Velocity> inputs_;

@@ -3,7 +3,9 @@
 //
 // Convergence criterion (stated in reports and docs/analysis.md): a period T0 *converges*
 // from the scenario's initial state when the sampled closed loop (SP-CL-00), run over the
-// scenario's horizon [0, t_final], stays finite, never exceeds `blowup_error`, and ends
+// scenario's horizon [0, t_final], stays finite, never exceeds `blowup_error` (in the
+// formation error or any state component), finishes within a step budget of
+// max(2·10⁵, 50 steps per sampling interval), and ends
 // with a max formation error E(t_final) = max_i ‖(e_x, e_y, e_θ)_i‖ below
 // `converged_error` (1e-3 m, the settling threshold of run summaries).
 //

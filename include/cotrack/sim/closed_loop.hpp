@@ -22,6 +22,8 @@
 // Every command is computed by calling the per-robot law on that robot's LocalView: the
 // same functions a network runtime calls.
 
+#include <cmath>
+#include <cstddef>
 #include <functional>
 #include <span>
 #include <stdexcept>
@@ -43,6 +45,12 @@ struct Sample {
 struct SimulationOptions {
   /// Called now and then with the fraction of simulated time done, in [0, 1].
   std::function<void(double)> progress;
+  /// Stop with SimulationDiverged when any |state component| exceeds this (default: never).
+  /// Studies of large sampling periods use it: a diverging loop turns ever faster and would
+  /// otherwise cost ever more steps.
+  double max_abs_state = HUGE_VAL;
+  /// Stop with SimulationDiverged after this many integrator steps (default: never).
+  std::size_t max_steps = static_cast<std::size_t>(-1);
 };
 
 /// Thrown when the state stops being finite or the integrator cannot meet its tolerance.
