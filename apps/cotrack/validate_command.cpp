@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "commands.hpp"
+#include "cotrack/analysis/certificates.hpp"
 
 namespace cotrack::cli {
 namespace {
@@ -47,9 +48,7 @@ int validate(const ScenarioArgs& args) {
   fmt::print("\n  min Re λ(H) = {:.6g} > 0: H is a nonsingular M-matrix\n", min_re);
   if (s.controller.law != Law::continuous) {
     // θ̄ subsystem of (SP-CL-01): θ̄_{k+1} = (I − kω T0 H) θ̄_k, stable iff T0 < min 2Reλ/(kω|λ|²).
-    double limit = std::numeric_limits<double>::infinity();
-    for (Eigen::Index k = 0; k < lambda.size(); ++k)
-      limit = std::min(limit, 2.0 * lambda[k].real() / (s.controller.gains.komega * std::norm(lambda[k])));
+    const double limit = analysis::theta_limit(H, s.controller.gains.komega);
     fmt::print("  heading subsystem stable for T0 < {:.6g} s: T0 = {} s {}\n", limit,
                s.controller.period_s, s.controller.period_s < limit ? "ok" : "VIOLATES IT");
   }
