@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,9 @@ struct BadInput {
   std::string key;       // empty: the error has no key (malformed YAML)
   std::string fragment;  // part of the message
 };
+
+// Names the case in ctest's listing instead of dumping the struct's bytes.
+void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
 
 std::vector<BadInput> bad_inputs() {
   return {
