@@ -1,0 +1,270 @@
+#include "cotrack/graph/generators.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace cotrack {
+
+std::uint64_t SplitMix64::below(std::uint64_t bound) {
+  // Lemire, "Fast random integer generation in an interval" (2019).
+  unsigned __int128 m = static_cast<unsigned __int128>(next()) * bound;
+  auto low = static_cast<std::uint64_t>(m);
+  if (low < bound) {
+    const std::uint64_t threshold = (0 - bound) % bound;
+    while (low < threshold) {
+      m = static_cast<unsigned __int128>(next()) * bound;
+      low = static_cast<std::uint64_t>(m);
+    }
+  }
+  return static_cast<std::uint64_t>(m >> 64);
+}
+
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
+  SplitMix64 a(seed ^ 0x6A09E667F3BCC909ULL);
+  SplitMix64 b(a.next() + stream * 0xD1B54A32D192ED03ULL);
+  b.next();
+  return b.next();
+}
+
+// ---- InAdjacency -------------------------------------------------------------------
+
+std::vector<Edge> InAdjacency::edges() const {
+  std::vector<Edge> out;
+  out.reserve(num_edges());
+  for (int i = 1; i <= num_robots; ++i)
+    for (std::uint32_t e = row_start[i - 1]; e < row_start[i]; ++e)
+      out.push_back({source[e], i, weight[e]});
+  return out;
+}
+
+InAdjacency InAdjacency::from_digraph(const Digraph& g) {
+  InAdjacency a;
+  a.num_robots = g.num_robots();
+  a.row_start.push_back(0);
+  for (int i = 1; i <= g.num_robots(); ++i) {
+    for (const InNeighbour& n : g.in_neighbours(i)) {
+      a.source.push_back(n.j);
+      a.weight.push_back(n.weight);
+    }
+    a.row_start.push_back(static_cast<std::uint32_t>(a.source.size()));
+  }
+  return a;
+}
+
+InAdjacency InAdjacency::from_edges(int num_robots, const std::vector<Edge>& edges) {
+  return from_digraph(Digraph(num_robots, edges));  // validates and sorts
+}
+
+bool InAdjacency::has_spanning_tree_from_leader() const {
+  // Out-lists from the in-lists, then a search from node 0.
+  const auto n = static_cast<std::size_t>(num_robots);
+  std::vector<std::uint32_t> out_start(n + 2, 0);
+  for (std::int32_t s : source) ++out_start[static_cast<std::size_t>(s) + 1];
+  for (std::size_t v = 1; v < out_start.size(); ++v) out_start[v] += out_start[v - 1];
+  std::vector<std::int32_t> out_to(source.size());
+  std::vector<std::uint32_t> fill(out_start.begin(), out_start.end() - 1);
+  for (int i = 1; i <= num_robots; ++i)
+    for (std::uint32_t e = row_start[i - 1]; e < row_start[i]; ++e)
+      out_to[fill[static_cast<std::size_t>(source[e])]++] = i;
+  std::vector<char> seen(n + 1, 0);
+  std::vector<std::int32_t> stack{0};
+  seen[0] = 1;
+  std::size_t reached = 0;
+  while (!stack.empty()) {
+    const auto v = static_cast<std::size_t>(stack.back());
+    stack.pop_back();
+    for (std::uint32_t e = out_start[v]; e < out_start[v + 1]; ++e) {
+      const auto w = static_cast<std::size_t>(out_to[e]);
+      if (!seen[w]) seen[w] = 1, ++reached, stack.push_back(out_to[e]);
+    }
+  }
+  return reached == n;
+}
+
+// ---- families ----------------------------------------------------------------------
+
+namespace {
+
+void check_size(int n) {
+  if (n < 1) throw std::invalid_argument("graph generators: need at least one robot");
+}
+
+/// Builds CSR from per-robot source lists produced by `sources_of(i, out)`.
+template <class F>
+InAdjacency build(int n, std::size_t reserve, F sources_of) {
+  InAdjacency a;
+  a.num_robots = n;
+  a.row_start.reserve(static_cast<std::size_t>(n) + 1);
+  a.source.reserve(reserve);
+  a.weight.reserve(reserve);
+  a.row_start.push_back(0);
+  std::vector<std::int32_t> row;
+  for (int i = 1; i <= n; ++i) {
+    row.clear();
+    sources_of(i, row);
+    std::sort(row.begin(), row.end());
+    for (std::int32_t j : row) a.source.push_back(j), a.weight.push_back(1.0);
+    if (a.source.size() > std::numeric_limits<std::uint32_t>::max())
+      throw std::length_error("graph generators: too many edges for 32-bit CSR offsets");
+    a.row_start.push_back(static_cast<std::uint32_t>(a.source.size()));
+  }
+  return a;
+}
+
+}  // namespace
+
+InAdjacency chain_graph(int n) {
+  check_size(n);
+  return build(n, static_cast<std::size_t>(n), [](int i, auto& row) { row.push_back(i - 1); });
+}
+
+InAdjacency cycle_graph(int n) {
+  check_size(n);
+  return build(n, static_cast<std::size_t>(n) + 1, [n](int i, auto& row) {
+    row.push_back(i - 1);
+    if (i == 1 && n > 1) row.push_back(n);  // N→1 closes the followers' cycle
+  });
+}
+
+InAdjacency star_graph(int n) {
+  check_size(n);
+  return build(n, static_cast<std::size_t>(n), [](int, auto& row) { row.push_back(0); });
+}
+
+InAdjacency complete_graph(int n) {
+  check_size(n);
+  const auto nn = static_cast<std::size_t>(n);
+  return build(n, nn * nn, [n](int i, auto& row) {
+    if (i == 1) row.push_back(0);
+    for (int j = 1; j <= n; ++j)
+      if (j != i) row.push_back(j);
+  });
+}
+
+InAdjacency random_graph(int n, int indegree, std::uint64_t seed) {
+  check_size(n);
+  if (indegree < 1) throw std::invalid_argument("random graph: in-degree must be at least 1");
+  const int k = std::min(indegree, n);  // robot i can hear at most the N other nodes
+  SplitMix64 rng(seed);
+  return build(n, static_cast<std::size_t>(n) * static_cast<std::size_t>(k), [&](int i, auto& row) {
+    // The tree edge: parent uniform among 0..i-1, so node 0 reaches every robot.
+    row.push_back(static_cast<std::int32_t>(rng.below(static_cast<std::uint64_t>(i))));
+    while (static_cast<int>(row.size()) < k) {
+      // Uniform over {0..N} \ {i}: draw from N values and skip i.
+      auto j = static_cast<std::int32_t>(rng.below(static_cast<std::uint64_t>(n)));
+      if (j >= i) ++j;
+      if (std::find(row.begin(), row.end(), j) == row.end()) row.push_back(j);
+    }
+  });
+}
+
+InAdjacency read_graph_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError({path, 0, "--graph"}, "cannot open the graph file");
+  std::vector<Edge> edges;
+  std::vector<int> lines;
+  std::set<std::pair<int, int>> seen;
+  std::string line;
+  int lineno = 0, n = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream fields(line);
+    std::vector<std::string> tok;
+    for (std::string t; fields >> t;) tok.push_back(t);
+    if (tok.empty()) continue;
+    const SourceLocation at{path, lineno, "--graph"};
+    if (tok.size() < 2 || tok.size() > 3)
+      throw InputError(at, "expected \"from to [weight]\", got " + std::to_string(tok.size()) + " fields");
+    auto integer = [&](const std::string& t) {
+      int v = 0;
+      const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+      if (ec != std::errc() || p != t.data() + t.size() || v < 0)
+        throw InputError(at, "expected a node number >= 0, got \"" + t + "\"");
+      return v;
+    };
+    Edge e{integer(tok[0]), integer(tok[1]), 1.0};
+    if (tok.size() == 3) {
+      try {
+        std::size_t used = 0;
+        e.weight = std::stod(tok[2], &used);
+        if (used != tok[2].size()) throw std::invalid_argument("trailing");
+      } catch (const std::exception&) {
+        throw InputError(at, "expected a weight, got \"" + tok[2] + "\"");
+      }
+    }
+    if (e.to == 0) throw InputError(at, "the leader (node 0) receives from nobody");
+    if (e.from == e.to) throw InputError(at, "self-loop " + tok[0] + "->" + tok[1]);
+    if (!(e.weight > 0.0) || !std::isfinite(e.weight))
+      throw InputError(at, "weights must be positive and finite");
+    if (!seen.insert({e.from, e.to}).second) throw InputError(at, "duplicate edge");
+    n = std::max({n, e.from, e.to});
+    edges.push_back(e);
+    lines.push_back(lineno);
+  }
+  if (edges.empty()) throw InputError({path, 0, "--graph"}, "the graph file has no edges");
+  InAdjacency a = InAdjacency::from_edges(n, edges);
+  if (!a.has_spanning_tree_from_leader())
+    throw InputError({path, 0, "--graph"},
+                     "the graph has no spanning tree from the leader (Assumption 3)");
+  return a;
+}
+
+GraphFamily parse_graph_family(const std::string& text, const SourceLocation& where) {
+  GraphFamily f;
+  f.text = text;
+  const auto colon = text.find(':');
+  const std::string name = text.substr(0, colon);
+  const std::string arg = colon == std::string::npos ? "" : text.substr(colon + 1);
+  const std::string expected =
+      "expected chain, cycle, star, complete, random:K or file:PATH, got \"" + text + "\"";
+  if (name == "chain" || name == "cycle" || name == "star" || name == "complete") {
+    if (colon != std::string::npos) throw InputError(where, expected);
+    f.kind = name == "chain" ? GraphKind::chain
+             : name == "cycle" ? GraphKind::cycle
+             : name == "star" ? GraphKind::star
+                              : GraphKind::complete;
+  } else if (name == "random") {
+    f.kind = GraphKind::random;
+    int k = 0;
+    const auto [p, ec] = std::from_chars(arg.data(), arg.data() + arg.size(), k);
+    if (arg.empty() || ec != std::errc() || p != arg.data() + arg.size() || k < 1)
+      throw InputError(where, "random:K needs an in-degree K >= 1, got \"" + text + "\"");
+    f.indegree = k;
+  } else if (name == "file") {
+    if (arg.empty()) throw InputError(where, "file:PATH needs a path");
+    f.kind = GraphKind::file;
+    f.path = arg;
+  } else {
+    throw InputError(where, expected);
+  }
+  return f;
+}
+
+InAdjacency make_graph(const GraphFamily& f, int n, std::uint64_t seed) {
+  switch (f.kind) {
+    case GraphKind::chain: return chain_graph(n);
+    case GraphKind::cycle: return cycle_graph(n);
+    case GraphKind::star: return star_graph(n);
+    case GraphKind::complete: return complete_graph(n);
+    case GraphKind::random: return random_graph(n, f.indegree, seed);
+    case GraphKind::file: {
+      InAdjacency a = read_graph_file(f.path);
+      if (a.num_robots != n)
+        throw InputError({f.path, 0, "--graph"},
+                         "the graph file names " + std::to_string(a.num_robots) +
+                             " robots, the scenario has " + std::to_string(n));
+      return a;
+    }
+  }
+  throw std::logic_error("make_graph: unknown family");
+}
+
+}  // namespace cotrack

@@ -1,0 +1,324 @@
+#include "cotrack/sim/sweep.hpp"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <charconv>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <numbers>
+#include <sstream>
+#include <thread>
+
+#include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/sim/closed_loop.hpp"
+
+namespace cotrack {
+
+namespace {
+
+std::optional<double> parse_double(const std::string& s) {
+  double v = 0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) out.push_back(cur), cur.clear();
+    else cur += c;
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::string number(double v) { return fmt::format("{:.17g}", v); }
+
+}  // namespace
+
+// ---- parsing -----------------------------------------------------------------------
+
+std::vector<double> SweepParam::values() const {
+  std::vector<double> v(static_cast<std::size_t>(count));
+  for (int j = 0; j < count; ++j) {
+    const double f = count == 1 ? 0.0 : static_cast<double>(j) / (count - 1);
+    v[static_cast<std::size_t>(j)] = j == count - 1 && count > 1 ? to
+                                     : log ? from * std::pow(to / from, f)
+                                           : from + (to - from) * f;
+  }
+  return v;
+}
+
+SweepParam parse_sweep_param(const std::string& text) {
+  const SourceLocation at{"--param", 0, "--param"};
+  const auto eq = text.find('=');
+  const std::string expected = "expected KEY=A:B:N or KEY=A:B:N:log, got \"" + text + "\"";
+  if (eq == std::string::npos || eq == 0) throw InputError(at, expected);
+  SweepParam p;
+  p.key = text.substr(0, eq);
+  const std::vector<std::string> f = split(text.substr(eq + 1), ':');
+  if (f.size() != 3 && f.size() != 4) throw InputError(at, expected);
+  if (f.size() == 4) {
+    if (f[3] != "log") throw InputError(at, expected);
+    p.log = true;
+  }
+  const auto a = parse_double(f[0]), b = parse_double(f[1]);
+  int n = 0;
+  const auto [ptr, ec] = std::from_chars(f[2].data(), f[2].data() + f[2].size(), n);
+  if (!a || !b || ec != std::errc() || ptr != f[2].data() + f[2].size() || n < 1)
+    throw InputError(at, expected + " (A, B numbers, N an integer >= 1)");
+  if (p.log && !(*a > 0 && *b > 0)) throw InputError(at, "a log range needs A > 0 and B > 0, got \"" + text + "\"");
+  p.from = *a, p.to = *b, p.count = n;
+  return p;
+}
+
+double parse_initial_spec(const std::string& text) {
+  const SourceLocation at{"--initial", 0, "--initial"};
+  if (text.rfind("random:", 0) != 0) throw InputError(at, "expected random:R, got \"" + text + "\"");
+  const auto r = parse_double(text.substr(7));
+  if (!r || *r < 0) throw InputError(at, "expected random:R with a radius R >= 0, got \"" + text + "\"");
+  return *r;
+}
+
+std::pair<int, int> parse_shard(const std::string& text) {
+  const SourceLocation at{"--shard", 0, "--shard"};
+  const std::vector<std::string> f = split(text, '/');
+  int i = -1, m = 0;
+  if (f.size() == 2) {
+    const auto [p1, e1] = std::from_chars(f[0].data(), f[0].data() + f[0].size(), i);
+    const auto [p2, e2] = std::from_chars(f[1].data(), f[1].data() + f[1].size(), m);
+    if (e1 == std::errc() && e2 == std::errc() && p1 == f[0].data() + f[0].size() &&
+        p2 == f[1].data() + f[1].size() && m >= 1 && i >= 0 && i < m)
+      return {i, m};
+  }
+  throw InputError(at, "expected I/M with 0 <= I < M, got \"" + text + "\"");
+}
+
+// ---- the study ---------------------------------------------------------------------
+
+struct Sweep::Point {
+  Scenario scenario;
+  InAdjacency graph;                       // the scenario's own graph
+  std::shared_ptr<const LeaderTrack> track;  // null for the continuous law
+};
+
+Sweep::Sweep(SweepSpec spec) : spec_(std::move(spec)) {
+  if (!spec_.load) throw std::invalid_argument("Sweep: no scenario loader");
+  if (spec_.runs < 1) throw InputError({"--runs", 0, "--runs"}, "expected at least one run");
+  if (spec_.threads < 1) throw InputError({"--threads", 0, "--threads"}, "expected at least one thread");
+  for (const SweepParam& p : spec_.params) grid_size_ *= static_cast<std::size_t>(p.count);
+  // Grid point g: the first parameter varies slowest.
+  for (std::size_t g = 0; g < grid_size_; ++g) {
+    std::vector<double> values(spec_.params.size());
+    std::vector<std::string> overrides;
+    std::size_t rest = g;
+    for (std::size_t q = spec_.params.size(); q-- > 0;) {
+      const auto c = static_cast<std::size_t>(spec_.params[q].count);
+      values[q] = spec_.params[q].values()[rest % c];
+      rest /= c;
+    }
+    for (std::size_t q = 0; q < values.size(); ++q)
+      overrides.push_back(spec_.params[q].key + "=" + number(values[q]));
+    auto pt = std::make_shared<Point>(Point{[&] {
+      try {
+        return spec_.load(overrides);
+      } catch (const InputError& e) {
+        if (e.where().file != "--set") throw;
+        throw InputError({"--param", 0, e.where().key}, e.message());
+      }
+    }(), {}, nullptr});
+    pt->graph = InAdjacency::from_digraph(pt->scenario.graph);
+    if (spec_.graph && spec_.graph->kind != GraphKind::random)  // the same for every run; fails now if a file does not fit
+      pt->graph = make_graph(*spec_.graph, pt->scenario.num_robots(), 0);
+    if (pt->scenario.controller.law != Law::continuous)
+      pt->track = std::make_shared<LeaderTrack>(pt->scenario.leader, pt->scenario.controller.period_s,
+                                                pt->scenario.simulation.t_final_s,
+                                                spec_.engine.quadrature_nodes);
+    grid_values_.push_back(std::move(values));
+    points_.push_back(std::move(pt));
+  }
+}
+
+const Sweep::Point& Sweep::point(std::size_t g) const { return *points_[g]; }
+
+std::string Sweep::header() const {
+  std::string h = "run,seed";
+  for (const SweepParam& p : spec_.params) h += "," + p.key;
+  return h + ",final_error,settling_time,decay_rate,diverged";
+}
+
+SweepRunResult Sweep::run_one(std::size_t r) const {
+  const std::size_t g = r / spec_.runs;
+  const Point& pt = point(g);
+  const Scenario& s = pt.scenario;
+  SweepRunResult out;
+  out.run = r;
+  out.seed = derive_seed(spec_.seed, r);
+  out.values = grid_values_[g];
+
+  // This run's initial world poses and graph.
+  std::vector<Pose> world(s.robots.size());
+  SplitMix64 rng(out.seed);
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    world[i] = s.robots[i].initial_pose;
+    if (spec_.initial_radius) {
+      const double rad = *spec_.initial_radius * std::sqrt(rng.uniform());
+      const double phi = 2 * std::numbers::pi * rng.uniform();
+      world[i].x += rad * std::cos(phi);
+      world[i].y += rad * std::sin(phi);
+      world[i].theta = std::numbers::pi - 2 * std::numbers::pi * rng.uniform();  // (−π, π]
+    }
+  }
+  InAdjacency graph = spec_.graph && spec_.graph->kind == GraphKind::random
+                          ? make_graph(*spec_.graph, s.num_robots(), derive_seed(out.seed, 1))
+                          : pt.graph;
+
+  RunMetrics metrics;
+  if (s.controller.law == Law::continuous) {
+    Scenario copy = s;
+    for (std::size_t i = 0; i < world.size(); ++i) copy.robots[i].initial_pose = world[i];
+    copy.graph = graph.to_digraph();
+    try {
+      simulate(copy, [&](const Sample& x) { metrics.add(x); });
+    } catch (const SimulationDiverged&) {
+      out.diverged = true;
+    }
+  } else {
+    std::vector<Pose> shifted(world.size());
+    std::vector<Offset> offsets(world.size());
+    for (std::size_t i = 0; i < world.size(); ++i) {
+      shifted[i] = shift_by_offset(world[i], s.robots[i].offset);
+      offsets[i] = s.robots[i].offset;
+    }
+    FleetEngineOptions o = spec_.engine;
+    o.threads = 1;  // threads go over runs
+    FleetEngine engine(pt.track, s.controller.law, s.controller.gains, std::move(graph), std::move(shifted),
+                       std::move(offsets), o);
+    engine.run([&](const FleetEngine& e, std::size_t) {
+      metrics.add(Sample{e.time(), {}, e.shifted_poses(), {}});
+    });
+    out.diverged = engine.diverged();
+  }
+  const RunSummary sum = metrics.summary();
+  out.final_error = out.diverged ? std::nan("") : sum.final_max_error;
+  if (!out.diverged) out.settling_time = sum.settling_time_s, out.decay_rate = sum.decay_rate_per_s;
+  return out;
+}
+
+std::string Sweep::format_row(const SweepRunResult& x) const {
+  std::string row = fmt::format("{},{}", x.run, x.seed);
+  for (double v : x.values) row += "," + number(v);
+  auto opt = [](const std::optional<double>& v) { return v ? number(*v) : std::string(); };
+  row += "," + (std::isfinite(x.final_error) ? number(x.final_error) : std::string("nan"));
+  row += "," + opt(x.settling_time) + "," + opt(x.decay_rate) + "," + (x.diverged ? "1" : "0");
+  return row;
+}
+
+SweepReport Sweep::run(const std::string& csv_path, bool resume,
+                       const std::function<void(std::size_t, std::size_t)>& progress) const {
+  SweepReport rep;
+  rep.total_runs = total_runs();
+  const auto shard = static_cast<std::size_t>(spec_.shard), shards = static_cast<std::size_t>(spec_.shards);
+  rep.shard_runs = rep.total_runs > shard ? (rep.total_runs - shard + shards - 1) / shards : 0;
+  auto run_of = [&](std::size_t q) { return shard + q * shards; };
+  const std::string head = header();
+
+  // Resume: keep the complete rows, in order, that this study would have written.
+  std::size_t done = 0;
+  std::uintmax_t keep_bytes = 0;
+  const bool exists = std::filesystem::exists(csv_path);
+  if (resume && exists) {
+    std::ifstream in(csv_path, std::ios::binary);
+    std::string line;
+    bool first = true;
+    std::uintmax_t offset = 0;
+    while (std::getline(in, line)) {
+      if (in.eof()) break;  // no newline: a partial line, dropped
+      offset += line.size() + 1;
+      if (first) {
+        if (line != head)
+          throw InputError({csv_path, 1, "--resume"},
+                           "the file's header does not match this sweep: expected \"" + head + "\"");
+        first = false;
+        keep_bytes = offset;
+        continue;
+      }
+      const auto comma = line.find(',');
+      std::size_t r = 0;
+      const auto [p, ec] = std::from_chars(line.data(), line.data() + (comma == std::string::npos ? 0 : comma), r);
+      if (comma == std::string::npos || ec != std::errc() || done >= rep.shard_runs || r != run_of(done))
+        throw InputError({csv_path, static_cast<int>(done + 2), "--resume"},
+                         "this row is not the next run of this sweep (was it written by another study or shard?)");
+      ++done;
+      keep_bytes = offset;
+    }
+    if (first) keep_bytes = 0;  // empty or header-less partial file: start over
+  }
+  rep.already_done = done;
+  if (resume && exists && keep_bytes > 0) {
+    std::filesystem::resize_file(csv_path, keep_bytes);
+  } else {
+    std::ofstream(csv_path, std::ios::binary | std::ios::trunc) << head << '\n';
+  }
+  std::FILE* out = std::fopen(csv_path.c_str(), "ab");
+  if (!out) throw InputError({csv_path, 0, "--out"}, "cannot write the output file");
+
+  // Workers take runs in order; the writer emits each row once every earlier one is done.
+  const std::size_t todo = rep.shard_runs - done;
+  std::vector<std::string> rows(todo);
+  std::vector<char> ready(todo, 0);
+  std::mutex mu;
+  std::condition_variable cv;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t q = next.fetch_add(1);
+      if (q >= todo || stop) return;
+      std::string row;
+      try {
+        row = format_row(run_one(run_of(done + q)));
+      } catch (...) {
+        std::lock_guard lock(mu);
+        if (!failure) failure = std::current_exception();
+        stop = true;
+        cv.notify_all();
+        return;
+      }
+      std::lock_guard lock(mu);
+      rows[q] = std::move(row);
+      ready[q] = 1;
+      cv.notify_all();
+    }
+  };
+  const int nthreads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(spec_.threads), std::max<std::size_t>(todo, 1)));
+  std::vector<std::jthread> pool;
+  for (int t = 0; t < nthreads; ++t) pool.emplace_back(worker);
+  for (std::size_t q = 0; q < todo; ++q) {
+    std::unique_lock lock(mu);
+    cv.wait(lock, [&] { return ready[q] || stop.load(); });
+    if (!ready[q]) break;
+    const std::string row = std::move(rows[q]);
+    lock.unlock();
+    std::fputs(row.c_str(), out);
+    std::fputc('\n', out);
+    std::fflush(out);
+    ++rep.written;
+    if (progress) progress(done + q + 1, rep.shard_runs);
+  }
+  stop = true;
+  pool.clear();
+  std::fclose(out);
+  if (failure) std::rethrow_exception(failure);
+  return rep;
+}
+
+}  // namespace cotrack

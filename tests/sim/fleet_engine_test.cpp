@@ -1,0 +1,170 @@
+// The fleet engine against the core's path, an independent long-double solution, and
+// itself on other thread counts.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "cotrack/graph/generators.hpp"
+#include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/fleet_engine.hpp"
+#include "sim/reference_solution.hpp"
+#include "support/paper_scenario.hpp"
+
+namespace cotrack {
+namespace {
+
+using testing::paper_scenario;
+
+double pose_distance(const Pose& a, const Pose& b) {
+  return std::max({std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.theta - b.theta)});
+}
+
+/// World poses (leader first) of the engine at every sample up to t_end.
+std::vector<std::vector<Pose>> engine_path(const Scenario& s, FleetEngineOptions o = {}) {
+  std::vector<std::vector<Pose>> path;
+  FleetEngine engine = FleetEngine::from_scenario(s, o);
+  engine.run([&](const FleetEngine& e, std::size_t) {
+    std::vector<Pose> p(static_cast<std::size_t>(e.num_robots()) + 1);
+    for (int i = 0; i <= e.num_robots(); ++i) p[static_cast<std::size_t>(i)] = e.world_pose(i);
+    path.push_back(std::move(p));
+  });
+  return path;
+}
+
+std::vector<std::vector<Pose>> core_path(const Scenario& s) {
+  std::vector<std::vector<Pose>> path;
+  simulate(s, [&](const Sample& x) { path.emplace_back(x.poses.begin(), x.poses.end()); });
+  return path;
+}
+
+double max_path_difference(const std::vector<std::vector<Pose>>& a, const std::vector<std::vector<Pose>>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double worst = 0;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+    for (std::size_t i = 0; i < a[k].size(); ++i) worst = std::max(worst, pose_distance(a[k][i], b[k][i]));
+  return worst;
+}
+
+/// A fleet of n robots on random:3 around the paper leader, random headings.
+Scenario random_fleet(int n, std::uint64_t seed, double t_final) {
+  Scenario s = paper_scenario(Law::sampled);
+  s.robots.clear();
+  SplitMix64 rng(seed);
+  for (int i = 1; i <= n; ++i) {
+    const Offset off{4 * rng.uniform() - 2, 4 * rng.uniform() - 2};
+    s.robots.push_back({i, {off.px + rng.uniform() - 0.5, -6.25 + off.py + rng.uniform() - 0.5,
+                            (2 * rng.uniform() - 1) * 3.14159}, off});
+  }
+  s.graph = random_graph(n, 3, seed).to_digraph();
+  s.simulation.t_final_s = t_final;
+  return s;
+}
+
+TEST(GaussLegendre, IntegratesPolynomialsOfDegreeUpTo2mMinus1Exactly) {
+  for (int m = 1; m <= 12; ++m) {
+    const GaussLegendreRule r = GaussLegendreRule::of_order(m);
+    for (int d = 0; d <= 2 * m - 1; ++d) {
+      double sum = 0;
+      for (int n = 0; n < m; ++n) sum += r.weights[n] * std::pow(r.nodes[n], d);
+      EXPECT_NEAR(sum, 1.0 / (d + 1), 1e-15) << "m=" << m << " degree " << d;
+    }
+    EXPECT_TRUE(std::is_sorted(r.nodes.begin(), r.nodes.end()));
+  }
+}
+
+TEST(LeaderTrack, CountsIntervalsLikeTheCore) {
+  EXPECT_EQ(count_intervals(0.04, 100.0), 2500u);
+  EXPECT_EQ(count_intervals(0.04, 0.1), 3u);
+  EXPECT_EQ(count_intervals(0.1, 0.3), 3u);
+}
+
+TEST(FleetEngine, AgreesWithAnIndependentLongDoubleSolutionAtTwentySeconds) {
+  for (Law law : {Law::sampled}) {
+    Scenario s = paper_scenario(law);
+    s.simulation.t_final_s = 20.0;
+    const std::vector<Pose> ref = testing::reference_poses_at(s, 20.0L);
+    for (int m : {2, 3, 4, 5, 6}) {
+      const auto path = engine_path(s, {1, m});
+      double worst = 0;
+      for (std::size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, pose_distance(path.back()[i], ref[i]));
+      std::printf("m = %d: max pose error at t = 20 s vs long-double reference = %.3e\n", m, worst);
+      if (m >= 3) {
+        EXPECT_LT(worst, 1e-12) << m;
+      }
+    }
+  }
+}
+
+TEST(FleetEngine, AgreesWithTheCorePathOnThePaperScenario) {
+  for (Law law : {Law::sampled, Law::naive_hold}) {
+    Scenario s = paper_scenario(law);
+    s.simulation.t_final_s = 20.0;
+    s.simulation.abs_tolerance = s.simulation.rel_tolerance = 1e-13;
+    const double d = max_path_difference(engine_path(s), core_path(s));
+    std::printf("%s: max difference over the path, engine vs core = %.3e\n", law_name(law), d);
+    EXPECT_LT(d, 1e-11) << law_name(law);
+  }
+}
+
+TEST(FleetEngine, AgreesWithTheCorePathOnAThousandRobotRandomGraph) {
+  Scenario s = random_fleet(1000, 11, 1.0);
+  s.simulation.abs_tolerance = s.simulation.rel_tolerance = 1e-13;
+  const double d = max_path_difference(engine_path(s), core_path(s));
+  std::printf("1000 robots: max difference over the path, engine vs core = %.3e\n", d);
+  EXPECT_LT(d, 1e-11);
+}
+
+TEST(FleetEngine, OneTwoAndThreeThreadsGiveIdenticalBits) {
+  const Scenario s = random_fleet(7000, 5, 0.6);  // ≥ 2048 robots per thread: 3 threads really run
+  const auto one = engine_path(s, {1, 4});
+  for (int threads : {2, 3}) {
+    const auto many = engine_path(s, {threads, 4});
+    ASSERT_EQ(one.size(), many.size());
+    for (std::size_t k = 0; k < one.size(); ++k)
+      ASSERT_EQ(0, std::memcmp(one[k].data(), many[k].data(), one[k].size() * sizeof(Pose))) << k;
+  }
+}
+
+TEST(FleetEngine, InputsAtSamplesAreTheCoresLawOnTheLocalView) {
+  const Scenario s = paper_scenario(Law::sampled);
+  FleetEngine engine = FleetEngine::from_scenario(s);
+  engine.run_until(10);
+  // Rebuild robot 3's LocalView by hand from the engine's poses and call the core's law.
+  std::vector<NeighbourPose> nb;
+  for (const InNeighbour& n : s.graph.in_neighbours(3)) nb.push_back({n.weight, engine.shifted_pose(n.j)});
+  const LeaderBroadcast b = engine.track().broadcast(10);
+  const Velocity expected = sampled_law(consensus_feedback({engine.shifted_pose(3), nb, b, s.controller.gains}), b);
+  EXPECT_EQ(engine.input(3).v, expected.v);
+  EXPECT_EQ(engine.input(3).omega, expected.omega);
+  EXPECT_EQ(engine.time(), 0.4);
+}
+
+TEST(FleetEngine, RunningInPiecesEqualsOneRun) {
+  const Scenario s = random_fleet(50, 2, 1.0);
+  FleetEngine a = FleetEngine::from_scenario(s), b = FleetEngine::from_scenario(s);
+  a.run();
+  b.run_until(7);
+  b.run();
+  for (int i = 0; i <= 50; ++i) EXPECT_EQ(0, std::memcmp(&a.shifted_pose(i), &b.shifted_pose(i), sizeof(Pose)));
+}
+
+TEST(FleetEngine, ReportsDivergence) {
+  Scenario s = paper_scenario(Law::sampled);
+  s.controller.gains.kv = 1e300;  // the feedback overflows
+  s.robots[0].initial_pose.x = 1e10;
+  FleetEngine engine = FleetEngine::from_scenario(s);
+  engine.run();
+  EXPECT_TRUE(engine.diverged());
+  EXPECT_LT(engine.diverged_at(), 1.0);
+}
+
+TEST(FleetEngine, RejectsTheContinuousLaw) {
+  EXPECT_THROW(FleetEngine::from_scenario(paper_scenario(Law::continuous)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cotrack

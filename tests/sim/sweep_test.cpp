@@ -1,0 +1,184 @@
+// Sweeps: deterministic order, resume after an interruption, shards, parameter grids.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/embedded_scenarios.hpp"
+#include "cotrack/io/scenario_file.hpp"
+#include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/sweep.hpp"
+
+namespace cotrack {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+SweepSpec paper_spec(double t_final, std::size_t runs, std::vector<std::string> extra = {}) {
+  SweepSpec spec;
+  spec.load = [t_final, extra](const std::vector<std::string>& overrides) {
+    std::vector<std::string> all{"simulation.t_final=" + std::to_string(t_final)};
+    all.insert(all.end(), extra.begin(), extra.end());
+    all.insert(all.end(), overrides.begin(), overrides.end());
+    return load_scenario_text(embedded::kPaperScenario, "<embedded paper scenario>", all);
+  };
+  spec.runs = runs;
+  spec.seed = 17;
+  spec.initial_radius = 1.0;
+  return spec;
+}
+
+class SweepTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("cotrack_sweep_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string file(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(SweepTest, RowsComeInRunOrderWhateverTheThreadCount) {
+  SweepSpec one = paper_spec(4.0, 30), two = paper_spec(4.0, 30);
+  two.threads = 2;
+  Sweep(one).run(file("one.csv"), false);
+  Sweep(two).run(file("two.csv"), false);
+  const std::string a = slurp(file("one.csv"));
+  EXPECT_EQ(a, slurp(file("two.csv")));
+  const auto rows = lines_of(a);
+  ASSERT_EQ(rows.size(), 31u);
+  EXPECT_EQ(rows[0], "run,seed,final_error,settling_time,decay_rate,diverged");
+  for (std::size_t r = 0; r < 30; ++r) EXPECT_EQ(rows[r + 1].substr(0, rows[r + 1].find(',')), std::to_string(r));
+}
+
+TEST_F(SweepTest, AnInterruptedSweepResumedEqualsAnUninterruptedOne) {
+  SweepSpec spec = paper_spec(2.0, 200);
+  spec.threads = 2;
+  const Sweep study(spec);
+  study.run(file("whole.csv"), false);
+  const std::string whole = slurp(file("whole.csv"));
+  // Killed halfway: the first 100 rows and half of row 101 made it to disk.
+  std::size_t cut = 0;
+  for (int nl = 0; nl < 101; ++nl) cut = whole.find('\n', cut) + 1;
+  const std::size_t partial = cut + (whole.find('\n', cut) - cut) / 2;
+  std::ofstream(file("resumed.csv"), std::ios::binary) << whole.substr(0, partial);
+  const SweepReport rep = study.run(file("resumed.csv"), true);
+  EXPECT_EQ(rep.already_done, 100u);
+  EXPECT_EQ(rep.written, 100u);
+  EXPECT_EQ(slurp(file("resumed.csv")), whole);
+  // Resuming a complete file changes nothing.
+  EXPECT_EQ(study.run(file("resumed.csv"), true).written, 0u);
+  EXPECT_EQ(slurp(file("resumed.csv")), whole);
+}
+
+TEST_F(SweepTest, TwoShardsMergedByRunEqualTheWhole) {
+  SweepSpec spec = paper_spec(2.0, 25);
+  spec.graph = parse_graph_family("random:2", {});
+  Sweep(spec).run(file("whole.csv"), false);
+  std::vector<std::string> merged;
+  for (int i = 0; i < 2; ++i) {
+    SweepSpec s = spec;
+    s.shard = i, s.shards = 2;
+    const SweepReport rep = Sweep(s).run(file("part" + std::to_string(i) + ".csv"), false);
+    EXPECT_EQ(rep.shard_runs, i == 0 ? 13u : 12u);
+    const auto rows = lines_of(slurp(file("part" + std::to_string(i) + ".csv")));
+    merged.insert(merged.end(), rows.begin() + 1, rows.end());
+  }
+  std::stable_sort(merged.begin(), merged.end(), [](const std::string& a, const std::string& b) {
+    return std::stoul(a) < std::stoul(b);
+  });
+  auto whole = lines_of(slurp(file("whole.csv")));
+  whole.erase(whole.begin());
+  EXPECT_EQ(merged, whole);
+}
+
+TEST_F(SweepTest, ParametersSpanTheirGridFirstKeySlowest) {
+  SweepSpec spec = paper_spec(2.0, 2);
+  spec.initial_radius.reset();
+  spec.params = {parse_sweep_param("controller.kv=0.5:2:3"), parse_sweep_param("controller.period=0.01:0.1:2:log")};
+  const Sweep study(spec);
+  EXPECT_EQ(study.total_runs(), 12u);
+  study.run(file("grid.csv"), false);
+  const auto rows = lines_of(slurp(file("grid.csv")));
+  ASSERT_EQ(rows.size(), 13u);
+  EXPECT_EQ(rows[0], "run,seed,controller.kv,controller.period,final_error,settling_time,decay_rate,diverged");
+  EXPECT_EQ(rows[1].substr(rows[1].find(',', rows[1].find(',') + 1) + 1, 9), "0.5,0.01,");
+  EXPECT_NE(rows[3].find(",0.5,0.10000000000000001,"), std::string::npos);
+  EXPECT_NE(rows[5].find(",1.25,0.01,"), std::string::npos);
+  EXPECT_NE(rows[12].find(",2,0.10000000000000001,"), std::string::npos);
+  // Without --initial the two replicates of a point are the same run.
+  EXPECT_EQ(rows[1].substr(rows[1].find(',', rows[1].find(',') + 1)), rows[2].substr(rows[2].find(',', rows[2].find(',') + 1)));
+}
+
+TEST_F(SweepTest, MetricsMatchTheCoresRunOfTheSameScenario) {
+  SweepSpec spec = paper_spec(100.0, 1);
+  spec.initial_radius.reset();
+  const SweepRunResult r = Sweep(spec).run_one(0);
+  RunMetrics metrics;
+  simulate(spec.load({}), [&](const Sample& s) { metrics.add(s); });
+  const RunSummary core = metrics.summary();
+  EXPECT_NEAR(r.final_error, core.final_max_error, 1e-11);  // poses agree to ~1e-13
+  ASSERT_TRUE(r.settling_time && core.settling_time_s);
+  EXPECT_NEAR(*r.settling_time, *core.settling_time_s, 1e-9);
+  ASSERT_TRUE(r.decay_rate && core.decay_rate_per_s);
+  EXPECT_NEAR(*r.decay_rate, *core.decay_rate_per_s, 1e-6);
+  EXPECT_FALSE(r.diverged);
+}
+
+TEST_F(SweepTest, TheContinuousLawRunsThroughTheCore) {
+  SweepSpec spec = paper_spec(2.0, 3, {"controller.law=continuous"});
+  spec.threads = 2;
+  Sweep(spec).run(file("c.csv"), false);
+  EXPECT_EQ(lines_of(slurp(file("c.csv"))).size(), 4u);
+}
+
+TEST_F(SweepTest, BadInputIsAnInputErrorNamingItsKey) {
+  for (const char* bad : {"controller.kv", "controller.kv=1:2", "controller.kv=a:2:3", "controller.kv=1:2:0",
+                          "controller.kv=-1:2:3:log", "controller.kv=1:2:3:lin"}) {
+    try {
+      parse_sweep_param(bad);
+      ADD_FAILURE() << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().key, "--param") << bad;
+    }
+  }
+  SweepSpec spec = paper_spec(2.0, 1);
+  spec.params = {parse_sweep_param("controller.nope=1:2:2")};
+  try {
+    Sweep s(spec);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, "--param");
+  }
+  EXPECT_THROW(parse_initial_spec("disc:2"), InputError);
+  EXPECT_THROW(parse_shard("2/2"), InputError);
+  EXPECT_EQ(parse_shard("1/3"), std::make_pair(1, 3));
+  // Resuming a file of another study.
+  std::ofstream(file("other.csv")) << "run,seed,x\n";
+  EXPECT_THROW(Sweep(paper_spec(2.0, 2)).run(file("other.csv"), true), InputError);
+}
+
+}  // namespace
+}  // namespace cotrack
