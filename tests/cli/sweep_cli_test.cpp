@@ -1,5 +1,6 @@
 // `cotrack sweep` end to end: a sweep killed halfway and resumed, shards, bad input.
 
+#include "support/text_files.hpp"
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -17,19 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
+using cotrack::testing::lines_of;
+using cotrack::testing::slurp;
 
 /// Runs the CLI with `args` (no shell), returns the exit status; stderr to `err` if given.
 pid_t spawn(const std::vector<std::string>& args, const std::string& err = "/dev/null") {

@@ -1,5 +1,6 @@
 // Sweeps: deterministic order, resume after an interruption, shards, parameter grids.
 
+#include "support/text_files.hpp"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,19 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
+using cotrack::testing::lines_of;
+using cotrack::testing::slurp;
 
 SweepSpec paper_spec(double t_final, std::size_t runs, std::vector<std::string> extra = {}) {
   SweepSpec spec;
