@@ -142,9 +142,7 @@ void write_sweep(const Scenario& s, const analysis::ScenarioAnalysis& a, const s
 int analyze(const AnalyzeArgs& args) {
   LoadOptions load;
   load.require_spanning_tree = false;  // a failed Assumption 3 is reported, not refused
-  const Scenario s = args.scenario.path.empty()
-                         ? load_scenario(args.scenario)
-                         : load_scenario_file(args.scenario.path, args.scenario.sets, load);
+  const Scenario s = load_scenario(args.scenario, load);
   if (!args.sweep.empty()) parse_sweep(args.sweep);  // bad input fails before the long work
   analysis::AnalyzeOptions options;
   options.empirical_limit = !args.no_empirical;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack::cli {
@@ -17,7 +18,7 @@ struct ScenarioArgs {
 };
 
 /// Loads the scenario named by the arguments (the embedded paper scenario if none).
-Scenario load_scenario(const ScenarioArgs& args);
+Scenario load_scenario(const ScenarioArgs& args, const LoadOptions& options = {});
 
 /// A subcommand's action, run after parsing; returns the exit status.
 using Action = std::function<int()>;

@@ -4,10 +4,10 @@
 
 namespace cotrack::cli {
 
-Scenario load_scenario(const ScenarioArgs& args) {
+Scenario load_scenario(const ScenarioArgs& args, const LoadOptions& options) {
   if (args.path.empty())
-    return load_scenario_text(embedded::kPaperScenario, "<embedded paper scenario>", args.sets);
-  return load_scenario_file(args.path, args.sets);
+    return load_scenario_text(embedded::kPaperScenario, "<embedded paper scenario>", args.sets, options);
+  return load_scenario_file(args.path, args.sets, options);
 }
 
 }  // namespace cotrack::cli
