@@ -24,6 +24,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
 
 # ---- the library: one folder per layer (see docs/design.md) -----------------
 file(GLOB_RECURSE COTRACK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
@@ -36,11 +37,14 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/scenarios/paper.yaml)
 
 add_library(cotrack STATIC ${COTRACK_SOURCES})
+# The one file that calls SLEEF's AVX functions; it runs only on CPUs with AVX
+# (src/sim/sincos_batch.cpp checks), so the rest of the library stays baseline x86-64.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sim/sincos_batch_avx.cpp PROPERTIES COMPILE_OPTIONS "-mavx")
 target_include_directories(cotrack PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(cotrack PUBLIC
   Eigen3::Eigen Boost::headers yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
-  PkgConfig::MUPARSER Threads::Threads)
+  PkgConfig::MUPARSER PkgConfig::SLEEF Threads::Threads)
 
 # ---- the command line --------------------------------------------------------
 file(GLOB COTRACK_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cotrack/*.cpp)

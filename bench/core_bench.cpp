@@ -49,7 +49,7 @@ BENCHMARK(BM_PaperEngine)->Unit(benchmark::kMillisecond);
 /// Same, the leader's track shared (how `cotrack sweep` runs every run of a grid point).
 void BM_PaperEngineSharedTrack(benchmark::State& state) {
   const Scenario s = paper(Law::sampled);
-  auto track = std::make_shared<LeaderTrack>(s.leader, s.controller.period_s, s.simulation.t_final_s, 4);
+  auto track = std::make_shared<LeaderTrack>(s.leader, s.controller.period_s, s.simulation.t_final_s, 5);
   for (auto _ : state) {
     FleetEngine e = FleetEngine::from_scenario(s, {}, track);
     e.run();
@@ -64,16 +64,16 @@ void BM_LargeFleetInterval(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   const std::size_t intervals = 1000;
   const Scenario s = paper(Law::sampled);
-  auto track = std::make_shared<LeaderTrack>(s.leader, 0.04, intervals * 0.04, 4);
+  auto track = std::make_shared<LeaderTrack>(s.leader, 0.04, intervals * 0.04, 5);
   std::vector<Pose> init(static_cast<std::size_t>(n));
   SplitMix64 rng(7);
   for (Pose& p : init) p = {2 * rng.uniform() - 1, -6.25 + 2 * rng.uniform() - 1, std::numbers::pi * (2 * rng.uniform() - 1)};
-  FleetEngine e(track, Law::sampled, {1.0, 0.5}, random_graph(n, 3, 7), init, {}, {threads, 4});
+  FleetEngine e(track, Law::sampled, {1.0, 0.5}, random_graph(n, 3, 7), init, {}, {threads, 5});
   std::size_t k = 0;
   for (auto _ : state) {
     if (k == intervals) {
       state.PauseTiming();
-      e = FleetEngine(track, Law::sampled, {1.0, 0.5}, random_graph(n, 3, 7), init, {}, {threads, 4});
+      e = FleetEngine(track, Law::sampled, {1.0, 0.5}, random_graph(n, 3, 7), init, {}, {threads, 5});
       k = 0;
       state.ResumeTiming();
     }

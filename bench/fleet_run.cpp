@@ -11,10 +11,10 @@
 // summary and the robots asked for (--record), never every robot.
 //
 // --floor runs, instead of the engine, the machine's floor for the same work: the same
-// arrays (poses, feedback, CSR), the same threads and partition and barriers, streaming
-// over every in-edge and evaluating exactly as many sin/cos as the engine does per robot
-// and interval — (1 + in-degree) for the law's x̃ of its own and each received pose, and
-// 1 + ⌊m/2⌋ for the quadrature — and nothing else.
+// arrays (poses, e^{iθ}, broadcasts, feedback, CSR), the same threads and partition and
+// barriers, streaming over every in-edge and evaluating exactly as many sin/cos as the
+// engine does per robot and interval — one std::cos/std::sin of the heading and the
+// 1 + ⌊(n − 2)/2⌋ small rotations expi() of the n-point Lobatto quadrature — and nothing else.
 
 #include <sys/resource.h>
 
@@ -73,34 +73,38 @@ void dump_poses(const std::string& path, std::span<const Pose> poses) {
 
 /// The floor: see the header comment.
 double run_floor(std::vector<Pose>& pose, const InAdjacency& g, int periods, int m, int threads) {
-  const int n = g.num_robots, half = m / 2;
-  std::vector<ConsensusFeedback> fb(pose.size());
+  const int n = g.num_robots, small = 1 + (m - 2) / 2;  // the engine's small rotations per robot
+  const std::size_t size = pose.size();
+  std::vector<UnitComplex> heading(size);
+  std::vector<RobotBroadcast> sent(size);
+  std::vector<ConsensusFeedback> fb(size);
+  for (std::size_t i = 0; i < size; ++i) sent[i] = {pose[i].theta, pose[i].x};
   std::barrier<> barrier(threads);
   auto body = [&](int t) {
     const int begin = 1 + static_cast<int>(static_cast<long long>(n) * t / threads);
     const int end = 1 + static_cast<int>(static_cast<long long>(n) * (t + 1) / threads);
     for (int k = 0; k < periods; ++k) {
-      for (int i = begin; i < end; ++i) {  // latch phase: 1 + deg sin/cos, every in-edge read
-        const Pose& s = pose[static_cast<std::size_t>(i)];
-        double a = std::cos(s.theta) + std::sin(s.theta), b = 0;
+      for (int i = begin; i < end; ++i) {  // latch phase: every in-edge's broadcast read
+        double a = 0, b = 0;
         for (std::uint32_t e = g.row_start[i - 1]; e < g.row_start[i]; ++e) {
-          const Pose& q = pose[static_cast<std::size_t>(g.source[e])];
-          a += g.weight[e] * (std::cos(q.theta) + std::sin(q.theta));
-          b += q.x + q.y;
+          const RobotBroadcast& q = sent[static_cast<std::size_t>(g.source[e])];
+          a += g.weight[e] * q.theta;
+          b += q.x_tilde;
         }
-        fb[static_cast<std::size_t>(i)] = {a, b};
+        fb[static_cast<std::size_t>(i)] = {b, a};
       }
       if (threads > 1) barrier.arrive_and_wait();
-      for (int i = begin; i < end; ++i) {  // update phase: 1 + ⌊m/2⌋ sin/cos
-        Pose& p = pose[static_cast<std::size_t>(i)];
-        const ConsensusFeedback f = fb[static_cast<std::size_t>(i)];
-        // arguments of the engine's sizes: a heading, then ⌊m/2⌋ small angles
-        double sx = std::cos(p.theta + 1e-9 * f.domega), sy = std::sin(p.theta + 1e-9 * f.domega);
-        for (int q = 1; q <= half; ++q) sx += std::cos(1e-3 * q * f.domega), sy += std::sin(1e-3 * q * f.domega);
-        p.x += 1e-9 * sx;
-        p.y += 1e-9 * sy;
-        p.theta += 1e-9 * f.dv + 0.032;  // headings advance like the fleet's (ω0·T0), so the
-                                         // sin/cos arguments have the engine's magnitudes
+      for (int i = begin; i < end; ++i) {  // update phase: one cos/sin and the small rotations
+        const auto u = static_cast<std::size_t>(i);
+        Pose& p = pose[u];
+        const ConsensusFeedback f = fb[u];
+        // arguments of the engine's sizes: a heading that advances like the fleet's (ω0·T0),
+        // small angles of the size Δω·T0
+        p.theta += 1e-9 * f.dv + 0.032;
+        UnitComplex z{std::cos(p.theta), std::sin(p.theta)};
+        for (int q = 0; q < small; ++q) z = z * expi(1e-3 * (q + 1) + 1e-12 * f.domega);
+        heading[u] = z;
+        sent[u] = {p.theta, z.re};
       }
       if (threads > 1) barrier.arrive_and_wait();
     }
@@ -151,7 +155,7 @@ int paper_accuracy(int m) {
 
 int main(int argc, char** argv) {
   CLI::App app{"cotrack large-fleet driver (scripts/bench)"};
-  int n = 1000, periods = 1000, threads = 1, m = 4;
+  int n = 1000, periods = 1000, threads = 1, m = 5;
   std::vector<int> dump_at;
   std::vector<std::string> dump_file;
   std::uint64_t seed = 1;

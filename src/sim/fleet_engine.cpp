@@ -1,6 +1,9 @@
 #include "cotrack/sim/fleet_engine.hpp"
 
+#include "cotrack/sim/sincos_batch.hpp"
+
 #include <algorithm>
+#include <atomic>
 #include <barrier>
 #include <cmath>
 #include <exception>
@@ -10,146 +13,24 @@
 
 namespace cotrack {
 
-// ---- Gauss–Legendre ----------------------------------------------------------------
+FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, Law law, Gains gains, InAdjacency graph,
+                         std::vector<Pose> initial_shifted, std::vector<Offset> offsets,
+                         FleetEngineOptions options)
+    : FleetEngine((track ? void() : throw std::invalid_argument("FleetEngine: no leader track"), track),
+                  std::nullopt, law, gains, std::move(graph), std::move(initial_shifted), std::move(offsets),
+                  options) {}
 
-GaussLegendreRule GaussLegendreRule::of_order(int m) {
-  if (m < 1 || m > 32) throw std::invalid_argument("Gauss-Legendre: order must be in 1..32");
-  using R = long double;
-  const R pi = 3.141592653589793238462643383279502884L;
-  GaussLegendreRule rule;
-  rule.nodes.resize(static_cast<std::size_t>(m));
-  rule.weights.resize(static_cast<std::size_t>(m));
-  for (int r = 0; r < m; ++r) {
-    // Root r of P_m on [−1, 1], from the Chebyshev-like guess, by Newton's method.
-    R x = std::cos(pi * (static_cast<R>(r) + 0.75L) / (static_cast<R>(m) + 0.5L));
-    R dp = 1;
-    for (int it = 0; it < 100; ++it) {
-      R p0 = 1, p1 = x;
-      for (int j = 2; j <= m; ++j) {
-        const R p2 = ((2 * j - 1) * x * p1 - (j - 1) * p0) / j;
-        p0 = p1, p1 = p2;
-      }
-      dp = m * (x * p1 - p0) / (x * x - 1);
-      const R dx = p1 / dp;
-      x -= dx;
-      if (std::fabs(dx) < 1e-19L) break;
-    }
-    {  // derivative at the converged root for the weight
-      R p0 = 1, p1 = x;
-      for (int j = 2; j <= m; ++j) {
-        const R p2 = ((2 * j - 1) * x * p1 - (j - 1) * p0) / j;
-        p0 = p1, p1 = p2;
-      }
-      dp = m * (x * p1 - p0) / (x * x - 1);
-    }
-    const R w = 2 / ((1 - x * x) * dp * dp);
-    // Map [−1, 1] → [0, 1], ascending: root r is the r-th largest x.
-    const auto idx = static_cast<std::size_t>(m - 1 - r);
-    rule.nodes[idx] = static_cast<double>((1 + x) / 2);
-    rule.weights[idx] = static_cast<double>(w / 2);
-  }
-  return rule;
-}
+FleetEngine::FleetEngine(const LeaderReference& leader, double period_s, double t_final_s, Law law, Gains gains,
+                         InAdjacency graph, std::vector<Pose> initial_shifted, std::vector<Offset> offsets,
+                         FleetEngineOptions options)
+    : FleetEngine(nullptr, LeaderStepper(leader, period_s, t_final_s, options.quadrature_nodes), law, gains,
+                  std::move(graph), std::move(initial_shifted), std::move(offsets), options) {}
 
-namespace {
-
-/// B_nj = ∫_0^{at_n} ℓ_j(s) ds for the Lagrange basis ℓ_j on the nodes `interp` (long
-/// double; a Gauss rule with as many points as nodes integrates the degree p−1 basis exactly).
-std::vector<double> collocation_matrix(const std::vector<double>& at, const std::vector<long double>& interp) {
-  using R = long double;
-  const std::size_t m = at.size(), q = interp.size();
-  const GaussLegendreRule g = GaussLegendreRule::of_order(static_cast<int>(q));
-  std::vector<double> B(m * q);
-  for (std::size_t n = 0; n < m; ++n) {
-    for (std::size_t j = 0; j < q; ++j) {
-      R sum = 0;
-      for (std::size_t r = 0; r < q; ++r) {
-        const R s = static_cast<R>(at[n]) * g.nodes[r];
-        R l = 1;
-        for (std::size_t p = 0; p < q; ++p)
-          if (p != j) l *= (s - interp[p]) / (interp[j] - interp[p]);
-        sum += static_cast<R>(g.weights[r]) * l;
-      }
-      B[n * q + j] = static_cast<double>(sum * at[n]);
-    }
-  }
-  return B;
-}
-
-}  // namespace
-
-std::size_t count_intervals(double period, double t_final) {
-  if (!(period > 0) || !(t_final > 0) || !std::isfinite(period) || !std::isfinite(t_final))
-    throw std::invalid_argument("count_intervals: period and t_final must be positive");
-  auto k = static_cast<std::size_t>(std::ceil(t_final / period));
-  while (k > 1 && static_cast<double>(k - 1) * period >= t_final) --k;
-  while (static_cast<double>(k) * period < t_final) ++k;
-  return std::max<std::size_t>(k, 1);
-}
-
-// ---- LeaderTrack -------------------------------------------------------------------
-
-LeaderTrack::LeaderTrack(const LeaderReference& leader, double period, double t_final, int m)
-    : num_intervals_(count_intervals(period, t_final)), m_(m), period_(period), t_final_(t_final),
-      rule_(GaussLegendreRule::of_order(m)) {
-  // ω0 is interpolated through its values at the interval's ends and at the m Gauss nodes
-  // (a polynomial of degree m + 1), and that polynomial is integrated exactly: from 0 to
-  // each node for the heading increments of (1), from 0 to 1 for θ0(t_{k+1}). The ends are
-  // the broadcast values, shared by neighbouring intervals: per interval the leader costs
-  // m + 1 evaluations of ω0 and of v0.
-  std::vector<long double> X{0.0L};
-  for (double c : rule_.nodes) X.push_back(c);
-  X.push_back(1.0L);
-  std::vector<double> at = rule_.nodes;
-  at.push_back(1.0);
-  const std::vector<double> B = collocation_matrix(at, X);
-  const std::size_t q = X.size(), K = num_intervals_, mm = static_cast<std::size_t>(m);
-  poses_.resize(K + 1);
-  broadcast_.resize(K + 1);
-  node_v0_.resize(K * mm);
-  node_dth_.resize(K * mm);
-  dth_.resize(K);
-  std::vector<double> om(q);
-  Pose p = leader.initial_pose();
-  broadcast_[0] = {0.0, leader.v0(0.0), leader.omega0(0.0)};
-  for (std::size_t k = 0; k < K; ++k) {
-    const double t = time(k), h = length(k), t1 = time(k + 1);
-    poses_[k] = p;
-    broadcast_[k + 1] = {t1, leader.v0(t1), leader.omega0(t1)};
-    om[0] = broadcast_[k].omega0;
-    for (std::size_t n = 0; n < mm; ++n) om[n + 1] = leader.omega0(t + rule_.nodes[n] * h);
-    om[q - 1] = broadcast_[k + 1].omega0;
-    auto increment = [&](std::size_t row) {
-      double d = 0;
-      for (std::size_t j = 0; j < q; ++j) d += B[row * q + j] * om[j];
-      return h * d;
-    };
-    dth_[k] = increment(mm);
-    double sx = 0, sy = 0;
-    for (std::size_t n = 0; n < mm; ++n) {
-      const double d = increment(n);
-      const double v = leader.v0(t + rule_.nodes[n] * h);
-      node_dth_[k * mm + n] = d;
-      node_v0_[k * mm + n] = v;
-      // (2) with Δv = Δω = 0: the leader (re-01).
-      sx += rule_.weights[n] * v * std::cos(p.theta + d);
-      sy += rule_.weights[n] * v * std::sin(p.theta + d);
-    }
-    p.x += h * sx;
-    p.y += h * sy;
-    p.theta += dth_[k];
-  }
-  poses_[K] = p;
-}
-
-// ---- FleetEngine -------------------------------------------------------------------
-
-FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, Law law, Gains gains,
-                         InAdjacency graph, std::vector<Pose> initial_shifted,
+FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, std::optional<LeaderStepper> stepper, Law law,
+                         Gains gains, InAdjacency graph, std::vector<Pose> initial_shifted,
                          std::vector<Offset> offsets, FleetEngineOptions options)
-    : track_(std::move(track)), law_(law), gains_(gains), graph_(std::move(graph)), options_(options),
-      n_(graph_.num_robots) {
-  if (!track_) throw std::invalid_argument("FleetEngine: no leader track");
+    : track_(std::move(track)), stepper_(std::move(stepper)), law_(law), gains_(gains), graph_(std::move(graph)),
+      options_(options), n_(graph_.num_robots) {
   if (law == Law::continuous)
     throw std::invalid_argument("FleetEngine: the continuous law is integrated by simulate()");
   if (initial_shifted.size() != static_cast<std::size_t>(n_))
@@ -162,11 +43,31 @@ FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, Law law, Gain
       !std::is_sorted(graph_.row_start.begin(), graph_.row_start.end()) ||
       std::any_of(graph_.source.begin(), graph_.source.end(), [&](std::int32_t j) { return j < 0 || j > n_; }))
     throw std::invalid_argument("FleetEngine: malformed CSR graph");
-  pose_.resize(static_cast<std::size_t>(n_) + 1);
-  pose_[0] = track_->pose(0);
-  std::copy(initial_shifted.begin(), initial_shifted.end(), pose_.begin() + 1);
+  if (track_) {
+    num_intervals_ = track_->num_intervals();
+    options_.quadrature_nodes = track_->nodes();
+  } else {
+    num_intervals_ = stepper_->num_intervals();
+    stream_[0] = stepper_->first();
+  }
+  const auto size = static_cast<std::size_t>(n_) + 1;
+  pose_.resize(size);
+  heading_.resize(size);
+  sent_.resize(size);
+  fb_.resize(size);
+  const LeaderInterval& l0 = leader_at(0);
+  pose_[0] = l0.pose;
+  sent_[0] = l0.sent;
+  {
+    std::vector<double> theta(size), c(size), s(size);
+    for (std::size_t i = 1; i < size; ++i) theta[i] = (pose_[i] = initial_shifted[i - 1]).theta;
+    sincos_batch(theta.data() + 1, c.data() + 1, s.data() + 1, size - 1);  // as every later heading
+    for (std::size_t i = 1; i < size; ++i) {
+      heading_[i] = {c[i], s[i]};
+      sent_[i] = broadcast_of(pose_[i], c[i], s[i]);
+    }
+  }
   initial_shifted = {};
-  fb_.resize(static_cast<std::size_t>(n_) + 1);
   if (!offsets.empty()) {
     offsets_.reserve(offsets.size() + 1);
     offsets_.push_back({});
@@ -176,11 +77,8 @@ FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, Law law, Gain
 
 FleetEngine FleetEngine::from_scenario(const Scenario& s, FleetEngineOptions options,
                                        std::shared_ptr<const LeaderTrack> track) {
-  if (!track)
-    track = std::make_shared<LeaderTrack>(s.leader, s.controller.period_s, s.simulation.t_final_s,
-                                          options.quadrature_nodes);
-  else if (track->period() != s.controller.period_s || track->t_final() != s.simulation.t_final_s ||
-           track->nodes() != options.quadrature_nodes)
+  if (track && (track->period() != s.controller.period_s || track->t_final() != s.simulation.t_final_s ||
+                track->nodes() != options.quadrature_nodes))
     throw std::invalid_argument("FleetEngine: the leader track does not match the scenario");
   std::vector<Pose> initial;
   std::vector<Offset> offsets;
@@ -192,7 +90,10 @@ FleetEngine FleetEngine::from_scenario(const Scenario& s, FleetEngineOptions opt
     any_offset = any_offset || r.offset.px != 0 || r.offset.py != 0;
   }
   if (!any_offset) offsets.clear();
-  return FleetEngine(std::move(track), s.controller.law, s.controller.gains,
+  if (track)
+    return FleetEngine(std::move(track), s.controller.law, s.controller.gains, InAdjacency::from_digraph(s.graph),
+                       std::move(initial), std::move(offsets), options);
+  return FleetEngine(s.leader, s.controller.period_s, s.simulation.t_final_s, s.controller.law, s.controller.gains,
                      InAdjacency::from_digraph(s.graph), std::move(initial), std::move(offsets), options);
 }
 
@@ -202,101 +103,133 @@ Pose FleetEngine::world_pose(int i) const noexcept {
 }
 
 Velocity FleetEngine::input(int i) const {
-  const LeaderBroadcast& b = track_->broadcast(k_);
+  const LeaderBroadcast& b = leader().broadcast;
   if (i == 0) return {b.v0, b.omega0};
   return law_ == Law::naive_hold ? naive_hold_law(latched(i), b) : sampled_law(latched(i), b);
 }
 
 std::size_t FleetEngine::memory_bytes() const noexcept {
-  return pose_.capacity() * sizeof(Pose) + fb_.capacity() * sizeof(ConsensusFeedback) +
+  return pose_.capacity() * sizeof(Pose) + heading_.capacity() * sizeof(UnitComplex) +
+         sent_.capacity() * sizeof(RobotBroadcast) + fb_.capacity() * sizeof(ConsensusFeedback) +
          offsets_.capacity() * sizeof(Offset) + graph_.row_start.capacity() * sizeof(std::uint32_t) +
          graph_.source.capacity() * sizeof(std::int32_t) + graph_.weight.capacity() * sizeof(double);
 }
 
-void FleetEngine::latch_range(std::size_t k, int begin, int end, std::vector<NeighbourPose>& scratch) {
-  // Sampling instant t_k: every robot latches its consensus feedback from its LocalView,
-  // by the core's per-robot law (cont-000).
-  const LeaderBroadcast& b = track_->broadcast(k);
+void FleetEngine::latch_range(std::size_t k, int begin, int end, std::vector<ReceivedBroadcast>& scratch) {
+  // Sampling instant t_k: every robot latches its consensus feedback from its LocalView —
+  // its own broadcast and its in-neighbours' — by the core's per-robot law (cont-000).
+  const LeaderBroadcast& b = leader_at(k).broadcast;
   const std::uint32_t* rs = graph_.row_start.data();
   const std::int32_t* src = graph_.source.data();
   const double* w = graph_.weight.data();
-  const Pose* poses = pose_.data();
+  const RobotBroadcast* sent = sent_.data();
   for (int i = begin; i < end; ++i) {
     const std::uint32_t e0 = rs[i - 1], e1 = rs[i];
     const std::size_t deg = e1 - e0;
     if (scratch.size() < deg) scratch.resize(deg);
-    for (std::uint32_t e = e0; e < e1; ++e) scratch[e - e0] = {w[e], poses[src[e]]};
-    const LocalView view{poses[i], std::span<const NeighbourPose>(scratch.data(), deg), b, gains_};
+    for (std::uint32_t e = e0; e < e1; ++e) scratch[e - e0] = {w[e], sent[src[e]]};
+    const LocalView view{sent[i], std::span<const ReceivedBroadcast>(scratch.data(), deg), b, gains_};
     fb_[static_cast<std::size_t>(i)] = consensus_feedback(view);
   }
 }
 
-template <Law L>
+template <Law L, int N>
 bool FleetEngine::update_range(std::size_t k, int begin, int end) {
-  // Nodes are symmetric about the midpoint: c_n = 1/2 + d_n, d_{m−1−n} = −d_n. With
-  // θ_mid = θ_i(t_k) + Δω_i h/2, the angle of (1) at node n is
-  //     a_n = θ_mid + Δω_i d_n h + [θ_0(t_k + c_n h) − θ_0(t_k)],
-  // so e^{i a_n} = e^{i θ_mid} · e^{±i Δω_i |d_n| h} · E_n with the leader's E_n shared by
-  // the fleet: per robot one sin/cos of θ_mid and ⌊m/2⌋ of the small angles Δω_i |d_n| h.
-  const LeaderTrack& tr = *track_;
-  const int m = tr.nodes(), half = m / 2;
-  const double h = tr.length(k);
-  double dh[16], wh[32], ec[32], es[32], v0[32];
-  const std::span<const double> nv = tr.node_v0(k), nd = tr.node_dtheta0(k);
-  for (int n = 0; n < m; ++n) {
-    const auto u = static_cast<std::size_t>(n);
-    wh[n] = tr.rule().weights[u] * h;
-    v0[n] = nv[u];
-    ec[n] = std::cos(nd[u]);  // E_n (could live in the track; m sin/cos per interval is nothing)
-    es[n] = std::sin(nd[u]);
+  // See the header. Nodes c_0 = 0, c_{N−1} = 1; the interior ones in symmetric pairs
+  // c_j = 1/2 − d_j, c_{N−1−j} = 1/2 + d_j (and c = 1/2 when N is odd), so
+  //     e^{i θ_i(node j)} = e^{i θ_i(t_k)} · e^{i Δω h/2} · e^{∓ i Δω d_j h} · E_j,
+  // while the ends are e^{i θ_i(t_k)}, kept from the last interval, and e^{i θ_i(t_{k+1})},
+  // which robot i needs anyway for the x̃_i it broadcasts at t_{k+1}.
+  const LeaderInterval& lead = leader_at(k);
+  const QuadratureRule& rule = this->rule();
+  constexpr int pairs = (N - 2) / 2;
+  constexpr bool exact = L == Law::sampled;
+  const double h = lead.h;
+  double wh[N], dh[pairs > 0 ? pairs : 1];
+  UnitComplex turn[N];
+  double v0[N];
+  for (int j = 0; j < N; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    wh[j] = rule.weights[u] * h;
+    turn[j] = lead.turn[u];
+    v0[j] = lead.v0[u];
   }
-  for (int p = 0; p < half; ++p)  // |d_n| h of the upper node m−1−p
-    dh[p] = (tr.rule().nodes[static_cast<std::size_t>(m - 1 - p)] - 0.5) * h;
-  const double dth_full = tr.dtheta0(k);
-  const LeaderBroadcast& b = tr.broadcast(k);
+  for (int j = 0; j < pairs; ++j) dh[j] = (0.5 - rule.nodes[static_cast<std::size_t>(j + 1)]) * h;
+  const LeaderBroadcast& b = lead.broadcast;
   bool finite = true;
   Pose* poses = pose_.data();
+  UnitComplex* heading = heading_.data();
+  RobotBroadcast* sent = sent_.data();
   const ConsensusFeedback* fb = fb_.data();
-  for (int i = begin; i < end; ++i) {
-    Pose& p = poses[i];
-    const ConsensusFeedback f = fb[i];
-    // (cont-000): ω_i = Δω_i + ω_0(t), v_i = Δv_i + v_0(t); the naive hold freezes the
-    // leader's part at t_k: ω_i = Δω_i + ω_0(t_k), v_i = Δv_i + v_0(t_k).
-    const bool exact = L == Law::sampled;
-    const double om = exact ? f.domega : f.domega + b.omega0;
-    const double mid = p.theta + 0.5 * h * om;
-    const double cm = std::cos(mid), sm = std::sin(mid);
-    double sx = 0, sy = 0;
-    auto node = [&](int n, double c, double s) {
-      // e^{i θ_mid} (c + i s), then × E_n for the exact law
-      double zc = cm * c - sm * s, zs = sm * c + cm * s;
-      if (exact) {
-        const double tc = zc * ec[n] - zs * es[n];
-        zs = zs * ec[n] + zc * es[n];
-        zc = tc;
-      }
-      const double v = wh[n] * (f.dv + (exact ? v0[n] : b.v0));
-      sx += v * zc;  // (2)
-      sy += v * zs;
-    };
-    for (int q = 0; q < half; ++q) {
-      const double c = std::cos(om * dh[q]), s = std::sin(om * dh[q]);
-      node(q, c, -s);
-      node(m - 1 - q, c, s);
+  // Robots go in blocks: first every new heading of the block by (1) at τ = h, then their
+  // cos/sin in one batch (sincos_batch.hpp), then the quadrature (2).
+  constexpr int kBlock = 64;
+  double theta1[kBlock], c1[kBlock], s1[kBlock];
+  for (int i0 = begin; i0 < end; i0 += kBlock) {
+    const int i1 = std::min(end, i0 + kBlock);
+    for (int i = i0; i < i1; ++i) {
+      // (cont-000): ω_i = Δω_i + ω_0(t), v_i = Δv_i + v_0(t); the naive hold freezes the
+      // leader's part at t_k: ω_i = Δω_i + ω_0(t_k), v_i = Δv_i + v_0(t_k).
+      const double om = exact ? fb[i].domega : fb[i].domega + b.omega0;
+      theta1[i - i0] = poses[i].theta + (om * h + (exact ? lead.dtheta : 0.0));  // (1) at τ = h
     }
-    if (m % 2 == 1) node(half, 1.0, 0.0);
-    p.theta += om * h + (exact ? dth_full : 0.0);  // (1) at τ = h
-    p.x += sx;
-    p.y += sy;
-    finite = finite && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+    sincos_batch(theta1, c1, s1, static_cast<std::size_t>(i1 - i0));
+    for (int i = i0; i < i1; ++i) {
+      Pose& p = poses[i];
+      const ConsensusFeedback f = fb[i];
+      const double om = exact ? f.domega : f.domega + b.omega0;
+      auto speed = [&](int j) { return wh[j] * (f.dv + (exact ? v0[j] : b.v0)); };
+      const UnitComplex z0 = heading[i], z1{c1[i - i0], s1[i - i0]};
+      double sx = speed(0) * z0.re + speed(N - 1) * z1.re;  // (2): the two ends
+      double sy = speed(0) * z0.im + speed(N - 1) * z1.im;
+      if constexpr (N > 2) {
+        const UnitComplex mid = z0 * expi(0.5 * h * om);
+        auto node = [&](int j, const UnitComplex& z) {
+          const UnitComplex a = exact ? z * turn[j] : z;
+          const double v = speed(j);
+          sx += v * a.re;
+          sy += v * a.im;
+        };
+        for (int j = 0; j < pairs; ++j) {
+          const UnitComplex r = expi(om * dh[j]);
+          node(j + 1, mid * conj(r));
+          node(N - 2 - j, mid * r);
+        }
+        if constexpr (N % 2 == 1) node(N / 2, mid);
+      }
+      p.theta = theta1[i - i0];
+      p.x += sx;
+      p.y += sy;
+      heading[i] = z1;
+      sent[i] = broadcast_of(p, z1.re, z1.im);  // what robot i broadcasts at t_{k+1}
+      finite = finite && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+    }
   }
   return finite;
 }
 
-void FleetEngine::run(const Observer& observer) { run_until(track_->num_intervals(), observer); }
+namespace {
+/// Calls f.template operator()<N>() for the run-time node count n (kMin..kMax).
+template <int N = kMinQuadratureNodes, class F>
+bool with_nodes(int n, F&& f) {
+  if constexpr (N > kMaxQuadratureNodes) {
+    (void)n, (void)f;
+    throw std::logic_error("FleetEngine: node count out of range");
+  } else {
+    return n == N ? f.template operator()<N>() : with_nodes<N + 1>(n, std::forward<F>(f));
+  }
+}
+}  // namespace
+
+template <Law L>
+bool FleetEngine::update_range(std::size_t k, int begin, int end) {
+  return with_nodes(options_.quadrature_nodes, [&]<int N>() { return update_range<L, N>(k, begin, end); });
+}
+
+void FleetEngine::run(const Observer& observer) { run_until(num_intervals_, observer); }
 
 void FleetEngine::run_until(std::size_t k_end, const Observer& observer) {
-  if (k_end > track_->num_intervals()) throw std::invalid_argument("FleetEngine: past t_final");
+  if (k_end > num_intervals_) throw std::invalid_argument("FleetEngine: past t_final");
   if (diverged_ || k_end < k_) return;
   if (law_ == Law::naive_hold) run_impl<Law::naive_hold>(k_end, observer);
   else run_impl<Law::sampled>(k_end, observer);
@@ -317,14 +250,13 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
     // Fixed partition: robots [begin, end) belong to thread t for the whole run.
     const int begin = 1 + static_cast<int>(static_cast<long long>(n_) * t / threads);
     const int end = 1 + static_cast<int>(static_cast<long long>(n_) * (t + 1) / threads);
-    std::vector<NeighbourPose> scratch(8);
+    std::vector<ReceivedBroadcast> scratch(8);
     auto sync = [&] { if (threads > 1) barrier.arrive_and_wait(); };
     for (std::size_t k = k_start;; ++k) {
       latch_range(k, begin, end, scratch);
       sync();  // every feedback of sample k is latched
       if (t == 0) {
         k_ = k;
-        latched_ = true;
         if (observer) {
           try {
             observer(*this, k);
@@ -338,12 +270,17 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
       if (observer) sync();  // the observer has read sample k
       if (stop.load()) break;
       if (!update_range<L>(k, begin, end)) bad = true;
-      if (t == 0) pose_[0] = track_->pose(k + 1);  // node 0 is read in the latch phase only
+      if (t == 0) {  // node 0 is read in the latch phase only
+        if (stepper_) stepper_->advance(stream_[k & 1], stream_[(k + 1) & 1]);
+        const LeaderInterval& next = leader_at(k + 1);
+        pose_[0] = next.pose;
+        sent_[0] = next.sent;
+      }
       sync();  // every pose of sample k+1 is written
       if (bad.load()) {
         if (t == 0) {
           diverged_ = true;
-          diverged_at_ = track_->time(k);
+          diverged_at_ = leader_at(k).broadcast.t;
           k_ = k + 1;
         }
         break;

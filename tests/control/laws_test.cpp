@@ -14,10 +14,14 @@ namespace {
 
 TEST(Laws, VirtualErrorsByHand) {
   // Robot at (1, 0, 0) hears the leader at the origin (a = 2) and a robot at (0, 1, π/2) (a = 0.5).
-  const NeighbourPose nb[] = {{2.0, {0, 0, 0}}, {0.5, {0, 1, M_PI / 2}}};
-  const LocalView v{{1, 0, 0}, nb, {0.0, 4.0, 0.8}, {1.5, 0.25}};
-  const VirtualErrors e = virtual_errors(v);
+  const ReceivedBroadcast nb[] = {{2.0, broadcast_of({0, 0, 0})}, {0.5, broadcast_of({0, 1, M_PI / 2})}};
+  const LocalView v{broadcast_of({1, 0, 0}), nb, {0.0, 4.0, 0.8}, {1.5, 0.25}};
   // x̃ of self = 1; leader x̃ = 0; neighbour x̃ = cos(π/2)·0 + sin(π/2)·1 = 1.
+  EXPECT_EQ(v.self.x_tilde, 1.0);
+  EXPECT_EQ(nb[0].from.x_tilde, 0.0);
+  EXPECT_NEAR(nb[1].from.x_tilde, 1.0, 1e-16);
+  EXPECT_EQ(nb[1].from.theta, M_PI / 2);
+  const VirtualErrors e = virtual_errors(v);
   EXPECT_NEAR(e.e_x_tilde, 2.0 * (1 - 0) + 0.5 * (1 - 1), 1e-15);
   EXPECT_NEAR(e.e_theta, 2.0 * 0 + 0.5 * (0 - M_PI / 2), 1e-15);
   const Velocity u = continuous_law(v);

@@ -64,9 +64,9 @@ Scenario random_fleet(int n, std::uint64_t seed, double t_final) {
   return s;
 }
 
-TEST(GaussLegendre, IntegratesPolynomialsOfDegreeUpTo2mMinus1Exactly) {
+TEST(Quadrature, GaussLegendreIntegratesPolynomialsOfDegreeUpTo2mMinus1Exactly) {
   for (int m = 1; m <= 12; ++m) {
-    const GaussLegendreRule r = GaussLegendreRule::of_order(m);
+    const QuadratureRule r = QuadratureRule::gauss_legendre(m);
     for (int d = 0; d <= 2 * m - 1; ++d) {
       double sum = 0;
       for (int n = 0; n < m; ++n) sum += r.weights[n] * std::pow(r.nodes[n], d);
@@ -74,6 +74,33 @@ TEST(GaussLegendre, IntegratesPolynomialsOfDegreeUpTo2mMinus1Exactly) {
     }
     EXPECT_TRUE(std::is_sorted(r.nodes.begin(), r.nodes.end()));
   }
+}
+
+TEST(Quadrature, GaussLobattoIntegratesPolynomialsOfDegreeUpTo2nMinus3ExactlyAndNoHigher) {
+  for (int n = 2; n <= 12; ++n) {
+    const QuadratureRule r = QuadratureRule::gauss_lobatto(n);
+    ASSERT_EQ(r.nodes.size(), static_cast<std::size_t>(n));
+    EXPECT_EQ(r.nodes.front(), 0.0);
+    EXPECT_EQ(r.nodes.back(), 1.0);
+    EXPECT_TRUE(std::is_sorted(r.nodes.begin(), r.nodes.end()));
+    for (int j = 0; j < n; ++j) EXPECT_NEAR(r.nodes[j] + r.nodes[n - 1 - j], 1.0, 1e-16) << n;
+    auto integral = [&](int d) {
+      double sum = 0;
+      for (int j = 0; j < n; ++j) sum += r.weights[j] * std::pow(r.nodes[j], d);
+      return sum;
+    };
+    for (int d = 0; d <= 2 * n - 3; ++d) EXPECT_NEAR(integral(d), 1.0 / (d + 1), 1e-15) << "n=" << n << " degree " << d;
+    if (n <= 7) {  // degree 2n − 2 is not exact (the defect shrinks fast with n: 4e-10 at n = 9)
+      EXPECT_GT(std::abs(integral(2 * n - 2) - 1.0 / (2 * n - 1)), 1e-12) << n;
+    }
+  }
+  // n = 5 in closed form: 0, (1 ∓ √(3/7))/2, 1/2; weights 1/20, 49/180, 16/45.
+  const QuadratureRule r = QuadratureRule::gauss_lobatto(5);
+  EXPECT_NEAR(r.nodes[1], (1 - std::sqrt(3.0 / 7)) / 2, 1e-16);
+  EXPECT_NEAR(r.nodes[2], 0.5, 1e-16);
+  EXPECT_NEAR(r.weights[0], 1.0 / 20, 1e-16);
+  EXPECT_NEAR(r.weights[1], 49.0 / 180, 1e-16);
+  EXPECT_NEAR(r.weights[2], 16.0 / 45, 1e-16);
 }
 
 TEST(LeaderTrack, CountsIntervalsLikeTheCore) {
@@ -87,13 +114,13 @@ TEST(FleetEngine, AgreesWithAnIndependentLongDoubleSolutionAtTwentySeconds) {
     Scenario s = paper_scenario(law);
     s.simulation.t_final_s = 20.0;
     const std::vector<Pose> ref = testing::reference_poses_at(s, 20.0L);
-    for (int m : {2, 3, 4, 5, 6}) {
-      const auto path = engine_path(s, {1, m});
+    for (int n : {3, 4, 5, 6, 7}) {
+      const auto path = engine_path(s, {1, n});
       double worst = 0;
       for (std::size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, pose_distance(path.back()[i], ref[i]));
-      std::printf("m = %d: max pose error at t = 20 s vs long-double reference = %.3e\n", m, worst);
-      if (m >= 3) {
-        EXPECT_LT(worst, 1e-12) << m;
+      std::printf("n = %d Lobatto points: max pose error at t = 20 s vs long-double reference = %.3e\n", n, worst);
+      if (n >= 5) {
+        EXPECT_LT(worst, 1e-12) << n;
       }
     }
   }
@@ -120,9 +147,9 @@ TEST(FleetEngine, AgreesWithTheCorePathOnAThousandRobotRandomGraph) {
 
 TEST(FleetEngine, OneTwoAndThreeThreadsGiveIdenticalBits) {
   const Scenario s = random_fleet(7000, 5, 0.6);  // ≥ 2048 robots per thread: 3 threads really run
-  const auto one = engine_path(s, {1, 4});
+  const auto one = engine_path(s, {1, 5});
   for (int threads : {2, 3}) {
-    const auto many = engine_path(s, {threads, 4});
+    const auto many = engine_path(s, {threads, 5});
     ASSERT_EQ(one.size(), many.size());
     for (std::size_t k = 0; k < one.size(); ++k)
       ASSERT_EQ(0, std::memcmp(one[k].data(), many[k].data(), one[k].size() * sizeof(Pose))) << k;
@@ -133,14 +160,23 @@ TEST(FleetEngine, InputsAtSamplesAreTheCoresLawOnTheLocalView) {
   const Scenario s = paper_scenario(Law::sampled);
   FleetEngine engine = FleetEngine::from_scenario(s);
   engine.run_until(10);
-  // Rebuild robot 3's LocalView by hand from the engine's poses and call the core's law.
-  std::vector<NeighbourPose> nb;
-  for (const InNeighbour& n : s.graph.in_neighbours(3)) nb.push_back({n.weight, engine.shifted_pose(n.j)});
-  const LeaderBroadcast b = engine.track().broadcast(10);
-  const Velocity expected = sampled_law(consensus_feedback({engine.shifted_pose(3), nb, b, s.controller.gains}), b);
+  // Rebuild robot 3's LocalView by hand from what the engine's nodes broadcast, and call
+  // the core's law: the same bits.
+  std::vector<ReceivedBroadcast> nb;
+  for (const InNeighbour& n : s.graph.in_neighbours(3)) nb.push_back({n.weight, engine.sent(n.j)});
+  const LeaderBroadcast b = engine.leader().broadcast;
+  const Velocity expected = sampled_law(consensus_feedback({engine.sent(3), nb, b, s.controller.gains}), b);
   EXPECT_EQ(engine.input(3).v, expected.v);
   EXPECT_EQ(engine.input(3).omega, expected.omega);
   EXPECT_EQ(engine.time(), 0.4);
+  EXPECT_EQ(b.t, 0.4);
+  // And what a node broadcasts is (θ, x̃) of its pose by (Tr-01): the engine's cos/sin come
+  // from SLEEF (1 ulp) where the core's come from the C library, so to rounding.
+  for (int i = 0; i <= engine.num_robots(); ++i) {
+    const RobotBroadcast core = broadcast_of(engine.shifted_pose(i));
+    EXPECT_EQ(engine.sent(i).theta, core.theta) << i;
+    EXPECT_NEAR(engine.sent(i).x_tilde, core.x_tilde, 4e-16 * (1 + std::abs(core.x_tilde))) << i;
+  }
 }
 
 TEST(FleetEngine, RunningInPiecesEqualsOneRun) {

@@ -1,51 +1,55 @@
 #pragma once
 // The fleet engine: the sampled-data closed loop (SP-CL-00) of a large fleet, interval by
-// interval, in closed form plus a Gauss–Legendre quadrature.
+// interval, in closed form plus a Gauss–Lobatto quadrature.
 //
 // ## Mathematics
 //
-// Sampling instants t_k = k·T0 (computed as k*period), the last interval ending at t_final.
-// On [t_k, t_{k+1}), h_k = t_{k+1} − t_k, robot i applies (cont-000)
+// On [t_k, t_{k+1}), h = t_{k+1} − t_k (leader_track.hpp), robot i applies (cont-000)
 //
 //     ω_i(t) = Δω_i + ω_0(t),   v_i(t) = Δv_i + v_0(t),
 //     (Δv_i, Δω_i) = (−k_v e_x̃i(t_k), −k_ω e_θi(t_k))      — consensus_feedback() of the core,
 //
 // (or, for the naive hold of the Remark after Theorem 3, ω_i = Δω_i + ω_0(t_k),
-// v_i = Δv_i + v_0(t_k)). With the leader's heading θ_0(t) = θ_0(t_k) + ∫_{t_k}^t ω_0, the
-// unicycle (mb-01) of every (offset-shifted, Remark 1) robot integrates in closed form for
-// the heading and as one smooth quadrature for the position, τ = t − t_k ∈ [0, h_k]:
+// v_i = Δv_i + v_0(t_k)). The unicycle (mb-01) of every (offset-shifted, Remark 1) robot
+// then integrates in closed form for the heading and as one smooth quadrature for the
+// position, τ = t − t_k ∈ [0, h]:
 //
 //     θ_i(t_k + τ) = θ_i(t_k) + Δω_i τ + [θ_0(t_k + τ) − θ_0(t_k)]                     (1)
-//     x_i(t_{k+1}) = x_i(t_k) + ∫_0^{h_k} (Δv_i + v_0(t_k + τ)) cos θ_i(t_k + τ) dτ     (2)
-//     y_i(t_{k+1}) = y_i(t_k) + ∫_0^{h_k} (Δv_i + v_0(t_k + τ)) sin θ_i(t_k + τ) dτ
+//     x_i(t_{k+1}) = x_i(t_k) + ∫_0^h (Δv_i + v_0(t_k + τ)) cos θ_i(t_k + τ) dτ         (2)
+//     y_i(t_{k+1}) = y_i(t_k) + ∫_0^h (Δv_i + v_0(t_k + τ)) sin θ_i(t_k + τ) dτ
 //
-// (2) is evaluated by m-point Gauss–Legendre, exact for polynomials of degree 2m − 1, error
-// O(h^{2m+1}) per interval; m = 4 by default (measured in tests/sim/fleet_engine_test.cpp and
-// docs/performance.md: the error at t = 20 s is at rounding level, ~1e-13, on the paper
-// scenario). The leader (re-01) is the same integral with Δv = Δω = 0; the heading
-// increments θ_0(t_k + c_n h) − θ_0(t_k) at the m nodes and θ_0(t_{k+1}) − θ_0(t_k) come
-// from ω_0 at the m nodes and both ends of the interval, interpolated by a polynomial of
-// degree m + 1 and integrated exactly (the collocation matrix B_nj = ∫_0^{c_n} ℓ_j).
-// The leader's track (poses at t_k, broadcast values, node values) does not depend on the
-// followers, so it is computed once (LeaderTrack) and may be shared by many runs.
+// (2) is evaluated by the n-point Gauss–Lobatto rule of leader_track.hpp, error
+// O(h^{2n−1}) per interval; n = 5 by default (docs/performance.md: rounding level, ~1e-13
+// at t = 20 s). Its nodes include both ends, and the interior ones pair up symmetrically
+// about the midpoint, c = 1/2 ± d_j, so the heading at a node is, by (1),
+//
+//     e^{i θ_i(t_k + c h)} = e^{i θ_i(t_k)} · e^{i Δω_i h/2} · e^{± i Δω_i d_j h} · E_j,
+//
+// with E_j = e^{i D_j} of the leader, shared by the fleet, while at the ends it is
+// e^{i θ_i(t_k)}, kept from the last interval, and e^{i θ_i(t_{k+1})}. So a robot needs one
+// cos/sin of its heading per interval — of θ_i(t_{k+1}), which also gives the x̃_i it
+// broadcasts at the next sample — and 1 + ⌊(n − 2)/2⌋ rotations by small angles
+// (unit_complex.hpp): 2 for n = 5.
 //
 // ## Structure
 //
 // - poses in one contiguous array (index 0 the leader, then robots 1..N, offset-shifted),
-//   latched feedback in another; in-neighbour lists in CSR (InAdjacency);
-// - the per-robot law is the core's consensus_feedback() on the robot's LocalView, called
-//   from a template loop (no virtual call per robot); the engine never re-implements it;
+//   beside it e^{iθ_i}, the broadcasts (θ_i, x̃_i) and the latched feedback; in-neighbour
+//   lists in CSR (InAdjacency);
+// - the per-robot law is the core's consensus_feedback() on the robot's LocalView, inline
+//   from control/laws.hpp (no virtual call per robot); the engine never re-implements it;
 // - threads over robots with a fixed contiguous partition and a barrier between the latch
-//   phase (reads every pose, writes own feedback) and the update phase (writes own pose).
-//   Every robot's arithmetic is independent of the partition, so any thread count gives
-//   the same bits.
+//   phase (reads every broadcast, writes own feedback) and the update phase (writes own
+//   pose and broadcast). Every robot's arithmetic is independent of the partition, so any
+//   thread count gives the same bits;
+// - the leader comes from a shared LeaderTrack, or is stepped along with the fleet.
 //
 // The continuous law (cont-00) is not the engine's business: closed_loop.cpp integrates it.
 
-#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -53,72 +57,32 @@
 #include "cotrack/graph/generators.hpp"
 #include "cotrack/leader/reference.hpp"
 #include "cotrack/model/pose.hpp"
+#include "cotrack/sim/leader_track.hpp"
 #include "cotrack/sim/scenario.hpp"
+#include "cotrack/sim/unit_complex.hpp"
 
 namespace cotrack {
 
-/// m-point Gauss–Legendre rule on [0, 1]: nodes c_n ascending, weights summing to 1.
-struct GaussLegendreRule {
-  std::vector<double> nodes;
-  std::vector<double> weights;
-  /// Nodes and weights computed in long double by Newton's method on P_m, 1 ≤ m ≤ 32.
-  static GaussLegendreRule of_order(int m);
-};
-
 struct FleetEngineOptions {
   int threads = 1;           ///< ≥ 1; robots are split into `threads` contiguous ranges
-  int quadrature_nodes = 4;  ///< m of (2)
+  int quadrature_nodes = 5;  ///< n, Lobatto points of (2), kMinQuadratureNodes..kMaxQuadratureNodes
 };
-
-/// The leader over all sampling intervals of a run, with the values the fleet needs.
-class LeaderTrack {
- public:
-  /// Intervals [t_k, t_{k+1}) with t_k = k·period, the last one ending at t_final.
-  LeaderTrack(const LeaderReference& leader, double period, double t_final, int quadrature_nodes = 4);
-
-  std::size_t num_intervals() const noexcept { return num_intervals_; }
-  int nodes() const noexcept { return m_; }
-  double period() const noexcept { return period_; }
-  double t_final() const noexcept { return t_final_; }
-  /// t_k, k = 0..K (t_K = t_final).
-  double time(std::size_t k) const noexcept { return k < num_intervals_ ? static_cast<double>(k) * period_ : t_final_; }
-  double length(std::size_t k) const noexcept { return time(k + 1) - time(k); }
-  /// Leader pose at t_k, k = 0..K.
-  const Pose& pose(std::size_t k) const noexcept { return poses_[k]; }
-  /// (t_k, v0(t_k), ω0(t_k)), k = 0..K.
-  const LeaderBroadcast& broadcast(std::size_t k) const noexcept { return broadcast_[k]; }
-  /// v0 at the m nodes of interval k.
-  std::span<const double> node_v0(std::size_t k) const noexcept { return {&node_v0_[k * m_], static_cast<std::size_t>(m_)}; }
-  /// θ0(t_k + c_n h_k) − θ0(t_k) at the m nodes of interval k.
-  std::span<const double> node_dtheta0(std::size_t k) const noexcept { return {&node_dth_[k * m_], static_cast<std::size_t>(m_)}; }
-  /// θ0(t_{k+1}) − θ0(t_k).
-  double dtheta0(std::size_t k) const noexcept { return dth_[k]; }
-  const GaussLegendreRule& rule() const noexcept { return rule_; }
-
- private:
-  std::size_t num_intervals_ = 0;
-  int m_ = 4;
-  double period_ = 0, t_final_ = 0;
-  GaussLegendreRule rule_;
-  std::vector<Pose> poses_;
-  std::vector<LeaderBroadcast> broadcast_;
-  std::vector<double> node_v0_, node_dth_, dth_;
-};
-
-/// Number of sampling intervals of [0, t_final] with period T0 (the core's convention:
-/// the smallest K with K·T0 ≥ t_final).
-std::size_t count_intervals(double period, double t_final);
 
 class FleetEngine {
  public:
-  /// `initial` holds the offset-shifted initial poses of robots 1..N (size N) and
+  /// `initial_shifted` holds the offset-shifted initial poses of robots 1..N (size N) and
   /// `offsets` their formation offsets (empty: all zero, then no offset array is kept).
-  /// The law must be sampled or naive-hold (std::invalid_argument otherwise).
+  /// The law must be sampled or naive-hold (std::invalid_argument otherwise). The leader
+  /// comes from `track` (shared, its node count wins over the options').
   FleetEngine(std::shared_ptr<const LeaderTrack> track, Law law, Gains gains, InAdjacency graph,
               std::vector<Pose> initial_shifted, std::vector<Offset> offsets = {},
               FleetEngineOptions options = {});
+  /// Same, the leader stepped along with the fleet (no stored track).
+  FleetEngine(const LeaderReference& leader, double period_s, double t_final_s, Law law, Gains gains,
+              InAdjacency graph, std::vector<Pose> initial_shifted, std::vector<Offset> offsets = {},
+              FleetEngineOptions options = {});
 
-  /// The scenario's fleet; builds its own LeaderTrack unless one is given (it must match
+  /// The scenario's fleet; steps its own leader unless a track is given (it must match
   /// the scenario's period, t_final and the options' node count).
   static FleetEngine from_scenario(const Scenario& s, FleetEngineOptions options = {},
                                    std::shared_ptr<const LeaderTrack> track = nullptr);
@@ -126,24 +90,28 @@ class FleetEngine {
   /// Called at every sample k = 0..K with the poses at t_k and the feedback latched there.
   using Observer = std::function<void(const FleetEngine&, std::size_t k)>;
 
-  /// Runs every interval of the track (once per engine). At t_K = t_final the feedback is
-  /// latched once more, as the core does for its last output. Stops early (diverged()) if
-  /// a pose stops being finite.
+  /// Runs every interval (once per engine). At t_K = t_final the feedback is latched once
+  /// more, as the core does for its last output. Stops early (diverged()) if a pose stops
+  /// being finite.
   void run(const Observer& observer = {});
   /// Runs intervals up to sample k_end only (k_end ≤ K); the observer sees k = 0..k_end.
   void run_until(std::size_t k_end, const Observer& observer = {});
 
   int num_robots() const noexcept { return n_; }
-  const LeaderTrack& track() const noexcept { return *track_; }
   Law law() const noexcept { return law_; }
+  std::size_t num_intervals() const noexcept { return num_intervals_; }
   /// Current sample index and time.
   std::size_t sample() const noexcept { return k_; }
-  double time() const noexcept { return track_->time(k_); }
+  double time() const noexcept { return leader().broadcast.t; }
+  /// The leader at the current sample (its pose, broadcast and the interval ahead).
+  const LeaderInterval& leader() const noexcept { return track_ ? track_->interval(k_) : stream_[k_ & 1]; }
   /// Offset-shifted pose of node i (0 = leader, 1..N robots).
   const Pose& shifted_pose(int i) const noexcept { return pose_[static_cast<std::size_t>(i)]; }
   std::span<const Pose> shifted_poses() const noexcept { return pose_; }
   /// World pose of node i (offset added back).
   Pose world_pose(int i) const noexcept;
+  /// What node i broadcast at the current sample: θ_i, x̃_i.
+  const RobotBroadcast& sent(int i) const noexcept { return sent_[static_cast<std::size_t>(i)]; }
   /// The feedback latched at the current sample (robot i = 1..N).
   const ConsensusFeedback& latched(int i) const noexcept { return fb_[static_cast<std::size_t>(i)]; }
   /// The command of robot i at the current sample: the core's sampled_law / naive_hold_law.
@@ -151,25 +119,37 @@ class FleetEngine {
   bool diverged() const noexcept { return diverged_; }
   /// Time of the last finite sample when diverged.
   double diverged_at() const noexcept { return diverged_at_; }
-  /// Bytes held by the engine's arrays (for the memory budget of docs/performance.md).
+  /// Bytes held by the engine's per-robot and per-edge arrays (docs/performance.md).
   std::size_t memory_bytes() const noexcept;
 
  private:
+  FleetEngine(std::shared_ptr<const LeaderTrack> track, std::optional<LeaderStepper> stepper, Law law,
+              Gains gains, InAdjacency graph, std::vector<Pose> initial_shifted, std::vector<Offset> offsets,
+              FleetEngineOptions options);
+  const LeaderInterval& leader_at(std::size_t k) const noexcept {
+    return track_ ? track_->interval(k) : stream_[k & 1];
+  }
+  const QuadratureRule& rule() const noexcept { return track_ ? track_->rule() : stepper_->rule(); }
   template <Law L> void run_impl(std::size_t k_end, const Observer& observer);
-  void latch_range(std::size_t k, int begin, int end, std::vector<NeighbourPose>& scratch);
+  void latch_range(std::size_t k, int begin, int end, std::vector<ReceivedBroadcast>& scratch);
   template <Law L> bool update_range(std::size_t k, int begin, int end);
+  template <Law L, int N> bool update_range(std::size_t k, int begin, int end);
 
-  std::shared_ptr<const LeaderTrack> track_;
+  std::shared_ptr<const LeaderTrack> track_;  // or, when null:
+  std::optional<LeaderStepper> stepper_;      // steps stream_[k & 1] → stream_[(k + 1) & 1]
+  LeaderInterval stream_[2];
+  std::size_t num_intervals_ = 0;
   Law law_;
   Gains gains_;
   InAdjacency graph_;
   FleetEngineOptions options_;
   int n_ = 0;
   std::vector<Pose> pose_;              // 0 = leader, 1..N shifted
+  std::vector<UnitComplex> heading_;    // e^{iθ} of pose_
+  std::vector<RobotBroadcast> sent_;    // (θ, x̃) of pose_
   std::vector<ConsensusFeedback> fb_;   // 0 unused
   std::vector<Offset> offsets_;         // empty or size N+1 (0 = leader, zero)
   std::size_t k_ = 0;
-  bool latched_ = false;                // fb_ holds the feedback of sample k_
   bool diverged_ = false;
   double diverged_at_ = 0.0;
 };

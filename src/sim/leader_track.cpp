@@ -1,0 +1,214 @@
+#include "cotrack/sim/leader_track.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace cotrack {
+
+// ---- quadrature rules --------------------------------------------------------------
+
+namespace {
+
+using R = long double;
+constexpr R kPi = 3.141592653589793238462643383279502884L;
+
+/// P_{d−1}(x), P_d(x) by the three-term recurrence.
+std::pair<R, R> legendre(int d, R x) {
+  R p0 = 1, p1 = x;
+  if (d == 0) return {0, 1};
+  for (int j = 2; j <= d; ++j) {
+    const R p2 = ((2 * j - 1) * x * p1 - (j - 1) * p0) / j;
+    p0 = p1, p1 = p2;
+  }
+  return {p0, p1};
+}
+
+struct LongRule {
+  std::vector<R> nodes, weights;  // on [0, 1], ascending
+};
+
+LongRule legendre_rule(int m) {
+  LongRule rule{std::vector<R>(static_cast<std::size_t>(m)), std::vector<R>(static_cast<std::size_t>(m))};
+  for (int r = 0; r < m; ++r) {
+    // Root r of P_m on [−1, 1], from the Chebyshev-like guess, by Newton's method.
+    R x = std::cos(kPi * (static_cast<R>(r) + 0.75L) / (static_cast<R>(m) + 0.5L));
+    auto derivative = [&] {
+      const auto [p0, p1] = legendre(m, x);
+      return std::pair<R, R>{p1, m * (x * p1 - p0) / (x * x - 1)};
+    };
+    for (int it = 0; it < 100; ++it) {
+      const auto [p, dp] = derivative();
+      const R dx = p / dp;
+      x -= dx;
+      if (std::fabs(dx) < 1e-19L) break;
+    }
+    const R dp = derivative().second;
+    const auto idx = static_cast<std::size_t>(m - 1 - r);  // root r is the r-th largest x
+    rule.nodes[idx] = (1 + x) / 2;
+    rule.weights[idx] = 1 / ((1 - x * x) * dp * dp);  // 2/((1 − x²) P'_m²) on [−1, 1], halved
+  }
+  return rule;
+}
+
+LongRule lobatto_rule(int n) {
+  // x_j = ±1 and the roots of P'_N, N = n − 1, by Newton's method on (1 − x²) P'_N(x) from
+  // the Chebyshev–Gauss–Lobatto points cos(π j / N); weights 2 / (N (N + 1) P_N(x_j)²).
+  const int N = n - 1;
+  LongRule rule{std::vector<R>(static_cast<std::size_t>(n)), std::vector<R>(static_cast<std::size_t>(n))};
+  for (int j = 0; j <= N; ++j) {
+    R x = std::cos(kPi * j / N);
+    if (j != 0 && j != N) {
+      for (int it = 0; it < 100; ++it) {
+        const auto [pm1, p] = legendre(N, x);
+        // (x P_N − P_{N−1}) / ((N + 1) P_N) is the Newton step for (1 − x²) P'_N.
+        const R dx = (x * p - pm1) / ((N + 1) * p);
+        x -= dx;
+        if (std::fabs(dx) < 1e-19L) break;
+      }
+    }
+    const R p = legendre(N, x).second;
+    const auto idx = static_cast<std::size_t>(N - j);  // ascending
+    rule.nodes[idx] = (1 + x) / 2;
+    rule.weights[idx] = 1 / (static_cast<R>(N) * (N + 1) * p * p);  // halved for [0, 1]
+  }
+  rule.nodes.front() = 0, rule.nodes.back() = 1;
+  return rule;
+}
+
+QuadratureRule to_double(const LongRule& r) {
+  QuadratureRule q;
+  for (R x : r.nodes) q.nodes.push_back(static_cast<double>(x));
+  for (R w : r.weights) q.weights.push_back(static_cast<double>(w));
+  return q;
+}
+
+/// B_jl = ∫_0^{c_j} ℓ_l(s) ds for the Lagrange basis ℓ_l on the nodes c (long double; a
+/// Gauss rule with as many points as nodes integrates the degree n − 1 basis exactly).
+std::vector<double> collocation_matrix(const std::vector<R>& c) {
+  const std::size_t n = c.size();
+  const LongRule g = legendre_rule(static_cast<int>(n));
+  std::vector<double> B(n * n);
+  for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t l = 0; l < n; ++l) {
+      R sum = 0;
+      for (std::size_t r = 0; r < n; ++r) {
+        const R s = c[j] * g.nodes[r];
+        R basis = 1;
+        for (std::size_t p = 0; p < n; ++p)
+          if (p != l) basis *= (s - c[p]) / (c[l] - c[p]);
+        sum += g.weights[r] * basis;
+      }
+      B[j * n + l] = static_cast<double>(sum * c[j]);
+    }
+  }
+  return B;
+}
+
+}  // namespace
+
+QuadratureRule QuadratureRule::gauss_legendre(int m) {
+  if (m < 1 || m > 32) throw std::invalid_argument("Gauss-Legendre: order must be in 1..32");
+  return to_double(legendre_rule(m));
+}
+
+QuadratureRule QuadratureRule::gauss_lobatto(int n) {
+  if (n < 2 || n > 32) throw std::invalid_argument("Gauss-Lobatto: order must be in 2..32");
+  return to_double(lobatto_rule(n));
+}
+
+std::size_t count_intervals(double period, double t_final) {
+  if (!(period > 0) || !(t_final > 0) || !std::isfinite(period) || !std::isfinite(t_final))
+    throw std::invalid_argument("count_intervals: period and t_final must be positive");
+  auto k = static_cast<std::size_t>(std::ceil(t_final / period));
+  while (k > 1 && static_cast<double>(k - 1) * period >= t_final) --k;
+  while (static_cast<double>(k) * period < t_final) ++k;
+  return std::max<std::size_t>(k, 1);
+}
+
+// ---- LeaderStepper -----------------------------------------------------------------
+
+LeaderStepper::LeaderStepper(LeaderReference leader, double period, double t_final, int n)
+    : leader_(std::move(leader)), num_intervals_(count_intervals(period, t_final)), m_(n), period_(period),
+      t_final_(t_final) {
+  if (n < kMinQuadratureNodes || n > kMaxQuadratureNodes)
+    throw std::invalid_argument("LeaderStepper: quadrature nodes must be in " + std::to_string(kMinQuadratureNodes) +
+                                ".." + std::to_string(kMaxQuadratureNodes));
+  const LongRule lobatto = lobatto_rule(n);
+  rule_ = to_double(lobatto);
+  B_ = collocation_matrix(lobatto.nodes);
+}
+
+LeaderInterval LeaderStepper::first() const {
+  LeaderInterval iv;
+  iv.k = 0;
+  iv.pose = leader_.initial_pose();
+  iv.heading = {std::cos(iv.pose.theta), std::sin(iv.pose.theta)};
+  iv.broadcast = {0.0, leader_.v0(0.0), leader_.omega0(0.0)};
+  fill(iv);
+  return iv;
+}
+
+void LeaderStepper::advance(const LeaderInterval& a, LeaderInterval& b) const {
+  b.k = a.k + 1;
+  b.pose = {a.pose.x + a.dx, a.pose.y + a.dy, a.pose.theta + a.dtheta};
+  b.heading = a.next_heading;
+  b.broadcast = {time(b.k), a.v0[static_cast<std::size_t>(m_ - 1)], a.omega0_end};
+  fill(b);
+}
+
+void LeaderStepper::fill(LeaderInterval& iv) const {
+  const double t = time(iv.k);
+  iv.sent = broadcast_of(iv.pose, iv.heading.re, iv.heading.im);
+  if (iv.k >= num_intervals_) {  // the last sample: no interval ahead
+    iv.h = iv.dtheta = iv.dx = iv.dy = 0.0;
+    iv.next_heading = iv.heading;
+    iv.omega0_end = iv.broadcast.omega0;
+    return;
+  }
+  const double h = time(iv.k + 1) - t;
+  iv.h = h;
+  const auto n = static_cast<std::size_t>(m_);
+  std::array<double, kMaxQuadratureNodes> om{};
+  om[0] = iv.broadcast.omega0;
+  iv.v0[0] = iv.broadcast.v0;
+  for (std::size_t j = 1; j < n; ++j) {  // node n − 1 is t_{k+1}: the next interval's start
+    const double tj = j + 1 == n ? time(iv.k + 1) : t + rule_.nodes[j] * h;
+    om[j] = leader_.omega0(tj);
+    iv.v0[j] = leader_.v0(tj);
+  }
+  iv.omega0_end = om[n - 1];
+  iv.turn[0] = {};
+  for (std::size_t j = 1; j < n; ++j) {
+    double d = 0;
+    for (std::size_t l = 0; l < n; ++l) d += B_[j * n + l] * om[l];
+    d *= h;
+    if (j + 1 == n) iv.dtheta = d;
+    iv.turn[j] = expi(d);  // E_j = e^{i D_j}
+  }
+  const double theta1 = iv.pose.theta + iv.dtheta;
+  iv.next_heading = {std::cos(theta1), std::sin(theta1)};
+  // (re-01) by the Lobatto rule; the heading at the last node is e^{i θ_0(t_{k+1})} itself.
+  double sx = 0, sy = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const UnitComplex z = j == 0 ? iv.heading : j + 1 == n ? iv.next_heading : iv.heading * iv.turn[j];
+    sx += rule_.weights[j] * iv.v0[j] * z.re;
+    sy += rule_.weights[j] * iv.v0[j] * z.im;
+  }
+  iv.dx = h * sx;
+  iv.dy = h * sy;
+}
+
+// ---- LeaderTrack -------------------------------------------------------------------
+
+LeaderTrack::LeaderTrack(const LeaderReference& leader, double period, double t_final, int m)
+    : m_(m), period_(period), t_final_(t_final) {
+  const LeaderStepper stepper(leader, period, t_final, m);
+  rule_ = stepper.rule();
+  intervals_.resize(stepper.num_intervals() + 1);
+  intervals_[0] = stepper.first();
+  for (std::size_t k = 0; k + 1 < intervals_.size(); ++k) stepper.advance(intervals_[k], intervals_[k + 1]);
+}
+
+}  // namespace cotrack
