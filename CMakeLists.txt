@@ -14,6 +14,9 @@ if(COTRACK_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+# `#pragma omp simd` marks the fleet engine's vector loops (no OpenMP runtime is used), and
+# no multiply-add contraction: a loop's vector body and its scalar remainder must round alike.
+add_compile_options(-fopenmp-simd -ffp-contract=off)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)

@@ -35,7 +35,7 @@ void BM_PaperCoreContinuous(benchmark::State& state) { paper_core(state, Law::co
 BENCHMARK(BM_PaperCoreSampled)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperCoreContinuous)->Unit(benchmark::kMillisecond);
 
-/// One 100 s paper run of the sampled law by the fleet engine, leader track included.
+/// One 100 s paper run of the sampled law by the fleet engine, the leader included.
 void BM_PaperEngine(benchmark::State& state) {
   const Scenario s = paper(Law::sampled);
   for (auto _ : state) {

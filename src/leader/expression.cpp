@@ -66,6 +66,39 @@ double Expression::derivative(double t) const {
   return impl_->parser.Diff(&impl_->t, t);
 }
 
+struct ExpressionPair::Impl {
+  mu::Parser parser;
+  mutable double t = 0.0;
+
+  Impl(const std::string& first, const std::string& second) {
+    parser.DefineConst("pi", std::numbers::pi);
+    parser.DefineConst("e", std::numbers::e);
+    parser.DefineVar("t", &t);
+    parser.SetExpr("(" + first + "), (" + second + ")");
+    int n = 0;
+    parser.Eval(n);  // both parsed on their own already; this builds the joint bytecode
+  }
+};
+
+ExpressionPair::ExpressionPair(const Expression& first, const Expression& second)
+    : first_(first.text()), second_(second.text()), impl_(std::make_unique<Impl>(first_, second_)) {}
+ExpressionPair::ExpressionPair(const ExpressionPair& other)
+    : first_(other.first_), second_(other.second_), impl_(std::make_unique<Impl>(first_, second_)) {}
+ExpressionPair& ExpressionPair::operator=(const ExpressionPair& other) {
+  if (this != &other) *this = ExpressionPair(other);
+  return *this;
+}
+ExpressionPair::ExpressionPair(ExpressionPair&&) noexcept = default;
+ExpressionPair& ExpressionPair::operator=(ExpressionPair&&) noexcept = default;
+ExpressionPair::~ExpressionPair() = default;
+
+std::pair<double, double> ExpressionPair::operator()(double t) const {
+  impl_->t = t;
+  int n = 0;
+  const double* v = impl_->parser.Eval(n);
+  return {v[0], v[1]};
+}
+
 double evaluate_constant(const std::string& text, const SourceLocation& where) {
   double value = 0.0;
   try {

@@ -133,75 +133,136 @@ void FleetEngine::latch_range(std::size_t k, int begin, int end, std::vector<Rec
   }
 }
 
+namespace {
+
+/// What every robot's quadrature (2) on interval k shares: the rule scaled by h, the leader's
+/// E_j and v_0 at the nodes, its heading increment D and broadcast.
+template <int N>
+struct IntervalConstants {
+  static constexpr int pairs = (N - 2) / 2;
+  double h = 0, dtheta = 0, omega0 = 0, v0_hold = 0;
+  double wh[N] = {}, dh[pairs > 0 ? pairs : 1] = {}, v0[N] = {};
+  UnitComplex turn[N];
+
+  IntervalConstants(const LeaderInterval& lead, const QuadratureRule& rule)
+      : h(lead.h), dtheta(lead.dtheta), omega0(lead.broadcast.omega0), v0_hold(lead.broadcast.v0) {
+    for (int j = 0; j < N; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      wh[j] = rule.weights[u] * h;
+      turn[j] = lead.turn[u];
+      v0[j] = lead.v0[u];
+    }
+    for (int j = 0; j < pairs; ++j) dh[j] = (0.5 - rule.nodes[static_cast<std::size_t>(j + 1)]) * h;
+  }
+};
+
+/// Δθ_i of (1) over the interval for the latched feedback: Δω_i h + D (cont-000), or
+/// (Δω_i + ω_0(t_k)) h for the naive hold.
+template <Law L, int N>
+inline double turn_rate(const IntervalConstants<N>& c, double domega) noexcept {
+  return L == Law::sampled ? domega : domega + c.omega0;
+}
+
+/// The quadrature (2) for one robot: (Δx_i, Δy_i) over the interval, from its latched
+/// feedback (dv, ω_i − ω_0 = om) and its headings at both ends. Nodes c_0 = 0, c_{N−1} = 1;
+/// the interior ones in symmetric pairs c_j = 1/2 − d_j, c_{N−1−j} = 1/2 + d_j (and
+/// c = 1/2 when N is odd), so
+///     e^{i θ_i(node j)} = e^{i θ_i(t_k)} · e^{i Δω h/2} · e^{∓ i Δω d_j h} · E_j,
+/// while the ends are e^{i θ_i(t_k)}, kept from the last interval, and e^{i θ_i(t_{k+1})},
+/// which robot i needs anyway for the x̃_i it broadcasts at t_{k+1}. With Taylor = true the
+/// small rotations are the branch-free Taylor sums (valid while every angle is ≤ 1/4).
+template <Law L, int N, bool Taylor>
+inline void quadrature(const IntervalConstants<N>& c, double dv, double om, UnitComplex z0, UnitComplex z1,
+                       double& dx, double& dy) noexcept {
+  constexpr bool exact = L == Law::sampled;
+  auto rot = [](double a) { return Taylor ? expi_taylor(a) : expi(a); };
+  auto speed = [&](int j) { return c.wh[j] * (dv + (exact ? c.v0[j] : c.v0_hold)); };
+  double sx = speed(0) * z0.re + speed(N - 1) * z1.re;  // the two ends
+  double sy = speed(0) * z0.im + speed(N - 1) * z1.im;
+  if constexpr (N > 2) {
+    const UnitComplex mid = z0 * rot(0.5 * c.h * om);
+    auto node = [&](int j, const UnitComplex& z) {
+      const UnitComplex a = exact ? z * c.turn[j] : z;
+      const double v = speed(j);
+      sx += v * a.re;
+      sy += v * a.im;
+    };
+    for (int j = 0; j < IntervalConstants<N>::pairs; ++j) {
+      const UnitComplex r = rot(om * c.dh[j]);
+      node(j + 1, mid * conj(r));
+      node(N - 2 - j, mid * r);
+    }
+    if constexpr (N % 2 == 1) node(N / 2, mid);
+  }
+  dx = sx;
+  dy = sy;
+}
+
+/// The quadrature of a block of nv robots (structure of arrays), branch-free; returns the
+/// largest small angle |Δω| h/2 of the block (the pairs' |Δω| d_j h are smaller), so the
+/// caller knows whether the Taylor sums were valid for all of it. Built twice, for AVX2
+/// (four lanes) and for baseline x86-64 (two), and picked for the CPU when the program
+/// loads; without multiply-add contraction the lanes round the same either way.
+template <Law L, int N>
+__attribute__((target_clones("avx2", "default"))) double quadrature_block(
+    const IntervalConstants<N>& c, int nv, const double* dv, const double* om, const double* z0r, const double* z0i,
+    const double* c1, const double* s1, double* dx, double* dy) noexcept {
+  double largest = 0.0;
+#pragma omp simd reduction(max : largest)
+  for (int r = 0; r < nv; ++r) {
+    largest = std::max(largest, std::fabs(0.5 * c.h * om[r]));
+    quadrature<L, N, true>(c, dv[r], om[r], {z0r[r], z0i[r]}, {c1[r], s1[r]}, dx[r], dy[r]);
+  }
+  return largest;
+}
+
+}  // namespace
+
 template <Law L, int N>
 bool FleetEngine::update_range(std::size_t k, int begin, int end) {
-  // See the header. Nodes c_0 = 0, c_{N−1} = 1; the interior ones in symmetric pairs
-  // c_j = 1/2 − d_j, c_{N−1−j} = 1/2 + d_j (and c = 1/2 when N is odd), so
-  //     e^{i θ_i(node j)} = e^{i θ_i(t_k)} · e^{i Δω h/2} · e^{∓ i Δω d_j h} · E_j,
-  // while the ends are e^{i θ_i(t_k)}, kept from the last interval, and e^{i θ_i(t_{k+1})},
-  // which robot i needs anyway for the x̃_i it broadcasts at t_{k+1}.
-  const LeaderInterval& lead = leader_at(k);
-  const QuadratureRule& rule = this->rule();
-  constexpr int pairs = (N - 2) / 2;
-  constexpr bool exact = L == Law::sampled;
-  const double h = lead.h;
-  double wh[N], dh[pairs > 0 ? pairs : 1];
-  UnitComplex turn[N];
-  double v0[N];
-  for (int j = 0; j < N; ++j) {
-    const auto u = static_cast<std::size_t>(j);
-    wh[j] = rule.weights[u] * h;
-    turn[j] = lead.turn[u];
-    v0[j] = lead.v0[u];
-  }
-  for (int j = 0; j < pairs; ++j) dh[j] = (0.5 - rule.nodes[static_cast<std::size_t>(j + 1)]) * h;
-  const LeaderBroadcast& b = lead.broadcast;
+  // Robots go in blocks, copied into local arrays (structure of arrays): the new headings
+  // by (1) at τ = h, their cos/sin in one batch (sincos_batch.hpp), then the quadrature (2)
+  // in a loop the compiler vectorises. A block in which some small angle exceeds 1/4 (a
+  // fast-turning robot or a long period) takes the scalar loop, with expi()'s fallback to
+  // std::cos/std::sin; for every angle within 1/4 both loops do the same operations in the
+  // same order, so the bits never depend on which loop ran (nor on the partition).
+  const IntervalConstants<N> c(leader_at(k), rule());
+  constexpr int kBlock = 64;
+  alignas(64) double th[kBlock], dv[kBlock], om[kBlock], z0r[kBlock], z0i[kBlock], c1[kBlock], s1[kBlock],
+      dx[kBlock], dy[kBlock];
   bool finite = true;
   Pose* poses = pose_.data();
   UnitComplex* heading = heading_.data();
   RobotBroadcast* sent = sent_.data();
   const ConsensusFeedback* fb = fb_.data();
-  // Robots go in blocks: first every new heading of the block by (1) at τ = h, then their
-  // cos/sin in one batch (sincos_batch.hpp), then the quadrature (2).
-  constexpr int kBlock = 64;
-  double theta1[kBlock], c1[kBlock], s1[kBlock];
   for (int i0 = begin; i0 < end; i0 += kBlock) {
-    const int i1 = std::min(end, i0 + kBlock);
-    for (int i = i0; i < i1; ++i) {
-      // (cont-000): ω_i = Δω_i + ω_0(t), v_i = Δv_i + v_0(t); the naive hold freezes the
-      // leader's part at t_k: ω_i = Δω_i + ω_0(t_k), v_i = Δv_i + v_0(t_k).
-      const double om = exact ? fb[i].domega : fb[i].domega + b.omega0;
-      theta1[i - i0] = poses[i].theta + (om * h + (exact ? lead.dtheta : 0.0));  // (1) at τ = h
-    }
-    sincos_batch(theta1, c1, s1, static_cast<std::size_t>(i1 - i0));
-    for (int i = i0; i < i1; ++i) {
-      Pose& p = poses[i];
-      const ConsensusFeedback f = fb[i];
-      const double om = exact ? f.domega : f.domega + b.omega0;
-      auto speed = [&](int j) { return wh[j] * (f.dv + (exact ? v0[j] : b.v0)); };
-      const UnitComplex z0 = heading[i], z1{c1[i - i0], s1[i - i0]};
-      double sx = speed(0) * z0.re + speed(N - 1) * z1.re;  // (2): the two ends
-      double sy = speed(0) * z0.im + speed(N - 1) * z1.im;
-      if constexpr (N > 2) {
-        const UnitComplex mid = z0 * expi(0.5 * h * om);
-        auto node = [&](int j, const UnitComplex& z) {
-          const UnitComplex a = exact ? z * turn[j] : z;
-          const double v = speed(j);
-          sx += v * a.re;
-          sy += v * a.im;
-        };
-        for (int j = 0; j < pairs; ++j) {
-          const UnitComplex r = expi(om * dh[j]);
-          node(j + 1, mid * conj(r));
-          node(N - 2 - j, mid * r);
-        }
-        if constexpr (N % 2 == 1) node(N / 2, mid);
+    const int nb = std::min(end - i0, kBlock), nv = (nb + 3) & ~3;  // lanes, padded to 4
+    for (int r = 0; r < nv; ++r) {
+      if (r < nb) {
+        const int i = i0 + r;
+        dv[r] = fb[i].dv;
+        om[r] = turn_rate<L>(c, fb[i].domega);
+        // (cont-000): θ_i(t_{k+1}) = θ_i(t_k) + Δω_i h + D; the naive hold: + (Δω_i + ω_0(t_k)) h
+        th[r] = poses[i].theta + (om[r] * c.h + (L == Law::sampled ? c.dtheta : 0.0));
+        z0r[r] = heading[i].re, z0i[r] = heading[i].im;
+      } else {
+        dv[r] = om[r] = th[r] = z0i[r] = 0.0, z0r[r] = 1.0;
       }
-      p.theta = theta1[i - i0];
-      p.x += sx;
-      p.y += sy;
-      heading[i] = z1;
-      sent[i] = broadcast_of(p, z1.re, z1.im);  // what robot i broadcasts at t_{k+1}
+    }
+    sincos_batch(th, c1, s1, static_cast<std::size_t>(nb));
+    for (int r = nb; r < nv; ++r) c1[r] = 1.0, s1[r] = 0.0;
+    const double largest = quadrature_block<L, N>(c, nv, dv, om, z0r, z0i, c1, s1, dx, dy);
+    if (!(largest <= 0.25))
+      for (int r = 0; r < nb; ++r)
+        quadrature<L, N, false>(c, dv[r], om[r], {z0r[r], z0i[r]}, {c1[r], s1[r]}, dx[r], dy[r]);
+    for (int r = 0; r < nb; ++r) {
+      const int i = i0 + r;
+      Pose& p = poses[i];
+      p.theta = th[r];
+      p.x += dx[r];
+      p.y += dy[r];
+      heading[i] = {c1[r], s1[r]};
+      sent[i] = broadcast_of(p, c1[r], s1[r]);  // what robot i broadcasts at t_{k+1}
       finite = finite && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
     }
   }

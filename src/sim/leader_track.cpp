@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 
 namespace cotrack {
@@ -129,8 +130,9 @@ std::size_t count_intervals(double period, double t_final) {
 
 // ---- LeaderStepper -----------------------------------------------------------------
 
-LeaderStepper::LeaderStepper(LeaderReference leader, double period, double t_final, int n)
-    : leader_(std::move(leader)), num_intervals_(count_intervals(period, t_final)), m_(n), period_(period),
+LeaderStepper::LeaderStepper(const LeaderReference& leader, double period, double t_final, int n)
+    : initial_pose_(leader.initial_pose()), velocities_(leader.v0_expression(), leader.omega0_expression()),
+      num_intervals_(count_intervals(period, t_final)), m_(n), period_(period),
       t_final_(t_final) {
   if (n < kMinQuadratureNodes || n > kMaxQuadratureNodes)
     throw std::invalid_argument("LeaderStepper: quadrature nodes must be in " + std::to_string(kMinQuadratureNodes) +
@@ -143,9 +145,10 @@ LeaderStepper::LeaderStepper(LeaderReference leader, double period, double t_fin
 LeaderInterval LeaderStepper::first() const {
   LeaderInterval iv;
   iv.k = 0;
-  iv.pose = leader_.initial_pose();
+  iv.pose = initial_pose_;
   iv.heading = {std::cos(iv.pose.theta), std::sin(iv.pose.theta)};
-  iv.broadcast = {0.0, leader_.v0(0.0), leader_.omega0(0.0)};
+  const auto [v, w] = velocities_(0.0);
+  iv.broadcast = {0.0, v, w};
   fill(iv);
   return iv;
 }
@@ -175,8 +178,7 @@ void LeaderStepper::fill(LeaderInterval& iv) const {
   iv.v0[0] = iv.broadcast.v0;
   for (std::size_t j = 1; j < n; ++j) {  // node n − 1 is t_{k+1}: the next interval's start
     const double tj = j + 1 == n ? time(iv.k + 1) : t + rule_.nodes[j] * h;
-    om[j] = leader_.omega0(tj);
-    iv.v0[j] = leader_.v0(tj);
+    std::tie(iv.v0[j], om[j]) = velocities_(tj);
   }
   iv.omega0_end = om[n - 1];
   iv.turn[0] = {};

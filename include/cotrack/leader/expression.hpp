@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "cotrack/error.hpp"
 
@@ -40,6 +41,28 @@ class Expression {
   Expression(std::string text, SourceLocation where);
   std::string text_;
   SourceLocation where_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Two functions of t that are always needed at the same instants (the leader's v0 and ω0),
+/// evaluated in one muparser pass over "(f), (g)": one call instead of two, and one parser
+/// to build. The values are those of the two Expressions, bit for bit. Not safe to
+/// evaluate from two threads at once either; copy it per thread.
+class ExpressionPair {
+ public:
+  ExpressionPair(const Expression& first, const Expression& second);
+  ExpressionPair(const ExpressionPair& other);
+  ExpressionPair& operator=(const ExpressionPair& other);
+  ExpressionPair(ExpressionPair&&) noexcept;
+  ExpressionPair& operator=(ExpressionPair&&) noexcept;
+  ~ExpressionPair();
+
+  /// (f(t), g(t)).
+  std::pair<double, double> operator()(double t) const;
+
+ private:
+  struct Impl;
+  std::string first_, second_;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -64,7 +64,9 @@
 namespace cotrack {
 
 struct FleetEngineOptions {
-  int threads = 1;           ///< ≥ 1; robots are split into `threads` contiguous ranges
+  /// ≥ 1. Robots are split into contiguous ranges, one per thread, of at least 2048
+  /// robots (below that the barriers cost more than the work they split).
+  int threads = 1;
   int quadrature_nodes = 5;  ///< n, Lobatto points of (2), kMinQuadratureNodes..kMaxQuadratureNodes
 };
 
@@ -104,7 +106,7 @@ class FleetEngine {
   std::size_t sample() const noexcept { return k_; }
   double time() const noexcept { return leader().broadcast.t; }
   /// The leader at the current sample (its pose, broadcast and the interval ahead).
-  const LeaderInterval& leader() const noexcept { return track_ ? track_->interval(k_) : stream_[k_ & 1]; }
+  const LeaderInterval& leader() const noexcept { return leader_at(k_); }
   /// Offset-shifted pose of node i (0 = leader, 1..N robots).
   const Pose& shifted_pose(int i) const noexcept { return pose_[static_cast<std::size_t>(i)]; }
   std::span<const Pose> shifted_poses() const noexcept { return pose_; }

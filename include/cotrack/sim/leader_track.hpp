@@ -75,7 +75,7 @@ struct LeaderInterval {
 /// stepper serves one thread at a time.
 class LeaderStepper {
  public:
-  LeaderStepper(LeaderReference leader, double period_s, double t_final_s, int quadrature_nodes = 5);
+  LeaderStepper(const LeaderReference& leader, double period_s, double t_final_s, int quadrature_nodes = 5);
 
   std::size_t num_intervals() const noexcept { return num_intervals_; }
   int nodes() const noexcept { return m_; }
@@ -93,7 +93,8 @@ class LeaderStepper {
  private:
   void fill(LeaderInterval& iv) const;  // everything from k, pose and broadcast
 
-  LeaderReference leader_;
+  Pose initial_pose_;
+  ExpressionPair velocities_;  // (v_0, ω_0), one muparser pass per instant
   std::size_t num_intervals_ = 0;
   int m_ = 4;
   double period_ = 0, t_final_ = 0;

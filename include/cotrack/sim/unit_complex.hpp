@@ -29,13 +29,19 @@ inline UnitComplex operator*(const UnitComplex& a, const UnitComplex& b) noexcep
 
 inline UnitComplex conj(const UnitComplex& a) noexcept { return {a.re, -a.im}; }
 
-/// e^{iα}: Taylor series for |α| ≤ 1/4, std::cos / std::sin beyond.
-inline UnitComplex expi(double alpha) noexcept {
-  if (!(std::fabs(alpha) <= 0.25)) return {std::cos(alpha), std::sin(alpha)};
+/// The Taylor sums alone, branch-free (so loops over many angles vectorise); exact to
+/// rounding for |α| ≤ 1/4 only.
+inline UnitComplex expi_taylor(double alpha) noexcept {
   const double a2 = alpha * alpha;
   const double s = alpha * (1.0 + a2 * (-1.0 / 6 + a2 * (1.0 / 120 + a2 * (-1.0 / 5040 + a2 * (1.0 / 362880 + a2 * (-1.0 / 39916800))))));
   const double c = 1.0 + a2 * (-1.0 / 2 + a2 * (1.0 / 24 + a2 * (-1.0 / 720 + a2 * (1.0 / 40320 + a2 * (-1.0 / 3628800 + a2 * (1.0 / 479001600))))));
   return {c, s};
+}
+
+/// e^{iα}: Taylor series for |α| ≤ 1/4, std::cos / std::sin beyond.
+inline UnitComplex expi(double alpha) noexcept {
+  if (!(std::fabs(alpha) <= 0.25)) return {std::cos(alpha), std::sin(alpha)};
+  return expi_taylor(alpha);
 }
 
 }  // namespace cotrack
