@@ -43,6 +43,8 @@ FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, std::optional
       !std::is_sorted(graph_.row_start.begin(), graph_.row_start.end()) ||
       std::any_of(graph_.source.begin(), graph_.source.end(), [&](std::int32_t j) { return j < 0 || j > n_; }))
     throw std::invalid_argument("FleetEngine: malformed CSR graph");
+  for (int i = 1; i <= n_; ++i)
+    max_in_degree_ = std::max<std::size_t>(max_in_degree_, graph_.row_start[i] - graph_.row_start[i - 1]);
   if (track_) {
     num_intervals_ = track_->num_intervals();
     options_.quadrature_nodes = track_->nodes();
@@ -118,18 +120,22 @@ std::size_t FleetEngine::memory_bytes() const noexcept {
 void FleetEngine::latch_range(std::size_t k, int begin, int end, std::vector<ReceivedBroadcast>& scratch) {
   // Sampling instant t_k: every robot latches its consensus feedback from its LocalView —
   // its own broadcast and its in-neighbours' — by the core's per-robot law (cont-000).
+  // `scratch` holds at least the largest in-degree (run_impl sizes it).
   const LeaderBroadcast& b = leader_at(k).broadcast;
   const std::uint32_t* rs = graph_.row_start.data();
   const std::int32_t* src = graph_.source.data();
   const double* w = graph_.weight.data();
   const RobotBroadcast* sent = sent_.data();
+  ReceivedBroadcast* inbox = scratch.data();
+  ConsensusFeedback* fb = fb_.data();
   for (int i = begin; i < end; ++i) {
     const std::uint32_t e0 = rs[i - 1], e1 = rs[i];
-    const std::size_t deg = e1 - e0;
-    if (scratch.size() < deg) scratch.resize(deg);
-    for (std::uint32_t e = e0; e < e1; ++e) scratch[e - e0] = {w[e], sent[src[e]]};
-    const LocalView view{sent[i], std::span<const ReceivedBroadcast>(scratch.data(), deg), b, gains_};
-    fb_[static_cast<std::size_t>(i)] = consensus_feedback(view);
+    for (std::uint32_t e = e0; e < e1; ++e) {
+      // Whole-struct copies: the law's 16-byte loads then forward from 16-byte stores.
+      inbox[e - e0].weight = w[e];
+      inbox[e - e0].from = sent[src[e]];
+    }
+    fb[i] = consensus_feedback({sent[i], std::span<const ReceivedBroadcast>(inbox, e1 - e0), b, gains_});
   }
 }
 
@@ -269,22 +275,9 @@ bool FleetEngine::update_range(std::size_t k, int begin, int end) {
   return finite;
 }
 
-namespace {
-/// Calls f.template operator()<N>() for the run-time node count n (kMin..kMax).
-template <int N = kMinQuadratureNodes, class F>
-bool with_nodes(int n, F&& f) {
-  if constexpr (N > kMaxQuadratureNodes) {
-    (void)n, (void)f;
-    throw std::logic_error("FleetEngine: node count out of range");
-  } else {
-    return n == N ? f.template operator()<N>() : with_nodes<N + 1>(n, std::forward<F>(f));
-  }
-}
-}  // namespace
-
 template <Law L>
 bool FleetEngine::update_range(std::size_t k, int begin, int end) {
-  return with_nodes(options_.quadrature_nodes, [&]<int N>() { return update_range<L, N>(k, begin, end); });
+  return with_node_count(options_.quadrature_nodes, [&]<int N>() { return update_range<L, N>(k, begin, end); });
 }
 
 void FleetEngine::run(const Observer& observer) { run_until(num_intervals_, observer); }
@@ -311,7 +304,7 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
     // Fixed partition: robots [begin, end) belong to thread t for the whole run.
     const int begin = 1 + static_cast<int>(static_cast<long long>(n_) * t / threads);
     const int end = 1 + static_cast<int>(static_cast<long long>(n_) * (t + 1) / threads);
-    std::vector<ReceivedBroadcast> scratch(8);
+    std::vector<ReceivedBroadcast> scratch(max_in_degree_);
     auto sync = [&] { if (threads > 1) barrier.arrive_and_wait(); };
     for (std::size_t k = k_start;; ++k) {
       latch_range(k, begin, end, scratch);

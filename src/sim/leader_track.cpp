@@ -162,7 +162,6 @@ void LeaderStepper::advance(const LeaderInterval& a, LeaderInterval& b) const {
 }
 
 void LeaderStepper::fill(LeaderInterval& iv) const {
-  const double t = time(iv.k);
   iv.sent = broadcast_of(iv.pose, iv.heading.re, iv.heading.im);
   if (iv.k >= num_intervals_) {  // the last sample: no interval ahead
     iv.h = iv.dtheta = iv.dx = iv.dy = 0.0;
@@ -170,31 +169,37 @@ void LeaderStepper::fill(LeaderInterval& iv) const {
     iv.omega0_end = iv.broadcast.omega0;
     return;
   }
-  const double h = time(iv.k + 1) - t;
+  // With the node count a compile-time constant, the small loops below unroll.
+  with_node_count(m_, [&]<int N>() { fill_interval<N>(iv); });
+}
+
+template <int N>
+void LeaderStepper::fill_interval(LeaderInterval& iv) const {
+  const double t = time(iv.k), t1 = time(iv.k + 1), h = t1 - t;
   iv.h = h;
-  const auto n = static_cast<std::size_t>(m_);
-  std::array<double, kMaxQuadratureNodes> om{};
+  double om[N];
   om[0] = iv.broadcast.omega0;
   iv.v0[0] = iv.broadcast.v0;
-  for (std::size_t j = 1; j < n; ++j) {  // node n − 1 is t_{k+1}: the next interval's start
-    const double tj = j + 1 == n ? time(iv.k + 1) : t + rule_.nodes[j] * h;
-    std::tie(iv.v0[j], om[j]) = velocities_(tj);
-  }
-  iv.omega0_end = om[n - 1];
+  for (int j = 1; j < N; ++j)  // node N − 1 is t_{k+1}: the next interval's start
+    std::tie(iv.v0[j], om[j]) = velocities_(j + 1 == N ? t1 : t + rule_.nodes[j] * h);
+  iv.omega0_end = om[N - 1];
   iv.turn[0] = {};
-  for (std::size_t j = 1; j < n; ++j) {
+  const double* B = B_.data();
+  for (int j = 1; j < N; ++j) {
     double d = 0;
-    for (std::size_t l = 0; l < n; ++l) d += B_[j * n + l] * om[l];
+    for (int l = 0; l < N; ++l) d += B[j * N + l] * om[l];
     d *= h;
-    if (j + 1 == n) iv.dtheta = d;
-    iv.turn[j] = expi(d);  // E_j = e^{i D_j}
+    if (j + 1 == N) iv.dtheta = d;
+    else iv.turn[j] = expi(d);  // E_j = e^{i D_j} at the interior nodes
   }
+  iv.turn[N - 1] = {};  // unused: the robots' headings at t_{k+1} are their own
   const double theta1 = iv.pose.theta + iv.dtheta;
   iv.next_heading = {std::cos(theta1), std::sin(theta1)};
   // (re-01) by the Lobatto rule; the heading at the last node is e^{i θ_0(t_{k+1})} itself.
-  double sx = 0, sy = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    const UnitComplex z = j == 0 ? iv.heading : j + 1 == n ? iv.next_heading : iv.heading * iv.turn[j];
+  double sx = rule_.weights[0] * iv.v0[0] * iv.heading.re + rule_.weights[N - 1] * iv.v0[N - 1] * iv.next_heading.re;
+  double sy = rule_.weights[0] * iv.v0[0] * iv.heading.im + rule_.weights[N - 1] * iv.v0[N - 1] * iv.next_heading.im;
+  for (int j = 1; j + 1 < N; ++j) {
+    const UnitComplex z = iv.heading * iv.turn[j];
     sx += rule_.weights[j] * iv.v0[j] * z.re;
     sy += rule_.weights[j] * iv.v0[j] * z.im;
   }

@@ -146,6 +146,7 @@ class FleetEngine {
   InAdjacency graph_;
   FleetEngineOptions options_;
   int n_ = 0;
+  std::size_t max_in_degree_ = 0;
   std::vector<Pose> pose_;              // 0 = leader, 1..N shifted
   std::vector<UnitComplex> heading_;    // e^{iθ} of pose_
   std::vector<RobotBroadcast> sent_;    // (θ, x̃) of pose_

@@ -25,6 +25,7 @@
 // LeaderTrack stores all of them, for many runs that share one leader (a sweep's grid point).
 
 #include <array>
+#include <utility>
 #include <cstddef>
 #include <vector>
 
@@ -53,6 +54,17 @@ inline constexpr int kMaxQuadratureNodes = 12;
 /// Number of sampling intervals of [0, t_final] with period T0 (the core's convention:
 /// the smallest K with K·T0 ≥ t_final).
 std::size_t count_intervals(double period, double t_final);
+
+/// Calls f.template operator()<N>() with N = n, for kMinQuadratureNodes ≤ n ≤ kMaxQuadratureNodes:
+/// the engine's and the leader's loops over the nodes unroll for a compile-time N.
+template <int N = kMinQuadratureNodes, class F>
+decltype(auto) with_node_count(int n, F&& f) {
+  if constexpr (N == kMaxQuadratureNodes) {
+    return f.template operator()<N>();
+  } else {
+    return n == N ? f.template operator()<N>() : with_node_count<N + 1>(n, std::forward<F>(f));
+  }
+}
 
 /// The leader at sample k and, for k < K, over the interval [t_k, t_{k+1}).
 struct LeaderInterval {
@@ -92,6 +104,7 @@ class LeaderStepper {
 
  private:
   void fill(LeaderInterval& iv) const;  // everything from k, pose and broadcast
+  template <int N> void fill_interval(LeaderInterval& iv) const;
 
   Pose initial_pose_;
   ExpressionPair velocities_;  // (v_0, ω_0), one muparser pass per instant
