@@ -5,16 +5,18 @@
 //                     [--dump-setup PREFIX] [--dump-at K2 --dump-file F] [--floor]
 //   cotrack_fleet_run --paper [--nodes M]      accuracy of the paper scenario at t = 20 s
 //
-// The fleet: the paper's leader, N followers with zero offsets, initial positions uniform
-// in a disc of radius 2 around the leader's, headings uniform in (−π, π], on random:3
-// (seeded), gains kv = 1, kω = 0.5, T0 = 0.04, the sampled law. A large run writes a JSON
+// The fleet: the paper's leader and generate_fleet() (sim/generated_fleet.hpp) — N
+// followers with zero offsets, initial positions uniform in a disc of radius 2 around the
+// leader's, headings uniform in (−π, π], on random:3 (seeded) — gains kv = 1, kω = 0.5,
+// T0 = 0.04, the sampled law; what `cotrack fleet --robots N` runs. A large run writes a JSON
 // summary and the robots asked for (--record), never every robot.
 //
 // --floor runs, instead of the engine, the machine's floor for the same work: the same
 // arrays (poses, e^{iθ}, broadcasts, feedback, CSR), the same threads and partition and
 // barriers, streaming over every in-edge and evaluating exactly as many sin/cos as the
-// engine does per robot and interval — one std::cos/std::sin of the heading and the
-// 1 + ⌊(n − 2)/2⌋ small rotations expi() of the n-point Lobatto quadrature — and nothing else.
+// engine does per robot and interval, with the engine's kernels — one cos/sin of the
+// heading (sincos_batch, in blocks of 64) and the 1 + ⌊(n − 2)/2⌋ small rotations of the
+// n-point Lobatto quadrature (expi_taylor, vectorised) — and nothing else.
 
 #include <sys/resource.h>
 
@@ -33,6 +35,8 @@
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
+#include "cotrack/sim/generated_fleet.hpp"
+#include "cotrack/sim/sincos_batch.hpp"
 #include "sim/reference_solution.hpp"
 
 using namespace cotrack;
@@ -48,16 +52,6 @@ double peak_rss_bytes() {
 LeaderReference paper_leader() {
   return LeaderReference({0.0, -6.25, 0.0}, Expression::of_time("4 + 1/sqrt(100*t + 200)", {"bench", 0, "v"}),
                          Expression::of_time("0.8 - 1/sqrt(400*t + 800)", {"bench", 0, "omega"}));
-}
-
-std::vector<Pose> initial_fleet(int n, std::uint64_t seed) {
-  std::vector<Pose> p(static_cast<std::size_t>(n));
-  SplitMix64 rng(derive_seed(seed, 2));
-  for (Pose& q : p) {
-    const double r = 2.0 * std::sqrt(rng.uniform()), phi = 2 * std::numbers::pi * rng.uniform();
-    q = {r * std::cos(phi), -6.25 + r * std::sin(phi), std::numbers::pi - 2 * std::numbers::pi * rng.uniform()};
-  }
-  return p;
 }
 
 template <class T>
@@ -83,28 +77,40 @@ double run_floor(std::vector<Pose>& pose, const InAdjacency& g, int periods, int
   auto body = [&](int t) {
     const int begin = 1 + static_cast<int>(static_cast<long long>(n) * t / threads);
     const int end = 1 + static_cast<int>(static_cast<long long>(n) * (t + 1) / threads);
+    constexpr int kBlock = 64;
+    alignas(64) double th[kBlock], c[kBlock], s[kBlock], a[kBlock];
     for (int k = 0; k < periods; ++k) {
       for (int i = begin; i < end; ++i) {  // latch phase: every in-edge's broadcast read
-        double a = 0, b = 0;
+        double sa = 0, sb = 0;
         for (std::uint32_t e = g.row_start[i - 1]; e < g.row_start[i]; ++e) {
           const RobotBroadcast& q = sent[static_cast<std::size_t>(g.source[e])];
-          a += g.weight[e] * q.theta;
-          b += q.x_tilde;
+          sa += g.weight[e] * q.theta;
+          sb += q.x_tilde;
         }
-        fb[static_cast<std::size_t>(i)] = {b, a};
+        fb[static_cast<std::size_t>(i)] = {sb, sa};
       }
       if (threads > 1) barrier.arrive_and_wait();
-      for (int i = begin; i < end; ++i) {  // update phase: one cos/sin and the small rotations
-        const auto u = static_cast<std::size_t>(i);
-        Pose& p = pose[u];
-        const ConsensusFeedback f = fb[u];
-        // arguments of the engine's sizes: a heading that advances like the fleet's (ω0·T0),
-        // small angles of the size Δω·T0
-        p.theta += 1e-9 * f.dv + 0.032;
-        UnitComplex z{std::cos(p.theta), std::sin(p.theta)};
-        for (int q = 0; q < small; ++q) z = z * expi(1e-3 * (q + 1) + 1e-12 * f.domega);
-        heading[u] = z;
-        sent[u] = {p.theta, z.re};
+      for (int i0 = begin; i0 < end; i0 += kBlock) {  // update phase: the engine's kernels
+        const int nb = std::min(end - i0, kBlock);
+        for (int r = 0; r < nb; ++r) {
+          // arguments of the engine's sizes: headings that advance like the fleet's
+          // (ω0·T0), small angles of the size Δω·T0
+          Pose& p = pose[static_cast<std::size_t>(i0 + r)];
+          th[r] = p.theta += 1e-9 * fb[static_cast<std::size_t>(i0 + r)].dv + 0.032;
+          a[r] = 1e-3 + 1e-12 * fb[static_cast<std::size_t>(i0 + r)].domega;
+        }
+        sincos_batch(th, c, s, static_cast<std::size_t>(nb));  // one cos/sin per robot
+#pragma omp simd
+        for (int r = 0; r < nb; ++r) {  // and the small rotations, vectorised as in the engine
+          UnitComplex z{c[r], s[r]};
+          for (int q = 0; q < small; ++q) z = z * expi_taylor(a[r] * (q + 1));
+          c[r] = z.re, s[r] = z.im;
+        }
+        for (int r = 0; r < nb; ++r) {
+          const auto u = static_cast<std::size_t>(i0 + r);
+          heading[u] = {c[r], s[r]};
+          sent[u] = {pose[u].theta, c[r]};
+        }
       }
       if (threads > 1) barrier.arrive_and_wait();
     }
@@ -178,9 +184,10 @@ int main(int argc, char** argv) {
   if (paper) return paper_accuracy(m);
 
   const double rss0 = peak_rss_bytes();
-  InAdjacency graph = random_graph(n, 3, seed);
+  GeneratedFleet fleet = generate_fleet({0.0, -6.25, 0.0}, n, 2.0, parse_graph_family("random:3", {"bench", 0, "graph"}), seed);
+  InAdjacency graph = std::move(fleet.graph);
   const std::size_t edges = graph.num_edges();
-  std::vector<Pose> init = initial_fleet(n, seed);
+  std::vector<Pose> init = std::move(fleet.initial);
   if (!dump_setup.empty()) {
     write_raw(dump_setup + ".init.f64", init);
     write_raw(dump_setup + ".rows.u32", graph.row_start);

@@ -27,5 +27,6 @@ Action add_run_command(CLI::App& app);
 Action add_validate_command(CLI::App& app);
 Action add_analyze_command(CLI::App& app);
 Action add_sweep_command(CLI::App& app);
+Action add_fleet_command(CLI::App& app);
 
 }  // namespace cotrack::cli

@@ -1,0 +1,194 @@
+// `cotrack fleet`: one large run on the fleet engine — a summary and the robots asked for.
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "commands.hpp"
+#include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/io/run_writer.hpp"
+#include "cotrack/io/staged_directory.hpp"
+#include "cotrack/sim/fleet_engine.hpp"
+#include "cotrack/sim/generated_fleet.hpp"
+#include "cotrack/sim/sweep.hpp"
+#include "terminal.hpp"
+
+namespace cotrack::cli {
+namespace {
+
+struct FleetArgs {
+  ScenarioArgs scenario;
+  int robots = 0;  // 0: the scenario's own robots
+  std::string graph;
+  std::string initial;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::string record;
+  std::string out;
+};
+
+/// "0,1,2" → {0, 1, 2}, each in 0..n (0 is the leader).
+std::vector<int> parse_record(const std::string& text, int n) {
+  const SourceLocation at{"--record", 0, "--record"};
+  std::vector<int> ids;
+  std::size_t pos = 0;
+  while (pos <= text.size() && !text.empty()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    int id = -1;
+    const char* b = text.data() + pos;
+    const char* e = text.data() + comma;
+    const auto [p, ec] = std::from_chars(b, e, id);
+    if (ec != std::errc() || p != e)
+      throw InputError(at, "expected robot numbers separated by commas, e.g. 0,1,2; got \"" + text + "\"");
+    if (id < 0 || id > n)
+      throw InputError(at, fmt::format("robot {} does not exist: the fleet has robots 1..{} and the leader 0", id, n));
+    ids.push_back(id);
+    pos = comma + 1;
+  }
+  return ids;
+}
+
+int fleet(const FleetArgs& args) {
+  Scenario s = load_scenario(args.scenario);
+  const std::string source = args.scenario.path.empty() ? "<embedded paper scenario>" : args.scenario.path;
+  if (s.controller.law == Law::continuous)
+    throw InputError({source, 0, "controller.law"},
+                     "cotrack fleet runs the sampled-data laws (sampled, naive-hold); "
+                     "run the continuous law with `cotrack run`, or add --set controller.law=sampled");
+
+  // The robots: made up around the leader (--robots N), or the scenario's own.
+  std::vector<Pose> shifted;
+  std::vector<Offset> offsets;
+  InAdjacency graph;
+  const std::optional<GraphFamily> family =
+      args.graph.empty() ? std::nullopt : std::optional(parse_graph_family(args.graph, {"--graph", 0, "--graph"}));
+  const bool perturb = !args.initial.empty();
+  const double radius = perturb ? parse_initial_spec(args.initial) : 2.0;
+  if (args.robots > 0) {
+    GeneratedFleet f = generate_fleet(s.leader.initial_pose(), args.robots, radius,
+                                      family.value_or(parse_graph_family("random:3", {"--graph", 0, "--graph"})),
+                                      args.seed);
+    shifted = std::move(f.initial);
+    graph = std::move(f.graph);
+  } else {
+    SplitMix64 rng(derive_seed(args.seed, 2));
+    for (const RobotSpec& r : s.robots) {
+      Pose p = r.initial_pose;
+      if (perturb) {  // as `cotrack sweep --initial random:R`
+        const double rad = radius * std::sqrt(rng.uniform()), phi = 2 * std::numbers::pi * rng.uniform();
+        p.x += rad * std::cos(phi), p.y += rad * std::sin(phi);
+        p.theta = std::numbers::pi - 2 * std::numbers::pi * rng.uniform();
+      }
+      shifted.push_back(shift_by_offset(p, r.offset));
+      offsets.push_back(r.offset);
+    }
+    graph = family ? make_graph(*family, s.num_robots(), args.seed) : InAdjacency::from_digraph(s.graph);
+  }
+  const int n = graph.num_robots;
+  if (!graph.has_spanning_tree_from_leader())
+    throw InputError({args.graph.empty() ? source : "--graph", 0, args.graph.empty() ? "graph" : "--graph"},
+                     "the leader (node 0) does not reach every robot: the fleet cannot track it");
+  const std::vector<int> record = parse_record(args.record, n);
+  const std::size_t edges = graph.num_edges();
+
+  StagedDirectory out(args.out);
+  std::optional<TextFile> record_file;
+  if (!record.empty()) {
+    record_file.emplace(out.file("record.csv"));
+    record_file->write("t,robot,x,y,theta\n");
+  }
+  const int threads = args.threads > 0 ? args.threads
+                                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const auto t0 = std::chrono::steady_clock::now();
+  FleetEngine engine(s.leader, s.controller.period_s, s.simulation.t_final_s, s.controller.law, s.controller.gains,
+                     std::move(graph), std::move(shifted), std::move(offsets), {threads, 5});
+  RunMetrics metrics;
+  ProgressBar bar("fleet");
+  const std::size_t K = engine.num_intervals();
+  std::string buffer;
+  engine.run([&](const FleetEngine& e, std::size_t k) {
+    metrics.add(Sample{e.time(), {}, e.shifted_poses(), {}});
+    for (int i : record) {
+      const Pose p = e.world_pose(i);
+      buffer += fmt::format("{},{},{},{},{}\n", e.time(), i, p.x, p.y, p.theta);
+    }
+    if (record_file && buffer.size() > (1 << 16)) record_file->write(buffer), buffer.clear();
+    if (k % 16 == 0) bar.update(static_cast<double>(k) / static_cast<double>(K));
+  });
+  bar.finish();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (record_file) {
+    record_file->write(buffer);
+    record_file->close();
+  }
+  const RunSummary sum = metrics.summary();
+  nlohmann::ordered_json j;
+  j["scenario"] = s.name;
+  j["robots"] = n;
+  j["edges"] = edges;
+  j["law"] = law_name(s.controller.law);
+  j["period"] = s.controller.period_s;
+  j["t_final"] = s.simulation.t_final_s;
+  j["intervals"] = K;
+  j["threads"] = threads;
+  j["seed"] = args.seed;
+  j["wall_s"] = wall;
+  j["ns_per_robot_interval"] = wall * 1e9 / static_cast<double>(n) / static_cast<double>(K);
+  j["engine_bytes"] = engine.memory_bytes();
+  j["diverged"] = engine.diverged();
+  if (engine.diverged()) j["diverged_at"] = engine.diverged_at();
+  j["final_max_error"] = sum.final_max_error;
+  j["peak_max_error"] = sum.peak_max_error;
+  j["settling_time"] = sum.settling_time_s ? nlohmann::ordered_json(*sum.settling_time_s) : nullptr;
+  j["decay_rate"] = sum.decay_rate_per_s ? nlohmann::ordered_json(*sum.decay_rate_per_s) : nullptr;
+  j["recorded"] = record;
+  write_json(out.file("summary.json"), j);
+  out.commit();
+  fmt::print("{} robots, {} edges, {} intervals in {:.3g} s ({:.1f} ns per robot and interval); "
+             "final max error {:.3g}{} -> {}\n",
+             n, edges, K, wall, j["ns_per_robot_interval"].get<double>(), sum.final_max_error,
+             engine.diverged() ? " (diverged)" : "", args.out);
+  return engine.diverged() ? 1 : 0;
+}
+
+}  // namespace
+
+Action add_fleet_command(CLI::App& app) {
+  auto args = std::make_shared<FleetArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "fleet",
+      "One large run of the sampled-data law on the fleet engine (any number of robots,\n"
+      "threads over robots, the same bits for any thread count). Writes OUT/summary.json\n"
+      "(timing, final and peak formation error, settling time, decay rate) and, for the\n"
+      "robots named by --record, OUT/record.csv (t,robot,x,y,theta at every sample).\n"
+      "Never every robot: a million robots over 1000 samples would be 72 GB of CSV.\n\n"
+      "Examples:\n"
+      "  cotrack fleet --robots 100000 --record 0,1,2 --out big\n"
+      "  cotrack fleet --robots 1000000 --graph random:3 --set simulation.t_final=40 --out huge\n"
+      "  cotrack fleet my.yaml --initial random:1 --record 1 --out mine   (the scenario's robots)");
+  cmd->add_option("SCENARIO", args->scenario.path,
+                  "Scenario file (YAML) for the leader, gains, period and duration; default: the paper's");
+  cmd->add_option("--robots", args->robots,
+                  "Make up N robots around the leader (zero offsets, random:3 graph unless --graph); "
+                  "default: the scenario's robots")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--graph", args->graph,
+                  "Graph family: chain, cycle, star, complete, random:K (spanning tree from the leader "
+                  "guaranteed, seeded) or file:PATH")
+      ->type_name("FAMILY[:ARGS]");
+  cmd->add_option("--initial", args->initial,
+                  "random:R — positions uniform in a disc of radius R (default 2 with --robots), "
+                  "headings uniform in (-pi, pi]")
+      ->type_name("random:R");
+  cmd->add_option("--seed", args->seed, "Seed of the graph and the initial states (default 1)");
+  cmd->add_option("--threads", args->threads, "Threads over robots (default: all cores; 2048 robots at least each)");
+  cmd->add_option("--record", args->record, "Robots to record, e.g. 0,1,2 (0 is the leader)")->type_name("LIST");
+  cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
+  cmd->add_option("--out", args->out, "Output folder (written whole or not at all)")->required();
+  return [args] { return fleet(*args); };
+}
+
+}  // namespace cotrack::cli
