@@ -130,16 +130,31 @@ std::size_t count_intervals(double period, double t_final) {
 
 // ---- LeaderStepper -----------------------------------------------------------------
 
+
 LeaderStepper::LeaderStepper(const LeaderReference& leader, double period, double t_final, int n)
-    : initial_pose_(leader.initial_pose()), velocities_(leader.v0_expression(), leader.omega0_expression()),
+    : initial_pose_(leader.initial_pose()),
+      velocities_(leader.v0_expression(), leader.omega0_expression()),
       num_intervals_(count_intervals(period, t_final)), m_(n), period_(period),
       t_final_(t_final) {
   if (n < kMinQuadratureNodes || n > kMaxQuadratureNodes)
     throw std::invalid_argument("LeaderStepper: quadrature nodes must be in " + std::to_string(kMinQuadratureNodes) +
                                 ".." + std::to_string(kMaxQuadratureNodes));
-  const LongRule lobatto = lobatto_rule(n);
-  rule_ = to_double(lobatto);
-  B_ = collocation_matrix(lobatto.nodes);
+  // The rule and its collocation matrix depend on n only: computed (in long double) once
+  // per process and node count, not once per run.
+  struct Tables {
+    QuadratureRule rule;
+    std::vector<double> B;
+  };
+  static const std::array<Tables, kMaxQuadratureNodes + 1> tables = [] {
+    std::array<Tables, kMaxQuadratureNodes + 1> t;
+    for (int q = kMinQuadratureNodes; q <= kMaxQuadratureNodes; ++q) {
+      const LongRule lobatto = lobatto_rule(q);
+      t[static_cast<std::size_t>(q)] = {to_double(lobatto), collocation_matrix(lobatto.nodes)};
+    }
+    return t;
+  }();
+  rule_ = tables[static_cast<std::size_t>(n)].rule;
+  B_ = tables[static_cast<std::size_t>(n)].B;
 }
 
 LeaderInterval LeaderStepper::first() const {
