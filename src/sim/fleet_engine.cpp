@@ -50,7 +50,9 @@ FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, std::optional
     options_.quadrature_nodes = track_->nodes();
   } else {
     num_intervals_ = stepper_->num_intervals();
-    stream_[0] = stepper_->first();
+    stream_.resize(2 * kLeaderChunk);
+    stream_[0] = stepper_->first();  // and the rest of the first chunk
+    stepper_->advance(stream_[0], stream_.data() + 1, std::min(kLeaderChunk - 1, num_intervals_));
   }
   const auto size = static_cast<std::size_t>(n_) + 1;
   pose_.resize(size);
@@ -325,7 +327,9 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
       if (stop.load()) break;
       if (!update_range<L>(k, begin, end)) bad = true;
       if (t == 0) {  // node 0 is read in the latch phase only
-        if (stepper_) stepper_->advance(stream_[k & 1], stream_[(k + 1) & 1]);
+        if (stepper_ && (k + 1) % kLeaderChunk == 0)  // interval k + 1 opens the next chunk
+          stepper_->advance(leader_at(k), &stream_[(k + 1) % (2 * kLeaderChunk)],
+                            std::min(kLeaderChunk, num_intervals_ - k));
         const LeaderInterval& next = leader_at(k + 1);
         pose_[0] = next.pose;
         sent_[0] = next.sent;

@@ -1,5 +1,9 @@
 #include "cotrack/sim/leader_track.hpp"
 
+#include <algorithm>
+
+#include "cotrack/sim/sincos_batch.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -158,68 +162,96 @@ LeaderStepper::LeaderStepper(const LeaderReference& leader, double period, doubl
 }
 
 LeaderInterval LeaderStepper::first() const {
-  LeaderInterval iv;
-  iv.k = 0;
-  iv.pose = initial_pose_;
-  iv.heading = {std::cos(iv.pose.theta), std::sin(iv.pose.theta)};
+  double c = 1, s = 0;
+  sincos_batch(&initial_pose_.theta, &c, &s, 1);  // like every later heading
   const auto [v, w] = velocities_(0.0);
-  iv.broadcast = {0.0, v, w};
-  fill(iv);
+  LeaderInterval iv;
+  with_node_count(m_, [&]<int N>() { fill<N>({0, initial_pose_, {c, s}, {0.0, v, w}}, &iv, 1); });
   return iv;
 }
 
-void LeaderStepper::advance(const LeaderInterval& a, LeaderInterval& b) const {
-  b.k = a.k + 1;
-  b.pose = {a.pose.x + a.dx, a.pose.y + a.dy, a.pose.theta + a.dtheta};
-  b.heading = a.next_heading;
-  b.broadcast = {time(b.k), a.v0[static_cast<std::size_t>(m_ - 1)], a.omega0_end};
-  fill(b);
-}
-
-void LeaderStepper::fill(LeaderInterval& iv) const {
-  iv.sent = broadcast_of(iv.pose, iv.heading.re, iv.heading.im);
-  if (iv.k >= num_intervals_) {  // the last sample: no interval ahead
-    iv.h = iv.dtheta = iv.dx = iv.dy = 0.0;
-    iv.next_heading = iv.heading;
-    iv.omega0_end = iv.broadcast.omega0;
-    return;
-  }
+void LeaderStepper::advance(const LeaderInterval& a, LeaderInterval* next, std::size_t count) const {
+  if (count == 0) return;
+  if (a.k + count > num_intervals_) throw std::invalid_argument("LeaderStepper: past the last sample");
+  const std::size_t k = a.k + 1;
+  const Start start{k, {a.pose.x + a.dx, a.pose.y + a.dy, a.pose.theta + a.dtheta}, a.next_heading,
+                    {time(k), a.v0[static_cast<std::size_t>(m_ - 1)], a.omega0_end}};
   // With the node count a compile-time constant, the small loops below unroll.
-  with_node_count(m_, [&]<int N>() { fill_interval<N>(iv); });
+  with_node_count(m_, [&]<int N>() { fill<N>(start, next, count); });
 }
 
 template <int N>
-void LeaderStepper::fill_interval(LeaderInterval& iv) const {
-  const double t = time(iv.k), t1 = time(iv.k + 1), h = t1 - t;
-  iv.h = h;
-  double om[N];
-  om[0] = iv.broadcast.omega0;
-  iv.v0[0] = iv.broadcast.v0;
-  for (int j = 1; j < N; ++j)  // node N − 1 is t_{k+1}: the next interval's start
-    std::tie(iv.v0[j], om[j]) = velocities_(j + 1 == N ? t1 : t + rule_.nodes[j] * h);
-  iv.omega0_end = om[N - 1];
-  iv.turn[0] = {};
+void LeaderStepper::fill(const Start& start, LeaderInterval* out, std::size_t count) const {
   const double* B = B_.data();
-  for (int j = 1; j < N; ++j) {
-    double d = 0;
-    for (int l = 0; l < N; ++l) d += B[j * N + l] * om[l];
-    d *= h;
-    if (j + 1 == N) iv.dtheta = d;
-    else iv.turn[j] = expi(d);  // E_j = e^{i D_j} at the interior nodes
+  constexpr std::size_t kBlock = 64;
+  double theta1[kBlock], c1[kBlock], s1[kBlock];
+  for (std::size_t c0 = 0; c0 < count; c0 += kBlock) {
+    const std::size_t nb = std::min(kBlock, count - c0);
+    // 1. Per interval: the broadcast at t_k (the predecessor's end values), v_0 and ω_0 at
+    //    the nodes, the heading increments D_j by collocation, E_j = e^{i D_j}.
+    for (std::size_t c = c0; c < c0 + nb; ++c) {
+      LeaderInterval& iv = out[c];
+      if (c == 0) {
+        iv.k = start.k;
+        iv.broadcast = start.broadcast;
+        iv.pose.theta = start.pose.theta;
+      } else {
+        const LeaderInterval& prev = out[c - 1];
+        iv.k = prev.k + 1;
+        iv.broadcast = {time(iv.k), prev.v0[N - 1], prev.omega0_end};
+        iv.pose.theta = prev.pose.theta + prev.dtheta;
+      }
+      iv.v0[0] = iv.broadcast.v0;
+      iv.turn[0] = iv.turn[N - 1] = {};  // the ends: the robots' own headings
+      if (iv.k >= num_intervals_) {  // the last sample: no interval ahead
+        iv.h = iv.dtheta = 0.0;
+        iv.omega0_end = iv.broadcast.omega0;
+        iv.v0[N - 1] = iv.broadcast.v0;
+      } else {
+        const double t = time(iv.k), t1 = time(iv.k + 1), h = t1 - t;
+        iv.h = h;
+        double om[N];
+        om[0] = iv.broadcast.omega0;
+        for (int j = 1; j < N; ++j)  // node N − 1 is t_{k+1}: the next interval's start
+          std::tie(iv.v0[j], om[j]) = velocities_(j + 1 == N ? t1 : t + rule_.nodes[j] * h);
+        iv.omega0_end = om[N - 1];
+        for (int j = 1; j < N; ++j) {
+          double d = 0;
+          for (int l = 0; l < N; ++l) d += B[j * N + l] * om[l];
+          d *= h;
+          if (j + 1 == N) iv.dtheta = d;
+          else iv.turn[j] = expi(d);  // E_j at the interior nodes
+        }
+      }
+      theta1[c - c0] = iv.pose.theta + iv.dtheta;  // θ_0(t_{k+1})
+    }
+    // 2. e^{i θ_0(t_{k+1})} of the whole block in one batch.
+    sincos_batch(theta1, c1, s1, nb);
+    // 3. The headings at t_k, the position increments by the Lobatto rule (re-01), the
+    //    poses as a running sum and the broadcasts.
+    for (std::size_t c = c0; c < c0 + nb; ++c) {
+      LeaderInterval& iv = out[c];
+      iv.next_heading = {c1[c - c0], s1[c - c0]};
+      if (c == 0) {
+        iv.heading = start.heading;
+        iv.pose.x = start.pose.x, iv.pose.y = start.pose.y;
+      } else {
+        const LeaderInterval& prev = out[c - 1];
+        iv.heading = prev.next_heading;
+        iv.pose.x = prev.pose.x + prev.dx, iv.pose.y = prev.pose.y + prev.dy;
+      }
+      iv.sent = broadcast_of(iv.pose, iv.heading.re, iv.heading.im);
+      double sx = rule_.weights[0] * iv.v0[0] * iv.heading.re + rule_.weights[N - 1] * iv.v0[N - 1] * iv.next_heading.re;
+      double sy = rule_.weights[0] * iv.v0[0] * iv.heading.im + rule_.weights[N - 1] * iv.v0[N - 1] * iv.next_heading.im;
+      for (int j = 1; j + 1 < N; ++j) {
+        const UnitComplex z = iv.heading * iv.turn[j];
+        sx += rule_.weights[j] * iv.v0[j] * z.re;
+        sy += rule_.weights[j] * iv.v0[j] * z.im;
+      }
+      iv.dx = iv.h * sx;
+      iv.dy = iv.h * sy;
+    }
   }
-  iv.turn[N - 1] = {};  // unused: the robots' headings at t_{k+1} are their own
-  const double theta1 = iv.pose.theta + iv.dtheta;
-  iv.next_heading = {std::cos(theta1), std::sin(theta1)};
-  // (re-01) by the Lobatto rule; the heading at the last node is e^{i θ_0(t_{k+1})} itself.
-  double sx = rule_.weights[0] * iv.v0[0] * iv.heading.re + rule_.weights[N - 1] * iv.v0[N - 1] * iv.next_heading.re;
-  double sy = rule_.weights[0] * iv.v0[0] * iv.heading.im + rule_.weights[N - 1] * iv.v0[N - 1] * iv.next_heading.im;
-  for (int j = 1; j + 1 < N; ++j) {
-    const UnitComplex z = iv.heading * iv.turn[j];
-    sx += rule_.weights[j] * iv.v0[j] * z.re;
-    sy += rule_.weights[j] * iv.v0[j] * z.im;
-  }
-  iv.dx = h * sx;
-  iv.dy = h * sy;
 }
 
 // ---- LeaderTrack -------------------------------------------------------------------
@@ -230,7 +262,7 @@ LeaderTrack::LeaderTrack(const LeaderReference& leader, double period, double t_
   rule_ = stepper.rule();
   intervals_.resize(stepper.num_intervals() + 1);
   intervals_[0] = stepper.first();
-  for (std::size_t k = 0; k + 1 < intervals_.size(); ++k) stepper.advance(intervals_[k], intervals_[k + 1]);
+  stepper.advance(intervals_[0], intervals_.data() + 1, intervals_.size() - 1);
 }
 
 }  // namespace cotrack

@@ -109,6 +109,31 @@ TEST(LeaderTrack, CountsIntervalsLikeTheCore) {
   EXPECT_EQ(count_intervals(0.1, 0.3), 3u);
 }
 
+TEST(LeaderTrack, ChunksOfAnySizeGiveTheSameBits) {
+  const Scenario s = paper_scenario(Law::sampled);
+  const LeaderStepper stepper(s.leader, 0.04, 10.0, 5);  // 250 intervals
+  std::vector<LeaderInterval> one(251), chunked(251);
+  one[0] = chunked[0] = stepper.first();
+  for (std::size_t k = 0; k < 250; ++k) stepper.advance(one[k], one[k + 1]);
+  for (std::size_t k = 0, step = 1; k < 250; k += step, step = step % 97 + 13)
+    stepper.advance(chunked[k], &chunked[k + 1], std::min<std::size_t>(step, 250 - k));
+  for (std::size_t k = 0; k <= 250; ++k) {
+    ASSERT_EQ(0, std::memcmp(&one[k].pose, &chunked[k].pose, sizeof(Pose))) << k;
+    ASSERT_EQ(0, std::memcmp(&one[k].turn, &chunked[k].turn, sizeof one[k].turn)) << k;
+    ASSERT_EQ(0, std::memcmp(&one[k].next_heading, &chunked[k].next_heading, sizeof(UnitComplex))) << k;
+    ASSERT_EQ(one[k].broadcast.v0, chunked[k].broadcast.v0) << k;
+  }
+  EXPECT_EQ(one[250].broadcast.t, 10.0);
+  EXPECT_THROW(stepper.advance(one[250], one[0]), std::invalid_argument);  // past the last sample
+  // A shared track and a streamed leader: the same engine bits.
+  const auto track = std::make_shared<LeaderTrack>(s.leader, 0.04, 100.0, 5);
+  FleetEngine shared = FleetEngine::from_scenario(s, {}, track), streamed = FleetEngine::from_scenario(s);
+  shared.run();
+  streamed.run();
+  for (int i = 0; i <= 4; ++i)
+    EXPECT_EQ(0, std::memcmp(&shared.shifted_pose(i), &streamed.shifted_pose(i), sizeof(Pose))) << i;
+}
+
 TEST(FleetEngine, AgreesWithAnIndependentLongDoubleSolutionAtTwentySeconds) {
   for (Law law : {Law::sampled}) {
     Scenario s = paper_scenario(law);

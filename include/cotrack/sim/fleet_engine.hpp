@@ -129,7 +129,7 @@ class FleetEngine {
               Gains gains, InAdjacency graph, std::vector<Pose> initial_shifted, std::vector<Offset> offsets,
               FleetEngineOptions options);
   const LeaderInterval& leader_at(std::size_t k) const noexcept {
-    return track_ ? track_->interval(k) : stream_[k & 1];
+    return track_ ? track_->interval(k) : stream_[k % (2 * kLeaderChunk)];
   }
   const QuadratureRule& rule() const noexcept { return track_ ? track_->rule() : stepper_->rule(); }
   template <Law L> void run_impl(std::size_t k_end, const Observer& observer);
@@ -138,8 +138,8 @@ class FleetEngine {
   template <Law L, int N> bool update_range(std::size_t k, int begin, int end);
 
   std::shared_ptr<const LeaderTrack> track_;  // or, when null:
-  std::optional<LeaderStepper> stepper_;      // steps stream_[k & 1] → stream_[(k + 1) & 1]
-  LeaderInterval stream_[2];
+  std::optional<LeaderStepper> stepper_;      // fills stream_ a chunk ahead, or:
+  std::vector<LeaderInterval> stream_;        // a ring of two chunks of intervals
   std::size_t num_intervals_ = 0;
   Law law_;
   Gains gains_;

@@ -47,6 +47,9 @@ struct QuadratureRule {
   static QuadratureRule gauss_lobatto(int n);
 };
 
+/// Intervals a streamed leader computes at a time.
+inline constexpr std::size_t kLeaderChunk = 64;
+
 /// The range of n (Lobatto points per interval) the engine and the leader intervals support.
 inline constexpr int kMinQuadratureNodes = 2;
 inline constexpr int kMaxQuadratureNodes = 12;
@@ -99,12 +102,20 @@ class LeaderStepper {
 
   /// Interval 0, from the leader's initial pose.
   LeaderInterval first() const;
-  /// Interval k + 1 from interval k < K (`next` may not alias `current`).
-  void advance(const LeaderInterval& current, LeaderInterval& next) const;
+  /// Intervals current.k + 1 … current.k + count into next[0 … count) (current.k + count ≤ K;
+  /// `next` may not overlap `current`). In chunks, the intervals' headings get their cos/sin
+  /// in one batch (sincos_batch.hpp); the bits do not depend on how a run is chunked.
+  void advance(const LeaderInterval& current, LeaderInterval* next, std::size_t count = 1) const;
+  void advance(const LeaderInterval& current, LeaderInterval& next) const { advance(current, &next, 1); }
 
  private:
-  void fill(LeaderInterval& iv) const;  // everything from k, pose and broadcast
-  template <int N> void fill_interval(LeaderInterval& iv) const;
+  struct Start {  // the first interval of a chunk: what its predecessor leaves
+    std::size_t k;
+    Pose pose;
+    UnitComplex heading;
+    LeaderBroadcast broadcast;
+  };
+  template <int N> void fill(const Start& start, LeaderInterval* out, std::size_t count) const;
 
   Pose initial_pose_;
   ExpressionPair velocities_;  // (v_0, ω_0), one muparser pass per instant
