@@ -22,19 +22,17 @@ SincosKernel default_sincos_kernel() noexcept {
   return chosen;
 }
 
-void sincos_batch(SincosKernel kernel, const double* theta, double* cos_out, double* sin_out, std::size_t n) noexcept {
-  if (kernel == SincosKernel::sleef_avx) {
-    sincos_batch_sleef_avx(theta, cos_out, sin_out, n);
-    return;
-  }
+namespace {
+void sincos_library(const double* theta, double* cos_out, double* sin_out, std::size_t n) noexcept {
   for (std::size_t r = 0; r < n; ++r) {
     cos_out[r] = std::cos(theta[r]);
     sin_out[r] = std::sin(theta[r]);
   }
 }
+}  // namespace
 
-void sincos_batch(const double* theta, double* cos_out, double* sin_out, std::size_t n) noexcept {
-  sincos_batch(default_sincos_kernel(), theta, cos_out, sin_out, n);
+SincosFunction sincos_function(SincosKernel kernel) noexcept {
+  return kernel == SincosKernel::sleef_avx ? &sincos_batch_sleef_avx : &sincos_library;
 }
 
 }  // namespace cotrack

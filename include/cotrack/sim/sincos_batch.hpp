@@ -29,11 +29,23 @@ SincosKernel default_sincos_kernel() noexcept;
 /// Whether this CPU can run `kernel`.
 bool sincos_kernel_available(SincosKernel kernel) noexcept;
 
-/// cos_out[r] = cos θ[r], sin_out[r] = sin θ[r], r < n, with the default kernel. The
-/// output arrays may not overlap the input.
-void sincos_batch(const double* theta, double* cos_out, double* sin_out, std::size_t n) noexcept;
+using SincosFunction = void (*)(const double* theta, double* cos_out, double* sin_out, std::size_t n) noexcept;
+
+/// The function that implements `kernel` (it must be available).
+SincosFunction sincos_function(SincosKernel kernel) noexcept;
 
 /// Same with a given kernel (it must be available).
-void sincos_batch(SincosKernel kernel, const double* theta, double* cos_out, double* sin_out, std::size_t n) noexcept;
+inline void sincos_batch(SincosKernel kernel, const double* theta, double* cos_out, double* sin_out,
+                         std::size_t n) noexcept {
+  sincos_function(kernel)(theta, cos_out, sin_out, n);
+}
+
+/// cos_out[r] = cos θ[r], sin_out[r] = sin θ[r], r < n, with the default kernel (looked up
+/// once: the engine calls this once per block of robots). The output arrays may not
+/// overlap the input.
+inline void sincos_batch(const double* theta, double* cos_out, double* sin_out, std::size_t n) noexcept {
+  static const SincosFunction f = sincos_function(default_sincos_kernel());
+  f(theta, cos_out, sin_out, n);
+}
 
 }  // namespace cotrack
