@@ -11,14 +11,18 @@
 
 namespace cotrack {
 
+namespace {
+__extension__ typedef unsigned __int128 u128;  // GCC's 128-bit integer (not ISO C++, hence __extension__)
+}  // namespace
+
 std::uint64_t SplitMix64::below(std::uint64_t bound) {
   // Lemire, "Fast random integer generation in an interval" (2019).
-  unsigned __int128 m = static_cast<unsigned __int128>(next()) * bound;
+  u128 m = static_cast<u128>(next()) * bound;
   auto low = static_cast<std::uint64_t>(m);
   if (low < bound) {
     const std::uint64_t threshold = (0 - bound) % bound;
     while (low < threshold) {
-      m = static_cast<unsigned __int128>(next()) * bound;
+      m = static_cast<u128>(next()) * bound;
       low = static_cast<std::uint64_t>(m);
     }
   }
