@@ -144,6 +144,7 @@ int fleet(const FleetArgs& args) {
   j["peak_max_error"] = sum.peak_max_error;
   j["settling_time"] = sum.settling_time_s ? nlohmann::ordered_json(*sum.settling_time_s) : nullptr;
   j["decay_rate"] = sum.decay_rate_per_s ? nlohmann::ordered_json(*sum.decay_rate_per_s) : nullptr;
+  j["max_turn_per_interval"] = engine.max_turn_per_interval();
   j["recorded"] = record;
   write_json(out.file("summary.json"), j);
   out.commit();
@@ -151,6 +152,12 @@ int fleet(const FleetArgs& args) {
              "final max error {:.3g}{} -> {}\n",
              n, edges, K, wall, j["ns_per_robot_interval"].get<double>(), sum.final_max_error,
              engine.diverged() ? " (diverged)" : "", args.out);
+  if (engine.max_turn_per_interval() > 0.5)
+    fmt::print(stderr,
+               "cotrack: note: a robot turned by {:.2g} rad against the leader within one sampling interval; "
+               "above about 0.5 rad the engine's quadrature is no longer at rounding level (about 1e-9 at "
+               "1.5 rad). A shorter controller.period, or `cotrack run`, is exact.\n",
+               engine.max_turn_per_interval());
   return engine.diverged() ? 1 : 0;
 }
 

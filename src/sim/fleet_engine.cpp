@@ -227,7 +227,7 @@ __attribute__((target_clones("avx2", "default"))) double quadrature_block(
 }  // namespace
 
 template <Law L, int N>
-bool FleetEngine::update_range(std::size_t k, int begin, int end) {
+bool FleetEngine::update_range(std::size_t k, int begin, int end, double& max_half_turn) {
   // Robots go in blocks, copied into local arrays (structure of arrays): the new headings
   // by (1) at τ = h, their cos/sin in one batch (sincos_batch.hpp), then the quadrature (2)
   // in a loop the compiler vectorises. A block in which some small angle exceeds 1/4 (a
@@ -260,6 +260,7 @@ bool FleetEngine::update_range(std::size_t k, int begin, int end) {
     sincos_batch(th, c1, s1, static_cast<std::size_t>(nb));
     for (int r = nb; r < nv; ++r) c1[r] = 1.0, s1[r] = 0.0;
     const double largest = quadrature_block<L, N>(c, nv, dv, om, z0r, z0i, c1, s1, dx, dy);
+    max_half_turn = std::max(max_half_turn, largest);
     if (!(largest <= 0.25))
       for (int r = 0; r < nb; ++r)
         quadrature<L, N, false>(c, dv[r], om[r], {z0r[r], z0i[r]}, {c1[r], s1[r]}, dx[r], dy[r]);
@@ -278,8 +279,9 @@ bool FleetEngine::update_range(std::size_t k, int begin, int end) {
 }
 
 template <Law L>
-bool FleetEngine::update_range(std::size_t k, int begin, int end) {
-  return with_node_count(options_.quadrature_nodes, [&]<int N>() { return update_range<L, N>(k, begin, end); });
+bool FleetEngine::update_range(std::size_t k, int begin, int end, double& max_half_turn) {
+  return with_node_count(options_.quadrature_nodes,
+                         [&]<int N>() { return update_range<L, N>(k, begin, end, max_half_turn); });
 }
 
 void FleetEngine::run(const Observer& observer) { run_until(num_intervals_, observer); }
@@ -302,11 +304,18 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
   std::barrier<> barrier(threads);
   const std::size_t k_start = k_;
 
+  std::vector<double> half_turns(static_cast<std::size_t>(threads), 0.0);
   auto body = [&](int t) {
     // Fixed partition: robots [begin, end) belong to thread t for the whole run.
     const int begin = 1 + static_cast<int>(static_cast<long long>(n_) * t / threads);
     const int end = 1 + static_cast<int>(static_cast<long long>(n_) * (t + 1) / threads);
     std::vector<ReceivedBroadcast> scratch(max_in_degree_);
+    double max_half_turn = 0.0;  // this thread's robots; combined after the run (a max: any order)
+    struct Report {
+      double& mine;
+      double& out;
+      ~Report() { out = mine; }
+    } report{max_half_turn, half_turns[static_cast<std::size_t>(t)]};
     auto sync = [&] { if (threads > 1) barrier.arrive_and_wait(); };
     for (std::size_t k = k_start;; ++k) {
       latch_range(k, begin, end, scratch);
@@ -325,7 +334,7 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
       if (k == k_end) break;
       if (observer) sync();  // the observer has read sample k
       if (stop.load()) break;
-      if (!update_range<L>(k, begin, end)) bad = true;
+      if (!update_range<L>(k, begin, end, max_half_turn)) bad = true;
       if (t == 0) {  // node 0 is read in the latch phase only
         if (stepper_ && (k + 1) % kLeaderChunk == 0)  // interval k + 1 opens the next chunk
           stepper_->advance(leader_at(k), &stream_[(k + 1) % (2 * kLeaderChunk)],
@@ -352,6 +361,7 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
     for (int t = 1; t < threads; ++t) pool.emplace_back(body, t);
     body(0);
   }
+  for (double h : half_turns) max_turn_ = std::max(max_turn_, 2 * h);
   if (failure) std::rethrow_exception(failure);
 }
 

@@ -181,6 +181,44 @@ TEST(FleetEngine, OneTwoAndThreeThreadsGiveIdenticalBits) {
   }
 }
 
+TEST(FleetEngine, BlocksWithLargeAnglesTakeTheScalarLoopWithTheSameBits) {
+  // kω = 2: some robots turn by |Δω| h/2 > 1/4 at the start (their blocks take the scalar
+  // loop with the library's sin/cos), most by less. 1 and 3 threads cut the blocks
+  // differently, so a robot sits in a "large" block in one run and a "small" one in the other.
+  Scenario s = random_fleet(7000, 9, 0.4);
+  s.controller.gains.komega = 2.0;
+  FleetEngine probe = FleetEngine::from_scenario(s);
+  probe.run_until(0);
+  int large = 0;
+  for (int i = 1; i <= probe.num_robots(); ++i) large += std::abs(0.5 * 0.04 * probe.latched(i).domega) > 0.25;
+  ASSERT_GT(large, 10);
+  ASSERT_LT(large, 6900);
+  FleetEngine whole = FleetEngine::from_scenario(s);
+  whole.run();
+  EXPECT_GT(whole.max_turn_per_interval(), 0.5);  // reported, for the user to see
+  double first = 0;
+  for (int i = 1; i <= probe.num_robots(); ++i) first = std::max(first, std::abs(0.04 * probe.latched(i).domega));
+  EXPECT_GE(whole.max_turn_per_interval(), first);
+  const auto one = engine_path(s, {1, 5});
+  const auto three = engine_path(s, {3, 5});
+  ASSERT_EQ(one.size(), three.size());
+  for (std::size_t k = 0; k < one.size(); ++k)
+    ASSERT_EQ(0, std::memcmp(one[k].data(), three[k].data(), one[k].size() * sizeof(Pose))) << k;
+  // Against the core: the quadrature's error grows like (|Δω| h)^8 (degree 7). Here robots
+  // turn by up to ~1.5 rad in one 0.04 s interval, and the error is ~1e-9; with h = 0.01
+  // (turns 4× smaller) it is back at rounding level.
+  for (double period : {0.04, 0.01}) {
+    Scenario small = s;
+    small.robots.resize(300);
+    small.graph = random_graph(300, 3, 9).to_digraph();
+    small.controller.period_s = small.simulation.output_period_s = period;
+    small.simulation.abs_tolerance = small.simulation.rel_tolerance = 1e-13;
+    const double d = max_path_difference(engine_path(small), core_path(small));
+    std::printf("kω = 2, 300 robots, T0 = %g: max difference over the path, engine vs core = %.3e\n", period, d);
+    EXPECT_LT(d, period > 0.02 ? 1e-8 : 1e-11) << period;
+  }
+}
+
 TEST(FleetEngine, InputsAtSamplesAreTheCoresLawOnTheLocalView) {
   const Scenario s = paper_scenario(Law::sampled);
   FleetEngine engine = FleetEngine::from_scenario(s);

@@ -121,6 +121,11 @@ class FleetEngine {
   bool diverged() const noexcept { return diverged_; }
   /// Time of the last finite sample when diverged.
   double diverged_at() const noexcept { return diverged_at_; }
+  /// The largest angle any robot's heading turned against the leader's within one interval
+  /// so far, |Δω_i| h (for the naive hold |ω_i| h). The quadrature (2) is at rounding level
+  /// while it stays below about 0.5 rad; its error grows like its 8th power (at 1.5 rad it
+  /// is about 1e-9; docs/performance.md).
+  double max_turn_per_interval() const noexcept { return max_turn_; }
   /// Bytes held by the engine's per-robot and per-edge arrays (docs/performance.md).
   std::size_t memory_bytes() const noexcept;
 
@@ -134,8 +139,8 @@ class FleetEngine {
   const QuadratureRule& rule() const noexcept { return track_ ? track_->rule() : stepper_->rule(); }
   template <Law L> void run_impl(std::size_t k_end, const Observer& observer);
   void latch_range(std::size_t k, int begin, int end, std::vector<ReceivedBroadcast>& scratch);
-  template <Law L> bool update_range(std::size_t k, int begin, int end);
-  template <Law L, int N> bool update_range(std::size_t k, int begin, int end);
+  template <Law L> bool update_range(std::size_t k, int begin, int end, double& max_half_turn);
+  template <Law L, int N> bool update_range(std::size_t k, int begin, int end, double& max_half_turn);
 
   std::shared_ptr<const LeaderTrack> track_;  // or, when null:
   std::optional<LeaderStepper> stepper_;      // fills stream_ a chunk ahead, or:
@@ -155,6 +160,7 @@ class FleetEngine {
   std::size_t k_ = 0;
   bool diverged_ = false;
   double diverged_at_ = 0.0;
+  double max_turn_ = 0.0;
 };
 
 }  // namespace cotrack
