@@ -76,12 +76,7 @@ int fleet(const FleetArgs& args) {
   } else {
     SplitMix64 rng(derive_seed(args.seed, 2));
     for (const RobotSpec& r : s.robots) {
-      Pose p = r.initial_pose;
-      if (perturb) {  // as `cotrack sweep --initial random:R`
-        const double rad = radius * std::sqrt(rng.uniform()), phi = 2 * std::numbers::pi * rng.uniform();
-        p.x += rad * std::cos(phi), p.y += rad * std::sin(phi);
-        p.theta = std::numbers::pi - 2 * std::numbers::pi * rng.uniform();
-      }
+      const Pose p = perturb ? random_pose_around(r.initial_pose, radius, rng) : r.initial_pose;
       shifted.push_back(shift_by_offset(p, r.offset));
       offsets.push_back(r.offset);
     }

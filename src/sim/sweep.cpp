@@ -1,5 +1,7 @@
 #include "cotrack/sim/sweep.hpp"
 
+#include "cotrack/sim/generated_fleet.hpp"
+
 #include <fmt/format.h>
 
 #include <atomic>
@@ -167,14 +169,8 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
   std::vector<Pose> world(s.robots.size());
   SplitMix64 rng(out.seed);
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
-    world[i] = s.robots[i].initial_pose;
-    if (spec_.initial_radius) {
-      const double rad = *spec_.initial_radius * std::sqrt(rng.uniform());
-      const double phi = 2 * std::numbers::pi * rng.uniform();
-      world[i].x += rad * std::cos(phi);
-      world[i].y += rad * std::sin(phi);
-      world[i].theta = std::numbers::pi - 2 * std::numbers::pi * rng.uniform();  // (−π, π]
-    }
+    world[i] = spec_.initial_radius ? random_pose_around(s.robots[i].initial_pose, *spec_.initial_radius, rng)
+                                    : s.robots[i].initial_pose;
   }
   InAdjacency graph = spec_.graph && spec_.graph->kind == GraphKind::random
                           ? make_graph(*spec_.graph, s.num_robots(), derive_seed(out.seed, 1))

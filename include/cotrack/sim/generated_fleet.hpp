@@ -23,6 +23,12 @@ struct GeneratedFleet {
   InAdjacency graph;
 };
 
+/// A pose drawn around `centre`: position uniform in the disc of radius R about its (x, y)
+/// (radius R·√u, angle 2πu'), heading uniform in (−π, π] (the centre's heading is not used).
+/// Three draws of `rng`, in that order. `cotrack sweep --initial random:R` and
+/// `cotrack fleet` draw their initial states with it too.
+Pose random_pose_around(const Pose& centre, double radius, SplitMix64& rng);
+
 GeneratedFleet generate_fleet(const Pose& leader_initial, int robots, double radius, const GraphFamily& graph,
                               std::uint64_t seed);
 
