@@ -4,6 +4,7 @@
 // Built by the io layer from a YAML file (see docs/scenario-format.md) or directly in code.
 // Robots are stored in id order: robots[i-1] has id i, i = 1..N.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "cotrack/graph/digraph.hpp"
 #include "cotrack/leader/reference.hpp"
 #include "cotrack/model/pose.hpp"
+#include "cotrack/sim/imperfections.hpp"
 
 namespace cotrack {
 
@@ -47,6 +49,8 @@ struct Scenario {
   ControllerSpec controller;
   SimulationSpec simulation;
   AnalysisSpec analysis;
+  Imperfections imperfections;  ///< network, sensing, clocks, graph schedule (all off by default)
+  std::uint64_t seed = 0;       ///< drives everything random (top-level `seed`)
   std::string source;  ///< where it came from (file name or "<embedded paper scenario>")
 
   int num_robots() const { return static_cast<int>(robots.size()); }
