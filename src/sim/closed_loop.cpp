@@ -3,10 +3,15 @@
 #include <algorithm>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <optional>
+#include <queue>
 #include <string>
 
-#include "cotrack/control/laws.hpp"
-#include "cotrack/sim/fleet_views.hpp"
+#include "cotrack/control/robot_controller.hpp"
+#include "cotrack/sim/active_graph.hpp"
+#include "cotrack/sim/channel.hpp"
+#include "cotrack/sim/leader_path.hpp"
+#include "cotrack/sim/sample_clock.hpp"
 
 namespace cotrack {
 namespace {
@@ -19,36 +24,53 @@ Pose pose_at(const State& x, std::size_t node) {
   return {x[3 * node], x[3 * node + 1], x[3 * node + 2]};
 }
 
-std::vector<Offset> offsets_of(const Scenario& s) {
-  std::vector<Offset> out;
-  for (const RobotSpec& r : s.robots) out.push_back(r.offset);
-  return out;
-}
+/// A message on its way: it reaches `receiver` at `arrival`.
+struct InFlight {
+  double arrival_s;
+  std::uint64_t order;  // send order, so equal arrivals are delivered as sent
+  int receiver;
+  BroadcastMessage message;
+  bool operator>(const InFlight& o) const { return arrival_s != o.arrival_s ? arrival_s > o.arrival_s : order > o.order; }
+};
 
 class Simulator {
  public:
   Simulator(const Scenario& s, const std::function<void(const Sample&)>& on_output,
             const SimulationOptions& options)
-      : s_(s), on_output_(on_output), options_(options), views_(s.graph, s.controller.gains, offsets_of(s)),
-        n_(static_cast<std::size_t>(s.num_robots())),
-        latched_(n_ + 1), inputs_(n_ + 1), world_(n_ + 1), shifted_(n_ + 1) {}
+      : s_(s), on_output_(on_output), options_(options), n_(static_cast<std::size_t>(s.num_robots())),
+        hold_(s.controller.law), channel_(s.imperfections.network, s.seed),
+        graph_(s.graph, s.imperfections.schedule, s.seed, s.simulation.t_final_s),
+        inputs_(n_ + 1), world_(n_ + 1), shifted_(n_ + 1), segment_of_(n_ + 1, 0), traffic_(n_ + 1) {
+    const Imperfections& imp = s.imperfections;
+    if (hold_.continuous() && !imp.ideal())
+      throw std::invalid_argument(
+          "the continuous law has no sampling instants: network, sensing, clocks and graph.schedule need a sampled law");
+    RobotControllerOptions opt;
+    opt.law = s.controller.law;
+    opt.gains = s.controller.gains;
+    if (imp.network.compensation == Compensation::leader)
+      opt.compensate = [this](const Pose& p, double from, double to) {
+        return advance_along_leader(s_.leader, p, from, to);
+      };
+    controllers_.reserve(n_);
+    for (std::size_t i = 1; i <= n_; ++i)
+      controllers_.emplace_back(static_cast<int>(i), graph_.graph(0).in_neighbours(static_cast<int>(i)), opt);
+    out_.resize(graph_.num_segments());
+  }
 
-  void run() {
+  SimulationReport run() {
     State x = initial_state();
     const SimulationSpec& sim = s_.simulation;
     // Output grid t_j = j·Δ; the last one is clamped to t_final against rounding.
     num_outputs_ = static_cast<std::size_t>(std::floor(sim.t_final_s / sim.output_period_s + 1e-9)) + 1;
-    if (s_.controller.law == Law::continuous) {
-      run_continuous(x);
-    } else {
-      run_sampled(x);
-    }
+    if (hold_.continuous()) run_continuous(x);
+    else run_sampled(x);
+    return report();
   }
 
  private:
   double output_time(std::size_t j) const {
-    return std::min(static_cast<double>(j) * s_.simulation.output_period_s,
-                    s_.simulation.t_final_s);
+    return std::min(static_cast<double>(j) * s_.simulation.output_period_s, s_.simulation.t_final_s);
   }
 
   State initial_state() const {
@@ -64,44 +86,136 @@ class Simulator {
 
   LeaderBroadcast broadcast(double t) const { return {t, s_.leader.v0(t), s_.leader.omega0(t)}; }
 
-  /// Commands of every node at time t for state x, according to the law.
+  /// Node n's true offset-shifted pose (Remark 1; the leader is unshifted).
+  Pose shifted(const State& x, std::size_t n) const {
+    const Pose p = pose_at(x, n);
+    return n == 0 ? p : shift_by_offset(p, s_.robots[n - 1].offset);
+  }
+
+  RobotController& robot(std::size_t i) { return controllers_[i - 1]; }
+
+  /// Commands of every node at time t: the leader's reference, every robot's controller.
   void compute_inputs(const State& x, double t) {
     const LeaderBroadcast now = broadcast(t);
     inputs_[0] = {now.v0, now.omega0};
-    switch (s_.controller.law) {
-      case Law::continuous:
-        views_.communicate_stacked(x);
-        for (std::size_t i = 1; i <= n_; ++i)
-          inputs_[i] = continuous_law(views_.view(static_cast<int>(i), now));  // (cont-00)
-        break;
-      case Law::sampled:
-        for (std::size_t i = 1; i <= n_; ++i) inputs_[i] = sampled_law(latched_[i], now);  // (cont-000)
-        break;
-      case Law::naive_hold:
-        for (std::size_t i = 1; i <= n_; ++i) inputs_[i] = naive_hold_law(latched_[i], held_);
-        break;
+    if (hold_.continuous()) {
+      // (cont-00): every robot hears its in-neighbours' current poses and latches now.
+      for (std::size_t n = 0; n <= n_; ++n) world_[n] = shifted(x, n);  // scratch: shifted poses
+      for (std::size_t i = 1; i <= n_; ++i) {
+        RobotController& c = robot(i);
+        for (const InNeighbour& nb : c.in_neighbours()) {
+          const auto j = static_cast<std::size_t>(nb.j);
+          c.receive(message_of(nb.j, 0, t, world_[j]));
+        }
+        c.broadcast_at(0, t, world_[i]);
+        c.latch(now);
+      }
     }
+    for (std::size_t i = 1; i <= n_; ++i) inputs_[i] = robot(i).command(now);  // (cont-000), (cont-00)
   }
 
   /// The closed-loop right-hand side: (mb-01) for every node under its command.
   void rhs(const State& x, State& dxdt, double t) {
     compute_inputs(x, t);
     for (std::size_t i = 0; i <= n_; ++i) {
-      const double th = x[3 * i + 2];
-      dxdt[3 * i] = inputs_[i].v * std::cos(th);
-      dxdt[3 * i + 1] = inputs_[i].v * std::sin(th);
-      dxdt[3 * i + 2] = inputs_[i].omega;
+      const Pose d = unicycle_derivative(pose_at(x, i), inputs_[i]);
+      dxdt[3 * i] = d.x, dxdt[3 * i + 1] = d.y, dxdt[3 * i + 2] = d.theta;
     }
   }
 
-  /// Sampling instant: every robot latches its consensus feedback from its local view.
-  void latch(const State& x, double t_k) {
-    const LeaderBroadcast at_sample = broadcast(t_k);
-    held_ = at_sample;
-    views_.communicate_stacked(x);
-    for (std::size_t i = 1; i <= n_; ++i)
-      latched_[i] = consensus_feedback(views_.view(static_cast<int>(i), at_sample));
+  // ---- the network ------------------------------------------------------------------
+
+  /// Receivers of node n in graph segment g (built when first needed).
+  const std::vector<int>& out_neighbours(std::size_t g, std::size_t n) {
+    if (out_[g].empty()) {
+      out_[g].resize(n_ + 1);
+      const Digraph& d = graph_.graph(g);
+      for (int i = 1; i <= static_cast<int>(n_); ++i)
+        for (const InNeighbour& nb : d.in_neighbours(i)) out_[g][static_cast<std::size_t>(nb.j)].push_back(i);
+    }
+    return out_[g][n];
   }
+
+  /// Node n broadcasts its sample k at τ: each message goes through the channel.
+  void send(const State& x, std::size_t n, std::int64_t k, double tau) {
+    const Pose truth = shifted(x, n);
+    const BroadcastMessage m =
+        n == 0 ? message_of(0, k, tau, truth)
+               : robot(n).broadcast_at(k, tau,
+                                       measured_pose(s_.imperfections.noise, s_.seed, static_cast<int>(n), k, truth));
+    if (n == 0) ++traffic_[0].samples;
+    NodeTraffic& tr = traffic_[n];
+    for (int r : out_neighbours(graph_.segment_at(tau), n)) {
+      ++tr.sent;
+      const Transmission t = channel_.transmit(static_cast<int>(n), r, k, tau);
+      if (!t.delivered) {
+        ++tr.lost;
+        continue;
+      }
+      ++tr.delivered;
+      in_flight_.push({t.arrival_s, order_++, r, m});
+    }
+  }
+
+  /// Every message that has arrived by τ reaches its receiver.
+  void deliver_until(double tau) {
+    while (!in_flight_.empty() && arrived_by(in_flight_.top().arrival_s, tau)) {
+      const InFlight& f = in_flight_.top();
+      robot(static_cast<std::size_t>(f.receiver)).receive(f.message);
+      in_flight_.pop();
+    }
+  }
+
+  /// Robot i latches at its sample τ, on the graph in effect then.
+  void latch(std::size_t i, double tau) {
+    const std::size_t g = graph_.segment_at(tau);
+    if (g != segment_of_[i]) {
+      robot(i).set_in_neighbours(graph_.graph(g).in_neighbours(static_cast<int>(i)));
+      segment_of_[i] = g;
+    }
+    robot(i).latch(broadcast(tau));
+  }
+
+  /// Sampling instant τ of the nodes in `due` (all ideal: every node, t_k = k·T0).
+  void sample(const State& x, double tau, const std::vector<std::size_t>& due) {
+    for (std::size_t n : due) send(x, n, next_k_[n], tau);
+    deliver_until(tau);
+    for (std::size_t n : due)
+      if (n > 0) latch(n, tau);
+  }
+
+  double instant(std::size_t n, std::int64_t k) const {
+    if (n == 0 || s_.imperfections.clocks.robots.empty())
+      return static_cast<double>(k) * s_.controller.period_s;
+    return sample_instant(s_.imperfections.clocks.robots[n - 1], s_.controller.period_s, k, s_.seed,
+                          static_cast<int>(n));
+  }
+
+  SimulationReport report() const {
+    SimulationReport r;
+    r.nodes = traffic_;
+    double age_sum = 0.0;
+    for (std::size_t i = 1; i <= n_; ++i) {
+      const ControllerCounters& c = controllers_[i - 1].counters();
+      NodeTraffic& t = r.nodes[i];
+      t.samples = c.samples;
+      t.latched = c.latched_messages;
+      t.mean_age_s = c.latched_messages ? c.sum_age_s / static_cast<double>(c.latched_messages) : 0.0;
+      t.max_age_s = c.max_age_s;
+      age_sum += c.sum_age_s;
+    }
+    for (const NodeTraffic& t : r.nodes) {
+      r.total.sent += t.sent, r.total.delivered += t.delivered, r.total.lost += t.lost;
+      r.total.samples += t.samples, r.total.latched += t.latched;
+      r.total.max_age_s = std::max(r.total.max_age_s, t.max_age_s);
+    }
+    r.total.mean_age_s = r.total.latched ? age_sum / static_cast<double>(r.total.latched) : 0.0;
+    r.intervals_without_spanning_tree = graph_.without_spanning_tree();
+    r.time_without_spanning_tree_s = graph_.time_without_spanning_tree();
+    return r;
+  }
+
+  // ---- outputs and integration ------------------------------------------------------
 
   void emit(const State& x, double t) {
     check_state(x, t);
@@ -149,31 +263,44 @@ class Simulator {
   }
 
   void run_sampled(State& x) {
-    // (SP-CL-00): latch at t_k = k·T0, integrate the smooth interval exactly to t_{k+1}.
-    const double T0 = s_.controller.period_s;
+    // (SP-CL-00) as events: the next instant is the earliest of any node's next sample
+    // (samples at or after t_final are not taken, but for k = 0), the next output and t_final.
+    // Between events the right-hand side is smooth and is integrated exactly to the event.
     const double t_final = s_.simulation.t_final_s;
     auto stepper = odeint::make_controlled(s_.simulation.abs_tolerance,
                                            s_.simulation.rel_tolerance, Dopri5());
     auto system = [this](const State& xs, State& dx, double t) { rhs(xs, dx, t); };
+    next_k_.assign(n_ + 1, 0);
+    std::vector<double> next_t(n_ + 1);
+    for (std::size_t n = 0; n <= n_; ++n) next_t[n] = instant(n, 0);
     double dt = initial_step();
     std::size_t j = 0;
     double t = 0.0;
-    for (std::size_t k = 0;; ++k) {
-      const double t_k = static_cast<double>(k) * T0;
-      if (t_k >= t_final && k > 0) break;
-      t = t_k;
-      latch(x, t_k);
-      stepper.reset();  // the right-hand side jumps at t_k: no FSAL derivative carried over
-      const double t_next = std::min(static_cast<double>(k + 1) * T0, t_final);
-      for (; j < num_outputs_ && output_time(j) < t_next; ++j) {
-        advance(stepper, system, x, t, output_time(j), dt);
-        emit(x, output_time(j));
+    std::vector<std::size_t> due;
+    for (;;) {
+      double ts = HUGE_VAL;
+      for (std::size_t n = 0; n <= n_; ++n)
+        if (next_t[n] < t_final || next_k_[n] == 0) ts = std::min(ts, next_t[n]);
+      const double to = j < num_outputs_ ? output_time(j) : HUGE_VAL;
+      const double tau = std::min({ts, to, t_final});
+      advance(stepper, system, x, t, tau, dt);
+      if (ts == tau) {
+        due.clear();
+        for (std::size_t n = 0; n <= n_; ++n)
+          if (next_t[n] == tau) due.push_back(n);
+        sample(x, tau, due);
+        for (std::size_t n : due) next_t[n] = instant(n, ++next_k_[n]);
+        stepper.reset();  // the right-hand side jumps at a sample: no FSAL derivative carried over
       }
-      advance(stepper, system, x, t, t_next, dt);
-      if (t_next >= t_final) break;
+      if (tau >= t_final) break;
+      if (to == tau) emit(x, output_time(j++));
     }
     if (j < num_outputs_) {  // the output at t_final itself, with the commands latched there
-      latch(x, t_final);
+      if (s_.imperfections.clocks.ideal()) {
+        due.resize(n_ + 1);
+        for (std::size_t n = 0; n <= n_; ++n) due[n] = n;
+        sample(x, t_final, due);
+      }
       emit(x, output_time(j));
     }
   }
@@ -206,22 +333,29 @@ class Simulator {
   const Scenario& s_;
   const std::function<void(const Sample&)>& on_output_;
   const SimulationOptions& options_;
-  FleetViews views_;
   std::size_t n_;
+  HoldPolicy hold_;
+  Channel channel_;
+  ActiveGraph graph_;
+  std::vector<RobotController> controllers_;  // robot i at i − 1
+  std::vector<std::vector<std::vector<int>>> out_;  // per graph segment, per node: receivers
+  std::priority_queue<InFlight, std::vector<InFlight>, std::greater<>> in_flight_;
+  std::uint64_t order_ = 0;
   std::size_t num_outputs_ = 0;
   std::size_t steps_ = 0;
-  std::vector<ConsensusFeedback> latched_;
-  LeaderBroadcast held_;
   std::vector<Velocity> inputs_;
   std::vector<Pose> world_;
   std::vector<Pose> shifted_;
+  std::vector<std::int64_t> next_k_;
+  std::vector<std::size_t> segment_of_;
+  std::vector<NodeTraffic> traffic_;
 };
 
 }  // namespace
 
-void simulate(const Scenario& scenario, const std::function<void(const Sample&)>& on_output,
-              const SimulationOptions& options) {
-  Simulator(scenario, on_output, options).run();
+SimulationReport simulate(const Scenario& scenario, const std::function<void(const Sample&)>& on_output,
+                          const SimulationOptions& options) {
+  return Simulator(scenario, on_output, options).run();
 }
 
 std::vector<Pose> simulate_poses_at(const Scenario& scenario, double t) {

@@ -37,4 +37,21 @@ std::vector<Pose> leader_path(const LeaderReference& leader, double horizon_s,
   return out;
 }
 
+Pose advance_along_leader(const LeaderReference& leader, const Pose& pose, double t_from_s, double t_to_s,
+                          const LeaderPathOptions& options) {
+  namespace odeint = boost::numeric::odeint;
+  using State = std::array<double, 3>;
+  auto rhs = [&](const State& x, State& dx, double t) {  // (mb-01) under (v0(t), ω0(t))
+    const Pose d = unicycle_derivative({x[0], x[1], x[2]}, leader.input(t));
+    dx = {d.x, d.y, d.theta};
+  };
+  State x{pose.x, pose.y, pose.theta};
+  const double span = t_to_s - t_from_s;
+  if (span == 0.0) return pose;
+  odeint::integrate_adaptive(odeint::make_controlled(options.abs_tolerance, options.rel_tolerance,
+                                                     odeint::runge_kutta_dopri5<State>()),
+                             rhs, x, t_from_s, t_to_s, span / 4);
+  return {x[0], x[1], x[2]};
+}
+
 }  // namespace cotrack

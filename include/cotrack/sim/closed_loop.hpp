@@ -19,11 +19,23 @@
 // output time inside the interval and exactly at t_{k+1} (the stepper's FSAL memory is
 // reset there, since the right-hand side jumps).
 //
-// Every command is computed by calling the per-robot law on that robot's LocalView: the
-// same functions a network runtime calls.
+// Every robot is a RobotController (control/robot_controller.hpp), the object a network
+// runtime runs: at its sample it broadcasts its measured shifted pose, receives what the
+// channel (sim/channel.hpp) delivers, latches, and commands until its next sample.
+//
+// Imperfections (sim/imperfections.hpp) make the sampled loop an event-driven one: each robot
+// samples on its own clock (sim/sample_clock.hpp), messages arrive after a delay or not at
+// all, the graph changes with time (sim/active_graph.hpp). At an instant τ the simulator
+// (1) lets every node whose sample falls at τ broadcast, through the channel, (2) delivers
+// every message that has arrived by τ, (3) lets those nodes latch, then (4) emits an output
+// at τ if there is one; the integrator restarts at every sample (the right-hand side jumps).
+// With no imperfection the instants are t_k = k·T0 for every robot and the run is the paper's
+// loop, bit for bit as before the controller object existed (tests/sim/ideal_digest_test.cpp).
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <functional>
 #include <span>
 #include <stdexcept>
@@ -64,10 +76,30 @@ class SimulationDiverged : public std::runtime_error {
   double t_;
 };
 
+/// The network traffic of one node over a run.
+struct NodeTraffic {
+  std::uint64_t sent = 0;       ///< messages put on its out-edges (one per receiver)
+  std::uint64_t delivered = 0;  ///< of those, delivered (some may arrive after t_final)
+  std::uint64_t lost = 0;       ///< of those, lost by the channel
+  std::uint64_t samples = 0;    ///< latches (robots; the leader: broadcasts)
+  std::uint64_t latched = 0;    ///< messages its latches used (robots)
+  double mean_age_s = 0.0;      ///< mean age t_k − sent of what it latched
+  double max_age_s = 0.0;
+};
+
+/// What a run's network did; nodes[0] is the leader, nodes[i] robot i.
+struct SimulationReport {
+  std::vector<NodeTraffic> nodes;
+  NodeTraffic total;                       ///< sums, and the age over every latched message
+  double time_without_spanning_tree_s = 0.0;
+  std::vector<std::pair<double, double>> intervals_without_spanning_tree;
+};
+
 /// Simulates the scenario from t = 0 to t_final, calling `on_output` at every output time
-/// t_j = j·output_period ≤ t_final (j = 0, 1, …).
-void simulate(const Scenario& scenario, const std::function<void(const Sample&)>& on_output,
-              const SimulationOptions& options = {});
+/// t_j = j·output_period ≤ t_final (j = 0, 1, …). std::invalid_argument if the continuous
+/// law is asked to run with an imperfection (it has no sampling instants to delay or lose).
+SimulationReport simulate(const Scenario& scenario, const std::function<void(const Sample&)>& on_output,
+                          const SimulationOptions& options = {});
 
 /// World-frame poses (leader first) at time t (t_final and output period are overridden).
 std::vector<Pose> simulate_poses_at(const Scenario& scenario, double t);

@@ -49,15 +49,23 @@ struct GilbertElliott {
 enum class LossModel { none, bernoulli, gilbert_elliott };
 enum class Compensation { none, leader };
 
+/// The loss probability of one edge, overriding the fleet-wide model on it.
+struct EdgeLoss {
+  int from = 0;
+  int to = 0;
+  double probability = 0.0;
+};
+
 struct NetworkSpec {
   UniformRange delay_s;              ///< {0, 0}: no delay
   LossModel loss_model = LossModel::none;
   double loss_probability = 0.0;     ///< Bernoulli p
   GilbertElliott gilbert_elliott;    ///< when loss_model == gilbert_elliott
   Compensation compensation = Compensation::none;
+  std::vector<EdgeLoss> edge_loss;   ///< per-edge Bernoulli loss, in place of the model there
 
   bool has_delay() const noexcept { return delay_s.hi > 0.0; }
-  bool has_loss() const noexcept { return loss_model != LossModel::none; }
+  bool has_loss() const noexcept { return loss_model != LossModel::none || !edge_loss.empty(); }
   bool ideal() const noexcept { return !has_delay() && !has_loss() && compensation == Compensation::none; }
 };
 

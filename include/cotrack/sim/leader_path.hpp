@@ -20,4 +20,10 @@ struct LeaderPathOptions {
 std::vector<Pose> leader_path(const LeaderReference& leader, double horizon_s,
                               const LeaderPathOptions& options = {});
 
+/// A pose at t_from moved to t_to as a unicycle driven by the leader's v0, ω0 — where a node
+/// that followed the leader's motion since t_from is at t_to (the delay compensation of
+/// control/robot_controller.hpp). Error-controlled Dormand–Prince at the options' tolerances.
+Pose advance_along_leader(const LeaderReference& leader, const Pose& pose, double t_from_s, double t_to_s,
+                          const LeaderPathOptions& options = {});
+
 }  // namespace cotrack

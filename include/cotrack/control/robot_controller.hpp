@@ -1,0 +1,174 @@
+#pragma once
+// One robot's controller, as it runs on the robot: the seam that the simulator, the fleet
+// engine and the network runtime all call.
+//
+// Robot i samples at its own instants t_k (k = 0, 1, …). At t_k it
+//
+//   1. measures its offset-shifted pose (Remark 1) and broadcasts it (`broadcast_at`): the
+//      message {sender i, index k, send time t_k, pose, (θ_i, x̃_i) of (Tr-01)};
+//   2. latches its consensus feedback (`latch`) from the newest message of every in-neighbour
+//      j that has arrived by then (`receive`, in any order, any time), with weights a_ij:
+//
+//          e_θi = Σ_j a_ij (θ_i − θ_j),   e_x̃i = Σ_j a_ij (x̃_i − x̃_j),
+//          (Δv_i, Δω_i) = (−k_v e_x̃i, −k_ω e_θi)               — consensus_feedback(), laws.hpp
+//
+//      A neighbour it has not heard from yet, or whose newest message is older than
+//      `stale_after_s`, is left out of the sums;
+//   3. until its next sample, commands (cont-000) ω_i(t) = Δω_i + ω_0(t), v_i(t) = Δv_i + v_0(t)
+//      (`command`), or the naive hold with v_0, ω_0 frozen at t_k. The continuous law (cont-00)
+//      is the same object latched at every instant.
+//
+// With `compensate` set, each latched message is first advanced from its send time to t_k by
+// the leader's known motion (the sender is assumed to have moved with v_0, ω_0 meanwhile):
+// a delayed message then carries what the sender most likely is now, not what it was.
+//
+// The object never sees the fleet. With every message of instant t_k delivered before the
+// latch (the ideal network), it computes exactly what the paper's law does, bit for bit: the
+// in-neighbours are summed in the graph's order (j ascending), as Digraph stores them.
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "cotrack/control/laws.hpp"
+#include "cotrack/control/local_view.hpp"
+#include "cotrack/graph/digraph.hpp"
+#include "cotrack/model/pose.hpp"
+
+namespace cotrack {
+
+/// What a node sends at its sample k: its offset-shifted pose (the leader's own pose for
+/// node 0) and the two numbers the virtual errors need, computed once by the sender.
+struct BroadcastMessage {
+  int sender = 0;            ///< node id, 0 = leader
+  std::int64_t k = 0;        ///< the sender's sample index
+  double sent_at_s = 0.0;    ///< the sender's sampling instant (fleet time, seconds)
+  Pose pose;                 ///< offset-shifted, as the sender measured it
+  RobotBroadcast broadcast;  ///< (θ, x̃) of `pose`, (Tr-01)
+};
+
+/// The message of node `sender` at sample k, instant t, for its (measured, shifted) pose.
+inline BroadcastMessage message_of(int sender, std::int64_t k, double t_s, const Pose& shifted) noexcept {
+  return {sender, k, t_s, shifted, broadcast_of(shifted)};
+}
+
+/// How a law holds its command between samples — the one place the three laws differ.
+class HoldPolicy {
+ public:
+  constexpr explicit HoldPolicy(Law law) noexcept : law_(law) {}
+  constexpr Law law() const noexcept { return law_; }
+  /// (cont-00): the feedback is re-latched at every instant, nothing is held.
+  constexpr bool continuous() const noexcept { return law_ == Law::continuous; }
+  /// The naive hold freezes v_0, ω_0 at the sample as well.
+  constexpr bool holds_leader() const noexcept { return law_ == Law::naive_hold; }
+  /// The command at `now` from the feedback latched at the sample whose leader broadcast was
+  /// `at_sample`: (cont-000) / (cont-00) use v_0(now), the naive hold v_0(t_k).
+  Velocity command(const ConsensusFeedback& latched, const LeaderBroadcast& at_sample,
+                   const LeaderBroadcast& now) const noexcept {
+    return holds_leader() ? naive_hold_law(latched, at_sample) : sampled_law(latched, now);
+  }
+
+ private:
+  Law law_;
+};
+
+/// Moves a shifted pose sent at t_from to t_to along the leader's motion (v_0, ω_0).
+using MotionPredictor = std::function<Pose(const Pose& pose, double t_from_s, double t_to_s)>;
+
+struct RobotControllerOptions {
+  Law law = Law::sampled;
+  Gains gains;
+  /// A neighbour whose newest message is older than this at a latch is left out of the sums
+  /// until it speaks again (default: never).
+  double stale_after_s = HUGE_VAL;
+  /// Messages whose sample index differs from the robot's current one by more than this are
+  /// ignored (a clock or sender gone wrong); default: any index.
+  std::int64_t max_index_gap = INT64_MAX;
+  /// Delay compensation; empty: none.
+  MotionPredictor compensate;
+};
+
+/// Why receive() took or refused a message.
+enum class Receipt { accepted, superseded, not_in_neighbour, non_finite, index_out_of_range };
+
+/// What the last latch used.
+struct LatchRecord {
+  std::int64_t k = -1;
+  double t_s = 0.0;
+  int heard = 0;                 ///< in-neighbours in the sums
+  int left_out = 0;              ///< in-neighbours never heard, or stale
+  double max_age_s = 0.0;        ///< oldest message latched: t_k − its send time
+  double sum_age_s = 0.0;        ///< sum of the latched messages' ages
+  std::vector<int> became_stale;  ///< senders that went stale at this latch
+  std::vector<int> recovered;     ///< senders that spoke again after being stale
+};
+
+/// Counts over the controller's life.
+struct ControllerCounters {
+  std::uint64_t received = 0;     ///< messages accepted
+  std::uint64_t ignored = 0;      ///< refused (not an in-neighbour, non-finite, index gap)
+  std::uint64_t samples = 0;      ///< latches
+  std::uint64_t latched_messages = 0;
+  double sum_age_s = 0.0;         ///< over every latched message
+  double max_age_s = 0.0;
+};
+
+class RobotController {
+ public:
+  /// Robot `id` ≥ 1 with its in-neighbours (j ascending, weights a_ij > 0).
+  RobotController(int id, std::span<const InNeighbour> in_neighbours, RobotControllerOptions options);
+
+  int id() const noexcept { return id_; }
+  HoldPolicy hold() const noexcept { return hold_; }
+
+  /// A message arrives. Kept if it is from an in-neighbour, finite, within the index gap and
+  /// not older (by sample index) than the one already held from that sender.
+  Receipt receive(const BroadcastMessage& message);
+
+  /// Step 1 at sample k, instant t_k: records the robot's measured shifted pose and returns
+  /// the message it broadcasts.
+  const BroadcastMessage& broadcast_at(std::int64_t k, double t_k_s, const Pose& measured_shifted);
+
+  /// Step 2: latches the feedback from what has arrived; `leader_at_sample` is (t_k, v_0(t_k),
+  /// ω_0(t_k)). Call after broadcast_at() of the same sample.
+  const LatchRecord& latch(const LeaderBroadcast& leader_at_sample);
+
+  /// Step 3: the command at `now` (the leader's broadcast at that instant).
+  Velocity command(const LeaderBroadcast& now) const noexcept { return hold_.command(feedback_, held_, now); }
+
+  /// The graph changed: the new in-neighbour list (j ascending). Messages already held from
+  /// senders that stay are kept.
+  void set_in_neighbours(std::span<const InNeighbour> in_neighbours);
+
+  const ConsensusFeedback& feedback() const noexcept { return feedback_; }
+  const LatchRecord& last_latch() const noexcept { return record_; }
+  const ControllerCounters& counters() const noexcept { return counters_; }
+  /// The newest message held from in-neighbour j, if any.
+  const BroadcastMessage* held_from(int j) const noexcept;
+  std::span<const InNeighbour> in_neighbours() const noexcept { return neighbours_; }
+
+ private:
+  struct Mailbox {
+    InNeighbour edge;
+    std::optional<BroadcastMessage> newest;
+    bool stale = false;
+  };
+  Mailbox* mailbox_of(int j) noexcept;
+
+  int id_;
+  HoldPolicy hold_;
+  RobotControllerOptions options_;
+  std::vector<InNeighbour> neighbours_;
+  std::vector<Mailbox> boxes_;                 // one per in-neighbour, same order
+  std::vector<ReceivedBroadcast> inbox_;       // the view's neighbours at the latch
+  BroadcastMessage own_;
+  ConsensusFeedback feedback_;
+  LeaderBroadcast held_;
+  LatchRecord record_;
+  ControllerCounters counters_;
+};
+
+}  // namespace cotrack

@@ -1,0 +1,88 @@
+#pragma once
+// The channel between a node's broadcast and its neighbours' receipt, and the sensor between
+// a robot's true pose and what it measures: the one place where delay, loss and noise act
+// (sim/imperfections.hpp has the models).
+//
+// Every draw is a pure function of (seed, what it is for, sender, receiver, sample index):
+//
+//     u = U[0,1)( mix(seed, stream, sender · 2^32 + receiver, k) ),
+//
+// so the general simulator, the fleet engine and the network runtime, which meet the same
+// messages in different orders and on different threads, draw the same numbers. The only
+// state is the Gilbert–Elliott chain of an edge, advanced message by message in k order
+// (GilbertElliottLink).
+//
+// - delay of message k on edge j → i: d = a + (b − a)·u (d = a when a = b); arrival t_k + d;
+// - Bernoulli loss: lost iff u < p;
+// - Gilbert–Elliott loss: before message k the edge's state moves good → bad with p_gb, bad →
+//   good with p_bg, then the message is lost with loss_good / loss_bad of the new state; the
+//   chain starts good. Its stationary loss rate is
+//       (p_bg·loss_good + p_gb·loss_bad) / (p_gb + p_bg);
+// - sensing noise of robot i at sample k: the measured pose is the true one plus
+//   (σ_x n_1, σ_y n_2, σ_θ n_3), n standard normals (Box–Muller).
+
+#include <cstdint>
+#include <unordered_map>
+
+#include "cotrack/model/pose.hpp"
+#include "cotrack/sim/imperfections.hpp"
+
+namespace cotrack {
+
+/// A message that arrives within this time after an instant counts as arrived by it: a delay
+/// of exactly m·T0 then means m samples, whatever the rounding of t_k + d.
+inline constexpr double kArrivalTolerance_s = 1e-9;
+
+/// Whether a message arriving at `arrival_s` is there by the instant `t_s`.
+constexpr bool arrived_by(double arrival_s, double t_s) noexcept { return arrival_s <= t_s + kArrivalTolerance_s; }
+
+/// Independent streams of draws.
+enum class DrawStream : std::uint64_t { delay = 1, loss = 2, chain = 3, noise = 4, clock = 5, link = 6 };
+
+/// U[0, 1) for (seed, stream, a, b, k): a pure function.
+double channel_uniform(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b, std::int64_t k) noexcept;
+/// A standard normal for the same key (Box–Muller on two uniforms of the key; `which` picks
+/// one of several independent normals of one key).
+double channel_normal(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b, std::int64_t k,
+                      int which) noexcept;
+
+/// One edge's Gilbert–Elliott state: the last message index it was advanced to.
+struct GilbertElliottLink {
+  std::int64_t k = -1;
+  bool bad = false;
+};
+
+/// What became of one message on one edge.
+struct Transmission {
+  bool delivered = true;
+  double arrival_s = 0.0;
+};
+
+class Channel {
+ public:
+  Channel(NetworkSpec spec, std::uint64_t seed);
+
+  /// Message k of `sender`, sent at t, to `receiver`. Per edge, call in increasing k (the
+  /// Gilbert–Elliott chain advances through every index in between).
+  Transmission transmit(int sender, int receiver, std::int64_t k, double sent_at_s);
+  /// Same, with the edge's chain state held by the caller (the fleet engine keeps one per edge).
+  Transmission transmit(int sender, int receiver, std::int64_t k, double sent_at_s,
+                        GilbertElliottLink& link) const noexcept;
+
+  const NetworkSpec& spec() const noexcept { return spec_; }
+  std::uint64_t seed() const noexcept { return seed_; }
+
+ private:
+  bool lost(int sender, int receiver, std::int64_t k, GilbertElliottLink& link) const noexcept;
+  const EdgeLoss* edge_override(int sender, int receiver) const noexcept;
+
+  NetworkSpec spec_;
+  std::uint64_t seed_;
+  std::unordered_map<std::uint64_t, GilbertElliottLink> links_;
+};
+
+/// Robot i's measured pose at its sample k: `truth` plus the sensing noise (truth itself,
+/// bit for bit, when the noise is off).
+Pose measured_pose(const SensingNoise& noise, std::uint64_t seed, int robot, std::int64_t k, const Pose& truth) noexcept;
+
+}  // namespace cotrack
