@@ -11,8 +11,8 @@ std::vector<Pose> leader_path(const LeaderReference& leader, double horizon_s,
   namespace odeint = boost::numeric::odeint;
   using State = std::array<double, 3>;
   auto rhs = [&](const State& x, State& dx, double t) {  // (re-01)
-    const double v = leader.v0(t);
-    dx = {v * std::cos(x[2]), v * std::sin(x[2]), leader.omega0(t)};
+    const Pose d = unicycle_derivative({x[0], x[1], x[2]}, leader.input(t));
+    dx = {d.x, d.y, d.theta};
   };
   const Pose& p0 = leader.initial_pose();
   State x{p0.x, p0.y, p0.theta};

@@ -149,6 +149,8 @@ class RobotController {
   /// The newest message held from in-neighbour j, if any.
   const BroadcastMessage* held_from(int j) const noexcept;
   std::span<const InNeighbour> in_neighbours() const noexcept { return neighbours_; }
+  /// Whether node j is one of its in-neighbours.
+  bool hears(int j) const noexcept { return const_cast<RobotController*>(this)->mailbox_of(j) != nullptr; }
 
  private:
   struct Mailbox {

@@ -41,6 +41,26 @@ struct AnalysisSpec {
   std::optional<double> pe_window_s;  ///< T of Assumption 2's PE condition
 };
 
+/// How a node runs on a real network (`runtime:` in the file; docs/runtime.md).
+enum class InitialBranch { nearest_leader, as_is };
+
+struct RuntimeSpec {
+  /// How long a node waits after t_k for its in-neighbours' broadcasts of sample k before it
+  /// latches; unset: T0/10.
+  std::optional<double> gather_s;
+  /// A neighbour silent longer than this is left out of the sums; unset: 3·T0.
+  std::optional<double> stale_after_s;
+  /// Without odometry for this long a node commands zero velocity; unset: 5·T0.
+  std::optional<double> odom_timeout_s;
+  /// The branch of 2π a node's unwrapped heading starts on: nearest the leader's initial
+  /// heading, or the odometry's yaw in (−π, π] as it is.
+  InitialBranch initial_branch = InitialBranch::nearest_leader;
+
+  double gather(double period_s) const { return gather_s.value_or(period_s / 10); }
+  double stale_after(double period_s) const { return stale_after_s.value_or(3 * period_s); }
+  double odom_timeout(double period_s) const { return odom_timeout_s.value_or(5 * period_s); }
+};
+
 struct Scenario {
   std::string name;
   LeaderReference leader;
@@ -52,6 +72,7 @@ struct Scenario {
   std::string source;  ///< where it came from (file name or "<embedded paper scenario>")
   Imperfections imperfections;  ///< network, sensing, clocks, graph schedule (all off by default)
   std::uint64_t seed = 0;       ///< drives everything random (top-level `seed`)
+  RuntimeSpec runtime;          ///< for `cotrack node` on a real network
 
   int num_robots() const { return static_cast<int>(robots.size()); }
 };

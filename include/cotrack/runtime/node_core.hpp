@@ -1,0 +1,144 @@
+#pragma once
+// What `cotrack node` does for robot i, without the transport: the per-robot controller
+// (control/robot_controller.hpp) on a real network, where the broadcasts of instant t_k
+// arrive after t_k, odometry comes at its own rate and anything may fall silent.
+//
+// One sample, end to end (docs/runtime.md):
+//
+//   t_k = k·T0           the node's clock passes t_k; its own pose at t_k is the odometry
+//                        stamped t_k, or else the newest odometry advanced to t_k along its
+//                        own last command (unicycle_arc: what its base did meanwhile);
+//   t_k                  it broadcasts (k, t_k, shifted pose);
+//   t_k … t_k + g        it gathers its in-neighbours' broadcasts stamped k, at most g
+//                        (`runtime.gather`, default T0/10), and latches as soon as all are
+//                        in — a neighbour whose message did not come in time is latched with
+//                        the newest it has, and counted;
+//   latch … t_{k+1}      cmd_vel at the command rate: the latched feedback plus v0(t), ω0(t)
+//                        evaluated afresh at every command (cont-000).
+//
+// Latching the data of instant k, gathered, instead of whatever is there at t_k, is what
+// keeps the network loop close to the paper's: data one sample old costs, at the paper's
+// 4 m/s, about a metre of formation error (docs/robustness.md).
+//
+// Faults: a neighbour silent longer than `runtime.stale_after` (3·T0) is left out of the sums
+// until it speaks again (an event at each change); a node that hears none of its
+// in-neighbours reports that it lost its path to the leader; without odometry for
+// `runtime.odom_timeout` it commands zero velocity (a safe stop) and says so. A node started
+// late (or restarted) joins at the next sample of the fleet's clock.
+//
+// Messages can be dropped and delayed at the receive step by the simulator's own channel
+// (sim/channel.hpp), seeded, so a network test reproduces a loss study.
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <queue>
+#include <string>
+#include <vector>
+
+#include "cotrack/control/robot_controller.hpp"
+#include "cotrack/sim/channel.hpp"
+#include "cotrack/sim/scenario.hpp"
+
+namespace cotrack {
+
+struct NodeOptions {
+  double command_rate_hz = 50.0;
+  /// Seeded loss and delay applied to every broadcast as it is received (off by default).
+  NetworkSpec receive_channel;
+  std::uint64_t seed = 0;
+  /// Broadcasts whose sample index differs from the node's by more are ignored.
+  std::int64_t max_index_gap = 1000;
+};
+
+/// Something a node says once per change.
+struct NodeEvent {
+  enum class Kind { stale, recovered, lost_path, regained_path, odom_timeout, odom_back, skipped_samples };
+  Kind kind;
+  double t_s = 0.0;
+  int neighbour = 0;   ///< for stale / recovered
+  std::int64_t count = 0;  ///< for skipped_samples
+};
+const char* event_name(NodeEvent::Kind kind);
+
+/// What the node must do after a poll().
+struct NodeStep {
+  std::optional<BroadcastMessage> broadcast;  ///< publish on its broadcast topic
+  std::optional<Velocity> command;            ///< publish on cmd_vel
+  bool latched = false;
+};
+
+struct NodeStats {
+  std::uint64_t samples = 0;          ///< latches
+  std::uint64_t gathered_all = 0;     ///< latches at which every in-neighbour's sample k was in
+  std::uint64_t missed = 0;           ///< in-neighbour messages of sample k not in by the latch
+  std::uint64_t dropped = 0;          ///< dropped by the receive-step channel
+  std::uint64_t ignored = 0;          ///< refused by the controller (not an in-neighbour, …)
+  std::uint64_t received = 0;
+  std::uint64_t commands = 0;
+  std::uint64_t safe_stops = 0;       ///< zero commands for want of odometry
+  std::uint64_t own_pose_advanced = 0;  ///< samples without odometry stamped t_k
+  std::vector<double> latch_lag_s;    ///< latch time − t_k
+  std::vector<double> sample_jitter_s;  ///< time the node noticed t_k − t_k
+  std::vector<double> odom_to_command_s;  ///< odometry arrival → the next command
+};
+
+class NodeCore {
+ public:
+  NodeCore(const Scenario& scenario, int robot, NodeOptions options = {});
+
+  int robot() const noexcept { return robot_; }
+  /// Odometry: world pose with the heading already unwrapped, stamped on the fleet's clock.
+  void on_odometry(double stamp_s, const Pose& world, double now_s);
+  /// A broadcast as it arrives (the leader's is sender 0).
+  void on_broadcast(const BroadcastMessage& message, double now_s);
+  /// Does what is due at `now` (the fleet's clock).
+  NodeStep poll(double now_s);
+  /// When poll() should next be called at the latest.
+  double next_wakeup_s() const noexcept;
+
+  const NodeStats& stats() const noexcept { return stats_; }
+  /// Events since the last call.
+  std::vector<NodeEvent> take_events() { return std::exchange(events_, {}); }
+  const RobotController& controller() const noexcept { return controller_; }
+  double period_s() const noexcept { return period_; }
+
+ private:
+  struct Odometry {
+    double stamp_s;
+    Pose world;
+  };
+  Pose own_pose_at(double t_k);
+  double sample_time(std::int64_t k) const { return static_cast<double>(k) * period_; }
+  LeaderBroadcast leader_at(double t) const { return {t, leader_.v0(t), leader_.omega0(t)}; }
+  void latch(double now_s);
+
+  const LeaderReference leader_;
+  int robot_;
+  Offset offset_;
+  double period_, gather_, odom_timeout_, command_period_;
+  NodeOptions options_;
+  RobotController controller_;
+  Channel channel_;
+  std::deque<Odometry> odometry_;
+  struct Pending {
+    double arrival_s;
+    BroadcastMessage message;
+    bool operator>(const Pending& o) const { return arrival_s > o.arrival_s; }
+  };
+  std::priority_queue<Pending, std::vector<Pending>, std::greater<>> pending_;
+  std::optional<std::int64_t> next_k_;
+  bool gathering_ = false;
+  double gather_until_ = 0.0;
+  bool latched_once_ = false;
+  bool lost_path_ = false;
+  bool stopped_ = false;
+  double next_command_s_ = 0.0;
+  Velocity last_command_;
+  std::optional<double> odom_arrival_s_;  // of the newest odometry not yet followed by a command
+  double last_odom_arrival_s_ = -HUGE_VAL;
+  NodeStats stats_;
+  std::vector<NodeEvent> events_;
+};
+
+}  // namespace cotrack

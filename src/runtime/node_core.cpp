@@ -1,0 +1,196 @@
+#include "cotrack/runtime/node_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace cotrack {
+
+const char* event_name(NodeEvent::Kind kind) {
+  switch (kind) {
+    case NodeEvent::Kind::stale: return "stale";
+    case NodeEvent::Kind::recovered: return "recovered";
+    case NodeEvent::Kind::lost_path: return "lost-path";
+    case NodeEvent::Kind::regained_path: return "regained-path";
+    case NodeEvent::Kind::odom_timeout: return "odom-timeout";
+    case NodeEvent::Kind::odom_back: return "odom-back";
+    case NodeEvent::Kind::skipped_samples: return "skipped-samples";
+  }
+  return "?";
+}
+
+namespace {
+
+RobotControllerOptions controller_options(const Scenario& s, const NodeOptions& o) {
+  if (s.controller.law == Law::continuous)
+    throw std::invalid_argument("a node needs a sampled law (controller.law: sampled or naive-hold)");
+  RobotControllerOptions c;
+  c.law = s.controller.law;
+  c.gains = s.controller.gains;
+  c.stale_after_s = s.runtime.stale_after(s.controller.period_s);
+  c.max_index_gap = o.max_index_gap;
+  return c;
+}
+
+const RobotSpec& robot_spec(const Scenario& s, int robot) {
+  if (robot < 1 || robot > s.num_robots())
+    throw std::invalid_argument("robot " + std::to_string(robot) + " is not in the scenario (ids 1.." +
+                                std::to_string(s.num_robots()) + ")");
+  return s.robots[static_cast<std::size_t>(robot - 1)];
+}
+
+}  // namespace
+
+NodeCore::NodeCore(const Scenario& s, int robot, NodeOptions options)
+    : leader_(s.leader), robot_(robot), offset_(robot_spec(s, robot).offset), period_(s.controller.period_s),
+      gather_(s.runtime.gather(s.controller.period_s)), odom_timeout_(s.runtime.odom_timeout(s.controller.period_s)),
+      command_period_(1.0 / options.command_rate_hz), options_(std::move(options)),
+      controller_(robot, s.graph.in_neighbours(robot), controller_options(s, options_)),
+      channel_(options_.receive_channel, options_.seed) {
+  if (!(options_.command_rate_hz > 0) || !std::isfinite(options_.command_rate_hz))
+    throw std::invalid_argument("the command rate must be positive");
+}
+
+void NodeCore::on_odometry(double stamp_s, const Pose& world, double now_s) {
+  if (!std::isfinite(stamp_s) || !std::isfinite(world.x) || !std::isfinite(world.y) || !std::isfinite(world.theta)) {
+    ++stats_.ignored;
+    return;
+  }
+  if (!odometry_.empty() && stamp_s < odometry_.back().stamp_s) return;  // out of order: keep the newer
+  odometry_.push_back({stamp_s, world});
+  while (odometry_.size() > 256) odometry_.pop_front();
+  last_odom_arrival_s_ = now_s;
+  if (!odom_arrival_s_) odom_arrival_s_ = now_s;
+}
+
+void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s) {
+  if (!controller_.hears(m.sender)) {  // not an in-edge: there is no channel to draw for
+    ++stats_.ignored;
+    return;
+  }
+  // The receive step of the channel: the same seeded draws as the simulator's, on the same
+  // key (sender, receiver, k), so a network run loses exactly the simulator's messages.
+  if (options_.receive_channel.has_loss() || options_.receive_channel.has_delay()) {
+    const Transmission t = channel_.transmit(m.sender, robot_, m.k, m.sent_at_s);
+    if (!t.delivered) {
+      ++stats_.dropped;
+      return;
+    }
+    if (t.arrival_s > now_s) {
+      pending_.push({t.arrival_s, m});
+      return;
+    }
+  }
+  const Receipt r = controller_.receive(m);
+  if (r == Receipt::accepted) ++stats_.received;
+  else if (r != Receipt::superseded) ++stats_.ignored;
+}
+
+Pose NodeCore::own_pose_at(double t_k) {
+  // The odometry stamped t_k, or else the newest one not after t_k (or the oldest there is)
+  // advanced along the last command.
+  constexpr double kSameInstant_s = 1e-6;
+  const Odometry* best = nullptr;
+  for (auto it = odometry_.rbegin(); it != odometry_.rend(); ++it) {
+    if (std::abs(it->stamp_s - t_k) <= kSameInstant_s) return it->world;
+    if (it->stamp_s <= t_k) {
+      best = &*it;
+      break;
+    }
+  }
+  if (!best) best = &odometry_.front();
+  ++stats_.own_pose_advanced;
+  return unicycle_arc(best->world, last_command_, t_k - best->stamp_s);
+}
+
+void NodeCore::latch(double now_s) {
+  const double t_k = sample_time(*next_k_);
+  int missing = 0;
+  for (const InNeighbour& nb : controller_.in_neighbours()) {
+    const BroadcastMessage* m = controller_.held_from(nb.j);
+    if (!m || m->k < *next_k_) ++missing;
+  }
+  const LatchRecord& rec = controller_.latch(leader_at(t_k));
+  ++stats_.samples;
+  stats_.missed += static_cast<std::uint64_t>(missing);
+  if (missing == 0) ++stats_.gathered_all;
+  stats_.latch_lag_s.push_back(now_s - t_k);
+  for (int j : rec.became_stale) events_.push_back({NodeEvent::Kind::stale, t_k, j, 0});
+  for (int j : rec.recovered) events_.push_back({NodeEvent::Kind::recovered, t_k, j, 0});
+  const bool lost = rec.heard == 0 && !controller_.in_neighbours().empty();
+  if (lost != lost_path_) events_.push_back({lost ? NodeEvent::Kind::lost_path : NodeEvent::Kind::regained_path, t_k, 0, 0});
+  lost_path_ = lost;
+  latched_once_ = true;
+  gathering_ = false;
+  ++*next_k_;
+}
+
+NodeStep NodeCore::poll(double now_s) {
+  NodeStep step;
+  while (!pending_.empty() && pending_.top().arrival_s <= now_s) {
+    const BroadcastMessage m = pending_.top().message;
+    pending_.pop();
+    const Receipt r = controller_.receive(m);
+    if (r == Receipt::accepted) ++stats_.received;
+    else if (r != Receipt::superseded) ++stats_.ignored;
+  }
+  // A node joins at the fleet's next sample (a restarted one too): no past sample is replayed.
+  if (!next_k_) next_k_ = static_cast<std::int64_t>(std::ceil(now_s / period_ - 1e-9));
+  if (!gathering_ && now_s >= sample_time(*next_k_) && !odometry_.empty()) {
+    // Fallen behind by more than a period (a stalled process): take the current sample.
+    const auto current = static_cast<std::int64_t>(std::floor(now_s / period_ + 1e-9));
+    if (current > *next_k_) {
+      events_.push_back({NodeEvent::Kind::skipped_samples, now_s, 0, current - *next_k_});
+      next_k_ = current;
+    }
+    const double t_k = sample_time(*next_k_);
+    stats_.sample_jitter_s.push_back(now_s - t_k);
+    const Pose own = shift_by_offset(own_pose_at(t_k), offset_);
+    step.broadcast = controller_.broadcast_at(*next_k_, t_k, own);
+    gathering_ = true;
+    gather_until_ = t_k + gather_;
+  }
+  if (gathering_) {
+    bool all = true;
+    for (const InNeighbour& nb : controller_.in_neighbours()) {
+      const BroadcastMessage* m = controller_.held_from(nb.j);
+      all = all && m && m->k >= *next_k_;
+    }
+    if (all || now_s >= gather_until_) {
+      latch(now_s);
+      step.latched = true;
+    }
+  }
+  if (now_s >= next_command_s_ || step.latched) {
+    // The command takes effect when the node latches, and then at the command rate.
+    next_command_s_ = (std::floor(now_s / command_period_ + 1e-9) + 1) * command_period_;
+    const bool silent = now_s - last_odom_arrival_s_ > odom_timeout_;
+    if (silent && latched_once_) {
+      if (!stopped_) events_.push_back({NodeEvent::Kind::odom_timeout, now_s, 0, 0});
+      stopped_ = true;
+      ++stats_.safe_stops;
+      step.command = Velocity{0.0, 0.0};
+    } else if (latched_once_) {
+      if (stopped_) events_.push_back({NodeEvent::Kind::odom_back, now_s, 0, 0});
+      stopped_ = false;
+      step.command = controller_.command(leader_at(now_s));  // (cont-000): v0, ω0 afresh
+    }
+    if (step.command) {
+      last_command_ = *step.command;
+      ++stats_.commands;
+      if (odom_arrival_s_) stats_.odom_to_command_s.push_back(now_s - *odom_arrival_s_);
+      odom_arrival_s_.reset();
+    }
+  }
+  return step;
+}
+
+double NodeCore::next_wakeup_s() const noexcept {
+  double t = next_command_s_;
+  if (next_k_) t = std::min(t, gathering_ ? gather_until_ : sample_time(*next_k_));
+  if (!pending_.empty()) t = std::min(t, pending_.top().arrival_s);
+  return t;
+}
+
+}  // namespace cotrack

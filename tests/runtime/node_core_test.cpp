@@ -1,0 +1,193 @@
+// The node's logic without a transport: a fleet of NodeCores on one in-process clock, each
+// base integrating its latest command exactly (unicycle_arc), odometry at 100 Hz.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "cotrack/runtime/node_core.hpp"
+#include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/leader_path.hpp"
+#include "support/paper_scenario.hpp"
+
+namespace cotrack {
+namespace {
+
+struct FleetRun {
+  std::vector<Pose> final_world;  // leader first
+  std::vector<Pose> recorded_world;  // at `record_at`
+  std::vector<NodeStats> stats;
+  std::vector<std::vector<NodeEvent>> events;
+};
+
+/// Runs the nodes in lock-step with a 1 ms tick (the fleet's clock); messages arrive at the
+/// next tick. `kill` silences robot `killed` on [kill_from, kill_to).
+FleetRun run_fleet(const Scenario& s, double rate_hz, NodeOptions base = {}, int killed = 0, double kill_from = 0,
+                   double kill_to = 0, double record_at = -1) {
+  const int n = s.num_robots();
+  const double tick = 1e-3, odom_period = 0.01;
+  std::vector<std::optional<NodeCore>> nodes(static_cast<std::size_t>(n + 1));
+  auto start = [&](int i) {
+    NodeOptions o = base;
+    o.command_rate_hz = rate_hz;
+    nodes[static_cast<std::size_t>(i)].emplace(s, i, o);
+  };
+  for (int i = 1; i <= n; ++i) start(i);
+  std::vector<Pose> world(static_cast<std::size_t>(n + 1));
+  std::vector<Velocity> cmd(static_cast<std::size_t>(n + 1));
+  world[0] = s.leader.initial_pose();
+  for (int i = 1; i <= n; ++i) world[static_cast<std::size_t>(i)] = s.robots[static_cast<std::size_t>(i - 1)].initial_pose;
+  FleetRun out;
+  out.events.resize(static_cast<std::size_t>(n + 1));
+  const auto steps = static_cast<std::int64_t>(std::llround(s.simulation.t_final_s / tick));
+  for (std::int64_t m = 0; m <= steps; ++m) {
+    const double t = static_cast<double>(m) * tick;
+    const bool odom_now = m % static_cast<std::int64_t>(std::llround(odom_period / tick)) == 0;
+    const bool leader_sample = m % static_cast<std::int64_t>(std::llround(s.controller.period_s / tick)) == 0;
+    std::vector<BroadcastMessage> next_wire;  // this tick's broadcasts
+    if (leader_sample) next_wire.push_back(message_of(0, std::llround(t / s.controller.period_s), t, world[0]));
+    for (int i = 1; i <= n; ++i) {
+      auto& node = nodes[static_cast<std::size_t>(i)];
+      const bool dead = i == killed && t >= kill_from && t < kill_to;
+      if (dead) {
+        node.reset();
+        continue;
+      }
+      if (!node) start(i);  // restarted: rejoins from its odometry
+      if (odom_now) node->on_odometry(t, world[static_cast<std::size_t>(i)], t);
+      const NodeStep st = node->poll(t);
+      if (st.broadcast) next_wire.push_back(*st.broadcast);
+      if (st.command) cmd[static_cast<std::size_t>(i)] = *st.command;
+    }
+    // The broadcasts of this tick arrive within it (a loopback network is far faster than
+    // the 1 ms tick); the nodes that gathered them latch at once.
+    for (int i = 1; i <= n; ++i) {
+      auto& node = nodes[static_cast<std::size_t>(i)];
+      if (!node) continue;
+      for (const BroadcastMessage& b : next_wire) node->on_broadcast(b, t);
+      const NodeStep st = node->poll(t);
+      if (st.command) cmd[static_cast<std::size_t>(i)] = *st.command;
+      for (const NodeEvent& e : node->take_events()) out.events[static_cast<std::size_t>(i)].push_back(e);
+    }
+    if (t == record_at) out.recorded_world = world;
+    if (m == steps) break;
+    // The bases apply their latest command over the tick; the leader follows its reference.
+    world[0] = advance_along_leader(s.leader, world[0], t, t + tick);
+    for (int i = 1; i <= n; ++i)
+      world[static_cast<std::size_t>(i)] = unicycle_arc(world[static_cast<std::size_t>(i)], cmd[static_cast<std::size_t>(i)], tick);
+  }
+  out.final_world = world;
+  for (int i = 1; i <= n; ++i)
+    out.stats.push_back(nodes[static_cast<std::size_t>(i)] ? nodes[static_cast<std::size_t>(i)]->stats() : NodeStats{});
+  return out;
+}
+
+double deviation(const std::vector<Pose>& a, const std::vector<Pose>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::hypot(a[i].x - b[i].x, a[i].y - b[i].y));
+  return d;
+}
+
+double formation_error(const Scenario& s, const std::vector<Pose>& w) {
+  double e = 0;
+  for (int i = 1; i <= s.num_robots(); ++i) {
+    const Offset& o = s.robots[static_cast<std::size_t>(i - 1)].offset;
+    e = std::max(e, std::hypot(w[static_cast<std::size_t>(i)].x - o.px - w[0].x, w[static_cast<std::size_t>(i)].y - o.py - w[0].y));
+  }
+  return e;
+}
+
+Scenario paper(double t_final) {
+  Scenario s = testing::paper_scenario(Law::sampled);
+  s.simulation.t_final_s = t_final;
+  s.simulation.output_period_s = t_final;
+  return s;
+}
+
+TEST(NodeCore, AFleetOfNodesReproducesTheInProcessLawAndConvergesWithTheCommandRate) {
+  const Scenario s = paper(6.0);
+  const std::vector<Pose> in_process = simulate_poses_at(s, 6.0);
+  const FleetRun at50 = run_fleet(s, 50.0), at250 = run_fleet(s, 250.0);
+  const double d50 = deviation(at50.final_world, in_process), d250 = deviation(at250.final_world, in_process);
+  // A base holds v0, ω0 for 1/rate: the naive hold's ripple at a finer grain, O(1/rate).
+  EXPECT_LT(d50, 0.05) << d50;
+  EXPECT_LT(d250, d50 / 2.5) << d250 << " vs " << d50;
+  for (const NodeStats& st : at50.stats) {
+    EXPECT_EQ(st.samples, 151u);         // t_k = 0.04 k ≤ 6
+    EXPECT_EQ(st.gathered_all, st.samples);  // every neighbour's sample k is in before the latch
+    EXPECT_EQ(st.own_pose_advanced, 0u);  // odometry at 100 Hz is stamped at every t_k
+  }
+}
+
+TEST(NodeCore, LossAtTheReceiveStepIsTheSimulatorsLossModel) {
+  // The receive step draws on the simulator's channel with the same key (sender, receiver,
+  // k): with the same seed the nodes lose exactly the simulator's messages. What remains is
+  // the gather: a node cannot know a message is lost, so at a sample with a loss it waits the
+  // whole gather g before it latches, and commands the old feedback meanwhile. That costs
+  // O(g), and the network run tends to the simulator's loss model as g → 0.
+  Scenario s = paper(6.0);
+  NodeOptions o;
+  o.receive_channel.loss_model = LossModel::bernoulli;
+  o.receive_channel.loss_probability = 0.3;
+  o.seed = s.seed = 4;
+  // The simulator's loss model keeps a neighbour's last message however old; a node's
+  // stale_after (3·T0) would drop a neighbour after 4 losses in a row.
+  s.runtime.stale_after_s = HUGE_VAL;
+  Scenario lossy = s;
+  lossy.imperfections.network = o.receive_channel;
+  const std::vector<Pose> predicted = simulate_poses_at(lossy, 6.0);
+  std::vector<double> gap;
+  for (double gather : {0.004, 0.001}) {
+    s.runtime.gather_s = gather;
+    const FleetRun run = run_fleet(s, 1000.0, o);
+    std::uint64_t dropped = 0, received = 0;
+    for (const NodeStats& st : run.stats) dropped += st.dropped, received += st.received;
+    const double n = static_cast<double>(dropped + received);
+    EXPECT_NEAR(static_cast<double>(dropped) / n, 0.3, 4 * std::sqrt(0.3 * 0.7 / n));
+    gap.push_back(deviation(run.final_world, predicted));
+  }
+  EXPECT_LT(gap[1], gap[0] / 2.5) << gap[1] << " vs " << gap[0];  // O(g)
+  // …and the loss itself moves the fleet far more than the gather does.
+  EXPECT_GT(deviation(predicted, simulate_poses_at(paper(6.0), 6.0)), 5 * gap[1]);
+}
+
+TEST(NodeCore, AKilledNodeIsReportedStaleAndTheFormationRecoversAfterItsRestart) {
+  const Scenario s = paper(30.0);
+  const FleetRun run = run_fleet(s, 50.0, {}, 3, 10.0, 15.0, 15.0);
+  // Robot 4 hears robot 3 (edge 3 → 4): it reports the stale edge 3·T0 after the kill, then
+  // its recovery once robot 3 broadcasts again.
+  bool stale = false, recovered = false;
+  for (const NodeEvent& e : run.events[4]) {
+    stale = stale || (e.kind == NodeEvent::Kind::stale && e.neighbour == 3 && e.t_s > 10.1 && e.t_s < 10.2);
+    recovered = recovered || (e.kind == NodeEvent::Kind::recovered && e.neighbour == 3 && e.t_s >= 15.0);
+  }
+  EXPECT_TRUE(stale);
+  EXPECT_TRUE(recovered);
+  const double at_restart = formation_error(s, run.recorded_world), at_end = formation_error(s, run.final_world);
+  EXPECT_GT(at_restart, 0.5);  // robot 3 drove on its last command for 5 s
+  // The paper's loop decays at about 0.12 /s (`cotrack run`: decay rate): 15 s after the
+  // restart the error is down by e^{-1.8} ≈ 1/6.
+  EXPECT_LT(at_end, at_restart / 5);
+}
+
+TEST(NodeCore, WithoutOdometryANodeStopsSafely) {
+  Scenario s = paper(1.0);
+  NodeCore node(s, 1);
+  node.on_odometry(0.0, s.robots[0].initial_pose, 0.0);
+  NodeStep st = node.poll(0.0);
+  ASSERT_TRUE(st.broadcast);
+  st = node.poll(0.004);  // the gather (T0/10) is over: latched without the leader
+  EXPECT_TRUE(st.latched);
+  ASSERT_TRUE(st.command);
+  EXPECT_NE(st.command->v, 0.0);
+  st = node.poll(0.5);  // no odometry for 0.5 s > 5·T0
+  ASSERT_TRUE(st.command);
+  EXPECT_EQ(st.command->v, 0.0);
+  EXPECT_EQ(st.command->omega, 0.0);
+  bool said = false;
+  for (const NodeEvent& e : node.take_events()) said = said || e.kind == NodeEvent::Kind::odom_timeout;
+  EXPECT_TRUE(said);
+}
+
+}  // namespace
+}  // namespace cotrack
