@@ -6,7 +6,8 @@
 //   3. the tree is read section by section. In each map, unknown keys are reported
 //      before missing ones, missing ones before bad values; sections in file order,
 //      the graph after the robots it names, the simulation after the controller
-//      whose period is its default output period.
+//      whose period is its default output period, the imperfections (seed, network,
+//      sensing, clocks) last: the clocks need N, T0 and the seed.
 // Errors inside a subtree set by an override are reported at file "--set", line 0.
 
 #include "cotrack/io/scenario_file.hpp"
@@ -20,15 +21,18 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <optional>
 #include <sstream>
 #include <utility>
 
+#include "cotrack/graph/generators.hpp"  // SplitMix64, derive_seed
 #include "cotrack/leader/expression.hpp"
 
 namespace cotrack {
@@ -46,10 +50,25 @@ const std::vector<std::string> kSchema = {
     "robots", "robots[]", "robots[].id", "robots[].pose", "robots[].pose[]",
     "robots[].offset", "robots[].offset[]",
     "graph", "graph.edges", "graph.edges[]", "graph.edges[][]",
+    "graph.schedule", "graph.schedule.modes", "graph.schedule.modes[]",
+    "graph.schedule.modes[].from", "graph.schedule.modes[].edges",
+    "graph.schedule.modes[].edges[]", "graph.schedule.modes[].edges[][]",
+    "graph.schedule.repeat", "graph.schedule.link_failures",
+    "graph.schedule.link_failures.mean_up", "graph.schedule.link_failures.mean_down",
     "controller", "controller.law", "controller.kv", "controller.komega", "controller.period",
     "simulation", "simulation.t_final", "simulation.output_period", "simulation.tolerances",
     "simulation.tolerances.abs", "simulation.tolerances.rel",
     "analysis", "analysis.pe_window",
+    "seed",
+    "network", "network.delay", "network.delay.uniform", "network.delay.uniform[]",
+    "network.loss", "network.loss.gilbert_elliott", "network.loss.gilbert_elliott.p_gb",
+    "network.loss.gilbert_elliott.p_bg", "network.loss.gilbert_elliott.loss_good",
+    "network.loss.gilbert_elliott.loss_bad", "network.compensation",
+    "sensing", "sensing.noise", "sensing.noise.x", "sensing.noise.y", "sensing.noise.theta",
+    "clocks", "clocks.phase", "clocks.phase.uniform", "clocks.phase.uniform[]",
+    "clocks.drift_ppm", "clocks.drift_ppm.uniform", "clocks.drift_ppm.uniform[]", "clocks.jitter",
+    "clocks.robots", "clocks.robots[]", "clocks.robots[].id", "clocks.robots[].phase",
+    "clocks.robots[].drift_ppm", "clocks.robots[].jitter",
 };
 
 /// "robots[2].pose[1]" → "robots[].pose[]".
@@ -290,6 +309,37 @@ class Reader {
     return value;
   }
 
+  double non_negative(const YAML::Node& node, const std::string& key, const std::string& what) const {
+    const double value = number(node, key);
+    if (!(value >= 0.0))
+      fail(key, node, "expected " + what + " >= 0, got " + shown(node, value));
+    return value;
+  }
+
+  double probability(const YAML::Node& node, const std::string& key, const std::string& what) const {
+    const double value = number(node, key);
+    if (!(value >= 0.0 && value <= 1.0))
+      fail(key, node, "expected " + what + ", a probability in [0, 1], got " + shown(node, value));
+    return value;
+  }
+
+  /// An integer 0 .. 2^64 - 1, written plainly (no sign, no expression).
+  std::uint64_t unsigned_integer(const YAML::Node& node, const std::string& key,
+                                 const std::string& what) const {
+    if (!node.IsScalar())
+      fail(key, node, "expected " + what + " (an integer >= 0), got " + describe(node));
+    const std::string& s = node.Scalar();
+    std::uint64_t value = 0;
+    const auto result = std::from_chars(s.data(), s.data() + s.size(), value);
+    if (s.empty() || result.ec != std::errc() || result.ptr != s.data() + s.size()) {
+      const bool too_big = result.ec == std::errc::result_out_of_range;
+      fail(key, node, "expected " + what + " (an integer >= 0" +
+                          (too_big ? std::string(" and < 2^64") : std::string()) + "), got " +
+                          in_quotes(s));
+    }
+    return value;
+  }
+
   /// A list of exactly `names.size()` numbers, e.g. [x, y, theta].
   std::vector<double> numbers(const YAML::Node& node, const std::string& key,
                               const std::vector<std::string>& names) const {
@@ -319,13 +369,14 @@ class Reader {
     return Expression::of_time(s, at(key, node));
   }
 
- private:
   /// "-1", or "'-pi/6' = -0.5235987755982988" when the text was an expression.
   static std::string shown(const YAML::Node& node, double value) {
     bool out_of_range = false;
     if (parse_plain_double(node.Scalar(), &out_of_range)) return node.Scalar();
     return in_quotes(node.Scalar()) + " = " + format_number(value);
   }
+
+ private:
 
   bool is_overridden(const std::string& key) const {
     for (const std::string& o : overridden_) {
@@ -419,43 +470,157 @@ Edge read_edge(const Reader& r, const YAML::Node& node, const std::string& key, 
   return edge;
 }
 
-Digraph read_graph(const Reader& r, const YAML::Node& node, int n) {
-  r.expect_map(node, "graph");
-  r.require(node, "graph", "edges", "a list of edges [from, to, weight]");
-  const YAML::Node edges_node = node["edges"];
-  if (!edges_node.IsSequence())
-    r.fail("graph.edges", edges_node,
-           "expected a list of edges [from, to, weight], got " + describe(edges_node));
+/// A list of edges (graph.edges, or one mode's edges): each checked by read_edge, none twice.
+std::vector<Edge> read_edge_list(const Reader& r, const YAML::Node& node, const std::string& key,
+                                 int n) {
+  if (!node.IsSequence())
+    r.fail(key, node, "expected a list of edges [from, to, weight], got " + describe(node));
   std::vector<Edge> edges;
   std::map<std::pair<int, int>, std::string> seen;  // (from, to) → "graph.edges[k] (line L)"
-  for (std::size_t k = 0; k < edges_node.size(); ++k) {
-    const std::string key = item_key("graph.edges", k);
-    const Edge edge = read_edge(r, edges_node[k], key, n);
-    const std::string here = key + " (line " + std::to_string(r.at(key, edges_node[k]).line) + ")";
+  for (std::size_t k = 0; k < node.size(); ++k) {
+    const std::string item = item_key(key, k);
+    const Edge edge = read_edge(r, node[k], item, n);
+    const std::string here = item + " (line " + std::to_string(r.at(item, node[k]).line) + ")";
     const auto [it, fresh] = seen.emplace(std::pair{edge.from, edge.to}, here);
     if (!fresh)
-      r.fail(key, edges_node[k], "duplicate edge " + std::to_string(edge.from) + " -> " +
-                                     std::to_string(edge.to) + " (also " + it->second + ")");
+      r.fail(item, node[k], "duplicate edge " + std::to_string(edge.from) + " -> " +
+                                std::to_string(edge.to) + " (also " + it->second + ")");
     edges.push_back(edge);
   }
+  return edges;
+}
+
+/// The graph of `edges`; unless the options say otherwise, every robot must be reachable
+/// from the leader (reported at `key`, `what` naming the edges, e.g. "the union of ...").
+Digraph checked_digraph(const Reader& r, int n, std::vector<Edge> edges, const std::string& key,
+                        const YAML::Node& node, const std::string& what) {
   Digraph graph;
   try {
-    graph = Digraph(n, edges);
-  } catch (const std::exception& e) {  // unreachable after the checks above; kept as a net
-    r.fail("graph.edges", edges_node, one_line(e.what()));
+    graph = Digraph(n, std::move(edges));
+  } catch (const std::exception& e) {  // unreachable after the checks of read_edge_list; kept as a net
+    r.fail(key, node, one_line(e.what()));
   }
   const std::vector<int> unreachable = graph.unreachable_from_leader();
   if (!unreachable.empty() && r.options().require_spanning_tree) {
     std::vector<std::string> ids;
     for (int i : unreachable) ids.push_back(std::to_string(i));
     const bool one = ids.size() == 1;
-    r.fail("graph.edges", edges_node,
-           std::string(one ? "robot " : "robots ") + join(ids, ", ") +
+    r.fail(key, node,
+           what + std::string(one ? "robot " : "robots ") + join(ids, ", ") +
                " cannot be reached from the leader (node 0); "
                "Assumption 3 needs a directed spanning tree rooted at the leader: add edges so "
                "that a path leads from node 0 to every robot");
   }
   return graph;
+}
+
+struct GraphSection {
+  Digraph graph;           // graph.edges, or the union of the modes' edges
+  GraphSchedule schedule;
+};
+
+/// graph.schedule.modes: each {from, edges}, the first from 0, strictly in time order.
+std::vector<GraphMode> read_modes(const Reader& r, const YAML::Node& node, int n) {
+  const std::string key = "graph.schedule.modes";
+  if (!node.IsSequence())
+    r.fail(key, node, "expected a list of modes, each {from: t, edges: [...]}, got " + describe(node));
+  if (node.size() == 0)
+    r.fail(key, node, "expected at least one mode {from: 0, edges: [...]}, got an empty list");
+  std::vector<GraphMode> modes;
+  for (std::size_t k = 0; k < node.size(); ++k) {
+    const YAML::Node mode = node[k];
+    const std::string mode_key = item_key(key, k);
+    r.expect_map(mode, mode_key);
+    r.require(mode, mode_key, "from", "the time (seconds) from which this mode holds");
+    r.require(mode, mode_key, "edges", "the mode's list of edges [from, to, weight]");
+    GraphMode m;
+    const std::string from_key = mode_key + ".from";
+    m.from_s = r.non_negative(mode["from"], from_key, "a start time (seconds)");
+    if (k == 0 && m.from_s != 0.0)
+      r.fail(from_key, mode["from"],
+             "the first mode must start at 0 (it is the graph from the start), got " +
+                 Reader::shown(mode["from"], m.from_s));
+    if (k > 0 && !(m.from_s > modes.back().from_s))
+      r.fail(from_key, mode["from"],
+             "modes must be in time order: from " + Reader::shown(mode["from"], m.from_s) +
+                 " is not after " + item_key(key, k - 1) + ".from = " +
+                 format_number(modes.back().from_s));
+    m.edges = read_edge_list(r, mode["edges"], mode_key + ".edges", n);
+    modes.push_back(std::move(m));
+  }
+  return modes;
+}
+
+/// graph: either static edges (optionally failing at random: schedule.link_failures), or
+/// a schedule of modes whose union is the scenario's graph (graph.edges then absent).
+GraphSection read_graph(const Reader& r, const YAML::Node& node, int n) {
+  r.expect_map(node, "graph");
+  const YAML::Node sched = node["schedule"];
+  const bool has_schedule = r.optional_map(sched, "graph.schedule");
+  const bool has_modes = has_schedule && sched["modes"].IsDefined();
+  const bool has_failures = has_schedule && sched["link_failures"].IsDefined();
+  if (has_modes && has_failures)
+    r.fail("graph.schedule.link_failures", sched["link_failures"],
+           "modes and link_failures exclude each other: a schedule is either a list of modes or "
+           "random failures of the edges of graph.edges");
+  if (has_modes && node["edges"].IsDefined())
+    r.fail("graph.schedule.modes", sched["modes"],
+           "graph.edges and graph.schedule.modes exclude each other: with modes, the graph is the "
+           "union of the modes' edges; remove graph.edges");
+  if (!has_modes)
+    r.require(node, "graph", "edges",
+              "a list of edges [from, to, weight] (or graph.schedule.modes)");
+  if (has_failures) {
+    r.expect_map(sched["link_failures"], "graph.schedule.link_failures");
+    r.require(sched["link_failures"], "graph.schedule.link_failures", "mean_up",
+              "the mean time (seconds) an edge stays up");
+    r.require(sched["link_failures"], "graph.schedule.link_failures", "mean_down",
+              "the mean time (seconds) an edge stays down");
+  }
+
+  GraphSection out;
+  if (!has_modes) {
+    const YAML::Node edges = node["edges"];
+    out.graph = checked_digraph(r, n, read_edge_list(r, edges, "graph.edges", n), "graph.edges",
+                                edges, "");
+  }
+  if (!has_schedule) return out;
+  GraphSchedule& schedule = out.schedule;
+  if (has_modes) {
+    schedule.modes = read_modes(r, sched["modes"], n);
+    // The union, first weight seen, so the analysis keeps one Digraph.
+    std::vector<Edge> all;
+    std::map<std::pair<int, int>, bool> seen;
+    for (const GraphMode& m : schedule.modes)
+      for (const Edge& e : m.edges)
+        if (seen.emplace(std::pair{e.from, e.to}, true).second) all.push_back(e);
+    out.graph = checked_digraph(r, n, std::move(all), "graph.schedule.modes", sched["modes"],
+                                "in the union of the modes' edges, ");
+  }
+  const YAML::Node repeat = sched["repeat"];
+  if (repeat.IsDefined()) {
+    if (!has_modes)
+      r.fail("graph.schedule.repeat", repeat,
+             "repeat is the period of a list of modes; expected graph.schedule.modes with it");
+    const double period = r.positive(repeat, "graph.schedule.repeat", "a repeat period (seconds)");
+    const double last = schedule.modes.back().from_s;
+    if (!(period > last))
+      r.fail("graph.schedule.repeat", repeat,
+             "expected a repeat period longer than the last mode's start (" +
+                 item_key("graph.schedule.modes", schedule.modes.size() - 1) + ".from = " +
+                 format_number(last) + "), got " + Reader::shown(repeat, period));
+    schedule.repeat_s = period;
+  }
+  if (has_failures) {
+    const YAML::Node lf = sched["link_failures"];
+    LinkFailures f;
+    f.mean_up_s = r.positive(lf["mean_up"], "graph.schedule.link_failures.mean_up",
+                             "a mean up time (seconds)");
+    f.mean_down_s = r.positive(lf["mean_down"], "graph.schedule.link_failures.mean_down",
+                               "a mean down time (seconds)");
+    schedule.link_failures = f;
+  }
+  return out;
 }
 
 Law read_law(const Reader& r, const YAML::Node& node) {
@@ -533,6 +698,216 @@ AnalysisSpec read_analysis(const Reader& r, const YAML::Node& node) {
   return spec;
 }
 
+// ---- imperfections ------------------------------------------------------------------
+
+using ValueReader = std::function<double(const YAML::Node&, const std::string&)>;
+
+/// A number (constant: lo == hi) or {uniform: [a, b]} with a <= b; `value` reads and checks
+/// one number (the constant, a or b).
+UniformRange read_range(const Reader& r, const YAML::Node& node, const std::string& key,
+                        const std::string& what, const ValueReader& value) {
+  if (node.IsScalar()) {
+    const double v = value(node, key);
+    return {v, v};
+  }
+  if (!node.IsMap())
+    r.fail(key, node, "expected " + what + ": a number or {uniform: [a, b]}, got " + describe(node));
+  r.expect_map(node, key);
+  r.require(node, key, "uniform", "uniform: [a, b], the range a value is drawn from");
+  const std::string ukey = key + ".uniform";
+  const YAML::Node u = node["uniform"];
+  if (!u.IsSequence() || u.size() != 2)
+    r.fail(ukey, u, "expected a list of 2 numbers [a, b], got " + describe(u));
+  const UniformRange range{value(u[0], item_key(ukey, 0)), value(u[1], item_key(ukey, 1))};
+  if (range.lo > range.hi)
+    r.fail(ukey, u, "expected a <= b in uniform: [a, b], got a = " + format_number(range.lo) +
+                        " > b = " + format_number(range.hi));
+  return range;
+}
+
+/// seed: an integer >= 0 (default 0).
+std::uint64_t read_seed(const Reader& r, const YAML::Node& node) {
+  if (!node.IsDefined()) return 0;
+  return r.unsigned_integer(node, "seed", "the seed");
+}
+
+Compensation read_compensation(const Reader& r, const YAML::Node& node) {
+  const std::vector<std::string> names = {"none", "leader"};
+  const std::string name = r.text(node, "network.compensation");
+  if (name == "none") return Compensation::none;
+  if (name == "leader") return Compensation::leader;
+  r.fail("network.compensation", node,
+         "unknown compensation " + in_quotes(name) + suggestion(name, names) +
+             "; expected one of " + join(names, ", "));
+}
+
+NetworkSpec read_network(const Reader& r, const YAML::Node& node) {
+  NetworkSpec spec;
+  if (!r.optional_map(node, "network")) return spec;
+  const YAML::Node delay = node["delay"];
+  if (delay.IsDefined())
+    spec.delay_s = read_range(r, delay, "network.delay", "a delay in seconds",
+                              [&](const YAML::Node& n, const std::string& k) {
+                                return r.non_negative(n, k, "a delay (seconds)");
+                              });
+  const YAML::Node loss = node["loss"];
+  if (loss.IsDefined()) {
+    if (loss.IsScalar()) {
+      spec.loss_model = LossModel::bernoulli;
+      spec.loss_probability = r.probability(loss, "network.loss", "a loss probability per message");
+    } else if (loss.IsMap()) {
+      const std::string key = "network.loss";
+      r.expect_map(loss, key);
+      r.require(loss, key, "gilbert_elliott", "gilbert_elliott: {p_gb, p_bg, loss_good, loss_bad}");
+      const std::string gkey = "network.loss.gilbert_elliott";
+      const YAML::Node ge = loss["gilbert_elliott"];
+      r.expect_map(ge, gkey);
+      r.require(ge, gkey, "p_gb", "p_gb, the probability per message of going from good to bad");
+      r.require(ge, gkey, "p_bg", "p_bg, the probability per message of going from bad to good");
+      GilbertElliott& g = spec.gilbert_elliott;
+      g.p_gb = r.probability(ge["p_gb"], gkey + ".p_gb", "P(good -> bad) per message");
+      g.p_bg = r.probability(ge["p_bg"], gkey + ".p_bg", "P(bad -> good) per message");
+      if (ge["loss_good"].IsDefined())
+        g.loss_good = r.probability(ge["loss_good"], gkey + ".loss_good", "the loss in the good state");
+      if (ge["loss_bad"].IsDefined())
+        g.loss_bad = r.probability(ge["loss_bad"], gkey + ".loss_bad", "the loss in the bad state");
+      spec.loss_model = LossModel::gilbert_elliott;
+    } else {
+      r.fail("network.loss", loss,
+             "expected a loss probability in [0, 1] or {gilbert_elliott: {p_gb, p_bg, loss_good, "
+             "loss_bad}}, got " + describe(loss));
+    }
+  }
+  if (node["compensation"].IsDefined()) spec.compensation = read_compensation(r, node["compensation"]);
+  return spec;
+}
+
+SensingNoise read_sensing(const Reader& r, const YAML::Node& node) {
+  SensingNoise noise;
+  if (!r.optional_map(node, "sensing")) return noise;
+  const YAML::Node n = node["noise"];
+  if (!n.IsDefined()) return noise;
+  const std::string key = "sensing.noise";
+  if (n.IsScalar()) {
+    const double sigma = r.non_negative(n, key, "a noise sigma");
+    return {sigma, sigma, sigma};
+  }
+  if (!n.IsMap())
+    r.fail(key, n, "expected a noise sigma >= 0 for x, y and theta alike, or {x: s, y: s, theta: s}, "
+                   "got " + describe(n));
+  r.expect_map(n, key);
+  if (n["x"].IsDefined()) noise.sigma_x = r.non_negative(n["x"], key + ".x", "a noise sigma (m)");
+  if (n["y"].IsDefined()) noise.sigma_y = r.non_negative(n["y"], key + ".y", "a noise sigma (m)");
+  if (n["theta"].IsDefined())
+    noise.sigma_theta = r.non_negative(n["theta"], key + ".theta", "a noise sigma (rad)");
+  return noise;
+}
+
+double read_phase(const Reader& r, const YAML::Node& n, const std::string& k) {
+  return r.non_negative(n, k, "a clock phase (seconds)");
+}
+
+double read_drift(const Reader& r, const YAML::Node& n, const std::string& k) {
+  const double v = r.number(n, k);
+  if (!(std::abs(v) < 1e6))
+    r.fail(k, n, "expected a clock drift in ppm with |drift| < 1e6 (the clock's period "
+                 "T0*(1 + drift*1e-6) must stay positive), got " + Reader::shown(n, v));
+  return v;
+}
+
+/// clocks: resolved to one RobotClock per robot (id order). A phase or drift given as a
+/// range is drawn per robot: robot i's draws come from
+/// SplitMix64(derive_seed(derive_seed(seed, kClockDrawStream), i)), its first uniform() for
+/// the phase and its second for the drift, drawn whether or not they are used. An entry of
+/// clocks.robots overrides what it names. The jitter must keep the samples in order:
+/// 6 sigma < T0 (1 + drift 1e-6) / 2, drift being the robot's own or, when drawn, the lower
+/// end of its range (so the verdict does not depend on the seed).
+ClocksSpec read_clocks(const Reader& r, const YAML::Node& node, int n, const ControllerSpec& controller,
+                       std::uint64_t seed) {
+  ClocksSpec spec;
+  if (!r.optional_map(node, "clocks")) return spec;
+  if (controller.law == Law::continuous)
+    r.fail("clocks", node,
+           "clocks set the sampling instants of the sampled laws, but controller.law is "
+           "continuous, which does not sample; remove clocks or choose a sampled law");
+  UniformRange phase, drift;
+  double jitter = 0.0;
+  if (node["phase"].IsDefined())
+    phase = read_range(r, node["phase"], "clocks.phase", "a clock phase in seconds",
+                       [&](const YAML::Node& v, const std::string& k) { return read_phase(r, v, k); });
+  if (node["drift_ppm"].IsDefined())
+    drift = read_range(r, node["drift_ppm"], "clocks.drift_ppm", "a clock drift in ppm",
+                       [&](const YAML::Node& v, const std::string& k) { return read_drift(r, v, k); });
+  if (node["jitter"].IsDefined())
+    jitter = r.non_negative(node["jitter"], "clocks.jitter", "a jitter sigma (seconds)");
+
+  const std::uint64_t stream = derive_seed(seed, kClockDrawStream);
+  spec.robots.resize(static_cast<std::size_t>(n));
+  for (int i = 1; i <= n; ++i) {
+    SplitMix64 rng(derive_seed(stream, static_cast<std::uint64_t>(i)));
+    const double u_phase = rng.uniform();
+    const double u_drift = rng.uniform();
+    RobotClock& c = spec.robots[static_cast<std::size_t>(i - 1)];
+    c.phase_s = phase.constant() ? phase.lo : phase.lo + (phase.hi - phase.lo) * u_phase;
+    c.drift_ppm = drift.constant() ? drift.lo : drift.lo + (drift.hi - drift.lo) * u_drift;
+    c.jitter_s = jitter;
+  }
+  // Which key each robot's jitter and drift come from, for the ordering check below.
+  std::vector<std::optional<std::size_t>> jitter_entry(static_cast<std::size_t>(n));  // in clocks.robots
+  std::vector<double> worst_drift(static_cast<std::size_t>(n), drift.lo);
+
+  const YAML::Node list = node["robots"];
+  if (list.IsDefined()) {
+    if (!list.IsSequence())
+      r.fail("clocks.robots", list,
+             "expected a list of per-robot clocks, each {id, phase, drift_ppm, jitter}, got " +
+                 describe(list));
+    std::vector<std::string> seen(static_cast<std::size_t>(n));  // id-1 → "clocks.robots[k] (line L)"
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const YAML::Node entry = list[k];
+      const std::string key = item_key("clocks.robots", k);
+      r.expect_map(entry, key);
+      r.require(entry, key, "id", "the id of the robot whose clock this is, 1.." + std::to_string(n));
+      const std::string id_key = key + ".id";
+      const int id = r.integer(entry["id"], id_key, "a robot id");
+      if (id < 1 || id > n)
+        r.fail(id_key, entry["id"],
+               "unknown robot id " + std::to_string(id) + "; the robots are 1.." + std::to_string(n));
+      std::string& where = seen[static_cast<std::size_t>(id - 1)];
+      if (!where.empty())
+        r.fail(id_key, entry["id"],
+               "duplicate clock for robot " + std::to_string(id) + " (also " + where + ")");
+      where = key + " (line " + std::to_string(r.at(id_key, entry["id"]).line) + ")";
+      const auto at = static_cast<std::size_t>(id - 1);
+      RobotClock& c = spec.robots[at];
+      if (entry["phase"].IsDefined()) c.phase_s = read_phase(r, entry["phase"], key + ".phase");
+      if (entry["drift_ppm"].IsDefined()) {
+        c.drift_ppm = read_drift(r, entry["drift_ppm"], key + ".drift_ppm");
+        worst_drift[at] = c.drift_ppm;
+      }
+      if (entry["jitter"].IsDefined()) {
+        c.jitter_s = r.non_negative(entry["jitter"], key + ".jitter", "a jitter sigma (seconds)");
+        jitter_entry[at] = k;
+      }
+    }
+  }
+  for (int i = 1; i <= n; ++i) {
+    const auto at = static_cast<std::size_t>(i - 1);
+    const double own_period = controller.period_s * (1.0 + worst_drift[at] * 1e-6);
+    const double sigma = spec.robots[at].jitter_s;
+    if (!(6.0 * sigma < own_period / 2.0))
+      r.fail(jitter_entry[at] ? item_key("clocks.robots", *jitter_entry[at]) + ".jitter" : "clocks.jitter",
+             jitter_entry[at] ? list[*jitter_entry[at]]["jitter"] : node["jitter"],
+             "jitter " + format_number(sigma) + " s could reorder robot " + std::to_string(i) +
+                 "'s samples: expected 6*jitter < T0*(1 + drift*1e-6)/2 = " +
+                 format_number(own_period / 2.0) + " s (T0 = " +
+                 format_number(controller.period_s) + " s, drift " +
+                 format_number(worst_drift[at]) + " ppm), i.e. jitter < " +
+                 format_number(own_period / 12.0) + " s");
+  }
+  return spec;
+}
+
 /// The name also names the output folder (cotrack-out/<name>), so it must be one plain
 /// path component: no separators, not "." or "..", on one line.
 std::string read_name(const Reader& r, const YAML::Node& node) {
@@ -556,12 +931,19 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   std::string name = read_name(r, root["name"]);
   LeaderReference leader = read_leader(r, root["leader"]);
   std::vector<RobotSpec> robots = read_robots(r, root["robots"]);
-  Digraph graph = read_graph(r, root["graph"], static_cast<int>(robots.size()));
+  const int n = static_cast<int>(robots.size());
+  GraphSection graph = read_graph(r, root["graph"], n);
   auto [controller, period] = read_controller(r, root["controller"]);
   const SimulationSpec simulation = read_simulation(r, root["simulation"], period);
   const AnalysisSpec analysis = read_analysis(r, root["analysis"]);
-  return Scenario{std::move(name), std::move(leader), std::move(robots), std::move(graph),
-                  controller, simulation, analysis, source};
+  const std::uint64_t seed = read_seed(r, root["seed"]);
+  Imperfections imperfections;
+  imperfections.network = read_network(r, root["network"]);
+  imperfections.noise = read_sensing(r, root["sensing"]);
+  imperfections.clocks = read_clocks(r, root["clocks"], n, controller, seed);
+  imperfections.schedule = std::move(graph.schedule);
+  return Scenario{std::move(name), std::move(leader), std::move(robots), std::move(graph.graph),
+                  controller, simulation, analysis, std::move(imperfections), seed, source};
 }
 
 // ---- overrides ---------------------------------------------------------------------

@@ -84,6 +84,24 @@ std::vector<BadInput> bad_inputs() {
        "does not parse"},
       {"non_finite_expression", edit(kValid, "  v: \"1 + 0.1*sin(t)\"", "  v: \"1/t\""), 4,
        "leader.v", "not finite at t = 0"},
+      // The imperfection keys (lines 20 on, appended to the valid base).
+      {"negative_delay", kValid + "network:\n  delay: -0.01\n", 21, "network.delay", ">= 0, got -0.01"},
+      {"loss_above_one", kValid + "network:\n  loss: 1.2\n", 21, "network.loss", "probability in [0, 1]"},
+      {"unknown_compensation", kValid + "network:\n  compensation: smith\n", 21, "network.compensation",
+       "expected one of none, leader"},
+      {"negative_seed", kValid + "seed: -1\n", 20, "seed", "an integer >= 0"},
+      {"clock_of_unknown_robot", kValid + "clocks:\n  robots: [{id: 5, phase: 0.01}]\n", 21, "clocks.robots[0].id",
+       "unknown robot id 5"},
+      {"mode_edge_unknown_robot",
+       edit(kValid, "  edges:\n    - [0, 1]\n    - [1, 2, 2.0]\n",
+            "  schedule:\n    modes:\n      - {from: 0, edges: [[0, 1], [1, 2]]}\n"
+            "      - {from: 0.5, edges: [[0, 3]]}\n"),
+       13, "graph.schedule.modes[1].edges[0]", "unknown node 3"},
+      {"modes_out_of_order",
+       edit(kValid, "  edges:\n    - [0, 1]\n    - [1, 2, 2.0]\n",
+            "  schedule:\n    modes:\n      - {from: 0, edges: [[0, 1], [1, 2]]}\n"
+            "      - {from: 0.5, edges: [[0, 2]]}\n      - {from: 0.2, edges: [[0, 1]]}\n"),
+       14, "graph.schedule.modes[2].from", "modes must be in time order"},
   };
 }
 
@@ -202,6 +220,16 @@ TEST(BadInputCliOther, TheValidBaseRunsSoTheCasesTestOneThingEach) {
   const fs::path file = write_file(tmp.path(), "valid.yaml", kValid);
   const Result r = run_cli({"validate", file.string()});
   EXPECT_EQ(r.status, 0) << r.stderr_text;
+}
+
+TEST(BadInputCliOther, BadOverrideOfAnImperfectionKey) {
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), "valid.yaml", kValid);
+  const fs::path out = tmp.path() / "out";
+  const Result r = run_cli({"run", file.string(), "--out", out.string(), "--set", "network.loss=1.5"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_error_line(r.stderr_text, {"--set: network.loss: ", "probability in [0, 1], got 1.5"}));
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(BadInputCliOther, UnwritableOutputFolder) {

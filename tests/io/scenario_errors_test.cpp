@@ -88,7 +88,8 @@ TEST(ScenarioSyntax, SourceNameIsTheFileOfTheError) {
   const InputError e = error_of("- 1\n", {}, "<embedded paper scenario>");
   EXPECT_EQ(e.where().file, "<embedded paper scenario>");
   EXPECT_EQ(std::string(e.what()), "<embedded paper scenario>:1: expected a map with keys name, "
-                                   "leader, robots, graph, controller, simulation, analysis, got a "
+                                   "leader, robots, graph, controller, simulation, analysis, seed, "
+                                   "network, sensing, clocks, got a "
                                    "list of 1 item");
 }
 

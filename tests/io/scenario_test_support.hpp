@@ -50,6 +50,34 @@ inline std::string number(double v) {
   return buffer;
 }
 
+/// Every field of the imperfections, in full precision.
+inline std::string dump(const Imperfections& m) {
+  const NetworkSpec& n = m.network;
+  std::string out = "delay=" + number(n.delay_s.lo) + ".." + number(n.delay_s.hi) +
+                    " loss_model=" + std::to_string(static_cast<int>(n.loss_model)) +
+                    " p=" + number(n.loss_probability) + " ge=" + number(n.gilbert_elliott.p_gb) +
+                    "," + number(n.gilbert_elliott.p_bg) + "," + number(n.gilbert_elliott.loss_good) +
+                    "," + number(n.gilbert_elliott.loss_bad) +
+                    " compensation=" + std::to_string(static_cast<int>(n.compensation)) + "\n";
+  out += "noise=" + number(m.noise.sigma_x) + "," + number(m.noise.sigma_y) + "," +
+         number(m.noise.sigma_theta) + "\n";
+  out += "clocks=" + std::to_string(m.clocks.robots.size());
+  for (const RobotClock& c : m.clocks.robots)
+    out += " (" + number(c.phase_s) + "," + number(c.drift_ppm) + "," + number(c.jitter_s) + ")";
+  out += "\n";
+  for (const GraphMode& g : m.schedule.modes) {
+    out += "mode from " + number(g.from_s) + ":";
+    for (const Edge& e : g.edges)
+      out += " " + std::to_string(e.from) + "->" + std::to_string(e.to) + " " + number(e.weight);
+    out += "\n";
+  }
+  out += "repeat=" + (m.schedule.repeat_s ? number(*m.schedule.repeat_s) : "none");
+  out += " link_failures=" + (m.schedule.link_failures ? number(m.schedule.link_failures->mean_up_s) +
+                                                             "," + number(m.schedule.link_failures->mean_down_s)
+                                                       : "none") + "\n";
+  return out;
+}
+
 /// Every field of a scenario except `source`, in full precision.
 inline std::string dump(const Scenario& s) {
   std::string out = "name=" + s.name + "\n";
@@ -68,6 +96,7 @@ inline std::string dump(const Scenario& s) {
   out += "t_final=" + number(s.simulation.t_final_s) + " output=" + number(s.simulation.output_period_s) +
          " abs=" + number(s.simulation.abs_tolerance) + " rel=" + number(s.simulation.rel_tolerance) + "\n";
   out += "pe_window=" + (s.analysis.pe_window_s ? number(*s.analysis.pe_window_s) : "none") + "\n";
+  out += "seed=" + std::to_string(s.seed) + "\n" + dump(s.imperfections);
   return out;
 }
 

@@ -27,6 +27,8 @@ inline Scenario paper_scenario(Law law, const char* v0 = kPaperV0, const char* o
       ControllerSpec{law, Gains{1.0, 0.5}, 0.04},
       SimulationSpec{100.0, 0.04, 1e-12, 1e-12},
       AnalysisSpec{},
+      Imperfections{},
+      0,
       "tests/support/paper_scenario.hpp"};
   return s;
 }

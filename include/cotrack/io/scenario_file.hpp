@@ -13,6 +13,13 @@
 //
 //     controller.law=continuous   controller.period=0.1   leader.omega=0.8+0.4*sin(t)
 //     robots[0].pose=[0,0,0]      graph.edges[2]=[1,3,0.5]   analysis.pe_window=6.3
+//     seed=3   network.loss=0.3   sensing.noise=1e-3   clocks.phase.uniform[1]=0.02
+//
+// The imperfection keys (seed, network, sensing, clocks, graph.schedule) fill
+// Scenario::imperfections and Scenario::seed; absent, they are Imperfections{} and 0. Clock
+// phases and drifts given as ranges are drawn here, per robot, from the seed (the stream is
+// documented in docs/scenario-format.md and sim/imperfections.hpp). With graph.schedule.modes
+// the scenario's graph is the union of the modes' edges.
 //
 // List indices are 0-based positions in the file's lists (robots[0] is the first robot
 // written, whatever its id). A key outside the schema, a malformed override, or a bad
