@@ -1,15 +1,82 @@
 // `cotrack validate`: check a scenario file and say what it describes.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "cotrack/analysis/certificates.hpp"
 
 namespace cotrack::cli {
 namespace {
+
+std::string seconds_range(const UniformRange& r, const char* unit) {
+  return r.constant() ? fmt::format("{} {}", r.lo, unit)
+                      : fmt::format("uniform in [{}, {}) {}", r.lo, r.hi, unit);
+}
+
+/// "min" or "min..max" over the robots.
+template <typename F>
+std::string spread(const std::vector<RobotClock>& clocks, F value) {
+  double lo = value(clocks.front()), hi = lo;
+  for (const RobotClock& c : clocks) lo = std::min(lo, value(c)), hi = std::max(hi, value(c));
+  return lo == hi ? fmt::format("{:.6g}", lo) : fmt::format("{:.6g}..{:.6g}", lo, hi);
+}
+
+/// The imperfections that are on, one line each; nothing for the ideal loop.
+void print_imperfections(const Scenario& s) {
+  const Imperfections& m = s.imperfections;
+  if (m.ideal()) return;
+  fmt::print("  imperfections (seed {}):\n", s.seed);
+  const NetworkSpec& n = m.network;
+  if (!n.ideal()) {
+    std::vector<std::string> parts;
+    if (n.has_delay()) parts.push_back("delay " + seconds_range(n.delay_s, "s") + " per message");
+    if (n.loss_model == LossModel::bernoulli)
+      parts.push_back(fmt::format("loss {} per message (Bernoulli)", n.loss_probability));
+    if (n.loss_model == LossModel::gilbert_elliott) {
+      const GilbertElliott& g = n.gilbert_elliott;
+      parts.push_back(fmt::format("loss Gilbert-Elliott per edge (p_gb {}, p_bg {}, loss good {}, bad {})",
+                                  g.p_gb, g.p_bg, g.loss_good, g.loss_bad));
+    }
+    if (n.compensation == Compensation::leader) parts.push_back("compensation by the leader's motion");
+    fmt::print("    network   {}\n", fmt::join(parts, "; "));
+  }
+  if (m.noise.any())
+    fmt::print("    sensing   noise σ x {} m, y {} m, θ {} rad\n", m.noise.sigma_x, m.noise.sigma_y,
+               m.noise.sigma_theta);
+  if (!m.clocks.ideal()) {
+    const auto& c = m.clocks.robots;
+    fmt::print("    clocks    phase {} s, drift {} ppm, jitter {} s (over the {} robots)\n",
+               spread(c, [](const RobotClock& r) { return r.phase_s; }),
+               spread(c, [](const RobotClock& r) { return r.drift_ppm; }),
+               spread(c, [](const RobotClock& r) { return r.jitter_s; }), c.size());
+  }
+  const GraphSchedule& g = m.schedule;
+  if (!g.modes.empty()) {
+    std::vector<std::string> starts, without_tree;
+    for (std::size_t k = 0; k < g.modes.size(); ++k) {
+      starts.push_back(fmt::format("{}", g.modes[k].from_s));
+      if (!Digraph(s.num_robots(), g.modes[k].edges).has_spanning_tree_from_leader())
+        without_tree.push_back(std::to_string(k));
+    }
+    fmt::print("    graph     {} mode{} from t = {} s{}; the edges above are their union\n", g.modes.size(),
+               g.modes.size() == 1 ? "" : "s", fmt::join(starts, ", "),
+               g.repeat_s ? fmt::format(", repeating every {} s", *g.repeat_s) : std::string());
+    if (!without_tree.empty())
+      fmt::print("              mode{} {} ha{} no spanning tree from the leader (allowed; the run reports "
+                 "those intervals)\n",
+                 without_tree.size() == 1 ? "" : "s", fmt::join(without_tree, ", "),
+                 without_tree.size() == 1 ? "s" : "ve");
+  }
+  if (g.link_failures)
+    fmt::print("    graph     every edge fails and recovers (Markov), mean up {} s, mean down {} s\n",
+               g.link_failures->mean_up_s, g.link_failures->mean_down_s);
+}
 
 int validate(const ScenarioArgs& args) {
   const Scenario s = load_scenario(args);  // every file error is an InputError (exit 2)
@@ -35,10 +102,12 @@ int validate(const ScenarioArgs& args) {
   fmt::print("\n  run       t_final = {} s, outputs every {} s, tolerances abs {} rel {}\n",
              s.simulation.t_final_s, s.simulation.output_period_s, s.simulation.abs_tolerance,
              s.simulation.rel_tolerance);
+  print_imperfections(s);
 
   // Assumptions that can be checked without simulating.
   fmt::print("Checks without simulating:\n");
-  fmt::print("  Assumption 3 (directed spanning tree rooted at the leader): holds\n");
+  fmt::print("  Assumption 3 (directed spanning tree rooted at the leader): holds{}\n",
+             s.imperfections.schedule.modes.empty() ? "" : " for the union of the modes");
   const Eigen::MatrixXd H = s.graph.H();
   const Eigen::VectorXcd lambda = H.eigenvalues();
   double min_re = lambda.real().minCoeff();
