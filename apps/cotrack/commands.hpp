@@ -20,6 +20,11 @@ struct ScenarioArgs {
 /// Loads the scenario named by the arguments (the embedded paper scenario if none).
 Scenario load_scenario(const ScenarioArgs& args, const LoadOptions& options = {});
 
+/// Throws InputError (exit 2) naming the first imperfection key that is on (network.delay,
+/// network.loss, network.compensation, sensing.noise, clocks, graph.schedule): the simulators
+/// do not model them yet, and a run must never be silently the ideal loop instead.
+void refuse_imperfections(const Scenario& s, const std::string& command);
+
 /// A subcommand's action, run after parsing; returns the exit status.
 using Action = std::function<int()>;
 

@@ -110,6 +110,7 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
 
 int run(const RunArgs& args) {
   Scenario scenario = load_scenario(args.scenario);
+  refuse_imperfections(scenario, "run");
   const std::filesystem::path folder =
       args.out.empty() ? std::filesystem::path("cotrack-out") / scenario.name
                        : std::filesystem::path(args.out);

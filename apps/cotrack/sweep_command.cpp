@@ -29,7 +29,9 @@ int sweep(const SweepArgs& args) {
   spec.load = [args](const std::vector<std::string>& overrides) {
     ScenarioArgs a = args.scenario;
     a.sets.insert(a.sets.end(), overrides.begin(), overrides.end());
-    return load_scenario(a);
+    Scenario s = load_scenario(a);
+    refuse_imperfections(s, "sweep");
+    return s;
   };
   spec.runs = args.runs;
   spec.seed = args.seed;

@@ -232,6 +232,38 @@ TEST(BadInputCliOther, BadOverrideOfAnImperfectionKey) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Until the simulators model them, an imperfection that is on is refused by every command
+// that simulates, never silently replaced by the ideal loop; validate accepts it.
+TEST(BadInputCliOther, RunRefusesAnImperfectionItDoesNotSimulate) {
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), "lossy.yaml", kValid + "network:\n  loss: 0.3\n");
+  const fs::path out = tmp.path() / "out";
+  const Result r = run_cli({"run", file.string(), "--out", out.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_error_line(r.stderr_text, {": network.loss: ", "cotrack run does not simulate this imperfection"}));
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(tmp.entries(), std::vector<std::string>{"lossy.yaml"});
+  EXPECT_EQ(run_cli({"validate", file.string()}).status, 0);
+}
+
+TEST(BadInputCliOther, SweepAndFleetRefuseItToo) {
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), "valid.yaml", kValid);
+  const fs::path csv = tmp.path() / "noise.csv";
+  const Result sweep = run_cli({"sweep", file.string(), "--param", "sensing.noise=1e-4:1e-1:3:log", "--out", csv.string()});
+  EXPECT_EQ(sweep.status, 2);
+  EXPECT_TRUE(one_error_line(sweep.stderr_text, {"sensing.noise: ", "cotrack sweep does not simulate"}));
+  EXPECT_FALSE(fs::exists(csv));
+  const Result fleet = run_cli({"fleet", file.string(), "--set", "clocks.phase=0.01", "--out", (tmp.path() / "f").string()});
+  EXPECT_EQ(fleet.status, 2);
+  EXPECT_TRUE(one_error_line(fleet.stderr_text, {": clocks: ", "cotrack fleet does not simulate"}));
+  const Result analyze = run_cli({"analyze", file.string(), "--set", "network.delay=0.01"});
+  EXPECT_EQ(analyze.status, 2);
+  EXPECT_TRUE(one_error_line(analyze.stderr_text, {": network.delay: ", "cotrack analyze does not simulate"}));
+  // The seed alone changes nothing in the ideal loop, so it runs.
+  EXPECT_EQ(run_cli({"run", file.string(), "--set", "seed=4", "--out", (tmp.path() / "o").string()}).status, 0);
+}
+
 TEST(BadInputCliOther, UnwritableOutputFolder) {
   TempDir tmp;
   const fs::path file = write_file(tmp.path(), "valid.yaml", kValid);
