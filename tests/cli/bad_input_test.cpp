@@ -84,6 +84,24 @@ std::vector<BadInput> bad_inputs() {
        "does not parse"},
       {"non_finite_expression", edit(kValid, "  v: \"1 + 0.1*sin(t)\"", "  v: \"1/t\""), 4,
        "leader.v", "not finite at t = 0"},
+      // The imperfection keys (lines 20 on, appended to the valid base).
+      {"negative_delay", kValid + "network:\n  delay: -0.01\n", 21, "network.delay", ">= 0, got -0.01"},
+      {"loss_above_one", kValid + "network:\n  loss: 1.2\n", 21, "network.loss", "probability in [0, 1]"},
+      {"unknown_compensation", kValid + "network:\n  compensation: smith\n", 21, "network.compensation",
+       "expected one of none, leader"},
+      {"negative_seed", kValid + "seed: -1\n", 20, "seed", "an integer >= 0"},
+      {"clock_of_unknown_robot", kValid + "clocks:\n  robots: [{id: 5, phase: 0.01}]\n", 21, "clocks.robots[0].id",
+       "unknown robot id 5"},
+      {"mode_edge_unknown_robot",
+       edit(kValid, "  edges:\n    - [0, 1]\n    - [1, 2, 2.0]\n",
+            "  schedule:\n    modes:\n      - {from: 0, edges: [[0, 1], [1, 2]]}\n"
+            "      - {from: 0.5, edges: [[0, 3]]}\n"),
+       13, "graph.schedule.modes[1].edges[0]", "unknown node 3"},
+      {"modes_out_of_order",
+       edit(kValid, "  edges:\n    - [0, 1]\n    - [1, 2, 2.0]\n",
+            "  schedule:\n    modes:\n      - {from: 0, edges: [[0, 1], [1, 2]]}\n"
+            "      - {from: 0.5, edges: [[0, 2]]}\n      - {from: 0.2, edges: [[0, 1]]}\n"),
+       14, "graph.schedule.modes[2].from", "modes must be in time order"},
   };
 }
 
@@ -202,6 +220,48 @@ TEST(BadInputCliOther, TheValidBaseRunsSoTheCasesTestOneThingEach) {
   const fs::path file = write_file(tmp.path(), "valid.yaml", kValid);
   const Result r = run_cli({"validate", file.string()});
   EXPECT_EQ(r.status, 0) << r.stderr_text;
+}
+
+TEST(BadInputCliOther, BadOverrideOfAnImperfectionKey) {
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), "valid.yaml", kValid);
+  const fs::path out = tmp.path() / "out";
+  const Result r = run_cli({"run", file.string(), "--out", out.string(), "--set", "network.loss=1.5"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_error_line(r.stderr_text, {"--set: network.loss: ", "probability in [0, 1], got 1.5"}));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Until the simulators model them, an imperfection that is on is refused by every command
+// that simulates, never silently replaced by the ideal loop; validate accepts it.
+TEST(BadInputCliOther, RunRefusesAnImperfectionItDoesNotSimulate) {
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), "lossy.yaml", kValid + "network:\n  loss: 0.3\n");
+  const fs::path out = tmp.path() / "out";
+  const Result r = run_cli({"run", file.string(), "--out", out.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_error_line(r.stderr_text, {": network.loss: ", "cotrack run does not simulate this imperfection"}));
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(tmp.entries(), std::vector<std::string>{"lossy.yaml"});
+  EXPECT_EQ(run_cli({"validate", file.string()}).status, 0);
+}
+
+TEST(BadInputCliOther, SweepAndFleetRefuseItToo) {
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), "valid.yaml", kValid);
+  const fs::path csv = tmp.path() / "noise.csv";
+  const Result sweep = run_cli({"sweep", file.string(), "--param", "sensing.noise=1e-4:1e-1:3:log", "--out", csv.string()});
+  EXPECT_EQ(sweep.status, 2);
+  EXPECT_TRUE(one_error_line(sweep.stderr_text, {"sensing.noise: ", "cotrack sweep does not simulate"}));
+  EXPECT_FALSE(fs::exists(csv));
+  const Result fleet = run_cli({"fleet", file.string(), "--set", "clocks.phase=0.01", "--out", (tmp.path() / "f").string()});
+  EXPECT_EQ(fleet.status, 2);
+  EXPECT_TRUE(one_error_line(fleet.stderr_text, {": clocks: ", "cotrack fleet does not simulate"}));
+  const Result analyze = run_cli({"analyze", file.string(), "--set", "network.delay=0.01"});
+  EXPECT_EQ(analyze.status, 2);
+  EXPECT_TRUE(one_error_line(analyze.stderr_text, {": network.delay: ", "cotrack analyze does not simulate"}));
+  // The seed alone changes nothing in the ideal loop, so it runs.
+  EXPECT_EQ(run_cli({"run", file.string(), "--set", "seed=4", "--out", (tmp.path() / "o").string()}).status, 0);
 }
 
 TEST(BadInputCliOther, UnwritableOutputFolder) {
