@@ -25,6 +25,10 @@ Scenario load_scenario(const ScenarioArgs& args, const LoadOptions& options = {}
 /// do not model them yet, and a run must never be silently the ideal loop instead.
 void refuse_imperfections(const Scenario& s, const std::string& command);
 
+/// Throws InputError naming controller.law when the continuous law is asked to run with an
+/// imperfection: it has no sampling instants to delay, lose, skew or switch.
+void refuse_continuous_with_imperfections(const Scenario& s);
+
 /// A subcommand's action, run after parsing; returns the exit status.
 using Action = std::function<int()>;
 

@@ -10,6 +10,7 @@
 #include "cotrack/analysis/lyapunov_monitor.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/io/analysis_json.hpp"
+#include "cotrack/io/network_report.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/sim/closed_loop.hpp"
@@ -110,7 +111,7 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
 
 int run(const RunArgs& args) {
   Scenario scenario = load_scenario(args.scenario);
-  refuse_imperfections(scenario, "run");
+  refuse_continuous_with_imperfections(scenario);
   const std::filesystem::path folder =
       args.out.empty() ? std::filesystem::path("cotrack-out") / scenario.name
                        : std::filesystem::path(args.out);
@@ -127,8 +128,9 @@ int run(const RunArgs& args) {
 
   bool diverged = false;
   std::string reason;
+  SimulationReport report;
   try {
-    simulate(scenario, [&](const Sample& s) {
+    report = simulate(scenario, [&](const Sample& s) {
       writer.add(s);
       metrics.add(s);
       if (lyapunov) lyapunov->add(s);
@@ -141,9 +143,11 @@ int run(const RunArgs& args) {
   writer.close();
   nlohmann::ordered_json summary = summary_json(scenario, metrics.summary(), diverged, reason);
   if (lyapunov) lyapunov->finish(summary);
+  summary["network"] = network_json(scenario, report);
   write_json(staged.file("summary.json"), summary);
   staged.commit();
   print_summary(summary, folder);
+  fmt::print("{}", network_block(scenario, report));
   if (lyapunov && lyapunov->checks()) {
     const analysis::LyapunovChecks& c = *lyapunov->checks();
     fmt::print("Lyapunov checks along the run (lyapunov.csv; tolerance relative 1e-9):\n");

@@ -1,4 +1,6 @@
 #include "commands.hpp"
+
+#include "cotrack/io/network_report.hpp"
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/io/scenario_file.hpp"
 
@@ -23,6 +25,14 @@ void refuse_imperfections(const Scenario& s, const std::string& command) {
     throw InputError({s.source, 0, key},
                      "cotrack " + command + " does not simulate this imperfection yet, and will not "
                      "silently run the ideal loop instead; remove the key (cotrack validate accepts it)");
+}
+
+void refuse_continuous_with_imperfections(const Scenario& s) {
+  if (s.controller.law != Law::continuous || s.imperfections.ideal()) return;
+  const std::vector<std::string> keys = imperfection_keys(s.imperfections);
+  throw InputError({s.source, 0, "controller.law"},
+                   "the continuous law has no sampling instants, so " + keys.front() +
+                       " cannot act on it; use controller.law: sampled or naive-hold");
 }
 
 }  // namespace cotrack::cli

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "support/text_files.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -234,16 +236,27 @@ TEST(BadInputCliOther, BadOverrideOfAnImperfectionKey) {
 
 // Until the simulators model them, an imperfection that is on is refused by every command
 // that simulates, never silently replaced by the ideal loop; validate accepts it.
-TEST(BadInputCliOther, RunRefusesAnImperfectionItDoesNotSimulate) {
+TEST(BadInputCliOther, RunRefusesAnImperfectionUnderTheContinuousLaw) {
   TempDir tmp;
   const fs::path file = write_file(tmp.path(), "lossy.yaml", kValid + "network:\n  loss: 0.3\n");
   const fs::path out = tmp.path() / "out";
-  const Result r = run_cli({"run", file.string(), "--out", out.string()});
+  const Result r = run_cli({"run", file.string(), "--set", "controller.law=continuous", "--out", out.string()});
   EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(one_error_line(r.stderr_text, {": network.loss: ", "cotrack run does not simulate this imperfection"}));
+  EXPECT_TRUE(one_error_line(r.stderr_text, {": controller.law: ", "no sampling instants", "network.loss"}));
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(tmp.entries(), std::vector<std::string>{"lossy.yaml"});
-  EXPECT_EQ(run_cli({"validate", file.string()}).status, 0);
+}
+
+TEST(RunCliNetwork, ALossyRunReportsItsTrafficInSummaryJson) {
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), "lossy.yaml", kValid + "seed: 5\nnetwork:\n  loss: 0.3\n");
+  const fs::path out = tmp.path() / "out";
+  const Result r = run_cli({"run", file.string(), "--out", out.string()});
+  EXPECT_EQ(r.status, 0) << r.stderr_text;
+  const std::string summary = cotrack::testing::slurp(out / "summary.json");
+  EXPECT_NE(summary.find("\"network\""), std::string::npos);
+  EXPECT_NE(summary.find("\"lost\""), std::string::npos);
+  EXPECT_NE(summary.find("\"network.loss\""), std::string::npos);
 }
 
 TEST(BadInputCliOther, SweepAndFleetRefuseItToo) {

@@ -99,7 +99,7 @@ TEST(UnicycleArc, IsTheExactSolutionUnderAConstantCommand) {
     const Pose p0{0.3, -1.2, 2.5};
     const double dt = 0.7;
     Pose p = p0;
-    const int steps = 20000;
+    const int steps = 2000;  // RK4's error (h⁴ ≈ 1e-14) and its rounding both stay far below 1e-12
     const double h = dt / steps;
     for (int i = 0; i < steps; ++i) {
       auto f = [&](const Pose& q) { return unicycle_derivative(q, u); };

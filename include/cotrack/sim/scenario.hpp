@@ -69,9 +69,9 @@ struct Scenario {
   ControllerSpec controller;
   SimulationSpec simulation;
   AnalysisSpec analysis;
-  std::string source;  ///< where it came from (file name or "<embedded paper scenario>")
   Imperfections imperfections;  ///< network, sensing, clocks, graph schedule (all off by default)
   std::uint64_t seed = 0;       ///< drives everything random (top-level `seed`)
+  std::string source;  ///< where it came from (file name or "<embedded paper scenario>")
   RuntimeSpec runtime;          ///< for `cotrack node` on a real network
 
   int num_robots() const { return static_cast<int>(robots.size()); }
