@@ -2,13 +2,16 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Every tests/<layer>/*_test.cpp becomes part of one GoogleTest binary per layer.
-set(COTRACK_TEST_LAYERS model leader graph control sim analysis io cli)
+set(COTRACK_TEST_LAYERS model leader graph control sim analysis io runtime cli)
 foreach(layer IN LISTS COTRACK_TEST_LAYERS)
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
   if(layer_sources)
     add_executable(test_${layer} ${layer_sources})
     target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${layer} PRIVATE cotrack GTest::gtest_main)
+    if(layer STREQUAL "runtime")
+      target_link_libraries(test_${layer} PRIVATE cotrack_runtime)
+    endif()
     target_compile_definitions(test_${layer} PRIVATE
       COTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       COTRACK_CLI="$<TARGET_FILE:cotrack_cli>")

@@ -1,0 +1,51 @@
+# The runtime layer (include/cotrack/runtime, src/runtime): Cyclone DDS's C API and the C
+# types idlc generates from idl/ at build time. A static library of its own, above io and
+# below apps, so that the core library never links DDS.
+
+enable_language(C)
+find_package(CycloneDDS 0.10 REQUIRED)
+find_program(COTRACK_IDLC idlc REQUIRED)
+
+set(COTRACK_IDL_DIR ${PROJECT_SOURCE_DIR}/idl)
+set(COTRACK_IDL_OUT ${PROJECT_BINARY_DIR}/generated/idl)
+set(COTRACK_IDL_TYPES
+  builtin_interfaces/msg/Time
+  std_msgs/msg/Header
+  geometry_msgs/msg/Vector3
+  geometry_msgs/msg/Point
+  geometry_msgs/msg/Quaternion
+  geometry_msgs/msg/Pose
+  geometry_msgs/msg/PoseWithCovariance
+  geometry_msgs/msg/Twist
+  geometry_msgs/msg/TwistStamped
+  geometry_msgs/msg/TwistWithCovariance
+  nav_msgs/msg/Odometry
+  rosgraph_msgs/msg/Clock
+  cotrack_msgs/msg/Broadcast)
+
+# idlc flags:
+#   -x final  every struct final (the IDL says @final too; idlc warns its default may change);
+#   -t        no XTypes type information in the topic descriptors, as rmw_cyclonedds: Cyclone
+#             0.10 then matches on the type name, against ROS 2 endpoints and against peers that
+#             do send type information alike (tests/runtime/ros_peer checks both, both ways).
+set(COTRACK_IDLC_FLAGS -x final -t)
+
+file(GLOB_RECURSE COTRACK_IDL_FILES CONFIGURE_DEPENDS ${COTRACK_IDL_DIR}/*.idl)
+set(COTRACK_IDL_SOURCES)
+foreach(type IN LISTS COTRACK_IDL_TYPES)
+  get_filename_component(dir ${type} DIRECTORY)
+  add_custom_command(
+    OUTPUT ${COTRACK_IDL_OUT}/${type}.c ${COTRACK_IDL_OUT}/${type}.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${COTRACK_IDL_OUT}/${dir}
+    COMMAND ${COTRACK_IDLC} ${COTRACK_IDLC_FLAGS} -I ${COTRACK_IDL_DIR} -o ${COTRACK_IDL_OUT}/${dir}
+            ${COTRACK_IDL_DIR}/${type}.idl
+    DEPENDS ${COTRACK_IDL_FILES}
+    COMMENT "idlc ${type}.idl"
+    VERBATIM)
+  list(APPEND COTRACK_IDL_SOURCES ${COTRACK_IDL_OUT}/${type}.c)
+endforeach()
+
+file(GLOB COTRACK_RUNTIME_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/runtime/*.cpp)
+add_library(cotrack_runtime STATIC ${COTRACK_RUNTIME_SOURCES} ${COTRACK_IDL_SOURCES})
+target_include_directories(cotrack_runtime PRIVATE ${COTRACK_IDL_OUT})
+target_link_libraries(cotrack_runtime PUBLIC cotrack CycloneDDS::ddsc)

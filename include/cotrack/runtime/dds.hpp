@@ -1,0 +1,166 @@
+#pragma once
+// A thin RAII layer over Cyclone DDS's C API: one class per entity, nothing else.
+//
+//   Participant  joins a DDS domain (the id from --domain or ROS_DOMAIN_ID, see domain.hpp);
+//   Writer<M>    a topic and a data writer of message M (wire.hpp);
+//   Reader<M>    a topic and a data reader of M; take() drops and counts invalid messages;
+//   WaitSet      blocks, for a bounded time, until one of its readers has data.
+//
+// M is one of wire::Twist, TwistStamped, Odometry, Clock, Broadcast, Header; the DDS type
+// (e.g. geometry_msgs::msg::dds_::Twist_) and the conversion to and from idlc's C struct are
+// chosen by M, in src/runtime, so no generated header leaks out of the runtime.
+//
+// QoS (QosProfile): the profiles ROS 2 uses, named for their purpose. A reader matches a
+// writer when it asks no more than the writer offers (reliability, durability); history
+// depth plays no part. So cotrack publishes cmd_vel and odom reliable (ROS 2's default) and
+// subscribes best effort, and matches any ROS 2 publisher and subscriber.
+//
+// Failures to create an entity throw DdsError, a std::runtime_error with Cyclone's reason.
+// A participant that cannot start (bad CYCLONEDDS_URI, bad domain, no usable interface)
+// throws InputError instead: it is the user's configuration, and the CLI exits 2.
+
+#include <dds/dds.h>
+
+#include <chrono>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cotrack::runtime {
+
+class DdsError : public std::runtime_error {
+ public:
+  DdsError(const std::string& what, dds_return_t code);
+  dds_return_t code() const noexcept { return code_; }
+
+ private:
+  dds_return_t code_;
+};
+
+/// Owns one dds_entity_t (deleted with its children on destruction). Move-only.
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t handle) noexcept : handle_(handle) {}
+  ~Entity();
+  Entity(Entity&& other) noexcept : handle_(other.handle_) { other.handle_ = 0; }
+  Entity& operator=(Entity&& other) noexcept;
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+
+  dds_entity_t get() const noexcept { return handle_; }
+  explicit operator bool() const noexcept { return handle_ > 0; }
+
+ private:
+  dds_entity_t handle_ = 0;
+};
+
+/// A DDS domain participant.
+class Participant {
+ public:
+  /// Joins `domain_id` (0..232) with the configuration of CYCLONEDDS_URI (if set).
+  /// InputError (naming CYCLONEDDS_URI or the domain) when DDS cannot start; Cyclone's own
+  /// log lines about it are captured into that one message instead of being printed.
+  explicit Participant(std::uint32_t domain_id);
+
+  dds_entity_t handle() const noexcept { return entity_.get(); }
+  std::uint32_t domain_id() const noexcept { return domain_id_; }
+
+ private:
+  Entity entity_;
+  std::uint32_t domain_id_ = 0;
+};
+
+struct QosProfile {
+  enum class Reliability { best_effort, reliable };
+  enum class Durability { volatile_, transient_local };
+  Reliability reliability = Reliability::reliable;
+  Durability durability = Durability::volatile_;
+  int depth = 10;  ///< keep-last depth
+
+  /// Broadcasts (cotrack_msgs/Broadcast): best effort, volatile, keep-last 1 — a late or lost
+  /// sample is replaced by the next one, never retransmitted.
+  static QosProfile broadcast() { return {Reliability::best_effort, Durability::volatile_, 1}; }
+  /// cmd_vel, odom and /clock published: ROS 2's default, reliable, volatile, keep-last 10.
+  static QosProfile publish_default() { return {Reliability::reliable, Durability::volatile_, 10}; }
+  /// cmd_vel and odom subscribed: best effort, volatile, keep-last 10 (matches any publisher).
+  static QosProfile subscribe_best_effort(int depth = 10) {
+    return {Reliability::best_effort, Durability::volatile_, depth};
+  }
+  /// /clock subscribed, as ROS 2 does: best effort, keep-last 1.
+  static QosProfile clock_subscribe() { return {Reliability::best_effort, Durability::volatile_, 1}; }
+  /// The leader's time origin (rt/cotrack/origin), published and subscribed: reliable,
+  /// transient-local, keep-last 1, so a process that joins late still receives it.
+  static QosProfile origin() { return {Reliability::reliable, Durability::transient_local, 1}; }
+};
+
+/// A received message with what DDS says about it.
+template <class M>
+struct Received {
+  M message;
+  std::int64_t source_timestamp_ns = 0;  ///< the writer's clock when it wrote (DDS sample info)
+  std::int64_t taken_at_ns = 0;          ///< this machine's system clock when take() returned it
+};
+
+/// A topic and a writer of M on it.
+template <class M>
+class Writer {
+ public:
+  Writer(const Participant& participant, const std::string& topic, const QosProfile& qos);
+  /// Publishes m (DdsError on failure).
+  void write(const M& m);
+  /// Readers matched so far (as DDS discovery knows them).
+  std::uint32_t matched_readers() const;
+  const std::string& topic() const noexcept { return topic_name_; }
+  dds_entity_t handle() const noexcept { return writer_.get(); }
+
+ private:
+  std::string topic_name_;
+  Entity topic_;
+  Entity writer_;
+};
+
+/// A topic and a reader of M on it.
+template <class M>
+class Reader {
+ public:
+  Reader(const Participant& participant, const std::string& topic, const QosProfile& qos);
+  /// Every sample waiting, oldest first. Messages that fail wire::is_valid are dropped and
+  /// counted (rejected()).
+  std::vector<Received<M>> take();
+  /// Blocks until a sample is waiting or `timeout` passes; true if one is.
+  bool wait(std::chrono::nanoseconds timeout);
+  std::uint32_t matched_writers() const;
+  std::uint64_t accepted() const noexcept { return accepted_; }
+  std::uint64_t rejected() const noexcept { return rejected_; }
+  const std::string& topic() const noexcept { return topic_name_; }
+  dds_entity_t handle() const noexcept { return reader_.get(); }
+  /// A read condition that is triggered while samples are waiting (for WaitSet).
+  dds_entity_t condition() const noexcept { return condition_.get(); }
+
+ private:
+  std::string topic_name_;
+  Entity topic_;
+  Entity reader_;
+  Entity condition_;
+  Entity waitset_;  // for wait()
+  std::uint64_t accepted_ = 0;
+  std::uint64_t rejected_ = 0;
+};
+
+/// Waits for data on any of several readers.
+class WaitSet {
+ public:
+  explicit WaitSet(const Participant& participant);
+  template <class M>
+  void attach(const Reader<M>& reader) { attach_condition(reader.condition()); }
+  /// Blocks until one attached reader has data or `timeout` passes; true if one has.
+  bool wait(std::chrono::nanoseconds timeout);
+
+ private:
+  void attach_condition(dds_entity_t condition);
+  Entity waitset_;
+};
+
+}  // namespace cotrack::runtime

@@ -1,0 +1,58 @@
+#pragma once
+// Which DDS domain a process joins, and the names of the topics in it.
+//
+// Domain: `--domain D` if given, else the environment's ROS_DOMAIN_ID, else 0 — as ROS 2.
+// Valid ids are 0..232 (DDSI's port mapping, 7400 + 250·d + offsets, must fit 16 bits; ROS 2
+// recommends 0..101 on Linux). Anything else is an InputError naming where it came from.
+//
+// Topics: ROS 2's `rt/` prefix before the ROS name. Robot I of a fleet whose robots are named
+// `<prefix>I` (prefix "robot" by default, e.g. "tb3_" for tb3_1, tb3_2, …):
+//   rt/<prefix>I/cmd_vel            geometry_msgs/Twist or TwistStamped   (node → base)
+//   rt/<prefix>I/odom               nav_msgs/Odometry                     (base → node)
+//   rt/<prefix>I/cotrack/broadcast  cotrack_msgs/Broadcast                (node → neighbours)
+//   rt/leader/cotrack/broadcast     cotrack_msgs/Broadcast                (leader → pinned robots)
+//   rt/leader/odom                  nav_msgs/Odometry                     (leader → viewers)
+//   rt/cotrack/origin               std_msgs/Header                       (leader → all, transient-local)
+//   rt/clock                        rosgraph_msgs/Clock                   (simulator → all, --sim-time)
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cotrack::runtime {
+
+inline constexpr std::uint32_t kMaxDomainId = 232;
+
+/// The domain id from the command line's value (empty: not given), else ROS_DOMAIN_ID, else 0.
+/// InputError with the source ("--domain" or "ROS_DOMAIN_ID") when it is not an integer 0..232.
+std::uint32_t resolve_domain_id(std::string_view command_line_value);
+
+/// "1,3,5-8" → {1, 3, 5, 6, 7, 8} (ascending, no repeats), each in 1..num_robots; empty text:
+/// all robots. InputError ("--robots") otherwise.
+std::vector<int> parse_robot_list(std::string_view text, int num_robots);
+
+class TopicNames {
+ public:
+  /// InputError ("--robot-prefix") unless `<prefix>1` is a valid ROS name token: letters,
+  /// digits and single underscores, starting with a letter.
+  explicit TopicNames(std::string robot_prefix = "robot");
+
+  const std::string& robot_prefix() const noexcept { return prefix_; }
+  /// `<prefix>I`, the robot's ROS namespace.
+  std::string robot_name(int robot) const;
+  std::string cmd_vel(int robot) const;
+  std::string odom(int robot) const;
+  /// Robot `robot`'s broadcasts; robot 0 is the leader: rt/leader/cotrack/broadcast.
+  std::string broadcast(int robot) const;
+
+  static std::string leader_broadcast() { return "rt/leader/cotrack/broadcast"; }
+  static std::string leader_odom() { return "rt/leader/odom"; }
+  static std::string origin() { return "rt/cotrack/origin"; }
+  static std::string clock() { return "rt/clock"; }
+
+ private:
+  std::string prefix_;
+};
+
+}  // namespace cotrack::runtime

@@ -1,0 +1,105 @@
+#pragma once
+// The messages cotrack exchanges over DDS, as plain C++ values with exactly ROS 2's fields.
+//
+// Each struct mirrors one IDL type under idl/ (ROS 2's DDS name in the comment); the runtime
+// converts between these and the C types idlc generates, so nothing above the runtime layer
+// sees generated code. Numbers are kept as they travel: headings inside quaternions are
+// wrapped to (−π, π], times are (sec, nanosec) pairs. conversions.hpp turns them into
+// cotrack's poses, velocities and seconds.
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace cotrack::runtime::wire {
+
+/// builtin_interfaces::msg::dds_::Time_ — nanosec in [0, 1e9).
+struct Time {
+  std::int32_t sec = 0;
+  std::uint32_t nanosec = 0;
+};
+
+/// std_msgs::msg::dds_::Header_
+struct Header {
+  Time stamp;
+  std::string frame_id;
+};
+
+/// geometry_msgs::msg::dds_::Vector3_
+struct Vector3 {
+  double x = 0.0, y = 0.0, z = 0.0;
+};
+
+/// geometry_msgs::msg::dds_::Point_
+struct Point {
+  double x = 0.0, y = 0.0, z = 0.0;
+};
+
+/// geometry_msgs::msg::dds_::Quaternion_ (default: the identity, as in ROS 2)
+struct Quaternion {
+  double x = 0.0, y = 0.0, z = 0.0, w = 1.0;
+};
+
+/// geometry_msgs::msg::dds_::Pose_
+struct Pose {
+  Point position;
+  Quaternion orientation;
+};
+
+/// geometry_msgs::msg::dds_::PoseWithCovariance_ (row-major 6×6: x, y, z, rot x, rot y, rot z)
+struct PoseWithCovariance {
+  Pose pose;
+  std::array<double, 36> covariance{};
+};
+
+/// geometry_msgs::msg::dds_::Twist_
+struct Twist {
+  Vector3 linear;
+  Vector3 angular;
+};
+
+/// geometry_msgs::msg::dds_::TwistStamped_
+struct TwistStamped {
+  Header header;
+  Twist twist;
+};
+
+/// geometry_msgs::msg::dds_::TwistWithCovariance_
+struct TwistWithCovariance {
+  Twist twist;
+  std::array<double, 36> covariance{};
+};
+
+/// nav_msgs::msg::dds_::Odometry_ — pose in header.frame_id, twist in child_frame_id.
+struct Odometry {
+  Header header;
+  std::string child_frame_id;
+  PoseWithCovariance pose;
+  TwistWithCovariance twist;
+};
+
+/// rosgraph_msgs::msg::dds_::Clock_
+struct Clock {
+  Time clock;
+};
+
+/// cotrack_msgs::msg::dds_::Broadcast_ (msg/Broadcast.msg): robot `robot_id` (0: the leader)
+/// at t_k = k·T0, its offset-shifted pose (θ unwrapped); header.stamp = when it was sent.
+struct Broadcast {
+  Header header;
+  std::int32_t robot_id = 0;
+  std::int64_t k = 0;
+  double x = 0.0, y = 0.0, theta = 0.0;
+};
+
+/// Whether a received message may be used: every floating-point field finite and every
+/// Time's nanosec below 1e9. The readers drop (and count) the messages that are not.
+bool is_valid(const Time& m) noexcept;
+bool is_valid(const Header& m) noexcept;
+bool is_valid(const Twist& m) noexcept;
+bool is_valid(const TwistStamped& m) noexcept;
+bool is_valid(const Odometry& m) noexcept;
+bool is_valid(const Clock& m) noexcept;
+bool is_valid(const Broadcast& m) noexcept;
+
+}  // namespace cotrack::runtime::wire

@@ -1,0 +1,214 @@
+#include "cotrack/runtime/dds.hpp"
+
+#include <dds/ddsrt/log.h>
+
+#include <cstdlib>
+#include <mutex>
+
+#include "cotrack/error.hpp"
+#include "cotrack/runtime/conversions.hpp"
+#include "type_support.hpp"
+
+namespace cotrack::runtime {
+namespace {
+
+std::string reason(dds_return_t code) { return dds_strretcode(code); }
+
+/// Cyclone's log lines while a participant starts, kept instead of printed.
+class LogCapture {
+ public:
+  LogCapture() { dds_set_log_sink(&LogCapture::sink, this); }
+  ~LogCapture() { dds_set_log_sink(nullptr, nullptr); }
+  LogCapture(const LogCapture&) = delete;
+  LogCapture& operator=(const LogCapture&) = delete;
+
+  /// The captured lines, joined by "; ", without their headers and line ends.
+  std::string text() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return text_;
+  }
+
+ private:
+  static void sink(void* self, const dds_log_data_t* data) {
+    auto* c = static_cast<LogCapture*>(self);
+    std::string line(data->message, data->size);
+    while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
+    if (line.empty()) return;
+    std::lock_guard<std::mutex> lock(c->mutex_);
+    if (c->text_.size() > 400) return;
+    if (!c->text_.empty()) c->text_ += "; ";
+    c->text_ += line;
+  }
+  mutable std::mutex mutex_;
+  std::string text_;
+};
+
+/// A QoS object for one profile.
+class Qos {
+ public:
+  explicit Qos(const QosProfile& p) : qos_(dds_create_qos()) {
+    dds_qset_reliability(qos_,
+                         p.reliability == QosProfile::Reliability::reliable ? DDS_RELIABILITY_RELIABLE
+                                                                           : DDS_RELIABILITY_BEST_EFFORT,
+                         DDS_MSECS(100));
+    dds_qset_durability(qos_, p.durability == QosProfile::Durability::transient_local
+                                  ? DDS_DURABILITY_TRANSIENT_LOCAL
+                                  : DDS_DURABILITY_VOLATILE);
+    dds_qset_history(qos_, DDS_HISTORY_KEEP_LAST, p.depth);
+  }
+  ~Qos() { dds_delete_qos(qos_); }
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+  const dds_qos_t* get() const noexcept { return qos_; }
+
+ private:
+  dds_qos_t* qos_;
+};
+
+dds_entity_t checked(dds_entity_t e, const std::string& what) {
+  if (e < 0) throw DdsError(what, e);
+  return e;
+}
+
+template <class M>
+Entity make_topic(const Participant& p, const std::string& name) {
+  return Entity(checked(dds_create_topic(p.handle(), detail::TypeSupport<M>::descriptor(), name.c_str(),
+                                         nullptr, nullptr),
+                        "cannot create DDS topic " + name));
+}
+
+}  // namespace
+
+DdsError::DdsError(const std::string& what, dds_return_t code)
+    : std::runtime_error(what + ": " + reason(code)), code_(code) {}
+
+Entity::~Entity() {
+  if (handle_ > 0) dds_delete(handle_);
+}
+
+Entity& Entity::operator=(Entity&& other) noexcept {
+  if (this != &other) {
+    if (handle_ > 0) dds_delete(handle_);
+    handle_ = other.handle_;
+    other.handle_ = 0;
+  }
+  return *this;
+}
+
+Participant::Participant(std::uint32_t domain_id) : domain_id_(domain_id) {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  dds_entity_t e;
+  std::string log;
+  {
+    LogCapture capture;
+    e = dds_create_participant(domain_id, nullptr, nullptr);
+    log = capture.text();
+  }
+  if (e < 0) {
+    // Cyclone's own words when it logged any (they name the setting), else its return code.
+    const std::string message = "DDS cannot start on domain " + std::to_string(domain_id) + ": " +
+                                (log.empty() ? reason(e) : log);
+    throw InputError({uri && *uri ? "CYCLONEDDS_URI" : "DDS", 0, ""}, message);
+  }
+  entity_ = Entity(e);
+}
+
+template <class M>
+Writer<M>::Writer(const Participant& participant, const std::string& topic, const QosProfile& qos)
+    : topic_name_(topic), topic_(make_topic<M>(participant, topic)) {
+  const Qos q(qos);
+  writer_ = Entity(checked(dds_create_writer(participant.handle(), topic_.get(), q.get(), nullptr),
+                           "cannot create a DDS writer on " + topic));
+}
+
+template <class M>
+void Writer<M>::write(const M& m) {
+  const typename detail::TypeSupport<M>::C c = detail::to_c(m);
+  const dds_return_t rc = dds_write(writer_.get(), &c);
+  if (rc < 0) throw DdsError("cannot write on " + topic_name_, rc);
+}
+
+template <class M>
+std::uint32_t Writer<M>::matched_readers() const {
+  dds_publication_matched_status_t s{};
+  if (dds_get_publication_matched_status(writer_.get(), &s) < 0) return 0;
+  return s.current_count;
+}
+
+template <class M>
+Reader<M>::Reader(const Participant& participant, const std::string& topic, const QosProfile& qos)
+    : topic_name_(topic), topic_(make_topic<M>(participant, topic)) {
+  const Qos q(qos);
+  reader_ = Entity(checked(dds_create_reader(participant.handle(), topic_.get(), q.get(), nullptr),
+                           "cannot create a DDS reader on " + topic));
+  condition_ = Entity(checked(dds_create_readcondition(reader_.get(), DDS_ANY_STATE),
+                              "cannot create a read condition on " + topic));
+  waitset_ = Entity(checked(dds_create_waitset(participant.handle()), "cannot create a DDS waitset"));
+  checked(dds_waitset_attach(waitset_.get(), condition_.get(), 0), "cannot attach to a DDS waitset");
+}
+
+template <class M>
+std::vector<Received<M>> Reader<M>::take() {
+  constexpr std::size_t kBatch = 32;
+  std::vector<Received<M>> out;
+  for (;;) {
+    void* samples[kBatch] = {nullptr};
+    dds_sample_info_t infos[kBatch];
+    const dds_return_t n = dds_take(reader_.get(), samples, infos, kBatch, kBatch);
+    if (n < 0) throw DdsError("cannot take from " + topic_name_, n);
+    const std::int64_t now = system_now_ns();
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      M m = detail::from_c(*static_cast<const typename detail::TypeSupport<M>::C*>(samples[i]));
+      if (!wire::is_valid(m)) {
+        ++rejected_;
+        continue;
+      }
+      ++accepted_;
+      out.push_back({std::move(m), infos[i].source_timestamp, now});
+    }
+    if (n > 0) dds_return_loan(reader_.get(), samples, n);
+    if (static_cast<std::size_t>(n) < kBatch) break;
+  }
+  return out;
+}
+
+template <class M>
+bool Reader<M>::wait(std::chrono::nanoseconds timeout) {
+  const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count());
+  if (n < 0) throw DdsError("cannot wait on " + topic_name_, n);
+  return n > 0;
+}
+
+template <class M>
+std::uint32_t Reader<M>::matched_writers() const {
+  dds_subscription_matched_status_t s{};
+  if (dds_get_subscription_matched_status(reader_.get(), &s) < 0) return 0;
+  return s.current_count;
+}
+
+WaitSet::WaitSet(const Participant& participant)
+    : waitset_(checked(dds_create_waitset(participant.handle()), "cannot create a DDS waitset")) {}
+
+void WaitSet::attach_condition(dds_entity_t condition) {
+  checked(dds_waitset_attach(waitset_.get(), condition, 0), "cannot attach to a DDS waitset");
+}
+
+bool WaitSet::wait(std::chrono::nanoseconds timeout) {
+  const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count());
+  if (n < 0) throw DdsError("cannot wait on a DDS waitset", n);
+  return n > 0;
+}
+
+#define COTRACK_RUNTIME_INSTANTIATE(M) \
+  template class Writer<M>;            \
+  template class Reader<M>;
+COTRACK_RUNTIME_INSTANTIATE(wire::Header)
+COTRACK_RUNTIME_INSTANTIATE(wire::Twist)
+COTRACK_RUNTIME_INSTANTIATE(wire::TwistStamped)
+COTRACK_RUNTIME_INSTANTIATE(wire::Odometry)
+COTRACK_RUNTIME_INSTANTIATE(wire::Clock)
+COTRACK_RUNTIME_INSTANTIATE(wire::Broadcast)
+#undef COTRACK_RUNTIME_INSTANTIATE
+
+}  // namespace cotrack::runtime

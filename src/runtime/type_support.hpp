@@ -1,0 +1,104 @@
+#pragma once
+// The binding of each wire message to idlc's C type and topic descriptor (private to the
+// runtime: the generated headers live in the build tree).
+//
+// to_c fills a C struct whose strings point into the C++ message (valid for one write);
+// from_c copies a received C struct into a C++ message.
+
+#include <algorithm>
+
+#include "cotrack/runtime/wire.hpp"
+#include "cotrack_msgs/msg/Broadcast.h"
+#include "geometry_msgs/msg/Twist.h"
+#include "geometry_msgs/msg/TwistStamped.h"
+#include "nav_msgs/msg/Odometry.h"
+#include "rosgraph_msgs/msg/Clock.h"
+#include "std_msgs/msg/Header.h"
+
+namespace cotrack::runtime::detail {
+
+inline char* c_string(const std::string& s) { return const_cast<char*>(s.c_str()); }
+inline std::string cpp_string(const char* s) { return s ? std::string(s) : std::string(); }
+
+inline builtin_interfaces_msg_dds__Time_ to_c(const wire::Time& t) { return {t.sec, t.nanosec}; }
+inline wire::Time from_c(const builtin_interfaces_msg_dds__Time_& t) { return {t.sec, t.nanosec}; }
+
+inline std_msgs_msg_dds__Header_ to_c(const wire::Header& h) { return {to_c(h.stamp), c_string(h.frame_id)}; }
+inline wire::Header from_c(const std_msgs_msg_dds__Header_& h) { return {from_c(h.stamp), cpp_string(h.frame_id)}; }
+
+inline geometry_msgs_msg_dds__Vector3_ to_c(const wire::Vector3& v) { return {v.x, v.y, v.z}; }
+inline wire::Vector3 from_c(const geometry_msgs_msg_dds__Vector3_& v) { return {v.x, v.y, v.z}; }
+
+inline geometry_msgs_msg_dds__Twist_ to_c(const wire::Twist& t) { return {to_c(t.linear), to_c(t.angular)}; }
+inline wire::Twist from_c(const geometry_msgs_msg_dds__Twist_& t) { return {from_c(t.linear), from_c(t.angular)}; }
+
+inline geometry_msgs_msg_dds__TwistStamped_ to_c(const wire::TwistStamped& t) {
+  return {to_c(t.header), to_c(t.twist)};
+}
+inline wire::TwistStamped from_c(const geometry_msgs_msg_dds__TwistStamped_& t) {
+  return {from_c(t.header), from_c(t.twist)};
+}
+
+inline nav_msgs_msg_dds__Odometry_ to_c(const wire::Odometry& m) {
+  nav_msgs_msg_dds__Odometry_ c{};
+  c.header = to_c(m.header);
+  c.child_frame_id = c_string(m.child_frame_id);
+  const wire::Pose& p = m.pose.pose;
+  c.pose.pose.position = {p.position.x, p.position.y, p.position.z};
+  c.pose.pose.orientation = {p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w};
+  std::copy(m.pose.covariance.begin(), m.pose.covariance.end(), c.pose.covariance);
+  c.twist.twist = to_c(m.twist.twist);
+  std::copy(m.twist.covariance.begin(), m.twist.covariance.end(), c.twist.covariance);
+  return c;
+}
+inline wire::Odometry from_c(const nav_msgs_msg_dds__Odometry_& c) {
+  wire::Odometry m;
+  m.header = from_c(c.header);
+  m.child_frame_id = cpp_string(c.child_frame_id);
+  const auto& p = c.pose.pose;
+  m.pose.pose.position = {p.position.x, p.position.y, p.position.z};
+  m.pose.pose.orientation = {p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w};
+  std::copy(std::begin(c.pose.covariance), std::end(c.pose.covariance), m.pose.covariance.begin());
+  m.twist.twist = from_c(c.twist.twist);
+  std::copy(std::begin(c.twist.covariance), std::end(c.twist.covariance), m.twist.covariance.begin());
+  return m;
+}
+
+inline rosgraph_msgs_msg_dds__Clock_ to_c(const wire::Clock& c) { return {to_c(c.clock)}; }
+inline wire::Clock from_c(const rosgraph_msgs_msg_dds__Clock_& c) { return {from_c(c.clock)}; }
+
+inline cotrack_msgs_msg_dds__Broadcast_ to_c(const wire::Broadcast& b) {
+  return {to_c(b.header), b.robot_id, b.k, b.x, b.y, b.theta};
+}
+inline wire::Broadcast from_c(const cotrack_msgs_msg_dds__Broadcast_& b) {
+  return {from_c(b.header), b.robot_id, b.k, b.x, b.y, b.theta};
+}
+
+/// The C type and descriptor of each message.
+template <class M> struct TypeSupport;
+template <> struct TypeSupport<wire::Header> {
+  using C = std_msgs_msg_dds__Header_;
+  static const dds_topic_descriptor_t* descriptor() { return &std_msgs_msg_dds__Header__desc; }
+};
+template <> struct TypeSupport<wire::Twist> {
+  using C = geometry_msgs_msg_dds__Twist_;
+  static const dds_topic_descriptor_t* descriptor() { return &geometry_msgs_msg_dds__Twist__desc; }
+};
+template <> struct TypeSupport<wire::TwistStamped> {
+  using C = geometry_msgs_msg_dds__TwistStamped_;
+  static const dds_topic_descriptor_t* descriptor() { return &geometry_msgs_msg_dds__TwistStamped__desc; }
+};
+template <> struct TypeSupport<wire::Odometry> {
+  using C = nav_msgs_msg_dds__Odometry_;
+  static const dds_topic_descriptor_t* descriptor() { return &nav_msgs_msg_dds__Odometry__desc; }
+};
+template <> struct TypeSupport<wire::Clock> {
+  using C = rosgraph_msgs_msg_dds__Clock_;
+  static const dds_topic_descriptor_t* descriptor() { return &rosgraph_msgs_msg_dds__Clock__desc; }
+};
+template <> struct TypeSupport<wire::Broadcast> {
+  using C = cotrack_msgs_msg_dds__Broadcast_;
+  static const dds_topic_descriptor_t* descriptor() { return &cotrack_msgs_msg_dds__Broadcast__desc; }
+};
+
+}  // namespace cotrack::runtime::detail

@@ -1,0 +1,26 @@
+# An independent ROS 2-style peer for tests/runtime/ros_peer_test.cpp: its own IDL of
+# geometry_msgs/msg/Twist compiled apart from cotrack's (never linked with cotrack_runtime),
+# once with XTypes type information and once without (-t, as rmw_cyclonedds).
+set(peer_dir ${CMAKE_CURRENT_SOURCE_DIR}/runtime/ros_peer)
+foreach(variant typeinfo notypeinfo)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/ros_peer_${variant})
+  if(variant STREQUAL "typeinfo")
+    set(flags -x final)
+  else()
+    set(flags -x final -t)
+  endif()
+  add_custom_command(
+    OUTPUT ${out}/Twist.c ${out}/Twist.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
+    COMMAND ${COTRACK_IDLC} ${flags} -o ${out} ${peer_dir}/Twist.idl
+    DEPENDS ${peer_dir}/Twist.idl
+    COMMENT "idlc (peer, ${variant}) Twist.idl"
+    VERBATIM)
+  add_executable(ros_twist_peer_${variant} ${peer_dir}/ros_twist_peer.c ${out}/Twist.c)
+  target_include_directories(ros_twist_peer_${variant} PRIVATE ${out})
+  target_link_libraries(ros_twist_peer_${variant} PRIVATE CycloneDDS::ddsc)
+  add_dependencies(test_runtime ros_twist_peer_${variant})
+endforeach()
+target_compile_definitions(test_runtime PRIVATE
+  COTRACK_ROS_PEER_TYPEINFO="$<TARGET_FILE:ros_twist_peer_typeinfo>"
+  COTRACK_ROS_PEER_NOTYPEINFO="$<TARGET_FILE:ros_twist_peer_notypeinfo>")

@@ -1,0 +1,247 @@
+// The wire layer over a real DDS domain (loopback, this test's own domain id): every message
+// type round-trips through Cyclone's serialiser, invalid messages are counted and dropped,
+// the bytes are XCDR1 with ROS 2's layouts, and DDS failing to start is an InputError.
+
+#include <dds/ddsi/ddsi_serdata.h>
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <cstring>
+#include <limits>
+
+#include "cotrack/error.hpp"
+#include "cotrack/runtime/clock.hpp"
+#include "cotrack/runtime/conversions.hpp"
+#include "cotrack/runtime/dds.hpp"
+#include "support/loopback_dds.hpp"
+
+namespace cotrack::runtime {
+namespace {
+
+using namespace std::chrono_literals;
+using cotrack::testing::LoopbackDomain;
+using cotrack::testing::wait_for;
+
+template <class M>
+std::vector<Received<M>> send_and_receive(const Participant& p, const std::string& topic, const M& m,
+                                          QosProfile writer_qos = QosProfile::publish_default(),
+                                          QosProfile reader_qos = QosProfile::subscribe_best_effort()) {
+  Reader<M> reader(p, topic, reader_qos);
+  Writer<M> writer(p, topic, writer_qos);
+  EXPECT_TRUE(wait_for([&] { return writer.matched_readers() >= 1; }, 10s));
+  writer.write(m);
+  std::vector<Received<M>> got;
+  EXPECT_TRUE(wait_for([&] {
+    for (auto& r : reader.take()) got.push_back(std::move(r));
+    return !got.empty();
+  }, 10s));
+  return got;
+}
+
+TEST(Wire, EveryTypeRoundTrips) {
+  LoopbackDomain domain;
+  const Participant p(domain.id());
+  {
+    const wire::Twist t{{1.5, -2.25, 1e-300}, {0.0, -0.0, 0.7}};
+    const auto got = send_and_receive(p, "rt/robot1/cmd_vel", t);
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(std::memcmp(&got[0].message, &t, sizeof t), 0);  // to the bit, −0 included
+    EXPECT_GT(got[0].source_timestamp_ns, 0);
+  }
+  {
+    const wire::TwistStamped t{{{12, 345}, "robot1/base_link"}, {{0.1, 0.2, 0.3}, {0.4, 0.5, 0.6}}};
+    const auto got = send_and_receive(p, "rt/robot1/cmd_vel_stamped", t);
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(got[0].message.header.stamp.sec, 12);
+    EXPECT_EQ(got[0].message.header.stamp.nanosec, 345u);
+    EXPECT_EQ(got[0].message.header.frame_id, "robot1/base_link");
+    EXPECT_EQ(got[0].message.twist.angular.z, 0.6);
+  }
+  {
+    wire::Odometry o = odometry_of({3.5, -1.25, 2.5}, {0.8, -0.3}, {1700000000, 999999999}, "world", "robot2/base_link");
+    for (int i = 0; i < 36; ++i) {
+      o.pose.covariance[static_cast<std::size_t>(i)] = i * 0.5;
+      o.twist.covariance[static_cast<std::size_t>(i)] = -i * 0.25;
+    }
+    const auto got = send_and_receive(p, "rt/robot2/odom", o);
+    ASSERT_EQ(got.size(), 1u);
+    const wire::Odometry& r = got[0].message;
+    EXPECT_EQ(r.header.frame_id, "world");
+    EXPECT_EQ(r.child_frame_id, "robot2/base_link");
+    EXPECT_EQ(r.header.stamp.sec, 1700000000);
+    EXPECT_EQ(r.header.stamp.nanosec, 999999999u);
+    EXPECT_EQ(r.pose.pose.position.x, 3.5);
+    EXPECT_EQ(r.pose.pose.orientation.z, o.pose.pose.orientation.z);
+    EXPECT_EQ(r.pose.pose.orientation.w, o.pose.pose.orientation.w);
+    EXPECT_EQ(r.pose.covariance, o.pose.covariance);
+    EXPECT_EQ(r.twist.covariance, o.twist.covariance);
+    EXPECT_EQ(r.twist.twist.linear.x, 0.8);
+    EXPECT_EQ(r.twist.twist.angular.z, -0.3);
+  }
+  {
+    const auto got = send_and_receive(p, "rt/clock", wire::Clock{{42, 7}});
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(nanoseconds_of(got[0].message.clock), 42'000'000'007);
+  }
+  {
+    const wire::Broadcast b = broadcast_msg(4, 1234567890123LL, {-1.0, 2.0, 40.0}, {5, 6});
+    const auto got = send_and_receive(p, "rt/robot4/cotrack/broadcast", b, QosProfile::broadcast(), QosProfile::broadcast());
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(got[0].message.robot_id, 4);
+    EXPECT_EQ(got[0].message.k, 1234567890123LL);
+    EXPECT_EQ(got[0].message.theta, 40.0);
+    EXPECT_EQ(got[0].message.x, -1.0);
+  }
+}
+
+TEST(Wire, InvalidMessagesAreDroppedAndCounted) {
+  LoopbackDomain domain;
+  const Participant p(domain.id());
+  Reader<wire::Twist> reader(p, "rt/robot1/cmd_vel", QosProfile::subscribe_best_effort());
+  Writer<wire::Twist> writer(p, "rt/robot1/cmd_vel", QosProfile::publish_default());
+  ASSERT_TRUE(wait_for([&] { return writer.matched_readers() >= 1; }, 10s));
+  writer.write(twist_of({std::numeric_limits<double>::quiet_NaN(), 0}));
+  writer.write(twist_of({1, std::numeric_limits<double>::infinity()}));
+  writer.write(twist_of({1, 2}));
+  std::vector<Received<wire::Twist>> got;
+  ASSERT_TRUE(wait_for([&] {
+    for (auto& r : reader.take()) got.push_back(r);
+    return reader.accepted() + reader.rejected() >= 3;
+  }, 10s));
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].message.linear.x, 1.0);
+  EXPECT_EQ(reader.rejected(), 2u);
+  EXPECT_EQ(reader.accepted(), 1u);
+
+  Reader<wire::Broadcast> br(p, "rt/robot2/cotrack/broadcast", QosProfile::broadcast());
+  Writer<wire::Broadcast> bw(p, "rt/robot2/cotrack/broadcast", QosProfile::broadcast());
+  ASSERT_TRUE(wait_for([&] { return bw.matched_readers() >= 1; }, 10s));
+  wire::Broadcast bad = broadcast_msg(2, 1, {0, 0, 0}, {0, 0});
+  bad.header.stamp.nanosec = 2'000'000'000u;
+  bw.write(bad);
+  ASSERT_TRUE(wait_for([&] { return !br.take().empty() || br.rejected() == 1; }, 10s));
+  EXPECT_EQ(br.rejected(), 1u);
+}
+
+/// The serialized sample of the next message on `reader`, encapsulation header included.
+std::vector<unsigned char> next_serialized(dds_entity_t reader) {
+  std::vector<unsigned char> bytes;
+  wait_for([&] {
+    ddsi_serdata* sd = nullptr;
+    dds_sample_info_t info;
+    if (dds_takecdr(reader, &sd, 1, &info, DDS_ANY_STATE) != 1) return false;
+    bytes.resize(ddsi_serdata_size(sd));
+    ddsi_serdata_to_ser(sd, 0, bytes.size(), bytes.data());
+    ddsi_serdata_unref(sd);
+    return true;
+  }, std::chrono::seconds(10));
+  return bytes;
+}
+
+double double_at(const std::vector<unsigned char>& b, std::size_t offset) {
+  double v;
+  std::memcpy(&v, b.data() + offset, sizeof v);
+  return v;
+}
+
+TEST(Wire, BytesAreXcdr1WithRos2Layouts) {
+  LoopbackDomain domain;
+  const Participant p(domain.id());
+  {
+    Reader<wire::Twist> reader(p, "rt/robot1/cmd_vel", QosProfile::subscribe_best_effort());
+    Writer<wire::Twist> writer(p, "rt/robot1/cmd_vel", QosProfile::publish_default());
+    ASSERT_TRUE(wait_for([&] { return writer.matched_readers() >= 1; }, 10s));
+    writer.write({{1, 2, 3}, {4, 5, 6}});
+    const std::vector<unsigned char> b = next_serialized(reader.handle());
+    // Encapsulation CDR_LE (XCDR1, little endian) = 00 01, options 00 00; then six doubles.
+    ASSERT_EQ(b.size(), 4u + 48u);
+    EXPECT_EQ(b[0], 0x00);
+    EXPECT_EQ(b[1], 0x01);
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(double_at(b, 4 + 8 * i), i + 1.0);
+  }
+  {
+    // A Broadcast tells XCDR1 from XCDR2: after header (stamp 8 bytes, frame_id "" as length
+    // 1 and a NUL: 5 bytes) and robot_id at 16, the int64 k is aligned to 8 in XCDR1 (at 24),
+    // to 4 in XCDR2 (at 20).
+    Reader<wire::Broadcast> reader(p, "rt/robot3/cotrack/broadcast", QosProfile::broadcast());
+    Writer<wire::Broadcast> writer(p, "rt/robot3/cotrack/broadcast", QosProfile::broadcast());
+    ASSERT_TRUE(wait_for([&] { return writer.matched_readers() >= 1; }, 10s));
+    writer.write(broadcast_msg(3, 77, {0.5, -0.5, 9.0}, {1, 2}));
+    const std::vector<unsigned char> b = next_serialized(reader.handle());
+    ASSERT_EQ(b.size(), 4u + 56u);
+    EXPECT_EQ(b[1], 0x01);
+    const unsigned char* d = b.data() + 4;
+    std::int32_t sec, robot;
+    std::uint32_t nsec, len;
+    std::int64_t k;
+    std::memcpy(&sec, d + 0, 4);
+    std::memcpy(&nsec, d + 4, 4);
+    std::memcpy(&len, d + 8, 4);
+    std::memcpy(&robot, d + 16, 4);
+    std::memcpy(&k, d + 24, 8);
+    EXPECT_EQ(sec, 1);
+    EXPECT_EQ(nsec, 2u);
+    EXPECT_EQ(len, 1u);
+    EXPECT_EQ(d[12], 0);
+    EXPECT_EQ(robot, 3);
+    EXPECT_EQ(k, 77);
+    EXPECT_EQ(double_at(b, 4 + 32), 0.5);
+    EXPECT_EQ(double_at(b, 4 + 40), -0.5);
+    EXPECT_EQ(double_at(b, 4 + 48), 9.0);
+  }
+}
+
+TEST(Wire, TheOriginReachesALateJoiner) {
+  LoopbackDomain domain;
+  const Participant leader(domain.id());
+  const OriginAnnouncer announcer(leader, {1'700'000'003'000'000'000, ClockSource::system});
+  std::this_thread::sleep_for(200ms);  // announced well before the listener exists
+  const Participant late(domain.id());
+  OriginListener listener(late);
+  const std::optional<TimeOrigin> o = listener.wait(10s);
+  ASSERT_TRUE(o);
+  EXPECT_EQ(o->ns, 1'700'000'003'000'000'000);
+  EXPECT_EQ(o->source, ClockSource::system);
+}
+
+TEST(Wire, SimClockFollowsRtClock) {
+  LoopbackDomain domain;
+  const Participant p(domain.id());
+  FleetClock clock(p, ClockSource::sim);
+  EXPECT_FALSE(clock.now_ns());  // nothing until the first /clock
+  Writer<wire::Clock> sim(p, "rt/clock", QosProfile::publish_default());
+  ASSERT_TRUE(wait_for([&] { return sim.matched_readers() >= 1; }, 10s));
+  std::thread ticker([&] {
+    for (int i = 1; i <= 50; ++i) {
+      sim.write({time_from_nanoseconds(i * 10'000'000LL)});
+      std::this_thread::sleep_for(2ms);
+    }
+  });
+  const std::optional<std::int64_t> t = clock.wait_until(300'000'000, 10s);
+  ticker.join();
+  ASSERT_TRUE(t);
+  EXPECT_GE(*t, 300'000'000);
+  // A wait for a time the clock never reaches ends at its bound.
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_LT(*clock.wait_until(10'000'000'000, 200ms), 10'000'000'000);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 2s);
+  FleetClock system(p, ClockSource::system);
+  EXPECT_NEAR(1e-9 * static_cast<double>(*system.now_ns() - system_now_ns()), 0.0, 0.1);
+}
+
+TEST(Participant, BadConfigurationIsAnInputError) {
+  LoopbackDomain domain;  // a domain of its own, then a configuration Cyclone refuses
+  ::setenv("CYCLONEDDS_URI", "<CycloneDDS><Domain id=\"any\"><General><NoSuchSetting/></General></Domain></CycloneDDS>", 1);
+  try {
+    const Participant p(domain.id());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.where().file, "CYCLONEDDS_URI");
+    EXPECT_NE(what.find("DDS cannot start"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;  // one line
+  }
+}
+
+}  // namespace
+}  // namespace cotrack::runtime
