@@ -1,0 +1,92 @@
+// `cotrack leader`: the virtual leader over DDS — the time origin, then its pose at each t_k.
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "commands.hpp"
+#include "cotrack/runtime/conversions.hpp"
+#include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/leader_process.hpp"
+#include "cotrack/runtime/stop.hpp"
+#include "dds_args.hpp"
+
+namespace cotrack::cli {
+namespace {
+
+struct LeaderArgs {
+  ScenarioArgs scenario;
+  DdsArgs dds;
+  bool sim_time = false;
+  double start_delay = 1.0;
+  double duration = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
+  double clock_wait = 30.0;
+};
+
+void print_origin(const runtime::TimeOrigin& o) {
+  fmt::print("cotrack leader: t = 0 at {}.{:09d} s on the {} clock (announced on {})\n", o.ns / 1'000'000'000,
+             o.ns % 1'000'000'000, runtime::clock_source_name(o.source), runtime::TopicNames::origin());
+  std::fflush(stdout);
+}
+
+int run(const LeaderArgs& a) {
+  const Scenario scenario = load_scenario(a.scenario);
+  runtime::LeaderOptions o;
+  o.clock = a.sim_time ? runtime::ClockSource::sim : runtime::ClockSource::system;
+  o.start_delay_s = a.start_delay;
+  if (!std::isnan(a.duration)) o.duration_s = a.duration;
+  o.clock_wait_s = a.clock_wait;
+  runtime::validate(o, scenario);
+  const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
+
+  runtime::install_stop_handlers();
+  const runtime::Participant participant(domain);
+  fmt::print("cotrack leader: {} on DDS domain {}, T0 = {} s, {} clock; broadcasts on {}\n", scenario.name, domain,
+             scenario.controller.period_s, a.sim_time ? "sim (rt/clock)" : "system",
+             runtime::TopicNames::leader_broadcast());
+  std::fflush(stdout);
+  const runtime::LeaderReport r = runtime::run_leader(participant, scenario, o, &print_origin);
+  if (r.clock_missing) {
+    fmt::print(stderr, "cotrack leader: no rt/clock message in {} s (is a simulator running on domain {}?)\n",
+               a.clock_wait, domain);
+    return 1;
+  }
+  fmt::print("cotrack leader: stopped after {} samples; {} late by more than T0; worst send delay {:.3g} s\n",
+             r.samples, r.late, r.worst_lateness_s);
+  return 0;
+}
+
+}  // namespace
+
+Action add_leader_command(CLI::App& app) {
+  auto args = std::make_shared<LeaderArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "leader",
+      "The virtual leader over DDS. Announces the fleet's time origin t = 0 on rt/cotrack/origin\n"
+      "(transient-local: late joiners get it), then at each t_k = k·T0 broadcasts the leader's\n"
+      "pose (re-01) on rt/leader/cotrack/broadcast (robot_id 0, sample index k) and publishes it\n"
+      "on rt/leader/odom for viewers.\n\n"
+      "Examples:\n"
+      "  cotrack leader scenarios/paper.yaml                  # system clock, t = 0 in 1-2 s\n"
+      "  cotrack leader scenarios/paper.yaml --sim-time       # follows rt/clock\n"
+      "  cotrack leader my.yaml --duration 30 --domain 7");
+  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML; default: the paper's example)");
+  cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
+  cmd->add_flag("--sim-time", args->sim_time, "Follow rosgraph_msgs/Clock on rt/clock instead of the system clock");
+  cmd->add_option("--start-delay", args->start_delay,
+                  "t = 0 is at least S seconds after start, rounded up to a whole second of the clock\n"
+                  "(default 1: time for the other processes to discover the leader)")
+      ->type_name("S");
+  cmd->add_option("--duration", args->duration,
+                  "Stop once t passes S seconds of the fleet's clock (default: until stopped)")
+      ->type_name("S");
+  cmd->add_option("--clock-wait", args->clock_wait,
+                  "Sim time: exit 1 if no rt/clock message arrives in S seconds (default 30)")
+      ->type_name("S");
+  add_dds_options(cmd, args->dds, false);
+  cmd->footer(kDdsFooter);
+  return [args] { return run(*args); };
+}
+
+}  // namespace cotrack::cli

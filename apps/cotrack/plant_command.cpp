@@ -1,0 +1,93 @@
+// `cotrack plant`: simulated bases that follow cmd_vel and publish odometry over DDS.
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "commands.hpp"
+#include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/plant.hpp"
+#include "cotrack/runtime/stop.hpp"
+#include "dds_args.hpp"
+
+namespace cotrack::cli {
+namespace {
+
+struct PlantArgs {
+  ScenarioArgs scenario;
+  DdsArgs dds;
+  std::string robots;
+  double rate = 100.0;
+  bool sim_time = false;
+  double clock_step = 0.001;
+  double real_time_factor = 1.0;
+  std::string cmd_vel = "twist";
+  double duration = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
+};
+
+int run(const PlantArgs& a) {
+  const Scenario scenario = load_scenario(a.scenario);
+  runtime::PlantOptions o;
+  o.robots = runtime::parse_robot_list(a.robots, scenario.num_robots());
+  o.odom_rate_hz = a.rate;
+  o.clock = a.sim_time ? runtime::ClockSource::sim : runtime::ClockSource::system;
+  o.clock_step_s = a.clock_step;
+  o.real_time_factor = a.real_time_factor;
+  o.cmd_vel = runtime::parse_cmd_vel_type(a.cmd_vel);
+  o.robot_prefix = a.dds.robot_prefix;
+  if (!std::isnan(a.duration)) o.duration_s = a.duration;
+  runtime::validate(o, scenario);
+  const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
+
+  runtime::install_stop_handlers();
+  const runtime::Participant participant(domain);
+  fmt::print("cotrack plant: {} robot(s) of {} on DDS domain {}, cmd_vel as {}, odometry at {} Hz, {}\n",
+             o.robots.size(), scenario.name, domain, runtime::cmd_vel_type_name(o.cmd_vel), o.odom_rate_hz,
+             a.sim_time ? fmt::format("publishing rt/clock in steps of {} s at {}× real time", o.clock_step_s,
+                                      o.real_time_factor)
+                        : std::string("system clock"));
+  std::fflush(stdout);
+  const runtime::PlantReport r = runtime::run_plant(participant, scenario, o);
+  fmt::print("cotrack plant: stopped after {:.3f} s: {} commands applied, {} rejected, {} odometry, {} clock messages\n",
+             r.ran_s, r.commands, r.rejected, r.odometry, r.clock);
+  return 0;
+}
+
+}  // namespace
+
+Action add_plant_command(CLI::App& app) {
+  auto args = std::make_shared<PlantArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "plant",
+      "Simulated bases over DDS: each robot holds its latest cmd_vel until the next one, moving\n"
+      "exactly along the arc of (v, ω), and publishes its odometry (nav_msgs/Odometry, world\n"
+      "frame) at a fixed rate, from the scenario's initial poses.\n\n"
+      "Examples:\n"
+      "  cotrack plant scenarios/paper.yaml                      # every robot, system clock\n"
+      "  cotrack plant scenarios/paper.yaml --robots 1,3-4 --rate 50\n"
+      "  cotrack plant scenarios/paper.yaml --sim-time           # also publishes rt/clock\n"
+      "  cotrack plant my.yaml --cmd-vel twist-stamped --robot-prefix tb3_ --domain 7");
+  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML; default: the paper's example)");
+  cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
+  cmd->add_option("--robots", args->robots, "Robots to simulate, e.g. 1,3,5-8 (default: all)")->type_name("LIST");
+  cmd->add_option("--rate", args->rate, "Odometry rate, Hz (default 100)")->type_name("HZ");
+  cmd->add_flag("--sim-time", args->sim_time,
+                "Be the fleet's clock: publish rosgraph_msgs/Clock on rt/clock from 0 in steps of\n"
+                "--clock-step, paced by --real-time-factor; odometry is stamped in sim time");
+  cmd->add_option("--clock-step", args->clock_step, "Sim time: step of the clock, s (default 0.001)")->type_name("S");
+  cmd->add_option("--real-time-factor", args->real_time_factor,
+                  "Sim time: sim seconds per wall second (default 1; 0 = as fast as possible, open loop only)")
+      ->type_name("R");
+  cmd->add_option("--cmd-vel", args->cmd_vel,
+                  "Type of cmd_vel: twist (geometry_msgs/Twist, Humble-style) or twist-stamped\n"
+                  "(geometry_msgs/TwistStamped, Jazzy-style); default twist")
+      ->type_name("TYPE");
+  cmd->add_option("--duration", args->duration, "Stop after S seconds of its clock (default: until stopped)")
+      ->type_name("S");
+  add_dds_options(cmd, args->dds);
+  cmd->footer(kDdsFooter);
+  return [args] { return run(*args); };
+}
+
+}  // namespace cotrack::cli

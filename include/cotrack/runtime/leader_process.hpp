@@ -1,0 +1,49 @@
+#pragma once
+// The virtual leader on the network (`cotrack leader`).
+//
+// 1. It fixes the fleet's time origin: on its clock (system or /clock), the current time plus
+//    start_delay_s, rounded up to a whole second (so that an odometry rate that divides one
+//    second stamps the sampling instants exactly under sim time), and announces it on
+//    rt/cotrack/origin (clock.hpp), transient-local.
+// 2. At each t_k = k·T0 after the origin it sends the leader's pose at t_k on
+//    rt/leader/cotrack/broadcast (robot_id 0, sample index k, header stamp = the time it was
+//    sent) and publishes it on rt/leader/odom (stamp = origin + t_k, twist = (v0, ω0)(t_k)).
+//
+// The poses are the reference (re-01) integrated by the same leader stepper as the fleet
+// engine (sim/leader_track.hpp: heading increments by collocation, positions by Gauss–Lobatto),
+// from k = 0 on, whatever the wall clock does: a late instant is still sent, with its own
+// pose, and counted as late.
+
+#include <cstdint>
+#include <optional>
+
+#include "cotrack/runtime/clock.hpp"
+#include "cotrack/runtime/dds.hpp"
+#include "cotrack/sim/scenario.hpp"
+
+namespace cotrack::runtime {
+
+struct LeaderOptions {
+  ClockSource clock = ClockSource::system;
+  double start_delay_s = 1.0;         ///< origin ≥ now + this, on the fleet's clock
+  std::optional<double> duration_s;   ///< the last instant sent is t ≥ duration (else: until stopped)
+  double clock_wait_s = 30.0;         ///< sim time: give up (exit 1) if no /clock arrives in this long
+};
+
+struct LeaderReport {
+  TimeOrigin origin;
+  std::uint64_t samples = 0;          ///< instants t_k broadcast
+  std::uint64_t late = 0;             ///< sent more than one period after t_k
+  double worst_lateness_s = 0.0;      ///< the largest (send time − t_k)
+  bool clock_missing = false;         ///< sim time: no /clock arrived in clock_wait_s
+};
+
+/// InputError naming the option when the options cannot work with the scenario.
+void validate(const LeaderOptions& options, const Scenario& scenario);
+
+/// Announces the origin, then broadcasts until the duration passes or stop_requested().
+/// `on_origin`, if given, is called once the origin is announced.
+LeaderReport run_leader(const Participant& participant, const Scenario& scenario, const LeaderOptions& options,
+                        void (*on_origin)(const TimeOrigin&) = nullptr);
+
+}  // namespace cotrack::runtime

@@ -1,0 +1,84 @@
+#include "cotrack/runtime/leader_process.hpp"
+
+#include <cmath>
+
+#include "cotrack/error.hpp"
+#include "cotrack/runtime/conversions.hpp"
+#include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/stop.hpp"
+#include "cotrack/sim/leader_track.hpp"
+
+namespace cotrack::runtime {
+namespace {
+
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+/// Without a duration, the leader runs until stopped: its stepper gets a horizon no run reaches.
+constexpr double kEndlessHorizonS = 1e9;
+
+std::int64_t round_up_to_second(std::int64_t ns) {
+  const std::int64_t r = ns % kNsPerS;
+  return r == 0 ? ns : ns + (r > 0 ? kNsPerS - r : -r);
+}
+
+}  // namespace
+
+void validate(const LeaderOptions& o, const Scenario& s) {
+  if (!(o.start_delay_s >= 0) || !(o.start_delay_s <= 3600))
+    throw InputError({"--start-delay", 0, ""}, "expected seconds in [0, 3600]");
+  if (o.duration_s && (!(*o.duration_s > 0) || !std::isfinite(*o.duration_s)))
+    throw InputError({"--duration", 0, ""}, "expected a positive number of seconds");
+  if (!(o.clock_wait_s > 0) || !std::isfinite(o.clock_wait_s))
+    throw InputError({"--clock-wait", 0, ""}, "expected a positive number of seconds");
+  if (!(s.controller.period_s > 0))
+    throw InputError({s.source, 0, "controller.period"}, "the leader needs a positive sampling period");
+}
+
+LeaderReport run_leader(const Participant& participant, const Scenario& scenario, const LeaderOptions& options,
+                        void (*on_origin)(const TimeOrigin&)) {
+  validate(options, scenario);
+  LeaderReport report;
+  FleetClock clock(participant, options.clock);
+  Writer<wire::Broadcast> broadcast(participant, TopicNames::leader_broadcast(), QosProfile::broadcast());
+  Writer<wire::Odometry> odom(participant, TopicNames::leader_odom(), QosProfile::publish_default());
+
+  // The origin: now on the fleet's clock (under sim time: the first /clock heard) plus the delay.
+  std::optional<std::int64_t> now = clock.now_ns();
+  if (!now) now = clock.wait_until(INT64_MIN + 1, std::chrono::nanoseconds(nanoseconds_from_seconds(options.clock_wait_s)));
+  if (!now) {
+    report.clock_missing = !stop_requested();
+    return report;
+  }
+  report.origin = {round_up_to_second(*now + nanoseconds_from_seconds(options.start_delay_s)), options.clock};
+  const OriginAnnouncer announcer(participant, report.origin);
+  if (on_origin) on_origin(report.origin);
+
+  const double T0 = scenario.controller.period_s;
+  const LeaderStepper stepper(scenario.leader, T0, options.duration_s.value_or(kEndlessHorizonS));
+  LeaderInterval current = stepper.first();
+  LeaderInterval next;
+  for (;;) {
+    const std::size_t k = current.k;
+    const double t_k = stepper.time(k);
+    const std::int64_t target = report.origin.ns + nanoseconds_from_seconds(t_k);
+    std::optional<std::int64_t> reached;
+    while (!stop_requested()) {
+      reached = clock.wait_until(target, std::chrono::milliseconds(200));
+      if (reached && *reached >= target) break;
+    }
+    if (stop_requested()) break;
+    const wire::Time sent = time_from_nanoseconds(*clock.now_ns());
+    broadcast.write(broadcast_msg(0, static_cast<std::int64_t>(k), current.pose, sent));
+    odom.write(odometry_of(current.pose, {current.broadcast.v0, current.broadcast.omega0},
+                           time_from_nanoseconds(target), "world", "leader"));
+    ++report.samples;
+    const double lateness = 1e-9 * static_cast<double>(nanoseconds_of(sent) - target);
+    report.worst_lateness_s = std::max(report.worst_lateness_s, lateness);
+    if (lateness > T0) ++report.late;
+    if (k >= stepper.num_intervals()) break;
+    stepper.advance(current, next);
+    current = next;
+  }
+  return report;
+}
+
+}  // namespace cotrack::runtime

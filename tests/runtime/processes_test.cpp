@@ -1,0 +1,293 @@
+// `cotrack plant` and `cotrack leader` as child processes on a loopback domain of their own,
+// heard by this test through the runtime's readers: the time origin, the leader's broadcasts
+// against the in-process reference, the bases' odometry, cmd_vel integrated along exact arcs,
+// sim time, clean exits on SIGTERM, and bad input (exit 2, one line).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "cli/cli_support.hpp"
+#include "cotrack/io/scenario_file.hpp"
+#include "cotrack/runtime/clock.hpp"
+#include "cotrack/runtime/conversions.hpp"
+#include "cotrack/runtime/dds.hpp"
+#include "cotrack/runtime/domain.hpp"
+#include "cotrack/sim/leader_path.hpp"
+#include "support/loopback_dds.hpp"
+
+namespace cotrack::runtime {
+namespace {
+
+using namespace std::chrono_literals;
+using cotrack::testing::ChildProcess;
+using cotrack::testing::LoopbackDomain;
+using cotrack::testing::TempDir;
+using cotrack::testing::wait_for;
+
+const std::string kPaper = std::string(COTRACK_SOURCE_DIR) + "/scenarios/paper.yaml";
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+
+/// The leader's pose at t_k from its own broadcast, against leader_path() — the reference
+/// (re-01) integrated by the dense Dormand–Prince stepper at 1e-12 per step, independently of
+/// the leader process's stepper (collocation of ω0 and Gauss–Lobatto for the position, error
+/// ~1e-13 per interval). Over the ≤ 60 intervals compared, at |pose| ≲ 20, their difference is
+/// bounded by 60 · 20 · 1e-12 ≈ 1e-9; the tolerance allows 10× that.
+constexpr double kLeaderTolerance = 1e-8;
+
+/// What the test heard on one domain.
+struct Heard {
+  std::vector<wire::Broadcast> broadcasts;
+  std::vector<wire::Odometry> leader_odom;
+  std::map<int, std::vector<wire::Odometry>> odom;  // robot → messages in arrival order
+  std::vector<wire::Clock> clock;
+};
+
+class Listener {
+ public:
+  Listener(const Participant& p, int robots, bool sim)
+      : origin(p),
+        broadcasts_(p, TopicNames::leader_broadcast(), QosProfile{QosProfile::Reliability::best_effort,
+                                                                   QosProfile::Durability::volatile_, 200}),
+        leader_odom_(p, TopicNames::leader_odom(), QosProfile::subscribe_best_effort(200)) {
+    for (int i = 1; i <= robots; ++i)
+      odom_.emplace(i, std::make_unique<Reader<wire::Odometry>>(p, TopicNames().odom(i),
+                                                                QosProfile::subscribe_best_effort(200)));
+    if (sim) clock_ = std::make_unique<Reader<wire::Clock>>(p, TopicNames::clock(), QosProfile::subscribe_best_effort(1000));
+  }
+  void drain() {
+    for (auto& r : broadcasts_.take()) heard.broadcasts.push_back(r.message);
+    for (auto& r : leader_odom_.take()) heard.leader_odom.push_back(r.message);
+    for (auto& [i, reader] : odom_)
+      for (auto& r : reader->take()) heard.odom[i].push_back(r.message);
+    if (clock_)
+      for (auto& r : clock_->take()) heard.clock.push_back(r.message);
+  }
+  OriginListener origin;
+  Heard heard;
+
+ private:
+  Reader<wire::Broadcast> broadcasts_;
+  Reader<wire::Odometry> leader_odom_;
+  std::map<int, std::unique_ptr<Reader<wire::Odometry>>> odom_;
+  std::unique_ptr<Reader<wire::Clock>> clock_;
+};
+
+/// Checks the leader's broadcasts and odometry against the reference; returns the k's heard.
+std::vector<std::int64_t> check_leader(const Heard& h, const Scenario& s, const TimeOrigin& origin,
+                                       double max_lateness_s) {
+  const double T0 = s.controller.period_s;
+  std::vector<std::int64_t> ks;
+  std::int64_t last_k = -1;
+  const std::vector<Pose> ref = leader_path(s.leader, 5.0, {T0});
+  double worst = 0.0, worst_late = 0.0;
+  for (const wire::Broadcast& b : h.broadcasts) {
+    EXPECT_EQ(b.robot_id, 0);
+    EXPECT_GT(b.k, last_k) << "sample indices increase";
+    last_k = b.k;
+    ks.push_back(b.k);
+    const std::int64_t t_k = origin.ns + nanoseconds_from_seconds(static_cast<double>(b.k) * T0);
+    const double lateness = 1e-9 * static_cast<double>(nanoseconds_of(b.header.stamp) - t_k);
+    EXPECT_GE(lateness, 0.0) << "sent at or after t_k (k = " << b.k << ")";
+    EXPECT_LT(lateness, max_lateness_s) << "k = " << b.k;
+    const Pose& r = ref.at(static_cast<std::size_t>(b.k));
+    EXPECT_NEAR(b.x, r.x, kLeaderTolerance) << "k = " << b.k;
+    EXPECT_NEAR(b.y, r.y, kLeaderTolerance) << "k = " << b.k;
+    EXPECT_NEAR(b.theta, r.theta, kLeaderTolerance) << "k = " << b.k;
+    worst = std::max({worst, std::abs(b.x - r.x), std::abs(b.y - r.y), std::abs(b.theta - r.theta)});
+    worst_late = std::max(worst_late, lateness);
+  }
+  std::printf("leader: %zu broadcasts, largest deviation from the reference %.3g, latest send %.3g s after t_k\n",
+              h.broadcasts.size(), worst, worst_late);
+  for (const wire::Odometry& o : h.leader_odom) {
+    const std::int64_t since = nanoseconds_of(o.header.stamp) - origin.ns;
+    const std::int64_t period = nanoseconds_from_seconds(T0);
+    EXPECT_EQ(since % period, 0) << "stamped exactly at a t_k";
+    const std::size_t k = static_cast<std::size_t>(since / period);
+    const PlanarOdometry p = *planar_of(o);
+    EXPECT_NEAR(p.x, ref.at(k).x, kLeaderTolerance);
+    EXPECT_NEAR(p.y, ref.at(k).y, kLeaderTolerance);
+    EXPECT_NEAR(std::remainder(p.yaw - ref.at(k).theta, 2 * kPi), 0.0, kLeaderTolerance);
+    const double t = static_cast<double>(k) * T0;
+    EXPECT_NEAR(p.velocity.v, s.leader.v0(t), 1e-12);
+    EXPECT_NEAR(p.velocity.omega, s.leader.omega0(t), 1e-12);
+    EXPECT_EQ(o.child_frame_id, "leader");
+  }
+  return ks;
+}
+
+TEST(Processes, PlantAndLeaderOnTheSystemClock) {
+  LoopbackDomain domain;
+  TempDir dir;
+  const Scenario s = load_scenario_file(kPaper);
+  const Participant p(domain.id());
+  Listener listen(p, s.num_robots(), false);
+  ChildProcess plant({COTRACK_CLI, "plant", kPaper, "--domain", domain.arg()}, dir.path() / "plant.log");
+  ChildProcess leader({COTRACK_CLI, "leader", kPaper, "--domain", domain.arg(), "--start-delay", "0.5", "--duration", "2"},
+                      dir.path() / "leader.log");
+
+  const std::optional<TimeOrigin> origin = listen.origin.wait(30s);
+  ASSERT_TRUE(origin) << leader.log();
+  EXPECT_EQ(origin->source, ClockSource::system);
+  EXPECT_EQ(origin->ns % kNsPerS, 0) << "a whole second";
+  // The leader sends k = 0..50 (t_50 = 2 s) and exits by itself.
+  ASSERT_TRUE(wait_for([&] {
+    listen.drain();
+    return !leader.running();
+  }, 60s)) << leader.log();
+  listen.drain();
+  EXPECT_EQ(leader.poll(), 0) << leader.log();
+  EXPECT_NE(leader.log().find("stopped after 51 samples"), std::string::npos) << leader.log();
+
+  const std::vector<std::int64_t> ks = check_leader(listen.heard, s, *origin, 1.0);
+  EXPECT_GE(ks.size(), 45u) << "best effort on loopback loses (almost) nothing";
+  EXPECT_EQ(ks.back(), 50);
+  EXPECT_GE(listen.heard.leader_odom.size(), 45u);
+
+  // The bases stand still at the scenario's initial poses until commanded.
+  for (int i = 1; i <= s.num_robots(); ++i) {
+    const auto& msgs = listen.heard.odom[i];
+    ASSERT_GE(msgs.size(), 20u) << "robot " << i << ": " << plant.log();
+    const Pose& init = s.robots[static_cast<std::size_t>(i - 1)].initial_pose;
+    for (const wire::Odometry& o : msgs) {
+      const PlanarOdometry q = *planar_of(o);
+      EXPECT_EQ(q.x, init.x);
+      EXPECT_EQ(q.y, init.y);
+      EXPECT_NEAR(q.yaw, wrap_angle(init.theta), 1e-15);
+      EXPECT_EQ(o.header.frame_id, "world");
+      EXPECT_EQ(o.child_frame_id, "robot" + std::to_string(i) + "/base_link");
+    }
+  }
+
+  // Robot 2, commanded (v, ω), moves along one circle: its centre (x − (v/ω) sin θ,
+  // y + (v/ω) cos θ) stays put and its heading turns by ω per second of odometry stamps.
+  const Velocity u{0.5, 0.8};
+  Writer<wire::Twist> cmd(p, TopicNames().cmd_vel(2), QosProfile::publish_default());
+  ASSERT_TRUE(wait_for([&] { return cmd.matched_readers() >= 1; }, 10s));
+  listen.heard.odom[2].clear();
+  const auto until = std::chrono::steady_clock::now() + 800ms;
+  while (std::chrono::steady_clock::now() < until) {
+    cmd.write(twist_of(u));  // the same command again and again: still the same arc
+    std::this_thread::sleep_for(50ms);
+    listen.drain();
+  }
+  std::vector<PlanarOdometry> moving;
+  for (const wire::Odometry& o : listen.heard.odom[2])
+    if (o.twist.twist.linear.x == u.v) moving.push_back(*planar_of(o));
+  ASSERT_GE(moving.size(), 20u) << plant.log();
+  const double r = u.v / u.omega;
+  HeadingUnwrapper unwrap;
+  const double theta0 = unwrap.feed(moving.front().yaw);
+  const double cx = moving.front().x - r * std::sin(theta0), cy = moving.front().y + r * std::cos(theta0);
+  for (const PlanarOdometry& q : moving) {
+    const double theta = unwrap.feed(q.yaw);
+    EXPECT_NEAR(q.x - r * std::sin(theta), cx, 1e-9);
+    EXPECT_NEAR(q.y + r * std::cos(theta), cy, 1e-9);
+    EXPECT_NEAR(theta - theta0, u.omega * 1e-9 * static_cast<double>(q.stamp_ns - moving.front().stamp_ns), 1e-9);
+  }
+
+  EXPECT_EQ(plant.stop(), 0) << plant.log();
+  EXPECT_FALSE(plant.was_killed());
+  EXPECT_NE(plant.log().find("stopped after"), std::string::npos) << plant.log();
+}
+
+TEST(Processes, ThePlantIsTheClockUnderSimTime) {
+  LoopbackDomain domain;
+  TempDir dir;
+  const Scenario s = load_scenario_file(kPaper);
+  const Participant p(domain.id());
+  Listener listen(p, s.num_robots(), true);
+  ChildProcess plant({COTRACK_CLI, "plant", kPaper, "--domain", domain.arg(), "--sim-time", "--real-time-factor", "2"},
+                     dir.path() / "plant.log");
+  ChildProcess leader({COTRACK_CLI, "leader", kPaper, "--domain", domain.arg(), "--sim-time", "--start-delay", "0.5",
+                       "--duration", "1.2"},
+                      dir.path() / "leader.log");
+  const std::optional<TimeOrigin> origin = listen.origin.wait(30s);
+  ASSERT_TRUE(origin) << leader.log();
+  EXPECT_EQ(origin->source, ClockSource::sim);
+  EXPECT_EQ(origin->ns % kNsPerS, 0);
+  ASSERT_TRUE(wait_for([&] {
+    listen.drain();
+    return !leader.running();
+  }, 60s)) << leader.log();
+  listen.drain();
+  EXPECT_EQ(leader.poll(), 0) << leader.log();
+  EXPECT_NE(leader.log().find("stopped after 31 samples"), std::string::npos) << leader.log();
+
+  // On sim time the leader answers within a few clock steps of t_k.
+  const std::vector<std::int64_t> ks = check_leader(listen.heard, s, *origin, 0.1);
+  EXPECT_GE(ks.size(), 25u);
+
+  // The clock: whole steps of 1 ms. Odometry: stamped with sim time on the 10 ms grid, so the
+  // sampling instants t_k (a whole second + k·40 ms) are among the stamps.
+  ASSERT_GE(listen.heard.clock.size(), 100u);
+  for (const wire::Clock& c : listen.heard.clock) EXPECT_EQ(nanoseconds_of(c.clock) % 1'000'000, 0);
+  std::set<std::int64_t> stamps;
+  for (const wire::Odometry& o : listen.heard.odom[1]) {
+    const std::int64_t t = nanoseconds_of(o.header.stamp);
+    EXPECT_EQ(t % 10'000'000, 0) << t;
+    stamps.insert(t);
+  }
+  int hits = 0;
+  for (std::int64_t k : ks) hits += stamps.count(origin->ns + k * 40'000'000);
+  EXPECT_GE(hits, 20) << "odometry stamped exactly at the sampling instants";
+
+  EXPECT_EQ(plant.stop(), 0) << plant.log();
+  EXPECT_FALSE(plant.was_killed());
+}
+
+/// Runs cotrack with extra environment assignments (shell syntax) and its arguments.
+cotrack::testing::CommandResult run_with_env(const std::string& env, const std::string& args) {
+  const std::string cmd = env + " " + std::string(COTRACK_CLI) + " " + args + " 2>&1";
+  cotrack::testing::CommandResult r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) throw std::runtime_error("popen failed");
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe)) r.output += buf;
+  const int raw = ::pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+TEST(Processes, BadInputExitsTwoWithOneLine) {
+  LoopbackDomain domain;
+  const std::string d = " --domain " + domain.arg() + " --duration 1";
+  const std::string uri = "CYCLONEDDS_URI='" + cotrack::testing::loopback_uri() + "'";
+  struct Case {
+    std::string env, args, expect;
+  };
+  const std::vector<Case> cases = {
+      {"CYCLONEDDS_URI='<CycloneDDS><Domain id=\"any\"><General><NoSuchSetting/></General></Domain></CycloneDDS>'",
+       "plant" + d, "CYCLONEDDS_URI: DDS cannot start"},
+      {"CYCLONEDDS_URI='file:///nonexistent/cyclonedds.xml'", "leader" + d, "CYCLONEDDS_URI: DDS cannot start"},
+      {uri, "leader --domain 233", "--domain: expected a DDS domain id"},
+      {uri + " ROS_DOMAIN_ID=seven", "plant --duration 1", "ROS_DOMAIN_ID: expected a DDS domain id"},
+      {uri, "plant --robots 1,9" + d, "--robots: robot 9 is not in the scenario"},
+      {uri, "plant --cmd-vel Twist" + d, "--cmd-vel: expected twist or twist-stamped"},
+      {uri, "plant --robot-prefix 9x" + d, "--robot-prefix"},
+      {uri, "plant --rate 0" + d, "--rate"},
+      {uri, "leader --duration 0 --domain " + domain.arg(), "--duration"},
+  };
+  for (const Case& c : cases) {
+    const auto r = run_with_env(c.env, c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << c.args << "\n" << r.output;
+  }
+}
+
+TEST(Processes, HelpTeachesTheWireFormat) {
+  for (const char* cmd : {"plant", "leader"}) {
+    const auto r = cotrack::testing::run_command(std::string(cmd) + " --help");
+    EXPECT_EQ(r.status, 0);
+    EXPECT_NE(r.output.find("Examples:"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("CYCLONEDDS_URI"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--domain"), std::string::npos) << r.output;
+  }
+}
+
+}  // namespace
+}  // namespace cotrack::runtime
