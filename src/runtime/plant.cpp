@@ -25,14 +25,6 @@ void SimulatedBase::command(const Velocity& u, std::int64_t t_ns) {
   u_ = u;
 }
 
-CmdVelType parse_cmd_vel_type(std::string_view text) {
-  if (text == "twist") return CmdVelType::twist;
-  if (text == "twist-stamped") return CmdVelType::twist_stamped;
-  throw InputError({"--cmd-vel", 0, ""}, "expected twist or twist-stamped, got '" + std::string(text) + "'");
-}
-
-const char* cmd_vel_type_name(CmdVelType t) noexcept { return t == CmdVelType::twist ? "twist" : "twist-stamped"; }
-
 void validate(const PlantOptions& o, const Scenario& s) {
   if (!(o.odom_rate_hz > 0) || !std::isfinite(o.odom_rate_hz) || o.odom_rate_hz > 10000)
     throw InputError({"--rate", 0, ""}, "expected an odometry rate in (0, 10000] Hz");
@@ -59,8 +51,7 @@ struct PlantRobot {
   int id;
   SimulatedBase base;
   Writer<wire::Odometry> odom;
-  std::unique_ptr<Reader<wire::Twist>> twist;
-  std::unique_ptr<Reader<wire::TwistStamped>> stamped;
+  CmdVelReader cmd_vel;
   std::string child_frame;
 };
 
@@ -74,15 +65,9 @@ class Plant {
     robots_.reserve(ids.size());
     for (int id : ids) {
       PlantRobot r{id, SimulatedBase(s.robots[static_cast<std::size_t>(id - 1)].initial_pose, 0),
-                   Writer<wire::Odometry>(p, names.odom(id), QosProfile::publish_default()), nullptr, nullptr,
-                   names.robot_name(id) + "/base_link"};
-      if (o.cmd_vel == CmdVelType::twist) {
-        r.twist = std::make_unique<Reader<wire::Twist>>(p, names.cmd_vel(id), QosProfile::subscribe_best_effort());
-        waitset_.attach(*r.twist);
-      } else {
-        r.stamped = std::make_unique<Reader<wire::TwistStamped>>(p, names.cmd_vel(id), QosProfile::subscribe_best_effort());
-        waitset_.attach(*r.stamped);
-      }
+                   Writer<wire::Odometry>(p, names.odom(id), QosProfile::publish_default()),
+                   CmdVelReader(p, names.cmd_vel(id), o.cmd_vel), names.robot_name(id) + "/base_link"};
+      r.cmd_vel.attach_to(waitset_);
       robots_.push_back(std::move(r));
     }
     if (o.clock == ClockSource::sim)
@@ -95,14 +80,9 @@ class Plant {
   /// Applies every command waiting; at_ns: when (nullopt: when each was taken).
   void take_commands(std::optional<std::int64_t> at_ns) {
     for (PlantRobot& r : robots_) {
-      auto apply = [&](const auto& received, const wire::Twist& t) {
-        r.base.command(velocity_of(t), at_ns ? *at_ns : received.taken_at_ns);
+      for (const CmdVelReader::Command& c : r.cmd_vel.take()) {
+        r.base.command(c.u, at_ns ? *at_ns : c.taken_at_ns);
         ++report_.commands;
-      };
-      if (r.twist) {
-        for (const auto& m : r.twist->take()) apply(m, m.message);
-      } else {
-        for (const auto& m : r.stamped->take()) apply(m, m.message.twist);
       }
     }
   }
@@ -117,7 +97,7 @@ class Plant {
 
   void finish(double ran_s) {
     report_.ran_s = ran_s;
-    for (const PlantRobot& r : robots_) report_.rejected += r.twist ? r.twist->rejected() : r.stamped->rejected();
+    for (const PlantRobot& r : robots_) report_.rejected += r.cmd_vel.rejected();
   }
 
   PlantReport run_real() {

@@ -11,6 +11,7 @@
 
 #include "cotrack/error.hpp"
 #include "cotrack/runtime/clock.hpp"
+#include "cotrack/runtime/cmd_vel.hpp"
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/dds.hpp"
 #include "support/loopback_dds.hpp"
@@ -227,6 +228,44 @@ TEST(Wire, SimClockFollowsRtClock) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, 2s);
   FleetClock system(p, ClockSource::system);
   EXPECT_NEAR(1e-9 * static_cast<double>(*system.now_ns() - system_now_ns()), 0.0, 0.1);
+}
+
+TEST(Wire, CmdVelAsTwistOrTwistStamped) {
+  LoopbackDomain domain;
+  const Participant p(domain.id());
+  for (CmdVelType type : {CmdVelType::twist, CmdVelType::twist_stamped}) {
+    const std::string topic = std::string("rt/robot1/cmd_vel_") + (type == CmdVelType::twist ? "a" : "b");
+    CmdVelReader reader(p, topic, type);
+    CmdVelWriter writer(p, topic, type, "robot1/base_link");
+    ASSERT_TRUE(wait_for([&] { return writer.matched_readers() >= 1; }, 10s));
+    writer.write({0.75, -0.125}, {3, 4});
+    std::vector<CmdVelReader::Command> got;
+    ASSERT_TRUE(wait_for([&] {
+      for (auto& c : reader.take()) got.push_back(c);
+      return !got.empty();
+    }, 10s));
+    EXPECT_EQ(got[0].u.v, 0.75);
+    EXPECT_EQ(got[0].u.omega, -0.125);
+    if (type == CmdVelType::twist_stamped) {
+      ASSERT_TRUE(got[0].stamp_ns);
+      EXPECT_EQ(*got[0].stamp_ns, 3'000'000'004);
+    } else {
+      EXPECT_FALSE(got[0].stamp_ns);
+    }
+    EXPECT_EQ(reader.rejected(), 0u);
+  }
+  // The two are different DDS types on one topic name: a Twist reader never matches a
+  // TwistStamped writer, so a base and its node must agree on --cmd-vel.
+  Reader<wire::Twist> twist(p, "rt/robot2/cmd_vel", QosProfile::subscribe_best_effort());
+  CmdVelWriter stamped(p, "rt/robot2/cmd_vel", CmdVelType::twist_stamped);
+  const auto until = std::chrono::steady_clock::now() + 300ms;
+  while (std::chrono::steady_clock::now() < until) {
+    stamped.write({1, 1}, {0, 0});
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(stamped.matched_readers(), 0u);
+  EXPECT_TRUE(twist.take().empty());
+  EXPECT_EQ(twist.rejected(), 0u);
 }
 
 TEST(Participant, BadConfigurationIsAnInputError) {

@@ -28,6 +28,7 @@
 
 #include "cotrack/model/pose.hpp"
 #include "cotrack/runtime/clock.hpp"
+#include "cotrack/runtime/cmd_vel.hpp"
 #include "cotrack/runtime/dds.hpp"
 #include "cotrack/sim/scenario.hpp"
 
@@ -49,13 +50,6 @@ class SimulatedBase {
   Velocity u_;            // applied since since_ns_
   std::int64_t since_ns_;
 };
-
-/// What robots command on cmd_vel: geometry_msgs/Twist (Humble-style bases) or TwistStamped
-/// (Jazzy's TurtleBot3, Nav2, diff_drive_controller).
-enum class CmdVelType { twist, twist_stamped };
-/// "twist" | "twist-stamped"; InputError ("--cmd-vel") otherwise.
-CmdVelType parse_cmd_vel_type(std::string_view text);
-const char* cmd_vel_type_name(CmdVelType t) noexcept;
 
 struct PlantOptions {
   std::vector<int> robots;           ///< robot ids; empty: every robot of the scenario
