@@ -9,6 +9,9 @@ foreach(layer IN LISTS COTRACK_TEST_LAYERS)
     add_executable(test_${layer} ${layer_sources})
     target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${layer} PRIVATE cotrack GTest::gtest_main)
+    if(layer STREQUAL "runtime")
+      target_link_libraries(test_${layer} PRIVATE cotrack_runtime)
+    endif()
     target_compile_definitions(test_${layer} PRIVATE
       COTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       COTRACK_CLI="$<TARGET_FILE:cotrack_cli>")
