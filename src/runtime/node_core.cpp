@@ -1,5 +1,7 @@
 #include "cotrack/runtime/node_core.hpp"
 
+#include "cotrack/model/arc.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -101,7 +103,7 @@ Pose NodeCore::own_pose_at(double t_k) {
   }
   if (!best) best = &odometry_.front();
   ++stats_.own_pose_advanced;
-  return unicycle_arc(best->world, last_command_, t_k - best->stamp_s);
+  return advance_along_arc(best->world, last_command_, t_k - best->stamp_s);
 }
 
 void NodeCore::latch(double now_s) {

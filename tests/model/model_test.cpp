@@ -89,33 +89,3 @@ TEST(FormationOffset, ShiftIsUndoneExactlyAndKeepsHeading) {
 
 }  // namespace
 }  // namespace cotrack
-
-namespace cotrack {
-namespace {
-
-TEST(UnicycleArc, IsTheExactSolutionUnderAConstantCommand) {
-  // Closed form against a fine RK4 of (mb-01), for turning, straight and reversing commands.
-  for (const Velocity u : {Velocity{1.5, 0.8}, Velocity{2.0, 0.0}, Velocity{-0.5, -3.0}, Velocity{1.0, 1e-7}}) {
-    const Pose p0{0.3, -1.2, 2.5};
-    const double dt = 0.7;
-    Pose p = p0;
-    const int steps = 2000;  // RK4's error (h⁴ ≈ 1e-14) and its rounding both stay far below 1e-12
-    const double h = dt / steps;
-    for (int i = 0; i < steps; ++i) {
-      auto f = [&](const Pose& q) { return unicycle_derivative(q, u); };
-      const Pose k1 = f(p);
-      const Pose k2 = f({p.x + h / 2 * k1.x, p.y + h / 2 * k1.y, p.theta + h / 2 * k1.theta});
-      const Pose k3 = f({p.x + h / 2 * k2.x, p.y + h / 2 * k2.y, p.theta + h / 2 * k2.theta});
-      const Pose k4 = f({p.x + h * k3.x, p.y + h * k3.y, p.theta + h * k3.theta});
-      p = {p.x + h / 6 * (k1.x + 2 * k2.x + 2 * k3.x + k4.x), p.y + h / 6 * (k1.y + 2 * k2.y + 2 * k3.y + k4.y),
-           p.theta + h / 6 * (k1.theta + 2 * k2.theta + 2 * k3.theta + k4.theta)};
-    }
-    const Pose arc = unicycle_arc(p0, u, dt);
-    EXPECT_NEAR(arc.x, p.x, 1e-12);
-    EXPECT_NEAR(arc.y, p.y, 1e-12);
-    EXPECT_NEAR(arc.theta, p.theta, 1e-12);
-  }
-}
-
-}  // namespace
-}  // namespace cotrack

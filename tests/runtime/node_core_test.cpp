@@ -1,10 +1,11 @@
 // The node's logic without a transport: a fleet of NodeCores on one in-process clock, each
-// base integrating its latest command exactly (unicycle_arc), odometry at 100 Hz.
+// base integrating its latest command exactly (advance_along_arc), odometry at 100 Hz.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
+#include "cotrack/model/arc.hpp"
 #include "cotrack/runtime/node_core.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/leader_path.hpp"
@@ -74,7 +75,7 @@ FleetRun run_fleet(const Scenario& s, double rate_hz, NodeOptions base = {}, int
     // The bases apply their latest command over the tick; the leader follows its reference.
     world[0] = advance_along_leader(s.leader, world[0], t, t + tick);
     for (int i = 1; i <= n; ++i)
-      world[static_cast<std::size_t>(i)] = unicycle_arc(world[static_cast<std::size_t>(i)], cmd[static_cast<std::size_t>(i)], tick);
+      world[static_cast<std::size_t>(i)] = advance_along_arc(world[static_cast<std::size_t>(i)], cmd[static_cast<std::size_t>(i)], tick);
   }
   out.final_world = world;
   for (int i = 1; i <= n; ++i)

@@ -36,13 +36,6 @@ struct Offset {
 /// (mb-01) / (re-01): time derivative of a pose under the inputs u.
 Pose unicycle_derivative(const Pose& pose, const Velocity& u);
 
-/// (mb-01) integrated exactly over dt under a constant command u (an arc, or a segment when
-/// ω = 0): θ' = θ + ω dt and, with a = ω dt / 2,
-///     x' = x + v dt · (sin a / a) · cos(θ + a),   y' = y + v dt · (sin a / a) · sin(θ + a).
-/// What a base does between two velocity commands; a simulated plant and a node that
-/// advances its last odometry use it.
-Pose unicycle_arc(const Pose& pose, const Velocity& u, double dt);
-
 /// Remark 1: the offset-shifted pose (x − p^x, y − p^y, θ) a robot shares with its neighbours.
 Pose shift_by_offset(const Pose& pose, const Offset& offset);
 

@@ -7,7 +7,7 @@
 //
 //   t_k = k·T0           the node's clock passes t_k; its own pose at t_k is the odometry
 //                        stamped t_k, or else the newest odometry advanced to t_k along its
-//                        own last command (unicycle_arc: what its base did meanwhile);
+//                        own last command (advance_along_arc, model/arc.hpp: what its base did meanwhile);
 //   t_k                  it broadcasts (k, t_k, shifted pose);
 //   t_k … t_k + g        it gathers its in-neighbours' broadcasts stamped k, at most g
 //                        (`runtime.gather`, default T0/10), and latches as soon as all are
