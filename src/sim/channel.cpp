@@ -9,37 +9,44 @@ namespace cotrack {
 
 namespace {
 
-std::uint64_t edge_key(int sender, int receiver) noexcept {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(sender)) << 32) |
-         static_cast<std::uint32_t>(receiver);
-}
-
-std::uint64_t mix(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b, std::int64_t k,
-                  int which) noexcept {
-  // Chained derive_seed: each id enters through a full SplitMix64 avalanche, so nearby keys
-  // (k, k + 1; edge 1→2, 2→1) give unrelated draws.
+// Chained derive_seed: each id enters through a full SplitMix64 avalanche, so nearby keys
+// (k, k + 1; edge 1→2, 2→1) give unrelated draws. The chain's first three links (seed,
+// stream, a, b) are the DrawKey; the last one is the sample index.
+std::uint64_t key_of(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b) noexcept {
   std::uint64_t s = derive_seed(seed, static_cast<std::uint64_t>(stream));
   s = derive_seed(s, a);
-  s = derive_seed(s, b);
-  s = derive_seed(s, static_cast<std::uint64_t>(k) * 4 + static_cast<std::uint64_t>(which));
-  return s;
+  return derive_seed(s, b);
+}
+
+std::uint64_t mix(DrawKey key, std::int64_t k, int which) noexcept {
+  return derive_seed(key.bits, static_cast<std::uint64_t>(k) * 4 + static_cast<std::uint64_t>(which));
 }
 
 double to_unit(std::uint64_t bits) noexcept { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
 
 }  // namespace
 
+DrawKey draw_key(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b) noexcept {
+  return {key_of(seed, stream, a, b)};
+}
+
+double channel_uniform(DrawKey key, std::int64_t k) noexcept { return to_unit(mix(key, k, 0)); }
+
+double channel_normal(DrawKey key, std::int64_t k, int which) noexcept {
+  // Box–Muller: n = √(−2 ln(1 − u1)) cos(2π u2); 1 − u1 ∈ (0, 1], so the log is finite.
+  const double u1 = to_unit(mix(key, k, 2 * which + 1));
+  const double u2 = to_unit(mix(key, k, 2 * which + 2));
+  return std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
 double channel_uniform(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b,
                        std::int64_t k) noexcept {
-  return to_unit(mix(seed, stream, a, b, k, 0));
+  return channel_uniform(draw_key(seed, stream, a, b), k);
 }
 
 double channel_normal(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b, std::int64_t k,
                       int which) noexcept {
-  // Box–Muller: n = √(−2 ln(1 − u1)) cos(2π u2); 1 − u1 ∈ (0, 1], so the log is finite.
-  const double u1 = to_unit(mix(seed, stream, a, b, k, 2 * which + 1));
-  const double u2 = to_unit(mix(seed, stream, a, b, k, 2 * which + 2));
-  return std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  return channel_normal(draw_key(seed, stream, a, b), k, which);
 }
 
 Channel::Channel(NetworkSpec spec, std::uint64_t seed) : spec_(std::move(spec)), seed_(seed) {}
@@ -50,37 +57,51 @@ const EdgeLoss* Channel::edge_override(int sender, int receiver) const noexcept 
   return nullptr;
 }
 
-bool Channel::lost(int sender, int receiver, std::int64_t k, GilbertElliottLink& link) const noexcept {
+EdgeDraws Channel::edge_draws(int sender, int receiver) const noexcept {
+  // Only the keys this spec draws from (each costs three key derivations).
   const std::uint64_t key = edge_key(sender, receiver);
-  if (const EdgeLoss* e = edge_override(sender, receiver))
-    return channel_uniform(seed_, DrawStream::loss, key, 0, k) < e->probability;
+  EdgeDraws d;
+  d.override_loss = edge_override(sender, receiver);
+  if (d.override_loss || spec_.loss_model != LossModel::none) d.loss = draw_key(seed_, DrawStream::loss, key, 0);
+  if (!d.override_loss && spec_.loss_model == LossModel::gilbert_elliott)
+    d.chain = draw_key(seed_, DrawStream::chain, key, 0);
+  if (!spec_.delay_s.constant()) d.delay = draw_key(seed_, DrawStream::delay, key, 0);
+  return d;
+}
+
+bool Channel::lost(const EdgeDraws& draws, std::int64_t k, GilbertElliottLink& link) const noexcept {
+  if (const EdgeLoss* e = draws.override_loss) return channel_uniform(draws.loss, k) < e->probability;
   switch (spec_.loss_model) {
     case LossModel::none:
       return false;
     case LossModel::bernoulli:
-      return channel_uniform(seed_, DrawStream::loss, key, 0, k) < spec_.loss_probability;
+      return channel_uniform(draws.loss, k) < spec_.loss_probability;
     case LossModel::gilbert_elliott: {
       const GilbertElliott& ge = spec_.gilbert_elliott;
       for (std::int64_t m = link.k + 1; m <= k; ++m) {  // one transition per message index
-        const double u = channel_uniform(seed_, DrawStream::chain, key, 0, m);
+        const double u = channel_uniform(draws.chain, m);
         link.bad = link.bad ? !(u < ge.p_bg) : u < ge.p_gb;
       }
       link.k = std::max(link.k, k);
-      return channel_uniform(seed_, DrawStream::loss, key, 0, k) < (link.bad ? ge.loss_bad : ge.loss_good);
+      return channel_uniform(draws.loss, k) < (link.bad ? ge.loss_bad : ge.loss_good);
     }
   }
   return false;
 }
 
-Transmission Channel::transmit(int sender, int receiver, std::int64_t k, double sent_at_s,
+Transmission Channel::transmit(const EdgeDraws& draws, std::int64_t k, double sent_at_s,
                                GilbertElliottLink& link) const noexcept {
   Transmission t;
-  t.delivered = !lost(sender, receiver, k, link);
+  t.delivered = !lost(draws, k, link);
   const UniformRange& d = spec_.delay_s;
-  const double delay =
-      d.constant() ? d.lo : d.lo + (d.hi - d.lo) * channel_uniform(seed_, DrawStream::delay, edge_key(sender, receiver), 0, k);
+  const double delay = d.constant() ? d.lo : d.lo + (d.hi - d.lo) * channel_uniform(draws.delay, k);
   t.arrival_s = delay == 0.0 ? sent_at_s : sent_at_s + delay;
   return t;
+}
+
+Transmission Channel::transmit(int sender, int receiver, std::int64_t k, double sent_at_s,
+                               GilbertElliottLink& link) const noexcept {
+  return transmit(edge_draws(sender, receiver), k, sent_at_s, link);
 }
 
 Transmission Channel::transmit(int sender, int receiver, std::int64_t k, double sent_at_s) {
@@ -91,15 +112,18 @@ Transmission Channel::transmit(int sender, int receiver, std::int64_t k, double 
   return transmit(sender, receiver, k, sent_at_s, links_[edge_key(sender, receiver)]);
 }
 
+Pose measured_pose(const SensingNoise& noise, DrawKey key, std::int64_t k, const Pose& truth) noexcept {
+  Pose m = truth;
+  if (noise.sigma_x > 0) m.x += noise.sigma_x * channel_normal(key, k, 0);
+  if (noise.sigma_y > 0) m.y += noise.sigma_y * channel_normal(key, k, 1);
+  if (noise.sigma_theta > 0) m.theta += noise.sigma_theta * channel_normal(key, k, 2);
+  return m;
+}
+
 Pose measured_pose(const SensingNoise& noise, std::uint64_t seed, int robot, std::int64_t k,
                    const Pose& truth) noexcept {
   if (!noise.any()) return truth;
-  const auto id = static_cast<std::uint64_t>(robot);
-  Pose m = truth;
-  if (noise.sigma_x > 0) m.x += noise.sigma_x * channel_normal(seed, DrawStream::noise, id, 0, k, 0);
-  if (noise.sigma_y > 0) m.y += noise.sigma_y * channel_normal(seed, DrawStream::noise, id, 0, k, 1);
-  if (noise.sigma_theta > 0) m.theta += noise.sigma_theta * channel_normal(seed, DrawStream::noise, id, 0, k, 2);
-  return m;
+  return measured_pose(noise, noise_key(seed, robot), k, truth);
 }
 
 }  // namespace cotrack

@@ -46,6 +46,22 @@ double channel_uniform(std::uint64_t seed, DrawStream stream, std::uint64_t a, s
 double channel_normal(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b, std::int64_t k,
                       int which) noexcept;
 
+/// The part of a draw's key that does not depend on the sample index, for callers that draw
+/// for one edge or robot at every k (the fleet engine keeps one per edge and robot):
+/// channel_uniform(draw_key(seed, s, a, b), k) == channel_uniform(seed, s, a, b, k), and the
+/// same for channel_normal, bit for bit.
+struct DrawKey {
+  std::uint64_t bits = 0;
+};
+DrawKey draw_key(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b) noexcept;
+double channel_uniform(DrawKey key, std::int64_t k) noexcept;
+double channel_normal(DrawKey key, std::int64_t k, int which) noexcept;
+
+/// The key `a` of the draws on the edge sender → receiver: sender · 2^32 + receiver.
+constexpr std::uint64_t edge_key(int sender, int receiver) noexcept {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(sender)) << 32) | static_cast<std::uint32_t>(receiver);
+}
+
 /// One edge's Gilbert–Elliott state: the last message index it was advanced to.
 struct GilbertElliottLink {
   std::int64_t k = -1;
@@ -56,6 +72,16 @@ struct GilbertElliottLink {
 struct Transmission {
   bool delivered = true;
   double arrival_s = 0.0;
+};
+
+/// The draws of one edge, their keys computed once: what Channel::transmit does for that
+/// edge, bit for bit, at the cost of one key derivation per draw instead of four (the fleet
+/// engine's per-edge loop).
+struct EdgeDraws {
+  DrawKey loss;            ///< DrawStream::loss
+  DrawKey chain;           ///< DrawStream::chain (Gilbert–Elliott)
+  DrawKey delay;           ///< DrawStream::delay
+  const EdgeLoss* override_loss = nullptr;  ///< the spec's per-edge loss of this edge, if any
 };
 
 class Channel {
@@ -69,11 +95,17 @@ class Channel {
   Transmission transmit(int sender, int receiver, std::int64_t k, double sent_at_s,
                         GilbertElliottLink& link) const noexcept;
 
+  /// The keys of the edge sender → receiver, for transmit(draws, …).
+  EdgeDraws edge_draws(int sender, int receiver) const noexcept;
+  /// Same as transmit(sender, receiver, k, sent_at_s, link), from the edge's keys.
+  Transmission transmit(const EdgeDraws& draws, std::int64_t k, double sent_at_s,
+                        GilbertElliottLink& link) const noexcept;
+
   const NetworkSpec& spec() const noexcept { return spec_; }
   std::uint64_t seed() const noexcept { return seed_; }
 
  private:
-  bool lost(int sender, int receiver, std::int64_t k, GilbertElliottLink& link) const noexcept;
+  bool lost(const EdgeDraws& draws, std::int64_t k, GilbertElliottLink& link) const noexcept;
   const EdgeLoss* edge_override(int sender, int receiver) const noexcept;
 
   NetworkSpec spec_;
@@ -84,5 +116,11 @@ class Channel {
 /// Robot i's measured pose at its sample k: `truth` plus the sensing noise (truth itself,
 /// bit for bit, when the noise is off).
 Pose measured_pose(const SensingNoise& noise, std::uint64_t seed, int robot, std::int64_t k, const Pose& truth) noexcept;
+/// The key of robot i's sensing noise, for measured_pose(noise, key, …).
+inline DrawKey noise_key(std::uint64_t seed, int robot) noexcept {
+  return draw_key(seed, DrawStream::noise, static_cast<std::uint64_t>(robot), 0);
+}
+/// Same as measured_pose(noise, seed, robot, k, truth), from the robot's key.
+Pose measured_pose(const SensingNoise& noise, DrawKey robot_key, std::int64_t k, const Pose& truth) noexcept;
 
 }  // namespace cotrack
