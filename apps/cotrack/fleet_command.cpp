@@ -58,6 +58,8 @@ int fleet(const FleetArgs& args) {
     throw InputError({source, 0, "controller.law"},
                      "cotrack fleet runs the sampled-data laws (sampled, naive-hold); "
                      "run the continuous law with `cotrack run`, or add --set controller.law=sampled");
+  if (const auto refusal = fleet_engine_refusal(s.imperfections))
+    throw InputError({source, 0, refusal->key}, refusal->reason);
 
   // The robots: made up around the leader (--robots N), or the scenario's own.
   std::vector<Pose> shifted;
@@ -98,8 +100,12 @@ int fleet(const FleetArgs& args) {
   const int threads = args.threads > 0 ? args.threads
                                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const auto t0 = std::chrono::steady_clock::now();
+  FleetEngineOptions options;
+  options.threads = threads;
+  options.imperfections = s.imperfections;  // network delay and loss, sensing noise
+  options.seed = s.seed;
   FleetEngine engine(s.leader, s.controller.period_s, s.simulation.t_final_s, s.controller.law, s.controller.gains,
-                     std::move(graph), std::move(shifted), std::move(offsets), {threads, 5});
+                     std::move(graph), std::move(shifted), std::move(offsets), options);
   RunMetrics metrics;
   ProgressBar bar("fleet");
   const std::size_t K = engine.num_intervals();
@@ -140,6 +146,12 @@ int fleet(const FleetArgs& args) {
   j["settling_time"] = sum.settling_time_s ? nlohmann::ordered_json(*sum.settling_time_s) : nullptr;
   j["decay_rate"] = sum.decay_rate_per_s ? nlohmann::ordered_json(*sum.decay_rate_per_s) : nullptr;
   j["max_turn_per_interval"] = engine.max_turn_per_interval();
+  if (!s.imperfections.ideal()) {  // the network's traffic, in total (as cotrack run's)
+    const NodeTraffic tr = engine.traffic();
+    j["network"] = {{"sent", tr.sent},         {"delivered", tr.delivered}, {"lost", tr.lost},
+                    {"samples", tr.samples},   {"latched", tr.latched},     {"mean_age", tr.mean_age_s},
+                    {"max_age", tr.max_age_s}, {"seed", s.seed}};
+  }
   j["recorded"] = record;
   write_json(out.file("summary.json"), j);
   out.commit();

@@ -1,5 +1,6 @@
 #include "cotrack/sim/fleet_engine.hpp"
 
+#include "cotrack/error.hpp"
 #include "cotrack/sim/sincos_batch.hpp"
 
 #include <algorithm>
@@ -7,11 +8,28 @@
 #include <barrier>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <thread>
 
 namespace cotrack {
+
+std::optional<EngineRefusal> fleet_engine_refusal(const Imperfections& imp) {
+  if (imp.network.compensation != Compensation::none)
+    return EngineRefusal{"network.compensation",
+                         "the fleet engine does not advance latched messages along the leader's motion; "
+                         "`cotrack run` (the general simulator) does"};
+  if (!imp.clocks.ideal())
+    return EngineRefusal{"clocks",
+                         "the fleet engine samples every robot at t_k = k*T0 (one shared grid); asynchronous "
+                         "clocks need `cotrack run` (the general simulator)"};
+  if (!imp.schedule.is_static())
+    return EngineRefusal{"graph.schedule",
+                         "the fleet engine runs one static graph; a time-varying graph needs `cotrack run` "
+                         "(the general simulator)"};
+  return std::nullopt;
+}
 
 FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, Law law, Gains gains, InAdjacency graph,
                          std::vector<Pose> initial_shifted, std::vector<Offset> offsets,
@@ -29,10 +47,12 @@ FleetEngine::FleetEngine(const LeaderReference& leader, double period_s, double 
 FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, std::optional<LeaderStepper> stepper, Law law,
                          Gains gains, InAdjacency graph, std::vector<Pose> initial_shifted,
                          std::vector<Offset> offsets, FleetEngineOptions options)
-    : track_(std::move(track)), stepper_(std::move(stepper)), law_(law), gains_(gains), graph_(std::move(graph)),
-      options_(options), n_(graph_.num_robots) {
-  if (law == Law::continuous)
+    : track_(std::move(track)), stepper_(std::move(stepper)), hold_(law), gains_(gains), graph_(std::move(graph)),
+      options_(std::move(options)), n_(graph_.num_robots) {
+  if (hold_.continuous())
     throw std::invalid_argument("FleetEngine: the continuous law is integrated by simulate()");
+  if (const auto refusal = fleet_engine_refusal(options_.imperfections))
+    throw InputError({"", 0, refusal->key}, refusal->reason);
   if (initial_shifted.size() != static_cast<std::size_t>(n_))
     throw std::invalid_argument("FleetEngine: one initial pose per robot");
   if (!offsets.empty() && offsets.size() != static_cast<std::size_t>(n_))
@@ -47,9 +67,11 @@ FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, std::optional
     max_in_degree_ = std::max<std::size_t>(max_in_degree_, graph_.row_start[i] - graph_.row_start[i - 1]);
   if (track_) {
     num_intervals_ = track_->num_intervals();
+    period_ = track_->period(), t_final_ = track_->t_final();
     options_.quadrature_nodes = track_->nodes();
   } else {
     num_intervals_ = stepper_->num_intervals();
+    period_ = stepper_->period(), t_final_ = stepper_->t_final();
     stream_.resize(2 * kLeaderChunk);
     stream_[0] = stepper_->first();  // and the rest of the first chunk
     stepper_->advance(stream_[0], stream_.data() + 1, std::min(kLeaderChunk - 1, num_intervals_));
@@ -62,15 +84,58 @@ FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, std::optional
   const LeaderInterval& l0 = leader_at(0);
   pose_[0] = l0.pose;
   sent_[0] = l0.sent;
+
+  // The imperfections: keys of the draws, per-edge state and the rings a delay needs.
+  const Imperfections& imp = options_.imperfections;
+  const std::uint64_t seed = options_.seed;
+  noise_ = imp.noise;
+  if (noise_.any()) {
+    noise_key_.resize(size);
+    for (int i = 1; i <= n_; ++i) noise_key_[static_cast<std::size_t>(i)] = noise_key(seed, i);
+  }
+  const NetworkSpec& net = imp.network;
+  if (net.has_delay() || net.has_loss()) {
+    if (num_intervals_ >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+      throw std::invalid_argument("FleetEngine: too many samples for an imperfect network");
+    channel_.emplace(net, seed);
+    // Message m arrives by t_m + max delay ≤ t_{m+L} (to the arrival tolerance).
+    if (net.has_delay()) lag_ = static_cast<int>(std::ceil(net.delay_s.hi / period_));
+    const std::size_t edges = graph_.num_edges();
+    edge_.resize(edges);
+    const bool gilbert_elliott = net.loss_model == LossModel::gilbert_elliott;
+    if (gilbert_elliott || !net.delay_s.constant() || !net.edge_loss.empty()) draws_.resize(edges);
+    if (gilbert_elliott) links_.resize(edges);
+    for (int i = 1; i <= n_; ++i)
+      for (std::uint32_t e = graph_.row_start[i - 1]; e < graph_.row_start[i]; ++e) {
+        const EdgeDraws d = channel_->edge_draws(graph_.source[e], i);
+        edge_[e].loss = d.loss;
+        if (!draws_.empty()) draws_[e] = d;
+      }
+    if (net.has_delay()) {
+      const auto depth = static_cast<std::size_t>(lag_) + 1;
+      arrival_.assign(edges * depth, HUGE_VAL);
+      past_.resize(depth * size);
+    }
+    age_sum_.assign(size, 0.0);
+  }
   {
     std::vector<double> theta(size), c(size), s(size);
     for (std::size_t i = 1; i < size; ++i) theta[i] = (pose_[i] = initial_shifted[i - 1]).theta;
     sincos_batch(theta.data() + 1, c.data() + 1, s.data() + 1, size - 1);  // as every later heading
-    for (std::size_t i = 1; i < size; ++i) {
-      heading_[i] = {c[i], s[i]};
-      sent_[i] = broadcast_of(pose_[i], c[i], s[i]);
+    for (std::size_t i = 1; i < size; ++i) heading_[i] = {c[i], s[i]};
+    if (noise_key_.empty()) {
+      for (std::size_t i = 1; i < size; ++i) sent_[i] = broadcast_of(pose_[i], c[i], s[i]);
+    } else {
+      std::vector<Pose> measured(size);
+      for (std::size_t i = 1; i < size; ++i) {
+        measured[i] = measured_pose(noise_, noise_key_[i], 0, pose_[i]);
+        theta[i] = measured[i].theta;
+      }
+      if (noise_.sigma_theta > 0) sincos_batch(theta.data() + 1, c.data() + 1, s.data() + 1, size - 1);
+      for (std::size_t i = 1; i < size; ++i) sent_[i] = broadcast_of(measured[i], c[i], s[i]);
     }
   }
+  if (!past_.empty()) std::copy(sent_.begin(), sent_.end(), past_.begin());  // slot 0
   initial_shifted = {};
   if (!offsets.empty()) {
     offsets_.reserve(offsets.size() + 1);
@@ -94,6 +159,10 @@ FleetEngine FleetEngine::from_scenario(const Scenario& s, FleetEngineOptions opt
     any_offset = any_offset || r.offset.px != 0 || r.offset.py != 0;
   }
   if (!any_offset) offsets.clear();
+  if (const auto refusal = fleet_engine_refusal(s.imperfections))
+    throw InputError({s.source, 0, refusal->key}, refusal->reason);
+  options.imperfections = s.imperfections;
+  options.seed = s.seed;
   if (track)
     return FleetEngine(std::move(track), s.controller.law, s.controller.gains, InAdjacency::from_digraph(s.graph),
                        std::move(initial), std::move(offsets), options);
@@ -109,14 +178,34 @@ Pose FleetEngine::world_pose(int i) const noexcept {
 Velocity FleetEngine::input(int i) const {
   const LeaderBroadcast& b = leader().broadcast;
   if (i == 0) return {b.v0, b.omega0};
-  return law_ == Law::naive_hold ? naive_hold_law(latched(i), b) : sampled_law(latched(i), b);
+  return hold_.command(latched(i), b, b);  // at the sample itself: now = t_k
+}
+
+NodeTraffic FleetEngine::traffic() const {
+  NodeTraffic t;
+  const auto latches = static_cast<std::uint64_t>(latched_k_ + 1);
+  t.samples = latches * (static_cast<std::uint64_t>(n_) + 1);
+  if (!channel_) {  // the ideal network: every message delivered at once and latched
+    t.sent = t.delivered = t.latched = latches * graph_.num_edges();
+    return t;
+  }
+  t.sent = counts_.sent, t.delivered = counts_.delivered, t.lost = counts_.lost, t.latched = counts_.latched;
+  double sum = 0.0;
+  for (std::size_t i = 1; i < age_sum_.size(); ++i) sum += age_sum_[i];  // robot order, as the simulator
+  t.mean_age_s = t.latched ? sum / static_cast<double>(t.latched) : 0.0;
+  t.max_age_s = counts_.max_age_s;
+  return t;
 }
 
 std::size_t FleetEngine::memory_bytes() const noexcept {
   return pose_.capacity() * sizeof(Pose) + heading_.capacity() * sizeof(UnitComplex) +
          sent_.capacity() * sizeof(RobotBroadcast) + fb_.capacity() * sizeof(ConsensusFeedback) +
          offsets_.capacity() * sizeof(Offset) + graph_.row_start.capacity() * sizeof(std::uint32_t) +
-         graph_.source.capacity() * sizeof(std::int32_t) + graph_.weight.capacity() * sizeof(double);
+         graph_.source.capacity() * sizeof(std::int32_t) + graph_.weight.capacity() * sizeof(double) +
+         noise_key_.capacity() * sizeof(DrawKey) + edge_.capacity() * sizeof(EdgeState) +
+         draws_.capacity() * sizeof(EdgeDraws) + links_.capacity() * sizeof(GilbertElliottLink) +
+         arrival_.capacity() * sizeof(double) + past_.capacity() * sizeof(RobotBroadcast) +
+         age_sum_.capacity() * sizeof(double);
 }
 
 void FleetEngine::latch_range(std::size_t k, int begin, int end, std::vector<ReceivedBroadcast>& scratch) {
@@ -141,6 +230,89 @@ void FleetEngine::latch_range(std::size_t k, int begin, int end, std::vector<Rec
   }
 }
 
+void FleetEngine::latch_range_network(std::size_t k, int begin, int end, std::vector<ReceivedBroadcast>& scratch,
+                                      TrafficCounts& counts) {
+  // Sampling instant t_k on an imperfect network, as the general simulator runs it: every
+  // node's message k goes through the channel on each out-edge; robot i then latches, per
+  // in-edge, the newest message that has arrived (or keeps the one it had), and its law
+  // sums over the in-edges heard so far, in CSR order — RobotController::latch's sums.
+  const LeaderBroadcast& b = leader_at(k).broadcast;
+  const auto kk = static_cast<std::int64_t>(k);
+  const double t_k = sample_time(kk);
+  const std::uint32_t* rs = graph_.row_start.data();
+  const std::int32_t* src = graph_.source.data();
+  const double* w = graph_.weight.data();
+  const RobotBroadcast* sent = sent_.data();
+  ConsensusFeedback* fb = fb_.data();
+  const Channel& channel = *channel_;
+  // Two inboxes: robot i's is filled while the law runs on robot i − 1's, so the law's loads
+  // do not wait for the stores that just filled it (store forwarding fails on them).
+  ReceivedBroadcast* inboxes[2] = {scratch.data(), scratch.data() + max_in_degree_};
+  std::size_t pending_heard = 0;
+  auto law = [&](int i, const ReceivedBroadcast* inbox, std::size_t heard) {
+    fb[i] = consensus_feedback({sent[i], std::span<const ReceivedBroadcast>(inbox, heard), b, gains_});
+  };
+  const bool delayed = !past_.empty();
+  const std::int64_t depth = lag_ + 1;
+  const std::size_t slot = static_cast<std::size_t>(kk % depth);
+  const std::size_t nodes = static_cast<std::size_t>(n_) + 1;
+  std::uint64_t delivered = 0, lost = 0, latched = 0;  // in registers, added to `counts` at the end
+  double max_age = counts.max_age_s;
+  // The channel's draws between the reads of the broadcasts keep too few of those (random)
+  // reads in flight: the broadcasts of a robot a few rows ahead are fetched in advance.
+  constexpr int kAhead = 4;
+  for (int i = begin; i < end; ++i) {
+    if (i + kAhead < end)
+      for (std::uint32_t e = rs[i + kAhead - 1]; e < rs[i + kAhead]; ++e) __builtin_prefetch(&sent[src[e]]);
+    const std::uint32_t e0 = rs[i - 1], e1 = rs[i];
+    ReceivedBroadcast* inbox = inboxes[i & 1];
+    std::size_t heard = 0;
+    double age_sum = 0.0, age_max = 0.0;
+    for (std::uint32_t e = e0; e < e1; ++e) {
+      EdgeState& es = edge_[e];
+      const auto j = static_cast<std::size_t>(src[e]);
+      GilbertElliottLink stateless;  // Bernoulli loss: the chain is not used
+      const Transmission tr = channel.transmit(draws_.empty() ? EdgeDraws{es.loss, {}, {}, nullptr} : draws_[e], kk,
+                                               t_k, links_.empty() ? stateless : links_[e]);
+      ++(tr.delivered ? delivered : lost);
+      if (!delayed) {
+        if (tr.delivered) es.held = sent[j], es.k = static_cast<std::int32_t>(kk);
+      } else {
+        // The newest message m ∈ [k − L, k] newer than the one held that has arrived by t_k;
+        // every older one not lost has arrived by t_{k−1} and was considered then.
+        double* arrival = &arrival_[e * static_cast<std::size_t>(depth)];
+        arrival[slot] = tr.delivered ? tr.arrival_s : HUGE_VAL;
+        for (std::int64_t m = kk; m > es.k && m >= kk - lag_; --m) {
+          const auto ms = static_cast<std::size_t>(m % depth);
+          if (arrived_by(arrival[ms], t_k)) {
+            es.held = past_[ms * nodes + j];
+            es.k = static_cast<std::int32_t>(m);
+            break;
+          }
+        }
+      }
+      if (es.k < 0) continue;  // not heard yet: left out of the sums
+      inbox[heard].weight = w[e];
+      inbox[heard].from = es.held;
+      ++heard;
+      const double age = t_k - sample_time(es.k);
+      age_sum += age;
+      age_max = std::max(age_max, age);
+    }
+    latched += heard;
+    max_age = std::max(max_age, age_max);
+    age_sum_[static_cast<std::size_t>(i)] += age_sum;
+    if (i > begin) law(i - 1, inboxes[(i - 1) & 1], pending_heard);
+    pending_heard = heard;
+  }
+  if (end > begin) law(end - 1, inboxes[(end - 1) & 1], pending_heard);
+  counts.sent += delivered + lost;
+  counts.delivered += delivered;
+  counts.lost += lost;
+  counts.latched += latched;
+  counts.max_age_s = max_age;
+}
+
 namespace {
 
 /// What every robot's quadrature (2) on interval k shares: the rule scaled by h, the leader's
@@ -148,12 +320,13 @@ namespace {
 template <int N>
 struct IntervalConstants {
   static constexpr int pairs = (N - 2) / 2;
-  double h = 0, dtheta = 0, omega0 = 0, v0_hold = 0;
+  double h = 0, dtheta = 0;
+  LeaderBroadcast at_sample;
   double wh[N] = {}, dh[pairs > 0 ? pairs : 1] = {}, v0[N] = {};
   UnitComplex turn[N];
 
   IntervalConstants(const LeaderInterval& lead, const QuadratureRule& rule)
-      : h(lead.h), dtheta(lead.dtheta), omega0(lead.broadcast.omega0), v0_hold(lead.broadcast.v0) {
+      : h(lead.h), dtheta(lead.dtheta), at_sample(lead.broadcast) {
     for (int j = 0; j < N; ++j) {
       const auto u = static_cast<std::size_t>(j);
       wh[j] = rule.weights[u] * h;
@@ -164,15 +337,18 @@ struct IntervalConstants {
   }
 };
 
-/// Δθ_i of (1) over the interval for the latched feedback: Δω_i h + D (cont-000), or
-/// (Δω_i + ω_0(t_k)) h for the naive hold.
-template <Law L, int N>
-inline double turn_rate(const IntervalConstants<N>& c, double domega) noexcept {
-  return L == Law::sampled ? domega : domega + c.omega0;
+/// The part of robot i's command that its law holds constant over the interval, by the
+/// law's HoldPolicy: (cont-000) holds the feedback (Δv_i, Δω_i) and adds the exact v_0(t),
+/// ω_0(t) at every node of (2) and in (1) (through the leader's D_j); the naive hold holds
+/// the whole command of t_k, v_0 and ω_0 included.
+template <Law L>
+inline Velocity held_command(const ConsensusFeedback& fb, const LeaderBroadcast& at_sample) noexcept {
+  constexpr HoldPolicy hold(L);
+  return hold.holds_leader() ? hold.command(fb, at_sample, at_sample) : Velocity{fb.dv, fb.domega};
 }
 
-/// The quadrature (2) for one robot: (Δx_i, Δy_i) over the interval, from its latched
-/// feedback (dv, ω_i − ω_0 = om) and its headings at both ends. Nodes c_0 = 0, c_{N−1} = 1;
+/// The quadrature (2) for one robot: (Δx_i, Δy_i) over the interval, from the held part
+/// (dv, om) of its command (held_command) and its headings at both ends. Nodes c_0 = 0, c_{N−1} = 1;
 /// the interior ones in symmetric pairs c_j = 1/2 − d_j, c_{N−1−j} = 1/2 + d_j (and
 /// c = 1/2 when N is odd), so
 ///     e^{i θ_i(node j)} = e^{i θ_i(t_k)} · e^{i Δω h/2} · e^{∓ i Δω d_j h} · E_j,
@@ -182,9 +358,9 @@ inline double turn_rate(const IntervalConstants<N>& c, double domega) noexcept {
 template <Law L, int N, bool Taylor>
 inline void quadrature(const IntervalConstants<N>& c, double dv, double om, UnitComplex z0, UnitComplex z1,
                        double& dx, double& dy) noexcept {
-  constexpr bool exact = L == Law::sampled;
+  constexpr bool exact = !HoldPolicy(L).holds_leader();  // v_0, ω_0 exact between samples
   auto rot = [](double a) { return Taylor ? expi_taylor(a) : expi(a); };
-  auto speed = [&](int j) { return c.wh[j] * (dv + (exact ? c.v0[j] : c.v0_hold)); };
+  auto speed = [&](int j) { return c.wh[j] * (exact ? dv + c.v0[j] : dv); };
   double sx = speed(0) * z0.re + speed(N - 1) * z1.re;  // the two ends
   double sy = speed(0) * z0.im + speed(N - 1) * z1.im;
   if constexpr (N > 2) {
@@ -226,7 +402,7 @@ __attribute__((target_clones("avx2", "default"))) double quadrature_block(
 
 }  // namespace
 
-template <Law L, int N>
+template <Law L, int N, bool Noisy>
 bool FleetEngine::update_range(std::size_t k, int begin, int end, double& max_half_turn) {
   // Robots go in blocks, copied into local arrays (structure of arrays): the new headings
   // by (1) at τ = h, their cos/sin in one batch (sincos_batch.hpp), then the quadrature (2)
@@ -237,7 +413,10 @@ bool FleetEngine::update_range(std::size_t k, int begin, int end, double& max_ha
   const IntervalConstants<N> c(leader_at(k), rule());
   constexpr int kBlock = 64;
   alignas(64) double th[kBlock], dv[kBlock], om[kBlock], z0r[kBlock], z0i[kBlock], c1[kBlock], s1[kBlock],
-      dx[kBlock], dy[kBlock];
+      dx[kBlock], dy[kBlock], mx[kBlock], my[kBlock];
+  const std::int64_t next = static_cast<std::int64_t>(k) + 1;
+  RobotBroadcast* ring = past_.empty() ? nullptr
+                                       : &past_[static_cast<std::size_t>(next % (lag_ + 1)) * (static_cast<std::size_t>(n_) + 1)];
   bool finite = true;
   Pose* poses = pose_.data();
   UnitComplex* heading = heading_.data();
@@ -248,10 +427,11 @@ bool FleetEngine::update_range(std::size_t k, int begin, int end, double& max_ha
     for (int r = 0; r < nv; ++r) {
       if (r < nb) {
         const int i = i0 + r;
-        dv[r] = fb[i].dv;
-        om[r] = turn_rate<L>(c, fb[i].domega);
+        const Velocity held = held_command<L>(fb[i], c.at_sample);
+        dv[r] = held.v;
+        om[r] = held.omega;
         // (cont-000): θ_i(t_{k+1}) = θ_i(t_k) + Δω_i h + D; the naive hold: + (Δω_i + ω_0(t_k)) h
-        th[r] = poses[i].theta + (om[r] * c.h + (L == Law::sampled ? c.dtheta : 0.0));
+        th[r] = poses[i].theta + (om[r] * c.h + (HoldPolicy(L).holds_leader() ? 0.0 : c.dtheta));
         z0r[r] = heading[i].re, z0i[r] = heading[i].im;
       } else {
         dv[r] = om[r] = th[r] = z0i[r] = 0.0, z0r[r] = 1.0;
@@ -271,9 +451,20 @@ bool FleetEngine::update_range(std::size_t k, int begin, int end, double& max_ha
       p.x += dx[r];
       p.y += dy[r];
       heading[i] = {c1[r], s1[r]};
-      sent[i] = broadcast_of(p, c1[r], s1[r]);  // what robot i broadcasts at t_{k+1}
+      if constexpr (!Noisy) sent[i] = broadcast_of(p, c1[r], s1[r]);  // what robot i broadcasts at t_{k+1}
       finite = finite && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
     }
+    if constexpr (Noisy) {  // it broadcasts (θ, x̃) of its measured pose
+      for (int r = 0; r < nb; ++r) {
+        const auto i = static_cast<std::size_t>(i0 + r);
+        const Pose m = measured_pose(noise_, noise_key_[i], next, poses[i]);
+        mx[r] = m.x, my[r] = m.y, th[r] = m.theta;
+      }
+      if (noise_.sigma_theta > 0) sincos_batch(th, c1, s1, static_cast<std::size_t>(nb));
+      for (int r = 0; r < nb; ++r) sent[i0 + r] = broadcast_of({mx[r], my[r], th[r]}, c1[r], s1[r]);
+    }
+    if (ring)
+      for (int r = 0; r < nb; ++r) ring[i0 + r] = sent[i0 + r];
   }
   return finite;
 }
@@ -281,7 +472,10 @@ bool FleetEngine::update_range(std::size_t k, int begin, int end, double& max_ha
 template <Law L>
 bool FleetEngine::update_range(std::size_t k, int begin, int end, double& max_half_turn) {
   return with_node_count(options_.quadrature_nodes,
-                         [&]<int N>() { return update_range<L, N>(k, begin, end, max_half_turn); });
+                         [&]<int N>() {
+                           return noise_key_.empty() ? update_range<L, N, false>(k, begin, end, max_half_turn)
+                                                     : update_range<L, N, true>(k, begin, end, max_half_turn);
+                         });
 }
 
 void FleetEngine::run(const Observer& observer) { run_until(num_intervals_, observer); }
@@ -289,7 +483,7 @@ void FleetEngine::run(const Observer& observer) { run_until(num_intervals_, obse
 void FleetEngine::run_until(std::size_t k_end, const Observer& observer) {
   if (k_end > num_intervals_) throw std::invalid_argument("FleetEngine: past t_final");
   if (diverged_ || k_end < k_) return;
-  if (law_ == Law::naive_hold) run_impl<Law::naive_hold>(k_end, observer);
+  if (hold_.holds_leader()) run_impl<Law::naive_hold>(k_end, observer);
   else run_impl<Law::sampled>(k_end, observer);
 }
 
@@ -303,13 +497,18 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
   std::exception_ptr failure;
   std::barrier<> barrier(threads);
   const std::size_t k_start = k_;
+  // A run resumed after run_until() starts at the sample the last one latched: its messages
+  // went through the channel then, and are not sent again.
+  const std::int64_t latched_before = latched_k_;
+  std::int64_t latched_last = latched_k_;
+  std::vector<TrafficCounts> counts(static_cast<std::size_t>(threads));
 
   std::vector<double> half_turns(static_cast<std::size_t>(threads), 0.0);
   auto body = [&](int t) {
     // Fixed partition: robots [begin, end) belong to thread t for the whole run.
     const int begin = 1 + static_cast<int>(static_cast<long long>(n_) * t / threads);
     const int end = 1 + static_cast<int>(static_cast<long long>(n_) * (t + 1) / threads);
-    std::vector<ReceivedBroadcast> scratch(max_in_degree_);
+    std::vector<ReceivedBroadcast> scratch(2 * max_in_degree_);  // two inboxes: latch_range_network
     double max_half_turn = 0.0;  // this thread's robots; combined after the run (a max: any order)
     struct Report {
       double& mine;
@@ -318,7 +517,11 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
     } report{max_half_turn, half_turns[static_cast<std::size_t>(t)]};
     auto sync = [&] { if (threads > 1) barrier.arrive_and_wait(); };
     for (std::size_t k = k_start;; ++k) {
-      latch_range(k, begin, end, scratch);
+      if (static_cast<std::int64_t>(k) > latched_before) {
+        if (channel_) latch_range_network(k, begin, end, scratch, counts[static_cast<std::size_t>(t)]);
+        else latch_range(k, begin, end, scratch);
+        if (t == 0) latched_last = static_cast<std::int64_t>(k);
+      }
       sync();  // every feedback of sample k is latched
       if (t == 0) {
         k_ = k;
@@ -342,6 +545,7 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
         const LeaderInterval& next = leader_at(k + 1);
         pose_[0] = next.pose;
         sent_[0] = next.sent;
+        if (!past_.empty()) past_[(k + 1) % static_cast<std::size_t>(lag_ + 1) * (static_cast<std::size_t>(n_) + 1)] = next.sent;
       }
       sync();  // every pose of sample k+1 is written
       if (bad.load()) {
@@ -362,6 +566,11 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
     body(0);
   }
   for (double h : half_turns) max_turn_ = std::max(max_turn_, 2 * h);
+  latched_k_ = latched_last;
+  for (const TrafficCounts& c : counts) {
+    counts_.sent += c.sent, counts_.delivered += c.delivered, counts_.lost += c.lost, counts_.latched += c.latched;
+    counts_.max_age_s = std::max(counts_.max_age_s, c.max_age_s);
+  }
   if (failure) std::rethrow_exception(failure);
 }
 

@@ -139,7 +139,7 @@ Sweep::Sweep(SweepSpec spec) : spec_(std::move(spec)) {
     pt->graph = InAdjacency::from_digraph(pt->scenario.graph);
     if (spec_.graph && spec_.graph->kind != GraphKind::random)  // the same for every run; fails now if a file does not fit
       pt->graph = make_graph(*spec_.graph, pt->scenario.num_robots(), 0);
-    if (pt->scenario.controller.law != Law::continuous)
+    if (pt->scenario.controller.law != Law::continuous && !fleet_engine_refusal(pt->scenario.imperfections))
       pt->track = std::make_shared<LeaderTrack>(pt->scenario.leader, pt->scenario.controller.period_s,
                                                 pt->scenario.simulation.t_final_s,
                                                 spec_.engine.quadrature_nodes);
@@ -176,11 +176,15 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
                           ? make_graph(*spec_.graph, s.num_robots(), derive_seed(out.seed, 1))
                           : pt.graph;
 
+  // This run's draws of the channel and the sensor (delay, loss, noise, clocks, schedule).
+  const std::uint64_t draws_seed = derive_seed(out.seed, 2);
   RunMetrics metrics;
-  if (s.controller.law == Law::continuous) {
+  if (s.controller.law == Law::continuous || fleet_engine_refusal(s.imperfections)) {
+    // The general simulator: the continuous law, and the imperfections the engine refuses.
     Scenario copy = s;
     for (std::size_t i = 0; i < world.size(); ++i) copy.robots[i].initial_pose = world[i];
     copy.graph = graph.to_digraph();
+    copy.seed = draws_seed;
     try {
       simulate(copy, [&](const Sample& x) { metrics.add(x); });
     } catch (const SimulationDiverged&) {
@@ -195,6 +199,8 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
     }
     FleetEngineOptions o = spec_.engine;
     o.threads = 1;  // threads go over runs
+    o.imperfections = s.imperfections;
+    o.seed = draws_seed;
     FleetEngine engine(pt.track, s.controller.law, s.controller.gains, std::move(graph), std::move(shifted),
                        std::move(offsets), o);
     engine.run([&](const FleetEngine& e, std::size_t) {

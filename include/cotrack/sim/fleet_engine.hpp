@@ -42,7 +42,33 @@
 //   phase (reads every broadcast, writes own feedback) and the update phase (writes own
 //   pose and broadcast). Every robot's arithmetic is independent of the partition, so any
 //   thread count gives the same bits;
-// - the leader comes from a shared LeaderTrack, or is stepped along with the fleet.
+// - the leader comes from a shared LeaderTrack, or is stepped along with the fleet;
+// - how a law holds its command between samples is the core's HoldPolicy
+//   (control/robot_controller.hpp): (cont-000) holds (Δv_i, Δω_i) and adds the exact
+//   v_0(t), ω_0(t); the naive hold holds v_0, ω_0 of t_k as well.
+//
+// ## Imperfections (sim/imperfections.hpp)
+//
+// Delay, loss and sensing noise only change what a robot latches at t_k, so (1) and (2)
+// hold unchanged between samples. The engine runs them exactly as the general simulator
+// (closed_loop.cpp) does, from the same pure draws of sim/channel.hpp, so any thread count
+// gives the same bits:
+//
+// - at t_k every node j broadcasts message k on each out-edge j → i; the channel loses it
+//   or delivers it at t_k + d (Channel::transmit, the same double arithmetic);
+// - robot i latches, per in-edge, the newest message m ≤ k that was not lost and has
+//   arrived_by(t_m + d_m, t_k); it keeps the last one it got while nothing newer arrives.
+//   A neighbour not heard yet is left out of the sums, which run over the heard in-edges in
+//   CSR order, exactly as RobotController sums them. A node's broadcasts of the last
+//   L + 1 samples are kept in a ring, L = ⌈max delay / T0⌉ (a message is at most L samples
+//   late), and each in-edge keeps the message it latched and its index;
+// - with sensing noise, robot i's broadcast and its own feedback use its measured pose
+//   measured_pose(noise, seed, i, k, true shifted pose); its true pose integrates on;
+// - Gilbert–Elliott loss keeps its chain per edge (GilbertElliottLink).
+//
+// What the engine cannot run exactly it refuses, naming the scenario key
+// (fleet_engine_refusal): network.compensation, clocks (asynchronous sampling) and
+// graph.schedule. The general simulator runs those.
 //
 // The continuous law (cont-00) is not the engine's business: closed_loop.cpp integrates it.
 
@@ -51,12 +77,17 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "cotrack/control/laws.hpp"
+#include "cotrack/control/robot_controller.hpp"
 #include "cotrack/graph/generators.hpp"
 #include "cotrack/leader/reference.hpp"
 #include "cotrack/model/pose.hpp"
+#include "cotrack/sim/channel.hpp"
+#include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/imperfections.hpp"
 #include "cotrack/sim/leader_track.hpp"
 #include "cotrack/sim/scenario.hpp"
 #include "cotrack/sim/unit_complex.hpp"
@@ -68,14 +99,30 @@ struct FleetEngineOptions {
   /// robots (below that the barriers cost more than the work they split).
   int threads = 1;
   int quadrature_nodes = 5;  ///< n, Lobatto points of (2), kMinQuadratureNodes..kMaxQuadratureNodes
+  /// network.delay, network.loss and sensing.noise (the rest is refused, see
+  /// fleet_engine_refusal); all off by default: the ideal loop.
+  Imperfections imperfections = {};
+  std::uint64_t seed = 0;  ///< of the imperfections' draws (the scenario's `seed`)
 };
+
+/// A scenario key the fleet engine cannot run exactly, and why.
+struct EngineRefusal {
+  std::string key;
+  std::string reason;
+};
+
+/// The first imperfection the engine cannot run exactly (network.compensation, clocks,
+/// graph.schedule), or nothing. The engine's constructors throw it as an InputError naming
+/// the key; the general simulator (simulate()) runs every one of them.
+std::optional<EngineRefusal> fleet_engine_refusal(const Imperfections& imperfections);
 
 class FleetEngine {
  public:
   /// `initial_shifted` holds the offset-shifted initial poses of robots 1..N (size N) and
   /// `offsets` their formation offsets (empty: all zero, then no offset array is kept).
   /// The law must be sampled or naive-hold (std::invalid_argument otherwise). The leader
-  /// comes from `track` (shared, its node count wins over the options').
+  /// comes from `track` (shared, its node count wins over the options'). An imperfection
+  /// the engine cannot run exactly throws InputError naming its key (fleet_engine_refusal).
   FleetEngine(std::shared_ptr<const LeaderTrack> track, Law law, Gains gains, InAdjacency graph,
               std::vector<Pose> initial_shifted, std::vector<Offset> offsets = {},
               FleetEngineOptions options = {});
@@ -84,8 +131,10 @@ class FleetEngine {
               InAdjacency graph, std::vector<Pose> initial_shifted, std::vector<Offset> offsets = {},
               FleetEngineOptions options = {});
 
-  /// The scenario's fleet; steps its own leader unless a track is given (it must match
-  /// the scenario's period, t_final and the options' node count).
+  /// The scenario's fleet, its imperfections and seed (they replace the options'); steps
+  /// its own leader unless a track is given (it must match the scenario's period, t_final
+  /// and the options' node count). InputError naming the scenario's file and key for an
+  /// imperfection the engine cannot run.
   static FleetEngine from_scenario(const Scenario& s, FleetEngineOptions options = {},
                                    std::shared_ptr<const LeaderTrack> track = nullptr);
 
@@ -100,7 +149,8 @@ class FleetEngine {
   void run_until(std::size_t k_end, const Observer& observer = {});
 
   int num_robots() const noexcept { return n_; }
-  Law law() const noexcept { return law_; }
+  Law law() const noexcept { return hold_.law(); }
+  HoldPolicy hold() const noexcept { return hold_; }
   std::size_t num_intervals() const noexcept { return num_intervals_; }
   /// Current sample index and time.
   std::size_t sample() const noexcept { return k_; }
@@ -112,12 +162,19 @@ class FleetEngine {
   std::span<const Pose> shifted_poses() const noexcept { return pose_; }
   /// World pose of node i (offset added back).
   Pose world_pose(int i) const noexcept;
-  /// What node i broadcast at the current sample: θ_i, x̃_i.
+  /// What node i broadcast at the current sample: θ_i, x̃_i (of its measured pose, with
+  /// sensing noise).
   const RobotBroadcast& sent(int i) const noexcept { return sent_[static_cast<std::size_t>(i)]; }
   /// The feedback latched at the current sample (robot i = 1..N).
   const ConsensusFeedback& latched(int i) const noexcept { return fb_[static_cast<std::size_t>(i)]; }
-  /// The command of robot i at the current sample: the core's sampled_law / naive_hold_law.
+  /// The command of robot i at the current sample, by the law's HoldPolicy.
   Velocity input(int i) const;
+  /// The network's traffic so far, in total over every node, as SimulationReport::total of
+  /// the general simulator: messages sent (one per out-edge and sample, the leader's
+  /// included), delivered and lost, samples (latches of the robots plus the leader's
+  /// broadcasts), messages latched and their age t_k − t_m (mean, max). The same for any
+  /// thread count.
+  NodeTraffic traffic() const;
   bool diverged() const noexcept { return diverged_; }
   /// Time of the last finite sample when diverged.
   double diverged_at() const noexcept { return diverged_at_; }
@@ -137,16 +194,28 @@ class FleetEngine {
     return track_ ? track_->interval(k) : stream_[k % (2 * kLeaderChunk)];
   }
   const QuadratureRule& rule() const noexcept { return track_ ? track_->rule() : stepper_->rule(); }
+  /// Per-thread counts of the network, merged after a run (integers and a max: any order).
+  struct TrafficCounts {
+    std::uint64_t sent = 0, delivered = 0, lost = 0, latched = 0;
+    double max_age_s = 0.0;
+  };
+  double sample_time(std::int64_t k) const noexcept {
+    return static_cast<std::size_t>(k) < num_intervals_ ? static_cast<double>(k) * period_ : t_final_;
+  }
+  void set_broadcast(std::int64_t k, int i, const Pose& truth, double c, double s) noexcept;
   template <Law L> void run_impl(std::size_t k_end, const Observer& observer);
   void latch_range(std::size_t k, int begin, int end, std::vector<ReceivedBroadcast>& scratch);
+  void latch_range_network(std::size_t k, int begin, int end, std::vector<ReceivedBroadcast>& scratch,
+                           TrafficCounts& counts);
   template <Law L> bool update_range(std::size_t k, int begin, int end, double& max_half_turn);
-  template <Law L, int N> bool update_range(std::size_t k, int begin, int end, double& max_half_turn);
+  template <Law L, int N, bool Noisy> bool update_range(std::size_t k, int begin, int end, double& max_half_turn);
 
   std::shared_ptr<const LeaderTrack> track_;  // or, when null:
   std::optional<LeaderStepper> stepper_;      // fills stream_ a chunk ahead, or:
   std::vector<LeaderInterval> stream_;        // a ring of two chunks of intervals
   std::size_t num_intervals_ = 0;
-  Law law_;
+  double period_ = 0.0, t_final_ = 0.0;
+  HoldPolicy hold_;
   Gains gains_;
   InAdjacency graph_;
   FleetEngineOptions options_;
@@ -157,6 +226,25 @@ class FleetEngine {
   std::vector<RobotBroadcast> sent_;    // (θ, x̃) of pose_
   std::vector<ConsensusFeedback> fb_;   // 0 unused
   std::vector<Offset> offsets_;         // empty or size N+1 (0 = leader, zero)
+  // Imperfections (empty arrays when off):
+  SensingNoise noise_;
+  std::vector<DrawKey> noise_key_;      // per node (0 unused), with sensing noise
+  std::optional<Channel> channel_;      // with delay or loss
+  int lag_ = 0;                         // L: a message arrives at most L samples late
+  struct EdgeState {                    // per in-edge, CSR order
+    RobotBroadcast held;                // the last message latched
+    DrawKey loss;                       // its loss draws' key
+    std::int32_t k = -1;                // the latched message's index, −1: not heard yet
+  };
+  std::vector<EdgeState> edge_;
+  std::vector<EdgeDraws> draws_;        // per edge, with Gilbert–Elliott loss, a non-constant
+                                        // delay or per-edge losses (else edge_[e].loss is all)
+  std::vector<GilbertElliottLink> links_;  // per edge, Gilbert–Elliott loss
+  std::vector<double> arrival_;         // per edge, ring of L + 1 (delay): arrival, +inf if lost
+  std::vector<RobotBroadcast> past_;    // ring of L + 1 samples × (N + 1) broadcasts (delay)
+  std::vector<double> age_sum_;         // per robot: latched messages' ages, summed
+  std::int64_t latched_k_ = -1;         // the last sample latched
+  TrafficCounts counts_;
   std::size_t k_ = 0;
   bool diverged_ = false;
   double diverged_at_ = 0.0;

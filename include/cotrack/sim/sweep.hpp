@@ -9,13 +9,17 @@
 // - each grid point is run `runs` times; run r (0-based, grid point r / runs) has the seed
 //   derive_seed(S, r), which draws its initial states (uniform in a disc of radius R around
 //   the scenario's positions, headings uniform in (−π, π], with `--initial random:R`) and
-//   its random graph (`--graph random:K`, seed derive_seed(seed_r, 1)).
+//   its random graph (`--graph random:K`, seed derive_seed(seed_r, 1)) and the draws of its
+//   imperfections (delay, loss, noise, clocks, graph schedule: the scenario's `seed` is
+//   replaced by derive_seed(seed_r, 2)), so the runs of a grid point are a Monte-Carlo study.
 //
 // Metrics per run are those of analysis/run_metrics.hpp (final_error = E(t_final), the
 // settling time below 1e-3, the decay rate over the second half), evaluated at the
 // sampling instants t_k (for the paper scenario these are its output times). Sampled and
 // naive-hold runs are carried by the fleet engine, the leader's track shared by all runs of
-// a grid point; continuous runs by the core's simulate().
+// a grid point, with network delay, loss and sensing noise; continuous runs, and runs with
+// an imperfection the engine refuses (network.compensation, clocks, graph.schedule:
+// fleet_engine_refusal), by the core's simulate(), at its output times.
 //
 // Rows are written in run order whatever the thread count, each as soon as it and every
 // earlier run are done, so an interrupted file is always a prefix of the full one; resuming
