@@ -1,8 +1,12 @@
 // Google Benchmark suite: one paper-scenario run (sampled and continuous) through the core
-// and through the fleet engine, and one sampling interval of a large fleet.
+// and through the fleet engine, one sampling interval of a large fleet (ideal, and with
+// 30 % loss and sensing noise), and 1000 paper runs through the sweep (ideal, and with 30 %
+// loss and sensing noise).
 
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <filesystem>
 #include <numbers>
 
 #include "cotrack/embedded_scenarios.hpp"
@@ -10,6 +14,7 @@
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
+#include "cotrack/sim/sweep.hpp"
 
 using namespace cotrack;
 
@@ -58,22 +63,34 @@ void BM_PaperEngineSharedTrack(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperEngineSharedTrack)->Unit(benchmark::kMillisecond);
 
+/// 30 % Bernoulli loss on every message and sensing noise σ = 0.001 on x, y and θ.
+Imperfections loss_and_noise() {
+  Imperfections imp;
+  imp.network.loss_model = LossModel::bernoulli;
+  imp.network.loss_probability = 0.3;
+  imp.noise = {0.001, 0.001, 0.001};
+  return imp;
+}
+
 /// One sampling interval of N robots on random:3, threads = range(1).
-void BM_LargeFleetInterval(benchmark::State& state) {
+void large_fleet_interval(benchmark::State& state, const Imperfections& imperfections) {
   const int n = static_cast<int>(state.range(0));
-  const int threads = static_cast<int>(state.range(1));
+  FleetEngineOptions o;
+  o.threads = static_cast<int>(state.range(1));
+  o.imperfections = imperfections;
+  o.seed = 1;
   const std::size_t intervals = 1000;
   const Scenario s = paper(Law::sampled);
   auto track = std::make_shared<LeaderTrack>(s.leader, 0.04, intervals * 0.04, 5);
   std::vector<Pose> init(static_cast<std::size_t>(n));
   SplitMix64 rng(7);
   for (Pose& p : init) p = {2 * rng.uniform() - 1, -6.25 + 2 * rng.uniform() - 1, std::numbers::pi * (2 * rng.uniform() - 1)};
-  FleetEngine e(track, Law::sampled, {1.0, 0.5}, random_graph(n, 3, 7), init, {}, {threads, 5});
+  FleetEngine e(track, Law::sampled, {1.0, 0.5}, random_graph(n, 3, 7), init, {}, o);
   std::size_t k = 0;
   for (auto _ : state) {
     if (k == intervals) {
       state.PauseTiming();
-      e = FleetEngine(track, Law::sampled, {1.0, 0.5}, random_graph(n, 3, 7), init, {}, {threads, 5});
+      e = FleetEngine(track, Law::sampled, {1.0, 0.5}, random_graph(n, 3, 7), init, {}, o);
       k = 0;
       state.ResumeTiming();
     }
@@ -81,8 +98,49 @@ void BM_LargeFleetInterval(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * n);
 }
+void BM_LargeFleetInterval(benchmark::State& state) { large_fleet_interval(state, {}); }
 BENCHMARK(BM_LargeFleetInterval)->Args({1000, 1})->Args({100000, 1})->Args({100000, 2})->Args({1000000, 2})
     ->Unit(benchmark::kMillisecond);
+/// The same with 30 % loss and noise (compare with BM_LargeFleetInterval in the same run),
+/// and with each alone.
+void BM_LargeFleetIntervalLossNoise(benchmark::State& state) { large_fleet_interval(state, loss_and_noise()); }
+void BM_LargeFleetIntervalLoss(benchmark::State& state) {
+  Imperfections imp = loss_and_noise();
+  imp.noise = {};
+  large_fleet_interval(state, imp);
+}
+void BM_LargeFleetIntervalNoise(benchmark::State& state) {
+  Imperfections imp = loss_and_noise();
+  imp.network = {};
+  large_fleet_interval(state, imp);
+}
+BENCHMARK(BM_LargeFleetIntervalLossNoise)->Args({100000, 1})->Args({100000, 2})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LargeFleetIntervalLoss)->Args({100000, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LargeFleetIntervalNoise)->Args({100000, 1})->Unit(benchmark::kMillisecond);
+
+/// 1000 paper runs (100 s each) through the sweep on 2 threads, every run with its own draws:
+/// `cotrack sweep --runs 1000 --seed 1 --threads 2` with the scenario's imperfections.
+void paper_sweep(benchmark::State& state, const Imperfections& imperfections) {
+  SweepSpec spec;
+  spec.load = [&](const std::vector<std::string>&) {
+    Scenario s = paper(Law::sampled);
+    s.imperfections = imperfections;
+    return s;
+  };
+  spec.runs = 1000;
+  spec.seed = 1;
+  spec.threads = 2;
+  const std::string csv = (std::filesystem::temp_directory_path() / "cotrack_bench_sweep.csv").string();
+  for (auto _ : state) {
+    const Sweep sweep(spec);  // loads the scenario and computes the leader's track, as the CLI does
+    benchmark::DoNotOptimize(sweep.run(csv, false).written);
+  }
+  std::remove(csv.c_str());
+}
+void BM_PaperSweep1000(benchmark::State& state) { paper_sweep(state, {}); }
+void BM_PaperSweep1000LossNoise(benchmark::State& state) { paper_sweep(state, loss_and_noise()); }
+BENCHMARK(BM_PaperSweep1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PaperSweep1000LossNoise)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
