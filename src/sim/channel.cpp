@@ -1,6 +1,7 @@
 #include "cotrack/sim/channel.hpp"
 
 #include <cmath>
+#include <utility>
 #include <numbers>
 
 #include "cotrack/graph/generators.hpp"
@@ -18,11 +19,25 @@ std::uint64_t key_of(std::uint64_t seed, DrawStream stream, std::uint64_t a, std
   return derive_seed(s, b);
 }
 
+double to_unit(std::uint64_t bits) noexcept { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+
+// Sample k owns the sub-indices 8k … 8k + 7: one uniform (0) and the pairs of Box–Muller
+// uniforms (1, 2), (3, 4) of normals 0–1 and 2–3; no two draws of different k coincide.
+constexpr std::uint64_t kDrawsPerSample = 8;
+
 std::uint64_t mix(DrawKey key, std::int64_t k, int which) noexcept {
-  return derive_seed(key.bits, static_cast<std::uint64_t>(k) * 4 + static_cast<std::uint64_t>(which));
+  return derive_seed(key.bits, static_cast<std::uint64_t>(k) * kDrawsPerSample + static_cast<std::uint64_t>(which));
 }
 
-double to_unit(std::uint64_t bits) noexcept { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+/// Box–Muller on the pair p of sample k: two independent standard normals (r cos φ, r sin φ).
+std::pair<double, double> normal_pair(DrawKey key, std::int64_t k, int pair) noexcept {
+  // 1 − u1 ∈ (0, 1], so the log is finite.
+  const double u1 = to_unit(mix(key, k, 2 * pair + 1));
+  const double u2 = to_unit(mix(key, k, 2 * pair + 2));
+  const double r = std::sqrt(-2.0 * std::log(1.0 - u1)), phi = 2.0 * std::numbers::pi * u2;
+  return {r * std::cos(phi), r * std::sin(phi)};
+}
+
 
 }  // namespace
 
@@ -33,10 +48,8 @@ DrawKey draw_key(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::ui
 double channel_uniform(DrawKey key, std::int64_t k) noexcept { return to_unit(mix(key, k, 0)); }
 
 double channel_normal(DrawKey key, std::int64_t k, int which) noexcept {
-  // Box–Muller: n = √(−2 ln(1 − u1)) cos(2π u2); 1 − u1 ∈ (0, 1], so the log is finite.
-  const double u1 = to_unit(mix(key, k, 2 * which + 1));
-  const double u2 = to_unit(mix(key, k, 2 * which + 2));
-  return std::sqrt(-2.0 * std::log(1.0 - u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  const auto [a, b] = normal_pair(key, k, which / 2);  // which ∈ 0..3
+  return which % 2 == 0 ? a : b;
 }
 
 double channel_uniform(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b,
@@ -113,10 +126,15 @@ Transmission Channel::transmit(int sender, int receiver, std::int64_t k, double 
 }
 
 Pose measured_pose(const SensingNoise& noise, DrawKey key, std::int64_t k, const Pose& truth) noexcept {
+  // Normals 0, 1 (x, y) from one Box–Muller pair, 2 (θ) from the next: what
+  // channel_normal(key, k, 0..2) gives, with one log and one cos/sin fewer.
   Pose m = truth;
-  if (noise.sigma_x > 0) m.x += noise.sigma_x * channel_normal(key, k, 0);
-  if (noise.sigma_y > 0) m.y += noise.sigma_y * channel_normal(key, k, 1);
-  if (noise.sigma_theta > 0) m.theta += noise.sigma_theta * channel_normal(key, k, 2);
+  if (noise.sigma_x > 0 || noise.sigma_y > 0) {
+    const auto [nx, ny] = normal_pair(key, k, 0);
+    if (noise.sigma_x > 0) m.x += noise.sigma_x * nx;
+    if (noise.sigma_y > 0) m.y += noise.sigma_y * ny;
+  }
+  if (noise.sigma_theta > 0) m.theta += noise.sigma_theta * normal_pair(key, k, 1).first;
   return m;
 }
 

@@ -41,8 +41,9 @@ enum class DrawStream : std::uint64_t { delay = 1, loss = 2, chain = 3, noise = 
 
 /// U[0, 1) for (seed, stream, a, b, k): a pure function.
 double channel_uniform(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b, std::int64_t k) noexcept;
-/// A standard normal for the same key (Box–Muller on two uniforms of the key; `which` picks
-/// one of several independent normals of one key).
+/// A standard normal for the same key; `which` ∈ 0..3 picks one of four independent normals of
+/// one key and k (Box–Muller pairs: 0 and 1 are r cos φ and r sin φ of one pair, 2 and 3 of
+/// the next).
 double channel_normal(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b, std::int64_t k,
                       int which) noexcept;
 
