@@ -21,8 +21,9 @@ struct ScenarioArgs {
 Scenario load_scenario(const ScenarioArgs& args, const LoadOptions& options = {});
 
 /// Throws InputError (exit 2) naming the first imperfection key that is on (network.delay,
-/// network.loss, network.compensation, sensing.noise, clocks, graph.schedule): the simulators
-/// do not model them yet, and a run must never be silently the ideal loop instead.
+/// network.loss, network.compensation, sensing.noise, clocks, graph.schedule): for
+/// `cotrack analyze`, whose certificates are the paper's ideal loop's, and which must never
+/// silently judge the ideal loop instead.
 void refuse_imperfections(const Scenario& s, const std::string& command);
 
 /// Throws InputError naming controller.law when the continuous law is asked to run with an

@@ -53,7 +53,6 @@ std::vector<int> parse_record(const std::string& text, int n) {
 
 int fleet(const FleetArgs& args) {
   Scenario s = load_scenario(args.scenario);
-  refuse_imperfections(s, "fleet");
   const std::string source = args.scenario.path.empty() ? "<embedded paper scenario>" : args.scenario.path;
   if (s.controller.law == Law::continuous)
     throw InputError({source, 0, "controller.law"},

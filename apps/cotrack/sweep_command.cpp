@@ -30,7 +30,7 @@ int sweep(const SweepArgs& args) {
     ScenarioArgs a = args.scenario;
     a.sets.insert(a.sets.end(), overrides.begin(), overrides.end());
     Scenario s = load_scenario(a);
-    refuse_imperfections(s, "sweep");
+    refuse_continuous_with_imperfections(s);
     return s;
   };
   spec.runs = args.runs;

@@ -259,17 +259,18 @@ TEST(RunCliNetwork, ALossyRunReportsItsTrafficInSummaryJson) {
   EXPECT_NE(summary.find("\"network.loss\""), std::string::npos);
 }
 
-TEST(BadInputCliOther, SweepAndFleetRefuseItToo) {
+TEST(BadInputCliOther, TheFleetEngineAndAnalyzeRefuseWhatTheyDoNotModel) {
   TempDir tmp;
   const fs::path file = write_file(tmp.path(), "valid.yaml", kValid);
+  // The sweep runs what the fleet engine cannot on the general simulator.
   const fs::path csv = tmp.path() / "noise.csv";
   const Result sweep = run_cli({"sweep", file.string(), "--param", "sensing.noise=1e-4:1e-1:3:log", "--out", csv.string()});
-  EXPECT_EQ(sweep.status, 2);
-  EXPECT_TRUE(one_error_line(sweep.stderr_text, {"sensing.noise: ", "cotrack sweep does not simulate"}));
-  EXPECT_FALSE(fs::exists(csv));
+  EXPECT_EQ(sweep.status, 0) << sweep.stderr_text;
+  EXPECT_EQ(cotrack::testing::lines_of(cotrack::testing::slurp(csv)).size(), 4u);  // header + 3 runs
   const Result fleet = run_cli({"fleet", file.string(), "--set", "clocks.phase=0.01", "--out", (tmp.path() / "f").string()});
   EXPECT_EQ(fleet.status, 2);
-  EXPECT_TRUE(one_error_line(fleet.stderr_text, {": clocks: ", "cotrack fleet does not simulate"}));
+  EXPECT_TRUE(one_error_line(fleet.stderr_text, {": clocks: "}));
+  EXPECT_FALSE(fs::exists(tmp.path() / "f"));
   const Result analyze = run_cli({"analyze", file.string(), "--set", "network.delay=0.01"});
   EXPECT_EQ(analyze.status, 2);
   EXPECT_TRUE(one_error_line(analyze.stderr_text, {": network.delay: ", "cotrack analyze does not simulate"}));
