@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   add(&cotrack::cli::add_fleet_command);
   add(&cotrack::cli::add_plant_command);
   add(&cotrack::cli::add_leader_command);
+  add(&cotrack::cli::add_node_command);
 
   try {
     app.parse(argc, argv);

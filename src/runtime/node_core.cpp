@@ -60,10 +60,9 @@ void NodeCore::on_odometry(double stamp_s, const Pose& world, double now_s) {
     return;
   }
   if (!odometry_.empty() && stamp_s < odometry_.back().stamp_s) return;  // out of order: keep the newer
-  odometry_.push_back({stamp_s, world});
+  odometry_.push_back({stamp_s, world, now_s});
   while (odometry_.size() > 256) odometry_.pop_front();
   last_odom_arrival_s_ = now_s;
-  if (!odom_arrival_s_) odom_arrival_s_ = now_s;
 }
 
 void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s) {
@@ -95,13 +94,17 @@ Pose NodeCore::own_pose_at(double t_k) {
   constexpr double kSameInstant_s = 1e-6;
   const Odometry* best = nullptr;
   for (auto it = odometry_.rbegin(); it != odometry_.rend(); ++it) {
-    if (std::abs(it->stamp_s - t_k) <= kSameInstant_s) return it->world;
+    if (std::abs(it->stamp_s - t_k) <= kSameInstant_s) {
+      used_odom_arrival_s_ = it->arrived_s;
+      return it->world;
+    }
     if (it->stamp_s <= t_k) {
       best = &*it;
       break;
     }
   }
   if (!best) best = &odometry_.front();
+  used_odom_arrival_s_ = best->arrived_s;
   ++stats_.own_pose_advanced;
   return advance_along_arc(best->world, last_command_, t_k - best->stamp_s);
 }
@@ -138,7 +141,8 @@ NodeStep NodeCore::poll(double now_s) {
     else if (r != Receipt::superseded) ++stats_.ignored;
   }
   // A node joins at the fleet's next sample (a restarted one too): no past sample is replayed.
-  if (!next_k_) next_k_ = static_cast<std::int64_t>(std::ceil(now_s / period_ - 1e-9));
+  // Nothing is sampled before t = 0, the leader's origin.
+  if (!next_k_) next_k_ = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(now_s / period_ - 1e-9)));
   if (!gathering_ && now_s >= sample_time(*next_k_) && !odometry_.empty()) {
     // Fallen behind by more than a period (a stalled process): take the current sample.
     const auto current = static_cast<std::int64_t>(std::floor(now_s / period_ + 1e-9));
@@ -181,8 +185,7 @@ NodeStep NodeCore::poll(double now_s) {
     if (step.command) {
       last_command_ = *step.command;
       ++stats_.commands;
-      if (odom_arrival_s_) stats_.odom_to_command_s.push_back(now_s - *odom_arrival_s_);
-      odom_arrival_s_.reset();
+      if (step.latched) stats_.odom_to_command_s.push_back(now_s - used_odom_arrival_s_);
     }
   }
   return step;

@@ -80,7 +80,7 @@ struct NodeStats {
   std::uint64_t own_pose_advanced = 0;  ///< samples without odometry stamped t_k
   std::vector<double> latch_lag_s;    ///< latch time − t_k
   std::vector<double> sample_jitter_s;  ///< time the node noticed t_k − t_k
-  std::vector<double> odom_to_command_s;  ///< odometry arrival → the next command
+  std::vector<double> odom_to_command_s;  ///< arrival of the odometry a sample used → the cmd_vel of that latch
 };
 
 class NodeCore {
@@ -107,6 +107,7 @@ class NodeCore {
   struct Odometry {
     double stamp_s;
     Pose world;
+    double arrived_s;
   };
   Pose own_pose_at(double t_k);
   double sample_time(std::int64_t k) const { return static_cast<double>(k) * period_; }
@@ -135,7 +136,7 @@ class NodeCore {
   bool stopped_ = false;
   double next_command_s_ = 0.0;
   Velocity last_command_;
-  std::optional<double> odom_arrival_s_;  // of the newest odometry not yet followed by a command
+  double used_odom_arrival_s_ = 0.0;  // arrival of the odometry the current sample used
   double last_odom_arrival_s_ = -HUGE_VAL;
   NodeStats stats_;
   std::vector<NodeEvent> events_;

@@ -1,0 +1,139 @@
+// `cotrack node`: robot I's controller over DDS (runtime/node_process.hpp).
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "cotrack/io/run_writer.hpp"
+#include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/node_process.hpp"
+#include "cotrack/runtime/stop.hpp"
+#include "dds_args.hpp"
+
+namespace cotrack::cli {
+namespace {
+
+struct NodeArgs {
+  ScenarioArgs scenario;
+  DdsArgs dds;
+  int robot = 0;
+  bool sim_time = false;
+  std::string cmd_vel = "twist";
+  double rate = 50.0;
+  double duration = std::numeric_limits<double>::quiet_NaN();
+  double loss = 0.0;
+  std::uint64_t seed = 0;
+  std::string report;
+};
+
+void log_line(const std::string& line) {
+  fmt::print(stderr, "cotrack node: {}\n", line);
+  std::fflush(stderr);
+}
+
+nlohmann::ordered_json report_json(const NodeArgs& a, const runtime::NodeProcessReport& r) {
+  const NodeStats& s = r.stats;
+  using runtime::quantile;
+  return {{"robot", a.robot},
+          {"samples", s.samples},
+          {"gathered_all", s.gathered_all},
+          {"missed", s.missed},
+          {"received", s.received},
+          {"dropped", s.dropped},
+          {"ignored", s.ignored},
+          {"commands", s.commands},
+          {"safe_stops", s.safe_stops},
+          {"own_pose_advanced", s.own_pose_advanced},
+          {"latch_lag_p50_s", quantile(s.latch_lag_s, 0.5)},
+          {"latch_lag_p99_s", quantile(s.latch_lag_s, 0.99)},
+          {"sample_jitter_p50_s", quantile(s.sample_jitter_s, 0.5)},
+          {"sample_jitter_p99_s", quantile(s.sample_jitter_s, 0.99)},
+          {"odom_to_cmd_vel_p50_s", quantile(s.odom_to_command_s, 0.5)},
+          {"odom_to_cmd_vel_p99_s", quantile(s.odom_to_command_s, 0.99)},
+          {"stamp_offset_mean_s", r.clock_offset_s}};
+}
+
+int run(const NodeArgs& a) {
+  const Scenario scenario = load_scenario(a.scenario);
+  refuse_continuous_with_imperfections(scenario);
+  runtime::NodeProcessOptions o;
+  o.robot = a.robot;
+  o.clock = a.sim_time ? runtime::ClockSource::sim : runtime::ClockSource::system;
+  o.cmd_vel = runtime::parse_cmd_vel_type(a.cmd_vel);
+  o.robot_prefix = a.dds.robot_prefix;
+  if (!(a.rate > 0) || !std::isfinite(a.rate) || a.rate > 10000)
+    throw InputError({"--rate", 0, ""}, "expected a command rate in (0, 10000] Hz");
+  o.core.command_rate_hz = a.rate;
+  if (!(a.loss >= 0 && a.loss <= 1)) throw InputError({"--loss", 0, ""}, "expected a probability in [0, 1]");
+  if (a.loss > 0) {
+    o.core.receive_channel.loss_model = LossModel::bernoulli;
+    o.core.receive_channel.loss_probability = a.loss;
+  }
+  o.core.seed = a.seed;
+  if (!std::isnan(a.duration)) {
+    if (!(a.duration > 0)) throw InputError({"--duration", 0, ""}, "expected a positive number of seconds");
+    o.duration_s = a.duration;
+  }
+  if (a.robot < 1 || a.robot > scenario.num_robots())
+    throw InputError({"--robot", 0, ""}, fmt::format("robot {} is not in {} (ids 1..{})", a.robot, scenario.source,
+                                                      scenario.num_robots()));
+  if (scenario.controller.law == Law::continuous)
+    throw InputError({scenario.source, 0, "controller.law"},
+                     "a node runs a sampled-data law (sampled or naive-hold): the network delivers samples");
+  const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
+  runtime::install_stop_handlers();
+  const runtime::Participant participant(domain);
+  log_line(fmt::format("robot {} of {} on DDS domain {}, T0 = {} s, cmd_vel at {} Hz, {} clock", a.robot,
+                       scenario.name, domain, scenario.controller.period_s, a.rate,
+                       a.sim_time ? "sim (rt/clock)" : "system"));
+  const runtime::NodeProcessReport r = runtime::run_node(participant, scenario, o, &log_line);
+  if (r.origin_missing) {
+    log_line("no time origin on rt/cotrack/origin (is `cotrack leader` running on this domain?)");
+    return 1;
+  }
+  const nlohmann::ordered_json j = report_json(a, r);
+  if (!a.report.empty()) write_json(a.report, j);
+  log_line(fmt::format("robot {}: stopped after {} samples ({} with every in-neighbour gathered), {} commands", a.robot,
+                       r.stats.samples, r.stats.gathered_all, r.stats.commands));
+  return 0;
+}
+
+}  // namespace
+
+Action add_node_command(CLI::App& app) {
+  auto args = std::make_shared<NodeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "node",
+      "Robot I's controller over DDS: the law of the simulator (cont-000), one process per robot.\n"
+      "At each t_k = k·T0 after the leader's origin it broadcasts its offset-shifted pose from its\n"
+      "odometry (rt/<prefix>I/odom), gathers its in-neighbours' broadcasts of sample k for at most\n"
+      "runtime.gather (default T0/10), latches, and publishes cmd_vel at the command rate with\n"
+      "v0(t), omega0(t) evaluated afresh (docs/runtime.md).\n\n"
+      "Examples:\n"
+      "  cotrack node scenarios/paper.yaml --robot 2                 # system clock, Twist at 50 Hz\n"
+      "  cotrack node scenarios/paper.yaml --robot 2 --sim-time --cmd-vel twist-stamped\n"
+      "  cotrack node tb3.yaml --robot 1 --robot-prefix tb3_ --domain 30");
+  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML; default: the paper's example)");
+  cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
+  cmd->add_option("--robot", args->robot, "The robot id I (1..N)")->required()->type_name("I");
+  cmd->add_flag("--sim-time", args->sim_time, "Follow rt/clock (as ROS 2's use_sim_time) instead of the system clock");
+  cmd->add_option("--cmd-vel", args->cmd_vel, "twist (Humble bases, default) or twist-stamped (Jazzy)")
+      ->type_name("TYPE");
+  cmd->add_option("--rate", args->rate, "cmd_vel rate in Hz (default 50)")->type_name("HZ");
+  cmd->add_option("--duration", args->duration, "Stop once the fleet's clock passes S seconds")->type_name("S");
+  cmd->add_option("--loss", args->loss,
+                  "Drop this fraction of the broadcasts received, seeded, by the simulator's own channel\n"
+                  "(for studies and tests; default 0)")
+      ->type_name("P");
+  cmd->add_option("--seed", args->seed, "Seed of --loss (default 0)")->type_name("S");
+  cmd->add_option("--report", args->report, "Write the node's counts and timings to this JSON file at exit")
+      ->type_name("FILE");
+  add_dds_options(cmd, args->dds);
+  cmd->footer(kDdsFooter);
+  return [args] { return run(*args); };
+}
+
+}  // namespace cotrack::cli

@@ -1,0 +1,48 @@
+#pragma once
+// Robot i's controller as a process on the network (`cotrack node SCENARIO --robot I`): the
+// transport around NodeCore (runtime/node_core.hpp).
+//
+// It waits for the leader's time origin (rt/cotrack/origin, transient-local), then, on the
+// fleet's clock (system, or rt/clock under --sim-time), reads its own odometry
+// (rt/<prefix>I/odom, nav_msgs/Odometry: the heading unwrapped from the first message on,
+// runtime.initial_branch), the broadcasts of its in-neighbours only (rt/<prefix>j/cotrack/
+// broadcast, rt/leader/cotrack/broadcast for j = 0), and publishes its own broadcast at each
+// t_k and cmd_vel (Twist or TwistStamped) at the command rate. Times inside are seconds since
+// the origin: a message stamped s (ns) is at (s − origin)·1e-9.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "cotrack/runtime/clock.hpp"
+#include "cotrack/runtime/cmd_vel.hpp"
+#include "cotrack/runtime/dds.hpp"
+#include "cotrack/runtime/node_core.hpp"
+
+namespace cotrack::runtime {
+
+struct NodeProcessOptions {
+  int robot = 0;
+  ClockSource clock = ClockSource::system;
+  CmdVelType cmd_vel = CmdVelType::twist;
+  std::string robot_prefix = "robot";
+  NodeOptions core;                  ///< command rate, receive-step loss
+  std::optional<double> duration_s;  ///< stop once the fleet's clock passes it
+  double origin_wait_s = 30.0;       ///< give up (exit 1) without an origin
+};
+
+struct NodeProcessReport {
+  bool origin_missing = false;
+  double clock_offset_s = 0.0;   ///< mean (arrival − send stamp) of the broadcasts heard
+  std::uint64_t offset_samples = 0;
+  NodeStats stats;
+};
+
+/// Runs until stop_requested() or the duration; `log` receives one line per event.
+NodeProcessReport run_node(const Participant& participant, const Scenario& scenario, const NodeProcessOptions& options,
+                           void (*log)(const std::string&) = nullptr);
+
+/// p-quantile (0 ≤ p ≤ 1) of a sample (0 if empty), by sorting a copy.
+double quantile(std::vector<double> values, double p);
+
+}  // namespace cotrack::runtime

@@ -1,0 +1,127 @@
+#include "cotrack/runtime/node_process.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "cotrack/runtime/conversions.hpp"
+#include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/stop.hpp"
+
+namespace cotrack::runtime {
+
+double quantile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+NodeProcessReport run_node(const Participant& participant, const Scenario& s, const NodeProcessOptions& o,
+                           void (*log)(const std::string&)) {
+  NodeProcessReport report;
+  NodeCore core(s, o.robot, o.core);  // checks the robot id and the law first
+  const TopicNames topics(o.robot_prefix);
+  const int i = o.robot;
+
+  OriginListener origin_listener(participant);
+  FleetClock clock(participant, o.clock);
+  Reader<wire::Odometry> odom(participant, topics.odom(i), QosProfile::subscribe_best_effort());
+  std::vector<Reader<wire::Broadcast>> heard;
+  for (const InNeighbour& nb : s.graph.in_neighbours(i))
+    heard.emplace_back(participant, nb.j == 0 ? TopicNames::leader_broadcast() : topics.broadcast(nb.j),
+                       QosProfile::broadcast());
+  Writer<wire::Broadcast> own(participant, topics.broadcast(i), QosProfile::broadcast());
+  CmdVelWriter cmd(participant, topics.cmd_vel(i), o.cmd_vel, topics.robot_name(i) + "/base_link");
+  WaitSet waitset(participant);
+  waitset.attach(odom);
+  for (const auto& r : heard) waitset.attach(r);
+
+  auto say = [&](const std::string& line) {
+    if (log) log(line);
+  };
+  std::optional<TimeOrigin> origin;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::nanoseconds(nanoseconds_from_seconds(o.origin_wait_s));
+  while (!origin && !stop_requested()) {
+    origin = origin_listener.wait(std::chrono::milliseconds(100));
+    if (!origin && std::chrono::steady_clock::now() > give_up) {
+      report.origin_missing = true;
+      return report;
+    }
+  }
+  if (!origin) return report;
+  say(fmt::format("robot {}: t = 0 at {} ns; {} in-neighbour(s)", i, origin->ns, heard.size()));
+  auto seconds = [&](std::int64_t ns) { return 1e-9 * static_cast<double>(ns - origin->ns); };
+
+  // The heading is unwrapped from the first odometry on; its branch is the scenario's choice.
+  HeadingUnwrapper unwrap = s.runtime.initial_branch == InitialBranch::nearest_leader
+                                ? HeadingUnwrapper(s.leader.initial_pose().theta)
+                                : HeadingUnwrapper();
+  double offset_sum = 0.0;
+  while (!stop_requested()) {
+    const std::optional<std::int64_t> now_ns = clock.now_ns();
+    if (!now_ns) {  // sim time before the first /clock: nothing is commanded
+      clock.wait_until(INT64_MIN + 1, std::chrono::milliseconds(100));
+      continue;
+    }
+    const double t = seconds(*now_ns);
+    if (o.duration_s && t > *o.duration_s) break;
+    for (const Received<wire::Odometry>& m : odom.take()) {
+      const std::optional<PlanarOdometry> p = planar_of(m.message);
+      if (!p) continue;
+      core.on_odometry(seconds(p->stamp_ns), {p->x, p->y, unwrap.feed(p->yaw)}, t);
+    }
+    for (auto& r : heard)
+      for (const Received<wire::Broadcast>& m : r.take()) {
+        const double sent = seconds(nanoseconds_of(m.message.header.stamp));
+        offset_sum += t - sent;
+        ++report.offset_samples;
+        core.on_broadcast(message_of(m.message.robot_id, m.message.k, sent, pose_of(m.message)), t);
+      }
+    const NodeStep step = core.poll(t);
+    if (step.broadcast)
+      own.write(broadcast_msg(i, step.broadcast->k, step.broadcast->pose, time_from_nanoseconds(*now_ns)));
+    if (step.command) cmd.write(*step.command, time_from_nanoseconds(*now_ns));
+    for (const NodeEvent& e : core.take_events()) {
+      switch (e.kind) {
+        case NodeEvent::Kind::stale:
+          say(fmt::format("robot {}: t = {:.3f} s: in-neighbour {} silent for more than {} s: left out of the sums",
+                          i, e.t_s, e.neighbour, s.runtime.stale_after(s.controller.period_s)));
+          break;
+        case NodeEvent::Kind::recovered:
+          say(fmt::format("robot {}: t = {:.3f} s: in-neighbour {} speaks again", i, e.t_s, e.neighbour));
+          break;
+        case NodeEvent::Kind::lost_path:
+          say(fmt::format("robot {}: t = {:.3f} s: every in-neighbour is silent: lost its path to the leader", i, e.t_s));
+          break;
+        case NodeEvent::Kind::regained_path:
+          say(fmt::format("robot {}: t = {:.3f} s: hears an in-neighbour again", i, e.t_s));
+          break;
+        case NodeEvent::Kind::odom_timeout:
+          say(fmt::format("robot {}: t = {:.3f} s: no odometry for {} s: commanding zero velocity (safe stop)", i, e.t_s,
+                          s.runtime.odom_timeout(s.controller.period_s)));
+          break;
+        case NodeEvent::Kind::odom_back:
+          say(fmt::format("robot {}: t = {:.3f} s: odometry is back", i, e.t_s));
+          break;
+        case NodeEvent::Kind::skipped_samples:
+          say(fmt::format("robot {}: t = {:.3f} s: fell behind, skipped {} sample(s)", i, e.t_s, e.count));
+          break;
+      }
+    }
+    // Sleep until the next thing due or a message, at most 1 ms under sim time (the clock
+    // moves with /clock messages, not with the wall).
+    const double due = core.next_wakeup_s() - t;
+    const double wait = o.clock == ClockSource::sim ? std::min(due, 1e-3) : due;
+    if (wait > 0) waitset.wait(std::chrono::nanoseconds(std::max<std::int64_t>(nanoseconds_from_seconds(std::min(wait, 0.1)), 50'000)));
+  }
+  report.stats = core.stats();
+  report.clock_offset_s = report.offset_samples ? offset_sum / static_cast<double>(report.offset_samples) : 0.0;
+  return report;
+}
+
+}  // namespace cotrack::runtime
