@@ -1,0 +1,302 @@
+// `cotrack launch`: the leader, the plant and one node per robot on this machine, like
+// `ros2 launch`; it records the odometry it hears and writes the outputs of `cotrack run`.
+//
+// Timing: everything runs on the fleet's clock (system, or rt/clock under --sim-time); the
+// launch ends when that clock passes --duration or stands still for --clock-timeout seconds
+// of wall time. It stops every process it started on exit, on Ctrl-C and when any of them
+// fails (runtime/supervisor.hpp: by pid, bounded waits, PR_SET_PDEATHSIG for the case it dies).
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "commands.hpp"
+#include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/io/run_writer.hpp"
+#include "cotrack/io/staged_directory.hpp"
+#include "cotrack/runtime/clock.hpp"
+#include "cotrack/runtime/conversions.hpp"
+#include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/node_process.hpp"
+#include "cotrack/runtime/stop.hpp"
+#include "cotrack/runtime/supervisor.hpp"
+#include "cotrack/sim/closed_loop.hpp"
+#include "dds_args.hpp"
+
+namespace cotrack::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct LaunchArgs {
+  ScenarioArgs scenario;
+  DdsArgs dds;
+  std::string out;
+  double duration = std::numeric_limits<double>::quiet_NaN();
+  bool sim_time = false;
+  bool no_plant = false;
+  std::string cmd_vel = "twist";
+  double rate = 50.0;
+  double loss = 0.0;
+  std::uint64_t seed = 0;
+  double clock_timeout = 5.0;
+  double origin_wait = 30.0;
+};
+
+struct Heard {
+  double t;
+  Pose pose;
+  Velocity u;
+};
+
+std::string self_exe() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find the cotrack executable (/proc/self/exe)");
+  return p.string();
+}
+
+/// The pose heard at t: the message stamped t, or linear between the two around it.
+std::optional<Heard> at(const std::vector<Heard>& h, double t) {
+  auto it = std::lower_bound(h.begin(), h.end(), t, [](const Heard& a, double x) { return a.t < x - 1e-6; });
+  if (it == h.end()) return std::nullopt;
+  if (std::abs(it->t - t) <= 1e-6) return *it;
+  if (it == h.begin()) return std::nullopt;
+  const Heard& a = *(it - 1);
+  const Heard& b = *it;
+  const double f = (t - a.t) / (b.t - a.t);
+  auto mix = [f](double x, double y) { return x + f * (y - x); };
+  return Heard{t, {mix(a.pose.x, b.pose.x), mix(a.pose.y, b.pose.y), mix(a.pose.theta, b.pose.theta)}, a.u};
+}
+
+int run(const LaunchArgs& a) {
+  const Scenario s = load_scenario(a.scenario);
+  refuse_continuous_with_imperfections(s);
+  if (s.controller.law == Law::continuous)
+    throw InputError({s.source, 0, "controller.law"}, "a launch runs a sampled-data law (sampled or naive-hold)");
+  if (a.out.empty()) throw InputError({"--out", 0, ""}, "an output folder is required");
+  const double duration = std::isnan(a.duration) ? s.simulation.t_final_s : a.duration;
+  if (!(duration > 0) || !std::isfinite(duration)) throw InputError({"--duration", 0, ""}, "expected positive seconds");
+  if (!(a.clock_timeout > 0)) throw InputError({"--clock-timeout", 0, ""}, "expected positive seconds");
+  runtime::parse_cmd_vel_type(a.cmd_vel);
+  const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
+  StagedDirectory staged(a.out);  // fails early (exit 2) if it cannot be written
+  const fs::path logs = staged.staging() / "logs";
+  fs::create_directories(logs);
+
+  runtime::install_stop_handlers();
+  const runtime::Participant participant(domain);
+  const runtime::TopicNames topics(a.dds.robot_prefix);
+  const int n = s.num_robots();
+  std::vector<runtime::Reader<runtime::wire::Odometry>> odom;
+  odom.emplace_back(participant, runtime::TopicNames::leader_odom(), runtime::QosProfile::subscribe_best_effort(100));
+  for (int i = 1; i <= n; ++i)
+    odom.emplace_back(participant, topics.odom(i), runtime::QosProfile::subscribe_best_effort(100));
+  runtime::OriginListener origin_listener(participant);
+  runtime::FleetClock clock(participant, a.sim_time ? runtime::ClockSource::sim : runtime::ClockSource::system);
+
+  // The processes, all reading the same scenario.
+  std::vector<std::string> common{"--domain", std::to_string(domain)};
+  std::vector<std::string> scen;
+  if (!a.scenario.path.empty()) scen.push_back(a.scenario.path);
+  for (const std::string& set : a.scenario.sets) scen.insert(scen.end(), {"--set", set});
+  const std::string exe = self_exe();
+  auto argv = [&](std::vector<std::string> head, const std::vector<std::string>& extra) {
+    head.insert(head.begin(), exe);
+    head.insert(head.end(), scen.begin(), scen.end());
+    head.insert(head.end(), common.begin(), common.end());
+    head.insert(head.end(), extra.begin(), extra.end());
+    if (a.sim_time) head.push_back("--sim-time");
+    return head;
+  };
+  runtime::Supervisor sup;
+  if (!a.no_plant)
+    sup.start("plant", argv({"plant"}, {"--cmd-vel", a.cmd_vel, "--robot-prefix", a.dds.robot_prefix}), logs / "plant.log");
+  sup.start("leader", argv({"leader"}, {}), logs / "leader.log");
+  for (int i = 1; i <= n; ++i)
+    sup.start(fmt::format("node {}", i),
+              argv({"node"}, {"--robot", std::to_string(i), "--rate", fmt::format("{}", a.rate), "--cmd-vel", a.cmd_vel,
+                              "--robot-prefix", a.dds.robot_prefix, "--loss", fmt::format("{}", a.loss), "--seed",
+                              std::to_string(a.seed), "--report", (logs / fmt::format("node-{}.json", i)).string()}),
+              logs / fmt::format("node-{}.log", i));
+  fmt::print("cotrack launch: {} on DDS domain {}: {}leader and {} node(s), {} clock, for {} s (logs in {}/logs)\n",
+             s.name, domain, a.no_plant ? "" : "plant, ", n, a.sim_time ? "sim" : "system", duration, a.out);
+  std::fflush(stdout);
+
+  std::string failure;
+  auto check_children = [&] {
+    if (const auto e = sup.poll_exit(); e && failure.empty())
+      failure = fmt::format("{} exited with status {} (its log: {}/logs)", e->name, e->status, a.out);
+  };
+  // The origin.
+  std::optional<runtime::TimeOrigin> origin;
+  const auto origin_deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.origin_wait);
+  while (!origin && failure.empty() && !runtime::stop_requested()) {
+    origin = origin_listener.wait(std::chrono::milliseconds(100));
+    check_children();
+    if (!origin && std::chrono::steady_clock::now() > origin_deadline) failure = "the leader announced no time origin";
+  }
+  std::vector<std::vector<Heard>> heard(static_cast<std::size_t>(n + 1));
+  std::vector<runtime::HeadingUnwrapper> unwrap(static_cast<std::size_t>(n + 1));
+  bool clock_stalled = false;
+  if (origin) {
+    auto last_change = std::chrono::steady_clock::now();
+    std::int64_t last_ns = INT64_MIN;
+    while (failure.empty() && !runtime::stop_requested()) {
+      for (std::size_t r = 0; r < odom.size(); ++r)
+        for (const auto& m : odom[r].take())
+          if (const auto p = runtime::planar_of(m.message)) {
+            const double t = 1e-9 * static_cast<double>(p->stamp_ns - origin->ns);
+            if (t < -1e-9 || (!heard[r].empty() && t <= heard[r].back().t)) continue;
+            heard[r].push_back({t, {p->x, p->y, unwrap[r].feed(p->yaw)}, p->velocity});
+          }
+      check_children();
+      const std::optional<std::int64_t> now = clock.wait_until(INT64_MAX, std::chrono::milliseconds(5));
+      if (now && *now != last_ns) last_ns = *now, last_change = std::chrono::steady_clock::now();
+      if (now && 1e-9 * static_cast<double>(*now - origin->ns) > duration) break;
+      if (std::chrono::steady_clock::now() - last_change > std::chrono::duration<double>(a.clock_timeout)) {
+        clock_stalled = true;
+        break;
+      }
+    }
+  }
+  const bool interrupted = runtime::stop_requested();
+  sup.stop_all();
+  if (!failure.empty()) {
+    fmt::print(stderr, "cotrack launch: {}; stopped every process (nothing written)\n", failure);
+    return 1;
+  }
+
+  // The outputs, at the scenario's output times the odometry covers.
+  Scenario rec = s;
+  rec.simulation.t_final_s = duration;
+  RunWriter writer(rec, staged.staging());
+  RunMetrics metrics;
+  std::vector<double> times;
+  std::vector<Pose> world(static_cast<std::size_t>(n + 1)), shifted(world.size());
+  std::vector<Velocity> inputs(world.size());
+  std::vector<std::vector<Pose>> recorded;
+  for (std::size_t j = 0;; ++j) {
+    const double t = static_cast<double>(j) * s.simulation.output_period_s;
+    if (t > duration + 1e-9) break;
+    bool all = true;
+    for (std::size_t r = 0; r <= static_cast<std::size_t>(n) && all; ++r) {
+      const auto h = at(heard[r], t);
+      if (!h) {
+        all = false;
+        break;
+      }
+      world[r] = h->pose;
+      inputs[r] = h->u;
+      shifted[r] = r == 0 ? h->pose : shift_by_offset(h->pose, s.robots[r - 1].offset);
+    }
+    if (!all) continue;
+    times.push_back(t);
+    recorded.push_back(world);
+    const Sample sample{t, world, shifted, inputs};
+    writer.add(sample);
+    metrics.add(sample);
+  }
+  writer.close();
+  if (times.empty()) {
+    fmt::print(stderr, "cotrack launch: no output time was covered by the odometry of every robot and the leader\n");
+    return 1;
+  }
+
+  // The in-process simulation of the same scenario at the same times.
+  double deviation = 0.0;
+  {
+    Scenario ref = s;
+    ref.simulation.t_final_s = times.back();
+    std::size_t m = 0;
+    simulate(ref, [&](const Sample& x) {
+      while (m < times.size() && times[m] < x.t - 1e-9) ++m;
+      if (m < times.size() && std::abs(times[m] - x.t) <= 1e-9)
+        for (std::size_t r = 0; r < x.poses.size(); ++r)
+          deviation = std::max(deviation, std::hypot(x.poses[r].x - recorded[m][r].x, x.poses[r].y - recorded[m][r].y));
+    });
+  }
+  nlohmann::ordered_json summary = summary_json(rec, metrics.summary(), false, "");
+  nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+  double lat50 = 0, lat99 = 0, jit99 = 0, lag99 = 0;
+  std::uint64_t received = 0, dropped = 0, missed = 0, samples = 0;
+  for (int i = 1; i <= n; ++i) {
+    std::ifstream in(logs / fmt::format("node-{}.json", i));
+    if (!in) continue;
+    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(in, nullptr, false);
+    if (j.is_discarded()) continue;
+    lat50 = std::max(lat50, j.value("odom_to_cmd_vel_p50_s", 0.0));
+    lat99 = std::max(lat99, j.value("odom_to_cmd_vel_p99_s", 0.0));
+    jit99 = std::max(jit99, j.value("sample_jitter_p99_s", 0.0));
+    lag99 = std::max(lag99, j.value("latch_lag_p99_s", 0.0));
+    received += j.value("received", std::uint64_t{0});
+    dropped += j.value("dropped", std::uint64_t{0});
+    missed += j.value("missed", std::uint64_t{0});
+    samples += j.value("samples", std::uint64_t{0});
+    nodes.push_back(j);
+  }
+  summary["launch"] = {{"clock", a.sim_time ? "sim" : "system"},
+                       {"command_rate_hz", a.rate},
+                       {"duration_s", duration},
+                       {"ended", interrupted ? "interrupted" : clock_stalled ? "clock stopped" : "duration reached"},
+                       {"outputs", times.size()},
+                       {"deviation_from_simulation_m", deviation},
+                       {"messages", {{"received", received}, {"dropped", dropped}, {"missed_at_latch", missed},
+                                     {"samples", samples}}},
+                       {"odom_to_cmd_vel_p50_s", lat50},
+                       {"odom_to_cmd_vel_p99_s", lat99},
+                       {"sample_jitter_p99_s", jit99},
+                       {"latch_lag_p99_s", lag99},
+                       {"nodes", nodes}};
+  write_json(staged.file("summary.json"), summary);
+  staged.commit();
+  fmt::print("cotrack launch: {} output times; final max formation error {:.3e} m; deviation from `cotrack run` "
+             "{:.3e} m; odom→cmd_vel p50 {:.3g} ms, p99 {:.3g} ms; sampling jitter p99 {:.3g} ms{}\n",
+             times.size(), summary["final_max_error"].get<double>(), deviation, 1e3 * lat50, 1e3 * lat99, 1e3 * jit99,
+             clock_stalled ? " (the clock stopped)" : "");
+  return 0;
+}
+
+}  // namespace
+
+Action add_launch_command(CLI::App& app) {
+  auto args = std::make_shared<LaunchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "launch",
+      "Start the leader, the plant (simulated bases) and one node per robot on this machine, record\n"
+      "the odometry and write trajectory.csv, errors.csv (the formats of `cotrack run`) and\n"
+      "summary.json (final error, deviation from `cotrack run`, messages, odom→cmd_vel latency,\n"
+      "sampling jitter). Every process is stopped on exit, on Ctrl-C and when one fails.\n\n"
+      "Examples:\n"
+      "  cotrack launch scenarios/paper.yaml --out out/net --sim-time --duration 30\n"
+      "  cotrack launch scenarios/paper.yaml --out out/rt --duration 20 --rate 100\n"
+      "  cotrack launch tb3.yaml --out out/lab --no-plant --robot-prefix tb3_   # real bases' odometry");
+  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML; default: the paper's example)");
+  cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
+  cmd->add_option("--out", args->out, "Output folder (required)")->required()->type_name("DIR");
+  cmd->add_option("--duration", args->duration, "Seconds of the fleet's clock (default: simulation.t_final)")
+      ->type_name("S");
+  cmd->add_flag("--sim-time", args->sim_time, "Every process follows rt/clock; the plant publishes it");
+  cmd->add_flag("--no-plant", args->no_plant, "Odometry comes from real robots or another simulator");
+  cmd->add_option("--cmd-vel", args->cmd_vel, "twist (default) or twist-stamped")->type_name("TYPE");
+  cmd->add_option("--rate", args->rate, "Each node's cmd_vel rate in Hz (default 50)")->type_name("HZ");
+  cmd->add_option("--loss", args->loss, "Fraction of broadcasts each node drops on receipt, seeded (default 0)")
+      ->type_name("P");
+  cmd->add_option("--seed", args->seed, "Seed of --loss")->type_name("S");
+  cmd->add_option("--clock-timeout", args->clock_timeout,
+                  "End when the fleet's clock stands still this many wall seconds (default 5)")
+      ->type_name("S");
+  add_dds_options(cmd, args->dds);
+  cmd->footer(kDdsFooter);
+  return [args] { return run(*args); };
+}
+
+}  // namespace cotrack::cli
