@@ -8,6 +8,7 @@
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/graph/generators.hpp"
 #include "cotrack/io/scenario_file.hpp"
+#include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
 

@@ -11,6 +11,7 @@
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
+#include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
 #include "cotrack/sim/generated_fleet.hpp"
 #include "cotrack/sim/sweep.hpp"

@@ -9,32 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cotrack/random/splitmix.hpp"
+
 namespace cotrack {
-
-namespace {
-__extension__ typedef unsigned __int128 u128;  // GCC's 128-bit integer (not ISO C++, hence __extension__)
-}  // namespace
-
-std::uint64_t SplitMix64::below(std::uint64_t bound) {
-  // Lemire, "Fast random integer generation in an interval" (2019).
-  u128 m = static_cast<u128>(next()) * bound;
-  auto low = static_cast<std::uint64_t>(m);
-  if (low < bound) {
-    const std::uint64_t threshold = (0 - bound) % bound;
-    while (low < threshold) {
-      m = static_cast<u128>(next()) * bound;
-      low = static_cast<std::uint64_t>(m);
-    }
-  }
-  return static_cast<std::uint64_t>(m >> 64);
-}
-
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
-  SplitMix64 a(seed ^ 0x6A09E667F3BCC909ULL);
-  SplitMix64 b(a.next() + stream * 0xD1B54A32D192ED03ULL);
-  b.next();
-  return b.next();
-}
 
 // ---- InAdjacency -------------------------------------------------------------------
 

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 
 namespace cotrack {

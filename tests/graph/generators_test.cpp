@@ -55,9 +55,6 @@ TEST(Generators, RandomGraphIsDeterministicInItsSeed) {
   const InAdjacency a = random_graph(500, 3, 7), b = random_graph(500, 3, 7), c = random_graph(500, 3, 8);
   EXPECT_EQ(a.source, b.source);
   EXPECT_NE(a.source, c.source);
-  // A fixed fingerprint: the stream is platform-independent (splitmix64 + Lemire).
-  SplitMix64 r(1);
-  EXPECT_EQ(r.next(), 0x910A2DEC89025CC1ULL);
 }
 
 TEST(Generators, InAdjacencyRoundTripsThroughDigraph) {

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "cotrack/graph/generators.hpp"
+#include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
 #include "sim/reference_solution.hpp"

@@ -10,8 +10,9 @@
 //   complete  0→1 and j→i for every pair of followers i ≠ j
 //   random:k  a random recursive tree (robot i's parent uniform in {0, …, i−1}), then
 //             extra in-edges from distinct uniform sources in {0, …, N} \ {i} until robot i
-//             has min(k, N) in-neighbours; seeded, identical on every platform (splitmix64
-//             and Lemire's unbiased bounded draws, no <random> distribution)
+//             has min(k, N) in-neighbours; seeded, identical on every platform
+//             (random/splitmix.hpp: splitmix64 and Lemire's unbiased bounded draws, no
+//             <random> distribution)
 //   file:PATH a text file of edges, one "from to [weight]" per line (commas or spaces,
 //             '#' starts a comment), checked like a scenario's graph
 //
@@ -69,28 +70,5 @@ InAdjacency complete_graph(int num_robots);
 InAdjacency random_graph(int num_robots, int indegree, std::uint64_t seed);
 /// Reads an edge file (format above); N is the largest node named.
 InAdjacency read_graph_file(const std::string& path);
-
-/// Deterministic 64-bit generator (splitmix64) shared by the generators and the sweep, so
-/// results never depend on the standard library's distributions.
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [0, bound), bound ≥ 1 (Lemire's multiply-and-reject, unbiased).
-  std::uint64_t below(std::uint64_t bound);
-  /// Uniform in [0, 1) with 53 random bits.
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-
- private:
-  std::uint64_t state_;
-};
-
-/// A seed derived from (seed, stream): independent streams for run r of a sweep, etc.
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream);
 
 }  // namespace cotrack

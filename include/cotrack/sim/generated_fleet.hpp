@@ -15,6 +15,7 @@
 
 #include "cotrack/graph/generators.hpp"
 #include "cotrack/model/pose.hpp"
+#include "cotrack/random/splitmix.hpp"
 
 namespace cotrack {
 
