@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Every tests/<layer>/*_test.cpp becomes part of one GoogleTest binary per layer.
-set(COTRACK_TEST_LAYERS random model leader graph control sim analysis io cli)
+set(COTRACK_TEST_LAYERS random model leader graph control sim analysis study io cli)
 foreach(layer IN LISTS COTRACK_TEST_LAYERS)
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
   if(layer_sources)

@@ -14,7 +14,7 @@
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
 #include "cotrack/sim/generated_fleet.hpp"
-#include "cotrack/sim/sweep.hpp"
+#include "cotrack/study/sweep.hpp"
 #include "terminal.hpp"
 
 namespace cotrack::cli {
@@ -106,7 +106,7 @@ int fleet(const FleetArgs& args) {
   const std::size_t K = engine.num_intervals();
   std::string buffer;
   engine.run([&](const FleetEngine& e, std::size_t k) {
-    metrics.add(Sample{e.time(), {}, e.shifted_poses(), {}});
+    metrics.add(e.time(), e.shifted_poses());
     for (int i : record) {
       const Pose p = e.world_pose(i);
       buffer += fmt::format("{},{},{},{},{}\n", e.time(), i, p.x, p.y, p.theta);

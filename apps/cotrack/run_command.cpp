@@ -129,7 +129,7 @@ int run(const RunArgs& args) {
   try {
     simulate(scenario, [&](const Sample& s) {
       writer.add(s);
-      metrics.add(s);
+      metrics.add(s.t, s.shifted_poses);
       if (lyapunov) lyapunov->add(s);
     }, options);
   } catch (const SimulationDiverged& e) {

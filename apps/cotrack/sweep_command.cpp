@@ -5,7 +5,7 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "cotrack/sim/sweep.hpp"
+#include "cotrack/study/sweep.hpp"
 #include "terminal.hpp"
 
 namespace cotrack::cli {

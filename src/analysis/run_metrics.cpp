@@ -11,23 +11,23 @@ double norm3(const FormationError& e) {
 }
 }  // namespace
 
-double max_formation_error(const Sample& sample) {
+double max_formation_error(std::span<const Pose> shifted_poses) {
   double worst = 0.0;
-  for (std::size_t i = 1; i < sample.shifted_poses.size(); ++i)
-    worst = std::max(worst, norm3(formation_error(sample.shifted_poses[i], sample.shifted_poses[0])));
+  for (std::size_t i = 1; i < shifted_poses.size(); ++i)
+    worst = std::max(worst, norm3(formation_error(shifted_poses[i], shifted_poses[0])));
   return worst;
 }
 
-void RunMetrics::add(const Sample& sample) {
+void RunMetrics::add(double t, std::span<const Pose> shifted_poses) {
   last_.clear();
   double worst = 0.0;
-  for (std::size_t i = 1; i < sample.shifted_poses.size(); ++i) {
-    const FormationError e = formation_error(sample.shifted_poses[i], sample.shifted_poses[0]);
+  for (std::size_t i = 1; i < shifted_poses.size(); ++i) {
+    const FormationError e = formation_error(shifted_poses[i], shifted_poses[0]);
     const double n = norm3(e);
     worst = std::max(worst, n);
     last_.push_back({static_cast<int>(i), e, n});
   }
-  t_.push_back(sample.t);
+  t_.push_back(t);
   e_.push_back(worst);
 }
 

@@ -29,7 +29,7 @@ PeriodTrial try_period(const Scenario& scenario, double period_s,
   options.max_steps = static_cast<std::size_t>(std::max(2e5, 50 * intervals));
   try {
     simulate(s, [&](const Sample& sample) {
-      const double e = max_formation_error(sample);
+      const double e = max_formation_error(sample.shifted_poses);
       trial.final_error = e;
       trial.max_error = std::max(trial.max_error, std::isfinite(e) ? e : HUGE_VAL);
       if (!(e <= criterion.blowup_error)) throw BlowUp{};

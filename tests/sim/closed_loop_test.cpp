@@ -3,10 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/model/error_coordinates.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "sim/reference_solution.hpp"
@@ -134,10 +135,18 @@ TEST(Simulate, BothLawsAgreeWithAnIndependentLongDoubleSolutionAtTwentySeconds) 
   }
 }
 
+/// E(t_final) = max_i ‖e_i(t_final)‖, written from model/ so that this layer's test does
+/// not lean on analysis/ (whose run metrics compute the same thing).
 double final_max_error(const Scenario& s) {
-  RunMetrics m;
-  simulate(s, [&](const Sample& x) { m.add(x); });
-  return m.summary().final_max_error;
+  double worst = 0.0;
+  simulate(s, [&](const Sample& x) {
+    worst = 0.0;
+    for (std::size_t i = 1; i < x.shifted_poses.size(); ++i) {
+      const FormationError e = formation_error(x.shifted_poses[i], x.shifted_poses[0]);
+      worst = std::max(worst, std::sqrt(e.ex * e.ex + e.ey * e.ey + e.etheta * e.etheta));
+    }
+  });
+  return worst;
 }
 
 TEST(Convergence, BothExactLawsReachTheFormationOnThePaperScenario) {

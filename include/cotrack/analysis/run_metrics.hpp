@@ -1,6 +1,10 @@
 #pragma once
 // Summary metrics of one run, accumulated sample by sample.
 //
+// A sample is plain data — a time and the fleet's offset-shifted poses (index 0 the leader,
+// i = 1..N follower i shifted by its offset p_i0, as the simulator and the fleet engine both
+// hold them) — so any engine, or a recorded run, can feed it.
+//
 // Formation error of follower i at time t (the world-frame reading of (aim-00) with the
 // offsets of Remark 1):  e_i = (x_i − x_0 − p^x_i0, y_i − y_0 − p^y_i0, θ_i − θ_0),
 // and the fleet's max formation error  E(t) = max_i ‖e_i(t)‖₂.
@@ -13,11 +17,12 @@
 //   of poses of magnitude ~10 m starts to dominate); absent if fewer than 3 such samples.
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "cotrack/model/error_coordinates.hpp"
-#include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/model/pose.hpp"
 
 namespace cotrack {
 
@@ -42,14 +47,15 @@ struct RunSummary {
   std::size_t num_samples = 0;
 };
 
-/// ‖e_i‖ for every follower of a sample, and their max.
-double max_formation_error(const Sample& sample);
+/// E(t) = max_i ‖e_i‖ over the followers of one sample's shifted poses (leader first).
+double max_formation_error(std::span<const Pose> shifted_poses);
 
 class RunMetrics {
  public:
   explicit RunMetrics(RunMetricsOptions options = {}) : options_(options) {}
 
-  void add(const Sample& sample);
+  /// One sample: its time and its shifted poses (leader first).
+  void add(double t, std::span<const Pose> shifted_poses);
   RunSummary summary() const;
 
   /// (t, E(t)) of every sample added so far.

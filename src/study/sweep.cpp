@@ -1,6 +1,4 @@
-#include "cotrack/sim/sweep.hpp"
-
-#include "cotrack/sim/generated_fleet.hpp"
+#include "cotrack/study/sweep.hpp"
 
 #include <fmt/format.h>
 
@@ -19,6 +17,7 @@
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/generated_fleet.hpp"
 
 namespace cotrack {
 
@@ -183,7 +182,7 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
     for (std::size_t i = 0; i < world.size(); ++i) copy.robots[i].initial_pose = world[i];
     copy.graph = graph.to_digraph();
     try {
-      simulate(copy, [&](const Sample& x) { metrics.add(x); });
+      simulate(copy, [&](const Sample& x) { metrics.add(x.t, x.shifted_poses); });
     } catch (const SimulationDiverged&) {
       out.diverged = true;
     }
@@ -199,7 +198,7 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
     FleetEngine engine(pt.track, s.controller.law, s.controller.gains, std::move(graph), std::move(shifted),
                        std::move(offsets), o);
     engine.run([&](const FleetEngine& e, std::size_t) {
-      metrics.add(Sample{e.time(), {}, e.shifted_poses(), {}});
+      metrics.add(e.time(), e.shifted_poses());
     });
     out.diverged = engine.diverged();
   }

@@ -13,7 +13,7 @@
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/closed_loop.hpp"
-#include "cotrack/sim/sweep.hpp"
+#include "cotrack/study/sweep.hpp"
 
 namespace cotrack {
 namespace {
@@ -127,7 +127,7 @@ TEST_F(SweepTest, MetricsMatchTheCoresRunOfTheSameScenario) {
   spec.initial_radius.reset();
   const SweepRunResult r = Sweep(spec).run_one(0);
   RunMetrics metrics;
-  simulate(spec.load({}), [&](const Sample& s) { metrics.add(s); });
+  simulate(spec.load({}), [&](const Sample& s) { metrics.add(s.t, s.shifted_poses); });
   const RunSummary core = metrics.summary();
   EXPECT_NEAR(r.final_error, core.final_max_error, 1e-11);  // poses agree to ~1e-13
   ASSERT_TRUE(r.settling_time && core.settling_time_s);
