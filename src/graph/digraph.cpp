@@ -59,26 +59,44 @@ Eigen::MatrixXd Digraph::H() const {
   return H;
 }
 
-std::vector<int> Digraph::unreachable_from_leader() const {
-  // Breadth-first search from node 0 along out-edges.
-  std::vector<std::vector<int>> out(static_cast<std::size_t>(num_robots_) + 1);
-  for (const Edge& e : edges_) out[static_cast<std::size_t>(e.from)].push_back(e.to);
-  std::vector<bool> reached(out.size(), false);
-  std::vector<int> frontier{0};
-  reached[0] = true;
-  while (!frontier.empty()) {
-    const int n = frontier.back();
-    frontier.pop_back();
-    for (int m : out[static_cast<std::size_t>(n)])
-      if (!reached[static_cast<std::size_t>(m)]) {
-        reached[static_cast<std::size_t>(m)] = true;
-        frontier.push_back(m);
-      }
+std::vector<int> unreachable_from_leader(int num_robots, std::span<const std::uint32_t> row_start,
+                                         std::span<const std::int32_t> source) {
+  if (num_robots < 1) return {};
+  const auto n = static_cast<std::size_t>(num_robots);
+  if (row_start.size() != n + 1 || row_start[n] != source.size())
+    throw std::invalid_argument("unreachable_from_leader: row_start does not match the sources");
+  // The lists say who each robot hears; the search needs whom each node reaches, so first
+  // the transposed lists (CSR again, by a counting sort), then a depth-first search from 0.
+  std::vector<std::uint32_t> out_start(n + 2, 0);
+  for (std::int32_t s : source) ++out_start[static_cast<std::size_t>(s) + 1];
+  for (std::size_t v = 1; v < out_start.size(); ++v) out_start[v] += out_start[v - 1];
+  std::vector<std::int32_t> out_to(source.size());
+  std::vector<std::uint32_t> fill(out_start.begin(), out_start.end() - 1);
+  for (std::size_t i = 1; i <= n; ++i)
+    for (std::uint32_t e = row_start[i - 1]; e < row_start[i]; ++e)
+      out_to[fill[static_cast<std::size_t>(source[e])]++] = static_cast<std::int32_t>(i);
+  std::vector<char> seen(n + 1, 0);
+  std::vector<std::int32_t> stack{0};
+  seen[0] = 1;
+  while (!stack.empty()) {
+    const auto v = static_cast<std::size_t>(stack.back());
+    stack.pop_back();
+    for (std::uint32_t e = out_start[v]; e < out_start[v + 1]; ++e) {
+      const auto w = static_cast<std::size_t>(out_to[e]);
+      if (!seen[w]) seen[w] = 1, stack.push_back(out_to[e]);
+    }
   }
   std::vector<int> unreachable;
-  for (int i = 1; i <= num_robots_; ++i)
-    if (!reached[static_cast<std::size_t>(i)]) unreachable.push_back(i);
+  for (std::size_t i = 1; i <= n; ++i)
+    if (!seen[i]) unreachable.push_back(static_cast<int>(i));
   return unreachable;
+}
+
+std::vector<int> Digraph::unreachable_from_leader() const {
+  std::vector<std::int32_t> sources;
+  sources.reserve(neighbours_.size());
+  for (const InNeighbour& n : neighbours_) sources.push_back(n.j);
+  return cotrack::unreachable_from_leader(num_robots_, row_start_, sources);
 }
 
 }  // namespace cotrack

@@ -43,29 +43,7 @@ InAdjacency InAdjacency::from_edges(int num_robots, const std::vector<Edge>& edg
 }
 
 bool InAdjacency::has_spanning_tree_from_leader() const {
-  // Out-lists from the in-lists, then a search from node 0.
-  const auto n = static_cast<std::size_t>(num_robots);
-  std::vector<std::uint32_t> out_start(n + 2, 0);
-  for (std::int32_t s : source) ++out_start[static_cast<std::size_t>(s) + 1];
-  for (std::size_t v = 1; v < out_start.size(); ++v) out_start[v] += out_start[v - 1];
-  std::vector<std::int32_t> out_to(source.size());
-  std::vector<std::uint32_t> fill(out_start.begin(), out_start.end() - 1);
-  for (int i = 1; i <= num_robots; ++i)
-    for (std::uint32_t e = row_start[i - 1]; e < row_start[i]; ++e)
-      out_to[fill[static_cast<std::size_t>(source[e])]++] = i;
-  std::vector<char> seen(n + 1, 0);
-  std::vector<std::int32_t> stack{0};
-  seen[0] = 1;
-  std::size_t reached = 0;
-  while (!stack.empty()) {
-    const auto v = static_cast<std::size_t>(stack.back());
-    stack.pop_back();
-    for (std::uint32_t e = out_start[v]; e < out_start[v + 1]; ++e) {
-      const auto w = static_cast<std::size_t>(out_to[e]);
-      if (!seen[w]) seen[w] = 1, ++reached, stack.push_back(out_to[e]);
-    }
-  }
-  return reached == n;
+  return unreachable_from_leader(num_robots, row_start, source).empty();
 }
 
 // ---- families ----------------------------------------------------------------------

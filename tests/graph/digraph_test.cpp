@@ -52,6 +52,16 @@ TEST(Digraph, SpanningTreeCheckNamesEveryUnreachableRobot) {
   EXPECT_EQ(h.unreachable_from_leader(), (std::vector<int>{2}));
 }
 
+TEST(Digraph, TheCsrSearchIsTheOneBothGraphFormsUse) {
+  // The lists of g above, as CSR: 1 hears 0, 2 hears 1, 3 hears 4, 4 hears 3.
+  const std::vector<std::uint32_t> row_start{0, 1, 2, 3, 4};
+  const std::vector<std::int32_t> source{0, 1, 4, 3};
+  EXPECT_EQ(unreachable_from_leader(4, row_start, source), (std::vector<int>{3, 4}));
+  EXPECT_TRUE(unreachable_from_leader(0, {}, {}).empty());
+  const std::vector<std::uint32_t> short_rows{0, 1};
+  EXPECT_THROW(unreachable_from_leader(4, short_rows, source), std::invalid_argument);
+}
+
 TEST(Digraph, EigenvaluesOfHHavePositiveRealPartsUnderAssumption3) {
   const Eigen::VectorXcd lambda = paper_graph().H().eigenvalues();
   for (Eigen::Index k = 0; k < lambda.size(); ++k) EXPECT_GT(lambda[k].real(), 0.0);

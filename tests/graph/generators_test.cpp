@@ -21,6 +21,10 @@ TEST(Generators, FixedFamiliesHaveTheirEdgesAndASpanningTree) {
     EXPECT_TRUE(g.has_spanning_tree_from_leader());
     EXPECT_TRUE(g.to_digraph().has_spanning_tree_from_leader());  // Digraph agrees
   }
+  // Without the edge 0→1 nothing is reached, and both forms say so.
+  const InAdjacency cut = InAdjacency::from_edges(3, {{1, 2, 1.0}, {2, 3, 1.0}, {3, 1, 1.0}});
+  EXPECT_FALSE(cut.has_spanning_tree_from_leader());
+  EXPECT_EQ(cut.to_digraph().unreachable_from_leader(), (std::vector<int>{1, 2, 3}));
   // Robot 1 of the cycle hears 0 and N, in ascending order (the Digraph's CSR order).
   const InAdjacency c = cycle_graph(n);
   ASSERT_EQ(c.row_start[1], 2u);

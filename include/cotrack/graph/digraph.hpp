@@ -16,6 +16,7 @@
 // files first and reports them with file, line and key.
 
 #include <Eigen/Dense>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -33,6 +34,14 @@ struct InNeighbour {
   int j = 0;
   double weight = 0.0;
 };
+
+/// Robots (ids 1..N, ascending) that no directed path from the leader (node 0) reaches,
+/// given in-neighbour lists in CSR form: robot i hears source[e] for e in
+/// [row_start[i-1], row_start[i]), row_start of size N+1 with row_start[0] = 0 (the layout of
+/// Digraph and of InAdjacency, graph/generators.hpp). Empty iff Assumption 3 holds. The one
+/// reachability search of the graph layer: linear in N + edges, so it serves 10^6 robots.
+std::vector<int> unreachable_from_leader(int num_robots, std::span<const std::uint32_t> row_start,
+                                         std::span<const std::int32_t> source);
 
 class Digraph {
  public:
@@ -58,7 +67,7 @@ class Digraph {
  private:
   int num_robots_ = 0;
   std::vector<Edge> edges_;
-  std::vector<int> row_start_;           // CSR: in-neighbours of i at [row_start_[i-1], row_start_[i])
+  std::vector<std::uint32_t> row_start_;  // CSR: in-neighbours of i at [row_start_[i-1], row_start_[i])
   std::vector<InNeighbour> neighbours_;  // CSR payload
 };
 
