@@ -2,26 +2,50 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 namespace cotrack {
 
+EdgeChecker::EdgeChecker(std::optional<int> num_robots, std::size_t expected_edges)
+    : num_robots_(num_robots) {
+  accepted_.reserve(expected_edges);
+}
+
+EdgeFault EdgeChecker::check(const Edge& e) {
+  const bool bounded = num_robots_.has_value();
+  if (e.from < 0 || (bounded && e.from > *num_robots_)) return EdgeFault::unknown_source;
+  if (e.to == 0) return EdgeFault::into_leader;
+  if (e.to < 0 || (bounded && e.to > *num_robots_)) return EdgeFault::unknown_target;
+  if (e.from == e.to) return EdgeFault::self_loop;
+  if (!(e.weight > 0.0) || !std::isfinite(e.weight)) return EdgeFault::bad_weight;
+  if (!accepted_.emplace(key(e), accepted_.size()).second) return EdgeFault::duplicate;
+  return EdgeFault::none;
+}
+
+std::size_t EdgeChecker::first_index(const Edge& e) const {
+  const auto it = accepted_.find(key(e));
+  if (it == accepted_.end()) throw std::logic_error("EdgeChecker::first_index: the edge was never accepted");
+  return it->second;
+}
+
 Digraph::Digraph(int num_robots, std::vector<Edge> edges)
     : num_robots_(num_robots), edges_(std::move(edges)) {
   if (num_robots < 1) throw std::invalid_argument("Digraph: need at least one robot");
-  std::set<std::pair<int, int>> seen;
+  EdgeChecker checker(num_robots, edges_.size());
   for (const Edge& e : edges_) {
-    if (e.from < 0 || e.from > num_robots || e.to < 1 || e.to > num_robots)
-      throw std::invalid_argument("Digraph: edge " + std::to_string(e.from) + "->" +
-                                  std::to_string(e.to) + " names an unknown node");
-    if (e.from == e.to) throw std::invalid_argument("Digraph: self-loop");
-    if (!(e.weight > 0.0) || !std::isfinite(e.weight))
-      throw std::invalid_argument("Digraph: weights must be positive and finite");
-    if (!seen.insert({e.from, e.to}).second)
-      throw std::invalid_argument("Digraph: duplicate edge");
+    switch (checker.check(e)) {
+      case EdgeFault::none: break;
+      case EdgeFault::unknown_source:
+      case EdgeFault::into_leader:
+      case EdgeFault::unknown_target:
+        throw std::invalid_argument("Digraph: edge " + std::to_string(e.from) + "->" +
+                                    std::to_string(e.to) + " names an unknown node");
+      case EdgeFault::self_loop: throw std::invalid_argument("Digraph: self-loop");
+      case EdgeFault::bad_weight: throw std::invalid_argument("Digraph: weights must be positive and finite");
+      case EdgeFault::duplicate: throw std::invalid_argument("Digraph: duplicate edge");
+    }
   }
   // CSR of in-neighbour lists, sorted by (to, from) so each row is ordered by j.
   std::vector<Edge> sorted = edges_;

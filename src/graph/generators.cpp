@@ -5,7 +5,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -127,8 +126,7 @@ InAdjacency read_graph_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError({path, 0, "--graph"}, "cannot open the graph file");
   std::vector<Edge> edges;
-  std::vector<int> lines;
-  std::set<std::pair<int, int>> seen;
+  EdgeChecker checker(std::nullopt);  // N is the largest node named, known only at the end
   std::string line;
   int lineno = 0, n = 0;
   while (std::getline(in, line)) {
@@ -159,14 +157,17 @@ InAdjacency read_graph_file(const std::string& path) {
         throw InputError(at, "expected a weight, got \"" + tok[2] + "\"");
       }
     }
-    if (e.to == 0) throw InputError(at, "the leader (node 0) receives from nobody");
-    if (e.from == e.to) throw InputError(at, "self-loop " + tok[0] + "->" + tok[1]);
-    if (!(e.weight > 0.0) || !std::isfinite(e.weight))
-      throw InputError(at, "weights must be positive and finite");
-    if (!seen.insert({e.from, e.to}).second) throw InputError(at, "duplicate edge");
+    switch (checker.check(e)) {
+      case EdgeFault::none: break;
+      case EdgeFault::unknown_source:  // nodes were parsed as numbers >= 0, and N is not bounded yet
+      case EdgeFault::unknown_target: throw InputError(at, "expected node numbers >= 0");
+      case EdgeFault::into_leader: throw InputError(at, "the leader (node 0) receives from nobody");
+      case EdgeFault::self_loop: throw InputError(at, "self-loop " + tok[0] + "->" + tok[1]);
+      case EdgeFault::bad_weight: throw InputError(at, "weights must be positive and finite");
+      case EdgeFault::duplicate: throw InputError(at, "duplicate edge");
+    }
     n = std::max({n, e.from, e.to});
     edges.push_back(e);
-    lines.push_back(lineno);
   }
   if (edges.empty()) throw InputError({path, 0, "--graph"}, "the graph file has no edges");
   InAdjacency a = InAdjacency::from_edges(n, edges);

@@ -395,8 +395,10 @@ std::vector<RobotSpec> read_robots(const Reader& r, const YAML::Node& node) {
   return robots;
 }
 
-/// One [from, to, weight?] entry; structural checks that need only this edge.
-Edge read_edge(const Reader& r, const YAML::Node& node, const std::string& key, int n) {
+/// One [from, to, weight?] entry, checked by graph/'s EdgeChecker (the duplicate named by
+/// where the first copy is, among `edges_node`).
+Edge read_edge(const Reader& r, const YAML::Node& node, const std::string& key, int n,
+               EdgeChecker& checker, const YAML::Node& edges_node) {
   if (!node.IsSequence() || node.size() < 2 || node.size() > 3)
     r.fail(key, node, "expected an edge [from, to] or [from, to, weight], got " + describe(node));
   const std::string nodes = "(nodes are 0 = leader, 1.." + std::to_string(n) + " = robots)";
@@ -404,17 +406,30 @@ Edge read_edge(const Reader& r, const YAML::Node& node, const std::string& key, 
   edge.from = r.integer(node[0], key, "the edge's 'from' node");
   edge.to = r.integer(node[1], key, "the edge's 'to' node");
   const std::string arrow = std::to_string(edge.from) + " -> " + std::to_string(edge.to);
-  if (edge.from < 0 || edge.from > n)
-    r.fail(key, node[0], "edge " + arrow + " starts at unknown node " + std::to_string(edge.from) +
-                             " " + nodes);
-  if (edge.to == 0)
-    r.fail(key, node[1], "edge " + arrow + " ends at the leader (node 0), which listens to no "
-                         "one; 'to' must be a robot 1.." + std::to_string(n));
-  if (edge.to < 0 || edge.to > n)
-    r.fail(key, node[1], "edge " + arrow + " ends at unknown node " + std::to_string(edge.to) +
-                             " " + nodes);
-  if (edge.from == edge.to)
-    r.fail(key, node, "self-loop " + arrow + "; an edge must join two different nodes");
+  // The edge is checked with its default weight 1 before the weight is read, so a bad node is
+  // named first; the weight is then read by positive(), which admits only finite numbers > 0.
+  switch (checker.check(edge)) {
+    case EdgeFault::none: break;
+    case EdgeFault::unknown_source:
+      r.fail(key, node[0], "edge " + arrow + " starts at unknown node " + std::to_string(edge.from) +
+                               " " + nodes);
+    case EdgeFault::into_leader:
+      r.fail(key, node[1], "edge " + arrow + " ends at the leader (node 0), which listens to no "
+                           "one; 'to' must be a robot 1.." + std::to_string(n));
+    case EdgeFault::unknown_target:
+      r.fail(key, node[1], "edge " + arrow + " ends at unknown node " + std::to_string(edge.to) +
+                               " " + nodes);
+    case EdgeFault::self_loop:
+      r.fail(key, node, "self-loop " + arrow + "; an edge must join two different nodes");
+    case EdgeFault::bad_weight:
+      r.fail(key, node, "the edge weight a_ij must be positive and finite");
+    case EdgeFault::duplicate: {
+      const std::size_t k = checker.first_index(edge);
+      const std::string first = item_key("graph.edges", k);
+      r.fail(key, node, "duplicate edge " + arrow + " (also " + first + " (line " +
+                            std::to_string(r.at(first, edges_node[k]).line) + "))");
+    }
+  }
   if (node.size() == 3) edge.weight = r.positive(node[2], key, "the edge weight a_ij");
   return edge;
 }
@@ -427,17 +442,9 @@ Digraph read_graph(const Reader& r, const YAML::Node& node, int n) {
     r.fail("graph.edges", edges_node,
            "expected a list of edges [from, to, weight], got " + describe(edges_node));
   std::vector<Edge> edges;
-  std::map<std::pair<int, int>, std::string> seen;  // (from, to) → "graph.edges[k] (line L)"
-  for (std::size_t k = 0; k < edges_node.size(); ++k) {
-    const std::string key = item_key("graph.edges", k);
-    const Edge edge = read_edge(r, edges_node[k], key, n);
-    const std::string here = key + " (line " + std::to_string(r.at(key, edges_node[k]).line) + ")";
-    const auto [it, fresh] = seen.emplace(std::pair{edge.from, edge.to}, here);
-    if (!fresh)
-      r.fail(key, edges_node[k], "duplicate edge " + std::to_string(edge.from) + " -> " +
-                                     std::to_string(edge.to) + " (also " + it->second + ")");
-    edges.push_back(edge);
-  }
+  EdgeChecker checker(n, edges_node.size());
+  for (std::size_t k = 0; k < edges_node.size(); ++k)
+    edges.push_back(read_edge(r, edges_node[k], item_key("graph.edges", k), n, checker, edges_node));
   Digraph graph;
   try {
     graph = Digraph(n, edges);

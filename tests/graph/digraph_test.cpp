@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
 
 #include "cotrack/graph/digraph.hpp"
 
@@ -50,6 +51,33 @@ TEST(Digraph, SpanningTreeCheckNamesEveryUnreachableRobot) {
   // An edge *from* a robot *to* the leader's side does not help: direction matters.
   const Digraph h(2, {{0, 1, 1.0}, {2, 1, 1.0}});
   EXPECT_EQ(h.unreachable_from_leader(), (std::vector<int>{2}));
+}
+
+TEST(EdgeChecker, NamesTheFirstRuleAnEdgeBreaks) {
+  EdgeChecker c(3);
+  EXPECT_EQ(c.check({-1, 1, 1.0}), EdgeFault::unknown_source);
+  EXPECT_EQ(c.check({4, 1, 1.0}), EdgeFault::unknown_source);
+  EXPECT_EQ(c.check({1, 0, 1.0}), EdgeFault::into_leader);
+  EXPECT_EQ(c.check({0, 4, 1.0}), EdgeFault::unknown_target);
+  EXPECT_EQ(c.check({2, 2, 1.0}), EdgeFault::self_loop);
+  EXPECT_EQ(c.check({2, 2, -1.0}), EdgeFault::self_loop);  // the nodes are looked at first
+  EXPECT_EQ(c.check({0, 1, 0.0}), EdgeFault::bad_weight);
+  EXPECT_EQ(c.check({0, 1, HUGE_VAL}), EdgeFault::bad_weight);
+  EXPECT_EQ(c.check({0, 1, std::nan("")}), EdgeFault::bad_weight);
+  // Faulty edges are not accepted; the first good ones are, in order.
+  EXPECT_EQ(c.check({0, 1, 1.0}), EdgeFault::none);
+  EXPECT_EQ(c.check({1, 2, 2.0}), EdgeFault::none);
+  EXPECT_EQ(c.check({2, 1, 1.0}), EdgeFault::none);  // the reverse edge is another edge
+  EXPECT_EQ(c.check({1, 2, 5.0}), EdgeFault::duplicate);
+  EXPECT_EQ(c.first_index({1, 2, 5.0}), 1u);
+  // Without a count every node >= 0 is known; the other rules stay.
+  EdgeChecker open(std::nullopt);
+  EXPECT_EQ(open.check({0, 1000, 1.0}), EdgeFault::none);
+  EXPECT_EQ(open.check({-1, 1, 1.0}), EdgeFault::unknown_source);
+  EXPECT_EQ(open.check({5, 0, 1.0}), EdgeFault::into_leader);
+  // The Digraph constructor applies the same rules.
+  EXPECT_THROW(Digraph(2, {{0, 1, 1.0}, {0, 1, 1.0}}), std::invalid_argument);
+  EXPECT_THROW(Digraph(2, {{0, 3, 1.0}}), std::invalid_argument);
 }
 
 TEST(Digraph, TheCsrSearchIsTheOneBothGraphFormsUse) {

@@ -12,12 +12,16 @@
 // part (H is a nonsingular M-matrix).
 //
 // Construction validates only structural invariants (indices in range, weights > 0, no
-// self-loops or duplicates) and throws std::invalid_argument; the io layer checks user
-// files first and reports them with file, line and key.
+// self-loops or duplicates) and throws std::invalid_argument. Those rules are written once,
+// in EdgeChecker; the readers of user files (graph files, scenario files) check with it
+// first and report its verdict with file, line and key.
 
 #include <Eigen/Dense>
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 namespace cotrack {
@@ -33,6 +37,40 @@ struct Edge {
 struct InNeighbour {
   int j = 0;
   double weight = 0.0;
+};
+
+/// What can be wrong with an edge, in the order EdgeChecker looks.
+enum class EdgeFault {
+  none,
+  unknown_source,  ///< `from` is not a node 0..N
+  into_leader,     ///< `to` is 0: the leader receives from nobody
+  unknown_target,  ///< `to` is not a robot 1..N
+  self_loop,       ///< from == to
+  bad_weight,      ///< the weight is not positive and finite
+  duplicate,       ///< (from, to) was accepted before
+};
+
+/// The structural rules of a digraph's edges, checked one edge at a time so that each
+/// reader can say where a bad edge came from in its own error type.
+class EdgeChecker {
+ public:
+  /// Nodes are 0..num_robots. Without a count (a graph file, whose N is its largest node),
+  /// every node >= 0 is known.
+  explicit EdgeChecker(std::optional<int> num_robots, std::size_t expected_edges = 0);
+
+  /// The first rule `e` breaks, or none. An edge without a fault is accepted: remembered,
+  /// so that a later edge with the same (from, to) is a duplicate.
+  EdgeFault check(const Edge& e);
+  /// For a duplicate: the 0-based position, among the accepted edges, of the one it repeats.
+  std::size_t first_index(const Edge& e) const;
+
+ private:
+  static std::uint64_t key(const Edge& e) {
+    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(e.from)) << 32 |
+           static_cast<std::uint32_t>(e.to);
+  }
+  std::optional<int> num_robots_;
+  std::unordered_map<std::uint64_t, std::size_t> accepted_;  // (from, to) → position
 };
 
 /// Robots (ids 1..N, ascending) that no directed path from the leader (node 0) reaches,
