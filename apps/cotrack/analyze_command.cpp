@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "cotrack/analysis/sampling_limit.hpp"
 #include "cotrack/analysis/scenario_analysis.hpp"
+#include "cotrack/analysis/spacing.hpp"
 #include "cotrack/error.hpp"
 #include "cotrack/io/analysis_json.hpp"
 #include "cotrack/io/run_writer.hpp"

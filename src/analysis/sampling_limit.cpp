@@ -74,12 +74,4 @@ EmpiricalLimit empirical_sampling_limit(const Scenario& scenario,
   return out;
 }
 
-std::vector<double> log_spaced(double a, double b, int n) {
-  if (!(a > 0) || !(b > 0) || n < 1) throw std::invalid_argument("log_spaced: need a, b > 0, n >= 1");
-  std::vector<double> out;
-  for (int k = 0; k < n; ++k)
-    out.push_back(n == 1 ? a : a * std::pow(b / a, static_cast<double>(k) / (n - 1)));
-  return out;
-}
-
 }  // namespace cotrack::analysis

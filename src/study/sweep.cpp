@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/analysis/spacing.hpp"
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/generated_fleet.hpp"
@@ -48,12 +49,11 @@ std::string number(double v) { return fmt::format("{:.17g}", v); }
 // ---- parsing -----------------------------------------------------------------------
 
 std::vector<double> SweepParam::values() const {
+  if (log) return analysis::log_spaced(from, to, count);
   std::vector<double> v(static_cast<std::size_t>(count));
   for (int j = 0; j < count; ++j) {
     const double f = count == 1 ? 0.0 : static_cast<double>(j) / (count - 1);
-    v[static_cast<std::size_t>(j)] = j == count - 1 && count > 1 ? to
-                                     : log ? from * std::pow(to / from, f)
-                                           : from + (to - from) * f;
+    v[static_cast<std::size_t>(j)] = j == count - 1 && count > 1 ? to : from + (to - from) * f;  // ends exact
   }
   return v;
 }

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/analysis/spacing.hpp"
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/closed_loop.hpp"
@@ -120,6 +121,14 @@ TEST_F(SweepTest, ParametersSpanTheirGridFirstKeySlowest) {
   EXPECT_NE(rows[12].find(",2,0.10000000000000001,"), std::string::npos);
   // Without --initial the two replicates of a point are the same run.
   EXPECT_EQ(rows[1].substr(rows[1].find(',', rows[1].find(',') + 1)), rows[2].substr(rows[2].find(',', rows[2].find(',') + 1)));
+}
+
+TEST(SweepParam, LogRangesAreTheAnalysisLogGridAndLinearOnesEndExactly) {
+  EXPECT_EQ(parse_sweep_param("k=0.7:1.7:9:log").values(), analysis::log_spaced(0.7, 1.7, 9));
+  const std::vector<double> lin = parse_sweep_param("k=0.1:0.7:4").values();
+  EXPECT_EQ(lin.front(), 0.1);
+  EXPECT_EQ(lin.back(), 0.7);
+  EXPECT_EQ(parse_sweep_param("k=3:5:1").values(), (std::vector<double>{3.0}));
 }
 
 TEST_F(SweepTest, MetricsMatchTheCoresRunOfTheSameScenario) {

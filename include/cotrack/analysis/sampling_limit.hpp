@@ -55,7 +55,4 @@ struct EmpiricalLimit {
 EmpiricalLimit empirical_sampling_limit(const Scenario& scenario,
                                         const EmpiricalLimitOptions& options = {});
 
-/// N periods spaced logarithmically in [a, b] (a, b > 0, N ≥ 1; N = 1 gives a).
-std::vector<double> log_spaced(double a, double b, int n);
-
 }  // namespace cotrack::analysis
