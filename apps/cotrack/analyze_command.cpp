@@ -80,8 +80,9 @@ void print_report(const Scenario& s, const analysis::ScenarioAnalysis& a) {
   if (a.empirical)
     fmt::print("  empirical limit = {:.6g} s (fails at {:.6g} s; {} simulations)\n"
                "    criterion: from the scenario's initial state over [0, t_final] the sampled loop\n"
-               "    stays finite and ends with max formation error < 1e-3; bisection to 1%\n",
-               a.empirical->limit_s, a.empirical->failing_s, a.empirical->trials.size());
+               "    stays finite and ends with max formation error < {:g}; bisection to {:g}%\n",
+               a.empirical->limit_s, a.empirical->failing_s, a.empirical->trials.size(),
+               a.empirical->options.criterion.converged_error, 100 * a.empirical->options.relative_tolerance);
   if (a.sampling && a.theta_limit)
     fmt::print("  θ-limit / T* = {:.4g}", *a.theta_limit / a.sampling->T_star);
   if (a.sampling && a.empirical)

@@ -103,7 +103,8 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
                r["ex"].get<double>(), r["ey"].get<double>(), r["etheta"].get<double>(),
                r["norm"].get<double>());
   fmt::print("  final max formation error  {:.3e}\n", s["final_max_error"].get<double>());
-  fmt::print("  settling time (< 1e-3)     {}\n", format_optional(s["settling_time"], " s"));
+  fmt::print("  {:<27}{}\n", fmt::format("settling time (< {:g})", s["settling_threshold"].get<double>()),
+             format_optional(s["settling_time"], " s"));
   fmt::print("  decay rate (2nd half)      {}\n", format_optional(s["decay_rate"], " /s"));
   fmt::print("  outputs in {}\n", folder.string());
 }

@@ -33,6 +33,7 @@ void RunMetrics::add(double t, std::span<const Pose> shifted_poses) {
 
 RunSummary RunMetrics::summary() const {
   RunSummary s;
+  s.settling_threshold = options_.settle_threshold;
   s.num_samples = t_.size();
   if (t_.empty()) return s;
   s.t_final_s = t_.back();

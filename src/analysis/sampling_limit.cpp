@@ -47,6 +47,7 @@ PeriodTrial try_period(const Scenario& scenario, double period_s,
 EmpiricalLimit empirical_sampling_limit(const Scenario& scenario,
                                         const EmpiricalLimitOptions& options) {
   EmpiricalLimit out;
+  out.options = options;
   auto trial = [&](double T0) {
     out.trials.push_back(try_period(scenario, T0, options.criterion));
     return out.trials.back().converged;

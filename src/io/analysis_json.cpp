@@ -1,5 +1,7 @@
 #include "cotrack/io/analysis_json.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 namespace cotrack {
@@ -94,9 +96,10 @@ json analysis_json(const Scenario& s, const analysis::ScenarioAnalysis& a) {
   if (a.empirical) {
     sampling["empirical_limit"] = num(a.empirical->limit_s);
     sampling["empirical_failing"] = num(a.empirical->failing_s);
-    sampling["empirical_criterion"] =
+    sampling["empirical_criterion"] = fmt::format(
         "sampled loop from the scenario's initial state over [0, t_final] stays finite and ends "
-        "with max formation error below 1e-3; bisection to 1%";
+        "with max formation error below {:g}; bisection to {:g}%",
+        a.empirical->options.criterion.converged_error, 100 * a.empirical->options.relative_tolerance);
     sampling["empirical_trials"] = a.empirical->trials.size();
   }
   if (a.sampling && a.empirical) sampling["empirical_limit_over_T_star"] = num(a.empirical->limit_s / a.sampling->T_star);

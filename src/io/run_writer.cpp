@@ -100,7 +100,7 @@ nlohmann::ordered_json summary_json(const Scenario& scenario, const RunSummary& 
       {"final_max_error", summary.final_max_error},
       {"peak_max_error", summary.peak_max_error},
       {"final_errors", robots},
-      {"settling_threshold", 1e-3},
+      {"settling_threshold", summary.settling_threshold},
       {"settling_time", summary.settling_time_s ? json(*summary.settling_time_s) : json(nullptr)},
       {"decay_rate", summary.decay_rate_per_s ? json(*summary.decay_rate_per_s) : json(nullptr)},
       {"diverged", diverged},

@@ -11,7 +11,7 @@
 //
 // - final_max_error: E at the last output time;
 // - settling_time: the first output time after which E stays below the threshold
-//   (1e-3 by default); absent if E is not below it at the end;
+//   (kSettleThreshold by default); absent if E is not below it at the end;
 // - decay_rate: λ of the least-squares fit ln E(t) ≈ c − λ t over the second half of the
 //   run, using only samples with E above a noise floor (1e-12 by default, where rounding
 //   of poses of magnitude ~10 m starts to dominate); absent if fewer than 3 such samples.
@@ -26,8 +26,13 @@
 
 namespace cotrack {
 
+/// The max formation error below which a run counts as settled: the default of the run
+/// metrics (so summary.json's settling_threshold) and of the sampling-limit search's
+/// convergence criterion. Named once so that every report states the same number.
+inline constexpr double kSettleThreshold = 1e-3;
+
 struct RunMetricsOptions {
-  double settle_threshold = 1e-3;
+  double settle_threshold = kSettleThreshold;
   double noise_floor = 1e-12;
 };
 
@@ -42,6 +47,7 @@ struct RunSummary {
   double final_max_error = 0.0;  ///< E(t_final)
   double peak_max_error = 0.0;   ///< max over the run of E(t)
   std::vector<RobotFinalError> final_errors;
+  double settling_threshold = kSettleThreshold;  ///< the threshold settling_time_s refers to
   std::optional<double> settling_time_s;
   std::optional<double> decay_rate_per_s;
   std::size_t num_samples = 0;

@@ -7,7 +7,7 @@
 // formation error or any state component), finishes within a step budget of
 // max(2·10⁵, 50 steps per sampling interval), and ends
 // with a max formation error E(t_final) = max_i ‖(e_x, e_y, e_θ)_i‖ below
-// `converged_error` (1e-3 m, the settling threshold of run summaries).
+// `converged_error` (kSettleThreshold, the settling threshold of run summaries).
 //
 // The empirical limit is the largest T0 that converges, bracketed from below by a period
 // that converges and from above by one that does not (at most the exact limit of the
@@ -17,12 +17,13 @@
 #include <optional>
 #include <vector>
 
+#include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack::analysis {
 
 struct ConvergenceCriterion {
-  double converged_error = 1e-3;  ///< E(t_final) must end below this
+  double converged_error = kSettleThreshold;  ///< E(t_final) must end below this
   double blowup_error = 1e6;      ///< a run whose E exceeds this is stopped as diverged
 };
 
@@ -45,6 +46,7 @@ struct EmpiricalLimitOptions {
 };
 
 struct EmpiricalLimit {
+  EmpiricalLimitOptions options;  ///< the criterion and tolerance it was found with, for reports
   double limit_s = 0.0;       ///< largest converging period found (lower end of the bracket)
   double failing_s = 0.0;     ///< smallest non-converging period found (upper end)
   std::vector<PeriodTrial> trials;  ///< every simulation run, in order

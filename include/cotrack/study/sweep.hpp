@@ -12,7 +12,7 @@
 //   its random graph (`--graph random:K`, seed derive_seed(seed_r, 1)).
 //
 // Metrics per run are those of analysis/run_metrics.hpp (final_error = E(t_final), the
-// settling time below 1e-3, the decay rate over the second half), evaluated at the
+// settling time below kSettleThreshold, the decay rate over the second half), evaluated at the
 // sampling instants t_k (for the paper scenario these are its output times). Sampled and
 // naive-hold runs are carried by the fleet engine, the leader's track shared by all runs of
 // a grid point; continuous runs by the core's simulate().
