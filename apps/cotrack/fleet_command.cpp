@@ -121,25 +121,20 @@ int fleet(const FleetArgs& args) {
     record_file->close();
   }
   const RunSummary sum = metrics.summary();
-  nlohmann::ordered_json j;
-  j["scenario"] = s.name;
-  j["robots"] = n;
+  // The common schema, then what only the fleet engine reports.
+  const std::string reason =
+      engine.diverged() ? fmt::format("a pose stopped being finite after the sample at t = {} s", engine.diverged_at())
+                        : std::string();
+  nlohmann::ordered_json j = summary_json(
+      s, sum, {.engine = "fleet", .num_robots = n, .diverged = engine.diverged(), .diverged_reason = reason});
   j["edges"] = edges;
-  j["law"] = law_name(s.controller.law);
-  j["period"] = s.controller.period_s;
-  j["t_final"] = s.simulation.t_final_s;
   j["intervals"] = K;
   j["threads"] = threads;
   j["seed"] = args.seed;
   j["wall_s"] = wall;
   j["ns_per_robot_interval"] = wall * 1e9 / static_cast<double>(n) / static_cast<double>(K);
   j["engine_bytes"] = engine.memory_bytes();
-  j["diverged"] = engine.diverged();
   if (engine.diverged()) j["diverged_at"] = engine.diverged_at();
-  j["final_max_error"] = sum.final_max_error;
-  j["peak_max_error"] = sum.peak_max_error;
-  j["settling_time"] = sum.settling_time_s ? nlohmann::ordered_json(*sum.settling_time_s) : nullptr;
-  j["decay_rate"] = sum.decay_rate_per_s ? nlohmann::ordered_json(*sum.decay_rate_per_s) : nullptr;
   j["max_turn_per_interval"] = engine.max_turn_per_interval();
   j["recorded"] = record;
   write_json(out.file("summary.json"), j);

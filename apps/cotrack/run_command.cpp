@@ -90,11 +90,11 @@ std::string format_optional(const nlohmann::ordered_json& v, const char* unit) {
 }
 
 void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path& folder) {
-  fmt::print("{} — {} law, kv = {}, kω = {}", s["name"].get<std::string>(),
+  fmt::print("{} — {} law, kv = {}, kω = {}", s["scenario"].get<std::string>(),
              s["law"].get<std::string>(), s["kv"].get<double>(), s["komega"].get<double>());
-  if (s["law"] != "continuous") fmt::print(", T0 = {} s", s["period"].get<double>());
+  if (s["law"] != "continuous") fmt::print(", T0 = {} s", s["period_s"].get<double>());
   fmt::print(", {} robots, t_final = {} s\n", s["num_robots"].get<int>(),
-             s["t_final"].get<double>());
+             s["t_final_s"].get<double>());
   if (s["diverged"].get<bool>())
     fmt::print("  DIVERGED: {}\n", s["diverged_reason"].get<std::string>());
   fmt::print("  {:<6} {:>12} {:>12} {:>12} {:>12}\n", "robot", "ex", "ey", "etheta", "|e|");
@@ -104,8 +104,8 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
                r["norm"].get<double>());
   fmt::print("  final max formation error  {:.3e}\n", s["final_max_error"].get<double>());
   fmt::print("  {:<27}{}\n", fmt::format("settling time (< {:g})", s["settling_threshold"].get<double>()),
-             format_optional(s["settling_time"], " s"));
-  fmt::print("  decay rate (2nd half)      {}\n", format_optional(s["decay_rate"], " /s"));
+             format_optional(s["settling_time_s"], " s"));
+  fmt::print("  decay rate (2nd half)      {}\n", format_optional(s["decay_rate_per_s"], " /s"));
   fmt::print("  outputs in {}\n", folder.string());
 }
 
@@ -139,7 +139,10 @@ int run(const RunArgs& args) {
   }
   bar.finish();
   writer.close();
-  nlohmann::ordered_json summary = summary_json(scenario, metrics.summary(), diverged, reason);
+  nlohmann::ordered_json summary =
+      summary_json(scenario, metrics.summary(),
+                   {.engine = "simulator", .num_robots = scenario.num_robots(), .diverged = diverged,
+                    .diverged_reason = reason, .per_robot = true});
   if (lyapunov) lyapunov->finish(summary);
   write_json(staged.file("summary.json"), summary);
   staged.commit();

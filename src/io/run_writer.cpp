@@ -78,34 +78,37 @@ void RunWriter::close() {
   errors_.close();
 }
 
-nlohmann::ordered_json summary_json(const Scenario& scenario, const RunSummary& summary, bool diverged,
-                            const std::string& diverged_reason) {
+nlohmann::ordered_json summary_json(const Scenario& scenario, const RunSummary& summary, const RunFacts& facts) {
   using json = nlohmann::ordered_json;
-  json robots = json::array();
-  for (const RobotFinalError& r : summary.final_errors)
-    robots.push_back({{"robot", r.id}, {"ex", r.error.ex}, {"ey", r.error.ey},
-                      {"etheta", r.error.etheta}, {"norm", r.norm}});
-  json offsets = json::array();
-  for (const RobotSpec& r : scenario.robots) offsets.push_back({r.offset.px, r.offset.py});
+  auto optional = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
   json j = {
-      {"name", scenario.name},
+      {"engine", facts.engine},
+      {"scenario", scenario.name},
       {"source", scenario.source},
       {"law", law_name(scenario.controller.law)},
       {"kv", scenario.controller.gains.kv},
       {"komega", scenario.controller.gains.komega},
-      {"period", scenario.controller.period_s},
-      {"t_final", summary.t_final_s},
-      {"num_robots", scenario.num_robots()},
-      {"offsets", offsets},
+      {"period_s", scenario.controller.period_s},
+      {"t_final_s", summary.t_final_s},
+      {"num_robots", facts.num_robots},
       {"final_max_error", summary.final_max_error},
       {"peak_max_error", summary.peak_max_error},
-      {"final_errors", robots},
       {"settling_threshold", summary.settling_threshold},
-      {"settling_time", summary.settling_time_s ? json(*summary.settling_time_s) : json(nullptr)},
-      {"decay_rate", summary.decay_rate_per_s ? json(*summary.decay_rate_per_s) : json(nullptr)},
-      {"diverged", diverged},
+      {"settling_time_s", optional(summary.settling_time_s)},
+      {"decay_rate_per_s", optional(summary.decay_rate_per_s)},
+      {"diverged", facts.diverged},
   };
-  if (diverged) j["diverged_reason"] = diverged_reason;
+  if (facts.diverged) j["diverged_reason"] = facts.diverged_reason;
+  if (facts.per_robot) {
+    json offsets = json::array();
+    for (const RobotSpec& r : scenario.robots) offsets.push_back({r.offset.px, r.offset.py});
+    json robots = json::array();
+    for (const RobotFinalError& r : summary.final_errors)
+      robots.push_back({{"robot", r.id}, {"ex", r.error.ex}, {"ey", r.error.ey},
+                        {"etheta", r.error.etheta}, {"norm", r.norm}});
+    j["offsets"] = offsets;
+    j["final_errors"] = robots;
+  }
   return j;
 }
 

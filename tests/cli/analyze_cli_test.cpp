@@ -103,10 +103,16 @@ TEST(RunCli, PaperScenarioSummaryMeetsTheFormationTarget) {
   ASSERT_EQ(r.status, 0) << r.output;
   const nlohmann::json s = read_json(dir.path() / "paper" / "summary.json");
   EXPECT_EQ(s["law"], "sampled");
-  EXPECT_EQ(s["t_final"].get<double>(), 100.0);
+  EXPECT_EQ(s["engine"], "simulator");
+  EXPECT_EQ(s["scenario"], "paper");
+  EXPECT_EQ(s["num_robots"], 4);
+  EXPECT_EQ(s["t_final_s"].get<double>(), 100.0);
   EXPECT_LT(s["final_max_error"].get<double>(), 1e-4);
-  EXPECT_GT(s["decay_rate"].get<double>(), 0.0);
-  EXPECT_TRUE(s["settling_time"].is_number());
+  EXPECT_GT(s["decay_rate_per_s"].get<double>(), 0.0);
+  EXPECT_TRUE(s["settling_time_s"].is_number());
+  EXPECT_EQ(s["settling_threshold"].get<double>(), 1e-3);
+  EXPECT_EQ(s["offsets"].size(), 4u);
+  EXPECT_EQ(s["final_errors"].size(), 4u);
 }
 
 }  // namespace

@@ -3,10 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cli/cli_support.hpp"
 #include "support/text_files.hpp"
@@ -35,7 +37,8 @@ TEST(FleetCli, OneAndTwoThreadsWriteTheSameRecordAndSummary) {
   EXPECT_EQ(lines[0], "t,robot,x,y,theta");
   EXPECT_EQ(lines[1], "0,0,0,-6.25,0");  // the paper's leader at t = 0
   const auto s1 = summary(tmp.path() / "one"), s2 = summary(tmp.path() / "two");
-  EXPECT_EQ(s1["robots"], 5000);
+  EXPECT_EQ(s1["engine"], "fleet");
+  EXPECT_EQ(s1["num_robots"], 5000);
   EXPECT_EQ(s1["edges"], 15000);
   EXPECT_EQ(s1["intervals"], 50);
   EXPECT_EQ(s1["final_max_error"].get<double>(), s2["final_max_error"].get<double>());
@@ -52,9 +55,35 @@ TEST(FleetCli, ThePapersRobotsEndWhereTheCoreRunEnds) {
   const double ef = summary(tmp.path() / "f")["final_max_error"].get<double>();
   const double er = summary(tmp.path() / "r")["final_max_error"].get<double>();
   EXPECT_NEAR(ef, er, 1e-11);  // both ~1.08e-5: the engine and the core agree to rounding
-  EXPECT_NEAR(summary(tmp.path() / "f")["settling_time"].get<double>(),
-              summary(tmp.path() / "r")["settling_time"].get<double>(), 1e-9);
+  EXPECT_NEAR(summary(tmp.path() / "f")["settling_time_s"].get<double>(),
+              summary(tmp.path() / "r")["settling_time_s"].get<double>(), 1e-9);
   EXPECT_FALSE(fs::exists(tmp.path() / "f" / "record.csv"));  // nothing asked for, nothing written
+}
+
+TEST(FleetCli, RunAndFleetWriteOneSummarySchema) {
+  // The keys of docs/outputs.md's common table, in the same order, with the same values
+  // where they describe the same thing.
+  TempDir tmp;
+  ASSERT_EQ(run_command("fleet --out " + (tmp.path() / "f").string()).status, 0);
+  ASSERT_EQ(run_command("run --out " + (tmp.path() / "r").string()).status, 0);
+  const auto f = nlohmann::ordered_json::parse(slurp(tmp.path() / "f" / "summary.json"));
+  const auto r = nlohmann::ordered_json::parse(slurp(tmp.path() / "r" / "summary.json"));
+  const std::vector<std::string> common{
+      "engine", "scenario", "source", "law", "kv", "komega", "period_s", "t_final_s", "num_robots",
+      "final_max_error", "peak_max_error", "settling_threshold", "settling_time_s", "decay_rate_per_s",
+      "diverged"};
+  for (const auto* s : {&f, &r}) {
+    std::vector<std::string> first;
+    for (const auto& [key, value] : s->items()) first.push_back(key);
+    first.resize(std::min(first.size(), common.size()));
+    EXPECT_EQ(first, common);
+  }
+  EXPECT_EQ(f["engine"], "fleet");
+  EXPECT_EQ(r["engine"], "simulator");
+  for (const char* same : {"scenario", "source", "law", "kv", "komega", "period_s", "t_final_s", "num_robots",
+                           "settling_threshold", "diverged"})
+    EXPECT_EQ(f[same], r[same]) << same;
+  EXPECT_FALSE(f.contains("final_errors"));  // per robot: only a run's summary, a fleet may be 10^6
 }
 
 TEST(FleetCli, BadInputIsOneLineExitTwoAndNoOutput) {

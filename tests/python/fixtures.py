@@ -221,9 +221,9 @@ def write_run(directory, t_final=5.0, law="sampled", kv=1.0, komega=0.5, period=
                ["t", "robot", "ex", "ey", "etheta", "xbar", "ybar", "thetabar"], rows)
     final, settling, decay, _ = summarise(t, errors)
     summary = {
-        "name": name, "law": law, "kv": kv, "komega": komega, "period": period,
-        "t_final": t_final, "num_robots": n + 1, "final_max_error": final,
-        "settling_time": settling, "decay_rate": decay,
+        "engine": "simulator", "scenario": name, "law": law, "kv": kv, "komega": komega,
+        "period_s": period, "t_final_s": t_final, "num_robots": n, "final_max_error": final,
+        "settling_threshold": 1e-3, "settling_time_s": settling, "decay_rate_per_s": decay,
         "offsets": sim["offsets"].tolist(), "generator": "tests/python/fixtures.py",
     }
     with open(os.path.join(directory, "summary.json"), "w") as handle:

@@ -53,7 +53,7 @@ class ShortRunLayout(unittest.TestCase):
         self.assertEqual(np.unique(self.err["robot"].astype(int)).tolist(), [1, 2, 3, 4])
         self.assertAlmostEqual(float(self.traj["t"][-1]), 5.0, delta=0.05)
         self.assertEqual(len(self.summary["offsets"]), 4)
-        for key in ("name", "law", "kv", "komega", "period", "t_final"):
+        for key in ("scenario", "law", "kv", "komega", "period_s", "t_final_s"):
             self.assertIn(key, self.summary)
 
     def test_errors_are_offset_shifted_differences(self):

@@ -5,6 +5,8 @@
 // errors.csv      t,robot,ex,ey,etheta,xbar,ybar,thetabar   robots 1..N, where
 //                 (ex, ey, etheta) = (x_i − x_0 − p^x_i0, y_i − y_0 − p^y_i0, θ_i − θ_0) and
 //                 (xbar, ybar, thetabar) are the (error-sys) coordinates of the shifted pose.
+// summary.json    one schema for every engine (docs/outputs.md), written by summary_json;
+//                 a command adds its engine's own keys after the common ones.
 // Numbers are printed in the shortest form that reads back to the same double.
 
 #include <cstdio>
@@ -50,9 +52,18 @@ class RunWriter {
   std::string buffer_;
 };
 
-/// summary.json of a run (also what `cotrack run` prints as a table).
-nlohmann::ordered_json summary_json(const Scenario& scenario, const RunSummary& summary,
-                            bool diverged, const std::string& diverged_reason);
+/// What summary.json says about a run beyond its scenario and its metrics.
+struct RunFacts {
+  std::string engine;            ///< "simulator" (cotrack run) or "fleet" (cotrack fleet)
+  int num_robots = 0;            ///< the robots that ran (cotrack fleet --robots N makes its own)
+  bool diverged = false;
+  std::string diverged_reason;   ///< written if diverged
+  bool per_robot = false;        ///< add offsets and final_errors, one entry per robot
+};
+
+/// The common keys of summary.json, in the one schema of docs/outputs.md (also what
+/// `cotrack run` prints as a table).
+nlohmann::ordered_json summary_json(const Scenario& scenario, const RunSummary& summary, const RunFacts& facts);
 
 /// Writes `value` as indented JSON to `path` (atomically, as TextFile).
 void write_json(const std::filesystem::path& path, const nlohmann::ordered_json& value);

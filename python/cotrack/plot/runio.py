@@ -4,7 +4,8 @@ Files (see docs/figures.md):
 
     trajectory.csv  t,robot,x,y,theta,v,omega            robot 0 = leader, 1..N followers
     errors.csv      t,robot,ex,ey,etheta,xbar,ybar,thetabar   robots 1..N
-    summary.json    {"name", "law", "kv", "komega", "period", "t_final", ...}
+    summary.json    {"scenario", "law", "kv", "komega", "period_s", "t_final_s", ...}
+                    (the schema of docs/outputs.md, common to cotrack run and fleet)
     lyapunov.csv    t,V0,V1,W1,W3,Omega,norm,kexp_bound   (optional)
     sampling.csv    period,final_error,max_error,converged (optional, + sampling.json)
 
@@ -291,8 +292,8 @@ def load_summary(path):
     summary = _read_json(path)
     if not isinstance(summary, dict):
         raise RunDataError(path, "must hold a JSON object")
-    for key in ("kv", "komega", "period", "t_final", "final_max_error",
-                "settling_time", "decay_rate"):
+    for key in ("kv", "komega", "period_s", "t_final_s", "final_max_error",
+                "settling_time_s", "decay_rate_per_s"):
         _number(path, summary, key)
     law = summary.get("law")
     if law is not None and not isinstance(law, str):
@@ -348,15 +349,15 @@ def load_run(directory, lyapunov=True):
     offsets = summary.get("offsets")
     return RunData(
         directory=directory,
-        name=str(summary.get("name") or os.path.basename(os.path.abspath(directory))),
+        name=str(summary.get("scenario") or os.path.basename(os.path.abspath(directory))),
         law=summary.get("law"),
         kv=_number(sum_path, summary, "kv"),
         komega=_number(sum_path, summary, "komega"),
-        period=_number(sum_path, summary, "period"),
-        t_final=_number(sum_path, summary, "t_final"),
+        period=_number(sum_path, summary, "period_s"),
+        t_final=_number(sum_path, summary, "t_final_s"),
         final_max_error=_number(sum_path, summary, "final_max_error"),
-        settling_time=_number(sum_path, summary, "settling_time"),
-        decay_rate=_number(sum_path, summary, "decay_rate"),
+        settling_time=_number(sum_path, summary, "settling_time_s"),
+        decay_rate=_number(sum_path, summary, "decay_rate_per_s"),
         offsets=None if offsets is None else np.asarray(offsets, dtype=float),
         times=times, poses=poses, inputs=inputs,
         error_times=error_times, errors=errors, bars=bars,
