@@ -123,15 +123,6 @@ QuadratureRule QuadratureRule::gauss_lobatto(int n) {
   return to_double(lobatto_rule(n));
 }
 
-std::size_t count_intervals(double period, double t_final) {
-  if (!(period > 0) || !(t_final > 0) || !std::isfinite(period) || !std::isfinite(t_final))
-    throw std::invalid_argument("count_intervals: period and t_final must be positive");
-  auto k = static_cast<std::size_t>(std::ceil(t_final / period));
-  while (k > 1 && static_cast<double>(k - 1) * period >= t_final) --k;
-  while (static_cast<double>(k) * period < t_final) ++k;
-  return std::max<std::size_t>(k, 1);
-}
-
 // ---- LeaderStepper -----------------------------------------------------------------
 
 

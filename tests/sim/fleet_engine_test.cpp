@@ -104,12 +104,6 @@ TEST(Quadrature, GaussLobattoIntegratesPolynomialsOfDegreeUpTo2nMinus3ExactlyAnd
   EXPECT_NEAR(r.weights[2], 16.0 / 45, 1e-16);
 }
 
-TEST(LeaderTrack, CountsIntervalsLikeTheCore) {
-  EXPECT_EQ(count_intervals(0.04, 100.0), 2500u);
-  EXPECT_EQ(count_intervals(0.04, 0.1), 3u);
-  EXPECT_EQ(count_intervals(0.1, 0.3), 3u);
-}
-
 TEST(LeaderTrack, ChunksOfAnySizeGiveTheSameBits) {
   const Scenario s = paper_scenario(Law::sampled);
   const LeaderStepper stepper(s.leader, 0.04, 10.0, 5);  // 250 intervals

@@ -32,6 +32,7 @@
 #include "cotrack/control/local_view.hpp"
 #include "cotrack/leader/reference.hpp"
 #include "cotrack/model/pose.hpp"
+#include "cotrack/sim/sampling_grid.hpp"
 #include "cotrack/sim/unit_complex.hpp"
 
 namespace cotrack {
@@ -53,10 +54,6 @@ inline constexpr std::size_t kLeaderChunk = 64;
 /// The range of n (Lobatto points per interval) the engine and the leader intervals support.
 inline constexpr int kMinQuadratureNodes = 2;
 inline constexpr int kMaxQuadratureNodes = 12;
-
-/// Number of sampling intervals of [0, t_final] with period T0 (the core's convention:
-/// the smallest K with K·T0 ≥ t_final).
-std::size_t count_intervals(double period, double t_final);
 
 /// Calls f.template operator()<N>() with N = n, for kMinQuadratureNodes ≤ n ≤ kMaxQuadratureNodes:
 /// the engine's and the leader's loops over the nodes unroll for a compile-time N.
@@ -98,7 +95,7 @@ class LeaderStepper {
   double t_final() const noexcept { return t_final_; }
   const QuadratureRule& rule() const noexcept { return rule_; }
   /// t_k, k = 0..K (t_K = t_final).
-  double time(std::size_t k) const noexcept { return k < num_intervals_ ? static_cast<double>(k) * period_ : t_final_; }
+  double time(std::size_t k) const noexcept { return k < num_intervals_ ? sample_time(k, period_) : t_final_; }
 
   /// Interval 0, from the leader's initial pose.
   LeaderInterval first() const;
