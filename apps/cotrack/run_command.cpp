@@ -75,13 +75,21 @@ class LyapunovOutput {
 };
 
 void print_claim(const char* what, const analysis::ClaimCheck& c) {
+  // Samples without a comparison (a side not finite, e.g. M0 overflowed) are said, never
+  // counted as holding.
+  const std::string skipped =
+      c.not_compared > 0 ? fmt::format("; {} samples not compared, a side not finite", c.not_compared) : "";
   if (!c.applies) {
     fmt::print("  {:<34} not checked: {}\n", what, c.why_not);
+  } else if (c.comparisons == 0) {
+    fmt::print("  {:<34} NOT COMPARED at any sample{}\n", what, skipped);
   } else if (c.violations == 0) {
-    fmt::print("  {:<34} holds (worst margin {:.3g} at t = {:.4g} s)\n", what, c.worst_margin, c.worst_at_s);
+    fmt::print("  {:<34} holds over {} comparisons (worst margin {:.3g} at t = {:.4g} s){}\n", what,
+               c.comparisons, c.worst_margin, c.worst_at_s, skipped);
   } else {
-    fmt::print("  {:<34} VIOLATED {} times (worst margin {:.3g} at t = {:.4g} s)  <-- a bug, or an error in the paper\n",
-               what, c.violations, c.worst_margin, c.worst_at_s);
+    fmt::print("  {:<34} VIOLATED {} times of {} (worst margin {:.3g} at t = {:.4g} s){}  <-- a bug, or an error in "
+               "the paper\n",
+               what, c.violations, c.comparisons, c.worst_margin, c.worst_at_s, skipped);
   }
 }
 

@@ -27,9 +27,6 @@ LyapunovMonitor::LyapunovMonitor(const Scenario& s, const ScenarioAnalysis& a)
   else if (!checks_.v0_contraction.applies) checks_.v0_contraction.why_not = "T0 ≥ T1*";
   checks_.kexp_bound.applies = continuous;
   if (!continuous) checks_.kexp_bound.why_not = "Theorem 2 is proven for the continuous law (margin reported)";
-  // Start the worst margins at −∞ so the first sample sets them.
-  for (ClaimCheck* c : {&checks_.omega_nonincreasing, &checks_.v0_contraction, &checks_.kexp_bound})
-    c->worst_margin = -HUGE_VAL;
 }
 
 LyapunovRow LyapunovMonitor::add(const Sample& sample) {
@@ -38,8 +35,14 @@ LyapunovRow LyapunovMonitor::add(const Sample& sample) {
   LyapunovRow row{sample.t, v.V0, v.V1, v.W1, v.W3, v.Omega, e.norm(), M0_ * std::exp(-C3_ * sample.t)};
 
   // Margins are tracked for every check (informative where a claim is not proven);
-  // violations are counted only where the paper proves the claim.
+  // violations are counted only where the paper proves the claim. A margin that is not
+  // finite (a side was not) is no comparison.
   auto update = [](ClaimCheck& c, double margin, double t) {
+    if (!std::isfinite(margin)) {
+      ++c.not_compared;
+      return;
+    }
+    ++c.comparisons;
     if (c.applies && margin > 0) ++c.violations;
     if (margin > c.worst_margin) c.worst_margin = margin, c.worst_at_s = t;
   };
@@ -54,8 +57,10 @@ LyapunovRow LyapunovMonitor::add(const Sample& sample) {
              row.V0 - std::pow(rho_, 2 * m) * last_.V0 - (kRelTol * last_.V0 + kAbsTol), row.t);
     }
   }
-  // norm ≤ bound ⇔ norm/bound − 1 ≤ 0 (an infinite bound holds trivially).
-  update(checks_.kexp_bound, std::isinf(row.kexp_bound) ? -1.0 : row.norm / row.kexp_bound - 1.0, row.t);
+  // norm ≤ bound ⇔ norm/bound − 1 ≤ 0. An infinite bound (M0 overflowed) would hold for any
+  // norm and a zero one (e^{−C3 t} underflowed) fail for any: neither says anything.
+  const bool bound_finite = std::isfinite(row.kexp_bound) && row.kexp_bound > 0;
+  update(checks_.kexp_bound, bound_finite ? row.norm / row.kexp_bound - 1.0 : HUGE_VAL, row.t);
   has_last_ = true;
   last_ = row;
   last_on_sample_ = on_sample;

@@ -23,7 +23,8 @@ json matrix(const Eigen::MatrixXd& m) {
 }
 
 json claim(const analysis::ClaimCheck& c) {
-  json j = {{"applies", c.applies}, {"violations", c.violations},
+  json j = {{"applies", c.applies},          {"comparisons", c.comparisons},
+            {"not_compared", c.not_compared}, {"violations", c.violations},
             {"worst_margin", num(c.worst_margin)}, {"worst_at", num(c.worst_at_s)}};
   if (!c.applies) j["why_not"] = c.why_not;
   return j;
@@ -37,6 +38,7 @@ json lyapunov_checks_json(const analysis::LyapunovChecks& c) {
           {"kexp_bound", claim(c.kexp_bound)},
           {"rho", num(c.rho)},
           {"tolerance", "relative 1e-9 plus absolute 1e-12 between output times"},
+          {"comparisons", c.comparisons()},
           {"violations", c.violations()}};
 }
 

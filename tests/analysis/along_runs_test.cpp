@@ -47,7 +47,12 @@ TEST(AlongRuns, OmegaNonIncreasingAndKExpBoundOnTwentyRandomInitialStates) {
     }
     const LyapunovChecks c = check_along_run(s);
     EXPECT_TRUE(c.omega_nonincreasing.applies);
+    EXPECT_TRUE(c.kexp_bound.applies);
+    EXPECT_GT(c.omega_nonincreasing.comparisons, 0u) << "run " << run;
     EXPECT_EQ(c.omega_nonincreasing.violations, 0u) << "run " << run;
+    // M0(r0) is finite here, so every sample is a comparison.
+    EXPECT_GT(c.kexp_bound.comparisons, 0u) << "run " << run;
+    EXPECT_EQ(c.kexp_bound.not_compared, 0u) << "run " << run;
     EXPECT_EQ(c.kexp_bound.violations, 0u) << "run " << run;
     worst_omega = std::max(worst_omega, c.omega_nonincreasing.worst_margin);
     worst_kexp = std::max(worst_kexp, c.kexp_bound.worst_margin);
@@ -65,9 +70,32 @@ TEST(AlongRuns, OmegaNonIncreasingFromLargeInitialErrors) {
     s.simulation.output_period_s = 0.1;
     for (RobotSpec& r : s.robots) r.initial_pose = {pos(rng), pos(rng), ang(rng)};
     const LyapunovChecks c = check_along_run(s);
+    EXPECT_GT(c.omega_nonincreasing.comparisons, 0u) << "run " << run;
     EXPECT_EQ(c.omega_nonincreasing.violations, 0u) << "run " << run;
-    EXPECT_EQ(c.kexp_bound.violations, 0u) << "run " << run;
+    // From errors this large M0(r0) overflows a double: the K-exponential bound is infinite
+    // and says nothing, so it is compared nowhere, and reported so (not as holding).
+    EXPECT_EQ(c.kexp_bound.comparisons, 0u) << "run " << run;
+    EXPECT_GT(c.kexp_bound.not_compared, 0u) << "run " << run;
+    EXPECT_FALSE(c.kexp_bound.held()) << "run " << run;
   }
+}
+
+TEST(AlongRuns, ARisingOmegaIsCountedAsAViolation) {
+  // The check can fail: two samples of the paper's fleet, in formation and then with robot 1
+  // displaced, so Ω rises between them.
+  const Scenario s = paper_scenario(Law::continuous);
+  const ScenarioAnalysis a = analyze_scenario(s, without_bisection());
+  LyapunovMonitor monitor(s, a);
+  std::vector<Pose> shifted(s.robots.size() + 1, s.leader.initial_pose());
+  monitor.add(Sample{0.0, {}, shifted, {}});
+  shifted[1].x += 0.5;
+  shifted[1].theta += 0.3;
+  monitor.add(Sample{0.1, {}, shifted, {}});
+  const ClaimCheck& c = monitor.checks().omega_nonincreasing;
+  EXPECT_EQ(c.comparisons, 1u);
+  EXPECT_EQ(c.violations, 1u);
+  EXPECT_GT(c.worst_margin, 0.0);
+  EXPECT_FALSE(c.held());
 }
 
 TEST(AlongRuns, SampledHeadingLyapunovContractsBySpRhoBelowT1Star) {
@@ -78,6 +106,7 @@ TEST(AlongRuns, SampledHeadingLyapunovContractsBySpRhoBelowT1Star) {
   const LyapunovChecks c = check_along_run(s);
   ASSERT_TRUE(c.v0_contraction.applies);
   EXPECT_LT(c.rho, 1.0);
+  EXPECT_GT(c.v0_contraction.comparisons, 0u);
   EXPECT_EQ(c.v0_contraction.violations, 0u);
 }
 

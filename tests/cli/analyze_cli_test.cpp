@@ -93,6 +93,8 @@ TEST(RunCli, LyapunovCsvAndChecksInTheSummary) {
   EXPECT_EQ(header, "t,V0,V1,W1,W3,Omega,norm,kexp_bound");
   const nlohmann::json s = read_json(out / "summary.json");
   EXPECT_EQ(s["violations"].get<int>(), 0);
+  EXPECT_GT(s["lyapunov"]["comparisons"].get<int>(), 0);
+  EXPECT_GT(s["lyapunov"]["omega_nonincreasing"]["comparisons"].get<int>(), 0);
   EXPECT_TRUE(s["lyapunov"]["omega_nonincreasing"]["applies"].get<bool>());
   EXPECT_LT(s["lyapunov"]["omega_nonincreasing"]["worst_margin"].get<double>(), 0.0);
 }

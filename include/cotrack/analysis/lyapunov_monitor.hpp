@@ -13,7 +13,13 @@
 //     are sampling instants, up to the same relative 1e-9;
 //   continuous law: ‖[x̄, ȳ, θ̄](t)‖ ≤ M0(r0) e^{−C3 t} (Theorem 2). For the sampled laws the
 //     margin is reported too, but not counted: Theorem 2 is about (CL-00).
+//
+// A check says how many comparisons it made. A sample where a side is not a finite number —
+// above all a K-exponential bound that is infinite because M0(r0) overflows a double, or zero
+// because e^{−C3 t} underflows — is no comparison: it can neither hold nor fail, and is
+// counted apart (not_compared). So "no violations" means something only with comparisons > 0.
 
+#include <cmath>
 #include <cstddef>
 #include <string>
 
@@ -28,10 +34,15 @@ struct LyapunovRow {
 
 struct ClaimCheck {
   bool applies = false;
-  std::string why_not;          ///< when it does not apply
-  std::size_t violations = 0;
-  double worst_margin = 0.0;    ///< see each check: > 0 means violated (beyond tolerance)
-  double worst_at_s = 0.0;      ///< time of the worst margin
+  std::string why_not;            ///< when it does not apply
+  std::size_t comparisons = 0;    ///< samples where both sides were finite and were compared
+  std::size_t not_compared = 0;   ///< samples where a side was not finite (no comparison)
+  std::size_t violations = 0;     ///< failed comparisons, counted only where the claim applies
+  double worst_margin = -HUGE_VAL;  ///< over the comparisons (−∞ if none): > 0 means violated
+  double worst_at_s = 0.0;        ///< time of the worst margin
+
+  /// The claim applies, was compared at least once, and never failed.
+  bool held() const noexcept { return applies && comparisons > 0 && violations == 0; }
 };
 
 struct LyapunovChecks {
@@ -41,6 +52,13 @@ struct LyapunovChecks {
   double rho = 0.0;
   std::size_t violations() const {
     return omega_nonincreasing.violations + v0_contraction.violations + kexp_bound.violations;
+  }
+  /// Comparisons made by the checks that apply.
+  std::size_t comparisons() const {
+    std::size_t n = 0;
+    for (const ClaimCheck* c : {&omega_nonincreasing, &v0_contraction, &kexp_bound})
+      if (c->applies) n += c->comparisons;
+    return n;
   }
 };
 
