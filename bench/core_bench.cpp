@@ -12,9 +12,10 @@
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/graph/generators.hpp"
 #include "cotrack/io/scenario_file.hpp"
+#include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
-#include "cotrack/sim/sweep.hpp"
+#include "cotrack/study/sweep.hpp"
 
 using namespace cotrack;
 

@@ -203,7 +203,7 @@ int run(const LaunchArgs& a) {
     recorded.push_back(world);
     const Sample sample{t, world, shifted, inputs};
     writer.add(sample);
-    metrics.add(sample);
+    metrics.add(t, shifted);
   }
   writer.close();
   if (times.empty()) {
@@ -224,7 +224,7 @@ int run(const LaunchArgs& a) {
           deviation = std::max(deviation, std::hypot(x.poses[r].x - recorded[m][r].x, x.poses[r].y - recorded[m][r].y));
     });
   }
-  nlohmann::ordered_json summary = summary_json(rec, metrics.summary(), false, "");
+  nlohmann::ordered_json summary = summary_json(rec, metrics.summary(), RunFacts{"network", n, false, "", true});
   nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
   double lat50 = 0, lat99 = 0, jit99 = 0, lag99 = 0;
   std::uint64_t received = 0, dropped = 0, missed = 0, samples = 0;

@@ -76,13 +76,21 @@ class LyapunovOutput {
 };
 
 void print_claim(const char* what, const analysis::ClaimCheck& c) {
+  // Samples without a comparison (a side not finite, e.g. M0 overflowed) are said, never
+  // counted as holding.
+  const std::string skipped =
+      c.not_compared > 0 ? fmt::format("; {} samples not compared, a side not finite", c.not_compared) : "";
   if (!c.applies) {
     fmt::print("  {:<34} not checked: {}\n", what, c.why_not);
+  } else if (c.comparisons == 0) {
+    fmt::print("  {:<34} NOT COMPARED at any sample{}\n", what, skipped);
   } else if (c.violations == 0) {
-    fmt::print("  {:<34} holds (worst margin {:.3g} at t = {:.4g} s)\n", what, c.worst_margin, c.worst_at_s);
+    fmt::print("  {:<34} holds over {} comparisons (worst margin {:.3g} at t = {:.4g} s){}\n", what,
+               c.comparisons, c.worst_margin, c.worst_at_s, skipped);
   } else {
-    fmt::print("  {:<34} VIOLATED {} times (worst margin {:.3g} at t = {:.4g} s)  <-- a bug, or an error in the paper\n",
-               what, c.violations, c.worst_margin, c.worst_at_s);
+    fmt::print("  {:<34} VIOLATED {} times of {} (worst margin {:.3g} at t = {:.4g} s){}  <-- a bug, or an error in "
+               "the paper\n",
+               what, c.violations, c.comparisons, c.worst_margin, c.worst_at_s, skipped);
   }
 }
 
@@ -91,11 +99,11 @@ std::string format_optional(const nlohmann::ordered_json& v, const char* unit) {
 }
 
 void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path& folder) {
-  fmt::print("{} — {} law, kv = {}, kω = {}", s["name"].get<std::string>(),
+  fmt::print("{} — {} law, kv = {}, kω = {}", s["scenario"].get<std::string>(),
              s["law"].get<std::string>(), s["kv"].get<double>(), s["komega"].get<double>());
-  if (s["law"] != "continuous") fmt::print(", T0 = {} s", s["period"].get<double>());
+  if (s["law"] != "continuous") fmt::print(", T0 = {} s", s["period_s"].get<double>());
   fmt::print(", {} robots, t_final = {} s\n", s["num_robots"].get<int>(),
-             s["t_final"].get<double>());
+             s["t_final_s"].get<double>());
   if (s["diverged"].get<bool>())
     fmt::print("  DIVERGED: {}\n", s["diverged_reason"].get<std::string>());
   fmt::print("  {:<6} {:>12} {:>12} {:>12} {:>12}\n", "robot", "ex", "ey", "etheta", "|e|");
@@ -104,8 +112,9 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
                r["ex"].get<double>(), r["ey"].get<double>(), r["etheta"].get<double>(),
                r["norm"].get<double>());
   fmt::print("  final max formation error  {:.3e}\n", s["final_max_error"].get<double>());
-  fmt::print("  settling time (< 1e-3)     {}\n", format_optional(s["settling_time"], " s"));
-  fmt::print("  decay rate (2nd half)      {}\n", format_optional(s["decay_rate"], " /s"));
+  fmt::print("  {:<27}{}\n", fmt::format("settling time (< {:g})", s["settling_threshold"].get<double>()),
+             format_optional(s["settling_time_s"], " s"));
+  fmt::print("  decay rate (2nd half)      {}\n", format_optional(s["decay_rate_per_s"], " /s"));
   fmt::print("  outputs in {}\n", folder.string());
 }
 
@@ -132,7 +141,7 @@ int run(const RunArgs& args) {
   try {
     report = simulate(scenario, [&](const Sample& s) {
       writer.add(s);
-      metrics.add(s);
+      metrics.add(s.t, s.shifted_poses);
       if (lyapunov) lyapunov->add(s);
     }, options);
   } catch (const SimulationDiverged& e) {
@@ -141,7 +150,10 @@ int run(const RunArgs& args) {
   }
   bar.finish();
   writer.close();
-  nlohmann::ordered_json summary = summary_json(scenario, metrics.summary(), diverged, reason);
+  nlohmann::ordered_json summary =
+      summary_json(scenario, metrics.summary(),
+                   {.engine = "simulator", .num_robots = scenario.num_robots(), .diverged = diverged,
+                    .diverged_reason = reason, .per_robot = true});
   if (lyapunov) lyapunov->finish(summary);
   summary["network"] = network_json(scenario, report);
   write_json(staged.file("summary.json"), summary);

@@ -29,7 +29,7 @@ PeriodTrial try_period(const Scenario& scenario, double period_s,
   options.max_steps = static_cast<std::size_t>(std::max(2e5, 50 * intervals));
   try {
     simulate(s, [&](const Sample& sample) {
-      const double e = max_formation_error(sample);
+      const double e = max_formation_error(sample.shifted_poses);
       trial.final_error = e;
       trial.max_error = std::max(trial.max_error, std::isfinite(e) ? e : HUGE_VAL);
       if (!(e <= criterion.blowup_error)) throw BlowUp{};
@@ -47,6 +47,7 @@ PeriodTrial try_period(const Scenario& scenario, double period_s,
 EmpiricalLimit empirical_sampling_limit(const Scenario& scenario,
                                         const EmpiricalLimitOptions& options) {
   EmpiricalLimit out;
+  out.options = options;
   auto trial = [&](double T0) {
     out.trials.push_back(try_period(scenario, T0, options.criterion));
     return out.trials.back().converged;
@@ -71,14 +72,6 @@ EmpiricalLimit empirical_sampling_limit(const Scenario& scenario,
   }
   out.limit_s = lo;
   out.failing_s = hi;
-  return out;
-}
-
-std::vector<double> log_spaced(double a, double b, int n) {
-  if (!(a > 0) || !(b > 0) || n < 1) throw std::invalid_argument("log_spaced: need a, b > 0, n >= 1");
-  std::vector<double> out;
-  for (int k = 0; k < n; ++k)
-    out.push_back(n == 1 ? a : a * std::pow(b / a, static_cast<double>(k) / (n - 1)));
   return out;
 }
 

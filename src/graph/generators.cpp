@@ -5,36 +5,12 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "cotrack/random/splitmix.hpp"
+
 namespace cotrack {
-
-namespace {
-__extension__ typedef unsigned __int128 u128;  // GCC's 128-bit integer (not ISO C++, hence __extension__)
-}  // namespace
-
-std::uint64_t SplitMix64::below(std::uint64_t bound) {
-  // Lemire, "Fast random integer generation in an interval" (2019).
-  u128 m = static_cast<u128>(next()) * bound;
-  auto low = static_cast<std::uint64_t>(m);
-  if (low < bound) {
-    const std::uint64_t threshold = (0 - bound) % bound;
-    while (low < threshold) {
-      m = static_cast<u128>(next()) * bound;
-      low = static_cast<std::uint64_t>(m);
-    }
-  }
-  return static_cast<std::uint64_t>(m >> 64);
-}
-
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
-  SplitMix64 a(seed ^ 0x6A09E667F3BCC909ULL);
-  SplitMix64 b(a.next() + stream * 0xD1B54A32D192ED03ULL);
-  b.next();
-  return b.next();
-}
 
 // ---- InAdjacency -------------------------------------------------------------------
 
@@ -66,29 +42,7 @@ InAdjacency InAdjacency::from_edges(int num_robots, const std::vector<Edge>& edg
 }
 
 bool InAdjacency::has_spanning_tree_from_leader() const {
-  // Out-lists from the in-lists, then a search from node 0.
-  const auto n = static_cast<std::size_t>(num_robots);
-  std::vector<std::uint32_t> out_start(n + 2, 0);
-  for (std::int32_t s : source) ++out_start[static_cast<std::size_t>(s) + 1];
-  for (std::size_t v = 1; v < out_start.size(); ++v) out_start[v] += out_start[v - 1];
-  std::vector<std::int32_t> out_to(source.size());
-  std::vector<std::uint32_t> fill(out_start.begin(), out_start.end() - 1);
-  for (int i = 1; i <= num_robots; ++i)
-    for (std::uint32_t e = row_start[i - 1]; e < row_start[i]; ++e)
-      out_to[fill[static_cast<std::size_t>(source[e])]++] = i;
-  std::vector<char> seen(n + 1, 0);
-  std::vector<std::int32_t> stack{0};
-  seen[0] = 1;
-  std::size_t reached = 0;
-  while (!stack.empty()) {
-    const auto v = static_cast<std::size_t>(stack.back());
-    stack.pop_back();
-    for (std::uint32_t e = out_start[v]; e < out_start[v + 1]; ++e) {
-      const auto w = static_cast<std::size_t>(out_to[e]);
-      if (!seen[w]) seen[w] = 1, ++reached, stack.push_back(out_to[e]);
-    }
-  }
-  return reached == n;
+  return unreachable_from_leader(num_robots, row_start, source).empty();
 }
 
 // ---- families ----------------------------------------------------------------------
@@ -172,8 +126,7 @@ InAdjacency read_graph_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError({path, 0, "--graph"}, "cannot open the graph file");
   std::vector<Edge> edges;
-  std::vector<int> lines;
-  std::set<std::pair<int, int>> seen;
+  EdgeChecker checker(std::nullopt);  // N is the largest node named, known only at the end
   std::string line;
   int lineno = 0, n = 0;
   while (std::getline(in, line)) {
@@ -204,14 +157,17 @@ InAdjacency read_graph_file(const std::string& path) {
         throw InputError(at, "expected a weight, got \"" + tok[2] + "\"");
       }
     }
-    if (e.to == 0) throw InputError(at, "the leader (node 0) receives from nobody");
-    if (e.from == e.to) throw InputError(at, "self-loop " + tok[0] + "->" + tok[1]);
-    if (!(e.weight > 0.0) || !std::isfinite(e.weight))
-      throw InputError(at, "weights must be positive and finite");
-    if (!seen.insert({e.from, e.to}).second) throw InputError(at, "duplicate edge");
+    switch (checker.check(e)) {
+      case EdgeFault::none: break;
+      case EdgeFault::unknown_source:  // nodes were parsed as numbers >= 0, and N is not bounded yet
+      case EdgeFault::unknown_target: throw InputError(at, "expected node numbers >= 0");
+      case EdgeFault::into_leader: throw InputError(at, "the leader (node 0) receives from nobody");
+      case EdgeFault::self_loop: throw InputError(at, "self-loop " + tok[0] + "->" + tok[1]);
+      case EdgeFault::bad_weight: throw InputError(at, "weights must be positive and finite");
+      case EdgeFault::duplicate: throw InputError(at, "duplicate edge");
+    }
     n = std::max({n, e.from, e.to});
     edges.push_back(e);
-    lines.push_back(lineno);
   }
   if (edges.empty()) throw InputError({path, 0, "--graph"}, "the graph file has no edges");
   InAdjacency a = InAdjacency::from_edges(n, edges);

@@ -1,5 +1,7 @@
 #include "cotrack/io/analysis_json.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 namespace cotrack {
@@ -21,7 +23,8 @@ json matrix(const Eigen::MatrixXd& m) {
 }
 
 json claim(const analysis::ClaimCheck& c) {
-  json j = {{"applies", c.applies}, {"violations", c.violations},
+  json j = {{"applies", c.applies},          {"comparisons", c.comparisons},
+            {"not_compared", c.not_compared}, {"violations", c.violations},
             {"worst_margin", num(c.worst_margin)}, {"worst_at", num(c.worst_at_s)}};
   if (!c.applies) j["why_not"] = c.why_not;
   return j;
@@ -35,6 +38,7 @@ json lyapunov_checks_json(const analysis::LyapunovChecks& c) {
           {"kexp_bound", claim(c.kexp_bound)},
           {"rho", num(c.rho)},
           {"tolerance", "relative 1e-9 plus absolute 1e-12 between output times"},
+          {"comparisons", c.comparisons()},
           {"violations", c.violations()}};
 }
 
@@ -94,9 +98,10 @@ json analysis_json(const Scenario& s, const analysis::ScenarioAnalysis& a) {
   if (a.empirical) {
     sampling["empirical_limit"] = num(a.empirical->limit_s);
     sampling["empirical_failing"] = num(a.empirical->failing_s);
-    sampling["empirical_criterion"] =
+    sampling["empirical_criterion"] = fmt::format(
         "sampled loop from the scenario's initial state over [0, t_final] stays finite and ends "
-        "with max formation error below 1e-3; bisection to 1%";
+        "with max formation error below {:g}; bisection to {:g}%",
+        a.empirical->options.criterion.converged_error, 100 * a.empirical->options.relative_tolerance);
     sampling["empirical_trials"] = a.empirical->trials.size();
   }
   if (a.sampling && a.empirical) sampling["empirical_limit_over_T_star"] = num(a.empirical->limit_s / a.sampling->T_star);

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "cotrack/graph/generators.hpp"
+#include "cotrack/random/splitmix.hpp"
 
 namespace cotrack {
 

@@ -11,8 +11,9 @@
 #include <vector>
 
 #include "cotrack/graph/generators.hpp"
+#include "cotrack/random/splitmix.hpp"
 #include "cotrack/io/scenario_file.hpp"
-#include "cotrack/sim/sweep.hpp"
+#include "cotrack/study/sweep.hpp"
 #include "io/scenario_test_support.hpp"
 
 namespace cotrack {

@@ -11,10 +11,11 @@
 
 #include "cotrack/error.hpp"
 #include "cotrack/graph/generators.hpp"
+#include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/channel.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
-#include "cotrack/sim/sweep.hpp"
+#include "cotrack/study/sweep.hpp"
 #include "support/paper_scenario.hpp"
 
 namespace cotrack {

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "cotrack/graph/generators.hpp"
+#include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
 #include "sim/reference_solution.hpp"
@@ -101,12 +102,6 @@ TEST(Quadrature, GaussLobattoIntegratesPolynomialsOfDegreeUpTo2nMinus3ExactlyAnd
   EXPECT_NEAR(r.weights[0], 1.0 / 20, 1e-16);
   EXPECT_NEAR(r.weights[1], 49.0 / 180, 1e-16);
   EXPECT_NEAR(r.weights[2], 16.0 / 45, 1e-16);
-}
-
-TEST(LeaderTrack, CountsIntervalsLikeTheCore) {
-  EXPECT_EQ(count_intervals(0.04, 100.0), 2500u);
-  EXPECT_EQ(count_intervals(0.04, 0.1), 3u);
-  EXPECT_EQ(count_intervals(0.1, 0.3), 3u);
 }
 
 TEST(LeaderTrack, ChunksOfAnySizeGiveTheSameBits) {

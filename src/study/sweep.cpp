@@ -1,6 +1,4 @@
-#include "cotrack/sim/sweep.hpp"
-
-#include "cotrack/sim/generated_fleet.hpp"
+#include "cotrack/study/sweep.hpp"
 
 #include <fmt/format.h>
 
@@ -17,7 +15,10 @@
 #include <thread>
 
 #include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/analysis/spacing.hpp"
+#include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/generated_fleet.hpp"
 
 namespace cotrack {
 
@@ -48,12 +49,11 @@ std::string number(double v) { return fmt::format("{:.17g}", v); }
 // ---- parsing -----------------------------------------------------------------------
 
 std::vector<double> SweepParam::values() const {
+  if (log) return analysis::log_spaced(from, to, count);
   std::vector<double> v(static_cast<std::size_t>(count));
   for (int j = 0; j < count; ++j) {
     const double f = count == 1 ? 0.0 : static_cast<double>(j) / (count - 1);
-    v[static_cast<std::size_t>(j)] = j == count - 1 && count > 1 ? to
-                                     : log ? from * std::pow(to / from, f)
-                                           : from + (to - from) * f;
+    v[static_cast<std::size_t>(j)] = j == count - 1 && count > 1 ? to : from + (to - from) * f;  // ends exact
   }
   return v;
 }
@@ -186,7 +186,7 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
     copy.graph = graph.to_digraph();
     copy.seed = draws_seed;
     try {
-      simulate(copy, [&](const Sample& x) { metrics.add(x); });
+      simulate(copy, [&](const Sample& x) { metrics.add(x.t, x.shifted_poses); });
     } catch (const SimulationDiverged&) {
       out.diverged = true;
     }
@@ -204,7 +204,7 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
     FleetEngine engine(pt.track, s.controller.law, s.controller.gains, std::move(graph), std::move(shifted),
                        std::move(offsets), o);
     engine.run([&](const FleetEngine& e, std::size_t) {
-      metrics.add(Sample{e.time(), {}, e.shifted_poses(), {}});
+      metrics.add(e.time(), e.shifted_poses());
     });
     out.diverged = engine.diverged();
   }

@@ -10,10 +10,11 @@
 #include <sstream>
 
 #include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/analysis/spacing.hpp"
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/closed_loop.hpp"
-#include "cotrack/sim/sweep.hpp"
+#include "cotrack/study/sweep.hpp"
 
 namespace cotrack {
 namespace {
@@ -122,12 +123,20 @@ TEST_F(SweepTest, ParametersSpanTheirGridFirstKeySlowest) {
   EXPECT_EQ(rows[1].substr(rows[1].find(',', rows[1].find(',') + 1)), rows[2].substr(rows[2].find(',', rows[2].find(',') + 1)));
 }
 
+TEST(SweepParam, LogRangesAreTheAnalysisLogGridAndLinearOnesEndExactly) {
+  EXPECT_EQ(parse_sweep_param("k=0.7:1.7:9:log").values(), analysis::log_spaced(0.7, 1.7, 9));
+  const std::vector<double> lin = parse_sweep_param("k=0.1:0.7:4").values();
+  EXPECT_EQ(lin.front(), 0.1);
+  EXPECT_EQ(lin.back(), 0.7);
+  EXPECT_EQ(parse_sweep_param("k=3:5:1").values(), (std::vector<double>{3.0}));
+}
+
 TEST_F(SweepTest, MetricsMatchTheCoresRunOfTheSameScenario) {
   SweepSpec spec = paper_spec(100.0, 1);
   spec.initial_radius.reset();
   const SweepRunResult r = Sweep(spec).run_one(0);
   RunMetrics metrics;
-  simulate(spec.load({}), [&](const Sample& s) { metrics.add(s); });
+  simulate(spec.load({}), [&](const Sample& s) { metrics.add(s.t, s.shifted_poses); });
   const RunSummary core = metrics.summary();
   EXPECT_NEAR(r.final_error, core.final_max_error, 1e-11);  // poses agree to ~1e-13
   ASSERT_TRUE(r.settling_time && core.settling_time_s);
