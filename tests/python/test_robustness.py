@@ -52,6 +52,16 @@ class RobustnessFigure(unittest.TestCase):
         self.assertEqual(breaking_point(data, 0.05), 2.0)  # "exceeds": 0.05 is not above 0.05
         self.assertIsNone(breaking_point(data, 10.0))
 
+    def test_log_x_axis(self):
+        data = read_sweep(self.csv)
+        self.assertEqual(robustness_figure(data).axes[1].get_xscale(), "linear")
+        self.assertRaises(ValueError, robustness_figure, data, logx=True)  # the grid has 0
+        pos = os.path.join(self.dir.name, "noise.csv")
+        write_sweep(pos, "sensing.noise", [1e-4, 1e-3, 1e-2], 3)
+        fig = robustness_figure(read_sweep(pos), logx=True)
+        self.assertEqual([ax.get_xscale() for ax in fig.axes], ["log", "log"])
+        self.assertEqual(main([self.csv, "--out", os.path.join(self.dir.name, "y.png"), "--logx"]), 2)
+
     def test_command_line_writes_the_figure_and_reports_bad_input(self):
         out = os.path.join(self.dir.name, "loss.png")
         self.assertEqual(main([self.csv, "--out", out, "--nominal", "0"]), 0)

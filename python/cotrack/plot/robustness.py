@@ -12,7 +12,8 @@ and marks the nominal value of the key (``--nominal``, e.g. 0 for an ideal netwo
 if asked (``--break-at``), the first grid value whose median final error exceeds the given
 error: the breaking point.
 
-``python3 -m cotrack.plot.robustness study.csv --out loss.png [--nominal 0] [--break-at 0.1]``
+``python3 -m cotrack.plot.robustness study.csv --out loss.png [--nominal 0] [--break-at 0.1] [--logx]``
+(``--logx`` for a geometric grid, ``--param KEY=A:B:N:log``).
 
 gids: 'final-median', 'final-band', 'settle-median', 'settle-band', 'nominal', 'breaking-point'.
 """
@@ -92,7 +93,8 @@ def breaking_point(data, error):
 
 
 @style.styled
-def robustness_figure(data, nominal=None, break_at=None, horizon=None, title=None, figsize=(7.0, 6.0)):
+def robustness_figure(data, nominal=None, break_at=None, horizon=None, title=None, figsize=(7.0, 6.0),
+                      logx=False):
     fig = Figure(figsize=figsize, layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True)
     x = data.values
@@ -117,6 +119,10 @@ def robustness_figure(data, nominal=None, break_at=None, horizon=None, title=Non
         bottom.text(x[0], horizon, " never settles", va="bottom", ha="left", fontsize=8, color=style.NEUTRAL)
     bottom.set_ylabel("settling time < 1e-3 (s)")
     bottom.set_xlabel(data.key)
+    if logx:
+        if not np.all(x > 0):
+            raise ValueError(f"--logx needs {data.key} > 0, the grid has {x.min():g}")
+        bottom.set_xscale("log")  # shared with the top axes
     for ax in (top, bottom):
         if nominal is not None:
             ax.axvline(nominal, color=style.OKABE_ITO["bluish_green"], linewidth=1.0, gid="nominal",
@@ -148,14 +154,15 @@ def main(argv=None):
     parser.add_argument("--nominal", type=float, help="nominal value of the key, marked")
     parser.add_argument("--break-at", type=float, help="error above which the law counts as broken")
     parser.add_argument("--horizon", type=float, help="t_final, drawn for runs that never settle")
+    parser.add_argument("--logx", action="store_true", help="logarithmic x axis (a grid swept with :log)")
     parser.add_argument("--title")
     args = parser.parse_args(argv)
     try:
         data = read_sweep(args.csv, args.key)
+        fig = robustness_figure(data, args.nominal, args.break_at, args.horizon, args.title, logx=args.logx)
     except (OSError, ValueError, KeyError) as e:
         print(f"robustness: {e}", file=sys.stderr)
         return 2
-    fig = robustness_figure(data, args.nominal, args.break_at, args.horizon, args.title)
     tmp = args.out + ".tmp" + os.path.splitext(args.out)[1]
     fig.savefig(tmp, dpi=style.DPI)
     os.replace(tmp, args.out)  # nothing half-written
