@@ -52,8 +52,9 @@ std::vector<double> SweepParam::values() const {
   if (log) return analysis::log_spaced(from, to, count);
   std::vector<double> v(static_cast<std::size_t>(count));
   for (int j = 0; j < count; ++j) {
-    const double f = count == 1 ? 0.0 : static_cast<double>(j) / (count - 1);
-    v[static_cast<std::size_t>(j)] = j == count - 1 && count > 1 ? to : from + (to - from) * f;  // ends exact
+    // (B − A)·j first, then / (N − 1): a grid of whole numbers (seed=1:50:50) stays whole.
+    const double step = count == 1 ? 0.0 : (to - from) * static_cast<double>(j) / (count - 1);
+    v[static_cast<std::size_t>(j)] = j == count - 1 && count > 1 ? to : from + step;  // ends exact
   }
   return v;
 }
@@ -107,6 +108,7 @@ std::pair<int, int> parse_shard(const std::string& text) {
 
 struct Sweep::Point {
   Scenario scenario;
+  std::vector<std::string> overrides;      // the grid point's --param values
   InAdjacency graph;                       // the scenario's own graph
   std::shared_ptr<const LeaderTrack> track;  // null for the continuous law
 };
@@ -135,7 +137,7 @@ Sweep::Sweep(SweepSpec spec) : spec_(std::move(spec)) {
         if (e.where().file != "--set") throw;
         throw InputError({"--param", 0, e.where().key}, e.message());
       }
-    }(), {}, nullptr});
+    }(), overrides, {}, nullptr});
     pt->graph = InAdjacency::from_digraph(pt->scenario.graph);
     if (spec_.graph && spec_.graph->kind != GraphKind::random)  // the same for every run; fails now if a file does not fit
       pt->graph = make_graph(*spec_.graph, pt->scenario.num_robots(), 0);
@@ -182,6 +184,13 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
   if (s.controller.law == Law::continuous || fleet_engine_refusal(s.imperfections)) {
     // The general simulator: the continuous law, and the imperfections the engine refuses.
     Scenario copy = s;
+    if (!s.imperfections.clocks.ideal()) {
+      // Clock phases and drifts are drawn when a scenario loads, from its seed: load this
+      // run's copy with the run's seed, so every run draws its own clocks.
+      std::vector<std::string> ov = pt.overrides;
+      ov.push_back("seed=" + std::to_string(draws_seed));
+      copy = spec_.load(ov);
+    }
     for (std::size_t i = 0; i < world.size(); ++i) copy.robots[i].initial_pose = world[i];
     copy.graph = graph.to_digraph();
     copy.seed = draws_seed;

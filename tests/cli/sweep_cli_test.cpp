@@ -121,3 +121,38 @@ TEST_F(SweepCli, BadInputExitsTwoWithOneLineNamingTheKey) {
 }
 
 }  // namespace
+
+namespace {
+
+std::vector<std::string> final_errors(const std::string& csv) {
+  std::vector<std::string> out;
+  const std::vector<std::string> lines = lines_of(slurp(csv));
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    std::vector<std::string> cells;
+    std::stringstream row(lines[i]);
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    out.push_back(cells.at(cells.size() - 4));  // final_error,settling_time,decay_rate,diverged
+  }
+  return out;
+}
+
+TEST_F(SweepCli, EveryRunOfAGridPointDrawsItsOwnClocksAndItsOwnLosses) {
+  const std::string clocks = file("clocks.csv"), loss = file("loss.csv"), ints = file("ints.csv");
+  ASSERT_EQ(run_cli({"sweep", "--runs", "3", "--seed", "1", "--set", "simulation.t_final=2", "--set",
+                     "clocks.phase={uniform: [0, 0.04]}", "--out", clocks}),
+            0);
+  ASSERT_EQ(run_cli({"sweep", "--runs", "3", "--seed", "1", "--set", "simulation.t_final=2", "--set",
+                     "network.loss=0.3", "--out", loss}),
+            0);
+  for (const std::string& csv : {clocks, loss}) {
+    const std::vector<std::string> e = final_errors(csv);
+    ASSERT_EQ(e.size(), 3u) << csv;
+    EXPECT_NE(e[0], e[1]) << csv;
+    EXPECT_NE(e[1], e[2]) << csv;
+  }
+  // A grid of whole numbers stays whole (an integer key such as the seed can be swept).
+  ASSERT_EQ(run_cli({"sweep", "--runs", "1", "--param", "seed=1:50:50", "--set", "simulation.t_final=0.2", "--out", ints}), 0);
+  EXPECT_EQ(lines_of(slurp(ints)).size(), 51u);
+}
+
+}  // namespace
