@@ -48,6 +48,7 @@ struct LaunchArgs {
   double loss = 0.0;
   std::uint64_t seed = 0;
   double clock_timeout = 5.0;
+  double real_time_factor = 1.0;
   double origin_wait = 30.0;
 };
 
@@ -86,6 +87,8 @@ int run(const LaunchArgs& a) {
   const double duration = std::isnan(a.duration) ? s.simulation.t_final_s : a.duration;
   if (!(duration > 0) || !std::isfinite(duration)) throw InputError({"--duration", 0, ""}, "expected positive seconds");
   if (!(a.clock_timeout > 0)) throw InputError({"--clock-timeout", 0, ""}, "expected positive seconds");
+  if (!(a.real_time_factor > 0) || !(a.real_time_factor <= 100))
+    throw InputError({"--real-time-factor", 0, ""}, "expected a factor in (0, 100]");
   runtime::parse_cmd_vel_type(a.cmd_vel);
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
   StagedDirectory staged(a.out);  // fails early (exit 2) if it cannot be written
@@ -119,7 +122,11 @@ int run(const LaunchArgs& a) {
   };
   runtime::Supervisor sup;
   if (!a.no_plant)
-    sup.start("plant", argv({"plant"}, {"--cmd-vel", a.cmd_vel, "--robot-prefix", a.dds.robot_prefix}), logs / "plant.log");
+    sup.start("plant",
+              argv({"plant"}, a.sim_time ? std::vector<std::string>{"--cmd-vel", a.cmd_vel, "--robot-prefix", a.dds.robot_prefix,
+                                                                    "--real-time-factor", fmt::format("{}", a.real_time_factor)}
+                                         : std::vector<std::string>{"--cmd-vel", a.cmd_vel, "--robot-prefix", a.dds.robot_prefix}),
+              logs / "plant.log");
   sup.start("leader", argv({"leader"}, {}), logs / "leader.log");
   for (int i = 1; i <= n; ++i)
     sup.start(fmt::format("node {}", i),
@@ -127,8 +134,11 @@ int run(const LaunchArgs& a) {
                               "--robot-prefix", a.dds.robot_prefix, "--loss", fmt::format("{}", a.loss), "--seed",
                               std::to_string(a.seed), "--report", (logs / fmt::format("node-{}.json", i)).string()}),
               logs / fmt::format("node-{}.log", i));
-  fmt::print("cotrack launch: {} on DDS domain {}: {}leader and {} node(s), {} clock, for {} s (logs in {}/logs)\n",
-             s.name, domain, a.no_plant ? "" : "plant, ", n, a.sim_time ? "sim" : "system", duration, a.out);
+  std::string pids;
+  for (const pid_t p : sup.pids()) pids += (pids.empty() ? "" : " ") + std::to_string(p);
+  fmt::print("cotrack launch: {} on DDS domain {}: {}leader and {} node(s), {} clock, for {} s (logs in {}/logs; "
+             "pids {})\n",
+             s.name, domain, a.no_plant ? "" : "plant, ", n, a.sim_time ? "sim" : "system", duration, a.out, pids);
   std::fflush(stdout);
 
   std::string failure;
@@ -216,6 +226,13 @@ int run(const LaunchArgs& a) {
   {
     Scenario ref = s;
     ref.simulation.t_final_s = times.back();
+    if (a.loss > 0) {
+      // The nodes drop on receipt with the simulator's own channel, on the same key
+      // (sender, receiver, k) and seed: the reference loses exactly the same messages.
+      ref.imperfections.network.loss_model = LossModel::bernoulli;
+      ref.imperfections.network.loss_probability = a.loss;
+      ref.seed = a.seed;
+    }
     std::size_t m = 0;
     simulate(ref, [&](const Sample& x) {
       while (m < times.size() && times[m] < x.t - 1e-9) ++m;
@@ -249,6 +266,7 @@ int run(const LaunchArgs& a) {
                        {"ended", interrupted ? "interrupted" : clock_stalled ? "clock stopped" : "duration reached"},
                        {"outputs", times.size()},
                        {"deviation_from_simulation_m", deviation},
+                       {"reference", a.loss > 0 ? "cotrack run with network.loss = --loss, seed = --seed" : "cotrack run"},
                        {"messages", {{"received", received}, {"dropped", dropped}, {"missed_at_latch", missed},
                                      {"samples", samples}}},
                        {"odom_to_cmd_vel_p50_s", lat50},
@@ -294,6 +312,10 @@ Action add_launch_command(CLI::App& app) {
   cmd->add_option("--clock-timeout", args->clock_timeout,
                   "End when the fleet's clock stands still this many wall seconds (default 5)")
       ->type_name("S");
+  cmd->add_option("--real-time-factor", args->real_time_factor,
+                  "Sim time: sim seconds per wall second of the plant's clock (default 1; below 1 gives\n"
+                  "the nodes more wall time per clock step on a loaded machine)")
+      ->type_name("F");
   add_dds_options(cmd, args->dds);
   cmd->footer(kDdsFooter);
   return [args] { return run(*args); };

@@ -60,6 +60,7 @@ const std::vector<std::string> kSchema = {
     "simulation", "simulation.t_final", "simulation.output_period", "simulation.tolerances",
     "simulation.tolerances.abs", "simulation.tolerances.rel",
     "analysis", "analysis.pe_window",
+    "runtime", "runtime.gather", "runtime.stale_after", "runtime.odom_timeout", "runtime.initial_branch",
     "seed",
     "network", "network.delay", "network.delay.uniform", "network.delay.uniform[]",
     "network.loss", "network.loss.gilbert_elliott", "network.loss.gilbert_elliott.p_gb",
@@ -706,6 +707,30 @@ AnalysisSpec read_analysis(const Reader& r, const YAML::Node& node) {
   return spec;
 }
 
+/// runtime: how `cotrack node` runs on a real network (docs/runtime.md).
+RuntimeSpec read_runtime(const Reader& r, const YAML::Node& node) {
+  RuntimeSpec spec;
+  if (!r.optional_map(node, "runtime")) return spec;
+  if (node["gather"].IsDefined()) {
+    const double g = r.number(node["gather"], "runtime.gather");
+    if (!(g >= 0)) r.fail("runtime.gather", node["gather"], "expected a wait >= 0 seconds");
+    spec.gather_s = g;
+  }
+  if (node["stale_after"].IsDefined())
+    spec.stale_after_s = r.positive(node["stale_after"], "runtime.stale_after", "a silence (seconds)");
+  if (node["odom_timeout"].IsDefined())
+    spec.odom_timeout_s = r.positive(node["odom_timeout"], "runtime.odom_timeout", "a silence (seconds)");
+  if (node["initial_branch"].IsDefined()) {
+    const std::string b = r.text(node["initial_branch"], "runtime.initial_branch");
+    if (b == "nearest-leader") spec.initial_branch = InitialBranch::nearest_leader;
+    else if (b == "as-is") spec.initial_branch = InitialBranch::as_is;
+    else
+      r.fail("runtime.initial_branch", node["initial_branch"],
+             "unknown branch \"" + b + "\"; expected nearest-leader or as-is");
+  }
+  return spec;
+}
+
 // ---- imperfections ------------------------------------------------------------------
 
 using ValueReader = std::function<double(const YAML::Node&, const std::string&)>;
@@ -950,8 +975,10 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   imperfections.noise = read_sensing(r, root["sensing"]);
   imperfections.clocks = read_clocks(r, root["clocks"], n, controller, seed);
   imperfections.schedule = std::move(graph.schedule);
-  return Scenario{std::move(name), std::move(leader), std::move(robots), std::move(graph.graph),
-                  controller, simulation, analysis, std::move(imperfections), seed, source};
+  Scenario scenario{std::move(name), std::move(leader), std::move(robots), std::move(graph.graph),
+                    controller, simulation, analysis, std::move(imperfections), seed, source};
+  scenario.runtime = read_runtime(r, root["runtime"]);
+  return scenario;
 }
 
 // ---- overrides ---------------------------------------------------------------------

@@ -460,3 +460,37 @@ TEST(ImperfectionSweep, Seed) {
 
 }  // namespace
 }  // namespace cotrack
+
+namespace cotrack {
+namespace {
+
+TEST(RuntimeKeys, AreReadAndBadOnesNamed) {
+  const std::string base = std::string(R"(name: t
+leader: {pose: [0, 0, 0], v: "1", omega: "0.5"}
+robots: [{id: 1, pose: [0, 1, 0]}]
+graph: {edges: [[0, 1]]}
+controller: {law: sampled, kv: 1, komega: 0.5, period: 0.04}
+simulation: {t_final: 1}
+)");
+  const Scenario s = load_scenario_text(base + "runtime: {gather: 0.002, stale_after: 0.5, odom_timeout: 1, initial_branch: as-is}\n", "rt.yaml");
+  EXPECT_EQ(*s.runtime.gather_s, 0.002);
+  EXPECT_EQ(s.runtime.stale_after(0.04), 0.5);
+  EXPECT_EQ(s.runtime.odom_timeout(0.04), 1.0);
+  EXPECT_EQ(s.runtime.initial_branch, InitialBranch::as_is);
+  const Scenario d = load_scenario_text(base, "rt.yaml");
+  EXPECT_NEAR(d.runtime.gather(0.04), 0.004, 1e-18);  // T0/10
+  EXPECT_NEAR(d.runtime.stale_after(0.04), 0.12, 1e-15);  // 3·T0
+  EXPECT_EQ(d.runtime.initial_branch, InitialBranch::nearest_leader);
+  try {
+    load_scenario_text(base + "runtime: {initial_branch: nearest}\n", "rt.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().key, "runtime.initial_branch");
+    EXPECT_EQ(e.where().line, 7);
+  }
+  EXPECT_THROW(load_scenario_text(base + "runtime: {stale_after: -1}\n", "rt.yaml"), InputError);
+  EXPECT_THROW(load_scenario_text(base + "runtime: {gather: 1, wait: 2}\n", "rt.yaml"), InputError);
+}
+
+}  // namespace
+}  // namespace cotrack
