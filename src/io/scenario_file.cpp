@@ -60,7 +60,6 @@ const std::vector<std::string> kSchema = {
     "simulation", "simulation.t_final", "simulation.output_period", "simulation.tolerances",
     "simulation.tolerances.abs", "simulation.tolerances.rel",
     "analysis", "analysis.pe_window",
-    "runtime", "runtime.gather", "runtime.stale_after", "runtime.odom_timeout", "runtime.initial_branch",
     "seed",
     "network", "network.delay", "network.delay.uniform", "network.delay.uniform[]",
     "network.loss", "network.loss.gilbert_elliott", "network.loss.gilbert_elliott.p_gb",
@@ -71,6 +70,7 @@ const std::vector<std::string> kSchema = {
     "clocks.drift_ppm", "clocks.drift_ppm.uniform", "clocks.drift_ppm.uniform[]", "clocks.jitter",
     "clocks.robots", "clocks.robots[]", "clocks.robots[].id", "clocks.robots[].phase",
     "clocks.robots[].drift_ppm", "clocks.robots[].jitter",
+    "runtime", "runtime.gather", "runtime.stale_after", "runtime.odom_timeout", "runtime.initial_branch",
 };
 
 /// "robots[2].pose[1]" → "robots[].pose[]".
