@@ -12,6 +12,7 @@
 #include "cotrack/sim/channel.hpp"
 #include "cotrack/sim/leader_path.hpp"
 #include "cotrack/sim/sample_clock.hpp"
+#include "cotrack/sim/sampling_grid.hpp"
 
 namespace cotrack {
 namespace {
@@ -186,7 +187,7 @@ class Simulator {
 
   double instant(std::size_t n, std::int64_t k) const {
     if (n == 0 || s_.imperfections.clocks.robots.empty())
-      return static_cast<double>(k) * s_.controller.period_s;
+      return sample_time(static_cast<std::size_t>(k), s_.controller.period_s);
     return sample_instant(s_.imperfections.clocks.robots[n - 1], s_.controller.period_s, k, s_.seed,
                           static_cast<int>(n));
   }

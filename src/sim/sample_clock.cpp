@@ -3,12 +3,13 @@
 #include <algorithm>
 
 #include "cotrack/sim/channel.hpp"
+#include "cotrack/sim/sampling_grid.hpp"
 
 namespace cotrack {
 
 double sample_instant(const RobotClock& clock, double period_s, std::int64_t k, std::uint64_t seed,
                       int robot) noexcept {
-  const double nominal = static_cast<double>(k) * period_s;
+  const double nominal = sample_time(static_cast<std::size_t>(k), period_s);
   if (clock.ideal()) return nominal;
   double t = clock.phase_s + nominal * (1.0 + clock.drift_ppm * 1e-6);
   if (clock.jitter_s > 0)

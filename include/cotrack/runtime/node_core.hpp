@@ -38,6 +38,7 @@
 
 #include "cotrack/control/robot_controller.hpp"
 #include "cotrack/sim/channel.hpp"
+#include "cotrack/sim/sampling_grid.hpp"
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack {
@@ -110,7 +111,7 @@ class NodeCore {
     double arrived_s;
   };
   Pose own_pose_at(double t_k);
-  double sample_time(std::int64_t k) const { return static_cast<double>(k) * period_; }
+  double sample_time(std::int64_t k) const { return cotrack::sample_time(static_cast<std::size_t>(k), period_); }
   LeaderBroadcast leader_at(double t) const { return {t, leader_.v0(t), leader_.omega0(t)}; }
   void latch(double now_s);
 
