@@ -975,10 +975,9 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   imperfections.noise = read_sensing(r, root["sensing"]);
   imperfections.clocks = read_clocks(r, root["clocks"], n, controller, seed);
   imperfections.schedule = std::move(graph.schedule);
-  Scenario scenario{std::move(name), std::move(leader), std::move(robots), std::move(graph.graph),
-                    controller, simulation, analysis, std::move(imperfections), seed, source};
-  scenario.runtime = read_runtime(r, root["runtime"]);
-  return scenario;
+  return Scenario{std::move(name), std::move(leader), std::move(robots), std::move(graph.graph),
+                  controller, simulation, analysis, std::move(imperfections), seed, source,
+                  read_runtime(r, root["runtime"])};
 }
 
 // ---- overrides ---------------------------------------------------------------------

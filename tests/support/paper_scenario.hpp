@@ -29,7 +29,8 @@ inline Scenario paper_scenario(Law law, const char* v0 = kPaperV0, const char* o
       AnalysisSpec{},
       Imperfections{},
       0,
-      "tests/support/paper_scenario.hpp"};
+      "tests/support/paper_scenario.hpp",
+      RuntimeSpec{}};
   return s;
 }
 
