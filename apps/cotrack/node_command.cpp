@@ -1,6 +1,7 @@
 // `cotrack node`: robot I's controller over DDS (runtime/node_process.hpp).
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 
 #include <cmath>
 #include <limits>
@@ -34,6 +35,14 @@ void log_line(const std::string& line) {
   std::fflush(stderr);
 }
 
+/// User + system CPU time of this process so far.
+double cpu_seconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
+
 nlohmann::ordered_json report_json(const NodeArgs& a, const runtime::NodeProcessReport& r) {
   const NodeStats& s = r.stats;
   using runtime::quantile;
@@ -53,7 +62,8 @@ nlohmann::ordered_json report_json(const NodeArgs& a, const runtime::NodeProcess
           {"sample_jitter_p99_s", quantile(s.sample_jitter_s, 0.99)},
           {"odom_to_cmd_vel_p50_s", quantile(s.odom_to_command_s, 0.5)},
           {"odom_to_cmd_vel_p99_s", quantile(s.odom_to_command_s, 0.99)},
-          {"stamp_offset_mean_s", r.clock_offset_s}};
+          {"stamp_offset_mean_s", r.clock_offset_s},
+          {"cpu_s", cpu_seconds()}};
 }
 
 int run(const NodeArgs& a) {
