@@ -142,9 +142,20 @@ int run(const LaunchArgs& a) {
   std::fflush(stdout);
 
   std::string failure;
+  std::string failed_log;
   auto check_children = [&] {
-    if (const auto e = sup.poll_exit(); e && failure.empty())
-      failure = fmt::format("{} exited with status {} (its log: {}/logs)", e->name, e->status, a.out);
+    if (const auto e = sup.poll_exit(); e && failure.empty()) {
+      failure = fmt::format("{} exited with status {}", e->name, e->status);
+      // Its log goes with the staged folder: keep its last lines in the message.
+      const fs::path log = logs / (e->name == "plant" || e->name == "leader"
+                                       ? e->name + ".log"
+                                       : fmt::format("node-{}.log", e->name.substr(5)));
+      std::ifstream in(log);
+      std::vector<std::string> lines;
+      for (std::string line; std::getline(in, line);) lines.push_back(line);
+      for (std::size_t i = lines.size() > 8 ? lines.size() - 8 : 0; i < lines.size(); ++i)
+        failed_log += "  " + e->name + ": " + lines[i] + "\n";
+    }
   };
   // The origin.
   std::optional<runtime::TimeOrigin> origin;
@@ -181,7 +192,7 @@ int run(const LaunchArgs& a) {
   const bool interrupted = runtime::stop_requested();
   sup.stop_all();
   if (!failure.empty()) {
-    fmt::print(stderr, "cotrack launch: {}; stopped every process (nothing written)\n", failure);
+    fmt::print(stderr, "cotrack launch: {}; stopped every process (nothing written)\n{}", failure, failed_log);
     return 1;
   }
 

@@ -24,3 +24,15 @@ endforeach()
 target_compile_definitions(test_runtime PRIVATE
   COTRACK_ROS_PEER_TYPEINFO="$<TARGET_FILE:ros_twist_peer_typeinfo>"
   COTRACK_ROS_PEER_NOTYPEINFO="$<TARGET_FILE:ros_twist_peer_notypeinfo>")
+
+# `cotrack launch` end to end (tests/launch): six processes paced by the wall clock, so these
+# run alone (RUN_SERIAL) — another test's load on 2 cores would add scheduling lag to the
+# deviation they measure (docs/runtime.md, "The tolerance of a network run").
+add_executable(test_launch ${CMAKE_CURRENT_SOURCE_DIR}/launch/launch_test.cpp)
+target_include_directories(test_launch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_launch PRIVATE cotrack GTest::gtest_main)
+target_compile_definitions(test_launch PRIVATE
+  COTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COTRACK_CLI="$<TARGET_FILE:cotrack_cli>")
+add_dependencies(test_launch cotrack_cli)
+gtest_discover_tests(test_launch DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
