@@ -70,18 +70,25 @@ fs::path scratch(const std::string& name) {
 // at most (max|v̇0| + max v0 · max|ω̇0| · T/2) · T/2 · Δ; for the paper's leader on [0, 4 s]
 // (|v̇0| ≤ 0.0177 m/s², |ω̇0| ≤ 0.0088 rad/s², v0 ≤ 4.07 m/s) that is 0.11 Δ·m/s per second…
 // K = (0.0177 + 4.07·0.0088·2)·2 = 0.18 m/s. Under sim time a command or a broadcast can also
-// take effect one clock step (1 ms) late, which adds the same K per step of lag.
-constexpr double kHorizonS = 4.0, kClockStepS = 1e-3, kDriftPerSecond = 0.18;
-double tolerance(double rate_hz) { return kDriftPerSecond * (1.0 / rate_hz + 2 * kClockStepS); }
+// take effect late — the plant applies a command from the clock step at which it arrives (one
+// step, 1 ms), a node notices t_k and latches up to its measured jitter and latch lag (p99,
+// reported by the run) — which adds the same K per second of lag. The processes are paced at
+// a quarter of real time, so a sanitizer build keeps those lags at one clock step.
+constexpr double kClockStepS = 1e-3, kDriftPerSecond = 0.18;
+double tolerance(double rate_hz, const nlohmann::json& launch) {
+  return kDriftPerSecond * (1.0 / rate_hz + kClockStepS + launch["sample_jitter_p99_s"].get<double>() +
+                            launch["latch_lag_p99_s"].get<double>());
+}
 
 TEST(Launch, SimTimeFleetReproducesCotrackRunWithinTheCommandHoldTolerance) {
   testing::LoopbackDomain d;
   const fs::path out = scratch("sim");
-  const Launched r = launch(d, out, {"--sim-time", "--duration", "4", "--rate", "50", "--real-time-factor", "0.5"},
-                            std::chrono::seconds(90));
+  const Launched r = launch(d, out, {"--sim-time", "--duration", "4", "--rate", "50", "--real-time-factor", "0.25"},
+                            std::chrono::seconds(120));
   ASSERT_EQ(r.status, 0) << r.log;
   const double deviation = r.summary["launch"]["deviation_from_simulation_m"].get<double>();
-  EXPECT_LT(deviation, tolerance(50.0)) << r.log;
+  EXPECT_LT(deviation, tolerance(50.0, r.summary["launch"])) << r.log;
+  EXPECT_LE(r.summary["launch"]["latch_lag_p99_s"].get<double>(), 2 * kClockStepS + 1e-9) << r.log;
   EXPECT_GT(deviation, 0.0);  // a network run is not the in-process one, bit for bit
   EXPECT_GE(r.summary["launch"]["outputs"].get<int>(), 90);  // t = 0, 0.04, … up to 4 s
   EXPECT_EQ(r.summary["launch"]["messages"]["missed_at_latch"].get<int>(), 0);
@@ -95,9 +102,9 @@ TEST(Launch, BroadcastsDroppedAtTheReceiveStepFollowTheSimulatorsLossModel) {
   testing::LoopbackDomain d;
   const fs::path out = scratch("loss");
   const Launched r = launch(d, out,
-                            {"--sim-time", "--duration", "4", "--real-time-factor", "0.5", "--loss", "0.3", "--seed", "3",
+                            {"--sim-time", "--duration", "4", "--real-time-factor", "0.25", "--loss", "0.3", "--seed", "3",
                              "--set", "runtime.stale_after=1e9"},
-                            std::chrono::seconds(90));
+                            std::chrono::seconds(120));
   ASSERT_EQ(r.status, 0) << r.log;
   const auto& m = r.summary["launch"]["messages"];
   const double dropped = m["dropped"].get<double>(), received = m["received"].get<double>();
