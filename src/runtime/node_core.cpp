@@ -83,9 +83,22 @@ void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s) {
       return;
     }
   }
+  deliver(m);
+}
+
+void NodeCore::deliver(const BroadcastMessage& m) {
   const Receipt r = controller_.receive(m);
   if (r == Receipt::accepted) ++stats_.received;
   else if (r != Receipt::superseded) ++stats_.ignored;
+}
+
+int NodeCore::missing_of_current_sample() const {
+  int missing = 0;
+  for (const InNeighbour& nb : controller_.in_neighbours()) {
+    const BroadcastMessage* m = controller_.held_from(nb.j);
+    if (!m || m->k < *next_k_) ++missing;
+  }
+  return missing;
 }
 
 Pose NodeCore::own_pose_at(double t_k) {
@@ -111,11 +124,7 @@ Pose NodeCore::own_pose_at(double t_k) {
 
 void NodeCore::latch(double now_s) {
   const double t_k = sample_time(*next_k_);
-  int missing = 0;
-  for (const InNeighbour& nb : controller_.in_neighbours()) {
-    const BroadcastMessage* m = controller_.held_from(nb.j);
-    if (!m || m->k < *next_k_) ++missing;
-  }
+  const int missing = missing_of_current_sample();
   const LatchRecord& rec = controller_.latch(leader_at(t_k));
   ++stats_.samples;
   stats_.missed += static_cast<std::uint64_t>(missing);
@@ -136,9 +145,7 @@ NodeStep NodeCore::poll(double now_s) {
   while (!pending_.empty() && pending_.top().arrival_s <= now_s) {
     const BroadcastMessage m = pending_.top().message;
     pending_.pop();
-    const Receipt r = controller_.receive(m);
-    if (r == Receipt::accepted) ++stats_.received;
-    else if (r != Receipt::superseded) ++stats_.ignored;
+    deliver(m);
   }
   // A node joins at the fleet's next sample (a restarted one too): no past sample is replayed.
   // Nothing is sampled before t = 0, the leader's origin.
@@ -158,12 +165,7 @@ NodeStep NodeCore::poll(double now_s) {
     gather_until_ = t_k + gather_;
   }
   if (gathering_) {
-    bool all = true;
-    for (const InNeighbour& nb : controller_.in_neighbours()) {
-      const BroadcastMessage* m = controller_.held_from(nb.j);
-      all = all && m && m->k >= *next_k_;
-    }
-    if (all || now_s >= gather_until_) {
+    if (missing_of_current_sample() == 0 || now_s >= gather_until_) {
       latch(now_s);
       step.latched = true;
     }

@@ -101,14 +101,12 @@ class Simulator {
     inputs_[0] = {now.v0, now.omega0};
     if (hold_.continuous()) {
       // (cont-00): every robot hears its in-neighbours' current poses and latches now.
-      for (std::size_t n = 0; n <= n_; ++n) world_[n] = shifted(x, n);  // scratch: shifted poses
+      for (std::size_t n = 0; n <= n_; ++n) shifted_[n] = shifted(x, n);
       for (std::size_t i = 1; i <= n_; ++i) {
         RobotController& c = robot(i);
-        for (const InNeighbour& nb : c.in_neighbours()) {
-          const auto j = static_cast<std::size_t>(nb.j);
-          c.receive(message_of(nb.j, 0, t, world_[j]));
-        }
-        c.broadcast_at(0, t, world_[i]);
+        for (const InNeighbour& nb : c.in_neighbours())
+          c.receive(message_of(nb.j, 0, t, shifted_[static_cast<std::size_t>(nb.j)]));
+        c.broadcast_at(0, t, shifted_[i]);
         c.latch(now);
       }
     }

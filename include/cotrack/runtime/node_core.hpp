@@ -114,6 +114,10 @@ class NodeCore {
   double sample_time(std::int64_t k) const { return cotrack::sample_time(static_cast<std::size_t>(k), period_); }
   LeaderBroadcast leader_at(double t) const { return {t, leader_.v0(t), leader_.omega0(t)}; }
   void latch(double now_s);
+  /// Hands an arrived message to the controller and counts the receipt.
+  void deliver(const BroadcastMessage& message);
+  /// In-neighbours whose broadcast of the current sample has not arrived.
+  int missing_of_current_sample() const;
 
   const LeaderReference leader_;
   int robot_;
