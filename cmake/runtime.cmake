@@ -21,7 +21,8 @@ set(COTRACK_IDL_TYPES
   geometry_msgs/msg/TwistWithCovariance
   nav_msgs/msg/Odometry
   rosgraph_msgs/msg/Clock
-  cotrack_msgs/msg/Broadcast)
+  cotrack_msgs/msg/Broadcast
+  cotrack_msgs/msg/Ready)
 
 # idlc flags:
 #   -x final  every struct final (the IDL says @final too; idlc warns its default may change);

@@ -49,8 +49,57 @@ struct LaunchArgs {
   std::uint64_t seed = 0;
   double clock_timeout = 5.0;
   double real_time_factor = 1.0;
+  bool paced = false;
   double origin_wait = 30.0;
+  std::vector<std::string> kill_nodes, restart_nodes;  // ROBOT@T
 };
+
+/// A planned fault: robot's node killed (or restarted) once the fleet's clock passes t_s.
+struct Fault {
+  int robot;
+  double t_s;
+  bool restart;
+  bool done = false;
+};
+
+/// "3@10.5" → robot 3 at 10.5 s (InputError naming `option` otherwise).
+Fault parse_fault(const std::string& text, const char* option, int num_robots, bool restart) {
+  const auto at = text.find('@');
+  int robot = 0;
+  double t = NAN;
+  try {
+    std::size_t used = 0;
+    if (at != std::string::npos) {
+      robot = std::stoi(text.substr(0, at), &used);
+      if (used != at) robot = 0;
+      const std::string ts = text.substr(at + 1);
+      t = std::stod(ts, &used);
+      if (used != ts.size()) t = NAN;
+    }
+  } catch (const std::exception&) {
+    robot = 0;
+  }
+  if (robot < 1 || robot > num_robots || !(t >= 0) || !std::isfinite(t))
+    throw InputError({option, 0, ""}, fmt::format("expected ROBOT@SECONDS with a robot in 1..{} and seconds ≥ 0, got '{}'",
+                                                  num_robots, text));
+  return {robot, t, restart};
+}
+
+std::vector<Fault> parse_faults(const LaunchArgs& a, int num_robots) {
+  std::vector<Fault> faults;
+  for (const std::string& k : a.kill_nodes) faults.push_back(parse_fault(k, "--kill-node", num_robots, false));
+  for (const std::string& r : a.restart_nodes) {
+    const Fault f = parse_fault(r, "--restart-node", num_robots, true);
+    const bool killed_before = std::any_of(faults.begin(), faults.end(),
+                                           [&](const Fault& k) { return !k.restart && k.robot == f.robot && k.t_s < f.t_s; });
+    if (!killed_before)
+      throw InputError({"--restart-node", 0, ""},
+                       fmt::format("robot {}'s node is restarted at {} s but not killed before (--kill-node)", f.robot, f.t_s));
+    faults.push_back(f);
+  }
+  std::sort(faults.begin(), faults.end(), [](const Fault& x, const Fault& y) { return x.t_s < y.t_s; });
+  return faults;
+}
 
 struct Heard {
   double t;
@@ -87,9 +136,13 @@ int run(const LaunchArgs& a) {
   const double duration = std::isnan(a.duration) ? s.simulation.t_final_s : a.duration;
   if (!(duration > 0) || !std::isfinite(duration)) throw InputError({"--duration", 0, ""}, "expected positive seconds");
   if (!(a.clock_timeout > 0)) throw InputError({"--clock-timeout", 0, ""}, "expected positive seconds");
-  if (!(a.real_time_factor > 0) || !(a.real_time_factor <= 100))
-    throw InputError({"--real-time-factor", 0, ""}, "expected a factor in (0, 100]");
+  if (!(a.real_time_factor >= 0) || !(a.real_time_factor <= 100) || (a.paced && a.real_time_factor == 0))
+    throw InputError({"--real-time-factor", 0, ""},
+                     a.paced ? "expected a factor in (0, 100] for a paced clock"
+                             : "expected a factor in [0, 100] (0: as fast as the nodes answer)");
+  if (a.paced && !a.sim_time) throw InputError({"--paced", 0, ""}, "a paced clock needs --sim-time");
   runtime::parse_cmd_vel_type(a.cmd_vel);
+  std::vector<Fault> faults = parse_faults(a, s.num_robots());
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
   StagedDirectory staged(a.out);  // fails early (exit 2) if it cannot be written
   const fs::path logs = staged.staging() / "logs";
@@ -100,9 +153,9 @@ int run(const LaunchArgs& a) {
   const runtime::TopicNames topics(a.dds.robot_prefix);
   const int n = s.num_robots();
   std::vector<runtime::Reader<runtime::wire::Odometry>> odom;
-  odom.emplace_back(participant, runtime::TopicNames::leader_odom(), runtime::QosProfile::subscribe_best_effort(100));
+  odom.emplace_back(participant, runtime::TopicNames::leader_odom(), runtime::QosProfile::subscribe_best_effort(2000));
   for (int i = 1; i <= n; ++i)
-    odom.emplace_back(participant, topics.odom(i), runtime::QosProfile::subscribe_best_effort(100));
+    odom.emplace_back(participant, topics.odom(i), runtime::QosProfile::subscribe_best_effort(2000));
   runtime::OriginListener origin_listener(participant);
   runtime::FleetClock clock(participant, a.sim_time ? runtime::ClockSource::sim : runtime::ClockSource::system);
 
@@ -123,13 +176,17 @@ int run(const LaunchArgs& a) {
   runtime::Supervisor sup;
   if (!a.no_plant)
     sup.start("plant",
-              argv({"plant"}, a.sim_time ? std::vector<std::string>{"--cmd-vel", a.cmd_vel, "--robot-prefix", a.dds.robot_prefix,
-                                                                    "--real-time-factor", fmt::format("{}", a.real_time_factor)}
-                                         : std::vector<std::string>{"--cmd-vel", a.cmd_vel, "--robot-prefix", a.dds.robot_prefix}),
+              argv({"plant"}, [&] {
+                std::vector<std::string> v{"--cmd-vel", a.cmd_vel, "--robot-prefix", a.dds.robot_prefix};
+                if (a.sim_time) v.insert(v.end(), {"--real-time-factor", fmt::format("{}", a.real_time_factor)});
+                if (a.sim_time && !a.paced) v.insert(v.end(), {"--lockstep", "--odom-readers", "2"});
+                return v;
+              }()),
               logs / "plant.log");
   sup.start("leader", argv({"leader"}, {}), logs / "leader.log");
+  std::vector<std::size_t> node_index(static_cast<std::size_t>(n + 1));
   for (int i = 1; i <= n; ++i)
-    sup.start(fmt::format("node {}", i),
+    node_index[static_cast<std::size_t>(i)] = sup.start(fmt::format("node {}", i),
               argv({"node"}, {"--robot", std::to_string(i), "--rate", fmt::format("{}", a.rate), "--cmd-vel", a.cmd_vel,
                               "--robot-prefix", a.dds.robot_prefix, "--loss", fmt::format("{}", a.loss), "--seed",
                               std::to_string(a.seed), "--report", (logs / fmt::format("node-{}.json", i)).string()}),
@@ -138,7 +195,9 @@ int run(const LaunchArgs& a) {
   for (const pid_t p : sup.pids()) pids += (pids.empty() ? "" : " ") + std::to_string(p);
   fmt::print("cotrack launch: {} on DDS domain {}: {}leader and {} node(s), {} clock, for {} s (logs in {}/logs; "
              "pids {})\n",
-             s.name, domain, a.no_plant ? "" : "plant, ", n, a.sim_time ? "sim" : "system", duration, a.out, pids);
+             s.name, domain, a.no_plant ? "" : "plant, ", n,
+             !a.sim_time ? "system" : a.no_plant ? "sim" : a.paced ? "sim (paced)" : "sim (lockstep)", duration, a.out,
+             pids);
   std::fflush(stdout);
 
   std::string failure;
@@ -171,7 +230,7 @@ int run(const LaunchArgs& a) {
   if (origin) {
     auto last_change = std::chrono::steady_clock::now();
     std::int64_t last_ns = INT64_MIN;
-    while (failure.empty() && !runtime::stop_requested()) {
+    auto record = [&] {
       for (std::size_t r = 0; r < odom.size(); ++r)
         for (const auto& m : odom[r].take())
           if (const auto p = runtime::planar_of(m.message)) {
@@ -179,10 +238,30 @@ int run(const LaunchArgs& a) {
             if (t < -1e-9 || (!heard[r].empty() && t <= heard[r].back().t)) continue;
             heard[r].push_back({t, {p->x, p->y, unwrap[r].feed(p->yaw)}, p->velocity});
           }
+    };
+    while (failure.empty() && !runtime::stop_requested()) {
+      record();
       check_children();
       const std::optional<std::int64_t> now = clock.wait_until(INT64_MAX, std::chrono::milliseconds(5));
       if (now && *now != last_ns) last_ns = *now, last_change = std::chrono::steady_clock::now();
-      if (now && 1e-9 * static_cast<double>(*now - origin->ns) > duration) break;
+      for (Fault& f : faults) {
+        if (f.done || !now || 1e-9 * static_cast<double>(*now - origin->ns) < f.t_s) continue;
+        const std::size_t index = node_index[static_cast<std::size_t>(f.robot)];
+        if (f.restart) sup.restart(index);
+        else sup.kill(index);
+        f.done = true;
+        fmt::print("cotrack launch: t = {:.3f} s: {} node {}{}\n", 1e-9 * static_cast<double>(*now - origin->ns),
+                   f.restart ? "restarted" : "killed", f.robot,
+                   f.restart ? fmt::format(" (pid {})", sup.pids()[index]) : std::string());
+        std::fflush(stdout);
+      }
+      if (now && 1e-9 * static_cast<double>(*now - origin->ns) > duration) {
+        // The odometry of the last instants may still be on its way (the leader publishes its
+        // own once it sees the clock): a short, bounded last look.
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        record();
+        break;
+      }
       if (std::chrono::steady_clock::now() - last_change > std::chrono::duration<double>(a.clock_timeout)) {
         clock_stalled = true;
         break;
@@ -271,7 +350,7 @@ int run(const LaunchArgs& a) {
     samples += j.value("samples", std::uint64_t{0});
     nodes.push_back(j);
   }
-  summary["launch"] = {{"clock", a.sim_time ? "sim" : "system"},
+  summary["launch"] = {{"clock", !a.sim_time ? "system" : a.no_plant ? "sim" : a.paced ? "sim, paced" : "sim, lockstep"},
                        {"command_rate_hz", a.rate},
                        {"duration_s", duration},
                        {"ended", interrupted ? "interrupted" : clock_stalled ? "clock stopped" : "duration reached"},
@@ -284,6 +363,13 @@ int run(const LaunchArgs& a) {
                        {"odom_to_cmd_vel_p99_s", lat99},
                        {"sample_jitter_p99_s", jit99},
                        {"latch_lag_p99_s", lag99},
+                       {"faults", [&] {
+                          nlohmann::ordered_json f = nlohmann::ordered_json::array();
+                          for (const Fault& x : faults)
+                            f.push_back({{"robot", x.robot}, {"t_s", x.t_s}, {"action", x.restart ? "restart" : "kill"},
+                                         {"done", x.done}});
+                          return f;
+                        }()},
                        {"nodes", nodes}};
   write_json(staged.file("summary.json"), summary);
   staged.commit();
@@ -304,8 +390,12 @@ Action add_launch_command(CLI::App& app) {
       "the odometry and write trajectory.csv, errors.csv (the formats of `cotrack run`) and\n"
       "summary.json (final error, deviation from `cotrack run`, messages, odom→cmd_vel latency,\n"
       "sampling jitter). Every process is stopped on exit, on Ctrl-C and when one fails.\n\n"
+      "Under --sim-time the plant is the clock and moves it in lockstep with the nodes: it goes on\n"
+      "from t only once every node has done what was due at t (cotrack plant --lockstep), so the\n"
+      "run does not depend on the machine's speed.\n\n"
       "Examples:\n"
       "  cotrack launch scenarios/paper.yaml --out out/net --sim-time --duration 30\n"
+      "  cotrack launch scenarios/paper.yaml --out out/fast --sim-time --real-time-factor 0   # unpaced\n"
       "  cotrack launch scenarios/paper.yaml --out out/rt --duration 20 --rate 100\n"
       "  cotrack launch tb3.yaml --out out/lab --no-plant --robot-prefix tb3_   # real bases' odometry");
   cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML; default: the paper's example)");
@@ -324,9 +414,19 @@ Action add_launch_command(CLI::App& app) {
                   "End when the fleet's clock stands still this many wall seconds (default 5)")
       ->type_name("S");
   cmd->add_option("--real-time-factor", args->real_time_factor,
-                  "Sim time: sim seconds per wall second of the plant's clock (default 1; below 1 gives\n"
-                  "the nodes more wall time per clock step on a loaded machine)")
+                  "Sim time: at most this many sim seconds per wall second (default 1; 0: as fast as\n"
+                  "the nodes answer the clock, lockstep only)")
       ->type_name("F");
+  cmd->add_flag("--paced", args->paced,
+                "Sim time: the plant steps its clock by wall time (1 ms steps at --real-time-factor)\n"
+                "instead of in lockstep with the nodes; a node that answers late then acts late");
+  cmd->add_option("--kill-node", args->kill_nodes,
+                  "A planned fault: SIGKILL robot I's node once the fleet's clock passes T s\n"
+                  "(repeatable), e.g. --kill-node 3@10")
+      ->type_name("I@T");
+  cmd->add_option("--restart-node", args->restart_nodes,
+                  "Start a killed node again at T s (repeatable), e.g. --restart-node 3@15")
+      ->type_name("I@T");
   add_dds_options(cmd, args->dds);
   cmd->footer(kDdsFooter);
   return [args] { return run(*args); };

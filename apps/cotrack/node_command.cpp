@@ -43,6 +43,17 @@ double cpu_seconds() {
   return s(u.ru_utime) + s(u.ru_stime);
 }
 
+nlohmann::ordered_json events_json(const std::vector<NodeEvent>& events) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const NodeEvent& e : events) {
+    nlohmann::ordered_json j = {{"t_s", e.t_s}, {"kind", event_name(e.kind)}};
+    if (e.kind == NodeEvent::Kind::stale || e.kind == NodeEvent::Kind::recovered) j["neighbour"] = e.neighbour;
+    if (e.kind == NodeEvent::Kind::skipped_samples) j["count"] = e.count;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
 nlohmann::ordered_json report_json(const NodeArgs& a, const runtime::NodeProcessReport& r) {
   const NodeStats& s = r.stats;
   using runtime::quantile;
@@ -63,6 +74,9 @@ nlohmann::ordered_json report_json(const NodeArgs& a, const runtime::NodeProcess
           {"odom_to_cmd_vel_p50_s", quantile(s.odom_to_command_s, 0.5)},
           {"odom_to_cmd_vel_p99_s", quantile(s.odom_to_command_s, 0.99)},
           {"stamp_offset_mean_s", r.clock_offset_s},
+          {"ready_sent", r.ready_sent},
+          {"holds_expired", r.holds_expired},
+          {"events", events_json(r.events)},
           {"cpu_s", cpu_seconds()}};
 }
 

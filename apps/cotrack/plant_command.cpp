@@ -22,9 +22,18 @@ struct PlantArgs {
   bool sim_time = false;
   double clock_step = 0.001;
   double real_time_factor = 1.0;
+  bool lockstep = false;
+  double lockstep_timeout = 2.0;
+  double startup_timeout = 30.0;
+  std::uint32_t odom_readers = 0;
   std::string cmd_vel = "twist";
   double duration = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
 };
+
+void log_line(const std::string& line) {
+  fmt::print("{}\n", line);
+  std::fflush(stdout);
+}
 
 int run(const PlantArgs& a) {
   const Scenario scenario = load_scenario(a.scenario);
@@ -34,6 +43,10 @@ int run(const PlantArgs& a) {
   o.clock = a.sim_time ? runtime::ClockSource::sim : runtime::ClockSource::system;
   o.clock_step_s = a.clock_step;
   o.real_time_factor = a.real_time_factor;
+  o.lockstep = a.lockstep;
+  o.lockstep_timeout_s = a.lockstep_timeout;
+  o.startup_timeout_s = a.startup_timeout;
+  o.odom_readers = a.odom_readers;
   o.cmd_vel = runtime::parse_cmd_vel_type(a.cmd_vel);
   o.robot_prefix = a.dds.robot_prefix;
   if (!std::isnan(a.duration)) o.duration_s = a.duration;
@@ -44,13 +57,19 @@ int run(const PlantArgs& a) {
   const runtime::Participant participant(domain);
   fmt::print("cotrack plant: {} robot(s) of {} on DDS domain {}, cmd_vel as {}, odometry at {} Hz, {}\n",
              o.robots.size(), scenario.name, domain, runtime::cmd_vel_type_name(o.cmd_vel), o.odom_rate_hz,
-             a.sim_time ? fmt::format("publishing rt/clock in steps of {} s at {}× real time", o.clock_step_s,
-                                      o.real_time_factor)
-                        : std::string("system clock"));
+             !a.sim_time  ? std::string("system clock")
+             : a.lockstep ? (o.real_time_factor > 0
+                                 ? fmt::format("publishing rt/clock in lockstep with the nodes, at most {}× real time",
+                                               o.real_time_factor)
+                                 : std::string("publishing rt/clock in lockstep with the nodes, unpaced"))
+                          : fmt::format("publishing rt/clock in steps of {} s at {}× real time", o.clock_step_s,
+                                        o.real_time_factor));
   std::fflush(stdout);
-  const runtime::PlantReport r = runtime::run_plant(participant, scenario, o);
-  fmt::print("cotrack plant: stopped after {:.3f} s: {} commands applied, {} rejected, {} odometry, {} clock messages\n",
-             r.ran_s, r.commands, r.rejected, r.odometry, r.clock);
+  const runtime::PlantReport r = runtime::run_plant(participant, scenario, o, log_line);
+  fmt::print("cotrack plant: stopped after {:.3f} s: {} commands applied, {} rejected, {} odometry, {} clock messages{}\n",
+             r.ran_s, r.commands, r.rejected, r.odometry, r.clock,
+             a.lockstep ? fmt::format(", {} answers from the nodes, {} time(s) a node was left behind", r.ready, r.left_behind)
+                        : std::string());
   return 0;
 }
 
@@ -67,6 +86,7 @@ Action add_plant_command(CLI::App& app) {
       "  cotrack plant scenarios/paper.yaml                      # every robot, system clock\n"
       "  cotrack plant scenarios/paper.yaml --robots 1,3-4 --rate 50\n"
       "  cotrack plant scenarios/paper.yaml --sim-time           # also publishes rt/clock\n"
+      "  cotrack plant scenarios/paper.yaml --sim-time --lockstep --real-time-factor 0   # as fast as the nodes\n"
       "  cotrack plant my.yaml --cmd-vel twist-stamped --robot-prefix tb3_ --domain 7");
   cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML; default: the paper's example)");
   cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
@@ -79,6 +99,21 @@ Action add_plant_command(CLI::App& app) {
   cmd->add_option("--real-time-factor", args->real_time_factor,
                   "Sim time: sim seconds per wall second (default 1; 0 = as fast as possible, open loop only)")
       ->type_name("R");
+  cmd->add_flag("--lockstep", args->lockstep,
+                "Sim time: move the clock on from t only once every robot's node has answered that it\n"
+                "is done with t (cotrack_msgs/Ready on rt/<prefix>I/cotrack/ready), then straight to the\n"
+                "next instant anything is due; --real-time-factor caps the pace (0: none)");
+  cmd->add_option("--lockstep-timeout", args->lockstep_timeout,
+                  "Lockstep: wall seconds one node may keep the clock waiting before it is left\n"
+                  "behind (default 2)")
+      ->type_name("S");
+  cmd->add_option("--startup-timeout", args->startup_timeout,
+                  "Lockstep: wall seconds to wait for each node's first answer (default 30)")
+      ->type_name("S");
+  cmd->add_option("--odom-readers", args->odom_readers,
+                  "Lockstep: before the clock leaves 0, wait until each robot's odometry has this many\n"
+                  "subscribers (default 0; cotrack launch asks 2: the node and its recorder)")
+      ->type_name("N");
   cmd->add_option("--cmd-vel", args->cmd_vel,
                   "Type of cmd_vel: twist (geometry_msgs/Twist, Humble-style) or twist-stamped\n"
                   "(geometry_msgs/TwistStamped, Jazzy-style); default twist")

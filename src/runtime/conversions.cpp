@@ -38,6 +38,7 @@ bool is_valid(const Clock& m) noexcept { return is_valid(m.clock); }
 bool is_valid(const Broadcast& m) noexcept {
   return is_valid(m.header) && finite(m.x) && finite(m.y) && finite(m.theta);
 }
+bool is_valid(const Ready& m) noexcept { return is_valid(m.header) && is_valid(m.until); }
 }  // namespace wire
 
 double wrap_angle(double a) noexcept {

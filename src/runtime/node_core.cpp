@@ -24,6 +24,9 @@ const char* event_name(NodeEvent::Kind kind) {
 
 namespace {
 
+/// Two stamps this close are the same instant (odometry "stamped t_k").
+constexpr double kSameInstantS = 1e-6;
+
 RobotControllerOptions controller_options(const Scenario& s, const NodeOptions& o) {
   if (s.controller.law == Law::continuous)
     throw std::invalid_argument("a node needs a sampled law (controller.law: sampled or naive-hold)");
@@ -47,11 +50,12 @@ const RobotSpec& robot_spec(const Scenario& s, int robot) {
 NodeCore::NodeCore(const Scenario& s, int robot, NodeOptions options)
     : leader_(s.leader), robot_(robot), offset_(robot_spec(s, robot).offset), period_(s.controller.period_s),
       gather_(s.runtime.gather(s.controller.period_s)), odom_timeout_(s.runtime.odom_timeout(s.controller.period_s)),
-      command_period_(1.0 / options.command_rate_hz), options_(std::move(options)),
+      command_period_(1.0 / options.command_rate_hz), stale_after_(s.runtime.stale_after(s.controller.period_s)), options_(std::move(options)),
       controller_(robot, s.graph.in_neighbours(robot), controller_options(s, options_)),
       channel_(options_.receive_channel, options_.seed) {
   if (!(options_.command_rate_hz > 0) || !std::isfinite(options_.command_rate_hz))
     throw std::invalid_argument("the command rate must be positive");
+  for (const InNeighbour& nb : controller_.in_neighbours()) seen_k_.emplace_back(nb.j, INT64_MIN);
 }
 
 void NodeCore::on_odometry(double stamp_s, const Pose& world, double now_s) {
@@ -60,9 +64,17 @@ void NodeCore::on_odometry(double stamp_s, const Pose& world, double now_s) {
     return;
   }
   if (!odometry_.empty() && stamp_s < odometry_.back().stamp_s) return;  // out of order: keep the newer
-  odometry_.push_back({stamp_s, world, now_s});
+  if (!odometry_.empty() && stamp_s == odometry_.back().stamp_s) {  // repeated: the base is still there
+    last_odom_arrival_s_ = now_s;
+    return;
+  }
+  // Received no earlier than stamped: under sim time the plant publishes the odometry of t just
+  // before the clock message of t, so a node may take it while its clock still reads the previous
+  // instant (and on the system clock, a stamp ahead of the receiver is clock offset).
+  const double arrived_s = std::max(now_s, stamp_s);
+  odometry_.push_back({stamp_s, world, arrived_s});
   while (odometry_.size() > 256) odometry_.pop_front();
-  last_odom_arrival_s_ = now_s;
+  last_odom_arrival_s_ = arrived_s;
 }
 
 void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s) {
@@ -70,6 +82,8 @@ void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s) {
     ++stats_.ignored;
     return;
   }
+  for (auto& [j, k] : seen_k_)
+    if (j == m.sender) k = std::max(k, m.k);
   // The receive step of the channel: the same seeded draws as the simulator's, on the same
   // key (sender, receiver, k), so a network run loses exactly the simulator's messages.
   if (options_.receive_channel.has_loss() || options_.receive_channel.has_delay()) {
@@ -92,22 +106,36 @@ void NodeCore::deliver(const BroadcastMessage& m) {
   else if (r != Receipt::superseded) ++stats_.ignored;
 }
 
-int NodeCore::missing_of_current_sample() const {
+bool NodeCore::expected(const BroadcastMessage* held) const {
+  const double t_k = sample_time(*next_k_);
+  return held ? t_k - held->sent_at_s <= stale_after_ : t_k - first_sample_s_ <= stale_after_;
+}
+
+int NodeCore::missing_of_current_sample(bool expected_only) const {
   int missing = 0;
   for (const InNeighbour& nb : controller_.in_neighbours()) {
     const BroadcastMessage* m = controller_.held_from(nb.j);
-    if (!m || m->k < *next_k_) ++missing;
+    if (m && m->k >= *next_k_) continue;
+    if (expected_only && !expected(m)) continue;
+    ++missing;
   }
   return missing;
+}
+
+int NodeCore::awaiting_from_network() const {
+  if (!gathering_) return 0;
+  int awaiting = 0;
+  for (const auto& [j, k] : seen_k_)
+    if (k < *next_k_ && expected(controller_.held_from(j))) ++awaiting;
+  return awaiting;
 }
 
 Pose NodeCore::own_pose_at(double t_k) {
   // The odometry stamped t_k, or else the newest one not after t_k (or the oldest there is)
   // advanced along the last command.
-  constexpr double kSameInstant_s = 1e-6;
   const Odometry* best = nullptr;
   for (auto it = odometry_.rbegin(); it != odometry_.rend(); ++it) {
-    if (std::abs(it->stamp_s - t_k) <= kSameInstant_s) {
+    if (std::abs(it->stamp_s - t_k) <= kSameInstantS) {
       used_odom_arrival_s_ = it->arrived_s;
       return it->world;
     }
@@ -142,6 +170,7 @@ void NodeCore::latch(double now_s) {
 
 NodeStep NodeCore::poll(double now_s) {
   NodeStep step;
+  last_poll_s_ = now_s;
   while (!pending_.empty() && pending_.top().arrival_s <= now_s) {
     const BroadcastMessage m = pending_.top().message;
     pending_.pop();
@@ -150,7 +179,7 @@ NodeStep NodeCore::poll(double now_s) {
   // A node joins at the fleet's next sample (a restarted one too): no past sample is replayed.
   // Nothing is sampled before t = 0, the leader's origin.
   if (!next_k_) next_k_ = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(now_s / period_ - 1e-9)));
-  if (!gathering_ && now_s >= sample_time(*next_k_) && !odometry_.empty()) {
+  if (!gathering_ && now_s >= sample_time(*next_k_) && !awaiting_odometry(now_s)) {
     // Fallen behind by more than a period (a stalled process): take the current sample.
     const auto current = static_cast<std::int64_t>(std::floor(now_s / period_ + 1e-9));
     if (current > *next_k_) {
@@ -159,13 +188,14 @@ NodeStep NodeCore::poll(double now_s) {
     }
     const double t_k = sample_time(*next_k_);
     stats_.sample_jitter_s.push_back(now_s - t_k);
+    first_sample_s_ = std::min(first_sample_s_, t_k);
     const Pose own = shift_by_offset(own_pose_at(t_k), offset_);
     step.broadcast = controller_.broadcast_at(*next_k_, t_k, own);
     gathering_ = true;
     gather_until_ = t_k + gather_;
   }
   if (gathering_) {
-    if (missing_of_current_sample() == 0 || now_s >= gather_until_) {
+    if (missing_of_current_sample(/*expected_only=*/true) == 0 || now_s >= gather_until_) {
       latch(now_s);
       step.latched = true;
     }
@@ -193,9 +223,22 @@ NodeStep NodeCore::poll(double now_s) {
   return step;
 }
 
+bool NodeCore::awaiting_odometry(double now_s) const noexcept {
+  if (!next_k_ || gathering_) return false;
+  const double t_k = sample_time(*next_k_);
+  if (now_s < t_k) return false;
+  if (odometry_.empty()) return true;
+  return odometry_.back().stamp_s < t_k - kSameInstantS && now_s < t_k + options_.odom_wait_s;
+}
+
 double NodeCore::next_wakeup_s() const noexcept {
   double t = next_command_s_;
-  if (next_k_) t = std::min(t, gathering_ ? gather_until_ : sample_time(*next_k_));
+  if (next_k_) {
+    const double t_k = sample_time(*next_k_);
+    // At t_k itself, waiting for its odometry: until the wait's end at the latest.
+    const double sample = awaiting_odometry(last_poll_s_) ? t_k + options_.odom_wait_s : t_k;
+    t = std::min(t, gathering_ ? gather_until_ : sample);
+  }
   if (!pending_.empty()) t = std::min(t, pending_.top().arrival_s);
   return t;
 }

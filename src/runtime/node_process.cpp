@@ -3,12 +3,15 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/stop.hpp"
+#include "cotrack/sim/leader_path.hpp"
 
 namespace cotrack::runtime {
 
@@ -37,9 +40,12 @@ NodeProcessReport run_node(const Participant& participant, const Scenario& s, co
                        QosProfile::broadcast());
   Writer<wire::Broadcast> own(participant, topics.broadcast(i), QosProfile::broadcast());
   CmdVelWriter cmd(participant, topics.cmd_vel(i), o.cmd_vel, topics.robot_name(i) + "/base_link");
+  std::optional<Writer<wire::Ready>> ready;
+  if (o.clock == ClockSource::sim) ready.emplace(participant, topics.ready(i), QosProfile::ready());
   WaitSet waitset(participant);
   waitset.attach(odom);
   for (const auto& r : heard) waitset.attach(r);
+  clock.attach_to(waitset);
 
   auto say = [&](const std::string& line) {
     if (log) log(line);
@@ -57,11 +63,50 @@ NodeProcessReport run_node(const Participant& participant, const Scenario& s, co
   say(fmt::format("robot {}: t = 0 at {} ns; {} in-neighbour(s)", i, origin->ns, heard.size()));
   auto seconds = [&](std::int64_t ns) { return 1e-9 * static_cast<double>(ns - origin->ns); };
 
-  // The heading is unwrapped from the first odometry on; its branch is the scenario's choice.
-  HeadingUnwrapper unwrap = s.runtime.initial_branch == InitialBranch::nearest_leader
-                                ? HeadingUnwrapper(s.leader.initial_pose().theta)
-                                : HeadingUnwrapper();
+  // The heading is unwrapped from the first odometry on; its branch is the scenario's choice:
+  // as is, or nearest the leader's heading θ0(t) at that first odometry — θ0(0) for a node that
+  // starts with the fleet, the fleet's current turn for one restarted later (the leader has
+  // turned ∫ω0 since, possibly many times 2π, and its robots with it).
+  std::optional<HeadingUnwrapper> unwrap;
+  auto unwrapper_for = [&](double t_first_s) {
+    if (s.runtime.initial_branch != InitialBranch::nearest_leader) return HeadingUnwrapper();
+    const Pose& start = s.leader.initial_pose();
+    if (t_first_s <= 0) return HeadingUnwrapper(start.theta);
+    return HeadingUnwrapper(advance_along_leader(s.leader, start, 0.0, t_first_s).theta);
+  };
   double offset_sum = 0.0;
+  // Sim time: the answer to the clock (Ready), what was last sent and when a gather began.
+  using WallClock = std::chrono::steady_clock;
+  const auto hold_limit = std::chrono::nanoseconds(nanoseconds_from_seconds(o.lockstep_hold_s));
+  std::optional<WallClock::time_point> holding_since;
+  WallClock::time_point ready_sent_at{};
+  wire::Ready last_ready;
+  bool hold_expired_counted = false;
+  auto answer_clock = [&](std::int64_t now_ns, double now_s) {
+    const auto wall = WallClock::now();
+    // The clock stands at t_k until the sample's messages are in (and, for a node that just
+    // started, until its first odometry is), for at most hold_limit of wall time.
+    if ((core.gathering() && core.awaiting_from_network() > 0) || core.awaiting_odometry(now_s)) {
+      if (!holding_since) holding_since = wall, hold_expired_counted = false;
+      if (wall - *holding_since < hold_limit) return;
+      if (!hold_expired_counted) ++report.holds_expired, hold_expired_counted = true;
+    } else {
+      holding_since.reset();
+    }
+    wire::Ready r;
+    r.header = {time_from_nanoseconds(now_ns), topics.robot_name(i)};
+    r.robot_id = i;
+    const std::int64_t until = std::max(origin->ns + nanoseconds_from_seconds(core.next_wakeup_s()), now_ns + 1);
+    r.until = time_from_nanoseconds(until);
+    r.commands = core.stats().commands;
+    const bool changed = nanoseconds_of(r.until) != nanoseconds_of(last_ready.until) || r.commands != last_ready.commands;
+    // Repeated now and then, for a simulator that (re)started after the last one.
+    if (!changed && wall - ready_sent_at < std::chrono::milliseconds(200)) return;
+    ready->write(r);
+    ++report.ready_sent;
+    last_ready = r;
+    ready_sent_at = wall;
+  };
   while (!stop_requested()) {
     const std::optional<std::int64_t> now_ns = clock.now_ns();
     if (!now_ns) {  // sim time before the first /clock: nothing is commanded
@@ -73,7 +118,8 @@ NodeProcessReport run_node(const Participant& participant, const Scenario& s, co
     for (const Received<wire::Odometry>& m : odom.take()) {
       const std::optional<PlanarOdometry> p = planar_of(m.message);
       if (!p) continue;
-      core.on_odometry(seconds(p->stamp_ns), {p->x, p->y, unwrap.feed(p->yaw)}, t);
+      if (!unwrap) unwrap = unwrapper_for(seconds(p->stamp_ns));
+      core.on_odometry(seconds(p->stamp_ns), {p->x, p->y, unwrap->feed(p->yaw)}, t);
     }
     for (auto& r : heard)
       for (const Received<wire::Broadcast>& m : r.take()) {
@@ -83,10 +129,13 @@ NodeProcessReport run_node(const Participant& participant, const Scenario& s, co
         core.on_broadcast(message_of(m.message.robot_id, m.message.k, sent, pose_of(m.message)), t);
       }
     const NodeStep step = core.poll(t);
-    if (step.broadcast)
+    if (step.broadcast) {
       own.write(broadcast_msg(i, step.broadcast->k, step.broadcast->pose, time_from_nanoseconds(*now_ns)));
+    }
     if (step.command) cmd.write(*step.command, time_from_nanoseconds(*now_ns));
+    if (ready) answer_clock(*now_ns, t);
     for (const NodeEvent& e : core.take_events()) {
+      report.events.push_back(e);
       switch (e.kind) {
         case NodeEvent::Kind::stale:
           say(fmt::format("robot {}: t = {:.3f} s: in-neighbour {} silent for more than {} s: left out of the sums",
@@ -113,10 +162,10 @@ NodeProcessReport run_node(const Participant& participant, const Scenario& s, co
           break;
       }
     }
-    // Sleep until the next thing due or a message, at most 1 ms under sim time (the clock
-    // moves with /clock messages, not with the wall).
+    // Sleep until the next thing due or a message. Under sim time the clock moves with /clock
+    // messages, which wake the wait set; a held gather wakes within 1 ms to check its wall limit.
     const double due = core.next_wakeup_s() - t;
-    const double wait = o.clock == ClockSource::sim ? std::min(due, 1e-3) : due;
+    const double wait = o.clock == ClockSource::sim ? (holding_since ? 1e-3 : 0.05) : due;
     if (wait > 0) waitset.wait(std::chrono::nanoseconds(std::max<std::int64_t>(nanoseconds_from_seconds(std::min(wait, 0.1)), 50'000)));
   }
   report.stats = core.stats();

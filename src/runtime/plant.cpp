@@ -6,6 +6,8 @@
 #include <memory>
 #include <thread>
 
+#include <fmt/format.h>
+
 #include "cotrack/error.hpp"
 #include "cotrack/model/arc.hpp"
 #include "cotrack/runtime/conversions.hpp"
@@ -35,6 +37,12 @@ void validate(const PlantOptions& o, const Scenario& s) {
       throw InputError({"--rate", 0, ""}, "the odometry period is shorter than the clock step");
     if (!(o.real_time_factor >= 0) || !std::isfinite(o.real_time_factor))
       throw InputError({"--real-time-factor", 0, ""}, "expected a factor ≥ 0 (0: as fast as possible)");
+    if (o.lockstep && (!(o.lockstep_timeout_s > 0) || !(o.lockstep_timeout_s <= 3600)))
+      throw InputError({"--lockstep-timeout", 0, ""}, "expected seconds in (0, 3600]");
+    if (o.lockstep && (!(o.startup_timeout_s > 0) || !(o.startup_timeout_s <= 3600)))
+      throw InputError({"--startup-timeout", 0, ""}, "expected seconds in (0, 3600]");
+  } else if (o.lockstep) {
+    throw InputError({"--lockstep", 0, ""}, "lockstep needs the plant to be the clock (--sim-time)");
   }
   if (o.duration_s && (!(*o.duration_s > 0) || !std::isfinite(*o.duration_s)))
     throw InputError({"--duration", 0, ""}, "expected a positive number of seconds");
@@ -46,6 +54,15 @@ void validate(const PlantOptions& o, const Scenario& s) {
 
 namespace {
 
+/// Lockstep: what the plant knows of one robot's node.
+struct NodeAnswer {
+  bool heard = false;             // answered at least once
+  bool waited_for = true;         // false: left behind until it answers again
+  std::int64_t until = INT64_MIN;  // nothing due before this clock time
+  std::uint64_t commands = 0;     // cmd_vel it has sent (its count)
+  std::uint64_t taken_base = 0;   // commands applied before this node instance started
+};
+
 /// One robot of the plant: its base, its odometry writer and its command reader.
 struct PlantRobot {
   int id;
@@ -53,11 +70,15 @@ struct PlantRobot {
   Writer<wire::Odometry> odom;
   CmdVelReader cmd_vel;
   std::string child_frame;
+  std::unique_ptr<Reader<wire::Ready>> ready;  // lockstep only
+  std::uint64_t taken = 0;                     // commands applied
+  NodeAnswer answer;
 };
 
 class Plant {
  public:
-  Plant(const Participant& p, const Scenario& s, const PlantOptions& o) : options_(o), waitset_(p) {
+  Plant(const Participant& p, const Scenario& s, const PlantOptions& o, void (*log)(const std::string&))
+      : participant_(p), options_(o), log_(log), waitset_(p) {
     const TopicNames names(o.robot_prefix);
     std::vector<int> ids = o.robots;
     if (ids.empty())
@@ -68,13 +89,20 @@ class Plant {
                    Writer<wire::Odometry>(p, names.odom(id), QosProfile::publish_default()),
                    CmdVelReader(p, names.cmd_vel(id), o.cmd_vel), names.robot_name(id) + "/base_link"};
       r.cmd_vel.attach_to(waitset_);
+      if (o.lockstep) {
+        r.ready = std::make_unique<Reader<wire::Ready>>(p, names.ready(id), QosProfile::ready());
+        waitset_.attach(*r.ready);
+      }
       robots_.push_back(std::move(r));
     }
     if (o.clock == ClockSource::sim)
       clock_ = std::make_unique<Writer<wire::Clock>>(p, TopicNames::clock(), QosProfile::publish_default());
   }
 
-  PlantReport run() { return options_.clock == ClockSource::sim ? run_sim() : run_real(); }
+  PlantReport run() {
+    if (options_.clock == ClockSource::system) return run_real();
+    return options_.lockstep ? run_lockstep() : run_sim();
+  }
 
  private:
   /// Applies every command waiting; at_ns: when (nullopt: when each was taken).
@@ -83,11 +111,13 @@ class Plant {
       for (const CmdVelReader::Command& c : r.cmd_vel.take()) {
         r.base.command(c.u, at_ns ? *at_ns : c.taken_at_ns);
         ++report_.commands;
+        ++r.taken;
       }
     }
   }
 
   void publish_odometry(std::int64_t t_ns) {
+    last_odometry_ns_ = t_ns;
     const wire::Time stamp = time_from_nanoseconds(t_ns);
     for (PlantRobot& r : robots_) {
       r.odom.write(odometry_of(r.base.pose_at(t_ns), r.base.velocity(), stamp, "world", r.child_frame));
@@ -106,20 +136,38 @@ class Plant {
     const auto period = static_cast<std::int64_t>(std::llround(1e9 / options_.odom_rate_hz));
     const std::int64_t end =
         options_.duration_s ? t0 + nanoseconds_from_seconds(*options_.duration_s) : INT64_MAX;
+    // The odometry instants: t0 + n·period until the leader's origin is heard, then on the
+    // fleet's grid origin + m·period, so that with a rate that divides 1/T0 every t_k has
+    // odometry stamped t_k (a node then uses it as is, without advancing an older one).
+    OriginListener origin(participant_);
+    std::int64_t phase = t0;
+    bool aligned = false;
     std::int64_t n = 0;
     std::int64_t now = t0;
     while (!stop_requested() && now < end) {
-      const std::int64_t target = std::min(t0 + n * period, end);
+      if (!aligned) {
+        if (const std::optional<TimeOrigin> o = origin.poll(); o && o->source == ClockSource::system) {
+          aligned = true;
+          phase = o->ns;
+          const std::int64_t since = system_now_ns() - phase;
+          n = since >= 0 ? since / period + 1 : -((-since) / period);
+        }
+      }
+      const std::int64_t target = std::min(phase + n * period, end);
       while (!stop_requested() && (now = system_now_ns()) < target) {
         waitset_.wait(std::chrono::nanoseconds(std::min<std::int64_t>(target - now, 50'000'000)));
         take_commands(std::nullopt);
       }
       if (stop_requested()) break;
+      // The odometry of the instant `target`, stamped with it: each base's pose there is exact
+      // as long as no command taken after `target` has moved it on (those wait until after).
+      bool exact = target <= end;
+      for (const PlantRobot& r : robots_) exact = exact && r.base.since_ns() <= target;
+      publish_odometry(exact ? target : system_now_ns());
       take_commands(std::nullopt);
       now = system_now_ns();
-      publish_odometry(now);
       // The next multiple of the period after now (falling behind skips instants, never bunches them).
-      n = std::max(n + 1, (now - t0) / period + 1);
+      n = std::max(n + 1, now >= phase ? (now - phase) / period + 1 : n + 1);
     }
     finish(1e-9 * static_cast<double>(system_now_ns() - t0));
     return report_;
@@ -157,7 +205,119 @@ class Plant {
     return report_;
   }
 
+  void say(const std::string& line) const {
+    if (log_) log_(line);
+  }
+
+  /// Lockstep: reads the nodes' answers.
+  void take_answers() {
+    for (PlantRobot& r : robots_) {
+      for (const Received<wire::Ready>& m : r.ready->take()) {
+        NodeAnswer& a = r.answer;
+        ++report_.ready;
+        // A count that went down is a new instance of the node (restarted): its commands so
+        // far are taken to be those applied since the previous answer.
+        if (a.heard && m.message.commands < a.commands) a.taken_base = r.taken - std::min(r.taken, m.message.commands);
+        a.until = nanoseconds_of(m.message.until);
+        a.commands = m.message.commands;
+        if (a.heard && !a.waited_for) say(fmt::format("cotrack plant: robot {}'s node answers the clock again", r.id));
+        a.heard = true;
+        a.waited_for = true;
+      }
+    }
+  }
+
+  /// Lockstep: whether robot r's node lets the clock leave t.
+  static bool released(const PlantRobot& r, std::int64_t t) {
+    const NodeAnswer& a = r.answer;
+    return !a.waited_for || (a.heard && a.until > t && r.taken - a.taken_base >= a.commands);
+  }
+
+  /// Lockstep: waits (bounded) until every node waited for has released t, applying the
+  /// commands that arrive meanwhile from t on.
+  void wait_for_nodes(std::int64_t t) {
+    using Wall = std::chrono::steady_clock;
+    const auto began = Wall::now();
+    auto repeated = began;
+    for (;;) {
+      take_answers();
+      take_commands(t);
+      bool all = true, any_unheard = false;
+      for (const PlantRobot& r : robots_) {
+        all = all && released(r, t);
+        any_unheard = any_unheard || (!r.answer.heard && r.answer.waited_for);
+        if (!started_ && r.odom.matched_readers() < options_.odom_readers) all = false, any_unheard = true;
+      }
+      if (all) started_ = true;
+      if (all || stop_requested()) return;
+      const auto now = Wall::now();
+      const double limit = any_unheard ? options_.startup_timeout_s : options_.lockstep_timeout_s;
+      if (now - began > std::chrono::duration<double>(limit)) {
+        started_ = true;
+        for (PlantRobot& r : robots_)
+          if (!released(r, t)) {
+            r.answer.waited_for = false;
+            ++report_.left_behind;
+            say(fmt::format("cotrack plant: t = {:.3f} s: robot {}'s node did not answer the clock for {} s: "
+                            "going on without it until it does",
+                            1e-9 * static_cast<double>(t), r.id, limit));
+          }
+        return;
+      }
+      // A process that joins (or rejoins) late has missed the messages of t: repeat them (a
+      // node ignores odometry it already has).
+      if (now - repeated > std::chrono::milliseconds(50)) {
+        if (t == last_odometry_ns_) publish_odometry(t);
+        clock_->write(wire::Clock{time_from_nanoseconds(t)});
+        ++report_.clock;
+        repeated = now;
+      }
+      waitset_.wait(std::chrono::milliseconds(10));
+    }
+  }
+
+  PlantReport run_lockstep() {
+    const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / options_.odom_rate_hz));
+    const std::int64_t end = options_.duration_s ? nanoseconds_from_seconds(*options_.duration_s) : INT64_MAX;
+    const auto wall0 = std::chrono::steady_clock::now();
+    std::int64_t t = 0;
+    std::int64_t next_odom = 0;
+    std::int64_t odom_index = 0;
+    for (;;) {
+      if (t >= next_odom) {
+        publish_odometry(t);
+        next_odom = ++odom_index * period;
+      }
+      clock_->write(wire::Clock{time_from_nanoseconds(t)});
+      ++report_.clock;
+      if (t >= end || stop_requested()) break;
+      wait_for_nodes(t);
+      if (stop_requested()) break;
+      // Straight to the next instant anything is due.
+      std::int64_t next = std::min(next_odom, end);
+      for (const PlantRobot& r : robots_)
+        if (r.answer.waited_for && r.answer.heard) next = std::min(next, r.answer.until);
+      next = std::max(next, t + 1);
+      if (options_.real_time_factor > 0) {
+        const auto wall = wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(
+                                      static_cast<double>(next) / options_.real_time_factor));
+        while (!stop_requested() && std::chrono::steady_clock::now() < wall)
+          if (waitset_.wait(std::min<std::chrono::nanoseconds>(wall - std::chrono::steady_clock::now(),
+                                                               std::chrono::milliseconds(50))))
+            take_commands(t), take_answers();
+      }
+      take_commands(t);
+      t = next;
+    }
+    finish(1e-9 * static_cast<double>(t));
+    return report_;
+  }
+
+  const Participant& participant_;
   PlantOptions options_;
+  void (*log_)(const std::string&);
+  std::int64_t last_odometry_ns_ = INT64_MIN;
+  bool started_ = false;  // lockstep: the clock has left 0
   WaitSet waitset_;
   std::vector<PlantRobot> robots_;
   std::unique_ptr<Writer<wire::Clock>> clock_;
@@ -166,9 +326,10 @@ class Plant {
 
 }  // namespace
 
-PlantReport run_plant(const Participant& participant, const Scenario& scenario, const PlantOptions& options) {
+PlantReport run_plant(const Participant& participant, const Scenario& scenario, const PlantOptions& options,
+                      void (*log)(const std::string&)) {
   validate(options, scenario);
-  Plant plant(participant, scenario, options);
+  Plant plant(participant, scenario, options, log);
   return plant.run();
 }
 

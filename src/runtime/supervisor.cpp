@@ -19,6 +19,31 @@ int decode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + 
 
 std::size_t Supervisor::start(const std::string& name, const std::vector<std::string>& argv,
                               const std::filesystem::path& log) {
+  const pid_t pid = spawn(name, argv, log, false);
+  children_.push_back({name, argv, log, pid, true, 0});
+  return children_.size() - 1;
+}
+
+void Supervisor::kill(std::size_t index) {
+  Child& c = children_.at(index);
+  if (!c.running) return;
+  ::kill(c.pid, SIGKILL);
+  int status = 0;
+  ::waitpid(c.pid, &status, 0);
+  c.running = false;
+  c.status = decode(status);
+}
+
+void Supervisor::restart(std::size_t index) {
+  Child& c = children_.at(index);
+  if (c.running) return;
+  c.pid = spawn(c.name, c.argv, c.log, true);
+  c.running = true;
+  c.status = 0;
+}
+
+pid_t Supervisor::spawn(const std::string& name, const std::vector<std::string>& argv, const std::filesystem::path& log,
+                        bool append) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -29,13 +54,12 @@ std::size_t Supervisor::start(const std::string& name, const std::vector<std::st
   if (pid == 0) {  // only async-signal-safe calls until exec
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(127);  // the launch died between fork and prctl
-    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
     if (fd >= 0) ::dup2(fd, 1), ::dup2(fd, 2);
     ::execv(args[0], args.data());
     ::_exit(127);
   }
-  children_.push_back({name, pid, true, 0});
-  return children_.size() - 1;
+  return pid;
 }
 
 std::optional<Supervisor::Exit> Supervisor::poll_exit() {

@@ -9,6 +9,7 @@
 
 #include "cotrack/runtime/wire.hpp"
 #include "cotrack_msgs/msg/Broadcast.h"
+#include "cotrack_msgs/msg/Ready.h"
 #include "geometry_msgs/msg/Twist.h"
 #include "geometry_msgs/msg/TwistStamped.h"
 #include "nav_msgs/msg/Odometry.h"
@@ -74,6 +75,13 @@ inline wire::Broadcast from_c(const cotrack_msgs_msg_dds__Broadcast_& b) {
   return {from_c(b.header), b.robot_id, b.k, b.x, b.y, b.theta};
 }
 
+inline cotrack_msgs_msg_dds__Ready_ to_c(const wire::Ready& r) {
+  return {to_c(r.header), r.robot_id, to_c(r.until), r.commands};
+}
+inline wire::Ready from_c(const cotrack_msgs_msg_dds__Ready_& r) {
+  return {from_c(r.header), r.robot_id, from_c(r.until), r.commands};
+}
+
 /// The C type and descriptor of each message.
 template <class M> struct TypeSupport;
 template <> struct TypeSupport<wire::Header> {
@@ -99,6 +107,11 @@ template <> struct TypeSupport<wire::Clock> {
 template <> struct TypeSupport<wire::Broadcast> {
   using C = cotrack_msgs_msg_dds__Broadcast_;
   static const dds_topic_descriptor_t* descriptor() { return &cotrack_msgs_msg_dds__Broadcast__desc; }
+};
+
+template <> struct TypeSupport<wire::Ready> {
+  using C = cotrack_msgs_msg_dds__Ready_;
+  static const dds_topic_descriptor_t* descriptor() { return &cotrack_msgs_msg_dds__Ready__desc; }
 };
 
 }  // namespace cotrack::runtime::detail

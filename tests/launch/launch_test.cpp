@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -65,70 +66,151 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
-/// The largest distance between the same node's positions at the last output time of two
-/// `cotrack run` folders (the last five rows: the leader and four robots).
-double distance_at_end(const fs::path& a_dir, const fs::path& b_dir) {
-  const std::vector<std::string> a = testing::lines_of(testing::slurp(a_dir / "trajectory.csv")),
-                                 b = testing::lines_of(testing::slurp(b_dir / "trajectory.csv"));
-  double d = 0;
-  for (std::size_t row = a.size() - 5; row < a.size(); ++row) {
-    double ta, ra, xa, ya, tb, rb, xb, yb;
-    if (std::sscanf(a[row].c_str(), "%lf,%lf,%lf,%lf", &ta, &ra, &xa, &ya) != 4 ||
-        std::sscanf(b[row].c_str(), "%lf,%lf,%lf,%lf", &tb, &rb, &xb, &yb) != 4)
-      return HUGE_VAL;
-    d = std::max(d, std::hypot(xa - xb, ya - yb));
+/// (t, node) → position, from a trajectory.csv of `cotrack run` or `cotrack launch`.
+std::map<std::pair<long long, int>, std::pair<double, double>> positions(const fs::path& dir) {
+  std::map<std::pair<long long, int>, std::pair<double, double>> out;
+  const std::vector<std::string> rows = testing::lines_of(testing::slurp(dir / "trajectory.csv"));
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    double t, x, y;
+    int node;
+    if (std::sscanf(rows[i].c_str(), "%lf,%d,%lf,%lf", &t, &node, &x, &y) == 4)
+      out[{std::llround(t * 1e6), node}] = {x, y};
   }
-  return d;
+  return out;
 }
 
-/// `cotrack run --set simulation.t_final=4` plus `sets`, into a scratch folder.
-fs::path run_in_process(const std::string& name, const std::string& sets) {
+/// The largest distance between the same node at the same time in two trajectory.csv files,
+/// over the rows of `a` (every one of which must be in `b`), at times ≥ from_s.
+double largest_distance(const fs::path& a_dir, const fs::path& b_dir, double from_s = 0.0) {
+  const auto a = positions(a_dir), b = positions(b_dir);
+  double d = 0;
+  for (const auto& [key, p] : a) {
+    if (key.first < std::llround(from_s * 1e6)) continue;
+    const auto it = b.find(key);
+    if (it == b.end()) return HUGE_VAL;
+    d = std::max(d, std::hypot(p.first - it->second.first, p.second - it->second.second));
+  }
+  return a.empty() ? HUGE_VAL : d;
+}
+
+/// The distance between the same node's positions at the last output time of two run folders.
+double distance_at_end(const fs::path& a_dir, const fs::path& b_dir) {
+  const auto a = positions(a_dir);
+  return a.empty() ? HUGE_VAL : largest_distance(a_dir, b_dir, 1e-6 * static_cast<double>(a.rbegin()->first.first));
+}
+
+/// `cotrack run --set simulation.t_final=T` plus `sets`, into a scratch folder.
+fs::path run_in_process(const std::string& name, double t_final, const std::string& sets) {
   const fs::path out = scratch(name);
-  const std::string cmd = std::string(COTRACK_CLI) + " run --set simulation.t_final=4 " + sets + " --out " +
-                          out.string() + " > /dev/null";
+  const std::string cmd = std::string(COTRACK_CLI) + " run --set simulation.t_final=" + std::to_string(t_final) + " " +
+                          sets + " --out " + out.string() + " > /dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   return out;
 }
 
-// The bases hold each cmd_vel for Δ = 1/rate, so v0 and ω0 are held too: the naive hold's
-// ripple at a finer grain (docs/runtime.md). Over a horizon T the held feedforward drifts by
-// at most (max|v̇0| + max v0 · max|ω̇0| · T/2) · T/2 · Δ; for the paper's leader on [0, 4 s]
-// (|v̇0| ≤ 0.0177 m/s², |ω̇0| ≤ 0.0088 rad/s², v0 ≤ 4.07 m/s) that is 0.11 Δ·m/s per second…
-// K = (0.0177 + 4.07·0.0088·2)·2 = 0.18 m/s. Under sim time a command or a broadcast can also
-// take effect late — the plant applies a command from the clock step at which it arrives (one
-// step, 1 ms), a node notices t_k and latches up to its measured jitter and latch lag (p99,
-// reported by the run) — which adds the same K per second of lag. The processes are paced at
-// a quarter of real time, so a sanitizer build keeps those lags at one clock step.
-constexpr double kClockStepS = 1e-3, kDriftPerSecond = 0.18;
-double tolerance(double rate_hz, const nlohmann::json& launch) {
-  return kDriftPerSecond * (1.0 / rate_hz + kClockStepS + launch["sample_jitter_p99_s"].get<double>() +
-                            launch["latch_lag_p99_s"].get<double>());
+/// Every node's report says its gathers never held the lockstep clock to the wall-time limit.
+void expect_no_expired_holds(const nlohmann::json& launch) {
+  for (const auto& node : launch["nodes"]) EXPECT_EQ(node["holds_expired"].get<int>(), 0) << node.dump();
 }
 
-TEST(Launch, SimTimeFleetReproducesCotrackRunWithinTheCommandHoldTolerance) {
+// Under --sim-time the plant moves the clock in lockstep with the nodes (runtime/plant.hpp),
+// so the network run does not depend on the machine's speed, and what is left between it and
+// `cotrack run` is the bases' command hold (docs/runtime.md): each cmd_vel is held for
+// Δ = 1/rate, and with it v0 and ω0 — the naive hold of the paper's Remark after Theorem 3, at
+// the grain Δ. At Δ = T0 (25 Hz for the paper's T0 = 0.04 s) the command changes only at the
+// latches, and that IS the naive-hold law: the network run must be `cotrack run --set
+// controller.law=naive-hold`, to rounding. Below T0 the hold is a perturbation of size O(Δ)
+// (a zero-order hold delays what it holds by Δ/2 on average), so the deviation from the
+// paper's loop is D(Δ) = D(T0)·Δ/T0 + O(Δ²), D(T0) being the naive hold's own deviation.
+TEST(Launch, LockstepFleetIsTheNaiveHoldAtOneCommandPerSampleAndItsDeviationShrinksLikeOneOverTheRate) {
+  constexpr double kT0 = 0.04, kHorizon = 30.0;
+  const fs::path sampled = run_in_process("sampled", kHorizon, ""),
+                 naive = run_in_process("naive", kHorizon, "--set controller.law=naive-hold");
+  const double naive_deviation = largest_distance(naive, sampled);
+  ASSERT_GT(naive_deviation, 1e-4);  // the Remark's ripple is there to be measured (2.8 mm)
+
   testing::LoopbackDomain d;
-  const fs::path out = scratch("sim");
-  const Launched r = launch(d, out, {"--sim-time", "--duration", "4", "--rate", "50", "--real-time-factor", "0.25"},
-                            std::chrono::seconds(120));
+  const fs::path out25 = scratch("rate25"), out100 = scratch("rate100");
+  const Launched r25 = launch(d, out25, {"--sim-time", "--duration", "30", "--rate", "25", "--real-time-factor", "0"},
+                              std::chrono::seconds(180));
+  ASSERT_EQ(r25.status, 0) << r25.log;
+  const Launched r100 = launch(d, out100, {"--sim-time", "--duration", "30", "--rate", "100", "--real-time-factor", "0"},
+                               std::chrono::seconds(180));
+  ASSERT_EQ(r100.status, 0) << r100.log;
+
+  // One command per sample: the naive hold, to rounding. The plant moves each base along exact
+  // arcs; the simulator integrates at 1e-12 (its tolerances): 1e-9 m over 30 s is far above
+  // that rounding and far below any timing effect (one clock step of 1 ms late ≈ 1e-4 m).
+  EXPECT_EQ(r25.summary["launch"]["outputs"].get<int>(), 751);  // t = 0, 0.04, …, 30: none lost
+  EXPECT_LT(largest_distance(out25, naive), 1e-9) << r25.log;
+  // At 4 commands per sample: a quarter of the naive hold's deviation, to the O(Δ²) term
+  // (measured 0.2 %; 10 % allowed).
+  const double d25 = r25.summary["launch"]["deviation_from_simulation_m"].get<double>();
+  const double d100 = r100.summary["launch"]["deviation_from_simulation_m"].get<double>();
+  EXPECT_NEAR(d25, naive_deviation, 1e-9);
+  const double predicted = naive_deviation * (1.0 / 100.0) / kT0;
+  EXPECT_NEAR(d100, predicted, 0.1 * predicted) << d100 << " vs " << predicted;
+  EXPECT_LT(d100, d25 / 3);  // shrinks with the rate (a fixed lag would not)
+  for (const Launched* r : {&r25, &r100}) {
+    const auto& l = r->summary["launch"];
+    EXPECT_EQ(l["messages"]["missed_at_latch"].get<int>(), 0);
+    EXPECT_LE(l["latch_lag_p99_s"].get<double>(), 1e-9);  // each latch at t_k itself
+    EXPECT_LE(l["sample_jitter_p99_s"].get<double>(), 1e-9);
+    expect_no_expired_holds(l);
+    EXPECT_TRUE(fs::exists(out25 / "errors.csv"));
+    expect_no_orphans(child_pids(r->log));
+  }
+  for (const fs::path& p : {sampled, naive, out25, out100}) fs::remove_all(p);
+}
+
+// Robot 3's node is killed at t = 10 s and restarted at t = 15 s (the paper's graph: robot 4
+// hears robot 3 only). The others never stop, robot 4 reports the stale edge and its lost path
+// to the leader, and both clear once robot 3 speaks again; the formation then recovers.
+TEST(Launch, AKilledNodeIsReportedStaleByItsNeighbourAndTheFormationRecoversAfterItsRestart) {
+  testing::LoopbackDomain d;
+  const fs::path out = scratch("restart");
+  const Launched r = launch(d, out,
+                            {"--sim-time", "--duration", "30", "--real-time-factor", "0", "--kill-node", "3@10",
+                             "--restart-node", "3@15"},
+                            std::chrono::seconds(240));
   ASSERT_EQ(r.status, 0) << r.log;
-  const double deviation = r.summary["launch"]["deviation_from_simulation_m"].get<double>();
-  // What the gather is for: a loop that latched whatever it held at t_k would use data one
-  // sample old, which at the paper's 4 m/s costs far more (docs/robustness.md). The network
-  // run must stay at least ten times closer to the paper's loop than that.
-  const fs::path ideal = run_in_process("ideal-sim", ""), stale = run_in_process("stale", "--set network.delay=0.04");
-  const double one_sample_old = distance_at_end(ideal, stale);
-  EXPECT_LT(deviation, one_sample_old / 10) << deviation << " vs " << one_sample_old << "\n" << r.log;
-  // The command hold and the lags (docs/runtime.md, K·(1/rate + lags)): the order of the deviation.
-  EXPECT_LT(deviation, 2 * tolerance(50.0, r.summary["launch"])) << r.log;
-  EXPECT_LE(r.summary["launch"]["latch_lag_p99_s"].get<double>(), 2 * kClockStepS + 1e-9) << r.log;
-  fs::remove_all(ideal);
-  fs::remove_all(stale);
-  EXPECT_GT(deviation, 0.0);  // a network run is not the in-process one, bit for bit
-  EXPECT_GE(r.summary["launch"]["outputs"].get<int>(), 90);  // t = 0, 0.04, … up to 4 s
-  EXPECT_EQ(r.summary["launch"]["messages"]["missed_at_latch"].get<int>(), 0);
-  EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
-  EXPECT_TRUE(fs::exists(out / "errors.csv"));
-  expect_no_orphans(child_pids(r.log));
+  const auto& l = r.summary["launch"];
+  EXPECT_EQ(l["outputs"].get<int>(), 751) << r.log;  // the others and the bases never stopped
+  for (const auto& f : l["faults"]) EXPECT_TRUE(f["done"].get<bool>()) << f.dump();
+  // Robot 4's events: stale 3 and lost path within stale_after (3·T0) + one sample of the
+  // kill; recovered after the restart.
+  const auto& node4 = l["nodes"][3];
+  ASSERT_EQ(node4["robot"].get<int>(), 4);
+  std::map<std::string, double> first;
+  for (const auto& e : node4["events"]) first.emplace(e["kind"].get<std::string>(), e["t_s"].get<double>());
+  ASSERT_TRUE(first.count("stale") && first.count("lost-path") && first.count("recovered")) << node4.dump();
+  EXPECT_GE(first["stale"], 10.0);
+  EXPECT_LE(first["stale"], 10.0 + 0.2 + 0.04 + 0.2);  // + the launch's notice of t = 10 (≤ 0.2 s)
+  EXPECT_GE(first["recovered"], 15.0);
+  // The formation recovers: the tracking error, up to 3.5 m at the kill, is back below a
+  // fifth of that at 30 s, and falls over the last 5 s.
+  const std::vector<std::string> rows = testing::lines_of(testing::slurp(out / "errors.csv"));
+  auto max_error_at = [&](double t) {
+    double e = -1;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      double tr, ex, ey;
+      int robot;
+      if (std::sscanf(rows[i].c_str(), "%lf,%d,%lf,%lf", &tr, &robot, &ex, &ey) == 4 && std::abs(tr - t) < 1e-6)
+        e = std::max(e, std::hypot(ex, ey));
+    }
+    return e;
+  };
+  const double at_kill = max_error_at(10.0), at_25 = max_error_at(25.0), at_end = max_error_at(30.0);
+  ASSERT_GT(at_kill, 0.0);
+  EXPECT_LT(at_end, at_kill / 5) << at_kill << " → " << at_end;
+  EXPECT_LT(at_end, at_25);
+  // The restarted node's new pid is named, and nothing outlives the launch.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.log, m, std::regex("restarted node 3 \\(pid ([0-9]+)\\)"))) << r.log;
+  std::vector<pid_t> pids = child_pids(r.log);
+  expect_no_orphans(pids);
+  errno = 0;
+  EXPECT_EQ(::kill(static_cast<pid_t>(std::stol(m[1].str())), 0), -1);
   fs::remove_all(out);
 }
 
@@ -136,7 +218,7 @@ TEST(Launch, BroadcastsDroppedAtTheReceiveStepFollowTheSimulatorsLossModel) {
   testing::LoopbackDomain d;
   const fs::path out = scratch("loss");
   const Launched r = launch(d, out,
-                            {"--sim-time", "--duration", "4", "--real-time-factor", "0.25", "--loss", "0.3", "--seed", "3",
+                            {"--sim-time", "--duration", "4", "--real-time-factor", "0", "--loss", "0.3", "--seed", "3",
                              "--set", "runtime.stale_after=1e9"},
                             std::chrono::seconds(120));
   ASSERT_EQ(r.status, 0) << r.log;
@@ -149,20 +231,9 @@ TEST(Launch, BroadcastsDroppedAtTheReceiveStepFollowTheSimulatorsLossModel) {
   // T0/10 and latches late) and the command hold: small against what the loss itself does,
   // which is the distance between the lossy and the ideal in-process runs.
   const double deviation = r.summary["launch"]["deviation_from_simulation_m"].get<double>();
-  const fs::path ideal = scratch("ideal"), lossy = scratch("lossy");
-  ASSERT_EQ(std::system((std::string(COTRACK_CLI) + " run --set simulation.t_final=4 --out " + ideal.string() +
-                         " > /dev/null").c_str()), 0);
-  ASSERT_EQ(std::system((std::string(COTRACK_CLI) + " run --set simulation.t_final=4 --set network.loss=0.3 --set seed=3"
-                         " --out " + lossy.string() + " > /dev/null").c_str()), 0);
-  const std::vector<std::string> a = testing::lines_of(testing::slurp(ideal / "trajectory.csv")),
-                                 b = testing::lines_of(testing::slurp(lossy / "trajectory.csv"));
-  double loss_effect = 0;
-  for (std::size_t row = a.size() - 5; row < a.size(); ++row) {  // the five nodes at t = 4
-    double ta, ra, xa, ya, tb, rb, xb, yb;
-    ASSERT_EQ(std::sscanf(a[row].c_str(), "%lf,%lf,%lf,%lf", &ta, &ra, &xa, &ya), 4);
-    ASSERT_EQ(std::sscanf(b[row].c_str(), "%lf,%lf,%lf,%lf", &tb, &rb, &xb, &yb), 4);
-    loss_effect = std::max(loss_effect, std::hypot(xa - xb, ya - yb));
-  }
+  const fs::path ideal = run_in_process("ideal", 4, ""),
+                 lossy = run_in_process("lossy", 4, "--set network.loss=0.3 --set seed=3");
+  const double loss_effect = distance_at_end(ideal, lossy);
   EXPECT_LT(deviation, loss_effect / 4) << deviation << " vs the loss's own " << loss_effect << "\n" << r.log;
   fs::remove_all(ideal);
   fs::remove_all(lossy);

@@ -73,6 +73,10 @@ class FleetClock {
   /// early on stop_requested(). Returns the clock's time when it stopped waiting (nullopt:
   /// sim time and no /clock yet). Reached if the result is ≥ target_ns.
   std::optional<std::int64_t> wait_until(std::int64_t target_ns, std::chrono::nanoseconds max_wait);
+  /// Sim time: wakes `waitset` when a /clock message arrives (system time: nothing to attach).
+  void attach_to(WaitSet& waitset) const {
+    if (clock_) waitset.attach(*clock_);
+  }
   /// /clock messages heard, and dropped as invalid (sim only).
   std::uint64_t clock_messages() const noexcept;
   std::uint64_t clock_rejected() const noexcept;

@@ -6,7 +6,7 @@
 //   Reader<M>    a topic and a data reader of M; take() drops and counts invalid messages;
 //   WaitSet      blocks, for a bounded time, until one of its readers has data.
 //
-// M is one of wire::Twist, TwistStamped, Odometry, Clock, Broadcast, Header; the DDS type
+// M is one of wire::Twist, TwistStamped, Odometry, Clock, Broadcast, Ready, Header; the DDS type
 // (e.g. geometry_msgs::msg::dds_::Twist_) and the conversion to and from idlc's C struct are
 // chosen by M, in src/runtime, so no generated header leaks out of the runtime.
 //
@@ -90,6 +90,9 @@ struct QosProfile {
   }
   /// /clock subscribed, as ROS 2 does: best effort, keep-last 1.
   static QosProfile clock_subscribe() { return {Reliability::best_effort, Durability::volatile_, 1}; }
+  /// A node's Ready for a lockstep simulator (rt/<prefix>I/cotrack/ready), published and
+  /// subscribed: reliable, volatile, keep-last 1 — only the newest matters, and it must arrive.
+  static QosProfile ready() { return {Reliability::reliable, Durability::volatile_, 1}; }
   /// The leader's time origin (rt/cotrack/origin), published and subscribed: reliable,
   /// transient-local, keep-last 1, so a process that joins late still receives it.
   static QosProfile origin() { return {Reliability::reliable, Durability::transient_local, 1}; }

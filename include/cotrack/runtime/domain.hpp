@@ -11,6 +11,7 @@
 //   rt/<prefix>I/odom               nav_msgs/Odometry                     (base → node)
 //   rt/<prefix>I/cotrack/broadcast  cotrack_msgs/Broadcast                (node → neighbours)
 //   rt/leader/cotrack/broadcast     cotrack_msgs/Broadcast                (leader → pinned robots)
+//   rt/<prefix>I/cotrack/ready      cotrack_msgs/Ready                    (node → lockstep simulator, sim time)
 //   rt/leader/odom                  nav_msgs/Odometry                     (leader → viewers)
 //   rt/cotrack/origin               std_msgs/Header                       (leader → all, transient-local)
 //   rt/clock                        rosgraph_msgs/Clock                   (simulator → all, --sim-time)
@@ -45,6 +46,8 @@ class TopicNames {
   std::string odom(int robot) const;
   /// Robot `robot`'s broadcasts; robot 0 is the leader: rt/leader/cotrack/broadcast.
   std::string broadcast(int robot) const;
+  /// Robot `robot`'s answers to the simulated clock (cotrack_msgs/Ready).
+  std::string ready(int robot) const;
 
   static std::string leader_broadcast() { return "rt/leader/cotrack/broadcast"; }
   static std::string leader_odom() { return "rt/leader/odom"; }

@@ -6,13 +6,15 @@
 // One sample, end to end (docs/runtime.md):
 //
 //   t_k = k·T0           the node's clock passes t_k; its own pose at t_k is the odometry
-//                        stamped t_k, or else the newest odometry advanced to t_k along its
-//                        own last command (advance_along_arc, model/arc.hpp: what its base did meanwhile);
+//                        stamped t_k (it waits at most odom_wait_s, 2 ms, for it), or else the
+//                        newest odometry advanced to t_k along its own last command
+//                        (advance_along_arc, model/arc.hpp: what its base did meanwhile);
 //   t_k                  it broadcasts (k, t_k, shifted pose);
 //   t_k … t_k + g        it gathers its in-neighbours' broadcasts stamped k, at most g
 //                        (`runtime.gather`, default T0/10), and latches as soon as all are
 //                        in — a neighbour whose message did not come in time is latched with
-//                        the newest it has, and counted;
+//                        the newest it has, and counted. It waits only for the neighbours it
+//                        can expect: not for one already silent longer than `runtime.stale_after`;
 //   latch … t_{k+1}      cmd_vel at the command rate: the latched feedback plus v0(t), ω0(t)
 //                        evaluated afresh at every command (cont-000).
 //
@@ -50,6 +52,10 @@ struct NodeOptions {
   std::uint64_t seed = 0;
   /// Broadcasts whose sample index differs from the node's by more are ignored.
   std::int64_t max_index_gap = 1000;
+  /// At t_k, the longest the node waits for its own odometry stamped t_k (a base that samples
+  /// on the fleet's grid, as cotrack plant does, delivers it within ~0.1 ms on loopback) before
+  /// it advances the newest older one along its last command.
+  double odom_wait_s = 0.002;
 };
 
 /// Something a node says once per change.
@@ -97,6 +103,16 @@ class NodeCore {
   NodeStep poll(double now_s);
   /// When poll() should next be called at the latest.
   double next_wakeup_s() const noexcept;
+  /// Between its broadcast of a sample and the latch: waiting for its in-neighbours' messages.
+  bool gathering() const noexcept { return gathering_; }
+  /// While gathering: the expected in-neighbours of this sample whose message has not reached
+  /// the receive step at all (one the seeded channel dropped or delayed has). Under a lockstep
+  /// clock the process holds the clock for these only: they are still on the network.
+  int awaiting_from_network() const;
+  /// A sample is due at `now` and the node waits for its own odometry of t_k: none has come
+  /// yet (a node that just started), or the newest is older than t_k and odom_wait_s has not
+  /// passed.
+  bool awaiting_odometry(double now_s) const noexcept;
 
   const NodeStats& stats() const noexcept { return stats_; }
   /// Events since the last call.
@@ -116,13 +132,17 @@ class NodeCore {
   void latch(double now_s);
   /// Hands an arrived message to the controller and counts the receipt.
   void deliver(const BroadcastMessage& message);
-  /// In-neighbours whose broadcast of the current sample has not arrived.
-  int missing_of_current_sample() const;
+  /// In-neighbours whose broadcast of the current sample has not arrived; with
+  /// `expected_only`, only those still expected (heard within stale_after, or not heard yet
+  /// while the node has run for less than stale_after).
+  int missing_of_current_sample(bool expected_only = false) const;
+  /// Whether a neighbour holding `held` (nullptr: never heard) is expected to speak at this sample.
+  bool expected(const BroadcastMessage* held) const;
 
   const LeaderReference leader_;
   int robot_;
   Offset offset_;
-  double period_, gather_, odom_timeout_, command_period_;
+  double period_, gather_, odom_timeout_, command_period_, stale_after_;
   NodeOptions options_;
   RobotController controller_;
   Channel channel_;
@@ -134,9 +154,12 @@ class NodeCore {
   };
   std::priority_queue<Pending, std::vector<Pending>, std::greater<>> pending_;
   std::optional<std::int64_t> next_k_;
+  std::vector<std::pair<int, std::int64_t>> seen_k_;  // per in-neighbour: newest k at the receive step
   bool gathering_ = false;
   double gather_until_ = 0.0;
   bool latched_once_ = false;
+  double first_sample_s_ = HUGE_VAL;  // t_k of the first sample this node took
+  double last_poll_s_ = -HUGE_VAL;
   bool lost_path_ = false;
   bool stopped_ = false;
   double next_command_s_ = 0.0;

@@ -9,10 +9,21 @@
 // broadcast, rt/leader/cotrack/broadcast for j = 0), and publishes its own broadcast at each
 // t_k and cmd_vel (Twist or TwistStamped) at the command rate. Times inside are seconds since
 // the origin: a message stamped s (ns) is at (s − origin)·1e-9.
+//
+// Under sim time it also answers the clock, for a lockstep simulator (cotrack plant
+// --lockstep): after doing what was due at clock time t it publishes a cotrack_msgs/Ready on
+// rt/<prefix>I/cotrack/ready — done through t, nothing due before `until` (its next command,
+// sample or gather deadline), and how many cmd_vel it has sent. While it gathers the
+// broadcasts of a sample it holds that answer back, so the clock stands at t_k until the
+// messages are in: the latch then has no lag at all in sim time. The hold lasts at most
+// `lockstep_hold_s` of wall time (a message lost on the way), and never waits for a message
+// the seeded receive-step channel has already dropped or delayed, nor for a neighbour
+// already silent for `runtime.stale_after`.
 
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cotrack/runtime/clock.hpp"
 #include "cotrack/runtime/cmd_vel.hpp"
@@ -29,12 +40,16 @@ struct NodeProcessOptions {
   NodeOptions core;                  ///< command rate, receive-step loss
   std::optional<double> duration_s;  ///< stop once the fleet's clock passes it
   double origin_wait_s = 30.0;       ///< give up (exit 1) without an origin
+  double lockstep_hold_s = 0.5;      ///< sim time: the longest wall time a gather holds the clock
 };
 
 struct NodeProcessReport {
   bool origin_missing = false;
   double clock_offset_s = 0.0;   ///< mean (arrival − send stamp) of the broadcasts heard
   std::uint64_t offset_samples = 0;
+  std::uint64_t ready_sent = 0;   ///< sim time: Ready messages published
+  std::uint64_t holds_expired = 0;  ///< sim time: gathers that held the clock for lockstep_hold_s
+  std::vector<NodeEvent> events;    ///< what it logged, in order
   NodeStats stats;
 };
 

@@ -7,18 +7,35 @@
 // fixed rate, pose in the world frame ("world"), body twist in "<prefix>I/base_link".
 //
 // Real time (ClockSource::system): a command applies from the moment the plant takes it
-// (it waits on the command readers, so that is within microseconds of its arrival); odometry
-// is stamped with the system clock at which its pose is computed.
+// (it waits on the command readers, so that is within microseconds of its arrival). Odometry
+// goes out at origin + m/rate once the leader's origin is heard (before: from the plant's
+// start), stamped with that instant and the pose there — so with a rate that divides 1/T0
+// every sample t_k has odometry stamped exactly t_k, some 0.1 ms after t_k on loopback.
 //
-// Sim time (ClockSource::sim): the plant *is* the clock. It advances sim time in fixed steps
-// (clock_step_s, 1 ms by default), publishes rosgraph_msgs/Clock on rt/clock after each step
-// and odometry stamped with sim time whenever sim time reaches the next multiple of the odom
-// period (before the clock message of that instant, so a process that wakes on the clock finds
-// the odometry of that instant already there). A command that arrives while sim time stands
-// at t (after the clock message of t, before the plant steps on) applies from t on: a process
-// that answers the clock within the wall time of one step commands with no sim-time delay. The pace: real_time_factor sim seconds per wall second (1 by
-// default; 0 = as fast as possible, for open-loop use — processes that react to the clock
-// would fall behind).
+// Sim time (ClockSource::sim): the plant *is* the clock. It publishes rosgraph_msgs/Clock on
+// rt/clock, and odometry stamped with sim time whenever sim time reaches the next multiple of
+// the odom period (before the clock message of that instant, so a process that wakes on the
+// clock finds the odometry of that instant already there). A command that arrives while sim
+// time stands at t (after the clock message of t, before the plant moves on) applies from t on.
+// How the clock moves on:
+//
+//   paced (default): in fixed steps (clock_step_s, 1 ms), real_time_factor sim seconds per
+//     wall second (0 = as fast as possible, for open-loop use). A process that answers the
+//     clock within the wall time of one step commands with no sim-time delay; one that is
+//     slower acts a step or more late, and by how much depends on the machine's load.
+//
+//   lockstep: the plant waits for its robots' nodes. Each node answers every clock time it
+//     acts at with a cotrack_msgs/Ready (runtime/node_process.hpp): done through t, nothing
+//     due before `until`, n cmd_vel sent. The plant moves the clock from t only once every
+//     node it waits for has answered past t and all its n commands are applied, then straight
+//     to the next instant anything is due: the next odometry, the earliest `until`, or the
+//     end. Sim time then does not depend on the machine's speed at all: each command applies
+//     exactly from the clock time at which its node computed it, each latch happens at t_k.
+//     (real_time_factor > 0 still caps the pace, for viewers.) A node that does not answer
+//     within lockstep_timeout_s of wall time (startup_timeout_s before its first answer) is
+//     left behind — the clock goes on without it, and the plant says so — until it answers
+//     again (a restarted node does, as soon as it follows the clock). The leader is not
+//     waited for: a node that gathers the leader's broadcast holds the clock itself.
 
 #include <cstdint>
 #include <optional>
@@ -57,6 +74,13 @@ struct PlantOptions {
   ClockSource clock = ClockSource::system;
   double clock_step_s = 0.001;       ///< sim time: the step of rt/clock
   double real_time_factor = 1.0;     ///< sim time: sim seconds per wall second, 0 = unpaced
+  bool lockstep = false;             ///< sim time: the clock waits for the nodes' Ready answers
+  double lockstep_timeout_s = 2.0;   ///< lockstep: wall time one node may keep the clock waiting
+  double startup_timeout_s = 30.0;   ///< lockstep: wall time to wait for a node's first answer
+  /// Lockstep: before the clock leaves 0, also wait (within startup_timeout_s) until each
+  /// robot's odometry has this many subscribers matched — a recorder such as cotrack launch
+  /// counts, so that it does not miss the first instants.
+  std::uint32_t odom_readers = 0;
   CmdVelType cmd_vel = CmdVelType::twist;
   std::string robot_prefix = "robot";
   std::optional<double> duration_s;  ///< stop after this long on its clock (else: on a stop signal)
@@ -67,13 +91,17 @@ struct PlantReport {
   std::uint64_t rejected = 0;          ///< cmd_vel messages dropped (non-finite numbers)
   std::uint64_t odometry = 0;          ///< odometry messages published
   std::uint64_t clock = 0;             ///< clock messages published (sim time)
+  std::uint64_t ready = 0;             ///< lockstep: Ready answers received
+  std::uint64_t left_behind = 0;       ///< lockstep: times a node did not answer in time
   double ran_s = 0.0;                  ///< on its clock
 };
 
 /// Checks the options against the scenario (InputError naming the option).
 void validate(const PlantOptions& options, const Scenario& scenario);
 
-/// Runs the bases until the duration passes or stop_requested().
-PlantReport run_plant(const Participant& participant, const Scenario& scenario, const PlantOptions& options);
+/// Runs the bases until the duration passes or stop_requested(); `log` receives one line per
+/// event (lockstep: a node left behind, or back).
+PlantReport run_plant(const Participant& participant, const Scenario& scenario, const PlantOptions& options,
+                      void (*log)(const std::string&) = nullptr);
 
 }  // namespace cotrack::runtime

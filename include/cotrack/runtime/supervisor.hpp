@@ -34,6 +34,11 @@ class Supervisor {
   std::optional<Exit> poll_exit();
   /// SIGTERM to every running child, at most `grace` to exit, then SIGKILL; reaps them all.
   void stop_all(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
+  /// A planned fault: SIGKILL to child `index` by its pid, reaped at once (poll_exit() will
+  /// not report it as a failure).
+  void kill(std::size_t index);
+  /// Starts a stopped child again with its argv, its output appended to its log.
+  void restart(std::size_t index);
   std::vector<pid_t> pids() const;
   bool running(std::size_t index) const { return children_[index].running; }
   const std::string& name(std::size_t index) const { return children_[index].name; }
@@ -42,10 +47,14 @@ class Supervisor {
  private:
   struct Child {
     std::string name;
+    std::vector<std::string> argv;
+    std::filesystem::path log;
     pid_t pid;
     bool running;
     int status;
   };
+  pid_t spawn(const std::string& name, const std::vector<std::string>& argv, const std::filesystem::path& log,
+              bool append);
   std::vector<Child> children_;
 };
 

@@ -92,6 +92,17 @@ struct Broadcast {
   double x = 0.0, y = 0.0, theta = 0.0;
 };
 
+/// cotrack_msgs::msg::dds_::Ready_ (msg/Ready.msg): node `robot_id` has done all it had due
+/// at or before header.stamp on the simulated clock, has nothing due before `until`, and has
+/// published `commands` cmd_vel messages so far. A lockstep simulator moves its clock past
+/// `until` only after the node's next Ready (runtime/plant.hpp).
+struct Ready {
+  Header header;
+  std::int32_t robot_id = 0;
+  Time until;
+  std::uint64_t commands = 0;
+};
+
 /// Whether a received message may be used: every floating-point field finite and every
 /// Time's nanosec below 1e9. The readers drop (and count) the messages that are not.
 bool is_valid(const Time& m) noexcept;
@@ -101,5 +112,6 @@ bool is_valid(const TwistStamped& m) noexcept;
 bool is_valid(const Odometry& m) noexcept;
 bool is_valid(const Clock& m) noexcept;
 bool is_valid(const Broadcast& m) noexcept;
+bool is_valid(const Ready& m) noexcept;
 
 }  // namespace cotrack::runtime::wire
