@@ -214,6 +214,31 @@ TEST(Launch, AKilledNodeIsReportedStaleByItsNeighbourAndTheFormationRecoversAfte
   fs::remove_all(out);
 }
 
+// In real time (the system clock, paced by the wall), four robots with the leader and the plant
+// for 20 s. What the wall adds to the lockstep run is lateness: a latch happens when the
+// sample's broadcasts are in (within runtime.gather = T0/10), a cmd_vel reaches the base some
+// 0.1 ms after it is sent, and a loaded machine wakes a process late. Those lags vary with the
+// machine, so the tolerance is the claim the gather exists for (docs/runtime.md): the fleet stays
+// at least ten times closer to the paper's loop than a loop latching data one sample old — and
+// that every node takes every sample.
+TEST(Launch, RealTimeFleetOfFourStaysCloseToTheInProcessRunFor20Seconds) {
+  testing::LoopbackDomain d;
+  const fs::path out = scratch("realtime");
+  const Launched r = launch(d, out, {"--duration", "20"}, std::chrono::seconds(120));
+  ASSERT_EQ(r.status, 0) << r.log;
+  const auto& l = r.summary["launch"];
+  const fs::path ideal = run_in_process("rt-ideal", 20, ""), stale = run_in_process("rt-stale", 20, "--set network.delay=0.04");
+  const double one_sample_old = distance_at_end(ideal, stale);
+  const double deviation = l["deviation_from_simulation_m"].get<double>();
+  EXPECT_GT(one_sample_old, 0.1);
+  EXPECT_LT(deviation, one_sample_old / 10) << deviation << " vs " << one_sample_old << "\n" << r.log;
+  EXPECT_GE(l["outputs"].get<int>(), 500);  // t = 0, 0.04, …, 20 (the very last may come after the stop)
+  // Every node took every sample of [0, 20 s] (501) — a restarted or stalled one would skip.
+  for (const auto& node : l["nodes"]) EXPECT_GE(node["samples"].get<int>(), 501) << node.dump();
+  expect_no_orphans(child_pids(r.log));
+  for (const fs::path& p : {ideal, stale, out}) fs::remove_all(p);
+}
+
 TEST(Launch, BroadcastsDroppedAtTheReceiveStepFollowTheSimulatorsLossModel) {
   testing::LoopbackDomain d;
   const fs::path out = scratch("loss");
