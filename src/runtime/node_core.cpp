@@ -179,6 +179,12 @@ NodeStep NodeCore::poll(double now_s) {
   // A node joins at the fleet's next sample (a restarted one too): no past sample is replayed.
   // Nothing is sampled before t = 0, the leader's origin.
   if (!next_k_) next_k_ = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(now_s / period_ - 1e-9)));
+  // The jitter of the sampling instant: when the node first sees its clock past t_k (before
+  // any wait for its own odometry of t_k).
+  if (!gathering_ && now_s >= sample_time(*next_k_) && jitter_seen_k_ != *next_k_) {
+    jitter_seen_k_ = *next_k_;
+    stats_.sample_jitter_s.push_back(now_s - sample_time(*next_k_));
+  }
   if (!gathering_ && now_s >= sample_time(*next_k_) && !awaiting_odometry(now_s)) {
     // Fallen behind by more than a period (a stalled process): take the current sample.
     const auto current = static_cast<std::int64_t>(std::floor(now_s / period_ + 1e-9));
@@ -187,7 +193,6 @@ NodeStep NodeCore::poll(double now_s) {
       next_k_ = current;
     }
     const double t_k = sample_time(*next_k_);
-    stats_.sample_jitter_s.push_back(now_s - t_k);
     first_sample_s_ = std::min(first_sample_s_, t_k);
     const Pose own = shift_by_offset(own_pose_at(t_k), offset_);
     step.broadcast = controller_.broadcast_at(*next_k_, t_k, own);

@@ -86,7 +86,7 @@ struct NodeStats {
   std::uint64_t safe_stops = 0;       ///< zero commands for want of odometry
   std::uint64_t own_pose_advanced = 0;  ///< samples without odometry stamped t_k
   std::vector<double> latch_lag_s;    ///< latch time − t_k
-  std::vector<double> sample_jitter_s;  ///< time the node noticed t_k − t_k
+  std::vector<double> sample_jitter_s;  ///< time the node first saw its clock past t_k, − t_k
   std::vector<double> odom_to_command_s;  ///< arrival of the odometry a sample used → the cmd_vel of that latch
 };
 
@@ -160,6 +160,7 @@ class NodeCore {
   bool latched_once_ = false;
   double first_sample_s_ = HUGE_VAL;  // t_k of the first sample this node took
   double last_poll_s_ = -HUGE_VAL;
+  std::int64_t jitter_seen_k_ = -1;   // the sample whose jitter is recorded
   bool lost_path_ = false;
   bool stopped_ = false;
   double next_command_s_ = 0.0;
