@@ -50,6 +50,8 @@ const std::vector<std::string> kSchema = {
     "leader", "leader.pose", "leader.pose[]", "leader.v", "leader.omega",
     "robots", "robots[]", "robots[].id", "robots[].pose", "robots[].pose[]",
     "robots[].offset", "robots[].offset[]",
+    "robots[].drive", "robots[].drive.wheel_radius", "robots[].drive.axle_length",
+    "robots[].drive.max_wheel_speed", "robots[].drive.saturation",
     "graph", "graph.edges", "graph.edges[]", "graph.edges[][]",
     "graph.schedule", "graph.schedule.modes", "graph.schedule.modes[]",
     "graph.schedule.modes[].from", "graph.schedule.modes[].edges",
@@ -71,6 +73,9 @@ const std::vector<std::string> kSchema = {
     "clocks.robots", "clocks.robots[]", "clocks.robots[].id", "clocks.robots[].phase",
     "clocks.robots[].drift_ppm", "clocks.robots[].jitter",
     "runtime", "runtime.gather", "runtime.stale_after", "runtime.odom_timeout", "runtime.initial_branch",
+    "drive", "drive.wheel_radius", "drive.axle_length", "drive.max_wheel_speed", "drive.saturation",
+    "safety", "safety.radius",
+    "arena", "arena.x", "arena.x[]", "arena.y", "arena.y[]",
 };
 
 /// "robots[2].pose[1]" → "robots[].pose[]".
@@ -398,6 +403,41 @@ class Reader {
 
 // ---- the sections ----------------------------------------------------------------
 
+Saturation read_saturation(const Reader& r, const YAML::Node& node, const std::string& key) {
+  const std::vector<std::string> names = {"clip", "keep-curvature"};
+  const std::string name = r.text(node, key);
+  if (name == "clip") return Saturation::clip;
+  if (name == "keep-curvature") return Saturation::keep_curvature;
+  r.fail(key, node,
+         "unknown saturation " + in_quotes(name) + suggestion(name, names) + "; expected one of " +
+             join(names, ", "));
+}
+
+/// A differential-drive base (model/drive.hpp): a preset's name, or
+/// {wheel_radius, axle_length, max_wheel_speed, saturation}.
+DriveSpec read_drive(const Reader& r, const YAML::Node& node, const std::string& key) {
+  const std::vector<std::string>& presets = drive_preset_names();
+  const std::string shape = "a drive preset (" + join(presets, ", ") +
+                            ") or a map {wheel_radius, axle_length, max_wheel_speed, saturation}";
+  if (node.IsScalar() && !node.Scalar().empty()) {
+    const std::string name = node.Scalar();
+    if (auto preset = drive_preset(name)) return *preset;
+    r.fail(key, node, "unknown drive preset " + in_quotes(name) + suggestion(name, presets) + "; expected " + shape);
+  }
+  if (!node.IsMap()) r.fail(key, node, "expected " + shape + ", got " + describe(node));
+  r.expect_map(node, key);
+  r.require(node, key, "wheel_radius", "the wheel radius r > 0 (m)");
+  r.require(node, key, "axle_length", "the axle length L > 0 (m), between the wheels' contact points");
+  r.require(node, key, "max_wheel_speed", "the wheel speed limit > 0 (rad/s)");
+  DriveSpec d;
+  d.wheel_radius_m = r.positive(node["wheel_radius"], key + ".wheel_radius", "a wheel radius (m)");
+  d.axle_length_m = r.positive(node["axle_length"], key + ".axle_length", "an axle length (m)");
+  d.max_wheel_speed_rad_s =
+      r.positive(node["max_wheel_speed"], key + ".max_wheel_speed", "a wheel speed limit (rad/s)");
+  if (node["saturation"].IsDefined()) d.saturation = read_saturation(r, node["saturation"], key + ".saturation");
+  return d;
+}
+
 LeaderReference read_leader(const Reader& r, const YAML::Node& node) {
   const std::string key = "leader";
   r.expect_map(node, key);
@@ -444,6 +484,7 @@ std::vector<RobotSpec> read_robots(const Reader& r, const YAML::Node& node) {
       const std::vector<double> p = r.numbers(robot["offset"], key + ".offset", {"px", "py"});
       spec.offset = {p[0], p[1]};
     }
+    if (robot["drive"].IsDefined()) spec.drive = read_drive(r, robot["drive"], key + ".drive");
   }
   return robots;
 }
@@ -731,6 +772,31 @@ RuntimeSpec read_runtime(const Reader& r, const YAML::Node& node) {
   return spec;
 }
 
+/// safety: {radius} and arena: {x: [a, b], y: [c, d]} (reports only, analysis/bodies.hpp).
+BodiesSpec read_bodies(const Reader& r, const YAML::Node& safety, const YAML::Node& arena) {
+  BodiesSpec spec;
+  if (r.optional_map(safety, "safety")) {
+    r.require(safety, "safety", "radius", "the radius (m) of the disc each robot is");
+    spec.safety_radius_m = r.positive(safety["radius"], "safety.radius", "a body radius (m)");
+  }
+  if (r.optional_map(arena, "arena")) {
+    r.require(arena, "arena", "x", "the arena's x range [x_min, x_max] (m)");
+    r.require(arena, "arena", "y", "the arena's y range [y_min, y_max] (m)");
+    const auto range = [&](const char* axis) {
+      const std::string key = std::string("arena.") + axis;
+      const std::vector<double> v =
+          r.numbers(arena[axis], key, {std::string(axis) + "_min", std::string(axis) + "_max"});
+      if (!(v[0] < v[1]))
+        r.fail(key, arena[axis], "expected " + std::string(axis) + "_min < " + axis + "_max, got [" +
+                                     format_number(v[0]) + ", " + format_number(v[1]) + "]");
+      return v;
+    };
+    const std::vector<double> x = range("x"), y = range("y");
+    spec.arena = ArenaSpec{x[0], x[1], y[0], y[1]};
+  }
+  return spec;
+}
+
 // ---- imperfections ------------------------------------------------------------------
 
 using ValueReader = std::function<double(const YAML::Node&, const std::string&)>;
@@ -975,9 +1041,16 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   imperfections.noise = read_sensing(r, root["sensing"]);
   imperfections.clocks = read_clocks(r, root["clocks"], n, controller, seed);
   imperfections.schedule = std::move(graph.schedule);
+  RuntimeSpec runtime = read_runtime(r, root["runtime"]);
+  if (root["drive"].IsDefined()) {  // the fleet's default base; robots[k].drive overrides it
+    const DriveSpec fleet = read_drive(r, root["drive"], "drive");
+    for (RobotSpec& robot : robots)
+      if (!robot.drive) robot.drive = fleet;
+  }
+  BodiesSpec bodies = read_bodies(r, root["safety"], root["arena"]);
   return Scenario{std::move(name), std::move(leader), std::move(robots), std::move(graph.graph),
                   controller, simulation, analysis, std::move(imperfections), seed, source,
-                  read_runtime(r, root["runtime"])};
+                  std::move(runtime), std::move(bodies)};
 }
 
 // ---- overrides ---------------------------------------------------------------------

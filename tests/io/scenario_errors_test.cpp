@@ -89,7 +89,7 @@ TEST(ScenarioSyntax, SourceNameIsTheFileOfTheError) {
   EXPECT_EQ(e.where().file, "<embedded paper scenario>");
   EXPECT_EQ(std::string(e.what()), "<embedded paper scenario>:1: expected a map with keys name, "
                                    "leader, robots, graph, controller, simulation, analysis, seed, "
-                                   "network, sensing, clocks, runtime, got a "
+                                   "network, sensing, clocks, runtime, drive, safety, arena, got a "
                                    "list of 1 item");
 }
 

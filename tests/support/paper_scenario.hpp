@@ -19,10 +19,10 @@ inline Scenario paper_scenario(Law law, const char* v0 = kPaperV0, const char* o
       "paper",
       LeaderReference({0.0, -6.25, 0.0}, Expression::of_time(v0, {"test", 0, "leader.v"}),
                       Expression::of_time(omega0, {"test", 0, "leader.omega"})),
-      {{1, {-0.33, -0.4, -pi / 6}, {-1, 0}},
-       {2, {0.92, 0.2, pi / 3}, {0, 1}},
-       {3, {-0.15, 0.88, 2 * pi / 3}, {1, 0}},
-       {4, {-1.18, 1.0, pi / 2}, {0, -1}}},
+      {{1, {-0.33, -0.4, -pi / 6}, {-1, 0}, std::nullopt},
+       {2, {0.92, 0.2, pi / 3}, {0, 1}, std::nullopt},
+       {3, {-0.15, 0.88, 2 * pi / 3}, {1, 0}, std::nullopt},
+       {4, {-1.18, 1.0, pi / 2}, {0, -1}, std::nullopt}},
       Digraph(4, {{0, 1, 1.0}, {1, 2, 1.0}, {2, 3, 1.0}, {3, 4, 1.0}, {4, 1, 1.0}, {1, 3, 1.0}}),
       ControllerSpec{law, Gains{1.0, 0.5}, 0.04},
       SimulationSpec{100.0, 0.04, 1e-12, 1e-12},
@@ -30,7 +30,8 @@ inline Scenario paper_scenario(Law law, const char* v0 = kPaperV0, const char* o
       Imperfections{},
       0,
       "tests/support/paper_scenario.hpp",
-      RuntimeSpec{}};
+      RuntimeSpec{},
+      BodiesSpec{}};
   return s;
 }
 

@@ -12,6 +12,7 @@
 #include "cotrack/control/laws.hpp"
 #include "cotrack/graph/digraph.hpp"
 #include "cotrack/leader/reference.hpp"
+#include "cotrack/model/drive.hpp"
 #include "cotrack/model/pose.hpp"
 #include "cotrack/sim/imperfections.hpp"
 
@@ -21,6 +22,9 @@ struct RobotSpec {
   int id = 0;            ///< 1..N
   Pose initial_pose;     ///< world pose at t = 0 (not shifted)
   Offset offset;         ///< formation offset p_i0 (Remark 1)
+  /// Its differential-drive base (`robots[k].drive`, else the file's `drive`); none: the
+  /// paper's unicycle, whose commands are applied as they are (model/drive.hpp).
+  std::optional<DriveSpec> drive;
 };
 
 struct ControllerSpec {
@@ -61,6 +65,20 @@ struct RuntimeSpec {
   double odom_timeout(double period_s) const { return odom_timeout_s.value_or(5 * period_s); }
 };
 
+/// The rectangle [x_min, x_max] × [y_min, y_max] the robots should stay in (`arena`).
+struct ArenaSpec {
+  double x_min = 0.0, x_max = 0.0;
+  double y_min = 0.0, y_max = 0.0;
+};
+
+/// What a run reports about the robots' bodies (`safety`, `arena`): reports only, the law
+/// has no avoidance and the simulators ignore both.
+struct BodiesSpec {
+  std::optional<double> safety_radius_m;  ///< each robot a disc of this radius
+  std::optional<ArenaSpec> arena;
+  bool any() const noexcept { return safety_radius_m.has_value() || arena.has_value(); }
+};
+
 struct Scenario {
   std::string name;
   LeaderReference leader;
@@ -73,8 +91,15 @@ struct Scenario {
   std::uint64_t seed = 0;       ///< drives everything random (top-level `seed`)
   std::string source;  ///< where it came from (file name or "<embedded paper scenario>")
   RuntimeSpec runtime;          ///< for `cotrack node` on a real network
+  BodiesSpec bodies;            ///< safety radius and arena, reported by `cotrack run`
 
   int num_robots() const { return static_cast<int>(robots.size()); }
+  /// Whether any robot has a differential-drive base.
+  bool any_drive() const {
+    for (const RobotSpec& r : robots)
+      if (r.drive) return true;
+    return false;
+  }
 };
 
 /// "continuous" | "sampled" | "naive-hold".
