@@ -41,7 +41,7 @@ class Simulator {
       : s_(s), on_output_(on_output), options_(options), n_(static_cast<std::size_t>(s.num_robots())),
         hold_(s.controller.law), channel_(s.imperfections.network, s.seed),
         graph_(s.graph, s.imperfections.schedule, s.seed, s.simulation.t_final_s),
-        inputs_(n_ + 1), world_(n_ + 1), shifted_(n_ + 1), segment_of_(n_ + 1, 0), traffic_(n_ + 1) {
+        inputs_(n_ + 1), commanded_(n_ + 1), drives_(n_ + 1, nullptr), world_(n_ + 1), shifted_(n_ + 1), segment_of_(n_ + 1, 0), traffic_(n_ + 1) {
     const Imperfections& imp = s.imperfections;
     if (hold_.continuous() && !imp.ideal())
       throw std::invalid_argument(
@@ -53,6 +53,8 @@ class Simulator {
       opt.compensate = [this](const Pose& p, double from, double to) {
         return advance_along_leader(s_.leader, p, from, to);
       };
+    for (std::size_t i = 1; i <= n_; ++i)
+      if (const auto& d = s.robots[i - 1].drive) drives_[i] = &*d, locate_kinks_ = s.controller.law == Law::sampled;
     controllers_.reserve(n_);
     for (std::size_t i = 1; i <= n_; ++i)
       controllers_.emplace_back(static_cast<int>(i), graph_.graph(0).in_neighbours(static_cast<int>(i)), opt);
@@ -98,7 +100,7 @@ class Simulator {
   /// Commands of every node at time t: the leader's reference, every robot's controller.
   void compute_inputs(const State& x, double t) {
     const LeaderBroadcast now = broadcast(t);
-    inputs_[0] = {now.v0, now.omega0};
+    inputs_[0] = commanded_[0] = {now.v0, now.omega0};  // the leader has no drive
     if (hold_.continuous()) {
       // (cont-00): every robot hears its in-neighbours' current poses and latches now.
       for (std::size_t n = 0; n <= n_; ++n) shifted_[n] = shifted(x, n);
@@ -110,7 +112,11 @@ class Simulator {
         c.latch(now);
       }
     }
-    for (std::size_t i = 1; i <= n_; ++i) inputs_[i] = robot(i).command(now);  // (cont-000), (cont-00)
+    for (std::size_t i = 1; i <= n_; ++i) {
+      commanded_[i] = robot(i).command(now);  // (cont-000), (cont-00)
+      // The plant applies its saturation (D1)–(D3) at every instant; no drive: as commanded.
+      inputs_[i] = drives_[i] ? apply_drive(*drives_[i], commanded_[i]).applied : commanded_[i];
+    }
   }
 
   /// The closed-loop right-hand side: (mb-01) for every node under its command.
@@ -223,7 +229,7 @@ class Simulator {
       world_[i] = pose_at(x, i);
       shifted_[i] = i == 0 ? world_[i] : shift_by_offset(world_[i], s_.robots[i - 1].offset);
     }
-    on_output_(Sample{t, world_, shifted_, inputs_});
+    on_output_(Sample{t, world_, shifted_, inputs_, commanded_});
     if (options_.progress) options_.progress(t / s_.simulation.t_final_s);
   }
 
@@ -282,7 +288,8 @@ class Simulator {
         if (next_t[n] < t_final || next_k_[n] == 0) ts = std::min(ts, next_t[n]);
       const double to = j < num_outputs_ ? output_time(j) : HUGE_VAL;
       const double tau = std::min({ts, to, t_final});
-      advance(stepper, system, x, t, tau, dt);
+      if (locate_kinks_) advance_through_kinks(stepper, system, x, t, tau, dt);
+      else advance(stepper, system, x, t, tau, dt);
       if (ts == tau) {
         due.clear();
         for (std::size_t n = 0; n <= n_; ++n)
@@ -325,6 +332,76 @@ class Simulator {
     }
   }
 
+  // ---- saturation kinks (sampled law with drives) --------------------------------------
+  //
+  // Between two events of the sampled law (cont-000) every robot's command is the latched
+  // feedback plus v0(t), ω0(t): a function of t alone. The saturated command of a drive is
+  // smooth except where its pattern changes — for `clip` where a wheel speed (D1) crosses ±m,
+  // for `keep-curvature` where (D3) crosses m or, while saturated, v or ω changes sign. The
+  // integrator's error estimate is unreliable on a step across such a kink (tests/sim/
+  // drive_test.cpp measured 50–80× the tolerance), so the sampled loop stops there: the
+  // pattern is compared at kKinkScan + 1 points of the interval, and the first change is
+  // bisected to the last double before it. A kink and its undoing both inside one scan
+  // cell is missed (then the step across it is only as good as the error control makes it).
+  // The continuous law's commands depend on the state, not on t alone: it does not stop.
+
+  static constexpr int kKinkScan = 8;
+
+  /// Each drive's saturation pattern at t (the commands as at t, the feedback as latched).
+  void saturation_pattern(double t, std::vector<signed char>& out) const {
+    out.clear();
+    const LeaderBroadcast now = broadcast(t);
+    const auto sign = [](double a, double m) -> signed char { return a > m ? 1 : a < -m ? -1 : 0; };
+    for (std::size_t i = 1; i <= n_; ++i) {
+      const DriveSpec* d = drives_[i];
+      if (!d) continue;
+      const Velocity c = controllers_[i - 1].command(now);
+      const double m = d->max_wheel_speed_rad_s;
+      if (d->saturation == Saturation::clip) {
+        const WheelSpeeds w = wheel_speeds(*d, c);
+        out.push_back(sign(w.right, m));
+        out.push_back(sign(w.left, m));
+      } else {
+        const bool sat = requested_wheel_speed(*d, c) > m;
+        out.push_back(sat);
+        out.push_back(sat ? sign(c.v, 0.0) : 0);
+        out.push_back(sat ? sign(c.omega, 0.0) : 0);
+      }
+    }
+  }
+
+  /// The first time in (a, b] at which the pattern differs from the one at a; b if none found.
+  double next_kink(double a, double b) {
+    saturation_pattern(a, pattern_a_);
+    double lo = a;
+    for (int k = 1; k <= kKinkScan; ++k) {
+      double hi = k == kKinkScan ? b : a + (b - a) * k / kKinkScan;
+      saturation_pattern(hi, pattern_b_);
+      if (pattern_b_ != pattern_a_) {
+        // Bisect [lo, hi]: lo has the pattern of a, hi does not.
+        for (;;) {
+          const double mid = lo + (hi - lo) / 2;
+          if (!(mid > lo && mid < hi)) return hi;
+          saturation_pattern(mid, pattern_b_);
+          if (pattern_b_ == pattern_a_) lo = mid;
+          else hi = mid;
+        }
+      }
+      lo = hi;
+    }
+    return b;
+  }
+
+  /// advance() from t to t_end, stopping at every saturation kink on the way.
+  template <class Stepper, class System>
+  void advance_through_kinks(Stepper& stepper, System& system, State& x, double& t, double t_end, double& dt) {
+    while (t < t_end) {
+      const double k = next_kink(t, t_end);
+      advance(stepper, system, x, t, k, dt);
+      if (k < t_end) stepper.reset();  // the right-hand side has a kink at k: no FSAL carried over
+    }
+  }
+
   double initial_step() const {
     return std::min(1e-3, s_.simulation.output_period_s);
   }
@@ -342,7 +419,11 @@ class Simulator {
   std::uint64_t order_ = 0;
   std::size_t num_outputs_ = 0;
   std::size_t steps_ = 0;
-  std::vector<Velocity> inputs_;
+  std::vector<Velocity> inputs_;     // applied (after the drives)
+  std::vector<Velocity> commanded_;  // the laws' commands
+  std::vector<const DriveSpec*> drives_;  // robot i's drive at i; null: none (the leader at 0)
+  bool locate_kinks_ = false;             // sampled law (cont-000) with a drive: stop at kinks
+  std::vector<signed char> pattern_a_, pattern_b_;
   std::vector<Pose> world_;
   std::vector<Pose> shifted_;
   std::vector<std::int64_t> next_k_;

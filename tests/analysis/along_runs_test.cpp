@@ -87,10 +87,10 @@ TEST(AlongRuns, ARisingOmegaIsCountedAsAViolation) {
   const ScenarioAnalysis a = analyze_scenario(s, without_bisection());
   LyapunovMonitor monitor(s, a);
   std::vector<Pose> shifted(s.robots.size() + 1, s.leader.initial_pose());
-  monitor.add(Sample{0.0, {}, shifted, {}});
+  monitor.add(Sample{0.0, {}, shifted, {}, {}});
   shifted[1].x += 0.5;
   shifted[1].theta += 0.3;
-  monitor.add(Sample{0.1, {}, shifted, {}});
+  monitor.add(Sample{0.1, {}, shifted, {}, {}});
   const ClaimCheck& c = monitor.checks().omega_nonincreasing;
   EXPECT_EQ(c.comparisons, 1u);
   EXPECT_EQ(c.violations, 1u);

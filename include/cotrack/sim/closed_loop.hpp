@@ -31,6 +31,15 @@
 // at τ if there is one; the integrator restarts at every sample (the right-hand side jumps).
 // With no imperfection the instants are t_k = k·T0 for every robot and the run is the paper's
 // loop, bit for bit as before the controller object existed (tests/sim/ideal_digest_test.cpp).
+//
+// Differential-drive bases (RobotSpec::drive, model/drive.hpp): the plant saturates. At every
+// instant robot i applies sat_i(u_i(t)), u_i(t) its law's command (between samples the latched
+// feedback plus v0(t), ω0(t)), so the right-hand side the integrator sees is (mb-01) under the
+// saturated command. The law's command itself is unchanged (Sample::commanded). The saturated
+// right-hand side is continuous but has kinks where a wheel reaches its limit; the integrator
+// does not stop there, its error control shortens the steps across a kink (the accuracy this
+// gives is measured in tests/sim/drive_test.cpp and stated in docs/drive.md). The leader is
+// never saturated.
 
 #include <cmath>
 #include <cstddef>
@@ -51,7 +60,10 @@ struct Sample {
   double t = 0.0;
   std::span<const Pose> poses;          ///< world-frame poses (offsets added back)
   std::span<const Pose> shifted_poses;  ///< offset-shifted poses (leader unshifted)
-  std::span<const Velocity> inputs;     ///< (v, ω) in effect from t on (leader: v0(t), ω0(t))
+  std::span<const Velocity> inputs;     ///< (v, ω) applied from t on (leader: v0(t), ω0(t))
+  /// (v, ω) the laws command from t on: `inputs` before a robot's drive saturates them
+  /// (model/drive.hpp); the same numbers for a robot without a drive.
+  std::span<const Velocity> commanded;
 };
 
 struct SimulationOptions {

@@ -1,0 +1,188 @@
+// The general simulator with differential-drive bases: the plant saturates the law's command
+// at every instant (model/drive.hpp), the law's own command is unchanged.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "cotrack/analysis/drive_metrics.hpp"
+#include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/sim/closed_loop.hpp"
+#include "support/paper_scenario.hpp"
+
+namespace cotrack {
+namespace {
+
+using testing::paper_scenario;
+
+/// Every output of a run: times, poses, applied and commanded inputs.
+struct Recorded {
+  std::vector<double> t;
+  std::vector<std::vector<Pose>> poses;
+  std::vector<std::vector<Velocity>> applied, commanded;
+};
+
+Recorded record(const Scenario& s) {
+  Recorded r;
+  simulate(s, [&](const Sample& x) {
+    r.t.push_back(x.t);
+    r.poses.emplace_back(x.poses.begin(), x.poses.end());
+    r.applied.emplace_back(x.inputs.begin(), x.inputs.end());
+    r.commanded.emplace_back(x.commanded.begin(), x.commanded.end());
+  });
+  return r;
+}
+
+Scenario with_drive(Scenario s, const DriveSpec& d) {
+  for (RobotSpec& r : s.robots) r.drive = d;
+  return s;
+}
+
+/// One robot on the leader's pose, the leader on the x axis with v0 = `v0`, ω0 = 0.
+Scenario straight_line(Law law, const char* v0, double t_final, double period) {
+  return Scenario{"line",
+                  LeaderReference({0, 0, 0}, Expression::of_time(v0, {"test", 0, "leader.v"}),
+                                  Expression::of_time("0", {"test", 0, "leader.omega"})),
+                  {{1, {0, 0, 0}, {0, 0}, std::nullopt}},
+                  Digraph(1, {{0, 1, 1.0}}),
+                  ControllerSpec{law, Gains{1.0, 0.5}, period},
+                  SimulationSpec{t_final, period, 1e-12, 1e-12},
+                  AnalysisSpec{},
+                  Imperfections{},
+                  0,
+                  "test",
+                  RuntimeSpec{},
+                  BodiesSpec{}};
+}
+
+// r = 0.1 m, L = 0.5 m: the wheels' limit m gives v_max = 0.1·m.
+DriveSpec wheels(double max_wheel_speed, Saturation s = Saturation::clip) { return {0.1, 0.5, max_wheel_speed, s, ""}; }
+
+TEST(DriveRun, AHugeLimitIsTheUnsaturatedRunBitForBit) {
+  // apply_drive returns the command itself when no wheel exceeds its limit, so no bit moves.
+  for (Law law : {Law::sampled, Law::continuous, Law::naive_hold}) {
+    Scenario s = paper_scenario(law);
+    s.simulation.t_final_s = 10;
+    const Recorded plain = record(s);
+    const Recorded huge = record(with_drive(s, wheels(1e300)));
+    ASSERT_EQ(plain.t.size(), huge.t.size());
+    for (std::size_t j = 0; j < plain.t.size(); ++j)
+      for (std::size_t i = 0; i < plain.poses[j].size(); ++i) {
+        ASSERT_EQ(plain.poses[j][i].x, huge.poses[j][i].x) << law_name(law) << " t = " << plain.t[j];
+        ASSERT_EQ(plain.poses[j][i].y, huge.poses[j][i].y);
+        ASSERT_EQ(plain.poses[j][i].theta, huge.poses[j][i].theta);
+        ASSERT_EQ(plain.applied[j][i].v, huge.applied[j][i].v);
+      }
+  }
+}
+
+TEST(DriveRun, ASaturatedStraightLineRunsAtTheLimitExactly) {
+  // The leader runs at 2 m/s, the base can do 1 m/s: the robot falls behind, its law asks for
+  // ever more (v = 2 + k_v·(lag)), both wheels stay clipped at m and it runs at r·m = 1 m/s.
+  for (Law law : {Law::sampled, Law::continuous}) {
+    const Scenario s = with_drive(straight_line(law, "2", 5.0, 0.1), wheels(10));
+    const Recorded r = record(s);
+    const double limit = s.robots[0].drive->max_speed();
+    for (std::size_t j = 0; j < r.t.size(); ++j) {
+      EXPECT_EQ(r.applied[j][1].v, limit) << law_name(law) << " t = " << r.t[j];
+      EXPECT_EQ(r.applied[j][1].omega, 0.0);
+      EXPECT_GE(r.commanded[j][1].v, 2.0);  // the law's command is not saturated
+      EXPECT_NEAR(r.poses[j][1].x, limit * r.t[j], 1e-12);
+      EXPECT_EQ(r.poses[j][1].y, 0.0);
+      EXPECT_EQ(r.poses[j][1].theta, 0.0);
+      EXPECT_EQ(r.applied[j][0].v, 2.0);  // the leader is never saturated
+    }
+  }
+}
+
+/// The largest error over the outputs of the ramp case against its closed form (below).
+double ramp_error(Law law, double tolerance) {
+  Scenario s = with_drive(straight_line(law, "t", 3.0, 0.1), wheels(9.5));
+  s.simulation.abs_tolerance = s.simulation.rel_tolerance = tolerance;
+  const Recorded r = record(s);
+  const double vm = s.robots[0].drive->max_speed();
+  double worst = 0.0;
+  for (std::size_t j = 0; j < r.t.size(); ++j) {
+    const double t = r.t[j];
+    const double exact = t <= vm ? t * t / 2 : vm * t - vm * vm / 2;
+    worst = std::max(worst, std::abs(r.poses[j][1].x - exact));
+  }
+  return worst;
+}
+
+// v0(t) = t. The robot starts on the leader and follows it exactly (zero error) until v0
+// reaches v_max = 0.95 m/s at t = 0.95 s, inside the interval [0.9, 1.0): there the applied
+// speed has a kink. After it the robot lags, its command grows and it stays saturated, so
+//   x(t) = t²/2 for t ≤ v_max,   x(t) = v_max·t − v_max²/2 after.
+TEST(DriveRun, TheSampledLoopStopsAtAKinkSoItIsExactThere) {
+  // Either side of the kink the speed is a polynomial of degree ≤ 1, which Dormand–Prince
+  // integrates exactly: what is left is rounding, whatever the tolerance.
+  for (double tol : {1e-6, 1e-9, 1e-12}) EXPECT_LT(ramp_error(Law::sampled, tol), 1e-14) << tol;
+}
+
+TEST(DriveRun, TheContinuousLoopCrossesAKinkWithinAHundredTolerances) {
+  // The continuous law's command depends on the state, so its kinks are not located: the
+  // step across one is accepted on an error estimate that is too small there. Measured:
+  // 47, 32 and 40 times the tolerance at 1e-8, 1e-10 and 1e-12 (docs/drive.md).
+  for (double tol : {1e-8, 1e-10, 1e-12}) {
+    const double e = ramp_error(Law::continuous, tol);
+    EXPECT_LT(e, 100 * tol) << tol;
+    EXPECT_GT(e, tol) << tol;  // the kink is felt: without it the case is exact
+  }
+}
+
+TEST(DriveRun, KeepCurvatureKeepsTheCommandedCurvature) {
+  Scenario s = with_drive(paper_scenario(Law::sampled), wheels(50, Saturation::keep_curvature));
+  s.simulation.t_final_s = 5;
+  const Recorded r = record(s);
+  int saturated = 0;
+  for (std::size_t j = 0; j < r.t.size(); ++j)
+    for (std::size_t i = 1; i < r.applied[j].size(); ++i) {
+      const Velocity& a = r.applied[j][i];
+      const Velocity& c = r.commanded[j][i];
+      if (a.v == c.v && a.omega == c.omega) continue;
+      ++saturated;
+      EXPECT_NEAR(a.omega * c.v, c.omega * a.v, 1e-12 * std::abs(c.omega * c.v) + 1e-300);
+      EXPECT_NEAR(requested_wheel_speed(*s.robots[i - 1].drive, a), 50.0, 1e-12);
+    }
+  EXPECT_GT(saturated, 0);  // the case does saturate
+}
+
+TEST(DriveRun, ThePaperScenarioWithSaturationStillConverges) {
+  // Wheels up to 50 rad/s on r = 0.1 m: 5 m/s straight, above the leader's 4.07 m/s, so the
+  // leader itself is within the drive and only the transient saturates.
+  const Scenario s = with_drive(paper_scenario(Law::sampled), wheels(50));
+  EXPECT_FALSE(leader_demand(s));
+  RunMetrics metrics;
+  DriveMetrics drive = DriveMetrics::of(s);
+  simulate(s, [&](const Sample& x) {
+    metrics.add(x.t, x.shifted_poses);
+    drive.add(x.t, x.commanded);
+  });
+  EXPECT_LT(metrics.summary().final_max_error, 1e-3);
+  int saturated = 0;
+  for (const RobotDriveSummary& r : drive.summary()) {
+    saturated += r.saturated_fraction > 0;
+    EXPECT_EQ(r.saturated_fraction > 0, r.max_requested_wheel_speed_rad_s > 50.0) << r.id;
+    EXPECT_LT(r.saturated_fraction, 0.5) << r.id;
+    // At least what the leader's own motion needs, (2·4.0707 + 0.7646·0.5)/0.2 = 42.6 rad/s at t = 0.
+    EXPECT_GE(r.max_requested_wheel_speed_rad_s, 42.6) << r.id;
+  }
+  EXPECT_GE(saturated, 1);
+}
+
+TEST(LeaderDemand, ALeaderFasterThanTheBaseIsReported) {
+  const Scenario s = with_drive(paper_scenario(Law::sampled), wheels(30));  // 3 m/s < 4.07 m/s
+  const auto d = leader_demand(s);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->robot, 1);
+  EXPECT_EQ(d->t_s, 0.0);
+  EXPECT_EQ(d->robots, (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_DOUBLE_EQ(d->requested_rad_s, requested_wheel_speed(wheels(30), {s.leader.v0(0), s.leader.omega0(0)}));
+  EXPECT_GT(d->requested_rad_s, 30.0);
+  EXPECT_FALSE(leader_demand(paper_scenario(Law::sampled)));  // no drive, nothing to say
+}
+
+}  // namespace
+}  // namespace cotrack
