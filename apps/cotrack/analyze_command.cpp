@@ -146,6 +146,7 @@ int analyze(const AnalyzeArgs& args) {
   load.require_spanning_tree = false;  // a failed Assumption 3 is reported, not refused
   const Scenario s = load_scenario(args.scenario, load);
   refuse_imperfections(s, "analyze");
+  refuse_drive(s, "analyze", "judges the paper's loop, whose commands are unbounded");
   if (!args.sweep.empty()) parse_sweep(args.sweep);  // bad input fails before the long work
   analysis::AnalyzeOptions options;
   options.empirical_limit = !args.no_empirical;

@@ -30,6 +30,10 @@ void refuse_imperfections(const Scenario& s, const std::string& command);
 /// imperfection: it has no sampling instants to delay, lose, skew or switch.
 void refuse_continuous_with_imperfections(const Scenario& s);
 
+/// Throws InputError naming `drive` when a robot has a differential-drive base that
+/// `command` would not saturate (`why` says what it does instead).
+void refuse_drive(const Scenario& s, const std::string& command, const std::string& why);
+
 /// A subcommand's action, run after parsing; returns the exit status.
 using Action = std::function<int()>;
 

@@ -59,8 +59,18 @@ int fleet(const FleetArgs& args) {
     throw InputError({source, 0, "controller.law"},
                      "cotrack fleet runs the sampled-data laws (sampled, naive-hold); "
                      "run the continuous law with `cotrack run`, or add --set controller.law=sampled");
-  if (const auto refusal = fleet_engine_refusal(s.imperfections))
+  if (const auto refusal = fleet_engine_refusal(s))
     throw InputError({source, 0, refusal->key}, refusal->reason);
+  // Reports of `cotrack run` the fleet command does not make (it writes no per-robot
+  // trajectories): refused, never silently left out.
+  if (s.bodies.safety_radius_m)
+    throw InputError({source, 0, "safety"},
+                     "cotrack fleet does not report close approaches (it keeps no per-robot trajectory); "
+                     "`cotrack run` does, or remove safety");
+  if (s.bodies.arena)
+    throw InputError({source, 0, "arena"},
+                     "cotrack fleet does not report the time outside the arena (it keeps no per-robot "
+                     "trajectory); `cotrack run` does, or remove arena");
 
   // The robots: made up around the leader (--robots N), or the scenario's own.
   std::vector<Pose> shifted;

@@ -28,6 +28,7 @@ struct PlantArgs {
 
 int run(const PlantArgs& a) {
   const Scenario scenario = load_scenario(a.scenario);
+  refuse_drive(scenario, "plant", "applies every cmd_vel as it is (its simulated bases do not saturate)");
   runtime::PlantOptions o;
   o.robots = runtime::parse_robot_list(a.robots, scenario.num_robots());
   o.odom_rate_hz = a.rate;

@@ -7,9 +7,12 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "cotrack/analysis/bodies.hpp"
+#include "cotrack/analysis/drive_metrics.hpp"
 #include "cotrack/analysis/lyapunov_monitor.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/io/analysis_json.hpp"
+#include "cotrack/io/body_report.hpp"
 #include "cotrack/io/network_report.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
@@ -121,6 +124,9 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
 int run(const RunArgs& args) {
   Scenario scenario = load_scenario(args.scenario);
   refuse_continuous_with_imperfections(scenario);
+  // Up front: a leader faster than the robots' wheels can follow (a warning, not an error).
+  const std::optional<LeaderDemand> demand = leader_demand(scenario);
+  if (demand) fmt::print(stderr, "cotrack: {}\n", leader_demand_warning(*demand));
   const std::filesystem::path folder =
       args.out.empty() ? std::filesystem::path("cotrack-out") / scenario.name
                        : std::filesystem::path(args.out);
@@ -128,6 +134,9 @@ int run(const RunArgs& args) {
   StagedDirectory staged(folder);  // fails early (exit 2) if the folder cannot be written
   RunWriter writer(scenario, staged.staging());
   RunMetrics metrics;
+  DriveMetrics drive = DriveMetrics::of(scenario);
+  BodyMetrics bodies(scenario.bodies, scenario.num_robots());
+  const bool any_drive = scenario.any_drive();
   ProgressBar bar("simulating " + scenario.name);
   SimulationOptions options;
   options.progress = [&](double f) { bar.update(f); };
@@ -142,6 +151,8 @@ int run(const RunArgs& args) {
     report = simulate(scenario, [&](const Sample& s) {
       writer.add(s);
       metrics.add(s.t, s.shifted_poses);
+      if (any_drive) drive.add(s.t, s.commanded);
+      if (scenario.bodies.any()) bodies.add(s.t, s.poses);
       if (lyapunov) lyapunov->add(s);
     }, options);
   } catch (const SimulationDiverged& e) {
@@ -156,10 +167,16 @@ int run(const RunArgs& args) {
                     .diverged_reason = reason, .per_robot = true});
   if (lyapunov) lyapunov->finish(summary);
   summary["network"] = network_json(scenario, report);
+  const std::vector<RobotDriveSummary> drives = drive.summary();
+  const BodiesSummary body_summary = bodies.summary();
+  if (any_drive) summary["drive"] = drive_json(scenario, drives, demand);
+  if (scenario.bodies.any()) summary["bodies"] = bodies_json(body_summary);
   write_json(staged.file("summary.json"), summary);
   staged.commit();
   print_summary(summary, folder);
   fmt::print("{}", network_block(scenario, report));
+  if (any_drive) fmt::print("{}", drive_block(drives));
+  fmt::print("{}", bodies_block(body_summary));
   if (lyapunov && lyapunov->checks()) {
     const analysis::LyapunovChecks& c = *lyapunov->checks();
     fmt::print("Lyapunov checks along the run (lyapunov.csv; tolerance relative 1e-9):\n");

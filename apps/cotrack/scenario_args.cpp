@@ -27,6 +27,14 @@ void refuse_imperfections(const Scenario& s, const std::string& command) {
                      "silently run the ideal loop instead; remove the key (cotrack validate accepts it)");
 }
 
+void refuse_drive(const Scenario& s, const std::string& command, const std::string& why) {
+  for (const RobotSpec& r : s.robots)
+    if (r.drive)
+      throw InputError({s.source, 0, "drive"},
+                       "robot " + std::to_string(r.id) + " has a differential-drive base, and cotrack " + command +
+                           " " + why + "; `cotrack run` saturates it, or remove drive");
+}
+
 void refuse_continuous_with_imperfections(const Scenario& s) {
   if (s.controller.law != Law::continuous || s.imperfections.ideal()) return;
   const std::vector<std::string> keys = imperfection_keys(s.imperfections);

@@ -10,6 +10,8 @@
 
 #include "commands.hpp"
 #include "cotrack/analysis/certificates.hpp"
+#include "cotrack/analysis/drive_metrics.hpp"
+#include "cotrack/io/body_report.hpp"
 
 namespace cotrack::cli {
 namespace {
@@ -78,6 +80,35 @@ void print_imperfections(const Scenario& s) {
                g.link_failures->mean_up_s, g.link_failures->mean_down_s);
 }
 
+/// The robots' drives (one line per distinct base) and the body reports asked for.
+void print_bodies(const Scenario& s) {
+  std::vector<std::pair<const DriveSpec*, std::vector<int>>> bases;
+  for (const RobotSpec& r : s.robots) {
+    if (!r.drive) continue;
+    const DriveSpec& d = *r.drive;
+    auto same = [&](const auto& b) {
+      const DriveSpec& e = *b.first;
+      return e.wheel_radius_m == d.wheel_radius_m && e.axle_length_m == d.axle_length_m &&
+             e.max_wheel_speed_rad_s == d.max_wheel_speed_rad_s && e.saturation == d.saturation && e.preset == d.preset;
+    };
+    const auto it = std::find_if(bases.begin(), bases.end(), same);
+    if (it == bases.end()) bases.push_back({&d, {r.id}});
+    else it->second.push_back(r.id);
+  }
+  for (const auto& [d, ids] : bases)
+    fmt::print("  drive     robot{} {}: {}wheel radius {} m, axle {} m, wheels up to {:.6g} rad/s ({}): at most {:.4g} m/s "
+               "straight, {:.4g} rad/s in place\n",
+               ids.size() == 1 ? "" : "s", fmt::join(ids, ", "), d->preset.empty() ? "" : d->preset + ", ",
+               d->wheel_radius_m, d->axle_length_m, d->max_wheel_speed_rad_s, saturation_name(d->saturation),
+               d->max_speed(), d->max_turn_rate());
+  if (s.bodies.safety_radius_m)
+    fmt::print("  safety    radius {} m: close approaches are distances < {} m (reported, not avoided)\n",
+               *s.bodies.safety_radius_m, 2 * *s.bodies.safety_radius_m);
+  if (s.bodies.arena)
+    fmt::print("  arena     x in [{}, {}] m, y in [{}, {}] m (time outside reported)\n", s.bodies.arena->x_min,
+               s.bodies.arena->x_max, s.bodies.arena->y_min, s.bodies.arena->y_max);
+}
+
 int validate(const ScenarioArgs& args) {
   const Scenario s = load_scenario(args);  // every file error is an InputError (exit 2)
   fmt::print("{}: scenario '{}' is valid\n", s.source, s.name);
@@ -103,6 +134,8 @@ int validate(const ScenarioArgs& args) {
              s.simulation.t_final_s, s.simulation.output_period_s, s.simulation.abs_tolerance,
              s.simulation.rel_tolerance);
   print_imperfections(s);
+  print_bodies(s);
+  if (const auto demand = leader_demand(s)) fmt::print(stderr, "cotrack: {}\n", leader_demand_warning(*demand));
 
   // Assumptions that can be checked without simulating.
   fmt::print("Checks without simulating:\n");

@@ -31,6 +31,17 @@ std::optional<EngineRefusal> fleet_engine_refusal(const Imperfections& imp) {
   return std::nullopt;
 }
 
+std::optional<EngineRefusal> fleet_engine_refusal(const Scenario& s) {
+  for (const RobotSpec& r : s.robots)
+    if (r.drive)
+      return EngineRefusal{"drive",
+                           "robot " + std::to_string(r.id) +
+                               " has a differential-drive base whose wheels saturate; the fleet engine applies "
+                               "the law's command as it is, so it would not saturate: `cotrack run` (the general "
+                               "simulator) does"};
+  return fleet_engine_refusal(s.imperfections);
+}
+
 FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, Law law, Gains gains, InAdjacency graph,
                          std::vector<Pose> initial_shifted, std::vector<Offset> offsets,
                          FleetEngineOptions options)
@@ -159,7 +170,7 @@ FleetEngine FleetEngine::from_scenario(const Scenario& s, FleetEngineOptions opt
     any_offset = any_offset || r.offset.px != 0 || r.offset.py != 0;
   }
   if (!any_offset) offsets.clear();
-  if (const auto refusal = fleet_engine_refusal(s.imperfections))
+  if (const auto refusal = fleet_engine_refusal(s))
     throw InputError({s.source, 0, refusal->key}, refusal->reason);
   options.imperfections = s.imperfections;
   options.seed = s.seed;

@@ -141,7 +141,7 @@ Sweep::Sweep(SweepSpec spec) : spec_(std::move(spec)) {
     pt->graph = InAdjacency::from_digraph(pt->scenario.graph);
     if (spec_.graph && spec_.graph->kind != GraphKind::random)  // the same for every run; fails now if a file does not fit
       pt->graph = make_graph(*spec_.graph, pt->scenario.num_robots(), 0);
-    if (pt->scenario.controller.law != Law::continuous && !fleet_engine_refusal(pt->scenario.imperfections))
+    if (pt->scenario.controller.law != Law::continuous && !fleet_engine_refusal(pt->scenario))
       pt->track = std::make_shared<LeaderTrack>(pt->scenario.leader, pt->scenario.controller.period_s,
                                                 pt->scenario.simulation.t_final_s,
                                                 spec_.engine.quadrature_nodes);
@@ -181,8 +181,8 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
   // This run's draws of the channel and the sensor (delay, loss, noise, clocks, schedule).
   const std::uint64_t draws_seed = derive_seed(out.seed, 2);
   RunMetrics metrics;
-  if (s.controller.law == Law::continuous || fleet_engine_refusal(s.imperfections)) {
-    // The general simulator: the continuous law, and the imperfections the engine refuses.
+  if (s.controller.law == Law::continuous || fleet_engine_refusal(s)) {
+    // The general simulator: the continuous law, and what the engine refuses (imperfections, drives).
     Scenario copy = s;
     if (!s.imperfections.clocks.ideal()) {
       // Clock phases and drifts are drawn when a scenario loads, from its seed: load this

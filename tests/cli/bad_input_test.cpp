@@ -7,12 +7,15 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "support/text_files.hpp"
 
@@ -104,6 +107,19 @@ std::vector<BadInput> bad_inputs() {
             "  schedule:\n    modes:\n      - {from: 0, edges: [[0, 1], [1, 2]]}\n"
             "      - {from: 0.5, edges: [[0, 2]]}\n      - {from: 0.2, edges: [[0, 1]]}\n"),
        14, "graph.schedule.modes[2].from", "modes must be in time order"},
+      // Differential-drive bases, bodies and arena (appended at line 20 on).
+      {"negative_wheel_radius", kValid + "drive:\n  wheel_radius: -0.1\n  axle_length: 0.1\n  max_wheel_speed: 5\n", 21,
+       "drive.wheel_radius", "expected a wheel radius (m) > 0, got -0.1"},
+      {"unknown_drive_preset", kValid + "drive: turtlebot3-burgr\n", 20, "drive",
+       "did you mean 'turtlebot3-burger'?"},
+      {"unknown_saturation",
+       edit(kValid, "{id: 1, pose: [1, 0, 0]}",
+            "{id: 1, pose: [1, 0, 0], drive: {wheel_radius: 0.1, axle_length: 0.1, max_wheel_speed: 5, saturation: "
+            "scale}}"),
+       7, "robots[0].drive.saturation", "expected one of clip, keep-curvature"},
+      {"safety_radius_not_positive", kValid + "safety:\n  radius: -1\n", 21, "safety.radius", "> 0, got -1"},
+      {"arena_empty_range", kValid + "arena: {x: [1, 0], y: [0, 1]}\n", 20, "arena.x",
+       "expected x_min < x_max, got [1, 0]"},
   };
 }
 
@@ -305,6 +321,78 @@ TEST(BadInputCliOther, MissingScenarioFile) {
   const Result r = run_cli({"validate", file.string()});
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(one_error_line(r.stderr_text, {file.string() + ": cannot open the scenario file"}));
+}
+
+}  // namespace
+
+namespace {
+
+// ---- differential-drive bases, bodies and arena through the command line ------------------
+
+// kValid's leader runs at 1 + 0.1 sin t m/s, turning at 0.5 rad/s.
+TEST(DriveCli, RunReportsSaturationAndBodiesInSummaryJson) {
+  TempDir tmp;
+  const fs::path file =
+      write_file(tmp.path(), "drive.yaml",
+                 kValid + "drive: {wheel_radius: 0.1, axle_length: 0.3, max_wheel_speed: 14}\n"
+                          "safety: {radius: 0.3}\narena: {x: [-1, 1.5], y: [-1, 2]}\n");
+  const fs::path out = tmp.path() / "out";
+  const Result r = run_cli({"run", file.string(), "--out", out.string()});
+  ASSERT_EQ(r.status, 0) << r.stderr_text;
+  EXPECT_EQ(r.stderr_text.find("warning"), std::string::npos) << r.stderr_text;  // 1.4 m/s > 1.1 m/s
+  const auto j = nlohmann::json::parse(cotrack::testing::slurp(out / "summary.json"));
+  ASSERT_TRUE(j.contains("drive"));
+  ASSERT_EQ(j["drive"]["robots"].size(), 2u);
+  for (const auto& robot : j["drive"]["robots"]) {
+    const double f = robot["saturated_fraction"].get<double>();
+    EXPECT_GE(f, 0.0);
+    EXPECT_LE(f, 1.0);
+    EXPECT_GT(robot["max_requested_wheel_speed_rad_s"].get<double>(), 0.0);
+  }
+  EXPECT_TRUE(j["drive"]["leader_demand"].is_null());
+  // Robot 2 starts at (0, 1), robot 1 at (1, 0): √2 apart at t = 0 at most.
+  ASSERT_TRUE(j.contains("bodies"));
+  EXPECT_LE(j["bodies"]["min_distance_m"].get<double>(), std::sqrt(2.0) + 1e-12);
+  EXPECT_EQ(j["bodies"]["safety_radius_m"].get<double>(), 0.3);
+  EXPECT_TRUE(j["bodies"]["close_approaches"].contains("count"));
+  EXPECT_EQ(j["bodies"]["arena"]["time_outside_s"].size(), 2u);
+}
+
+TEST(DriveCli, ALeaderFasterThanTheBasesIsAWarningOfValidateAndRun) {
+  TempDir tmp;
+  // v_max = 0.1·5 = 0.5 m/s < the leader's 1 m/s.
+  const fs::path file = write_file(tmp.path(), "slow.yaml",
+                                   kValid + "drive: {wheel_radius: 0.1, axle_length: 0.3, max_wheel_speed: 5}\n");
+  const Result v = run_cli({"validate", file.string()});
+  EXPECT_EQ(v.status, 0);
+  EXPECT_NE(v.stderr_text.find("cotrack: warning: the leader asks for more than the robots' drives give: at t = 0 s"),
+            std::string::npos)
+      << v.stderr_text;
+  const Result r = run_cli({"run", file.string(), "--out", (tmp.path() / "out").string()});
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.stderr_text.find("cotrack: warning: the leader asks for more"), std::string::npos) << r.stderr_text;
+  const auto j = nlohmann::json::parse(cotrack::testing::slurp(tmp.path() / "out" / "summary.json"));
+  EXPECT_EQ(j["drive"]["leader_demand"]["robots"], nlohmann::json::array({1, 2}));
+}
+
+TEST(DriveCli, TheFleetEngineRefusesDriveSafetyAndArena) {
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), "valid.yaml", kValid);
+  for (const auto& [set, key] : std::vector<std::pair<std::string, std::string>>{
+           {"drive=robotarium", ": drive: "},
+           {"robots[1].drive=turtlebot3-burger", ": drive: "},
+           {"safety={radius: 0.1}", ": safety: "},
+           {"arena={x: [0, 1], y: [0, 1]}", ": arena: "}}) {
+    const fs::path out = tmp.path() / "f";
+    const Result r = run_cli({"fleet", file.string(), "--set", set, "--out", out.string()});
+    EXPECT_EQ(r.status, 2) << set;
+    EXPECT_TRUE(one_error_line(r.stderr_text, {key})) << set;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // analyze judges the paper's unbounded loop: it refuses a drive too.
+  const Result a = run_cli({"analyze", file.string(), "--set", "drive=robotarium"});
+  EXPECT_EQ(a.status, 2);
+  EXPECT_TRUE(one_error_line(a.stderr_text, {": drive: ", "cotrack analyze"}));
 }
 
 }  // namespace

@@ -67,8 +67,8 @@
 // - Gilbert–Elliott loss keeps its chain per edge (GilbertElliottLink).
 //
 // What the engine cannot run exactly it refuses, naming the scenario key
-// (fleet_engine_refusal): network.compensation, clocks (asynchronous sampling) and
-// graph.schedule. The general simulator runs those.
+// (fleet_engine_refusal): network.compensation, clocks (asynchronous sampling),
+// graph.schedule and differential-drive bases (drive). The general simulator runs those.
 //
 // The continuous law (cont-00) is not the engine's business: closed_loop.cpp integrates it.
 
@@ -115,6 +115,11 @@ struct EngineRefusal {
 /// graph.schedule), or nothing. The engine's constructors throw it as an InputError naming
 /// the key; the general simulator (simulate()) runs every one of them.
 std::optional<EngineRefusal> fleet_engine_refusal(const Imperfections& imperfections);
+
+/// The same for a whole scenario: first a differential-drive base (`drive`: the engine's
+/// closed-form intervals assume the law's command is applied as it is, a saturated one is
+/// not), then its imperfections.
+std::optional<EngineRefusal> fleet_engine_refusal(const Scenario& scenario);
 
 class FleetEngine {
  public:
