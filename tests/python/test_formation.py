@@ -133,3 +133,52 @@ class RobotColours(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class FormationFigureBodies(unittest.TestCase):
+    """Close approaches and the arena of summary.json's `bodies` are marked."""
+
+    @classmethod
+    def setUpClass(cls):
+        import json
+
+        folder, _ = fixtures.short_run()
+        cls.folder = fixtures.copy_of(folder)
+        path = os.path.join(cls.folder, "summary.json")
+        with open(path) as f:
+            summary = json.load(f)
+        summary["bodies"] = {
+            "min_distance_m": 0.1, "min_distance_at_s": 1.0, "min_distance_pair": [1, 3],
+            "safety_radius_m": 0.3,
+            "close_approaches": {"count": 2, "first_time_s": 0.5, "first_pair": [1, 3], "list": [
+                {"pair": [1, 3], "from_s": 0.5, "to_s": 1.5, "min_distance_m": 0.1, "min_at_s": 1.01},
+                {"pair": [2, 4], "from_s": 2.0, "to_s": None, "min_distance_m": 0.2, "min_at_s": 3.0},
+            ]},
+            "arena": {"x": [-3, 3], "y": [-7, 2], "time_outside_s": [0, 0, 0, 0]},
+        }
+        with open(path, "w") as f:
+            json.dump(summary, f)
+        cls.data = load_run(cls.folder)
+        cls.ax = formation_figure(cls.data).axes[0]
+
+    def test_each_close_approach_joins_its_pair_at_its_closest_output(self):
+        marks = by_gid(self.ax.lines, "close-")
+        self.assertEqual(sorted(m.get_gid() for m in marks), ["close-0", "close-1"])
+        times = np.asarray(self.data.times)
+        for mark, (i, j, at) in zip(sorted(marks, key=lambda m: m.get_gid()), [(1, 3, 1.01), (2, 4, 3.0)]):
+            k = int(np.argmin(np.abs(times - at)))
+            expected = np.array([self.data.poses[k, i, :2], self.data.poses[k, j, :2]])
+            np.testing.assert_allclose(mark.get_xydata(), expected, rtol=0, atol=1e-12)
+
+    def test_the_arena_is_drawn(self):
+        arena = by_gid(self.ax.patches, "arena")
+        self.assertEqual(len(arena), 1)
+        self.assertEqual(arena[0].get_xy(), (-3, -7))
+        self.assertEqual(arena[0].get_width(), 6)
+        self.assertEqual(arena[0].get_height(), 9)
+
+    def test_a_run_without_bodies_has_no_marks(self):
+        folder, _ = fixtures.short_run()
+        ax = formation_figure(load_run(folder)).axes[0]
+        self.assertEqual(by_gid(ax.lines, "close-"), [])
+        self.assertEqual(by_gid(ax.patches, "arena"), [])

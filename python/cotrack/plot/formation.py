@@ -6,13 +6,15 @@ formation polygon joining the followers at those instants and the start poses.
 
 Artists carry a gid so tests (and users) can find them:
     'leader-path', 'centroid-path', 'trail-<i>', 'robot-<i>-<k>' (Polygon, robot i at
-    instant k), 'formation-<k>' (Polygon), 'start-poses'.
+    instant k), 'formation-<k>' (Polygon), 'start-poses'; from summary.json's `bodies`
+    (docs/outputs.md), 'close-<k>' (the k-th close approach: a segment joining the two robots
+    where they come closest) and 'arena' (Rectangle).
 """
 
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from matplotlib.patches import Polygon
+from matplotlib.patches import Polygon, Rectangle
 
 from cotrack.plot import style
 
@@ -68,6 +70,42 @@ def robot_legend_handles(num_followers):
     return handles
 
 
+CLOSE_COLOR = "#d62728"
+
+
+def mark_bodies(ax, run, max_marked=50):
+    """Close approaches and the arena of summary.json's `bodies`, if the run has them.
+
+    Each close approach is drawn as a red segment between the two robots at the output time
+    nearest its closest instant, with a cross at its middle. Returns legend handles.
+    """
+    bodies = (run.summary or {}).get("bodies") or {}
+    handles = []
+    arena = bodies.get("arena")
+    if arena:
+        (x0, x1), (y0, y1) = arena["x"], arena["y"]
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, edgecolor=style.NEUTRAL,
+                               linestyle=":", linewidth=1.0, gid="arena", zorder=1))
+        handles.append(Line2D([], [], color=style.NEUTRAL, linestyle=":", label="arena"))
+    approaches = ((bodies.get("close_approaches") or {}).get("list")) or []
+    times = np.asarray(run.times, dtype=float)
+    for k, c in enumerate(approaches[:max_marked]):
+        i, j = c["pair"]
+        if len(times) == 0 or not (1 <= i <= run.num_followers and 1 <= j <= run.num_followers):
+            continue
+        at = int(np.argmin(np.abs(times - float(c["min_at_s"]))))
+        a, b = run.poses[at, i, :2], run.poses[at, j, :2]
+        ax.plot([a[0], b[0]], [a[1], b[1]], color=CLOSE_COLOR, linewidth=1.6, marker="x",
+                markevery=[0, 1], markersize=6, gid=f"close-{k}", zorder=8)
+    if approaches:
+        radius = bodies.get("safety_radius_m")
+        label = f"close approach (< 2 × {radius:g} m)" if radius is not None else "close approach"
+        if len(approaches) > max_marked:
+            label += f", first {max_marked} of {len(approaches)}"
+        handles.append(Line2D([], [], color=CLOSE_COLOR, marker="x", linewidth=1.6, label=label))
+    return handles
+
+
 @style.styled
 def formation_figure(run, instants=6, figsize=(8.0, 6.2), title=None, trails=True):
     """Formation figure of a RunData: paths, fleet at ``instants`` evenly spaced times.
@@ -118,6 +156,8 @@ def formation_figure(run, instants=6, figsize=(8.0, 6.2), title=None, trails=Tru
             markerfacecolor="none", markeredgecolor="black", markeredgewidth=0.8,
             label="start poses", gid="start-poses", zorder=5)
 
+    body_handles = mark_bodies(ax, run)
+
     ax.set_aspect("equal", adjustable="box")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -125,6 +165,7 @@ def formation_figure(run, instants=6, figsize=(8.0, 6.2), title=None, trails=Tru
     handles, _ = ax.get_legend_handles_labels()
     handles.append(Line2D([], [], color=style.FORMATION_EDGE, linestyle="--", linewidth=0.9,
                           label="formation polygon"))
+    handles.extend(body_handles)
     handles.extend(robot_legend_handles(n))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0),
               borderaxespad=0.0)
