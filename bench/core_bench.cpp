@@ -1,5 +1,5 @@
 // Google Benchmark suite: one paper-scenario run (sampled and continuous) through the core
-// and through the fleet engine, one sampling interval of a large fleet (ideal, and with
+// (also with saturating differential-drive bases) and through the fleet engine, one sampling interval of a large fleet (ideal, and with
 // 30 % loss and sensing noise), and 1000 paper runs through the sweep (ideal, and with 30 %
 // loss and sensing noise).
 
@@ -40,6 +40,32 @@ void BM_PaperCoreSampled(benchmark::State& state) { paper_core(state, Law::sampl
 void BM_PaperCoreContinuous(benchmark::State& state) { paper_core(state, Law::continuous); }
 BENCHMARK(BM_PaperCoreSampled)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperCoreContinuous)->Unit(benchmark::kMillisecond);
+
+/// The same run with every robot on a differential-drive base that saturates the transient:
+/// r = 0.1 m, L = 0.5 m, wheels up to 50 rad/s (5 m/s straight; the leader needs 42.6 rad/s),
+/// so the plant applies (D1)-(D3) at every right-hand side and the sampled loop stops at
+/// every saturation kink (sim/closed_loop.hpp). Issue 10 asks for at most 2x the ideal run.
+void paper_core_saturated(benchmark::State& state, Law law, Saturation rule) {
+  Scenario s = paper(law);
+  for (RobotSpec& r : s.robots) r.drive = DriveSpec{0.1, 0.5, 50.0, rule, ""};
+  for (auto _ : state) {
+    std::size_t outputs = 0;
+    simulate(s, [&](const Sample&) { ++outputs; });
+    benchmark::DoNotOptimize(outputs);
+  }
+}
+void BM_PaperCoreSampledSaturated(benchmark::State& state) {
+  paper_core_saturated(state, Law::sampled, Saturation::clip);
+}
+void BM_PaperCoreSampledKeepCurvature(benchmark::State& state) {
+  paper_core_saturated(state, Law::sampled, Saturation::keep_curvature);
+}
+void BM_PaperCoreContinuousSaturated(benchmark::State& state) {
+  paper_core_saturated(state, Law::continuous, Saturation::clip);
+}
+BENCHMARK(BM_PaperCoreSampledSaturated)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperCoreSampledKeepCurvature)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperCoreContinuousSaturated)->Unit(benchmark::kMillisecond);
 
 /// One 100 s paper run of the sampled law by the fleet engine, the leader included.
 void BM_PaperEngine(benchmark::State& state) {
