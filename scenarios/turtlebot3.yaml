@@ -44,4 +44,4 @@ simulation:
   output_period: 0.1
 drive: turtlebot3-burger   # r = 0.033 m, axle 0.160 m, wheels up to 0.22/0.033 rad/s, clip
 safety: {radius: 0.105}    # the Burger's footprint: 138 mm x 178 mm, a disc of 0.105 m
-arena: {x: [-2, 2], y: [-2.5, 2]}
+arena: {x: [-1, 1], y: [-1.5, 0.5]}  # a 2 m x 2 m room
