@@ -124,9 +124,6 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
 int run(const RunArgs& args) {
   Scenario scenario = load_scenario(args.scenario);
   refuse_continuous_with_imperfections(scenario);
-  // Up front: a leader faster than the robots' wheels can follow (a warning, not an error).
-  const std::optional<LeaderDemand> demand = leader_demand(scenario);
-  if (demand) fmt::print(stderr, "cotrack: {}\n", leader_demand_warning(*demand));
   const std::filesystem::path folder =
       args.out.empty() ? std::filesystem::path("cotrack-out") / scenario.name
                        : std::filesystem::path(args.out);
@@ -143,6 +140,11 @@ int run(const RunArgs& args) {
 
   std::optional<LyapunovOutput> lyapunov;
   if (args.lyapunov) lyapunov.emplace(scenario, staged.staging());
+
+  // Up front, once the outputs can be written: a leader faster than the robots' wheels can
+  // follow (a warning, not an error).
+  const std::optional<LeaderDemand> demand = leader_demand(scenario);
+  if (demand) fmt::print(stderr, "cotrack: {}\n", leader_demand_warning(*demand));
 
   bool diverged = false;
   std::string reason;

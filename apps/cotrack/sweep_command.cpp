@@ -42,6 +42,13 @@ int sweep(const SweepArgs& args) {
                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!args.shard.empty()) std::tie(spec.shard, spec.shards) = parse_shard(args.shard);
 
+  // Reports of `cotrack run` that the sweep's columns do not carry: said, not silently dropped.
+  // (A drive changes the runs themselves, and the sweep simulates it.)
+  if (const Scenario s = spec.load({}); s.bodies.any())
+    fmt::print(stderr, "cotrack: note: {} reported by `cotrack run` only; the sweep's rows do not carry it\n",
+               s.bodies.safety_radius_m && s.bodies.arena ? "safety and arena are"
+               : s.bodies.safety_radius_m                  ? "safety is"
+                                                          : "arena is");
   const Sweep study(std::move(spec));
   ProgressBar bar("sweep");
   const SweepReport rep = study.run(args.out, args.resume, [&](std::size_t done, std::size_t total) {

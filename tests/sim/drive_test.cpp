@@ -8,6 +8,7 @@
 
 #include "cotrack/analysis/drive_metrics.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "support/paper_scenario.hpp"
 
@@ -170,6 +171,28 @@ TEST(DriveRun, ThePaperScenarioWithSaturationStillConverges) {
     EXPECT_GE(r.max_requested_wheel_speed_rad_s, 42.6) << r.id;
   }
   EXPECT_GE(saturated, 1);
+}
+
+TEST(DriveRun, TheTurtleBot3ScenarioConvergesWithSaturationOn) {
+  // scenarios/turtlebot3.yaml: the leader within the Burger's limits, every robot saturated
+  // at first, and the formation settled by the end (docs/drive.md: 92.3 s).
+  const Scenario s = load_scenario_file(COTRACK_SOURCE_DIR "/scenarios/turtlebot3.yaml");
+  ASSERT_TRUE(s.any_drive());
+  EXPECT_FALSE(leader_demand(s));
+  RunMetrics metrics;
+  DriveMetrics drive = DriveMetrics::of(s);
+  simulate(s, [&](const Sample& x) {
+    metrics.add(x.t, x.shifted_poses);
+    drive.add(x.t, x.commanded);
+  });
+  const RunSummary m = metrics.summary();
+  EXPECT_LT(m.final_max_error, 1e-5);
+  ASSERT_TRUE(m.settling_time_s);
+  EXPECT_LT(*m.settling_time_s, s.simulation.t_final_s);
+  for (const RobotDriveSummary& r : drive.summary()) {
+    EXPECT_GT(r.saturated_fraction, 0.01) << r.id;
+    EXPECT_GT(r.max_requested_wheel_speed_rad_s, s.robots[0].drive->max_wheel_speed_rad_s) << r.id;
+  }
 }
 
 TEST(LeaderDemand, ALeaderFasterThanTheBaseIsReported) {
