@@ -358,6 +358,34 @@ TEST(DriveCli, RunReportsSaturationAndBodiesInSummaryJson) {
   EXPECT_EQ(j["bodies"]["arena"]["time_outside_s"].size(), 2u);
 }
 
+TEST(DriveCli, BodiesOfARunWithClosedForms) {
+  // Both robots start on their places behind a straight leader at 1 m/s: zero error, so they
+  // run straight at 1 m/s, 1 m apart. Arena x in [0, 2.5]: robot i is inside for t in [1, 3.5],
+  // outside 1.5 s of 4. Safety radius 0.6: always closer than 2r = 1.2, one approach from 0 on.
+  TempDir tmp;
+  const fs::path file = write_file(tmp.path(), "line.yaml",
+                                   "name: line\n"
+                                   "leader: {pose: [-1, 0, 0], v: 1, omega: 0}\n"
+                                   "robots:\n"
+                                   "  - {id: 1, pose: [-1, 0.5, 0], offset: [0, 0.5]}\n"
+                                   "  - {id: 2, pose: [-1, -0.5, 0], offset: [0, -0.5]}\n"
+                                   "graph: {edges: [[0, 1], [0, 2]]}\n"
+                                   "controller: {law: sampled, kv: 1, komega: 0.5, period: 0.1}\n"
+                                   "simulation: {t_final: 4}\n"
+                                   "safety: {radius: 0.6}\n"
+                                   "arena: {x: [0, 2.5], y: [-1, 1]}\n");
+  const fs::path out = tmp.path() / "out";
+  const Result r = run_cli({"run", file.string(), "--out", out.string()});
+  ASSERT_EQ(r.status, 0) << r.stderr_text;
+  const auto b = nlohmann::json::parse(cotrack::testing::slurp(out / "summary.json"))["bodies"];
+  EXPECT_NEAR(b["min_distance_m"].get<double>(), 1.0, 1e-12);
+  EXPECT_EQ(b["min_distance_pair"], nlohmann::json::array({1, 2}));
+  EXPECT_EQ(b["close_approaches"]["count"], 1);
+  EXPECT_EQ(b["close_approaches"]["first_time_s"].get<double>(), 0.0);
+  EXPECT_TRUE(b["close_approaches"]["list"][0]["to_s"].is_null());
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(b["arena"]["time_outside_s"][i].get<double>(), 1.5, 1e-12) << i;
+}
+
 TEST(DriveCli, ALeaderFasterThanTheBasesIsAWarningOfValidateAndRun) {
   TempDir tmp;
   // v_max = 0.1·5 = 0.5 m/s < the leader's 1 m/s.
