@@ -338,11 +338,12 @@ class Simulator {
   // feedback plus v0(t), ω0(t): a function of t alone. The saturated command of a drive is
   // smooth except where its pattern changes — for `clip` where a wheel speed (D1) crosses ±m,
   // for `keep-curvature` where (D3) crosses m or, while saturated, v or ω changes sign. The
-  // integrator's error estimate is unreliable on a step across such a kink (tests/sim/
-  // drive_test.cpp measured 50–80× the tolerance), so the sampled loop stops there: the
-  // pattern is compared at kKinkScan + 1 points of the interval, and the first change is
-  // bisected to the last double before it. A kink and its undoing both inside one scan
-  // cell is missed (then the step across it is only as good as the error control makes it).
+  // integrator's error estimate is unreliable on a step across such a kink (up to 80× the
+  // tolerance on the ramp case of tests/sim/drive_test.cpp), so the sampled loop stops there:
+  // the pattern is compared at kKinkScan + 1 points of the interval, and the first change is
+  // bisected down to adjacent doubles; the integration stops at the first one with the new
+  // pattern. A kink and its undoing both inside one scan cell are missed (the step across
+  // them is then only as good as the error control makes it).
   // The continuous law's commands depend on the state, not on t alone: it does not stop.
 
   static constexpr int kKinkScan = 8;

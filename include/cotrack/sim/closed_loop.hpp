@@ -36,10 +36,11 @@
 // instant robot i applies sat_i(u_i(t)), u_i(t) its law's command (between samples the latched
 // feedback plus v0(t), ω0(t)), so the right-hand side the integrator sees is (mb-01) under the
 // saturated command. The law's command itself is unchanged (Sample::commanded). The saturated
-// right-hand side is continuous but has kinks where a wheel reaches its limit; the integrator
-// does not stop there, its error control shortens the steps across a kink (the accuracy this
-// gives is measured in tests/sim/drive_test.cpp and stated in docs/drive.md). The leader is
-// never saturated.
+// right-hand side is continuous but has kinks where a wheel reaches its limit. Between two
+// events of the sampled law the commands are functions of t alone, so the sampled loop finds
+// its kinks and restarts the stepper there; the continuous law's kinks depend on the state and
+// are crossed by the error control alone (both accuracies are measured in
+// tests/sim/drive_test.cpp and stated in docs/drive.md). The leader is never saturated.
 
 #include <cmath>
 #include <cstddef>
