@@ -95,12 +95,16 @@ void print_bodies(const Scenario& s) {
     if (it == bases.end()) bases.push_back({&d, {r.id}});
     else it->second.push_back(r.id);
   }
-  for (const auto& [d, ids] : bases)
+  for (const auto& [d, ids] : bases) {
     fmt::print("  drive     robot{} {}: {}wheel radius {} m, axle {} m, wheels up to {:.6g} rad/s ({}): at most {:.4g} m/s "
                "straight, {:.4g} rad/s in place\n",
                ids.size() == 1 ? "" : "s", fmt::join(ids, ", "), d->preset.empty() ? "" : d->preset + ", ",
                d->wheel_radius_m, d->axle_length_m, d->max_wheel_speed_rad_s, saturation_name(d->saturation),
                d->max_speed(), d->max_turn_rate());
+    const double need = leader_wheel_speed(s, *d);
+    fmt::print("              the leader's own motion needs wheels up to {:.4g} rad/s, {:.0f} % of the limit\n", need,
+               100 * need / d->max_wheel_speed_rad_s);
+  }
   if (s.bodies.safety_radius_m)
     fmt::print("  safety    radius {} m: close approaches are distances < {} m (reported, not avoided)\n",
                *s.bodies.safety_radius_m, 2 * *s.bodies.safety_radius_m);

@@ -49,15 +49,39 @@ std::vector<RobotDriveSummary> DriveMetrics::summary() const {
   return out;
 }
 
+namespace {
+
+/// The times leader_demand samples: n + 1 evenly spaced over [0, t_final].
+std::size_t leader_samples(const Scenario& s, std::size_t samples) {
+  const auto outputs =
+      static_cast<std::size_t>(std::floor(s.simulation.t_final_s / s.simulation.output_period_s + 1e-9));
+  return std::max<std::size_t>(1, std::min(samples, outputs));
+}
+
+double leader_sample_time(const Scenario& s, std::size_t k, std::size_t n) {
+  const double t_final = s.simulation.t_final_s;
+  return std::min(t_final, static_cast<double>(k) * (t_final / static_cast<double>(n)));
+}
+
+}  // namespace
+
+double leader_wheel_speed(const Scenario& s, const DriveSpec& drive, std::size_t samples) {
+  const std::size_t n = leader_samples(s, samples);
+  double worst = 0.0;
+  for (std::size_t k = 0; k <= n; ++k) {
+    const double t = leader_sample_time(s, k, n);
+    worst = std::max(worst, requested_wheel_speed(drive, {s.leader.v0(t), s.leader.omega0(t)}));
+  }
+  return worst;
+}
+
 std::optional<LeaderDemand> leader_demand(const Scenario& s, std::size_t samples) {
   if (!s.any_drive()) return std::nullopt;
-  const double t_final = s.simulation.t_final_s;
-  const auto outputs = static_cast<std::size_t>(std::floor(t_final / s.simulation.output_period_s + 1e-9));
-  const std::size_t n = std::max<std::size_t>(1, std::min(samples, outputs));
+  const std::size_t n = leader_samples(s, samples);
   std::optional<LeaderDemand> first;
   std::vector<char> exceeded(s.robots.size(), 0);
   for (std::size_t k = 0; k <= n; ++k) {
-    const double t = std::min(t_final, static_cast<double>(k) * (t_final / static_cast<double>(n)));
+    const double t = leader_sample_time(s, k, n);
     const Velocity leader{s.leader.v0(t), s.leader.omega0(t)};
     for (std::size_t i = 0; i < s.robots.size(); ++i) {
       const auto& d = s.robots[i].drive;

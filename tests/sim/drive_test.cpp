@@ -207,5 +207,16 @@ TEST(LeaderDemand, ALeaderFasterThanTheBaseIsReported) {
   EXPECT_FALSE(leader_demand(paper_scenario(Law::sampled)));  // no drive, nothing to say
 }
 
+TEST(LeaderDemand, TheLeadersWheelSpeedIsItsLargestOverTheRun) {
+  // v0 = 0.5 + 0.1 t, ω0 = 0 over 10 s on r = 0.1 m: (2·1.5)/(0.2) = 15 rad/s at t = 10.
+  Scenario s = straight_line(Law::sampled, "0.5 + 0.1*t", 10.0, 0.1);
+  EXPECT_DOUBLE_EQ(leader_wheel_speed(s, wheels(20)), 15.0);
+  s = with_drive(s, wheels(14));  // exceeded from v0 > 1.4, t > 9
+  const auto d = leader_demand(s);
+  ASSERT_TRUE(d);
+  EXPECT_GT(d->t_s, 9.0);
+  EXPECT_LE(d->t_s, 9.0 + 10.0 / 100);  // sampled on the 100 output intervals
+}
+
 }  // namespace
 }  // namespace cotrack

@@ -68,4 +68,8 @@ struct LeaderDemand {
 /// when there are fewer of those); nothing if no robot has a drive or every drive can follow.
 std::optional<LeaderDemand> leader_demand(const Scenario& s, std::size_t samples = 20000);
 
+/// The largest wheel speed (D3) the leader's own (v0, ω0) needs on `drive`, over the same
+/// times as leader_demand: what a robot on that base needs just to keep its place.
+double leader_wheel_speed(const Scenario& s, const DriveSpec& drive, std::size_t samples = 20000);
+
 }  // namespace cotrack
