@@ -130,7 +130,6 @@ std::optional<Heard> at(const std::vector<Heard>& h, double t) {
 int run(const LaunchArgs& a) {
   const Scenario s = load_scenario(a.scenario);
   refuse_continuous_with_imperfections(s);
-  refuse_drive(s, "launch", "runs `cotrack plant`, whose simulated bases do not saturate");
   if (s.controller.law == Law::continuous)
     throw InputError({s.source, 0, "controller.law"}, "a launch runs a sampled-data law (sampled or naive-hold)");
   if (a.out.empty()) throw InputError({"--out", 0, ""}, "an output folder is required");

@@ -37,7 +37,6 @@ void log_line(const std::string& line) {
 
 int run(const PlantArgs& a) {
   const Scenario scenario = load_scenario(a.scenario);
-  refuse_drive(scenario, "plant", "applies every cmd_vel as it is (its simulated bases do not saturate)");
   runtime::PlantOptions o;
   o.robots = runtime::parse_robot_list(a.robots, scenario.num_robots());
   o.odom_rate_hz = a.rate;
@@ -67,8 +66,9 @@ int run(const PlantArgs& a) {
                                         o.real_time_factor));
   std::fflush(stdout);
   const runtime::PlantReport r = runtime::run_plant(participant, scenario, o, log_line);
-  fmt::print("cotrack plant: stopped after {:.3f} s: {} commands applied, {} rejected, {} odometry, {} clock messages{}\n",
-             r.ran_s, r.commands, r.rejected, r.odometry, r.clock,
+  fmt::print("cotrack plant: stopped after {:.3f} s: {} commands applied ({} saturated by a drive), {} rejected, {} odometry, "
+             "{} clock messages{}\n",
+             r.ran_s, r.commands, r.saturated, r.rejected, r.odometry, r.clock,
              a.lockstep ? fmt::format(", {} answers from the nodes, {} time(s) a node was left behind", r.ready, r.left_behind)
                         : std::string());
   return 0;

@@ -50,7 +50,7 @@ const RobotSpec& robot_spec(const Scenario& s, int robot) {
 NodeCore::NodeCore(const Scenario& s, int robot, NodeOptions options)
     : leader_(s.leader), robot_(robot), offset_(robot_spec(s, robot).offset), period_(s.controller.period_s),
       gather_(s.runtime.gather(s.controller.period_s)), odom_timeout_(s.runtime.odom_timeout(s.controller.period_s)),
-      command_period_(1.0 / options.command_rate_hz), stale_after_(s.runtime.stale_after(s.controller.period_s)), options_(std::move(options)),
+      command_period_(1.0 / options.command_rate_hz), drive_(robot_spec(s, robot).drive), stale_after_(s.runtime.stale_after(s.controller.period_s)), options_(std::move(options)),
       controller_(robot, s.graph.in_neighbours(robot), controller_options(s, options_)),
       channel_(options_.receive_channel, options_.seed) {
   if (!(options_.command_rate_hz > 0) || !std::isfinite(options_.command_rate_hz))
@@ -220,7 +220,8 @@ NodeStep NodeCore::poll(double now_s) {
       step.command = controller_.command(leader_at(now_s));  // (cont-000): v0, ω0 afresh
     }
     if (step.command) {
-      last_command_ = *step.command;
+      // What its base does with it: through the drive's wheel limits, if it has one.
+      last_command_ = drive_ ? apply_drive(*drive_, *step.command).applied : *step.command;
       ++stats_.commands;
       if (step.latched) stats_.odom_to_command_s.push_back(now_s - used_odom_arrival_s_);
     }

@@ -24,7 +24,13 @@ void SimulatedBase::command(const Velocity& u, std::int64_t t_ns) {
   t_ns = std::max(t_ns, since_ns_);
   pose_ = pose_at(t_ns);
   since_ns_ = t_ns;
-  u_ = u;
+  if (drive_) {
+    const DriveResponse r = apply_drive(*drive_, u);
+    u_ = r.applied;
+    saturated_ += r.saturated ? 1 : 0;
+  } else {
+    u_ = u;
+  }
 }
 
 void validate(const PlantOptions& o, const Scenario& s) {
@@ -85,7 +91,8 @@ class Plant {
       for (int i = 1; i <= s.num_robots(); ++i) ids.push_back(i);
     robots_.reserve(ids.size());
     for (int id : ids) {
-      PlantRobot r{id, SimulatedBase(s.robots[static_cast<std::size_t>(id - 1)].initial_pose, 0),
+      const RobotSpec& spec = s.robots[static_cast<std::size_t>(id - 1)];
+      PlantRobot r{id, SimulatedBase(spec.initial_pose, 0, spec.drive),
                    Writer<wire::Odometry>(p, names.odom(id), QosProfile::publish_default()),
                    CmdVelReader(p, names.cmd_vel(id), o.cmd_vel), names.robot_name(id) + "/base_link"};
       r.cmd_vel.attach_to(waitset_);
@@ -127,12 +134,12 @@ class Plant {
 
   void finish(double ran_s) {
     report_.ran_s = ran_s;
-    for (const PlantRobot& r : robots_) report_.rejected += r.cmd_vel.rejected();
+    for (const PlantRobot& r : robots_) report_.rejected += r.cmd_vel.rejected(), report_.saturated += r.base.saturated();
   }
 
   PlantReport run_real() {
     const std::int64_t t0 = system_now_ns();
-    for (PlantRobot& r : robots_) r.base = SimulatedBase(r.base.pose_at(r.base.since_ns()), t0);
+    for (PlantRobot& r : robots_) r.base.command(Velocity{}, t0);  // at rest from the start on
     const auto period = static_cast<std::int64_t>(std::llround(1e9 / options_.odom_rate_hz));
     const std::int64_t end =
         options_.duration_s ? t0 + nanoseconds_from_seconds(*options_.duration_s) : INT64_MAX;

@@ -163,6 +163,37 @@ TEST(Launch, LockstepFleetIsTheNaiveHoldAtOneCommandPerSampleAndItsDeviationShri
   for (const fs::path& p : {sampled, naive, out25, out100}) fs::remove_all(p);
 }
 
+// The bases saturate: scenarios/turtlebot3.yaml puts the paper's example on TurtleBot3 Burger
+// wheels (docs/drive.md), which the law's first commands exceed. The plant gives each cmd_vel
+// through the same drive map as `cotrack run`, and a node advances its own pose along what its
+// base applies; at one command per sample (10 Hz for T0 = 0.1 s) the network run is again the
+// naive hold of the same saturated loop, to rounding.
+TEST(Launch, LockstepFleetOnSaturatingBasesIsTheSaturatedNaiveHold) {
+  const fs::path scenario = fs::path(COTRACK_SOURCE_DIR) / "scenarios" / "turtlebot3.yaml";
+  const fs::path naive = scratch("tb3-naive");
+  const std::string cmd = std::string(COTRACK_CLI) + " run " + scenario.string() +
+                          " --set simulation.t_final=20 --set controller.law=naive-hold --out " + naive.string() +
+                          " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const nlohmann::json in_process = nlohmann::json::parse(testing::slurp(naive / "summary.json"));
+  double saturated = 0;
+  for (const auto& r : in_process["drive"]["robots"]) saturated = std::max(saturated, r["saturated_fraction"].get<double>());
+  ASSERT_GT(saturated, 0.0) << in_process["drive"].dump();  // the wheels do limit this run
+
+  testing::LoopbackDomain d;
+  const fs::path out = scratch("tb3");
+  const Launched r = launch(d, out, {scenario.string(), "--sim-time", "--duration", "20", "--rate", "10",
+                                     "--real-time-factor", "0"},
+                            std::chrono::seconds(180));
+  ASSERT_EQ(r.status, 0) << r.log;
+  EXPECT_EQ(r.summary["launch"]["outputs"].get<int>(), 201);  // t = 0, 0.1, …, 20
+  EXPECT_LT(largest_distance(out, naive), 1e-9) << r.log;
+  expect_no_expired_holds(r.summary["launch"]);
+  expect_no_orphans(child_pids(r.log));
+  fs::remove_all(naive);
+  fs::remove_all(out);
+}
+
 // Robot 3's node is killed at t = 10 s and restarted at t = 15 s (the paper's graph: robot 4
 // hears robot 3 only). The others never stop, robot 4 reports the stale edge and its lost path
 // to the leader, and both clear once robot 3 speaks again; the formation then recovers.

@@ -142,7 +142,9 @@ class NodeCore {
   const LeaderReference leader_;
   int robot_;
   Offset offset_;
-  double period_, gather_, odom_timeout_, command_period_, stale_after_;
+  double period_, gather_, odom_timeout_, command_period_;
+  std::optional<DriveSpec> drive_;
+  double stale_after_;
   NodeOptions options_;
   RobotController controller_;
   Channel channel_;
@@ -164,7 +166,7 @@ class NodeCore {
   bool lost_path_ = false;
   bool stopped_ = false;
   double next_command_s_ = 0.0;
-  Velocity last_command_;
+  Velocity last_command_;  // as its base applies it (saturated by its drive, if any)
   double used_odom_arrival_s_ = 0.0;  // arrival of the odometry the current sample used
   double last_odom_arrival_s_ = -HUGE_VAL;
   NodeStats stats_;

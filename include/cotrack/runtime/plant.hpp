@@ -43,6 +43,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cotrack/model/drive.hpp"
 #include "cotrack/model/pose.hpp"
 #include "cotrack/runtime/clock.hpp"
 #include "cotrack/runtime/cmd_vel.hpp"
@@ -51,21 +52,29 @@
 
 namespace cotrack::runtime {
 
-/// One base: a unicycle holding each command until the next, exactly.
+/// One base: a unicycle holding each command until the next, exactly — through its drive's
+/// wheel limits when it has one (the scenario's `drive`, model/drive.hpp: the command as the
+/// wheels give it, clip or keep-curvature, as `cotrack run` applies it).
 class SimulatedBase {
  public:
-  SimulatedBase(const Pose& initial, std::int64_t t_ns) : pose_(initial), since_ns_(t_ns) {}
+  SimulatedBase(const Pose& initial, std::int64_t t_ns, std::optional<DriveSpec> drive = std::nullopt)
+      : pose_(initial), since_ns_(t_ns), drive_(std::move(drive)) {}
   /// The pose at t_ns ≥ the last command's time, along the current arc.
   Pose pose_at(std::int64_t t_ns) const;
-  /// From t_ns on (clamped to the last command's time), the base applies u.
+  /// From t_ns on (clamped to the last command's time), the base applies u (saturated).
   void command(const Velocity& u, std::int64_t t_ns);
+  /// The velocity it applies (after saturation).
   const Velocity& velocity() const noexcept { return u_; }
   std::int64_t since_ns() const noexcept { return since_ns_; }
+  /// Commands its wheels could not give as asked.
+  std::uint64_t saturated() const noexcept { return saturated_; }
 
  private:
   Pose pose_;             // at since_ns_
   Velocity u_;            // applied since since_ns_
   std::int64_t since_ns_;
+  std::optional<DriveSpec> drive_;
+  std::uint64_t saturated_ = 0;
 };
 
 struct PlantOptions {
@@ -89,6 +98,7 @@ struct PlantOptions {
 struct PlantReport {
   std::uint64_t commands = 0;          ///< cmd_vel messages applied
   std::uint64_t rejected = 0;          ///< cmd_vel messages dropped (non-finite numbers)
+  std::uint64_t saturated = 0;         ///< cmd_vel messages a base's wheels could not give as asked
   std::uint64_t odometry = 0;          ///< odometry messages published
   std::uint64_t clock = 0;             ///< clock messages published (sim time)
   std::uint64_t ready = 0;             ///< lockstep: Ready answers received
