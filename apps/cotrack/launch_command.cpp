@@ -183,7 +183,6 @@ int run(const LaunchArgs& a) {
                 return v;
               }()),
               logs / "plant.log");
-  sup.start("leader", argv({"leader"}, {}), logs / "leader.log");
   std::vector<std::size_t> node_index(static_cast<std::size_t>(n + 1));
   for (int i = 1; i <= n; ++i)
     node_index[static_cast<std::size_t>(i)] = sup.start(fmt::format("node {}", i),
@@ -191,6 +190,20 @@ int run(const LaunchArgs& a) {
                               "--robot-prefix", a.dds.robot_prefix, "--loss", fmt::format("{}", a.loss), "--seed",
                               std::to_string(a.seed), "--report", (logs / fmt::format("node-{}.json", i)).string()}),
               logs / fmt::format("node-{}.log", i));
+  // Nothing moves before the leader fixes t = 0. It is started once this launch's recorder has
+  // discovered every base's odometry (a DDS reader drops what a writer it has not matched yet
+  // sends), and it fixes t = 0 once its pinned nodes and the recorder subscribe to it.
+  {
+    const auto limit = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.origin_wait);
+    auto recorder_ready = [&] {
+      for (std::size_t r = 1; r < odom.size(); ++r)
+        if (odom[r].matched_writers() < 1) return false;
+      return true;
+    };
+    while (!recorder_ready() && !runtime::stop_requested() && std::chrono::steady_clock::now() < limit)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  sup.start("leader", argv({"leader"}, {"--subscriber-wait", "30", "--odom-readers", "1"}), logs / "leader.log");
   std::string pids;
   for (const pid_t p : sup.pids()) pids += (pids.empty() ? "" : " ") + std::to_string(p);
   fmt::print("cotrack launch: {} on DDS domain {}: {}leader and {} node(s), {} clock, for {} s (logs in {}/logs; "
@@ -363,6 +376,14 @@ int run(const LaunchArgs& a) {
                        {"odom_to_cmd_vel_p99_s", lat99},
                        {"sample_jitter_p99_s", jit99},
                        {"latch_lag_p99_s", lag99},
+                       {"odometry_heard", [&] {
+                          nlohmann::ordered_json o = nlohmann::ordered_json::array();
+                          for (std::size_t r = 0; r < heard.size(); ++r)
+                            o.push_back({{"node", r}, {"messages", heard[r].size()},
+                                         {"first_t_s", heard[r].empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(heard[r].front().t)},
+                                         {"last_t_s", heard[r].empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(heard[r].back().t)}});
+                          return o;
+                        }()},
                        {"faults", [&] {
                           nlohmann::ordered_json f = nlohmann::ordered_json::array();
                           for (const Fault& x : faults)

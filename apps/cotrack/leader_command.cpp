@@ -22,6 +22,8 @@ struct LeaderArgs {
   double start_delay = 1.0;
   double duration = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
   double clock_wait = 30.0;
+  double subscriber_wait = 0.0;
+  std::uint32_t odom_readers = 0;
 };
 
 void print_origin(const runtime::TimeOrigin& o) {
@@ -37,6 +39,8 @@ int run(const LeaderArgs& a) {
   o.start_delay_s = a.start_delay;
   if (!std::isnan(a.duration)) o.duration_s = a.duration;
   o.clock_wait_s = a.clock_wait;
+  o.subscriber_wait_s = a.subscriber_wait;
+  o.odom_readers = a.odom_readers;
   runtime::validate(o, scenario);
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
 
@@ -47,6 +51,8 @@ int run(const LeaderArgs& a) {
              runtime::TopicNames::leader_broadcast());
   std::fflush(stdout);
   const runtime::LeaderReport r = runtime::run_leader(participant, scenario, o, &print_origin);
+  if (r.subscribers_missing)
+    fmt::print(stderr, "cotrack leader: went on after {} s without every subscriber it waited for\n", a.subscriber_wait);
   if (r.clock_missing) {
     fmt::print(stderr, "cotrack leader: no rt/clock message in {} s (is a simulator running on domain {}?)\n",
                a.clock_wait, domain);
@@ -81,6 +87,13 @@ Action add_leader_command(CLI::App& app) {
   cmd->add_option("--duration", args->duration,
                   "Stop once t passes S seconds of the fleet's clock (default: until stopped)")
       ->type_name("S");
+  cmd->add_option("--subscriber-wait", args->subscriber_wait,
+                  "Before fixing t = 0, wait at most S wall seconds until every robot pinned to the leader\n"
+                  "has subscribed to its broadcasts (and --odom-readers to its odometry); default 0: no wait")
+      ->type_name("S");
+  cmd->add_option("--odom-readers", args->odom_readers,
+                  "With --subscriber-wait: also wait for this many subscribers of rt/leader/odom")
+      ->type_name("N");
   cmd->add_option("--clock-wait", args->clock_wait,
                   "Sim time: exit 1 if no rt/clock message arrives in S seconds (default 30)")
       ->type_name("S");

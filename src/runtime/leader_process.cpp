@@ -1,6 +1,8 @@
 #include "cotrack/runtime/leader_process.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "cotrack/error.hpp"
 #include "cotrack/runtime/conversions.hpp"
@@ -27,6 +29,8 @@ void validate(const LeaderOptions& o, const Scenario& s) {
     throw InputError({"--start-delay", 0, ""}, "expected seconds in [0, 3600]");
   if (o.duration_s && (!(*o.duration_s > 0) || !std::isfinite(*o.duration_s)))
     throw InputError({"--duration", 0, ""}, "expected a positive number of seconds");
+  if (!(o.subscriber_wait_s >= 0) || !(o.subscriber_wait_s <= 3600))
+    throw InputError({"--subscriber-wait", 0, ""}, "expected seconds in [0, 3600]");
   if (!(o.clock_wait_s > 0) || !std::isfinite(o.clock_wait_s))
     throw InputError({"--clock-wait", 0, ""}, "expected a positive number of seconds");
   if (!(s.controller.period_s > 0))
@@ -41,6 +45,18 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
   Writer<wire::Broadcast> broadcast(participant, TopicNames::leader_broadcast(), QosProfile::broadcast());
   Writer<wire::Odometry> odom(participant, TopicNames::leader_odom(), QosProfile::publish_default());
 
+  // The subscribers: the robots pinned to the leader, and the viewers it was told of.
+  std::uint32_t pinned = 0;
+  for (int i = 1; i <= scenario.num_robots(); ++i)
+    for (const InNeighbour& nb : scenario.graph.in_neighbours(i)) pinned += nb.j == 0 ? 1 : 0;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.subscriber_wait_s);
+  while (options.subscriber_wait_s > 0 && !stop_requested() && (broadcast.matched_readers() < pinned || odom.matched_readers() < options.odom_readers)) {
+    if (std::chrono::steady_clock::now() > give_up) {
+      report.subscribers_missing = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   // The origin: now on the fleet's clock (under sim time: the first /clock heard) plus the delay.
   std::optional<std::int64_t> now = clock.now_ns();
   if (!now) now = clock.wait_until(INT64_MIN + 1, std::chrono::nanoseconds(nanoseconds_from_seconds(options.clock_wait_s)));

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include "cotrack/runtime/conversions.hpp"
@@ -61,6 +62,24 @@ NodeProcessReport run_node(const Participant& participant, const Scenario& s, co
   }
   if (!origin) return report;
   say(fmt::format("robot {}: t = 0 at {} ns; {} in-neighbour(s)", i, origin->ns, heard.size()));
+  // Connected before the first sample (at most connect_wait_s): a writer and a reader that DDS
+  // discovery has not matched yet lose what is sent, and the first gathers would wait in vain.
+  {
+    std::uint32_t out_degree = 0;
+    for (int j = 1; j <= s.num_robots(); ++j)
+      for (const InNeighbour& nb : s.graph.in_neighbours(j)) out_degree += nb.j == i ? 1 : 0;
+    auto connected = [&] {
+      if (odom.matched_writers() < 1 || own.matched_readers() < out_degree) return false;
+      for (const auto& r : heard)
+        if (r.matched_writers() < 1) return false;
+      return true;
+    };
+    const auto limit = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.connect_wait_s);
+    while (!connected() && !stop_requested() && std::chrono::steady_clock::now() < limit)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!connected()) say(fmt::format("robot {}: not every neighbour or its base is on the network after {} s; going on",
+                                      i, o.connect_wait_s));
+  }
   auto seconds = [&](std::int64_t ns) { return 1e-9 * static_cast<double>(ns - origin->ns); };
 
   // The heading is unwrapped from the first odometry on; its branch is the scenario's choice:

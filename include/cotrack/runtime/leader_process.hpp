@@ -1,6 +1,9 @@
 #pragma once
 // The virtual leader on the network (`cotrack leader`).
 //
+// 0. If asked (subscriber_wait_s > 0), it waits at most that long (wall time) until the robots pinned to it have
+//    subscribed to its broadcasts and `odom_readers` subscribers to its odometry, so that
+//    nothing it sends from t = 0 on is lost to DDS discovery.
 // 1. It fixes the fleet's time origin: on its clock (system or /clock), the current time plus
 //    start_delay_s, rounded up to a whole second (so that an odometry rate that divides one
 //    second stamps the sampling instants exactly under sim time), and announces it on
@@ -28,6 +31,8 @@ struct LeaderOptions {
   double start_delay_s = 1.0;         ///< origin ≥ now + this, on the fleet's clock
   std::optional<double> duration_s;   ///< the last instant sent is t ≥ duration (else: until stopped)
   double clock_wait_s = 30.0;         ///< sim time: give up (exit 1) if no /clock arrives in this long
+  std::uint32_t odom_readers = 0;     ///< wait for this many subscribers of rt/leader/odom first
+  double subscriber_wait_s = 0.0;     ///< the longest wait for the subscribers (wall time; 0: none)
 };
 
 struct LeaderReport {
@@ -36,6 +41,7 @@ struct LeaderReport {
   std::uint64_t late = 0;             ///< sent more than one period after t_k
   double worst_lateness_s = 0.0;      ///< the largest (send time − t_k)
   bool clock_missing = false;         ///< sim time: no /clock arrived in clock_wait_s
+  bool subscribers_missing = false;   ///< went on without every subscriber it waited for
 };
 
 /// InputError naming the option when the options cannot work with the scenario.

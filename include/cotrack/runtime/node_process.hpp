@@ -2,7 +2,9 @@
 // Robot i's controller as a process on the network (`cotrack node SCENARIO --robot I`): the
 // transport around NodeCore (runtime/node_core.hpp).
 //
-// It waits for the leader's time origin (rt/cotrack/origin, transient-local), then, on the
+// It waits for the leader's time origin (rt/cotrack/origin, transient-local) and for DDS to
+// match its topics with its in-neighbours', out-neighbours' and base's (at most
+// connect_wait_s), then, on the
 // fleet's clock (system, or rt/clock under --sim-time), reads its own odometry
 // (rt/<prefix>I/odom, nav_msgs/Odometry: the heading unwrapped from the first message on,
 // runtime.initial_branch), the broadcasts of its in-neighbours only (rt/<prefix>j/cotrack/
@@ -41,6 +43,7 @@ struct NodeProcessOptions {
   std::optional<double> duration_s;  ///< stop once the fleet's clock passes it
   double origin_wait_s = 30.0;       ///< give up (exit 1) without an origin
   double lockstep_hold_s = 0.5;      ///< sim time: the longest wall time a gather holds the clock
+  double connect_wait_s = 10.0;      ///< the longest wait for its neighbours and base to be discovered
 };
 
 struct NodeProcessReport {
