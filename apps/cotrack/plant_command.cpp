@@ -19,6 +19,7 @@ struct PlantArgs {
   DdsArgs dds;
   std::string robots;
   double rate = 100.0;
+  double odom_lead = 0.001;
   bool sim_time = false;
   double clock_step = 0.001;
   double real_time_factor = 1.0;
@@ -40,6 +41,7 @@ int run(const PlantArgs& a) {
   runtime::PlantOptions o;
   o.robots = runtime::parse_robot_list(a.robots, scenario.num_robots());
   o.odom_rate_hz = a.rate;
+  o.odom_lead_s = a.odom_lead;
   o.clock = a.sim_time ? runtime::ClockSource::sim : runtime::ClockSource::system;
   o.clock_step_s = a.clock_step;
   o.real_time_factor = a.real_time_factor;
@@ -93,6 +95,10 @@ Action add_plant_command(CLI::App& app) {
   cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
   cmd->add_option("--robots", args->robots, "Robots to simulate, e.g. 1,3,5-8 (default: all)")->type_name("LIST");
   cmd->add_option("--rate", args->rate, "Odometry rate, Hz (default 100)")->type_name("HZ");
+  cmd->add_option("--odom-lead", args->odom_lead,
+                  "System clock: odometry instants this many seconds ahead of the fleet's sampling grid\n"
+                  "(default 0.001), so a node's odometry is in before each t_k")
+      ->type_name("S");
   cmd->add_flag("--sim-time", args->sim_time,
                 "Be the fleet's clock: publish rosgraph_msgs/Clock on rt/clock from 0 in steps of\n"
                 "--clock-step, paced by --real-time-factor; odometry is stamped in sim time");

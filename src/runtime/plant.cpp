@@ -36,6 +36,8 @@ void SimulatedBase::command(const Velocity& u, std::int64_t t_ns) {
 void validate(const PlantOptions& o, const Scenario& s) {
   if (!(o.odom_rate_hz > 0) || !std::isfinite(o.odom_rate_hz) || o.odom_rate_hz > 10000)
     throw InputError({"--rate", 0, ""}, "expected an odometry rate in (0, 10000] Hz");
+  if (!(o.odom_lead_s >= 0) || !(o.odom_lead_s < 1.0 / o.odom_rate_hz))
+    throw InputError({"--odom-lead", 0, ""}, "expected seconds in [0, one odometry period)");
   if (o.clock == ClockSource::sim) {
     if (!(o.clock_step_s >= 1e-6) || !(o.clock_step_s <= 1.0))
       throw InputError({"--clock-step", 0, ""}, "expected a step of the simulated clock in [1e-6, 1] s");
@@ -155,7 +157,7 @@ class Plant {
       if (!aligned) {
         if (const std::optional<TimeOrigin> o = origin.poll(); o && o->source == ClockSource::system) {
           aligned = true;
-          phase = o->ns;
+          phase = o->ns - nanoseconds_from_seconds(options_.odom_lead_s);
           const std::int64_t since = system_now_ns() - phase;
           n = since >= 0 ? since / period + 1 : -((-since) / period);
         }

@@ -6,8 +6,9 @@
 // One sample, end to end (docs/runtime.md):
 //
 //   t_k = k·T0           the node's clock passes t_k; its own pose at t_k is the odometry
-//                        stamped t_k (it waits at most odom_wait_s, 2 ms, for it), or else the
-//                        newest odometry advanced to t_k along its own last command
+//                        stamped t_k, or else the newest odometry advanced to t_k along its own
+//                        last command (as applied by its base; odom_wait_s can make it wait for
+//                        the odometry of t_k first)
 //                        (advance_along_arc, model/arc.hpp: what its base did meanwhile);
 //   t_k                  it broadcasts (k, t_k, shifted pose);
 //   t_k … t_k + g        it gathers its in-neighbours' broadcasts stamped k, at most g
@@ -52,10 +53,10 @@ struct NodeOptions {
   std::uint64_t seed = 0;
   /// Broadcasts whose sample index differs from the node's by more are ignored.
   std::int64_t max_index_gap = 1000;
-  /// At t_k, the longest the node waits for its own odometry stamped t_k (a base that samples
-  /// on the fleet's grid, as cotrack plant does, delivers it within ~0.1 ms on loopback) before
-  /// it advances the newest older one along its last command.
-  double odom_wait_s = 0.002;
+  /// At t_k, the longest the node waits for its own odometry stamped t_k before it advances the
+  /// newest older one along its last command (default 0: it advances at once — exact while the
+  /// base applied that command, and no wait delays its broadcast).
+  double odom_wait_s = 0.0;
 };
 
 /// Something a node says once per change.

@@ -8,9 +8,11 @@
 //
 // Real time (ClockSource::system): a command applies from the moment the plant takes it
 // (it waits on the command readers, so that is within microseconds of its arrival). Odometry
-// goes out at origin + m/rate once the leader's origin is heard (before: from the plant's
-// start), stamped with that instant and the pose there — so with a rate that divides 1/T0
-// every sample t_k has odometry stamped exactly t_k, some 0.1 ms after t_k on loopback.
+// goes out at origin − odom_lead_s + m/rate once the leader's origin is heard (before: from the
+// plant's start), stamped with that instant and the pose there. With a rate that divides 1/T0
+// every sample t_k thus has odometry stamped t_k − lead (1 ms), in before t_k on loopback: the
+// node advances it along its command by the lead, exactly, and the plant's writes do not
+// compete with the nodes waking at t_k.
 //
 // Sim time (ClockSource::sim): the plant *is* the clock. It publishes rosgraph_msgs/Clock on
 // rt/clock, and odometry stamped with sim time whenever sim time reaches the next multiple of
@@ -80,6 +82,7 @@ class SimulatedBase {
 struct PlantOptions {
   std::vector<int> robots;           ///< robot ids; empty: every robot of the scenario
   double odom_rate_hz = 100.0;
+  double odom_lead_s = 0.001;        ///< system clock: odometry instants this far ahead of the fleet's grid
   ClockSource clock = ClockSource::system;
   double clock_step_s = 0.001;       ///< sim time: the step of rt/clock
   double real_time_factor = 1.0;     ///< sim time: sim seconds per wall second, 0 = unpaced
