@@ -14,7 +14,12 @@
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -109,26 +114,48 @@ std::string join(const std::vector<std::string>& parts, const std::string& sep) 
   return out;
 }
 
+/// Appends `text` to `out` as printable one-line text: valid UTF-8 sequences (such as ω)
+/// kept, line breaks and tabs written as \\n, \\r, \\t (or a space when `escape_breaks` is
+/// false), other control characters and bytes that are not UTF-8 as '?'. At most
+/// `max_bytes` of `text` are used, cut at a character boundary; returns whether it was cut.
+bool append_printable(std::string& out, std::string_view text, std::size_t max_bytes,
+                      bool escape_breaks) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t length = 1;
+    if (c >= 0x80) {
+      length = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 && c < 0xE0 ? 2 : 0;
+      for (std::size_t k = 1; length && k < length; ++k)
+        if (i + k >= text.size() || (static_cast<unsigned char>(text[i + k]) & 0xC0) != 0x80) length = 0;
+    }
+    if (i + std::max<std::size_t>(length, 1) > max_bytes) return true;
+    if (length == 0) out += '?', length = 1;  // not UTF-8
+    else if (length > 1) out.append(text.substr(i, length));
+    else if (c == '\n') out += escape_breaks ? "\\n" : " ";
+    else if (c == '\r') out += escape_breaks ? "\\r" : " ";
+    else if (c == '\t') out += escape_breaks ? "\\t" : " ";
+    else if (c < 0x20 || c == 0x7F) out += '?';
+    else out += static_cast<char>(c);
+    i += length;
+  }
+  return false;
+}
+
 /// User text inside a message: quoted, on one line (the CLI prints one line), not too long.
 std::string in_quotes(std::string_view text) {
   constexpr std::size_t kMax = 60;
   std::string out = "'";
-  for (std::size_t i = 0; i < text.size() && i < kMax; ++i) {
-    const char c = text[i];
-    if (c == '\n') out += "\\n";
-    else if (c == '\r') out += "\\r";
-    else if (c == '\t') out += "\\t";
-    else if (static_cast<unsigned char>(c) < 0x20) out += '?';
-    else out += c;
-  }
-  if (text.size() > kMax) out += "...";
+  if (append_printable(out, text, kMax, true)) out += "...";
   return out + "'";
 }
 
-/// A foreign exception message, flattened to one line.
-std::string one_line(std::string text) {
-  std::replace_if(text.begin(), text.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
-  return text;
+/// A foreign exception message (yaml-cpp's, which may quote a raw byte of the input),
+/// flattened to one printable line.
+std::string one_line(const std::string& text) {
+  std::string out;
+  append_printable(out, text, 500, false);
+  return out;
 }
 
 bool has_control_characters(std::string_view text) {
@@ -163,6 +190,7 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 std::string suggestion(std::string_view name, const std::vector<std::string>& candidates) {
   const std::string* best = nullptr;
   std::size_t best_distance = 3;  // a typo is at most two edits away
+  if (name.size() > 64) return "";  // no key of the format is within two edits (and it costs O(size))
   for (const std::string& c : candidates) {
     const std::size_t d = edit_distance(name, c);
     if (d < best_distance && d < name.size()) best = &c, best_distance = d;
@@ -242,10 +270,14 @@ class Reader {
       const YAML::Node& k = entry.first;
       if (!k.IsScalar()) fail(key, k, "expected a key name, got " + describe(k));
       const std::string name = k.Scalar();
-      if (std::find(names.begin(), names.end(), name) == names.end())
-        fail(child_key(key, name), k,
+      if (std::find(names.begin(), names.end(), name) == names.end()) {
+        // The key in the location is printable and short too: it may be 1 MB of anything.
+        std::string shown_name;
+        if (append_printable(shown_name, name, 60, true)) shown_name += "...";
+        fail(child_key(key, shown_name), k,
              "unknown key " + in_quotes(name) + suggestion(name, names) + "; expected one of " +
                  join(names, ", "));
+      }
       const int line = at(child_key(key, name), k).line;
       if (entry.second.IsNull()) null_value_lines_[child_key(key, name)] = line;
       if (!seen.emplace(name, line).second)
@@ -980,6 +1012,93 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
                   read_runtime(r, root["runtime"])};
 }
 
+/// Walks the parser's events (no tree is built) and records where each document starts.
+/// It refuses, at the value where a limit of ScenarioLimits is crossed: nesting deeper than
+/// max_depth, more than max_values values with every alias counted as the values it stands
+/// for (so a "billion laughs" alias bomb is refused by its expanded size, not its text),
+/// and an alias inside the value it names (a cycle, which yaml-cpp would build).
+class DocumentScan : public YAML::EventHandler {
+ public:
+  /// `in_value`: the text is one --set VALUE, which has no lines (line 0, the column in the value).
+  DocumentScan(std::string source, std::string key, bool in_value = false)
+      : source_(std::move(source)), key_(std::move(key)), in_value_(in_value) {}
+  std::vector<YAML::Mark> starts;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    starts.push_back(mark);
+    open_.clear();
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { value(mark, anchor, 1); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string&) override {
+    value(mark, anchor, 1);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    for (const Open& o : open_)
+      if (o.anchor == anchor && anchor != YAML::NullAnchor)
+        fail(mark, "an alias inside the value its anchor names (a cycle); expected aliases of "
+                   "complete values only");
+    const auto it = sizes_.find(anchor);
+    value(mark, YAML::NullAnchor, it == sizes_.end() ? 1 : it->second);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open(mark, anchor);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    open(mark, anchor);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Open {
+    YAML::anchor_t anchor;
+    std::size_t values;  // of the subtree so far, aliases expanded
+  };
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& message) const {
+    const int line = mark.is_null() || in_value_ ? 0 : mark.line + 1;
+    const std::string column = mark.is_null() ? ""
+                               : " (column " + std::to_string(mark.column + 1) + (in_value_ ? " of the value)" : ")");
+    throw InputError({source_, line, key_}, message + column);
+  }
+  void count(const YAML::Mark& mark, std::size_t n) {
+    total_ += n;
+    if (total_ > ScenarioLimits::max_values)
+      fail(mark, "more than " + std::to_string(ScenarioLimits::max_values) +
+                     " values, counting each alias as the values it stands for (an alias bomb?); "
+                     "the limit is in docs/reliability.md");
+  }
+  void value(const YAML::Mark& mark, YAML::anchor_t anchor, std::size_t n) {
+    count(mark, n);
+    if (!open_.empty()) open_.back().values += n;
+    if (anchor != YAML::NullAnchor) sizes_[anchor] = n;
+  }
+  void open(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    if (open_.size() >= static_cast<std::size_t>(ScenarioLimits::max_depth))
+      fail(mark, "maps and lists nested more than " + std::to_string(ScenarioLimits::max_depth) +
+                     " levels deep; the format needs at most 7 (docs/reliability.md)");
+    count(mark, 1);
+    open_.push_back({anchor, 1});
+  }
+  void close() {
+    if (open_.empty()) return;
+    const Open done = open_.back();
+    open_.pop_back();
+    if (done.anchor != YAML::NullAnchor) sizes_[done.anchor] = done.values;
+    if (!open_.empty()) open_.back().values += done.values;
+  }
+
+  std::string source_, key_;
+  bool in_value_ = false;
+  std::vector<Open> open_;
+  std::map<YAML::anchor_t, std::size_t> sizes_;  // anchor → values it stands for
+  std::size_t total_ = 0;
+};
+
 // ---- overrides ---------------------------------------------------------------------
 
 /// One step of a dotted key: a map key, or a list position.
@@ -1059,6 +1178,12 @@ Override parse_override(const std::string& text) {
   if (eq == std::string::npos)
     fail_override("", in_quotes(text) + " is not KEY=VALUE; expected e.g. controller.period=0.1");
   const std::string raw_key = text.substr(0, eq);
+  if (raw_key.size() > 256 || has_control_characters(raw_key)) {
+    std::string shown;
+    if (append_printable(shown, raw_key, 60, true)) shown += "...";
+    fail_override(shown, in_quotes(raw_key) + " is not a key; expected names joined by '.' (at most 256 "
+                         "bytes, no control characters), e.g. robots[0].pose");
+  }
   const auto steps = parse_steps(raw_key);
   if (!steps)
     fail_override(raw_key, in_quotes(raw_key) + " is not a key; expected names joined by '.', "
@@ -1066,8 +1191,19 @@ Override parse_override(const std::string& text) {
   Override o{canonical_key(*steps), *steps, {}};
   check_override_key(o.steps, o.key);
   const std::string value = text.substr(eq + 1);
+  if (value.size() > ScenarioLimits::max_override_bytes)
+    fail_override(o.key, "value of " + std::to_string(value.size()) + " bytes; a --set value is "
+                         "limited to " + std::to_string(ScenarioLimits::max_override_bytes) +
+                         " bytes (docs/reliability.md)");
   try {
+    std::istringstream in(value);
+    YAML::Parser parser(in);
+    DocumentScan scan(kOverrideFile, o.key, true);
+    while (parser.HandleNextDocument(scan)) {
+    }
     o.value = YAML::Load(value);
+  } catch (const InputError&) {
+    throw;
   } catch (const YAML::Exception& e) {
     fail_override(o.key, "value " + in_quotes(value) + " is not valid YAML: " + one_line(e.msg));
   }
@@ -1131,23 +1267,6 @@ void apply_override(YAML::Node root, const Override& o, std::vector<std::string>
 
 // ---- parsing the document ------------------------------------------------------------
 
-/// Records where each document starts; nothing else.
-class DocumentCounter : public YAML::EventHandler {
- public:
-  std::vector<YAML::Mark> starts;
-  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
-};
-
 [[noreturn]] void fail_malformed(const std::string& source, const YAML::Mark& mark,
                                  const std::string& what) {
   const int line = mark.is_null() ? 0 : mark.line + 1;
@@ -1161,7 +1280,7 @@ class DocumentCounter : public YAML::EventHandler {
 void expect_one_document(const std::string& text, const std::string& source) {
   std::istringstream in(text);
   YAML::Parser parser(in);
-  DocumentCounter counter;
+  DocumentScan counter(source, "");
   while (counter.starts.size() < 2 && parser.HandleNextDocument(counter)) {
   }
   if (counter.starts.size() < 2) return;
@@ -1181,6 +1300,8 @@ YAML::Node parse_document(std::string_view yaml, const std::string& source) {
   try {
     expect_one_document(text, source);
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {  // a net: DocumentScan stops far earlier
+    fail_malformed(source, e.mark, "nested too deeply");
   } catch (const YAML::Exception& e) {
     fail_malformed(source, e.mark, e.msg);
   }
@@ -1190,8 +1311,15 @@ YAML::Node parse_document(std::string_view yaml, const std::string& source) {
   return root;
 }
 
+[[noreturn]] void fail_too_big(const std::string& source, std::uintmax_t bytes) {
+  throw InputError({source, 0, ""},
+                   "the scenario is " + std::to_string(bytes) + " bytes; scenario files are limited to " +
+                       std::to_string(ScenarioLimits::max_bytes) + " bytes (1 MiB, docs/reliability.md)");
+}
+
 Scenario load_unchecked(std::string_view yaml, const std::string& source,
                         const std::vector<std::string>& override_texts, const LoadOptions& options) {
+  if (yaml.size() > ScenarioLimits::max_bytes) fail_too_big(source, yaml.size());
   std::vector<Override> overrides;
   for (const std::string& text : override_texts) overrides.push_back(parse_override(text));
   YAML::Node root = parse_document(yaml, source);
@@ -1219,20 +1347,53 @@ auto guarded(const std::string& source, F&& f) -> decltype(f()) {
   }
 }
 
+/// What a file that is not a regular file is, for the message.
+const char* kind_of_file(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+/// The file's text. Only regular files are read: it is opened without blocking (a FIFO
+/// with no writer would block open() forever) and refused unless fstat says it is a
+/// regular file (a FIFO, /dev/zero or a socket could be endless); at most
+/// ScenarioLimits::max_bytes are read.
 std::string read_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError({path, 0, ""}, "cannot open the scenario file: it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
     const int error = errno;
-    throw InputError({path, 0, ""}, std::string("cannot open the scenario file: ") +
-                                        (error ? std::strerror(error) : "unknown reason"));
+    throw InputError({path, 0, ""}, std::string("cannot open the scenario file: ") + std::strerror(error));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError({path, 0, ""}, "cannot read the scenario file");
-  return text.str();
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0)
+    throw InputError({path, 0, ""}, std::string("cannot open the scenario file: ") + std::strerror(errno));
+  if (S_ISDIR(st.st_mode))
+    throw InputError({path, 0, ""}, "cannot open the scenario file: it is a directory");
+  if (!S_ISREG(st.st_mode))
+    throw InputError({path, 0, ""}, std::string("cannot read the scenario file: it is ") +
+                                        kind_of_file(st.st_mode) + ", not a regular file");
+  if (static_cast<std::uintmax_t>(st.st_size) > ScenarioLimits::max_bytes)
+    fail_too_big(path, static_cast<std::uintmax_t>(st.st_size));
+  std::string text(ScenarioLimits::max_bytes + 1, '\0');
+  std::size_t size = 0;
+  while (size < text.size()) {
+    const ssize_t n = ::read(fd, text.data() + size, text.size() - size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0)
+      throw InputError({path, 0, ""}, std::string("cannot read the scenario file: ") + std::strerror(errno));
+    if (n == 0) break;
+    size += static_cast<std::size_t>(n);
+  }
+  if (size > ScenarioLimits::max_bytes) fail_too_big(path, size);  // it grew while read
+  text.resize(size);
+  return text;
 }
 
 }  // namespace

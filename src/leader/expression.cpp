@@ -21,8 +21,21 @@ struct Expression::Impl {
 };
 
 namespace {
-std::string describe(const mu::Parser::exception_type& e) {
-  return "expression '" + e.GetExpr() + "' does not parse: " + e.GetMsg() +
+/// The expression in a one-line message: at most 60 bytes, control bytes as '?'.
+std::string shown(const std::string& text) {
+  constexpr std::size_t kMax = 60;
+  std::string out;
+  for (std::size_t i = 0; i < text.size() && i < kMax; ++i)
+    out += static_cast<unsigned char>(text[i]) < 0x20 ? '?' : text[i];
+  // Do not end inside a UTF-8 sequence.
+  while (!out.empty() && (static_cast<unsigned char>(out.back()) & 0xC0) == 0x80 && text.size() > kMax) out.pop_back();
+  if (!out.empty() && static_cast<unsigned char>(out.back()) >= 0xC0 && text.size() > kMax) out.pop_back();
+  return text.size() > kMax ? out + "..." : out;
+}
+
+std::string describe(const mu::Parser::exception_type& e, const std::string& text) {
+  // muparser leaves the expression out of some errors ("Expression too long").
+  return "expression '" + shown(e.GetExpr().empty() ? text : e.GetExpr()) + "' does not parse: " + e.GetMsg() +
          " (expected a formula in t using + - * / ^, sqrt, sin, cos, exp, pi, ...)";
 }
 }  // namespace
@@ -33,7 +46,7 @@ Expression::Expression(std::string text, SourceLocation where)
     impl_ = std::make_unique<Impl>(text_);
     impl_->parser.Eval();  // forces parsing now, so errors surface at load time
   } catch (const mu::Parser::exception_type& e) {
-    throw InputError(where_, describe(e));
+    throw InputError(where_, describe(e, text_));
   }
 }
 
@@ -41,7 +54,7 @@ Expression Expression::of_time(const std::string& text, const SourceLocation& wh
   Expression expr(text, where);
   const double v0 = expr(0.0);
   if (!std::isfinite(v0)) {
-    throw InputError(where, "expression '" + text + "' is not finite at t = 0 (value " +
+    throw InputError(where, "expression '" + shown(text) + "' is not finite at t = 0 (value " +
                                 std::to_string(v0) + "); expected a finite function of t");
   }
   return expr;

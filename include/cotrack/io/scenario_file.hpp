@@ -25,6 +25,7 @@
 // written, whatever its id). A key outside the schema, a malformed override, or a bad
 // value set by an override is an InputError whose file is "--set" and whose line is 0.
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,6 +34,25 @@
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack {
+
+/// What the loader accepts at most, checked before yaml-cpp builds a tree, so that hostile
+/// input (an alias bomb, nesting 10^5 deep, a 10 MB key, a FIFO) is refused in well under a
+/// second with bounded memory. docs/reliability.md says why each limit is where it is.
+struct ScenarioLimits {
+  /// Bytes of a scenario file or text (1 MiB): a 2000-robot scenario with 3 in-edges per
+  /// robot is about 300 KB; yaml-cpp reads about 3 MB/s on a single long scalar, so a file
+  /// at the limit is parsed twice (count, then load) in about 0.7 s.
+  static constexpr std::size_t max_bytes = std::size_t{1} << 20;
+  /// Bytes of one --set VALUE (64 KiB, far above any real value; argv allows 128 KiB).
+  static constexpr std::size_t max_override_bytes = std::size_t{64} << 10;
+  /// Nesting of maps and lists (32): the deepest key of the format,
+  /// graph.schedule.modes[].edges[][], is 6 levels below the document's map.
+  static constexpr int max_depth = 32;
+  /// Values (scalars, maps, lists) in the document, each alias counted as the values it
+  /// stands for (200000): a 10^4-robot scenario has about 10^5; yaml-cpp spends about
+  /// 500 bytes per value, so the tree stays under about 100 MB.
+  static constexpr std::size_t max_values = 200000;
+};
 
 struct LoadOptions {
   /// Reject a graph without a directed spanning tree rooted at the leader (Assumption 3).
