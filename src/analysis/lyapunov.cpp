@@ -52,6 +52,14 @@ double phi(double t, double T, const TimeFunction& omega0, const PhiOptions& opt
     // ∫_a^b (τ − a) w0² dτ = w0² (b − a)²/2, exactly.
     integral += w0 * w0 * (b - a) * (b - a) / 2.0;
     if (t > 0.0) integral += gk(weighted, 0.0, t, options);
+  } else if (a < 0.0 && options.pre_history == PhiOptions::PreHistory::repeat_first_window) {
+    if (t < 0.0) throw std::invalid_argument("phi: repeat_first_window needs t >= 0");
+    // On [a, 0), ω0(τ) = ω0(τ + T): with u = τ + T ∈ [t, T], the weight τ − a is u − t.
+    integral += gk([&](double u) {
+      const double w = omega0(u);
+      return (u - t) * w * w;
+    }, t, T, options);
+    if (t > 0.0) integral += gk(weighted, 0.0, t, options);
   } else {
     integral = gk(weighted, a, t, options);
   }

@@ -14,7 +14,8 @@ LyapunovMonitor::LyapunovMonitor(const Scenario& s, const ScenarioAnalysis& a)
   if (!a.constants || !a.kexp || !a.sampling)
     throw std::invalid_argument("Lyapunov functions need every assumption to hold");
   params_ = lyapunov_parameters(a);
-  omega0_ = omega0_held_before_start(s);
+  // Called at t >= 0 only: φ's extension before t = 0 is params_.phi's (repeat_first_window).
+  omega0_ = [w = s.leader.omega0_expression()](double t) { return w(t); };
   M0_ = a.kexp->M0;
   C3_ = a.kexp->C3;
   rho_ = a.sampling->rho;

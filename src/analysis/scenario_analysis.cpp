@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "cotrack/model/error_coordinates.hpp"
 #include "cotrack/sim/leader_path.hpp"
@@ -34,8 +35,38 @@ LyapunovParameters lyapunov_parameters(const ScenarioAnalysis& a) {
   p.gamma = a.constants->gamma;
   p.sigma = a.constants->sigma;
   p.T = a.inputs.T;
-  p.phi.pre_history = PhiOptions::PreHistory::hold_initial;
+  p.phi.pre_history = PhiOptions::PreHistory::repeat_first_window;
   return p;
+}
+
+Assumption2 assumption2(const Scenario& s) {
+  const double horizon = s.simulation.t_final_s;
+  Assumption2 out;
+  OmegaBarCheck& omega = out.omega_bar;
+  PECheck& pe_check = out.pe;
+  // ω̄, then μ = inf_{t ≥ 0} ∫_t^{t+T} ω0² as the paper states it (windows in [0, horizon]).
+  // φ of Claim 1 also needs ω0 on [−T, 0): lyapunov_parameters() extends it by the first
+  // window (PreHistory::repeat_first_window), which keeps this μ (docs/analysis.md).
+  const Expression w = s.leader.omega0_expression();
+  omega = omega_bar([w](double t) { return w(t); }, [w](double t) { return w.derivative(t); }, horizon);
+  const bool turns = std::isfinite(omega.value) && omega.value > 0.0;
+  if (s.analysis.pe_window_s || turns) {
+    const double T = s.analysis.pe_window_s ? *s.analysis.pe_window_s : default_pe_window(omega.value);
+    pe_check = pe([w](double t) { return w(t); }, T, horizon);
+  } else {
+    // ω0 = 0 wherever it was measured: no window T gives ∫ ω0² > 0, and the default
+    // T = 2π/ω̄ does not exist. μ = 0 for every T.
+    pe_check.value = std::isfinite(omega.value) ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+    pe_check.T = std::numeric_limits<double>::quiet_NaN();
+    pe_check.pass = false;
+    pe_check.note = std::isfinite(omega.value)
+                        ? "Assumption 2 (PE) fails: omega0 = 0 on the whole horizon, so the integral of "
+                          "omega0^2 over every window is 0 (mu = 0 for every T); without persistent "
+                          "excitation the lateral errors need not converge"
+                        : "Assumption 2 (PE) not measurable: omega0 is not finite on the horizon";
+  }
+  pe_check.horizon = horizon;
+  return out;
 }
 
 ScenarioAnalysis analyze_scenario(const Scenario& s, const AnalyzeOptions& options) {
@@ -50,18 +81,12 @@ ScenarioAnalysis analyze_scenario(const Scenario& s, const AnalyzeOptions& optio
   for (const Pose& p : leader_path(s.leader, horizon, lp)) positions.push_back({p.x, p.y});
   A.M = M(positions);
 
-  // Assumption 2: ω̄, then μ for the window T over the held extension of ω0.
-  const Expression w = s.leader.omega0_expression();
-  A.omega_bar = omega_bar([w](double t) { return w(t); }, [w](double t) { return w.derivative(t); },
-                          horizon);
+  // Assumption 2.
+  const Assumption2 a2 = assumption2(s);
+  A.omega_bar = a2.omega_bar;
+  A.pe = a2.pe;
   A.pe_window_from_scenario = s.analysis.pe_window_s.has_value();
-  const double T = A.pe_window_from_scenario ? *s.analysis.pe_window_s
-                                             : default_pe_window(A.omega_bar.value);
-  const TimeFunction held = omega0_held_before_start(s);
-  // Windows [t, t + T] for t ∈ [−T, horizon − T]: shift time by T.
-  A.pe = pe([held, T](double u) { return held(u - T); }, T, horizon + T);
-  A.pe.T = T;
-  A.pe.horizon = horizon;
+  const double T = A.pe.T;
 
   // Assumption 3.
   A.unreachable = s.graph.unreachable_from_leader();
@@ -89,6 +114,9 @@ ScenarioAnalysis analyze_scenario(const Scenario& s, const AnalyzeOptions& optio
   }
   out.graph = graph_certificate(in.H);
   out.theta_limit = theta_limit(in.H, in.komega);
+  // T1* = h1/h2 needs only the graph and kω, not the leader (Theorem 3, Step 1).
+  out.T1_star = (in.komega * out.graph->lambda_min_Q / out.graph->lambda_max_D) /
+                (2.0 * in.komega * in.komega * out.graph->norm_H * out.graph->norm_DH / out.graph->lambda_min_D);
   if (options.empirical_limit) {
     EmpiricalLimitOptions e = options.empirical;
     if (e.upper_bound_s <= 0) e.upper_bound_s = *out.theta_limit * 1.001;  // θ̄ cannot converge there

@@ -59,7 +59,7 @@ json analysis_json(const Scenario& s, const analysis::ScenarioAnalysis& a) {
                        {"sup_omega0", num(A.omega_bar.sup_omega0)},
                        {"sup_omega0_dot", num(A.omega_bar.sup_omega0_dot)}, {"note", A.omega_bar.note}}},
         {"T", {{"value", num(A.pe.T)}, {"source", A.pe_window_from_scenario ? "analysis.pe_window" : "default 2*pi/omega_bar"}}},
-        {"mu", {{"value", num(A.pe.value)}, {"pass", A.pe.pass}, {"t_inf", num(A.pe.t_inf - A.pe.T)}, {"note", A.pe.note}}},
+        {"mu", {{"value", num(A.pe.value)}, {"pass", A.pe.pass}, {"t_inf", num(A.pe.t_inf)}, {"note", A.pe.note}}},
         {"spanning_tree", {{"value", A.spanning_tree}, {"pass", A.spanning_tree}, {"unreachable", unreachable}}}}},
       {"r0", num(a.r0)},
   };
@@ -94,6 +94,7 @@ json analysis_json(const Scenario& s, const analysis::ScenarioAnalysis& a) {
                 {"T_star", num(b.T_star)}, {"rho", num(b.rho)}, {"chi", num(b.chi)},
                 {"T0_admissible", b.T0_admissible}};
   }
+  if (!a.sampling && a.T1_star) sampling["T1_star"] = num(*a.T1_star);  // needs only the graph and kω
   if (a.theta_limit) sampling["theta_limit"] = num(*a.theta_limit);
   if (a.empirical) {
     sampling["empirical_limit"] = num(a.empirical->limit_s);

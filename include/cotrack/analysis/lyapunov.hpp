@@ -24,6 +24,10 @@
 // closed-form leader's expression continued backwards. For the paper's leader,
 // ω0 = 0.8 − 1/√(400t + 800) is real only for t > −2, so φ(t) is undefined (throws) for
 // t < T − 2 with the default. PreHistory::hold_initial uses ω0(τ) = ω0(0) for τ < 0 instead.
+// PreHistory::repeat_first_window uses ω0(τ) = ω0(τ + T) on [−T, 0) (t ≥ 0 only): the first
+// window [0, T] played once before the start, so that ∫_{t−T}^{t} ω0² = ∫_0^T ω0² for t ∈ [0, T]
+// and the window integral of φ is never below Assumption 2's μ (inf over t ≥ 0), while
+// |ω0| ≤ ω̄ still holds. `cotrack analyze` and `run --lyapunov` use it (docs/analysis.md).
 // phi() throws std::domain_error when the integral is not finite.
 
 #include <Eigen/Dense>
@@ -38,6 +42,7 @@ struct PhiOptions {
   enum class PreHistory {
     as_given,      ///< evaluate ω0(τ) for τ < 0 as the function defines it (default)
     hold_initial,  ///< ω0(τ) = ω0(0) for τ < 0
+    repeat_first_window,  ///< ω0(τ) = ω0(τ + T) for τ ∈ [−T, 0); needs t ≥ 0
   };
   PreHistory pre_history = PreHistory::as_given;
   double tolerance = 1e-12;  ///< relative error target of the Gauss–Kronrod quadrature

@@ -8,10 +8,13 @@
 //                 scenario's analysis.pe_window or 2π/ω̄ (the report says which)
 //   Assumption 3  a directed spanning tree rooted at the leader
 //
-// φ(t) of (SLF-nominal) integrates ω0 over [t − T, t], before t = 0 for t < T. cotrack holds
-// ω0 at ω0(0) before the start (the leader was turning as at t = 0), and measures μ over
-// every window of that extended signal, t ∈ [−T, t_final − T], so that Claim 1's use of
-// μ in φ̇ ≤ 2ω̄² − 2μ/T holds at every t ≥ 0 along a run.
+// μ is judged as the paper's Assumption 2 states it: windows [t, t + T] with t >= 0 (here
+// t ∈ [0, t_final − T]). φ(t) of (SLF-nominal) integrates ω0 over [t − T, t], before t = 0
+// for t < T, where the paper is silent. cotrack extends ω0 there by its first window,
+// ω0(τ) = ω0(τ + T) on [−T, 0) (PhiOptions::PreHistory::repeat_first_window): then
+// ∫_{t−T}^{t} ω0² = ∫_0^T ω0² >= μ for t ∈ [0, T], so Claim 1's φ̇ <= 2ω̄² − 2μ/T holds at
+// every t >= 0 with the very μ reported, and |ω0| <= ω̄ on the extension too.
+// ω̄ = 0 (the leader never turns): μ = 0 for every T, T has no default (NaN), PE fails.
 //
 // A failed assumption is reported, not thrown: the certificates that need it are left
 // empty and `unavailable` says why.
@@ -51,6 +54,7 @@ struct ScenarioAnalysis {
   std::optional<Constants> constants;       ///< needs all assumptions
   std::optional<SamplingBounds> sampling;   ///< needs all assumptions
   std::optional<double> theta_limit;        ///< needs Assumption 3
+  std::optional<double> T1_star;            ///< h1/h2 of Theorem 3: needs Assumption 3 only
   std::optional<EmpiricalLimit> empirical;  ///< needs Assumption 3 (simulation)
   std::optional<KExpBound> kexp;            ///< needs all assumptions
   double r0 = 0.0;                          ///< ‖[x̄(0), ȳ(0), θ̄(0)]‖ of the scenario
@@ -59,7 +63,15 @@ struct ScenarioAnalysis {
 
 ScenarioAnalysis analyze_scenario(const Scenario& scenario, const AnalyzeOptions& options = {});
 
-/// ω0 extended before t = 0 by ω0(0) (see the header comment).
+/// Assumption 2 alone, measured on [0, t_final] as analyze_scenario does (`cotrack run` uses
+/// it to say when the leader is not persistently exciting).
+struct Assumption2 {
+  OmegaBarCheck omega_bar;
+  PECheck pe;
+};
+Assumption2 assumption2(const Scenario& scenario);
+
+/// ω0 extended before t = 0 by ω0(0) (the extension cotrack used before the first window's).
 TimeFunction omega0_held_before_start(const Scenario& scenario);
 
 /// Stacked error coordinates (x̄, ȳ, θ̄) of (error-sys) of offset-shifted poses (leader first).
@@ -69,7 +81,7 @@ struct ErrorVectors {
 };
 ErrorVectors error_vectors(std::span<const Pose> shifted_poses);
 
-/// The Lyapunov parameters (D, γ, σ, T, φ with ω0 held before 0) of an analysis.
+/// The Lyapunov parameters (D, γ, σ, T, φ with ω0 extended by its first window) of an analysis.
 LyapunovParameters lyapunov_parameters(const ScenarioAnalysis& a);
 
 }  // namespace cotrack::analysis
