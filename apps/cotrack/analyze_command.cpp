@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "budget.hpp"
 #include "commands.hpp"
 #include "cotrack/analysis/sampling_limit.hpp"
 #include "cotrack/analysis/scenario_analysis.hpp"
@@ -25,6 +26,7 @@ struct AnalyzeArgs {
   std::string sweep;  ///< A:B:N
   std::string out;
   bool no_empirical = false;
+  bool force = false;
 };
 
 const char* mark(bool pass) { return pass ? "pass" : "FAIL"; }
@@ -38,8 +40,14 @@ void print_report(const Scenario& s, const analysis::ScenarioAnalysis& a) {
   fmt::print("  1  M  = {:.6g}   (max |x0|, |y0| on the leader's path)          {}\n", A.M.value, mark(A.M.pass));
   fmt::print("  2  ω̄  = {:.6g}   (sup|ω0| = {:.6g}, sup|ω̇0| = {:.6g})        {}\n", A.omega_bar.value,
              A.omega_bar.sup_omega0, A.omega_bar.sup_omega0_dot, mark(A.omega_bar.pass));
-  fmt::print("  2  T  = {:.6g} s ({}),  μ = inf ∫_t^(t+T) ω0² = {:.6g}   {}\n", A.pe.T,
-             A.pe_window_from_scenario ? "analysis.pe_window" : "default 2π/ω̄", A.pe.value, mark(A.pe.pass));
+  if (std::isfinite(A.pe.T))
+    fmt::print("  2  T  = {:.6g} s ({}),  μ = inf_(t≥0) ∫_t^(t+T) ω0² = {:.6g}   {}\n", A.pe.T,
+               A.pe_window_from_scenario ? "analysis.pe_window" : "default 2π/ω̄", A.pe.value, mark(A.pe.pass));
+  else
+    fmt::print("  2  T  : none (ω0 = 0: no default 2π/ω̄),  μ = 0 for every T: not persistently exciting   {}\n",
+               mark(A.pe.pass));
+  if (!A.pe.pass && A.pe.value == 0.0)
+    fmt::print("     without persistent excitation the lateral errors need not converge (the paper's point about PE)\n");
   if (A.spanning_tree) {
     fmt::print("  3  directed spanning tree rooted at the leader                        pass\n");
   } else {
@@ -75,6 +83,9 @@ void print_report(const Scenario& s, const analysis::ScenarioAnalysis& a) {
     fmt::print("  T0 = {} s is {} by Theorem 3; ϱ(T0) = {:.6g}\n", s.controller.period_s,
                b.T0_admissible ? "admissible" : "NOT covered", b.rho);
   }
+  if (!a.sampling && a.T1_star)
+    fmt::print("  T1* = {:.6g} s   (Theorem 3, Step 1: needs only the graph and kω; T2*, T* need every assumption)\n",
+               *a.T1_star);
   if (a.theta_limit)
     fmt::print("  θ-limit  = {:.6g} s   (exact: ρ(I − kω T0 H) < 1)\n", *a.theta_limit);
   if (a.empirical)
@@ -146,6 +157,7 @@ int analyze(const AnalyzeArgs& args) {
   load.require_spanning_tree = false;  // a failed Assumption 3 is reported, not refused
   const Scenario s = load_scenario(args.scenario, load);
   refuse_imperfections(s, "analyze");
+  check_leader_turn(s, args.force);  // M is measured on the leader's integrated path
   if (!args.sweep.empty()) parse_sweep(args.sweep);  // bad input fails before the long work
   analysis::AnalyzeOptions options;
   options.empirical_limit = !args.no_empirical;
@@ -187,6 +199,7 @@ Action add_analyze_command(CLI::App& app) {
       ->type_name("A:B:N");
   cmd->add_option("--out", args->out, "Folder for --sweep-period (default cotrack-out/<name>)");
   cmd->add_flag("--no-empirical", args->no_empirical, "Skip the bisection for the empirical limit");
+  cmd->add_flag("--force", args->force, "Analyse even above the limit on the leader's turning (docs/reliability.md)");
   return [args] { return analyze(*args); };
 }
 

@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <cmath>
+#include <limits>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "budget.hpp"
 #include "commands.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/io/run_writer.hpp"
@@ -22,7 +25,8 @@ namespace {
 
 struct FleetArgs {
   ScenarioArgs scenario;
-  int robots = 0;  // 0: the scenario's own robots
+  std::int64_t robots = 0;  // 0: the scenario's own robots
+  bool force = false;
   std::string graph;
   std::string initial;
   std::uint64_t seed = 1;
@@ -52,6 +56,57 @@ std::vector<int> parse_record(const std::string& text, int n) {
   return ids;
 }
 
+/// What the run will allocate, write and compute, said and checked before anything is made.
+void check_fleet_cost(const Scenario& s, const FleetArgs& args, const std::optional<GraphFamily>& family) {
+  const double n = args.robots > 0 ? static_cast<double>(args.robots) : s.num_robots();
+  // In-edges per robot: the family's (complete: all others), or the scenario's own graph.
+  const GraphKind kind = family ? family->kind : args.robots > 0 ? GraphKind::random : GraphKind::file;
+  const double per_robot_edges = kind == GraphKind::complete ? n
+                                 : kind == GraphKind::random ? (family ? family->indegree : 3)
+                                 : kind == GraphKind::file && !family
+                                     ? static_cast<double>(s.graph.edges().size()) / std::max(1.0, n)
+                                     : 2.0;  // chain, cycle, star, and a file (not read yet): about 1-2
+  const double edges = n * per_robot_edges;
+  // The engine's arrays (FleetEngine::memory_bytes: pose, e^{iθ}, broadcast, feedback, offset,
+  // CSR row start per robot; source and weight per edge), the generated fleet's copy of the
+  // initial poses and graph, and the metrics' per-robot scratch.
+  const double bytes = n * (2 * sizeof(Pose) + sizeof(UnitComplex) + sizeof(RobotBroadcast) +
+                            sizeof(ConsensusFeedback) + sizeof(Offset) + sizeof(std::uint32_t) + 3 * sizeof(double)) +
+                       2 * edges * (sizeof(std::int32_t) + sizeof(double));
+  const double intervals = std::ceil(s.simulation.t_final_s / s.controller.period_s);
+  const std::string source = args.scenario.path.empty() ? "<embedded paper scenario>" : args.scenario.path;
+  const SourceLocation memory_at = args.robots > 0 ? SourceLocation{"--robots", 0, "--robots"}
+                                                   : SourceLocation{source, 0, "robots"};
+  refuse_bytes_above(bytes, Limits::max_memory_bytes(),
+               fmt::format("cotrack fleet would allocate about {} for {} robots and {} edges (the limit is half "
+                           "this machine's memory, {})",
+                           human_bytes(bytes), human_count(n), human_count(edges),
+                           human_bytes(Limits::max_memory_bytes())),
+               memory_at.file, memory_at.key, "use fewer robots or a sparser --graph", args.force);
+  if (args.robots > std::numeric_limits<int>::max())
+    throw InputError({"--robots", 0, "--robots"},
+                     fmt::format("{} robots: the fleet engine numbers robots with 32-bit ints, so at most {}",
+                                 args.robots, std::numeric_limits<int>::max()));
+  refuse_above(n * intervals, Limits::max_fleet_robot_intervals,
+               fmt::format("cotrack fleet would simulate {} robot-intervals ({} robots x {} intervals; at about "
+                           "10 ns each, {:.2g} s of one core)",
+                           human_count(n * intervals), human_count(n), human_count(intervals), n * intervals * 1e-8),
+               source, "controller.period", "raise controller.period, lower simulation.t_final or use fewer robots",
+               args.force);
+  std::size_t recorded = 0;
+  for (char c : args.record) recorded += c == ',';
+  if (!args.record.empty()) ++recorded;
+  const double record_bytes = (intervals + 1) * static_cast<double>(recorded) * 80;
+  refuse_bytes_above(record_bytes, Limits::max_output_bytes,
+               fmt::format("cotrack fleet would write {} rows (about {}) to record.csv",
+                           human_count((intervals + 1) * static_cast<double>(recorded)), human_bytes(record_bytes)),
+               "--record", "--record", "record fewer robots or raise controller.period", args.force);
+  check_leader_turn(s, args.force);
+  if (n > 1e6 || bytes > 1e9)
+    fmt::print(stderr, "cotrack: fleet: {} robots, about {} edges, {} intervals: about {} of memory\n",
+               human_count(n), human_count(edges), human_count(intervals), human_bytes(bytes));
+}
+
 int fleet(const FleetArgs& args) {
   Scenario s = load_scenario(args.scenario);
   const std::string source = args.scenario.path.empty() ? "<embedded paper scenario>" : args.scenario.path;
@@ -70,8 +125,9 @@ int fleet(const FleetArgs& args) {
       args.graph.empty() ? std::nullopt : std::optional(parse_graph_family(args.graph, {"--graph", 0, "--graph"}));
   const bool perturb = !args.initial.empty();
   const double radius = perturb ? parse_initial_spec(args.initial) : 2.0;
+  check_fleet_cost(s, args, family);
   if (args.robots > 0) {
-    GeneratedFleet f = generate_fleet(s.leader.initial_pose(), args.robots, radius,
+    GeneratedFleet f = generate_fleet(s.leader.initial_pose(), static_cast<int>(args.robots), radius,
                                       family.value_or(parse_graph_family("random:3", {"--graph", 0, "--graph"})),
                                       args.seed);
     shifted = std::move(f.initial);
@@ -111,7 +167,9 @@ int fleet(const FleetArgs& args) {
   ProgressBar bar("fleet");
   const std::size_t K = engine.num_intervals();
   std::string buffer;
+  InterruptScope interrupt;  // Ctrl-C: the engine stops at the next sample, the staging folder goes
   engine.run([&](const FleetEngine& e, std::size_t k) {
+    InterruptScope::throw_if_interrupted();
     metrics.add(e.time(), e.shifted_poses());
     for (int i : record) {
       const Pose p = e.world_pose(i);
@@ -198,6 +256,7 @@ Action add_fleet_command(CLI::App& app) {
   cmd->add_option("--record", args->record, "Robots to record, e.g. 0,1,2 (0 is the leader)")->type_name("LIST");
   cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
   cmd->add_option("--out", args->out, "Output folder (written whole or not at all)")->required();
+  cmd->add_flag("--force", args->force, "Run even above the limits on memory, work and output (docs/reliability.md)");
   return [args] { return fleet(*args); };
 }
 

@@ -4,14 +4,19 @@
 // line printed names the file, the line and the key).
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <map>
 
+#include "budget.hpp"
 #include "commands.hpp"
 #include "cotrack/error.hpp"
 
 int main(int argc, char** argv) {
+  // Past a file size limit (ulimit -f) a write then fails with EFBIG, which the writers
+  // report and clean up after, instead of the process dying with its staging folder left.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "cotrack — distributed formation tracking of unicycle robots over directed graphs.\n"
       "Implements the continuous law (cont-00) and the sampled-data law (cont-000) of\n"
@@ -54,6 +59,9 @@ int main(int argc, char** argv) {
   } catch (const cotrack::InputError& e) {
     std::fprintf(stderr, "cotrack: error: %s\n", e.what());
     return 2;
+  } catch (const cotrack::cli::Interrupted&) {
+    std::fprintf(stderr, "cotrack: interrupted (Ctrl-C); nothing was written\n");
+    return 130;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cotrack: internal error: %s\n", e.what());
     return 1;

@@ -2,13 +2,18 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
 
 #include "commands.hpp"
+#include "budget.hpp"
+#include "cotrack/analysis/certificates.hpp"
 #include "cotrack/analysis/lyapunov_monitor.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/analysis/scenario_analysis.hpp"
 #include "cotrack/io/analysis_json.hpp"
 #include "cotrack/io/network_report.hpp"
 #include "cotrack/io/run_writer.hpp"
@@ -25,7 +30,40 @@ struct RunArgs {
   std::string out;
   bool plot = false;
   bool lyapunov = false;
+  bool force = false;
 };
+
+/// What `cotrack run` will cost, from the scenario alone (docs/reliability.md).
+struct RunEstimate {
+  double outputs = 0;        ///< output times
+  double rows = 0;           ///< CSV rows of trajectory.csv and errors.csv
+  double bytes = 0;          ///< their size (about 102 and 137 bytes a row on the paper's example)
+  double robot_samples = 0;  ///< robots × (sampling intervals, or the continuous law's steps)
+  const char* work_key = "controller.period";
+};
+
+RunEstimate estimate_run(const Scenario& s) {
+  RunEstimate e;
+  const double n = s.num_robots();
+  const double t_final = s.simulation.t_final_s;
+  e.outputs = std::floor(t_final / s.simulation.output_period_s) + 2;
+  e.rows = e.outputs * (2 * n + 1);
+  e.bytes = e.outputs * ((n + 1) * 105 + n * 140);
+  if (s.controller.law == Law::continuous) {
+    // Dormand–Prince is stable for h·|λ| below about 3.3; |λ(k H)| <= k · 2 max row sum of H
+    // (Gershgorin), k the larger gain: the stiffest mode sets the step.
+    double row = 0;
+    const Eigen::MatrixXd H = s.graph.H();
+    for (Eigen::Index i = 0; i < H.rows(); ++i) row = std::max(row, H.row(i).cwiseAbs().sum());
+    const double k = std::max(s.controller.gains.kv, s.controller.gains.komega);
+    e.work_key = s.controller.gains.komega >= s.controller.gains.kv ? "controller.komega" : "controller.kv";
+    e.robot_samples = n * std::max(e.outputs, t_final * k * row / 3.3);
+  } else {
+    e.robot_samples = n * std::max(e.outputs, t_final / s.controller.period_s);
+    if (e.outputs > t_final / s.controller.period_s) e.work_key = "simulation.output_period";
+  }
+  return e;
+}
 
 /// lyapunov.csv and the checks of the paper's claims along the run (--lyapunov).
 class LyapunovOutput {
@@ -121,6 +159,24 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
 int run(const RunArgs& args) {
   Scenario scenario = load_scenario(args.scenario);
   refuse_continuous_with_imperfections(scenario);
+  // The cost, before anything is started or written.
+  const RunEstimate cost = estimate_run(scenario);
+  refuse_bytes_above(cost.bytes, Limits::max_output_bytes,
+               fmt::format("cotrack run would write {} rows (about {}) to trajectory.csv and errors.csv",
+                           human_count(cost.rows), human_bytes(cost.bytes)),
+               scenario.source, "simulation.output_period",
+               "raise simulation.output_period or lower simulation.t_final", args.force);
+  refuse_above(cost.robot_samples, Limits::max_run_robot_samples,
+               fmt::format("cotrack run would simulate {} robot-samples ({} robots; at 1-2 µs each, about {:.2g} s)",
+                           human_count(cost.robot_samples), scenario.num_robots(), cost.robot_samples * 1.5e-6),
+               scenario.source, cost.work_key,
+               std::string("change ") + cost.work_key + ", lower simulation.t_final, or use cotrack fleet",
+               args.force);
+  check_leader_turn(scenario, args.force);
+  if (cost.robot_samples > 1e7 || cost.bytes > 1e9)
+    fmt::print(stderr, "cotrack: run: about {} robot-samples (~{:.2g} s) and {} rows ({}) of CSV\n",
+               human_count(cost.robot_samples), cost.robot_samples * 1.5e-6, human_count(cost.rows),
+               human_bytes(cost.bytes));
   const std::filesystem::path folder =
       args.out.empty() ? std::filesystem::path("cotrack-out") / scenario.name
                        : std::filesystem::path(args.out);
@@ -129,8 +185,28 @@ int run(const RunArgs& args) {
   RunWriter writer(scenario, staged.staging());
   RunMetrics metrics;
   ProgressBar bar("simulating " + scenario.name);
+  InterruptScope interrupt;  // Ctrl-C: stop at the next progress report, remove the staging folder
   SimulationOptions options;
-  options.progress = [&](double f) { bar.update(f); };
+  options.progress = [&](double f) {
+    InterruptScope::throw_if_interrupted();
+    bar.update(f);
+  };
+  if (scenario.controller.law != Law::continuous) {
+    // Beyond the θ-limit the heading errors grow geometrically (ρ(I − kω T0 H) > 1), every
+    // interval turning the robots faster and costing more steps: the run stops, as diverged,
+    // once a state component passes 1e6 (a heading of 1e6 rad), instead of running on for hours.
+    const double limit = analysis::theta_limit(scenario.graph.H(), scenario.controller.gains.komega);
+    if (scenario.controller.period_s >= limit) {
+      options.max_abs_state = 1e6;
+      fmt::print(stderr,
+                 "cotrack: note: controller.period T0 = {} s is beyond the heading limit {:.3g} s "
+                 "(rho(I - komega T0 H) >= 1 for komega = {}): the headings diverge; the run stops once a "
+                 "state component passes 1e6. Lower controller.period or controller.komega to converge.\n",
+                 scenario.controller.period_s, limit, scenario.controller.gains.komega);
+    }
+  }
+  if (!args.force)  // a backstop for what the estimate cannot see (docs/reliability.md)
+    options.max_steps = static_cast<std::size_t>(1e6 + 1000 * cost.robot_samples / scenario.num_robots());
 
   std::optional<LyapunovOutput> lyapunov;
   if (args.lyapunov) lyapunov.emplace(scenario, staged.staging());
@@ -159,6 +235,14 @@ int run(const RunArgs& args) {
   write_json(staged.file("summary.json"), summary);
   staged.commit();
   print_summary(summary, folder);
+  const analysis::Assumption2 a2 = analysis::assumption2(scenario);
+  if (!a2.pe.pass && a2.omega_bar.pass == false && a2.pe.value == 0.0)
+    fmt::print("  note: the leader does not turn (omega0 = 0: Assumption 2's persistent excitation fails, "
+               "mu = 0); without it the lateral error need not converge, and the paper's certificates do "
+               "not apply\n");
+  else if (!a2.pe.pass)
+    fmt::print("  note: the leader's omega0 is not persistently exciting on [0, t_final] (Assumption 2: {}); "
+               "without it the lateral error need not converge\n", a2.pe.note);
   fmt::print("{}", network_block(scenario, report));
   if (lyapunov && lyapunov->checks()) {
     const analysis::LyapunovChecks& c = *lyapunov->checks();
@@ -194,6 +278,8 @@ Action add_run_command(CLI::App& app) {
   cmd->add_flag("--lyapunov", args->lyapunov,
                 "Also write lyapunov.csv (V0, V1, W1, W3, Ω, the norm and the K-exponential "
                 "envelope) and check the paper's claims along the run");
+  cmd->add_flag("--force", args->force,
+                "Run even above the limits on output size and work (docs/reliability.md)");
   cmd->add_flag("--plot", args->plot,
                 "Render the run's figures with Debian's python3-matplotlib after simulating");
   cmd->footer(

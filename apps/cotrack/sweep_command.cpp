@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <thread>
 
+#include "budget.hpp"
 #include "commands.hpp"
 #include "cotrack/study/sweep.hpp"
 #include "terminal.hpp"
@@ -22,6 +24,7 @@ struct SweepArgs {
   int threads = 0;
   std::string shard;
   bool resume = false;
+  bool force = false;
 };
 
 int sweep(const SweepArgs& args) {
@@ -42,6 +45,21 @@ int sweep(const SweepArgs& args) {
                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!args.shard.empty()) std::tie(spec.shard, spec.shards) = parse_shard(args.shard);
 
+  // The size of the study before any grid point is built: runs x grid points, this shard's.
+  double total = static_cast<double>(spec.runs);
+  for (const SweepParam& p : spec.params) total *= p.count;
+  const double mine = std::ceil(total / spec.shards);
+  const double bytes = mine * (60.0 + 20.0 * static_cast<double>(spec.params.size()));
+  refuse_above(mine, Limits::max_sweep_runs,
+               fmt::format("cotrack sweep would do {} runs{} in this process, each a whole simulation, and "
+                           "write about {}", human_count(mine), spec.shards > 1 ? " (its shard)" : "",
+                           human_bytes(bytes)),
+               "--runs", "--runs", "lower --runs or a --param's N, or split it with --shard I/M", args.force);
+  refuse_bytes_above(bytes, Limits::max_output_bytes, fmt::format("cotrack sweep would write about {}", human_bytes(bytes)),
+               args.out, "--out", "lower --runs", args.force);
+  if (mine > 1e5)
+    fmt::print(stderr, "cotrack: sweep: {} runs in this process, about {} of CSV\n", human_count(mine),
+               human_bytes(bytes));
   const Sweep study(std::move(spec));
   ProgressBar bar("sweep");
   const SweepReport rep = study.run(args.out, args.resume, [&](std::size_t done, std::size_t total) {
@@ -88,6 +106,7 @@ Action add_sweep_command(CLI::App& app) {
   cmd->add_option("--shard", args->shard, "Run only runs r with r mod M = I (cluster job arrays)")
       ->type_name("I/M");
   cmd->add_flag("--resume", args->resume, "Keep the complete rows of --out and continue after them");
+  cmd->add_flag("--force", args->force, "Run even above the limit on the number of runs (docs/reliability.md)");
   return [args] { return sweep(*args); };
 }
 

@@ -239,6 +239,8 @@ class Simulator {
     if (step && ++steps_ > options_.max_steps)
       throw SimulationDiverged(t, "the step budget of " + std::to_string(options_.max_steps) +
                                       " steps ran out at t = " + std::to_string(t) + " s");
+    // Between outputs too, so that a slow (stiff) stretch still reports, and can be stopped.
+    if (step && options_.progress && steps_ % 4096 == 0) options_.progress(t / s_.simulation.t_final_s);
   }
 
   void run_continuous(State& x) {

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <charconv>
 #include <cmath>
 #include <condition_variable>
@@ -279,7 +281,8 @@ SweepReport Sweep::run(const std::string& csv_path, bool resume,
     std::ofstream(csv_path, std::ios::binary | std::ios::trunc) << head << '\n';
   }
   std::FILE* out = std::fopen(csv_path.c_str(), "ab");
-  if (!out) throw InputError({csv_path, 0, "--out"}, "cannot write the output file");
+  if (!out) throw InputError({csv_path, 0, "--out"}, std::string("cannot write the output file: ") + std::strerror(errno));
+  int write_error = 0;
 
   // Workers take runs in order; the writer emits each row once every earlier one is done.
   const std::size_t todo = rep.shard_runs - done;
@@ -319,16 +322,23 @@ SweepReport Sweep::run(const std::string& csv_path, bool resume,
     if (!ready[q]) break;
     const std::string row = std::move(rows[q]);
     lock.unlock();
-    std::fputs(row.c_str(), out);
-    std::fputc('\n', out);
-    std::fflush(out);
+    // A failed write (a full disk, a file size limit) stops the study: the file keeps its
+    // complete rows (a cut last line is dropped by --resume), and the error names it.
+    if (std::fputs(row.c_str(), out) < 0 || std::fputc('\n', out) == EOF || std::fflush(out) != 0) {
+      write_error = errno;
+      break;
+    }
     ++rep.written;
     if (progress) progress(done + q + 1, rep.shard_runs);
   }
   stop = true;
   pool.clear();
-  std::fclose(out);
+  if (std::fclose(out) != 0 && !write_error) write_error = errno;
   if (failure) std::rethrow_exception(failure);
+  if (write_error)
+    throw InputError({csv_path, 0, "--out"},
+                     std::string("write failed: ") + std::strerror(write_error) + " after " +
+                         std::to_string(done + rep.written) + " complete rows; --resume continues from them");
   return rep;
 }
 

@@ -55,7 +55,8 @@ struct Sample {
 };
 
 struct SimulationOptions {
-  /// Called now and then with the fraction of simulated time done, in [0, 1].
+  /// Called now and then with the fraction of simulated time done, in [0, 1]: at every
+  /// output and every 4096 integrator steps. It may throw to stop the run.
   std::function<void(double)> progress;
   /// Stop with SimulationDiverged when any |state component| exceeds this (default: never).
   /// Studies of large sampling periods use it: a diverging loop turns ever faster and would

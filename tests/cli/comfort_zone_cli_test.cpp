@@ -1,0 +1,91 @@
+// The embedded scenario outside the paper's comfort zone, tried as a new user would with
+// --set: each gives an answer (a report, a note, a refusal naming the key to change or a
+// run that stops as diverged), never an internal error or a hang. Every wait is bounded.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cli/cli_support.hpp"
+#include "support/child_process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using cotrack::testing::ChildLimits;
+using cotrack::testing::ChildResult;
+using cotrack::testing::run_child;
+using cotrack::testing::TempDir;
+
+ChildResult cli(std::vector<std::string> args, double timeout_s = 60) {
+  args.insert(args.begin(), COTRACK_CLI);
+  ChildLimits limits;
+  limits.timeout_s = timeout_s;
+  return run_child(args, limits);
+}
+
+bool has(const std::string& text, const std::string& fragment) { return text.find(fragment) != std::string::npos; }
+
+TEST(ComfortZoneCli, AStraightLineLeaderIsReportedNotFatal) {
+  const ChildResult r = cli({"analyze", "--no-empirical", "--set", "leader.omega=0"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(has(r.err, "internal error")) << r.err;
+  EXPECT_TRUE(has(r.out, "not persistently exciting")) << r.out;
+  EXPECT_TRUE(has(r.out, "μ = 0 for every T")) << r.out;
+  EXPECT_TRUE(has(r.out, "need not converge")) << r.out;
+  // What exists without Assumption 2: the graph, T1* and the θ-limit.
+  EXPECT_TRUE(has(r.out, "λmin(Q) = 0.481451")) << r.out;
+  EXPECT_TRUE(has(r.out, "T1* = 0.0297381 s")) << r.out;
+  EXPECT_TRUE(has(r.out, "θ-limit  = 1.84081 s")) << r.out;
+  EXPECT_TRUE(has(r.out, "unavailable: constants, sampling bounds, kexp: Assumption 2")) << r.out;
+}
+
+TEST(ComfortZoneCli, AStraightLineRunSaysLateralErrorNeedNotConverge) {
+  TempDir tmp;
+  const ChildResult r = cli({"run", "--set", "leader.omega=0", "--out", (tmp.path() / "out").string()});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "lateral error need not converge")) << r.out;
+  // The paper's own leader gets no such note.
+  const ChildResult paper = cli({"run", "--out", (tmp.path() / "paper").string()});
+  EXPECT_EQ(paper.status, 0) << paper.err;
+  EXPECT_FALSE(has(paper.out, "need not converge")) << paper.out;
+}
+
+TEST(ComfortZoneCli, SineLeaderIsPersistentlyExciting) {
+  const ChildResult r = cli({"analyze", "--no-empirical", "--set", "leader.omega=sin(t)"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  // T = 2π/ω̄ = 2π, μ = π (the paper's windows start at t >= 0).
+  EXPECT_TRUE(has(r.out, "T  = 6.28319 s (default 2π/ω̄),  μ = inf_(t≥0) ∫_t^(t+T) ω0² = 3.14159   pass")) << r.out;
+  EXPECT_TRUE(has(r.out, "T1* = ")) << r.out;
+}
+
+TEST(ComfortZoneCli, AFastTurningLeaderIsRefusedUpFront) {
+  const ChildResult r = cli({"analyze", "--no-empirical", "--set", "leader.omega=1e6"}, 30);
+  EXPECT_FALSE(r.timed_out);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(has(r.err, "<embedded paper scenario>: leader.omega: the leader would turn about 1e+08 rad")) << r.err;
+  EXPECT_TRUE(has(r.err, "--force")) << r.err;
+  EXPECT_LT(r.elapsed_s, 5.0);
+  TempDir tmp;
+  const ChildResult run = cli({"run", "--set", "leader.omega=1e6", "--out", (tmp.path() / "out").string()}, 30);
+  EXPECT_EQ(run.status, 2);
+  EXPECT_TRUE(has(run.err, "leader.omega: ")) << run.err;
+  EXPECT_FALSE(fs::exists(tmp.path() / "out"));
+}
+
+TEST(ComfortZoneCli, AStiffHeadingGainStopsAsDivergedAndSaysWhy) {
+  TempDir tmp;
+  const fs::path out = tmp.path() / "out";
+  const ChildResult r = cli({"run", "--set", "controller.komega=1e6", "--out", out.string()}, 60);
+  EXPECT_FALSE(r.timed_out);
+  EXPECT_EQ(r.status, 1) << r.err;  // diverged: the outputs up to there are kept
+  EXPECT_TRUE(has(r.err, "beyond the heading limit")) << r.err;
+  EXPECT_TRUE(has(r.err, "controller.komega")) << r.err;
+  EXPECT_TRUE(has(r.out, "DIVERGED")) << r.out;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  EXPECT_LT(r.elapsed_s, 10.0);
+}
+
+}  // namespace
