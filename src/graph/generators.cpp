@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -122,40 +123,48 @@ InAdjacency random_graph(int n, int indegree, std::uint64_t seed) {
   });
 }
 
-InAdjacency read_graph_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, "--graph"}, "cannot open the graph file");
+namespace {
+/// A token of a graph file in a one-line message: at most 40 bytes, control bytes as '?'.
+std::string shown_token(const std::string& t) {
+  std::string out;
+  for (std::size_t i = 0; i < t.size() && i < 40; ++i) out += static_cast<unsigned char>(t[i]) < 0x20 ? '?' : t[i];
+  return t.size() > 40 ? out + "..." : out;
+}
+}  // namespace
+
+InAdjacency parse_graph_text(std::string_view text, const std::string& path) {
+  std::istringstream in{std::string(text)};
   std::vector<Edge> edges;
   EdgeChecker checker(std::nullopt);  // N is the largest node named, known only at the end
   std::string line;
-  int lineno = 0, n = 0;
+  int lineno = 0, n = 0, n_line = 0;
   while (std::getline(in, line)) {
     ++lineno;
     if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream fields(line);
     std::vector<std::string> tok;
-    for (std::string t; fields >> t;) tok.push_back(t);
+    for (std::string t; fields >> t && tok.size() < 4;) tok.push_back(t);
     if (tok.empty()) continue;
     const SourceLocation at{path, lineno, "--graph"};
     if (tok.size() < 2 || tok.size() > 3)
-      throw InputError(at, "expected \"from to [weight]\", got " + std::to_string(tok.size()) + " fields");
+      throw InputError(at, tok.size() > 3 ? std::string("expected \"from to [weight]\", got more than 3 fields")
+                                          : "expected \"from to [weight]\", got " + std::to_string(tok.size()) + " fields");
     auto integer = [&](const std::string& t) {
       int v = 0;
       const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
       if (ec != std::errc() || p != t.data() + t.size() || v < 0)
-        throw InputError(at, "expected a node number >= 0, got \"" + t + "\"");
+        throw InputError(at, "expected a node number >= 0, got \"" + shown_token(t) + "\"");
       return v;
     };
     Edge e{integer(tok[0]), integer(tok[1]), 1.0};
     if (tok.size() == 3) {
-      try {
-        std::size_t used = 0;
-        e.weight = std::stod(tok[2], &used);
-        if (used != tok[2].size()) throw std::invalid_argument("trailing");
-      } catch (const std::exception&) {
-        throw InputError(at, "expected a weight, got \"" + tok[2] + "\"");
-      }
+      double w = 0.0;
+      const std::string& t = tok[2];
+      const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), w);
+      if (ec != std::errc() || p != t.data() + t.size())
+        throw InputError(at, "expected a weight, got \"" + shown_token(t) + "\"");
+      e.weight = w;
     }
     switch (checker.check(e)) {
       case EdgeFault::none: break;
@@ -166,15 +175,36 @@ InAdjacency read_graph_file(const std::string& path) {
       case EdgeFault::bad_weight: throw InputError(at, "weights must be positive and finite");
       case EdgeFault::duplicate: throw InputError(at, "duplicate edge");
     }
-    n = std::max({n, e.from, e.to});
+    if (std::max(e.from, e.to) > n) n = std::max(e.from, e.to), n_line = lineno;
     edges.push_back(e);
   }
   if (edges.empty()) throw InputError({path, 0, "--graph"}, "the graph file has no edges");
+  // Every robot 1..N needs an in-edge to be reached from the leader, so N <= the edges; checked
+  // before the N-sized arrays are made (a file naming node 2000000000 must not allocate for it).
+  if (static_cast<std::size_t>(n) > edges.size())
+    throw InputError({path, n_line, "--graph"},
+                     "node " + std::to_string(n) + " makes " + std::to_string(n) + " robots, but the file has only " +
+                         std::to_string(edges.size()) +
+                         " edges: some robot has no in-edge, so there is no spanning tree from the leader (Assumption 3)");
   InAdjacency a = InAdjacency::from_edges(n, edges);
   if (!a.has_spanning_tree_from_leader())
     throw InputError({path, 0, "--graph"},
                      "the graph has no spanning tree from the leader (Assumption 3)");
   return a;
+}
+
+InAdjacency read_graph_file(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError({path, 0, "--graph"}, "cannot open the graph file");
+  // A FIFO or a device could block or never end: only regular files are graph files.
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError({path, 0, "--graph"}, "cannot read the graph file: it is not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path, 0, "--graph"}, "cannot open the graph file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_graph_text(text.str(), path);
 }
 
 GraphFamily parse_graph_family(const std::string& text, const SourceLocation& where) {

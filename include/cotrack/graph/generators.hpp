@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cotrack/error.hpp"
@@ -68,7 +69,9 @@ InAdjacency cycle_graph(int num_robots);
 InAdjacency star_graph(int num_robots);
 InAdjacency complete_graph(int num_robots);
 InAdjacency random_graph(int num_robots, int indegree, std::uint64_t seed);
-/// Reads an edge file (format above); N is the largest node named.
+/// Reads an edge file (format above); N is the largest node named. Only regular files.
 InAdjacency read_graph_file(const std::string& path);
+/// The same from text; `path` names the file in errors. Throws only InputError.
+InAdjacency parse_graph_text(std::string_view text, const std::string& path);
 
 }  // namespace cotrack
