@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
@@ -248,31 +249,14 @@ SweepReport Sweep::run(const std::string& csv_path, bool resume,
   std::uintmax_t keep_bytes = 0;
   const bool exists = std::filesystem::exists(csv_path);
   if (resume && exists) {
+    if (!std::filesystem::is_regular_file(csv_path))
+      throw InputError({csv_path, 0, "--resume"}, "cannot resume: the output is not a regular file");
     std::ifstream in(csv_path, std::ios::binary);
-    std::string line;
-    bool first = true;
-    std::uintmax_t offset = 0;
-    while (std::getline(in, line)) {
-      if (in.eof()) break;  // no newline: a partial line, dropped
-      offset += line.size() + 1;
-      if (first) {
-        if (line != head)
-          throw InputError({csv_path, 1, "--resume"},
-                           "the file's header does not match this sweep: expected \"" + head + "\"");
-        first = false;
-        keep_bytes = offset;
-        continue;
-      }
-      const auto comma = line.find(',');
-      std::size_t r = 0;
-      const auto [p, ec] = std::from_chars(line.data(), line.data() + (comma == std::string::npos ? 0 : comma), r);
-      if (comma == std::string::npos || ec != std::errc() || done >= rep.shard_runs || r != run_of(done))
-        throw InputError({csv_path, static_cast<int>(done + 2), "--resume"},
-                         "this row is not the next run of this sweep (was it written by another study or shard?)");
-      ++done;
-      keep_bytes = offset;
-    }
-    if (first) keep_bytes = 0;  // empty or header-less partial file: start over
+    std::ostringstream text;
+    text << in.rdbuf();
+    const ResumePoint at = resume_point(text.str(), csv_path, head, rep.shard_runs, shard, shards);
+    done = at.done;
+    keep_bytes = at.keep_bytes;
   }
   rep.already_done = done;
   if (resume && exists && keep_bytes > 0) {

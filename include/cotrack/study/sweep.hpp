@@ -30,6 +30,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cotrack/error.hpp"
@@ -87,6 +88,17 @@ struct SweepReport {
   std::size_t already_done = 0;   ///< rows found when resuming
   std::size_t written = 0;        ///< rows written now
 };
+
+/// Where a resumed study continues: its complete rows at the start of `text` (the CSV as
+/// found), `done` of them, ending `keep_bytes` into it. A cut last line is dropped; a
+/// header or row that this study (shard `shard` of `shards`, `shard_runs` runs) would not
+/// have written is an InputError naming `path` and its line. Throws nothing else.
+struct ResumePoint {
+  std::size_t done = 0;
+  std::uintmax_t keep_bytes = 0;
+};
+ResumePoint resume_point(std::string_view text, const std::string& path, const std::string& header,
+                         std::size_t shard_runs, std::size_t shard, std::size_t shards);
 
 class Sweep {
  public:
