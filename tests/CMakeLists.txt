@@ -31,3 +31,6 @@ foreach(layer IN LISTS COTRACK_TEST_LAYERS)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${layer}/extra.cmake)
   endif()
 endforeach()
+
+# Fuzz corpora replayed as regression tests (docs/reliability.md).
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)

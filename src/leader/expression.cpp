@@ -34,8 +34,18 @@ std::string shown(const std::string& text) {
 }
 
 std::string describe(const mu::Parser::exception_type& e, const std::string& text) {
-  // muparser leaves the expression out of some errors ("Expression too long").
-  return "expression '" + shown(e.GetExpr().empty() ? text : e.GetExpr()) + "' does not parse: " + e.GetMsg() +
+  // muparser leaves the expression out of some errors ("Expression too long"), and quotes the
+  // offending token, line breaks and all, in others (found by tests/fuzz): its message is
+  // shown on one line too, cut at 200 bytes.
+  std::string message;
+  for (char c : e.GetMsg()) message += static_cast<unsigned char>(c) < 0x20 ? '?' : c;
+  if (message.size() > 200) {
+    message.resize(200);
+    while (!message.empty() && (static_cast<unsigned char>(message.back()) & 0xC0) == 0x80) message.pop_back();
+    if (!message.empty() && static_cast<unsigned char>(message.back()) >= 0xC0) message.pop_back();
+    message += "...";
+  }
+  return "expression '" + shown(e.GetExpr().empty() ? text : e.GetExpr()) + "' does not parse: " + message +
          " (expected a formula in t using + - * / ^, sqrt, sin, cos, exp, pi, ...)";
 }
 }  // namespace
