@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "cotrack/error.hpp"
+#include "cotrack/io/staged_directory.hpp"
 #include "cotrack/model/error_coordinates.hpp"
 
 namespace cotrack {
@@ -17,7 +18,7 @@ TextFile::TextFile(const std::filesystem::path& path)
     : path_(path), temporary_(path.string() + ".tmp-" + std::to_string(::getpid())) {
   file_ = std::fopen(temporary_.c_str(), "wb");
   if (!file_)
-    throw InputError({path.string(), 0, "--out"},
+    throw InputError({StagedDirectory::as_committed(path).string(), 0, "--out"},
                      std::string("cannot open for writing: ") + std::strerror(errno));
 }
 
@@ -30,7 +31,7 @@ TextFile::~TextFile() {
 
 void TextFile::write(const std::string& text) {
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size())
-    throw InputError({path_.string(), 0, "--out"},
+    throw InputError({StagedDirectory::as_committed(path_).string(), 0, "--out"},
                      std::string("write failed: ") + std::strerror(errno));
 }
 
@@ -41,7 +42,7 @@ void TextFile::close() {
   if (!ok || std::rename(temporary_.c_str(), path_.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     std::remove(temporary_.c_str());
-    throw InputError({path_.string(), 0, "--out"}, "write failed: " + why);
+    throw InputError({StagedDirectory::as_committed(path_).string(), 0, "--out"}, "write failed: " + why);
   }
 }
 

@@ -57,4 +57,13 @@ void StagedDirectory::commit() {
   if (!old.empty()) fs::remove_all(old, ec);
 }
 
+fs::path StagedDirectory::as_committed(const fs::path& path) {
+  const std::string folder = path.parent_path().filename().string();
+  const std::string tag = ".tmp-" + std::to_string(::getpid());
+  if (folder.size() > 1 + tag.size() && folder[0] == '.' &&
+      folder.compare(folder.size() - tag.size(), tag.size(), tag) == 0)
+    return path.parent_path().parent_path() / folder.substr(1, folder.size() - 1 - tag.size()) / path.filename();
+  return path;
+}
+
 }  // namespace cotrack

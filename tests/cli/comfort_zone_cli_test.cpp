@@ -88,4 +88,15 @@ TEST(ComfortZoneCli, AStiffHeadingGainStopsAsDivergedAndSaysWhy) {
   EXPECT_LT(r.elapsed_s, 10.0);
 }
 
+TEST(ComfortZoneCli, AStiffContinuousLawIsRefusedNamingTheGain) {
+  // Dormand–Prince needs h·|λ| < 3.3: kω = 1e6 on this graph is about 5e8 robot-steps.
+  TempDir tmp;
+  const ChildResult r = cli({"run", "--set", "controller.law=continuous", "--set", "controller.komega=1e6", "--out",
+                             (tmp.path() / "out").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(has(r.err, "<embedded paper scenario>: controller.komega: cotrack run would simulate 4.85e+08 robot-samples"))
+      << r.err;
+  EXPECT_FALSE(fs::exists(tmp.path() / "out"));
+}
+
 }  // namespace

@@ -146,7 +146,8 @@ TEST(ResourceBoundsCli, AFullDiskLeavesNoHalfWrittenRun) {
   const ChildResult r = cli({"run", "--out", out.string()}, limits);
   EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal;  // SIGXFSZ is ignored: the write fails
   EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(one_line_with(r.err, {"--out: ", "write failed: File too large"}));
+  // Named as the user knows it (out/...), not by the staging folder, which is gone.
+  EXPECT_TRUE(one_line_with(r.err, {(out / "trajectory.csv").string() + ": --out: ", "write failed: File too large"}));
   EXPECT_TRUE(entries(tmp.path()).empty());
 }
 
@@ -158,7 +159,7 @@ TEST(ResourceBoundsCli, AFullDiskLeavesNoHalfWrittenFleet) {
   const ChildResult r = cli({"fleet", "--record", "0,1,2,3,4", "--out", out.string()}, limits);
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(one_line_with(r.err, {"record.csv", "write failed: File too large"}));
+  EXPECT_TRUE(one_line_with(r.err, {(out / "record.csv").string() + ": --out: ", "write failed: File too large"}));
   EXPECT_TRUE(entries(tmp.path()).empty());
 }
 

@@ -27,6 +27,11 @@ class StagedDirectory {
   /// Moves the folder into place. After this, target() holds the output.
   void commit();
 
+  /// The path a file in a staging folder will have once committed (".out.tmp-PID/a.csv" →
+  /// "out/a.csv"), for messages: the staging folder is gone when the user reads them.
+  /// Other paths are returned as they are.
+  static std::filesystem::path as_committed(const std::filesystem::path& path);
+
  private:
   std::filesystem::path target_;
   std::filesystem::path staging_;
