@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "budget.hpp"
@@ -195,7 +196,11 @@ int run(const RunArgs& args) {
     // Beyond the θ-limit the heading errors grow geometrically (ρ(I − kω T0 H) > 1), every
     // interval turning the robots faster and costing more steps: the run stops, as diverged,
     // once a state component passes 1e6 (a heading of 1e6 rad), instead of running on for hours.
-    const double limit = analysis::theta_limit(scenario.graph.H(), scenario.controller.gains.komega);
+    double limit = HUGE_VAL;
+    try {
+      limit = analysis::theta_limit(scenario.graph.H(), scenario.controller.gains.komega);
+    } catch (const std::domain_error&) {  // no spanning tree (the loader refuses that already)
+    }
     if (scenario.controller.period_s >= limit) {
       options.max_abs_state = 1e6;
       fmt::print(stderr,
