@@ -49,8 +49,9 @@ struct ScenarioLimits {
   /// graph.schedule.modes[].edges[][], is 6 levels below the document's map.
   static constexpr int max_depth = 32;
   /// Values (scalars, maps, lists) in the document, each alias counted as the values it
-  /// stands for (200000): a 10^4-robot scenario has about 10^5; yaml-cpp spends about
-  /// 500 bytes per value, so the tree stays under about 100 MB.
+  /// stands for (200000): a robot with 3 in-edges is about 24 values in 140 bytes, so the
+  /// ~7500 robots that 1 MiB holds are about 180000; yaml-cpp spends about 500 bytes per
+  /// value, so the tree stays under about 100 MB.
   static constexpr std::size_t max_values = 200000;
 };
 
