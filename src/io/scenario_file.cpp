@@ -1199,8 +1199,10 @@ Override parse_override(const std::string& text) {
     std::istringstream in(value);
     YAML::Parser parser(in);
     DocumentScan scan(kOverrideFile, o.key, true);
-    while (parser.HandleNextDocument(scan)) {
-    }
+    // The first document only, which is what YAML::Load reads: looping until the parser has
+    // no more never ends on a stray ',' at block level, which yaml-cpp 0.7 does not advance
+    // past (found by tests/fuzz: corpus/scenario/timeout-stray-comma-in-set-value).
+    parser.HandleNextDocument(scan);
     o.value = YAML::Load(value);
   } catch (const InputError&) {
     throw;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <string>
 
 #include "cotrack/io/scenario_file.hpp"
@@ -90,6 +91,17 @@ TEST(ScenarioLimits, OverrideValueSize) {
   const std::string big(ScenarioLimits::max_override_bytes + 1, '1');
   EXPECT_TRUE(located(error_of(kValid, {"controller.kv=" + big}), "--set", 0, "controller.kv",
                       "limited to 65536 bytes"));
+}
+
+TEST(ScenarioLimits, AStrayCommaAfterAnOverrideValueDoesNotHang) {
+  // yaml-cpp 0.7 does not advance past a stray ',' at block level: reading documents until
+  // there are none never ended (found by tests/fuzz). Only the first document is scanned.
+  const auto start = std::chrono::steady_clock::now();
+  const InputError e = error_of(kValid, {"controller={law: continuous}\n, 2"});
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+  EXPECT_EQ(e.where().file, "--set") << e.what();
+  // yaml-cpp reads the value as its first document, {law: continuous}: kv is then missing.
+  EXPECT_TRUE(located(e, "--set", 0, "controller.kv", "missing required key 'kv'"));
 }
 
 TEST(ScenarioLimits, RawBytesInYamlCppMessagesArePrintable) {
