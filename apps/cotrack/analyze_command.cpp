@@ -158,6 +158,11 @@ int analyze(const AnalyzeArgs& args) {
   const Scenario s = load_scenario(args.scenario, load);
   refuse_imperfections(s, "analyze");
   check_leader_turn(s, args.force);  // M is measured on the leader's integrated path
+  const double n = s.num_robots();
+  refuse_above(n, Limits::max_dense_robots,
+               fmt::format("cotrack analyze would decompose dense {0}x{0} matrices (eigenvalues, SVDs: O(N^3), "
+                           "about {1:.2g} s)", s.num_robots(), 3.0 * std::pow(n / 1000.0, 3)),
+               s.source, "robots", "analyze fewer robots", args.force);
   if (!args.sweep.empty()) parse_sweep(args.sweep);  // bad input fails before the long work
   analysis::AnalyzeOptions options;
   options.empirical_limit = !args.no_empirical;

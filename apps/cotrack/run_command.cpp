@@ -192,7 +192,8 @@ int run(const RunArgs& args) {
     InterruptScope::throw_if_interrupted();
     bar.update(f);
   };
-  if (scenario.controller.law != Law::continuous) {
+  if (scenario.controller.law != Law::continuous && scenario.num_robots() <= 300) {
+    // (Up to 300 robots: the θ-limit is a dense eigen-decomposition, O(N³), 0.1 s at 300.)
     // Beyond the θ-limit the heading errors grow geometrically (ρ(I − kω T0 H) > 1), every
     // interval turning the robots faster and costing more steps: the run stops, as diverged,
     // once a state component passes 1e6 (a heading of 1e6 rad), instead of running on for hours.

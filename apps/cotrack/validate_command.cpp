@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "budget.hpp"
 #include "commands.hpp"
 #include "cotrack/analysis/certificates.hpp"
 
@@ -108,6 +109,13 @@ int validate(const ScenarioArgs& args) {
   fmt::print("Checks without simulating:\n");
   fmt::print("  Assumption 3 (directed spanning tree rooted at the leader): holds{}\n",
              s.imperfections.schedule.modes.empty() ? "" : " for the union of the modes");
+  if (s.num_robots() > Limits::max_dense_robots) {
+    fmt::print("  eigenvalues of H, heading limit: not computed for {} robots (dense O(N^3) decompositions, "
+               "above {} robots; docs/reliability.md)\n",
+               s.num_robots(), Limits::max_dense_robots);
+    fmt::print("  Assumptions 1–2 (bounded leader, PE ω0) need the leader's path: see `cotrack analyze`\n");
+    return 0;
+  }
   const Eigen::MatrixXd H = s.graph.H();
   const Eigen::VectorXcd lambda = H.eigenvalues();
   double min_re = lambda.real().minCoeff();

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,27 @@ TEST(ComfortZoneCli, AStiffContinuousLawIsRefusedNamingTheGain) {
   EXPECT_TRUE(has(r.err, "<embedded paper scenario>: controller.komega: cotrack run would simulate 4.85e+08 robot-samples"))
       << r.err;
   EXPECT_FALSE(fs::exists(tmp.path() / "out"));
+}
+
+TEST(ComfortZoneCli, ManyRobotsSkipOrRefuseTheCubicDecompositions) {
+  // 1001 robots in a chain: validate skips the dense O(N^3) eigenvalues, analyze refuses them.
+  TempDir tmp;
+  std::string text = "name: chain\nleader: {pose: [0, 0, 0], v: 1, omega: 0.5}\nrobots:\n";
+  std::string edges = "graph:\n  edges:\n";
+  for (int i = 1; i <= 1001; ++i) {
+    text += "  - {id: " + std::to_string(i) + ", pose: [0, " + std::to_string(-i) + ", 0]}\n";
+    edges += "    - [" + std::to_string(i - 1) + ", " + std::to_string(i) + "]\n";
+  }
+  text += edges + "controller: {law: sampled, kv: 1, komega: 0.5, period: 0.1}\nsimulation: {t_final: 1}\n";
+  const fs::path file = tmp.path() / "chain.yaml";
+  std::ofstream(file) << text;
+  const ChildResult v = cli({"validate", file.string()}, 30);
+  EXPECT_EQ(v.status, 0) << v.err;
+  EXPECT_TRUE(has(v.out, "not computed for 1001 robots")) << v.out;
+  EXPECT_LT(v.elapsed_s, 5.0);
+  const ChildResult a = cli({"analyze", "--no-empirical", file.string()}, 30);
+  EXPECT_EQ(a.status, 2);
+  EXPECT_TRUE(has(a.err, file.string() + ": robots: cotrack analyze would decompose dense 1001x1001 matrices")) << a.err;
 }
 
 }  // namespace
