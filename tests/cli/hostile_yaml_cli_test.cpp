@@ -25,17 +25,7 @@ using cotrack::testing::ChildResult;
 using cotrack::testing::run_child;
 using cotrack::testing::TempDir;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+using cotrack::testing::kSanitized;
 
 // The bound is one second; sanitizers slow the parser about tenfold.
 constexpr double kSecond = kSanitized ? 10.0 : 1.0;

@@ -65,7 +65,9 @@ TEST(LongHorizonCli, RunToTenThousandSeconds) {
     ++rows;
   }
   EXPECT_EQ(rows, 5);
-  EXPECT_LT(r.max_rss_kb, 64 * 1024);  // streamed: 10 MB here, as at 100 s
+  if (!cotrack::testing::kSanitized) {
+    EXPECT_LT(r.max_rss_kb, 64 * 1024);  // streamed: 10 MB here, as at 100 s
+  }
 }
 
 TEST(LongHorizonCli, FleetToTenToTheFiveSeconds) {

@@ -18,6 +18,20 @@
 
 namespace cotrack::testing {
 
+/// Whether this build runs under AddressSanitizer (time and memory bounds are scaled or
+/// skipped: it slows code about tenfold and reserves memory of its own).
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 struct ChildLimits {
   double timeout_s = 10.0;             ///< killed (SIGKILL) after this long
   long long address_space_bytes = 0;   ///< RLIMIT_AS if > 0
