@@ -163,7 +163,12 @@ int analyze(const AnalyzeArgs& args) {
                fmt::format("cotrack analyze would decompose dense {0}x{0} matrices (eigenvalues, SVDs: O(N^3), "
                            "about {1:.2g} s)", s.num_robots(), 3.0 * std::pow(n / 1000.0, 3)),
                s.source, "robots", "analyze fewer robots", args.force);
-  if (!args.sweep.empty()) parse_sweep(args.sweep);  // bad input fails before the long work
+  if (!args.sweep.empty()) {  // bad input fails before the long work
+    const int points = std::get<2>(parse_sweep(args.sweep));
+    refuse_above(points, Limits::max_period_sweep_points,
+                 fmt::format("cotrack analyze --sweep-period would run {} simulations of the whole horizon", points),
+                 "--sweep-period", "--sweep-period", "use fewer periods N in A:B:N", args.force);
+  }
   analysis::AnalyzeOptions options;
   options.empirical_limit = !args.no_empirical;
   const analysis::ScenarioAnalysis a = analysis::analyze_scenario(s, options);

@@ -25,6 +25,9 @@ struct Limits {
   /// Radians the leader turns over [0, t_final] (10^6, the paper's leader turns 80 rad in
   /// 100 s): its path is integrated at a few steps per radian.
   static constexpr double max_leader_turn_rad = 1e6;
+  /// Periods of `cotrack analyze --sweep-period A:B:N` (1000): each is a simulation of the
+  /// whole horizon (about 0.1 s for the paper's example, longer for slow periods).
+  static constexpr int max_period_sweep_points = 1000;
   /// Robots for which `validate` and `analyze` decompose the dense N×N matrices of the graph
   /// (eigenvalues, SVDs: O(N³); 1000 robots take about 3 s, 7000 about 20 minutes).
   static constexpr int max_dense_robots = 1000;

@@ -114,6 +114,16 @@ TEST(ResourceBoundsCli, AMillionRunsPerShardIsTheLimit) {
   EXPECT_TRUE(one_line_with(r.err, {"would do 2000000 runs (its shard)"}));
 }
 
+TEST(ResourceBoundsCli, APeriodSweepOfABillionPoints) {
+  TempDir tmp;
+  const ChildResult r = cli({"analyze", "--no-empirical", "--sweep-period", "0.01:1:1000000000", "--out",
+                             (tmp.path() / "out").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_line_with(r.err, {"--sweep-period: ", "1000000000 simulations", "--force"}));
+  EXPECT_LT(r.elapsed_s, 5.0);
+  EXPECT_TRUE(entries(tmp.path()).empty());
+}
+
 TEST(ResourceBoundsCli, TenToTheNineSamplesAreRefusedNamingThePeriod) {
   TempDir tmp;
   const ChildResult r = cli({"run", "--set", "controller.period=1e-7", "--out", (tmp.path() / "out").string()});
