@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
@@ -246,31 +249,14 @@ SweepReport Sweep::run(const std::string& csv_path, bool resume,
   std::uintmax_t keep_bytes = 0;
   const bool exists = std::filesystem::exists(csv_path);
   if (resume && exists) {
+    if (!std::filesystem::is_regular_file(csv_path))
+      throw InputError({csv_path, 0, "--resume"}, "cannot resume: the output is not a regular file");
     std::ifstream in(csv_path, std::ios::binary);
-    std::string line;
-    bool first = true;
-    std::uintmax_t offset = 0;
-    while (std::getline(in, line)) {
-      if (in.eof()) break;  // no newline: a partial line, dropped
-      offset += line.size() + 1;
-      if (first) {
-        if (line != head)
-          throw InputError({csv_path, 1, "--resume"},
-                           "the file's header does not match this sweep: expected \"" + head + "\"");
-        first = false;
-        keep_bytes = offset;
-        continue;
-      }
-      const auto comma = line.find(',');
-      std::size_t r = 0;
-      const auto [p, ec] = std::from_chars(line.data(), line.data() + (comma == std::string::npos ? 0 : comma), r);
-      if (comma == std::string::npos || ec != std::errc() || done >= rep.shard_runs || r != run_of(done))
-        throw InputError({csv_path, static_cast<int>(done + 2), "--resume"},
-                         "this row is not the next run of this sweep (was it written by another study or shard?)");
-      ++done;
-      keep_bytes = offset;
-    }
-    if (first) keep_bytes = 0;  // empty or header-less partial file: start over
+    std::ostringstream text;
+    text << in.rdbuf();
+    const ResumePoint at = resume_point(text.str(), csv_path, head, rep.shard_runs, shard, shards);
+    done = at.done;
+    keep_bytes = at.keep_bytes;
   }
   rep.already_done = done;
   if (resume && exists && keep_bytes > 0) {
@@ -279,7 +265,8 @@ SweepReport Sweep::run(const std::string& csv_path, bool resume,
     std::ofstream(csv_path, std::ios::binary | std::ios::trunc) << head << '\n';
   }
   std::FILE* out = std::fopen(csv_path.c_str(), "ab");
-  if (!out) throw InputError({csv_path, 0, "--out"}, "cannot write the output file");
+  if (!out) throw InputError({csv_path, 0, "--out"}, std::string("cannot write the output file: ") + std::strerror(errno));
+  int write_error = 0;
 
   // Workers take runs in order; the writer emits each row once every earlier one is done.
   const std::size_t todo = rep.shard_runs - done;
@@ -319,16 +306,23 @@ SweepReport Sweep::run(const std::string& csv_path, bool resume,
     if (!ready[q]) break;
     const std::string row = std::move(rows[q]);
     lock.unlock();
-    std::fputs(row.c_str(), out);
-    std::fputc('\n', out);
-    std::fflush(out);
+    // A failed write (a full disk, a file size limit) stops the study: the file keeps its
+    // complete rows (a cut last line is dropped by --resume), and the error names it.
+    if (std::fputs(row.c_str(), out) < 0 || std::fputc('\n', out) == EOF || std::fflush(out) != 0) {
+      write_error = errno;
+      break;
+    }
     ++rep.written;
     if (progress) progress(done + q + 1, rep.shard_runs);
   }
   stop = true;
   pool.clear();
-  std::fclose(out);
+  if (std::fclose(out) != 0 && !write_error) write_error = errno;
   if (failure) std::rethrow_exception(failure);
+  if (write_error)
+    throw InputError({csv_path, 0, "--out"},
+                     std::string("write failed: ") + std::strerror(write_error) + " after " +
+                         std::to_string(done + rep.written) + " complete rows; --resume continues from them");
   return rep;
 }
 
