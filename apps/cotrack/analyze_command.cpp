@@ -145,6 +145,10 @@ int analyze(const AnalyzeArgs& args) {
   LoadOptions load;
   load.require_spanning_tree = false;  // a failed Assumption 3 is reported, not refused
   const Scenario s = load_scenario(args.scenario, load);
+  if (is_kanayama(s.controller.law))
+    throw InputError({s.source, 0, "controller.law"},
+                     "cotrack analyze certifies the paper's laws (Theorems 1-3); Kanayama's law has no "
+                     "certificate here; use `cotrack run` or `cotrack compare`");
   refuse_imperfections(s, "analyze");
   refuse_drive(s, "analyze", "judges the paper's loop, whose commands are unbounded");
   if (!args.sweep.empty()) parse_sweep(args.sweep);  // bad input fails before the long work

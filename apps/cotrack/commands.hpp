@@ -41,6 +41,7 @@ Action add_run_command(CLI::App& app);
 Action add_validate_command(CLI::App& app);
 Action add_analyze_command(CLI::App& app);
 Action add_sweep_command(CLI::App& app);
+Action add_compare_command(CLI::App& app);
 Action add_fleet_command(CLI::App& app);
 Action add_plant_command(CLI::App& app);
 Action add_leader_command(CLI::App& app);

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   add(&cotrack::cli::add_validate_command);
   add(&cotrack::cli::add_analyze_command);
   add(&cotrack::cli::add_sweep_command);
+  add(&cotrack::cli::add_compare_command);
   add(&cotrack::cli::add_fleet_command);
   add(&cotrack::cli::add_plant_command);
   add(&cotrack::cli::add_leader_command);

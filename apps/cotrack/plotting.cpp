@@ -23,7 +23,9 @@ std::string python_dir() {
 
 }  // namespace
 
-bool render_plots(const std::filesystem::path& folder) {
+bool render_plots(const std::filesystem::path& folder) { return render_module("cotrack.plot", folder); }
+
+bool render_module(const char* module, const std::filesystem::path& folder) {
   const char* python = "/usr/bin/python3";
   if (!std::filesystem::exists(python)) {
     std::fprintf(stderr,
@@ -33,7 +35,7 @@ bool render_plots(const std::filesystem::path& folder) {
     return false;
   }
   const std::string cmd = "PYTHONPATH=" + shell_quote(python_dir()) + " " + python +
-                          " -m cotrack.plot " + shell_quote(folder.string());
+                          " -m " + module + " " + shell_quote(folder.string());
   std::fflush(stdout);
   const int status = std::system(cmd.c_str());
   if (status != 0) {

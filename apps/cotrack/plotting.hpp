@@ -9,4 +9,7 @@ namespace cotrack::cli {
 /// Runs `/usr/bin/python3 -m cotrack.plot FOLDER`; returns true if it succeeded.
 bool render_plots(const std::filesystem::path& folder);
 
+/// Runs `/usr/bin/python3 -m MODULE FOLDER` (e.g. cotrack.plot.compare); true if it succeeded.
+bool render_module(const char* module, const std::filesystem::path& folder);
+
 }  // namespace cotrack::cli

@@ -102,9 +102,14 @@ std::string format_optional(const nlohmann::ordered_json& v, const char* unit) {
 }
 
 void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path& folder) {
-  fmt::print("{} — {} law, kv = {}, kω = {}", s["scenario"].get<std::string>(),
-             s["law"].get<std::string>(), s["kv"].get<double>(), s["komega"].get<double>());
-  if (s["law"] != "continuous") fmt::print(", T0 = {} s", s["period_s"].get<double>());
+  if (s.contains("kanayama"))
+    fmt::print("{} — {} law, kx = {}, ky = {}, kθ = {}", s["scenario"].get<std::string>(),
+               s["law"].get<std::string>(), s["kanayama"]["kx"].get<double>(), s["kanayama"]["ky"].get<double>(),
+               s["kanayama"]["ktheta"].get<double>());
+  else
+    fmt::print("{} — {} law, kv = {}, kω = {}", s["scenario"].get<std::string>(),
+               s["law"].get<std::string>(), s["kv"].get<double>(), s["komega"].get<double>());
+  if (s["law"] != "continuous" && s["law"] != "kanayama") fmt::print(", T0 = {} s", s["period_s"].get<double>());
   fmt::print(", {} robots, t_final = {} s\n", s["num_robots"].get<int>(),
              s["t_final_s"].get<double>());
   if (s["diverged"].get<bool>())

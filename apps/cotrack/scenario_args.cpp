@@ -36,11 +36,14 @@ void refuse_drive(const Scenario& s, const std::string& command, const std::stri
 }
 
 void refuse_continuous_with_imperfections(const Scenario& s) {
-  if (s.controller.law != Law::continuous || s.imperfections.ideal()) return;
+  if ((s.controller.law != Law::continuous && s.controller.law != Law::kanayama) || s.imperfections.ideal()) return;
   const std::vector<std::string> keys = imperfection_keys(s.imperfections);
   throw InputError({s.source, 0, "controller.law"},
-                   "the continuous law has no sampling instants, so " + keys.front() +
-                       " cannot act on it; use controller.law: sampled or naive-hold");
+                   std::string(s.controller.law == Law::kanayama ? "Kanayama's law without a period"
+                                                                 : "the continuous law") +
+                       " has no sampling instants, so " + keys.front() +
+                       " cannot act on it; use controller.law: sampled or naive-hold" +
+                       (s.controller.law == Law::kanayama ? ", or give controller.period" : ""));
 }
 
 }  // namespace cotrack::cli

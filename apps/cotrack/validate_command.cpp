@@ -131,9 +131,14 @@ int validate(const ScenarioArgs& args) {
                  return list;
                }());
   fmt::print("  edges     {}\n", s.graph.edges().size());
-  fmt::print("  law       {}, kv = {}, kω = {}", law_name(s.controller.law),
-             s.controller.gains.kv, s.controller.gains.komega);
-  if (s.controller.law != Law::continuous) fmt::print(", T0 = {} s", s.controller.period_s);
+  if (is_kanayama(s.controller.law))
+    fmt::print("  law       {} (each robot hears the leader), kx = {}, ky = {}, kθ = {}", law_name(s.controller.law),
+               s.controller.kanayama.kx, s.controller.kanayama.ky, s.controller.kanayama.ktheta);
+  else
+    fmt::print("  law       {}, kv = {}, kω = {}", law_name(s.controller.law), s.controller.gains.kv,
+               s.controller.gains.komega);
+  if (s.controller.law != Law::continuous && s.controller.law != Law::kanayama)
+    fmt::print(", T0 = {} s", s.controller.period_s);
   fmt::print("\n  run       t_final = {} s, outputs every {} s, tolerances abs {} rel {}\n",
              s.simulation.t_final_s, s.simulation.output_period_s, s.simulation.abs_tolerance,
              s.simulation.rel_tolerance);
@@ -152,7 +157,7 @@ int validate(const ScenarioArgs& args) {
   for (Eigen::Index k = 0; k < lambda.size(); ++k)
     fmt::print("{}{:.6g}{:+.6g}i", k ? ", " : "", lambda[k].real(), lambda[k].imag());
   fmt::print("\n  min Re λ(H) = {:.6g} > 0: H is a nonsingular M-matrix\n", min_re);
-  if (s.controller.law != Law::continuous) {
+  if (s.controller.law == Law::sampled || s.controller.law == Law::naive_hold) {
     // θ̄ subsystem of (SP-CL-01): θ̄_{k+1} = (I − kω T0 H) θ̄_k, stable iff T0 < min 2Reλ/(kω|λ|²).
     const double limit = analysis::theta_limit(H, s.controller.gains.komega);
     fmt::print("  heading subsystem stable for T0 < {:.6g} s: T0 = {} s {}\n", limit,

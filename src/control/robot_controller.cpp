@@ -20,10 +20,17 @@ RobotController::RobotController(int id, std::span<const InNeighbour> in_neighbo
   if (id < 1) throw std::invalid_argument("RobotController: robot ids start at 1");
   if (!(options_.gains.kv > 0) || !(options_.gains.komega > 0))
     throw std::invalid_argument("RobotController: gains must be positive");
+  if (hold_.tracks_reference() &&
+      !(options_.tracking.kx > 0 && options_.tracking.ky > 0 && options_.tracking.ktheta > 0))
+    throw std::invalid_argument("RobotController: Kanayama's gains must be positive");
   set_in_neighbours(in_neighbours);
 }
 
 void RobotController::set_in_neighbours(std::span<const InNeighbour> in_neighbours) {
+  // Kanayama's law (K2) needs the leader's pose and nothing else: a leader-to-all network.
+  // Any other list would silently leave robots without their reference.
+  if (hold_.tracks_reference() && (in_neighbours.size() != 1 || in_neighbours[0].j != 0))
+    throw std::invalid_argument("RobotController: Kanayama's law hears the leader (node 0) and only the leader");
   std::vector<Mailbox> boxes;
   boxes.reserve(in_neighbours.size());
   for (const InNeighbour& nb : in_neighbours) {
@@ -107,8 +114,21 @@ const LatchRecord& RobotController::latch(const LeaderBroadcast& leader_at_sampl
     record_.sum_age_s += age;
     record_.max_age_s = std::max(record_.max_age_s, age);
   }
-  // (cont-000): the feedback of the robot's LocalView at t_k.
-  feedback_ = consensus_feedback({own_.broadcast, inbox_, leader_at_sample, options_.gains});
+  if (hold_.tracks_reference()) {
+    // (K1) against the leader's latched pose (its only in-neighbour), then (K4)'s feedback.
+    errors_ = {};
+    for (const Mailbox& box : boxes_) {
+      if (box.edge.j != 0 || !box.newest || box.stale) continue;
+      const BroadcastMessage& m = *box.newest;
+      const Pose leader = options_.compensate && m.sent_at_s != t_k ? options_.compensate(m.pose, m.sent_at_s, t_k)
+                                                                   : m.pose;
+      errors_ = cotrack::tracking_errors(leader, own_.pose);
+    }
+    tracking_ = kanayama_feedback(errors_, options_.tracking);
+  } else {
+    // (cont-000): the feedback of the robot's LocalView at t_k.
+    feedback_ = consensus_feedback({own_.broadcast, inbox_, leader_at_sample, options_.gains});
+  }
   held_ = leader_at_sample;
   ++counters_.samples;
   counters_.latched_messages += static_cast<std::uint64_t>(record_.heard);

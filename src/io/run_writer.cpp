@@ -98,6 +98,10 @@ nlohmann::ordered_json summary_json(const Scenario& scenario, const RunSummary& 
       {"decay_rate_per_s", optional(summary.decay_rate_per_s)},
       {"diverged", facts.diverged},
   };
+  if (is_kanayama(scenario.controller.law))  // (K2)'s gains; kv, komega are then unused
+    j["kanayama"] = {{"kx", scenario.controller.kanayama.kx},
+                     {"ky", scenario.controller.kanayama.ky},
+                     {"ktheta", scenario.controller.kanayama.ktheta}};
   if (facts.diverged) j["diverged_reason"] = facts.diverged_reason;
   if (facts.per_robot) {
     json offsets = json::array();

@@ -59,6 +59,7 @@ const std::vector<std::string> kSchema = {
     "graph.schedule.repeat", "graph.schedule.link_failures",
     "graph.schedule.link_failures.mean_up", "graph.schedule.link_failures.mean_down",
     "controller", "controller.law", "controller.kv", "controller.komega", "controller.period",
+    "controller.kx", "controller.ky", "controller.ktheta",
     "simulation", "simulation.t_final", "simulation.output_period", "simulation.tolerances",
     "simulation.tolerances.abs", "simulation.tolerances.rel",
     "analysis", "analysis.pe_window",
@@ -673,12 +674,14 @@ GraphSection read_graph(const Reader& r, const YAML::Node& node, int n) {
   return out;
 }
 
-Law read_law(const Reader& r, const YAML::Node& node) {
-  const std::vector<std::string> names = {"continuous", "sampled", "naive-hold"};
+/// The law; `kanayama` is (K4) sampled at T0 when `sampled` (the file gives a period), else (K2).
+Law read_law(const Reader& r, const YAML::Node& node, bool sampled) {
+  const std::vector<std::string> names = {"continuous", "sampled", "naive-hold", "kanayama"};
   const std::string name = r.text(node, "controller.law");
   if (name == "continuous") return Law::continuous;
   if (name == "sampled") return Law::sampled;
   if (name == "naive-hold") return Law::naive_hold;
+  if (name == "kanayama") return sampled ? Law::kanayama_sampled : Law::kanayama;
   r.fail("controller.law", node,
          "unknown law " + in_quotes(name) + suggestion(name, names) + "; expected one of " +
              join(names, ", "));
@@ -689,17 +692,26 @@ std::pair<ControllerSpec, std::optional<double>> read_controller(const Reader& r
                                                                  const YAML::Node& node) {
   const std::string key = "controller";
   r.expect_map(node, key);
-  r.require(node, key, "law", "continuous, sampled or naive-hold");
+  r.require(node, key, "law", "continuous, sampled, naive-hold or kanayama");
   ControllerSpec spec;
-  spec.law = read_law(r, node["law"]);
-  r.require(node, key, "kv", "the speed gain k_v > 0");
-  r.require(node, key, "komega", "the heading gain k_omega > 0");
-  if (spec.law != Law::continuous)
+  spec.law = read_law(r, node["law"], node["period"].IsDefined());
+  // Kanayama's law (K2) has gains of its own; k_v, k_omega are the paper's laws' (read if given,
+  // so that one file serves `cotrack compare` under every law).
+  if (!is_kanayama(spec.law)) {
+    r.require(node, key, "kv", "the speed gain k_v > 0");
+    r.require(node, key, "komega", "the heading gain k_omega > 0");
+  }
+  if (spec.law != Law::continuous && !is_kanayama(spec.law))
     r.require(node, key, "period",
               std::string("the sampling period T0 > 0 in seconds (the ") + law_name(spec.law) +
                   " law samples)");
-  spec.gains.kv = r.positive(node["kv"], "controller.kv", "a gain k_v");
-  spec.gains.komega = r.positive(node["komega"], "controller.komega", "a gain k_omega");
+  if (node["kv"].IsDefined()) spec.gains.kv = r.positive(node["kv"], "controller.kv", "a gain k_v");
+  if (node["komega"].IsDefined())
+    spec.gains.komega = r.positive(node["komega"], "controller.komega", "a gain k_omega");
+  if (node["kx"].IsDefined()) spec.kanayama.kx = r.positive(node["kx"], "controller.kx", "Kanayama's gain K_x (1/s)");
+  if (node["ky"].IsDefined()) spec.kanayama.ky = r.positive(node["ky"], "controller.ky", "Kanayama's gain K_y (1/m^2)");
+  if (node["ktheta"].IsDefined())
+    spec.kanayama.ktheta = r.positive(node["ktheta"], "controller.ktheta", "Kanayama's gain K_theta (1/m)");
   std::optional<double> period;
   if (node["period"].IsDefined()) {
     period = r.positive(node["period"], "controller.period", "a sampling period T0 (seconds)");
@@ -925,10 +937,11 @@ ClocksSpec read_clocks(const Reader& r, const YAML::Node& node, int n, const Con
                        std::uint64_t seed) {
   ClocksSpec spec;
   if (!r.optional_map(node, "clocks")) return spec;
-  if (controller.law == Law::continuous)
+  if (controller.law == Law::continuous || controller.law == Law::kanayama)
     r.fail("clocks", node,
-           "clocks set the sampling instants of the sampled laws, but controller.law is "
-           "continuous, which does not sample; remove clocks or choose a sampled law");
+           std::string("clocks set the sampling instants of the sampled laws, but controller.law is ") +
+               (controller.law == Law::continuous ? "continuous" : "kanayama without a period") +
+               ", which does not sample; remove clocks or choose a sampled law");
   UniformRange phase, drift;
   double jitter = 0.0;
   if (node["phase"].IsDefined())
@@ -1041,6 +1054,10 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   imperfections.noise = read_sensing(r, root["sensing"]);
   imperfections.clocks = read_clocks(r, root["clocks"], n, controller, seed);
   imperfections.schedule = std::move(graph.schedule);
+  if (is_kanayama(controller.law) && !imperfections.schedule.is_static())
+    r.fail("graph.schedule", root["graph"]["schedule"],
+           "Kanayama's law hears the leader directly at every robot and uses no graph, so a graph "
+           "schedule cannot act on it; remove graph.schedule or choose one of the paper's laws");
   RuntimeSpec runtime = read_runtime(r, root["runtime"]);
   if (root["drive"].IsDefined()) {  // the fleet's default base; robots[k].drive overrides it
     const DriveSpec fleet = read_drive(r, root["drive"], "drive");

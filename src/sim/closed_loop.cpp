@@ -46,18 +46,27 @@ class Simulator {
     if (hold_.continuous() && !imp.ideal())
       throw std::invalid_argument(
           "the continuous law has no sampling instants: network, sensing, clocks and graph.schedule need a sampled law");
+    if (hold_.tracks_reference() && !imp.schedule.is_static())
+      throw std::invalid_argument("Kanayama's law uses no graph: a graph schedule cannot act on it");
     RobotControllerOptions opt;
     opt.law = s.controller.law;
     opt.gains = s.controller.gains;
+    opt.tracking = s.controller.kanayama;
     if (imp.network.compensation == Compensation::leader)
       opt.compensate = [this](const Pose& p, double from, double to) {
         return advance_along_leader(s_.leader, p, from, to);
       };
     for (std::size_t i = 1; i <= n_; ++i)
-      if (const auto& d = s.robots[i - 1].drive) drives_[i] = &*d, locate_kinks_ = s.controller.law == Law::sampled;
+      if (const auto& d = s.robots[i - 1].drive)
+        drives_[i] = &*d, locate_kinks_ = s.controller.law == Law::sampled || s.controller.law == Law::kanayama_sampled;
     controllers_.reserve(n_);
+    // Kanayama's law: every robot hears the leader, and only the leader (a leader-to-all star).
+    const InNeighbour leader_only[] = {{0, 1.0}};
     for (std::size_t i = 1; i <= n_; ++i)
-      controllers_.emplace_back(static_cast<int>(i), graph_.graph(0).in_neighbours(static_cast<int>(i)), opt);
+      controllers_.emplace_back(static_cast<int>(i),
+                                hold_.tracks_reference() ? std::span<const InNeighbour>(leader_only)
+                                                         : graph_.graph(0).in_neighbours(static_cast<int>(i)),
+                                opt);
     out_.resize(graph_.num_segments());
   }
 
@@ -113,7 +122,7 @@ class Simulator {
       }
     }
     for (std::size_t i = 1; i <= n_; ++i) {
-      commanded_[i] = robot(i).command(now);  // (cont-000), (cont-00)
+      commanded_[i] = robot(i).command(now);  // (cont-000), (cont-00), (K2), (K4)
       // The plant applies its saturation (D1)–(D3) at every instant; no drive: as commanded.
       inputs_[i] = drives_[i] ? apply_drive(*drives_[i], commanded_[i]).applied : commanded_[i];
     }
@@ -130,13 +139,16 @@ class Simulator {
 
   // ---- the network ------------------------------------------------------------------
 
-  /// Receivers of node n in graph segment g (built when first needed).
+  /// Receivers of node n in graph segment g (built when first needed). Kanayama's law: the
+  /// leader sends to every robot, robots send nothing.
   const std::vector<int>& out_neighbours(std::size_t g, std::size_t n) {
     if (out_[g].empty()) {
       out_[g].resize(n_ + 1);
       const Digraph& d = graph_.graph(g);
       for (int i = 1; i <= static_cast<int>(n_); ++i)
-        for (const InNeighbour& nb : d.in_neighbours(i)) out_[g][static_cast<std::size_t>(nb.j)].push_back(i);
+        if (hold_.tracks_reference()) out_[g][0].push_back(i);
+        else
+          for (const InNeighbour& nb : d.in_neighbours(i)) out_[g][static_cast<std::size_t>(nb.j)].push_back(i);
     }
     return out_[g][n];
   }
@@ -174,7 +186,7 @@ class Simulator {
   /// Robot i latches at its sample τ, on the graph in effect then.
   void latch(std::size_t i, double tau) {
     const std::size_t g = graph_.segment_at(tau);
-    if (g != segment_of_[i]) {
+    if (g != segment_of_[i] && !hold_.tracks_reference()) {
       robot(i).set_in_neighbours(graph_.graph(g).in_neighbours(static_cast<int>(i)));
       segment_of_[i] = g;
     }

@@ -32,6 +32,10 @@ std::optional<EngineRefusal> fleet_engine_refusal(const Imperfections& imp) {
 }
 
 std::optional<EngineRefusal> fleet_engine_refusal(const Scenario& s) {
+  if (is_kanayama(s.controller.law))
+    return EngineRefusal{"controller.law",
+                         "the fleet engine runs the paper's laws (cont-000) and the naive hold only; Kanayama's "
+                         "law needs `cotrack run` (the general simulator)"};
   for (const RobotSpec& r : s.robots)
     if (r.drive)
       return EngineRefusal{"drive",
@@ -60,6 +64,9 @@ FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, std::optional
                          std::vector<Offset> offsets, FleetEngineOptions options)
     : track_(std::move(track)), stepper_(std::move(stepper)), hold_(law), gains_(gains), graph_(std::move(graph)),
       options_(std::move(options)), n_(graph_.num_robots) {
+  if (is_kanayama(law))
+    throw InputError({"", 0, "controller.law"},
+                     "the fleet engine runs the paper's laws only; Kanayama's law needs `cotrack run`");
   if (hold_.continuous())
     throw std::invalid_argument("FleetEngine: the continuous law is integrated by simulate()");
   if (const auto refusal = fleet_engine_refusal(options_.imperfections))

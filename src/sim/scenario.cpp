@@ -7,6 +7,8 @@ const char* law_name(Law law) {
     case Law::continuous: return "continuous";
     case Law::sampled: return "sampled";
     case Law::naive_hold: return "naive-hold";
+    case Law::kanayama: return "kanayama";
+    case Law::kanayama_sampled: return "kanayama-sampled";
   }
   return "?";
 }

@@ -18,6 +18,14 @@
 //      (`command`), or the naive hold with v_0, ω_0 frozen at t_k. The continuous law (cont-00)
 //      is the same object latched at every instant.
 //
+// Kanayama's law (K2)/(K4), laws.hpp, runs through the same object: its only in-neighbour is
+// the leader (node 0, the leader-to-all network that law needs), and the latch computes the
+// errors (K1) of the robot's own measured shifted pose against the leader's latched pose
+// instead of the consensus sums; `command` applies (K4) (sampled) or (K2) (latched at every
+// instant, as the continuous law). Until it has heard the leader, a Kanayama robot has zero
+// errors latched: it commands the reference velocities, as the paper's law does with no
+// neighbour heard.
+//
 // With `compensate` set, each latched message is first advanced from its send time to t_k by
 // the leader's known motion (the sender is assumed to have moved with v_0, ω_0 meanwhile):
 // a delayed message then carries what the sender most likely is now, not what it was.
@@ -60,8 +68,10 @@ class HoldPolicy {
  public:
   constexpr explicit HoldPolicy(Law law) noexcept : law_(law) {}
   constexpr Law law() const noexcept { return law_; }
-  /// (cont-00): the feedback is re-latched at every instant, nothing is held.
-  constexpr bool continuous() const noexcept { return law_ == Law::continuous; }
+  /// (cont-00), (K2): the feedback is re-latched at every instant, nothing is held.
+  constexpr bool continuous() const noexcept { return law_ == Law::continuous || law_ == Law::kanayama; }
+  /// Kanayama's laws: the latch is the tracking feedback of (K1), the command (K2)/(K4).
+  constexpr bool tracks_reference() const noexcept { return is_kanayama(law_); }
   /// The naive hold freezes v_0, ω_0 at the sample as well.
   constexpr bool holds_leader() const noexcept { return law_ == Law::naive_hold; }
   /// The command at `now` from the feedback latched at the sample whose leader broadcast was
@@ -69,6 +79,10 @@ class HoldPolicy {
   Velocity command(const ConsensusFeedback& latched, const LeaderBroadcast& at_sample,
                    const LeaderBroadcast& now) const noexcept {
     return holds_leader() ? naive_hold_law(latched, at_sample) : sampled_law(latched, now);
+  }
+  /// (K4) / (K2): Kanayama's feedback latched at the sample with the reference velocities now.
+  static Velocity command(const KanayamaFeedback& latched, const LeaderBroadcast& now) noexcept {
+    return kanayama_law(latched, now);
   }
 
  private:
@@ -81,6 +95,7 @@ using MotionPredictor = std::function<Pose(const Pose& pose, double t_from_s, do
 struct RobotControllerOptions {
   Law law = Law::sampled;
   Gains gains;
+  KanayamaGains tracking;  ///< (K2)'s gains, used by Kanayama's laws only
   /// A neighbour whose newest message is older than this at a latch is left out of the sums
   /// until it speaks again (default: never).
   double stale_after_s = HUGE_VAL;
@@ -137,13 +152,18 @@ class RobotController {
   const LatchRecord& latch(const LeaderBroadcast& leader_at_sample);
 
   /// Step 3: the command at `now` (the leader's broadcast at that instant).
-  Velocity command(const LeaderBroadcast& now) const noexcept { return hold_.command(feedback_, held_, now); }
+  Velocity command(const LeaderBroadcast& now) const noexcept {
+    return hold_.tracks_reference() ? HoldPolicy::command(tracking_, now) : hold_.command(feedback_, held_, now);
+  }
 
   /// The graph changed: the new in-neighbour list (j ascending). Messages already held from
   /// senders that stay are kept.
   void set_in_neighbours(std::span<const InNeighbour> in_neighbours);
 
   const ConsensusFeedback& feedback() const noexcept { return feedback_; }
+  /// Kanayama's laws: the errors (K1) and the feedback of the last latch.
+  const TrackingErrors& tracking_errors() const noexcept { return errors_; }
+  const KanayamaFeedback& tracking_feedback() const noexcept { return tracking_; }
   const LatchRecord& last_latch() const noexcept { return record_; }
   const ControllerCounters& counters() const noexcept { return counters_; }
   /// The newest message held from in-neighbour j, if any.
@@ -168,6 +188,8 @@ class RobotController {
   std::vector<ReceivedBroadcast> inbox_;       // the view's neighbours at the latch
   BroadcastMessage own_;
   ConsensusFeedback feedback_;
+  TrackingErrors errors_;
+  KanayamaFeedback tracking_;
   LeaderBroadcast held_;
   LatchRecord record_;
   ControllerCounters counters_;

@@ -67,8 +67,9 @@
 // - Gilbert–Elliott loss keeps its chain per edge (GilbertElliottLink).
 //
 // What the engine cannot run exactly it refuses, naming the scenario key
-// (fleet_engine_refusal): network.compensation, clocks (asynchronous sampling),
-// graph.schedule and differential-drive bases (drive). The general simulator runs those.
+// (fleet_engine_refusal): Kanayama's law (controller.law), network.compensation, clocks
+// (asynchronous sampling), graph.schedule and differential-drive bases (drive). The general
+// simulator runs those.
 //
 // The continuous law (cont-00) is not the engine's business: closed_loop.cpp integrates it.
 
@@ -116,7 +117,8 @@ struct EngineRefusal {
 /// the key; the general simulator (simulate()) runs every one of them.
 std::optional<EngineRefusal> fleet_engine_refusal(const Imperfections& imperfections);
 
-/// The same for a whole scenario: first a differential-drive base (`drive`: the engine's
+/// The same for a whole scenario: first Kanayama's law (`controller.law`: the engine inlines the
+/// paper's laws only), then a differential-drive base (`drive`: the engine's
 /// closed-form intervals assume the law's command is applied as it is, a saturated one is
 /// not), then its imperfections.
 std::optional<EngineRefusal> fleet_engine_refusal(const Scenario& scenario);

@@ -30,7 +30,8 @@ struct RobotSpec {
 struct ControllerSpec {
   Law law = Law::sampled;
   Gains gains;
-  double period_s = 0.04;  ///< T0 of (cont-000); ignored by the continuous law
+  double period_s = 0.04;  ///< T0 of (cont-000), (K4); ignored by the continuous laws
+  KanayamaGains kanayama;  ///< (K2)'s gains (`kx`, `ky`, `ktheta`), used by Kanayama's law only
 };
 
 struct SimulationSpec {
@@ -102,7 +103,8 @@ struct Scenario {
   }
 };
 
-/// "continuous" | "sampled" | "naive-hold".
+/// "continuous" | "sampled" | "naive-hold" | "kanayama" | "kanayama-sampled" (the file's
+/// `law: kanayama` with a period).
 const char* law_name(Law law);
 
 }  // namespace cotrack

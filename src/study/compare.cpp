@@ -1,0 +1,120 @@
+#include "cotrack/study/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/control/robot_controller.hpp"
+#include "cotrack/error.hpp"
+#include "cotrack/random/splitmix.hpp"
+#include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/generated_fleet.hpp"
+
+namespace cotrack {
+
+const std::vector<std::string>& compare_law_names() {
+  static const std::vector<std::string> names = {"sampled", "continuous", "kanayama", "naive-hold"};
+  return names;
+}
+
+std::vector<std::string> parse_compare_laws(const std::string& text) {
+  const SourceLocation at{"--laws", 0, "--laws"};
+  const std::vector<std::string>& known = compare_law_names();
+  std::vector<std::string> out;
+  std::string cur;
+  auto take = [&] {
+    if (cur.empty()) throw InputError(at, "an empty law in \"" + text + "\"; expected a comma-separated list of sampled, continuous, kanayama, naive-hold");
+    if (std::find(known.begin(), known.end(), cur) == known.end())
+      throw InputError(at, "unknown law \"" + cur + "\"; expected a comma-separated list of sampled, continuous, "
+                           "kanayama, naive-hold");
+    if (std::find(out.begin(), out.end(), cur) != out.end())
+      throw InputError(at, "law \"" + cur + "\" is listed twice");
+    out.push_back(cur);
+    cur.clear();
+  };
+  for (char c : text) {
+    if (c == ',') take();
+    else cur += c;
+  }
+  take();
+  return out;
+}
+
+Scenario compare_scenario(const CompareSpec& spec, const std::string& law, std::size_t run) {
+  Scenario s = spec.load({"controller.law=" + law});
+  if (!compare_draws(spec)) return s;
+  // The draws of `cotrack sweep`'s run r (study/sweep.cpp): the same states for every law.
+  const std::uint64_t seed_r = derive_seed(spec.seed, run);
+  SplitMix64 rng(seed_r);
+  for (RobotSpec& r : s.robots)
+    r.initial_pose = spec.initial_radius ? random_pose_around(r.initial_pose, *spec.initial_radius, rng)
+                                         : r.initial_pose;
+  s.seed = derive_seed(seed_r, 2);
+  return s;
+}
+
+CompareRun compare_one(const CompareSpec& spec, const std::string& law, std::size_t run,
+                       const std::function<void(double)>& progress) {
+  const Scenario s = compare_scenario(spec, law, run);
+  CompareRun out;
+  out.law = law;
+  out.run = run;
+  out.seed = compare_draws(spec) ? derive_seed(spec.seed, run) : 0;
+  RunMetrics metrics, wrapped;
+  std::vector<Pose> turned;
+  const auto n = static_cast<double>(s.num_robots());
+  double last_t = 0.0, last_power = 0.0, last_excess = 0.0;
+  bool first = true;
+  SimulationOptions options;
+  options.progress = progress;
+  SimulationReport report;
+  auto add = [&](const Sample& x) {
+    metrics.add(x.t, x.shifted_poses);
+    turned.assign(x.shifted_poses.begin(), x.shifted_poses.end());
+    for (std::size_t i = 1; i < turned.size(); ++i)
+      turned[i].theta = turned[0].theta + std::remainder(turned[i].theta - turned[0].theta, 2 * std::numbers::pi);
+    wrapped.add(x.t, turned);
+    // (C1): the command applied from the previous output on, times the step to this one.
+    if (!first) {
+      out.effort += last_power * (x.t - last_t);
+      out.excess_effort += last_excess * (x.t - last_t);
+    }
+    first = false;
+    last_t = x.t;
+    last_power = last_excess = 0.0;
+    const Velocity& u0 = x.inputs[0];
+    for (std::size_t i = 1; i < x.inputs.size(); ++i) {
+      const Velocity& u = x.inputs[i];
+      last_power += u.v * u.v + u.omega * u.omega;
+      last_excess += (u.v - u0.v) * (u.v - u0.v) + (u.omega - u0.omega) * (u.omega - u0.omega);
+    }
+    last_power /= n;
+    last_excess /= n;
+  };
+  try {
+    report = simulate(s, add, options);
+  } catch (const SimulationDiverged&) {
+    out.diverged = true;
+  }
+  const RunSummary sum = metrics.summary();
+  out.final_error = sum.final_max_error;
+  out.settling_time_s = out.diverged ? std::nullopt : sum.settling_time_s;
+  out.peak_error = sum.peak_max_error;
+  const RunSummary sum2 = wrapped.summary();
+  out.final_error_mod2pi = sum2.final_max_error;
+  out.settling_time_mod2pi_s = out.diverged ? std::nullopt : sum2.settling_time_s;
+  out.t = metrics.times();
+  out.error = metrics.max_errors();
+  out.error_mod2pi = wrapped.max_errors();
+  const double t_end = out.t.empty() ? 0.0 : out.t.back();
+  if (HoldPolicy(s.controller.law).continuous()) {
+    out.messages_per_robot_s = out.leader_messages_per_robot_s = HUGE_VAL;  // (C2)
+  } else if (!report.nodes.empty() && t_end > 0) {
+    out.messages_per_robot_s = static_cast<double>(report.total.sent) / (n * t_end);
+    out.leader_messages_per_robot_s = static_cast<double>(report.nodes[0].sent) / (n * t_end);
+  }
+  return out;
+}
+
+}  // namespace cotrack
