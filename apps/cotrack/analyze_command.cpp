@@ -149,6 +149,10 @@ int analyze(const AnalyzeArgs& args) {
     throw InputError({s.source, 0, "controller.law"},
                      "cotrack analyze certifies the paper's laws (Theorems 1-3); Kanayama's law has no "
                      "certificate here; use `cotrack run` or `cotrack compare`");
+  if (!s.controller.trigger.periodic())
+    throw InputError({s.source, 0, "controller.trigger"},
+                     "cotrack analyze certifies the paper's periodic sampled loop; event-triggered broadcasting "
+                     "has no certificate here; use `cotrack run`");
   refuse_imperfections(s, "analyze");
   refuse_drive(s, "analyze", "judges the paper's loop, whose commands are unbounded");
   if (!args.sweep.empty()) parse_sweep(args.sweep);  // bad input fails before the long work

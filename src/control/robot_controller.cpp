@@ -23,6 +23,16 @@ RobotController::RobotController(int id, std::span<const InNeighbour> in_neighbo
   if (hold_.tracks_reference() &&
       !(options_.tracking.kx > 0 && options_.tracking.ky > 0 && options_.tracking.ktheta > 0))
     throw std::invalid_argument("RobotController: Kanayama's gains must be positive");
+  if (!options_.trigger.periodic()) {
+    const TriggerSpec& t = options_.trigger;
+    if (!(t.c0 >= 0) || !(t.c1 >= 0) || !(t.alpha >= 0) || !std::isfinite(t.c0) || !std::isfinite(t.c1))
+      throw std::invalid_argument("RobotController: trigger c0, c1, alpha must be finite and >= 0");
+    if (t.predictor == TriggerPredictor::leader && !options_.compensate)
+      throw std::invalid_argument("RobotController: the leader predictor needs the motion predictor (compensate)");
+    if (t.predictor == TriggerPredictor::hold && options_.compensate)
+      throw std::invalid_argument(
+          "RobotController: receivers that compensate would not latch the hold prediction; use the leader predictor");
+  }
   set_in_neighbours(in_neighbours);
 }
 
@@ -80,6 +90,26 @@ Receipt RobotController::receive(const BroadcastMessage& m) {
 const BroadcastMessage& RobotController::broadcast_at(std::int64_t k, double t_k_s, const Pose& measured_shifted) {
   own_ = message_of(id_, k, t_k_s, measured_shifted);
   return own_;
+}
+
+bool RobotController::decide_broadcast() {
+  bool send = true;
+  if (!options_.trigger.periodic() && last_sent_) {
+    const BroadcastMessage& m = *last_sent_;
+    // What the receivers latch from m at this instant: (T2), or (T3) as RobotController::latch
+    // computes it for a message from an earlier instant.
+    const RobotBroadcast predicted = options_.compensate && m.sent_at_s != own_.sent_at_s
+                                         ? broadcast_of(options_.compensate(m.pose, m.sent_at_s, own_.sent_at_s))
+                                         : m.broadcast;
+    send = triggers(options_.trigger, own_.broadcast, predicted, own_.sent_at_s);  // (T1)
+  }
+  if (send) {
+    last_sent_ = own_;
+    ++counters_.broadcasts;
+  } else {
+    ++counters_.suppressed;
+  }
+  return send;
 }
 
 const LatchRecord& RobotController::latch(const LeaderBroadcast& leader_at_sample) {

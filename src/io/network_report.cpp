@@ -34,17 +34,41 @@ nlohmann::ordered_json network_json(const Scenario& scenario, const SimulationRe
   }
   nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
   for (const auto& [a, b] : r.intervals_without_spanning_tree) gaps.push_back({a, b});
-  return {{"imperfections", imperfection_keys(scenario.imperfections)},
-          {"seed", scenario.seed},
-          {"total", traffic_json(r.total)},
-          {"nodes", nodes},
-          {"time_without_spanning_tree_s", r.time_without_spanning_tree_s},
-          {"intervals_without_spanning_tree", gaps}};
+  nlohmann::ordered_json j = {{"imperfections", imperfection_keys(scenario.imperfections)},
+                              {"seed", scenario.seed},
+                              {"total", traffic_json(r.total)},
+                              {"nodes", nodes},
+                              {"time_without_spanning_tree_s", r.time_without_spanning_tree_s},
+                              {"intervals_without_spanning_tree", gaps}};
+  const TriggerSpec& tr = scenario.controller.trigger;
+  if (!tr.periodic()) {  // event-triggered broadcasting (control/trigger.hpp)
+    nlohmann::ordered_json per = nlohmann::ordered_json::array();
+    for (std::size_t n = 1; n < r.nodes.size(); ++n)
+      per.push_back({{"robot", n}, {"broadcasts", r.nodes[n].broadcasts}, {"suppressed", r.nodes[n].suppressed}});
+    j["trigger"] = {{"rule", "threshold"},
+                    {"c0", tr.c0},
+                    {"c1", tr.c1},
+                    {"alpha", tr.alpha},
+                    {"predictor", tr.predictor == TriggerPredictor::leader ? "leader" : "hold"},
+                    {"broadcasts", r.total.broadcasts},
+                    {"suppressed", r.total.suppressed},
+                    {"robots", per}};
+  }
+  return j;
 }
 
 std::string network_block(const Scenario& scenario, const SimulationReport& r) {
   const std::vector<std::string> keys = imperfection_keys(scenario.imperfections);
-  if (keys.empty()) return {};
+  std::string trigger;
+  if (!scenario.controller.trigger.periodic()) {
+    const std::uint64_t all = r.total.broadcasts + r.total.suppressed;
+    trigger = fmt::format("  trigger: {} of {} robot samples broadcast ({:.1f} %), {} messages sent in all\n",
+                          r.total.broadcasts, all, all ? 100.0 * static_cast<double>(r.total.broadcasts) /
+                                                             static_cast<double>(all)
+                                                       : 0.0,
+                          r.total.sent);
+  }
+  if (keys.empty()) return trigger;
   std::string on;
   for (const std::string& k : keys) on += (on.empty() ? "" : ", ") + k;
   const NodeTraffic& t = r.total;
@@ -57,7 +81,7 @@ std::string network_block(const Scenario& scenario, const SimulationReport& r) {
   if (!scenario.imperfections.schedule.is_static())
     out += fmt::format("    without a spanning tree from the leader: {:.4g} s in {} interval(s)\n",
                        r.time_without_spanning_tree_s, r.intervals_without_spanning_tree.size());
-  return out;
+  return out + trigger;
 }
 
 }  // namespace cotrack

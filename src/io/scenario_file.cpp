@@ -60,6 +60,8 @@ const std::vector<std::string> kSchema = {
     "graph.schedule.link_failures.mean_up", "graph.schedule.link_failures.mean_down",
     "controller", "controller.law", "controller.kv", "controller.komega", "controller.period",
     "controller.kx", "controller.ky", "controller.ktheta",
+    "controller.trigger", "controller.trigger.rule", "controller.trigger.c0", "controller.trigger.c1",
+    "controller.trigger.alpha", "controller.trigger.predictor",
     "simulation", "simulation.t_final", "simulation.output_period", "simulation.tolerances",
     "simulation.tolerances.abs", "simulation.tolerances.rel",
     "analysis", "analysis.pe_window",
@@ -687,6 +689,40 @@ Law read_law(const Reader& r, const YAML::Node& node, bool sampled) {
              join(names, ", "));
 }
 
+/// `controller.trigger` (control/trigger.hpp): rule periodic | threshold, c0, c1, alpha >= 0,
+/// predictor hold | leader. Only the paper's sampled laws broadcast at samples.
+TriggerSpec read_trigger(const Reader& r, const YAML::Node& node, Law law) {
+  TriggerSpec spec;
+  if (!r.optional_map(node, "controller.trigger")) return spec;
+  r.require(node, "controller.trigger", "rule", "periodic or threshold");
+  const std::vector<std::string> rules = {"periodic", "threshold"};
+  const std::string rule = r.text(node["rule"], "controller.trigger.rule");
+  if (rule == "periodic") spec.rule = TriggerRule::periodic;
+  else if (rule == "threshold") spec.rule = TriggerRule::threshold;
+  else
+    r.fail("controller.trigger.rule", node["rule"],
+           "unknown rule " + in_quotes(rule) + suggestion(rule, rules) + "; expected one of " + join(rules, ", "));
+  if (node["c0"].IsDefined()) spec.c0 = r.non_negative(node["c0"], "controller.trigger.c0", "a threshold c0");
+  if (node["c1"].IsDefined()) spec.c1 = r.non_negative(node["c1"], "controller.trigger.c1", "a threshold c1");
+  if (node["alpha"].IsDefined())
+    spec.alpha = r.non_negative(node["alpha"], "controller.trigger.alpha", "a decay rate alpha (1/s)");
+  if (node["predictor"].IsDefined()) {
+    const std::vector<std::string> names = {"hold", "leader"};
+    const std::string p = r.text(node["predictor"], "controller.trigger.predictor");
+    if (p == "hold") spec.predictor = TriggerPredictor::hold;
+    else if (p == "leader") spec.predictor = TriggerPredictor::leader;
+    else
+      r.fail("controller.trigger.predictor", node["predictor"],
+             "unknown predictor " + in_quotes(p) + suggestion(p, names) + "; expected one of " + join(names, ", "));
+  }
+  if (!spec.periodic() && law != Law::sampled && law != Law::naive_hold)
+    r.fail("controller.trigger", node,
+           std::string("event-triggered broadcasting needs a law whose robots broadcast at samples (sampled or "
+                       "naive-hold), but controller.law is ") +
+               law_name(law));
+  return spec;
+}
+
 /// The controller, and its period if the file gives one (the default output period).
 std::pair<ControllerSpec, std::optional<double>> read_controller(const Reader& r,
                                                                  const YAML::Node& node) {
@@ -712,6 +748,7 @@ std::pair<ControllerSpec, std::optional<double>> read_controller(const Reader& r
   if (node["ky"].IsDefined()) spec.kanayama.ky = r.positive(node["ky"], "controller.ky", "Kanayama's gain K_y (1/m^2)");
   if (node["ktheta"].IsDefined())
     spec.kanayama.ktheta = r.positive(node["ktheta"], "controller.ktheta", "Kanayama's gain K_theta (1/m)");
+  spec.trigger = read_trigger(r, node["trigger"], spec.law);
   std::optional<double> period;
   if (node["period"].IsDefined()) {
     period = r.positive(node["period"], "controller.period", "a sampling period T0 (seconds)");
@@ -1051,6 +1088,11 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   const std::uint64_t seed = read_seed(r, root["seed"]);
   Imperfections imperfections;
   imperfections.network = read_network(r, root["network"]);
+  if (!controller.trigger.periodic() && controller.trigger.predictor == TriggerPredictor::hold &&
+      imperfections.network.compensation == Compensation::leader)
+    r.fail("controller.trigger.predictor", root["controller"]["trigger"],
+           "receivers that compensate (network.compensation: leader) advance what they hold, so they would not "
+           "latch the hold prediction; use predictor: leader");
   imperfections.noise = read_sensing(r, root["sensing"]);
   imperfections.clocks = read_clocks(r, root["clocks"], n, controller, seed);
   imperfections.schedule = std::move(graph.schedule);

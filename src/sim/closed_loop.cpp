@@ -52,7 +52,9 @@ class Simulator {
     opt.law = s.controller.law;
     opt.gains = s.controller.gains;
     opt.tracking = s.controller.kanayama;
-    if (imp.network.compensation == Compensation::leader)
+    opt.trigger = s.controller.trigger;
+    if (imp.network.compensation == Compensation::leader ||
+        (!opt.trigger.periodic() && opt.trigger.predictor == TriggerPredictor::leader))  // (T3)
       opt.compensate = [this](const Pose& p, double from, double to) {
         return advance_along_leader(s_.leader, p, from, to);
       };
@@ -161,6 +163,8 @@ class Simulator {
                : robot(n).broadcast_at(k, tau,
                                        measured_pose(s_.imperfections.noise, s_.seed, static_cast<int>(n), k, truth));
     if (n == 0) ++traffic_[0].samples;
+    // Event-triggered broadcasting: the robot stays silent unless (T1) holds.
+    if (n > 0 && !robot(n).decide_broadcast()) return;
     NodeTraffic& tr = traffic_[n];
     for (int r : out_neighbours(graph_.segment_at(tau), n)) {
       ++tr.sent;
@@ -219,11 +223,14 @@ class Simulator {
       t.latched = c.latched_messages;
       t.mean_age_s = c.latched_messages ? c.sum_age_s / static_cast<double>(c.latched_messages) : 0.0;
       t.max_age_s = c.max_age_s;
+      t.broadcasts = c.broadcasts;
+      t.suppressed = c.suppressed;
       age_sum += c.sum_age_s;
     }
     for (const NodeTraffic& t : r.nodes) {
       r.total.sent += t.sent, r.total.delivered += t.delivered, r.total.lost += t.lost;
       r.total.samples += t.samples, r.total.latched += t.latched;
+      r.total.broadcasts += t.broadcasts, r.total.suppressed += t.suppressed;
       r.total.max_age_s = std::max(r.total.max_age_s, t.max_age_s);
     }
     r.total.mean_age_s = r.total.latched ? age_sum / static_cast<double>(r.total.latched) : 0.0;

@@ -36,6 +36,10 @@ std::optional<EngineRefusal> fleet_engine_refusal(const Scenario& s) {
     return EngineRefusal{"controller.law",
                          "the fleet engine runs the paper's laws (cont-000) and the naive hold only; Kanayama's "
                          "law needs `cotrack run` (the general simulator)"};
+  if (!s.controller.trigger.periodic())
+    return EngineRefusal{"controller.trigger",
+                         "the fleet engine broadcasts every robot at every t_k; event-triggered broadcasting needs "
+                         "`cotrack run` (the general simulator)"};
   for (const RobotSpec& r : s.robots)
     if (r.drive)
       return EngineRefusal{"drive",

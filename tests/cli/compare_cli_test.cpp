@@ -140,3 +140,25 @@ TEST(CompareCli, FleetAndAnalyzeRefuseKanayamaNamingTheLaw) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(TriggerCli, FleetAndAnalyzeRefuseATriggerNamingIt) {
+  cotrack::testing::TempDir tmp;
+  const std::string t = " --set 'controller.trigger={rule: threshold, c0: 0.01}'";
+  auto r = cotrack::testing::run_command("fleet" + t + " --out " + (tmp.path() / "f").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("controller.trigger"), std::string::npos) << r.output;
+  r = cotrack::testing::run_command("analyze --no-empirical" + t);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("controller.trigger"), std::string::npos) << r.output;
+  // `cotrack run` runs it and reports the broadcasts in summary.json.
+  r = cotrack::testing::run_command("run --set simulation.t_final=2" + t + " --out " + (tmp.path() / "r").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json s = nlohmann::json::parse(cotrack::testing::slurp(tmp.path() / "r" / "summary.json"));
+  const auto& tr = s["network"]["trigger"];
+  EXPECT_EQ(tr["broadcasts"].get<int>() + tr["suppressed"].get<int>(), 4 * 51);
+  EXPECT_EQ(tr["robots"].size(), 4u);
+}
+
+}  // namespace

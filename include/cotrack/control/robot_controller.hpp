@@ -43,6 +43,7 @@
 
 #include "cotrack/control/laws.hpp"
 #include "cotrack/control/local_view.hpp"
+#include "cotrack/control/trigger.hpp"
 #include "cotrack/graph/digraph.hpp"
 #include "cotrack/model/pose.hpp"
 
@@ -102,8 +103,12 @@ struct RobotControllerOptions {
   /// Messages whose sample index differs from the robot's current one by more than this are
   /// ignored (a clock or sender gone wrong); default: any index.
   std::int64_t max_index_gap = INT64_MAX;
-  /// Delay compensation; empty: none.
+  /// Delay compensation; empty: none. Also the `leader` predictor of the trigger (T3):
+  /// receivers advance what they hold exactly as the sender predicts it.
   MotionPredictor compensate;
+  /// Event-triggered broadcasting (trigger.hpp); periodic by default. The `leader` predictor
+  /// needs `compensate`.
+  TriggerSpec trigger;
 };
 
 /// Why receive() took or refused a message.
@@ -127,6 +132,8 @@ struct ControllerCounters {
   std::uint64_t ignored = 0;      ///< refused (not an in-neighbour, non-finite, index gap)
   std::uint64_t samples = 0;      ///< latches
   std::uint64_t latched_messages = 0;
+  std::uint64_t broadcasts = 0;   ///< samples at which it put its broadcast on the network
+  std::uint64_t suppressed = 0;   ///< samples at which the trigger (T1) kept it silent
   double sum_age_s = 0.0;         ///< over every latched message
   double max_age_s = 0.0;
 };
@@ -146,6 +153,11 @@ class RobotController {
   /// Step 1 at sample k, instant t_k: records the robot's measured shifted pose and returns
   /// the message it broadcasts.
   const BroadcastMessage& broadcast_at(std::int64_t k, double t_k_s, const Pose& measured_shifted);
+
+  /// Step 1b, after broadcast_at(): whether this sample's message goes on the network. Periodic:
+  /// always. Threshold: at the first sample, and when (T1) holds against the prediction (T2)/(T3)
+  /// from the last message sent; a message sent becomes the new basis of the prediction.
+  bool decide_broadcast();
 
   /// Step 2: latches the feedback from what has arrived; `leader_at_sample` is (t_k, v_0(t_k),
   /// ω_0(t_k)). Call after broadcast_at() of the same sample.
@@ -187,6 +199,7 @@ class RobotController {
   std::vector<Mailbox> boxes_;                 // one per in-neighbour, same order
   std::vector<ReceivedBroadcast> inbox_;       // the view's neighbours at the latch
   BroadcastMessage own_;
+  std::optional<BroadcastMessage> last_sent_;  // the basis of its receivers' prediction
   ConsensusFeedback feedback_;
   TrackingErrors errors_;
   KanayamaFeedback tracking_;

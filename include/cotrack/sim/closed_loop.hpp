@@ -32,6 +32,11 @@
 // With no imperfection the instants are t_k = k·T0 for every robot and the run is the paper's
 // loop, bit for bit as before the controller object existed (tests/sim/ideal_digest_test.cpp).
 //
+// Event-triggered broadcasting (`controller.trigger`, control/trigger.hpp): at its sample a
+// robot asks its controller whether (T1) holds; if not, nothing goes on the network and its
+// receivers latch the prediction (T2)/(T3) of what they hold. The `leader` predictor is the
+// controllers' delay compensation (the same advance along the leader's motion).
+//
 // Differential-drive bases (RobotSpec::drive, model/drive.hpp): the plant saturates. At every
 // instant robot i applies sat_i(u_i(t)), u_i(t) its law's command (between samples the latched
 // feedback plus v0(t), ω0(t)), so the right-hand side the integrator sees is (mb-01) under the
@@ -96,6 +101,8 @@ struct NodeTraffic {
   std::uint64_t lost = 0;       ///< of those, lost by the channel
   std::uint64_t samples = 0;    ///< latches (robots; the leader: broadcasts)
   std::uint64_t latched = 0;    ///< messages its latches used (robots)
+  std::uint64_t broadcasts = 0; ///< samples at which it broadcast (robots; all of them unless triggered)
+  std::uint64_t suppressed = 0; ///< samples the trigger (control/trigger.hpp, (T1)) kept silent
   double mean_age_s = 0.0;      ///< mean age t_k − sent of what it latched
   double max_age_s = 0.0;
 };

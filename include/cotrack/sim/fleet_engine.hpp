@@ -67,7 +67,8 @@
 // - Gilbert–Elliott loss keeps its chain per edge (GilbertElliottLink).
 //
 // What the engine cannot run exactly it refuses, naming the scenario key
-// (fleet_engine_refusal): Kanayama's law (controller.law), network.compensation, clocks
+// (fleet_engine_refusal): Kanayama's law (controller.law), event-triggered broadcasting
+// (controller.trigger), network.compensation, clocks
 // (asynchronous sampling), graph.schedule and differential-drive bases (drive). The general
 // simulator runs those.
 //
@@ -118,7 +119,7 @@ struct EngineRefusal {
 std::optional<EngineRefusal> fleet_engine_refusal(const Imperfections& imperfections);
 
 /// The same for a whole scenario: first Kanayama's law (`controller.law`: the engine inlines the
-/// paper's laws only), then a differential-drive base (`drive`: the engine's
+/// paper's laws only), then a trigger (`controller.trigger`), then a differential-drive base (`drive`: the engine's
 /// closed-form intervals assume the law's command is applied as it is, a saturated one is
 /// not), then its imperfections.
 std::optional<EngineRefusal> fleet_engine_refusal(const Scenario& scenario);

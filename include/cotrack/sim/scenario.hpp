@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cotrack/control/laws.hpp"
+#include "cotrack/control/trigger.hpp"
 #include "cotrack/graph/digraph.hpp"
 #include "cotrack/leader/reference.hpp"
 #include "cotrack/model/drive.hpp"
@@ -32,6 +33,7 @@ struct ControllerSpec {
   Gains gains;
   double period_s = 0.04;  ///< T0 of (cont-000), (K4); ignored by the continuous laws
   KanayamaGains kanayama;  ///< (K2)'s gains (`kx`, `ky`, `ktheta`), used by Kanayama's law only
+  TriggerSpec trigger;     ///< `controller.trigger` (control/trigger.hpp); periodic by default
 };
 
 struct SimulationSpec {
