@@ -1,5 +1,6 @@
 // Google Benchmark suite: one paper-scenario run (sampled and continuous) through the core
-// (also with saturating differential-drive bases) and through the fleet engine, one sampling interval of a large fleet (ideal, and with
+// (also with saturating differential-drive bases, Kanayama's law and event-triggered
+// broadcasting) and through the fleet engine, one sampling interval of a large fleet (ideal, and with
 // 30 % loss and sensing noise), and 1000 paper runs through the sweep (ideal, and with 30 %
 // loss and sensing noise).
 
@@ -66,6 +67,33 @@ void BM_PaperCoreContinuousSaturated(benchmark::State& state) {
 BENCHMARK(BM_PaperCoreSampledSaturated)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperCoreSampledKeepCurvature)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperCoreContinuousSaturated)->Unit(benchmark::kMillisecond);
+
+/// The rivals and the trigger on the same run (docs/compare.md, docs/trigger.md); issue 10 asks
+/// for at most 2x the ideal sampled run. Kanayama with the gains scaled to the paper's speed
+/// (K_y = 0.36, K_θ = 1.2: with the published ones the sampled robots spin); the trigger with
+/// c0 = 0.01 (the leader predictor sends about 30 % of the samples, hold nearly all).
+void paper_core_variant(benchmark::State& state, Law law, TriggerSpec trigger) {
+  Scenario s = paper(law);
+  s.controller.kanayama = {10.0, 0.36, 1.2};
+  s.controller.trigger = trigger;
+  for (auto _ : state) {
+    std::size_t outputs = 0;
+    simulate(s, [&](const Sample&) { ++outputs; });
+    benchmark::DoNotOptimize(outputs);
+  }
+}
+void BM_PaperCoreKanayamaSampled(benchmark::State& state) { paper_core_variant(state, Law::kanayama_sampled, {}); }
+void BM_PaperCoreKanayama(benchmark::State& state) { paper_core_variant(state, Law::kanayama, {}); }
+void BM_PaperCoreTriggerLeader(benchmark::State& state) {
+  paper_core_variant(state, Law::sampled, {TriggerRule::threshold, 0.01, 0.0, 0.0, TriggerPredictor::leader});
+}
+void BM_PaperCoreTriggerHold(benchmark::State& state) {
+  paper_core_variant(state, Law::sampled, {TriggerRule::threshold, 0.01, 0.0, 0.0, TriggerPredictor::hold});
+}
+BENCHMARK(BM_PaperCoreKanayamaSampled)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperCoreKanayama)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperCoreTriggerLeader)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperCoreTriggerHold)->Unit(benchmark::kMillisecond);
 
 /// One 100 s paper run of the sampled law by the fleet engine, the leader included.
 void BM_PaperEngine(benchmark::State& state) {

@@ -53,8 +53,16 @@ class Simulator {
     opt.gains = s.controller.gains;
     opt.tracking = s.controller.kanayama;
     opt.trigger = s.controller.trigger;
-    if (imp.network.compensation == Compensation::leader ||
-        (!opt.trigger.periodic() && opt.trigger.predictor == TriggerPredictor::leader))  // (T3)
+    if (!opt.trigger.periodic() && opt.trigger.predictor == TriggerPredictor::leader)
+      // The trigger's leader predictor (T3): in closed form from the leader's poses at the two
+      // instants when both are leader samples (a shared clock), else integrated. The sender
+      // and its receivers call it with the same arguments, so they predict the same bits.
+      opt.compensate = [this](const Pose& p, double from, double to) {
+        const Pose* a = leader_pose_at(from);
+        const Pose* b = leader_pose_at(to);
+        return a && b ? advance_with_leader_poses(p, *a, *b) : advance_along_leader(s_.leader, p, from, to);
+      };
+    else if (imp.network.compensation == Compensation::leader)
       opt.compensate = [this](const Pose& p, double from, double to) {
         return advance_along_leader(s_.leader, p, from, to);
       };
@@ -107,6 +115,13 @@ class Simulator {
   }
 
   RobotController& robot(std::size_t i) { return controllers_[i - 1]; }
+
+  /// The leader's pose at one of its sampling instants t (recorded as it broadcast), or null.
+  const Pose* leader_pose_at(double t) const {
+    const auto it = std::lower_bound(leader_t_.begin(), leader_t_.end(), t);
+    return it != leader_t_.end() && *it == t ? &leader_pose_[static_cast<std::size_t>(it - leader_t_.begin())]
+                                             : nullptr;
+  }
 
   /// Commands of every node at time t: the leader's reference, every robot's controller.
   void compute_inputs(const State& x, double t) {
@@ -162,7 +177,10 @@ class Simulator {
         n == 0 ? message_of(0, k, tau, truth)
                : robot(n).broadcast_at(k, tau,
                                        measured_pose(s_.imperfections.noise, s_.seed, static_cast<int>(n), k, truth));
-    if (n == 0) ++traffic_[0].samples;
+    if (n == 0) {
+      ++traffic_[0].samples;
+      if (leader_t_.empty() || tau > leader_t_.back()) leader_t_.push_back(tau), leader_pose_.push_back(truth);
+    }
     // Event-triggered broadcasting: the robot stays silent unless (T1) holds.
     if (n > 0 && !robot(n).decide_broadcast()) return;
     NodeTraffic& tr = traffic_[n];
@@ -446,6 +464,8 @@ class Simulator {
   std::vector<signed char> pattern_a_, pattern_b_;
   std::vector<Pose> world_;
   std::vector<Pose> shifted_;
+  std::vector<double> leader_t_;    // the leader's sampling instants so far (increasing)
+  std::vector<Pose> leader_pose_;   // its pose at each of them
   std::vector<std::int64_t> next_k_;
   std::vector<std::size_t> segment_of_;
   std::vector<NodeTraffic> traffic_;

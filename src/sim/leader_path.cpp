@@ -54,4 +54,12 @@ Pose advance_along_leader(const LeaderReference& leader, const Pose& pose, doubl
   return {x[0], x[1], x[2]};
 }
 
+Pose advance_with_leader_poses(const Pose& pose, const Pose& leader_from, const Pose& leader_to) {
+  // (T3): the velocity of a unicycle under (v0, ω0) is the leader's rotated by δ, constant.
+  const double delta = pose.theta - leader_from.theta;
+  const double c = std::cos(delta), s = std::sin(delta);
+  const double dx = leader_to.x - leader_from.x, dy = leader_to.y - leader_from.y;
+  return {pose.x + c * dx - s * dy, pose.y + s * dx + c * dy, pose.theta + (leader_to.theta - leader_from.theta)};
+}
+
 }  // namespace cotrack

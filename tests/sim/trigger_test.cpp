@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/leader_path.hpp"
 #include "support/paper_scenario.hpp"
 
 namespace cotrack {
@@ -104,6 +105,27 @@ TEST(Trigger, ADecayingThresholdStillConverges) {
   });
   EXPECT_LT(last, 1e-3);
   EXPECT_GT(r.total.suppressed, 0u);
+}
+
+TEST(Trigger, TheClosedFormLeaderMotionIsTheIntegratedOne) {
+  // (T3) from the leader's poses at the two instants against the error-controlled integration
+  // of (mb-01) under (v0, ω0) from the same pose (the delay compensation's advance).
+  const Scenario s = testing::paper_scenario(Law::sampled);
+  const std::vector<Pose> path = leader_path(s.leader, 10.0, {.step_s = 0.5});
+  const Pose start{0.7, -1.2, 2.5};
+  double worst = 0;
+  for (std::size_t a : {0u, 3u, 7u})
+    for (std::size_t b : {a + 1, a + 4, std::size_t{20}}) {
+      const Pose exact = advance_along_leader(s.leader, start, 0.5 * a, 0.5 * b);
+      const Pose closed = advance_with_leader_poses(start, path[a], path[b]);
+      worst = std::max({worst, std::abs(exact.x - closed.x), std::abs(exact.y - closed.y),
+                        std::abs(exact.theta - closed.theta)});
+    }
+  std::printf("closed form vs integrated, spans 0.5..10 s: max difference %.3e\n", worst);
+  EXPECT_LT(worst, 1e-9);
+  // Not the identity: the pose does move (≈ 4 m/s · 0.5 s at least).
+  const Pose moved = advance_with_leader_poses(start, path[0], path[1]);
+  EXPECT_GT(std::hypot(moved.x - start.x, moved.y - start.y), 1.5);
 }
 
 }  // namespace

@@ -26,4 +26,14 @@ std::vector<Pose> leader_path(const LeaderReference& leader, double horizon_s,
 Pose advance_along_leader(const LeaderReference& leader, const Pose& pose, double t_from_s, double t_to_s,
                           const LeaderPathOptions& options = {});
 
+/// The same motion in closed form, from the leader's own poses at t_from and t_to: a unicycle
+/// driven by (v0, ω0) keeps the angle δ = θ − θ_0(t_from) between its heading and the leader's,
+/// so its velocity is the leader's rotated by δ and
+///
+///     (x, y)(t_to) = (x, y) + R(δ) (p_0(t_to) − p_0(t_from)),   θ(t_to) = θ + θ_0(t_to) − θ_0(t_from).   (T3)
+///
+/// Exact given the two leader poses; O(1). The trigger's `leader` predictor uses it at sample
+/// instants, where the simulator has the leader's poses.
+Pose advance_with_leader_poses(const Pose& pose, const Pose& leader_from, const Pose& leader_to);
+
 }  // namespace cotrack
