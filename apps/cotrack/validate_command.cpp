@@ -139,6 +139,9 @@ int validate(const ScenarioArgs& args) {
                s.controller.gains.komega);
   if (s.controller.law != Law::continuous && s.controller.law != Law::kanayama)
     fmt::print(", T0 = {} s", s.controller.period_s);
+  if (const TriggerSpec& t = s.controller.trigger; !t.periodic())
+    fmt::print("\n  trigger   broadcast when |(θ, x̃) − prediction| > {} + {}·exp(−{}·t), predictor {} (docs/trigger.md)",
+               t.c0, t.c1, t.alpha, t.predictor == TriggerPredictor::leader ? "leader" : "hold");
   fmt::print("\n  run       t_final = {} s, outputs every {} s, tolerances abs {} rel {}\n",
              s.simulation.t_final_s, s.simulation.output_period_s, s.simulation.abs_tolerance,
              s.simulation.rel_tolerance);

@@ -169,7 +169,7 @@ TEST(ScenarioTypes, ListWhereAMapIsExpected) {
   const std::string yaml = edit(kValid, "controller:\n  law: sampled\n  kv: 1\n  komega: 0.5\n  period: 0.1\n",
                                 "controller: [sampled, 1, 0.5, 0.1]\n");
   EXPECT_TRUE(fails_at(yaml, 13, "controller",
-                       "expected a map with keys law, kv, komega, period, kx, ky, ktheta, got a list of 4 items"));
+                       "expected a map with keys law, kv, komega, period, kx, ky, ktheta, trigger, got a list of 4 items"));
 }
 
 TEST(ScenarioTypes, PoseOfLengthTwo) {
