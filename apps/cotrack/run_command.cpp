@@ -129,6 +129,13 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
 int run(const RunArgs& args) {
   Scenario scenario = load_scenario(args.scenario);
   refuse_continuous_with_imperfections(scenario);
+  // --lyapunov checks the paper's claims (Theorems 1-3), which are about its own periodic law.
+  if (args.lyapunov && is_kanayama(scenario.controller.law))
+    throw InputError({scenario.source, 0, "controller.law"},
+                     "--lyapunov checks the paper's claims about its own laws; Kanayama's law has no such claims here");
+  if (args.lyapunov && !scenario.controller.trigger.periodic())
+    throw InputError({scenario.source, 0, "controller.trigger"},
+                     "--lyapunov checks the paper's claims about periodic sampling; remove controller.trigger");
   const std::filesystem::path folder =
       args.out.empty() ? std::filesystem::path("cotrack-out") / scenario.name
                        : std::filesystem::path(args.out);

@@ -137,6 +137,10 @@ TEST(CompareCli, FleetAndAnalyzeRefuseKanayamaNamingTheLaw) {
   r = run_command("analyze --set controller.law=kanayama --no-empirical");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("controller.law"), std::string::npos) << r.output;
+  r = run_command("run --lyapunov --set controller.law=kanayama --out " + (tmp.path() / "l").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("controller.law"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(tmp.path() / "l"));
 }
 
 }  // namespace
