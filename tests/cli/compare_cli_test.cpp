@@ -166,3 +166,27 @@ TEST(TriggerCli, FleetAndAnalyzeRefuseATriggerNamingIt) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CompareCli, DrawsTheInitialStatesOfSweepsRuns) {
+  // Kanayama's law runs on the general simulator in both commands, so run r of compare and
+  // run r of sweep (same --seed, --initial) are the same simulation: the same bits.
+  cotrack::testing::TempDir tmp;
+  const std::string common = " --runs 2 --initial random:2 --seed 5 --set controller.law=kanayama "
+                             "--set controller.ky=0.36 --set controller.ktheta=1.2 --set simulation.t_final=3";
+  auto r = cotrack::testing::run_command("sweep" + common + " --threads 1 --out " + (tmp.path() / "s.csv").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = cotrack::testing::run_command("compare --laws kanayama" + common + " --out " + (tmp.path() / "c").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto sweep_rows = cotrack::testing::lines_of(cotrack::testing::slurp(tmp.path() / "s.csv"));
+  const auto compare_rows = table(tmp.path() / "c" / "compare.csv");
+  ASSERT_EQ(compare_rows.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto f = fields(sweep_rows.at(k + 1));  // run,seed,final_error,...
+    EXPECT_EQ(compare_rows[k].at("seed"), f.at(1)) << k;
+    EXPECT_EQ(compare_rows[k].at("final_error"), f.at(2)) << k;
+  }
+}
+
+}  // namespace
