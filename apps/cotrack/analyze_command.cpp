@@ -156,6 +156,14 @@ int analyze(const AnalyzeArgs& args) {
   LoadOptions load;
   load.require_spanning_tree = false;  // a failed Assumption 3 is reported, not refused
   const Scenario s = load_scenario(args.scenario, load);
+  if (is_kanayama(s.controller.law))
+    throw InputError({s.source, 0, "controller.law"},
+                     "cotrack analyze certifies the paper's laws (Theorems 1-3); Kanayama's law has no "
+                     "certificate here; use `cotrack run` or `cotrack compare`");
+  if (!s.controller.trigger.periodic())
+    throw InputError({s.source, 0, "controller.trigger"},
+                     "cotrack analyze certifies the paper's periodic sampled loop; event-triggered broadcasting "
+                     "has no certificate here; use `cotrack run`");
   refuse_imperfections(s, "analyze");
   refuse_drive(s, "analyze", "judges the paper's loop, whose commands are unbounded");
   check_leader_turn(s, args.force);  // M is measured on the leader's integrated path

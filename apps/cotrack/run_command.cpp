@@ -141,9 +141,14 @@ std::string format_optional(const nlohmann::ordered_json& v, const char* unit) {
 }
 
 void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path& folder) {
-  fmt::print("{} — {} law, kv = {}, kω = {}", s["scenario"].get<std::string>(),
-             s["law"].get<std::string>(), s["kv"].get<double>(), s["komega"].get<double>());
-  if (s["law"] != "continuous") fmt::print(", T0 = {} s", s["period_s"].get<double>());
+  if (s.contains("kanayama"))
+    fmt::print("{} — {} law, kx = {}, ky = {}, kθ = {}", s["scenario"].get<std::string>(),
+               s["law"].get<std::string>(), s["kanayama"]["kx"].get<double>(), s["kanayama"]["ky"].get<double>(),
+               s["kanayama"]["ktheta"].get<double>());
+  else
+    fmt::print("{} — {} law, kv = {}, kω = {}", s["scenario"].get<std::string>(),
+               s["law"].get<std::string>(), s["kv"].get<double>(), s["komega"].get<double>());
+  if (s["law"] != "continuous" && s["law"] != "kanayama") fmt::print(", T0 = {} s", s["period_s"].get<double>());
   fmt::print(", {} robots, t_final = {} s\n", s["num_robots"].get<int>(),
              s["t_final_s"].get<double>());
   if (s["diverged"].get<bool>())
@@ -163,6 +168,13 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
 int run(const RunArgs& args) {
   Scenario scenario = load_scenario(args.scenario);
   refuse_continuous_with_imperfections(scenario);
+  // --lyapunov checks the paper's claims (Theorems 1-3), which are about its own periodic law.
+  if (args.lyapunov && is_kanayama(scenario.controller.law))
+    throw InputError({scenario.source, 0, "controller.law"},
+                     "--lyapunov checks the paper's claims about its own laws; Kanayama's law has no such claims here");
+  if (args.lyapunov && !scenario.controller.trigger.periodic())
+    throw InputError({scenario.source, 0, "controller.trigger"},
+                     "--lyapunov checks the paper's claims about periodic sampling; remove controller.trigger");
   // The cost, before anything is started or written.
   const RunEstimate cost = estimate_run(scenario);
   refuse_bytes_above(cost.bytes, Limits::max_output_bytes,

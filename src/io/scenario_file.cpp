@@ -64,6 +64,9 @@ const std::vector<std::string> kSchema = {
     "graph.schedule.repeat", "graph.schedule.link_failures",
     "graph.schedule.link_failures.mean_up", "graph.schedule.link_failures.mean_down",
     "controller", "controller.law", "controller.kv", "controller.komega", "controller.period",
+    "controller.kx", "controller.ky", "controller.ktheta",
+    "controller.trigger", "controller.trigger.rule", "controller.trigger.c0", "controller.trigger.c1",
+    "controller.trigger.alpha", "controller.trigger.predictor",
     "simulation", "simulation.t_final", "simulation.output_period", "simulation.tolerances",
     "simulation.tolerances.abs", "simulation.tolerances.rel",
     "analysis", "analysis.pe_window",
@@ -705,15 +708,51 @@ GraphSection read_graph(const Reader& r, const YAML::Node& node, int n) {
   return out;
 }
 
-Law read_law(const Reader& r, const YAML::Node& node) {
-  const std::vector<std::string> names = {"continuous", "sampled", "naive-hold"};
+/// The law; `kanayama` is (K4) sampled at T0 when `sampled` (the file gives a period), else (K2).
+Law read_law(const Reader& r, const YAML::Node& node, bool sampled) {
+  const std::vector<std::string> names = {"continuous", "sampled", "naive-hold", "kanayama"};
   const std::string name = r.text(node, "controller.law");
   if (name == "continuous") return Law::continuous;
   if (name == "sampled") return Law::sampled;
   if (name == "naive-hold") return Law::naive_hold;
+  if (name == "kanayama") return sampled ? Law::kanayama_sampled : Law::kanayama;
   r.fail("controller.law", node,
          "unknown law " + in_quotes(name) + suggestion(name, names) + "; expected one of " +
              join(names, ", "));
+}
+
+/// `controller.trigger` (control/trigger.hpp): rule periodic | threshold, c0, c1, alpha >= 0,
+/// predictor hold | leader. Only the paper's sampled laws broadcast at samples.
+TriggerSpec read_trigger(const Reader& r, const YAML::Node& node, Law law) {
+  TriggerSpec spec;
+  if (!r.optional_map(node, "controller.trigger")) return spec;
+  r.require(node, "controller.trigger", "rule", "periodic or threshold");
+  const std::vector<std::string> rules = {"periodic", "threshold"};
+  const std::string rule = r.text(node["rule"], "controller.trigger.rule");
+  if (rule == "periodic") spec.rule = TriggerRule::periodic;
+  else if (rule == "threshold") spec.rule = TriggerRule::threshold;
+  else
+    r.fail("controller.trigger.rule", node["rule"],
+           "unknown rule " + in_quotes(rule) + suggestion(rule, rules) + "; expected one of " + join(rules, ", "));
+  if (node["c0"].IsDefined()) spec.c0 = r.non_negative(node["c0"], "controller.trigger.c0", "a threshold c0");
+  if (node["c1"].IsDefined()) spec.c1 = r.non_negative(node["c1"], "controller.trigger.c1", "a threshold c1");
+  if (node["alpha"].IsDefined())
+    spec.alpha = r.non_negative(node["alpha"], "controller.trigger.alpha", "a decay rate alpha (1/s)");
+  if (node["predictor"].IsDefined()) {
+    const std::vector<std::string> names = {"hold", "leader"};
+    const std::string p = r.text(node["predictor"], "controller.trigger.predictor");
+    if (p == "hold") spec.predictor = TriggerPredictor::hold;
+    else if (p == "leader") spec.predictor = TriggerPredictor::leader;
+    else
+      r.fail("controller.trigger.predictor", node["predictor"],
+             "unknown predictor " + in_quotes(p) + suggestion(p, names) + "; expected one of " + join(names, ", "));
+  }
+  if (!spec.periodic() && law != Law::sampled && law != Law::naive_hold)
+    r.fail("controller.trigger", node,
+           std::string("event-triggered broadcasting needs a law whose robots broadcast at samples (sampled or "
+                       "naive-hold), but controller.law is ") +
+               law_name(law));
+  return spec;
 }
 
 /// The controller, and its period if the file gives one (the default output period).
@@ -721,17 +760,27 @@ std::pair<ControllerSpec, std::optional<double>> read_controller(const Reader& r
                                                                  const YAML::Node& node) {
   const std::string key = "controller";
   r.expect_map(node, key);
-  r.require(node, key, "law", "continuous, sampled or naive-hold");
+  r.require(node, key, "law", "continuous, sampled, naive-hold or kanayama");
   ControllerSpec spec;
-  spec.law = read_law(r, node["law"]);
-  r.require(node, key, "kv", "the speed gain k_v > 0");
-  r.require(node, key, "komega", "the heading gain k_omega > 0");
-  if (spec.law != Law::continuous)
+  spec.law = read_law(r, node["law"], node["period"].IsDefined());
+  // Kanayama's law (K2) has gains of its own; k_v, k_omega are the paper's laws' (read if given,
+  // so that one file serves `cotrack compare` under every law).
+  if (!is_kanayama(spec.law)) {
+    r.require(node, key, "kv", "the speed gain k_v > 0");
+    r.require(node, key, "komega", "the heading gain k_omega > 0");
+  }
+  if (spec.law != Law::continuous && !is_kanayama(spec.law))
     r.require(node, key, "period",
               std::string("the sampling period T0 > 0 in seconds (the ") + law_name(spec.law) +
                   " law samples)");
-  spec.gains.kv = r.positive(node["kv"], "controller.kv", "a gain k_v");
-  spec.gains.komega = r.positive(node["komega"], "controller.komega", "a gain k_omega");
+  if (node["kv"].IsDefined()) spec.gains.kv = r.positive(node["kv"], "controller.kv", "a gain k_v");
+  if (node["komega"].IsDefined())
+    spec.gains.komega = r.positive(node["komega"], "controller.komega", "a gain k_omega");
+  if (node["kx"].IsDefined()) spec.kanayama.kx = r.positive(node["kx"], "controller.kx", "Kanayama's gain K_x (1/s)");
+  if (node["ky"].IsDefined()) spec.kanayama.ky = r.positive(node["ky"], "controller.ky", "Kanayama's gain K_y (1/m^2)");
+  if (node["ktheta"].IsDefined())
+    spec.kanayama.ktheta = r.positive(node["ktheta"], "controller.ktheta", "Kanayama's gain K_theta (1/m)");
+  spec.trigger = read_trigger(r, node["trigger"], spec.law);
   std::optional<double> period;
   if (node["period"].IsDefined()) {
     period = r.positive(node["period"], "controller.period", "a sampling period T0 (seconds)");
@@ -957,10 +1006,11 @@ ClocksSpec read_clocks(const Reader& r, const YAML::Node& node, int n, const Con
                        std::uint64_t seed) {
   ClocksSpec spec;
   if (!r.optional_map(node, "clocks")) return spec;
-  if (controller.law == Law::continuous)
+  if (controller.law == Law::continuous || controller.law == Law::kanayama)
     r.fail("clocks", node,
-           "clocks set the sampling instants of the sampled laws, but controller.law is "
-           "continuous, which does not sample; remove clocks or choose a sampled law");
+           std::string("clocks set the sampling instants of the sampled laws, but controller.law is ") +
+               (controller.law == Law::continuous ? "continuous" : "kanayama without a period") +
+               ", which does not sample; remove clocks or choose a sampled law");
   UniformRange phase, drift;
   double jitter = 0.0;
   if (node["phase"].IsDefined())
@@ -1070,9 +1120,18 @@ Scenario read_scenario(const Reader& r, const YAML::Node& root, const std::strin
   const std::uint64_t seed = read_seed(r, root["seed"]);
   Imperfections imperfections;
   imperfections.network = read_network(r, root["network"]);
+  if (!controller.trigger.periodic() && controller.trigger.predictor == TriggerPredictor::hold &&
+      imperfections.network.compensation == Compensation::leader)
+    r.fail("controller.trigger.predictor", root["controller"]["trigger"],
+           "receivers that compensate (network.compensation: leader) advance what they hold, so they would not "
+           "latch the hold prediction; use predictor: leader");
   imperfections.noise = read_sensing(r, root["sensing"]);
   imperfections.clocks = read_clocks(r, root["clocks"], n, controller, seed);
   imperfections.schedule = std::move(graph.schedule);
+  if (is_kanayama(controller.law) && !imperfections.schedule.is_static())
+    r.fail("graph.schedule", root["graph"]["schedule"],
+           "Kanayama's law hears the leader directly at every robot and uses no graph, so a graph "
+           "schedule cannot act on it; remove graph.schedule or choose one of the paper's laws");
   RuntimeSpec runtime = read_runtime(r, root["runtime"]);
   if (root["drive"].IsDefined()) {  // the fleet's default base; robots[k].drive overrides it
     const DriveSpec fleet = read_drive(r, root["drive"], "drive");

@@ -46,18 +46,37 @@ class Simulator {
     if (hold_.continuous() && !imp.ideal())
       throw std::invalid_argument(
           "the continuous law has no sampling instants: network, sensing, clocks and graph.schedule need a sampled law");
+    if (hold_.tracks_reference() && !imp.schedule.is_static())
+      throw std::invalid_argument("Kanayama's law uses no graph: a graph schedule cannot act on it");
     RobotControllerOptions opt;
     opt.law = s.controller.law;
     opt.gains = s.controller.gains;
-    if (imp.network.compensation == Compensation::leader)
+    opt.tracking = s.controller.kanayama;
+    opt.trigger = s.controller.trigger;
+    if (!opt.trigger.periodic() && opt.trigger.predictor == TriggerPredictor::leader)
+      // The trigger's leader predictor (T3): in closed form from the leader's poses at the two
+      // instants when both are leader samples (a shared clock), else integrated. The sender
+      // and its receivers call it with the same arguments, so they predict the same bits.
+      opt.compensate = [this](const Pose& p, double from, double to) {
+        const Pose* a = leader_pose_at(from);
+        const Pose* b = leader_pose_at(to);
+        return a && b ? advance_with_leader_poses(p, *a, *b) : advance_along_leader(s_.leader, p, from, to);
+      };
+    else if (imp.network.compensation == Compensation::leader)
       opt.compensate = [this](const Pose& p, double from, double to) {
         return advance_along_leader(s_.leader, p, from, to);
       };
     for (std::size_t i = 1; i <= n_; ++i)
-      if (const auto& d = s.robots[i - 1].drive) drives_[i] = &*d, locate_kinks_ = s.controller.law == Law::sampled;
+      if (const auto& d = s.robots[i - 1].drive)
+        drives_[i] = &*d, locate_kinks_ = s.controller.law == Law::sampled || s.controller.law == Law::kanayama_sampled;
     controllers_.reserve(n_);
+    // Kanayama's law: every robot hears the leader, and only the leader (a leader-to-all star).
+    const InNeighbour leader_only[] = {{0, 1.0}};
     for (std::size_t i = 1; i <= n_; ++i)
-      controllers_.emplace_back(static_cast<int>(i), graph_.graph(0).in_neighbours(static_cast<int>(i)), opt);
+      controllers_.emplace_back(static_cast<int>(i),
+                                hold_.tracks_reference() ? std::span<const InNeighbour>(leader_only)
+                                                         : graph_.graph(0).in_neighbours(static_cast<int>(i)),
+                                opt);
     out_.resize(graph_.num_segments());
   }
 
@@ -97,6 +116,13 @@ class Simulator {
 
   RobotController& robot(std::size_t i) { return controllers_[i - 1]; }
 
+  /// The leader's pose at one of its sampling instants t (recorded as it broadcast), or null.
+  const Pose* leader_pose_at(double t) const {
+    const auto it = std::lower_bound(leader_t_.begin(), leader_t_.end(), t);
+    return it != leader_t_.end() && *it == t ? &leader_pose_[static_cast<std::size_t>(it - leader_t_.begin())]
+                                             : nullptr;
+  }
+
   /// Commands of every node at time t: the leader's reference, every robot's controller.
   void compute_inputs(const State& x, double t) {
     const LeaderBroadcast now = broadcast(t);
@@ -113,7 +139,7 @@ class Simulator {
       }
     }
     for (std::size_t i = 1; i <= n_; ++i) {
-      commanded_[i] = robot(i).command(now);  // (cont-000), (cont-00)
+      commanded_[i] = robot(i).command(now);  // (cont-000), (cont-00), (K2), (K4)
       // The plant applies its saturation (D1)–(D3) at every instant; no drive: as commanded.
       inputs_[i] = drives_[i] ? apply_drive(*drives_[i], commanded_[i]).applied : commanded_[i];
     }
@@ -130,13 +156,16 @@ class Simulator {
 
   // ---- the network ------------------------------------------------------------------
 
-  /// Receivers of node n in graph segment g (built when first needed).
+  /// Receivers of node n in graph segment g (built when first needed). Kanayama's law: the
+  /// leader sends to every robot, robots send nothing.
   const std::vector<int>& out_neighbours(std::size_t g, std::size_t n) {
     if (out_[g].empty()) {
       out_[g].resize(n_ + 1);
       const Digraph& d = graph_.graph(g);
       for (int i = 1; i <= static_cast<int>(n_); ++i)
-        for (const InNeighbour& nb : d.in_neighbours(i)) out_[g][static_cast<std::size_t>(nb.j)].push_back(i);
+        if (hold_.tracks_reference()) out_[g][0].push_back(i);
+        else
+          for (const InNeighbour& nb : d.in_neighbours(i)) out_[g][static_cast<std::size_t>(nb.j)].push_back(i);
     }
     return out_[g][n];
   }
@@ -148,7 +177,12 @@ class Simulator {
         n == 0 ? message_of(0, k, tau, truth)
                : robot(n).broadcast_at(k, tau,
                                        measured_pose(s_.imperfections.noise, s_.seed, static_cast<int>(n), k, truth));
-    if (n == 0) ++traffic_[0].samples;
+    if (n == 0) {
+      ++traffic_[0].samples;
+      if (leader_t_.empty() || tau > leader_t_.back()) leader_t_.push_back(tau), leader_pose_.push_back(truth);
+    }
+    // Event-triggered broadcasting: the robot stays silent unless (T1) holds.
+    if (n > 0 && !robot(n).decide_broadcast()) return;
     NodeTraffic& tr = traffic_[n];
     for (int r : out_neighbours(graph_.segment_at(tau), n)) {
       ++tr.sent;
@@ -174,7 +208,7 @@ class Simulator {
   /// Robot i latches at its sample τ, on the graph in effect then.
   void latch(std::size_t i, double tau) {
     const std::size_t g = graph_.segment_at(tau);
-    if (g != segment_of_[i]) {
+    if (g != segment_of_[i] && !hold_.tracks_reference()) {
       robot(i).set_in_neighbours(graph_.graph(g).in_neighbours(static_cast<int>(i)));
       segment_of_[i] = g;
     }
@@ -207,11 +241,14 @@ class Simulator {
       t.latched = c.latched_messages;
       t.mean_age_s = c.latched_messages ? c.sum_age_s / static_cast<double>(c.latched_messages) : 0.0;
       t.max_age_s = c.max_age_s;
+      t.broadcasts = c.broadcasts;
+      t.suppressed = c.suppressed;
       age_sum += c.sum_age_s;
     }
     for (const NodeTraffic& t : r.nodes) {
       r.total.sent += t.sent, r.total.delivered += t.delivered, r.total.lost += t.lost;
       r.total.samples += t.samples, r.total.latched += t.latched;
+      r.total.broadcasts += t.broadcasts, r.total.suppressed += t.suppressed;
       r.total.max_age_s = std::max(r.total.max_age_s, t.max_age_s);
     }
     r.total.mean_age_s = r.total.latched ? age_sum / static_cast<double>(r.total.latched) : 0.0;
@@ -429,6 +466,8 @@ class Simulator {
   std::vector<signed char> pattern_a_, pattern_b_;
   std::vector<Pose> world_;
   std::vector<Pose> shifted_;
+  std::vector<double> leader_t_;    // the leader's sampling instants so far (increasing)
+  std::vector<Pose> leader_pose_;   // its pose at each of them
   std::vector<std::int64_t> next_k_;
   std::vector<std::size_t> segment_of_;
   std::vector<NodeTraffic> traffic_;

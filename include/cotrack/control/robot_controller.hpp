@@ -18,6 +18,14 @@
 //      (`command`), or the naive hold with v_0, ω_0 frozen at t_k. The continuous law (cont-00)
 //      is the same object latched at every instant.
 //
+// Kanayama's law (K2)/(K4), laws.hpp, runs through the same object: its only in-neighbour is
+// the leader (node 0, the leader-to-all network that law needs), and the latch computes the
+// errors (K1) of the robot's own measured shifted pose against the leader's latched pose
+// instead of the consensus sums; `command` applies (K4) (sampled) or (K2) (latched at every
+// instant, as the continuous law). Until it has heard the leader, a Kanayama robot has zero
+// errors latched: it commands the reference velocities, as the paper's law does with no
+// neighbour heard.
+//
 // With `compensate` set, each latched message is first advanced from its send time to t_k by
 // the leader's known motion (the sender is assumed to have moved with v_0, ω_0 meanwhile):
 // a delayed message then carries what the sender most likely is now, not what it was.
@@ -35,6 +43,7 @@
 
 #include "cotrack/control/laws.hpp"
 #include "cotrack/control/local_view.hpp"
+#include "cotrack/control/trigger.hpp"
 #include "cotrack/graph/digraph.hpp"
 #include "cotrack/model/pose.hpp"
 
@@ -60,8 +69,10 @@ class HoldPolicy {
  public:
   constexpr explicit HoldPolicy(Law law) noexcept : law_(law) {}
   constexpr Law law() const noexcept { return law_; }
-  /// (cont-00): the feedback is re-latched at every instant, nothing is held.
-  constexpr bool continuous() const noexcept { return law_ == Law::continuous; }
+  /// (cont-00), (K2): the feedback is re-latched at every instant, nothing is held.
+  constexpr bool continuous() const noexcept { return law_ == Law::continuous || law_ == Law::kanayama; }
+  /// Kanayama's laws: the latch is the tracking feedback of (K1), the command (K2)/(K4).
+  constexpr bool tracks_reference() const noexcept { return is_kanayama(law_); }
   /// The naive hold freezes v_0, ω_0 at the sample as well.
   constexpr bool holds_leader() const noexcept { return law_ == Law::naive_hold; }
   /// The command at `now` from the feedback latched at the sample whose leader broadcast was
@@ -69,6 +80,10 @@ class HoldPolicy {
   Velocity command(const ConsensusFeedback& latched, const LeaderBroadcast& at_sample,
                    const LeaderBroadcast& now) const noexcept {
     return holds_leader() ? naive_hold_law(latched, at_sample) : sampled_law(latched, now);
+  }
+  /// (K4) / (K2): Kanayama's feedback latched at the sample with the reference velocities now.
+  static Velocity command(const KanayamaFeedback& latched, const LeaderBroadcast& now) noexcept {
+    return kanayama_law(latched, now);
   }
 
  private:
@@ -81,14 +96,19 @@ using MotionPredictor = std::function<Pose(const Pose& pose, double t_from_s, do
 struct RobotControllerOptions {
   Law law = Law::sampled;
   Gains gains;
+  KanayamaGains tracking;  ///< (K2)'s gains, used by Kanayama's laws only
   /// A neighbour whose newest message is older than this at a latch is left out of the sums
   /// until it speaks again (default: never).
   double stale_after_s = HUGE_VAL;
   /// Messages whose sample index differs from the robot's current one by more than this are
   /// ignored (a clock or sender gone wrong); default: any index.
   std::int64_t max_index_gap = INT64_MAX;
-  /// Delay compensation; empty: none.
+  /// Delay compensation; empty: none. Also the `leader` predictor of the trigger (T3):
+  /// receivers advance what they hold exactly as the sender predicts it.
   MotionPredictor compensate;
+  /// Event-triggered broadcasting (trigger.hpp); periodic by default. The `leader` predictor
+  /// needs `compensate`.
+  TriggerSpec trigger;
 };
 
 /// Why receive() took or refused a message.
@@ -112,6 +132,8 @@ struct ControllerCounters {
   std::uint64_t ignored = 0;      ///< refused (not an in-neighbour, non-finite, index gap)
   std::uint64_t samples = 0;      ///< latches
   std::uint64_t latched_messages = 0;
+  std::uint64_t broadcasts = 0;   ///< samples at which it put its broadcast on the network
+  std::uint64_t suppressed = 0;   ///< samples at which the trigger (T1) kept it silent
   double sum_age_s = 0.0;         ///< over every latched message
   double max_age_s = 0.0;
 };
@@ -132,18 +154,28 @@ class RobotController {
   /// the message it broadcasts.
   const BroadcastMessage& broadcast_at(std::int64_t k, double t_k_s, const Pose& measured_shifted);
 
+  /// Step 1b, after broadcast_at(): whether this sample's message goes on the network. Periodic:
+  /// always. Threshold: at the first sample, and when (T1) holds against the prediction (T2)/(T3)
+  /// from the last message sent; a message sent becomes the new basis of the prediction.
+  bool decide_broadcast();
+
   /// Step 2: latches the feedback from what has arrived; `leader_at_sample` is (t_k, v_0(t_k),
   /// ω_0(t_k)). Call after broadcast_at() of the same sample.
   const LatchRecord& latch(const LeaderBroadcast& leader_at_sample);
 
   /// Step 3: the command at `now` (the leader's broadcast at that instant).
-  Velocity command(const LeaderBroadcast& now) const noexcept { return hold_.command(feedback_, held_, now); }
+  Velocity command(const LeaderBroadcast& now) const noexcept {
+    return hold_.tracks_reference() ? HoldPolicy::command(tracking_, now) : hold_.command(feedback_, held_, now);
+  }
 
   /// The graph changed: the new in-neighbour list (j ascending). Messages already held from
   /// senders that stay are kept.
   void set_in_neighbours(std::span<const InNeighbour> in_neighbours);
 
   const ConsensusFeedback& feedback() const noexcept { return feedback_; }
+  /// Kanayama's laws: the errors (K1) and the feedback of the last latch.
+  const TrackingErrors& tracking_errors() const noexcept { return errors_; }
+  const KanayamaFeedback& tracking_feedback() const noexcept { return tracking_; }
   const LatchRecord& last_latch() const noexcept { return record_; }
   const ControllerCounters& counters() const noexcept { return counters_; }
   /// The newest message held from in-neighbour j, if any.
@@ -167,7 +199,10 @@ class RobotController {
   std::vector<Mailbox> boxes_;                 // one per in-neighbour, same order
   std::vector<ReceivedBroadcast> inbox_;       // the view's neighbours at the latch
   BroadcastMessage own_;
+  std::optional<BroadcastMessage> last_sent_;  // the basis of its receivers' prediction
   ConsensusFeedback feedback_;
+  TrackingErrors errors_;
+  KanayamaFeedback tracking_;
   LeaderBroadcast held_;
   LatchRecord record_;
   ControllerCounters counters_;
