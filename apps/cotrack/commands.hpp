@@ -33,6 +33,10 @@ void refuse_continuous_with_imperfections(const Scenario& s);
 /// Throws InputError naming `drive` when a robot has a differential-drive base that
 /// `command` would not saturate (`why` says what it does instead).
 void refuse_drive(const Scenario& s, const std::string& command, const std::string& why);
+/// `cotrack node` and `cotrack launch` run the paper's sampled-data laws over the network, every
+/// T0: InputError (controller.law, controller.trigger) for the continuous law, Kanayama's law
+/// (which needs the leader's pose at every robot) and an event trigger.
+void refuse_off_network_laws(const Scenario& s, const std::string& command);
 
 /// A subcommand's action, run after parsing; returns the exit status.
 using Action = std::function<int()>;

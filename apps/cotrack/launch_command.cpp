@@ -130,8 +130,7 @@ std::optional<Heard> at(const std::vector<Heard>& h, double t) {
 int run(const LaunchArgs& a) {
   const Scenario s = load_scenario(a.scenario);
   refuse_continuous_with_imperfections(s);
-  if (s.controller.law == Law::continuous)
-    throw InputError({s.source, 0, "controller.law"}, "a launch runs a sampled-data law (sampled or naive-hold)");
+  refuse_off_network_laws(s, "launch");
   if (a.out.empty()) throw InputError({"--out", 0, ""}, "an output folder is required");
   const double duration = std::isnan(a.duration) ? s.simulation.t_final_s : a.duration;
   if (!(duration > 0) || !std::isfinite(duration)) throw InputError({"--duration", 0, ""}, "expected positive seconds");

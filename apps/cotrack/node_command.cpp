@@ -104,9 +104,7 @@ int run(const NodeArgs& a) {
   if (a.robot < 1 || a.robot > scenario.num_robots())
     throw InputError({"--robot", 0, ""}, fmt::format("robot {} is not in {} (ids 1..{})", a.robot, scenario.source,
                                                       scenario.num_robots()));
-  if (scenario.controller.law == Law::continuous)
-    throw InputError({scenario.source, 0, "controller.law"},
-                     "a node runs a sampled-data law (sampled or naive-hold): the network delivers samples");
+  refuse_off_network_laws(scenario, "node");
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
   runtime::install_stop_handlers();
   const runtime::Participant participant(domain);

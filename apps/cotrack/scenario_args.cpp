@@ -35,6 +35,20 @@ void refuse_drive(const Scenario& s, const std::string& command, const std::stri
                            " " + why + "; `cotrack run` saturates it, or remove drive");
 }
 
+void refuse_off_network_laws(const Scenario& s, const std::string& command) {
+  if (s.controller.law == Law::continuous || is_kanayama(s.controller.law))
+    throw InputError({s.source, 0, "controller.law"},
+                     "cotrack " + command + " runs a sampled-data law of the paper (sampled or naive-hold) over the "
+                     "network, which delivers samples" +
+                         (is_kanayama(s.controller.law) ? std::string("; Kanayama's law needs the leader's pose at every "
+                                                                       "robot and is not run on the network yet")
+                                                        : std::string()));
+  if (!s.controller.trigger.periodic())
+    throw InputError({s.source, 0, "controller.trigger"},
+                     "cotrack " + command + " broadcasts at every T0; event-triggered broadcasting is simulated by "
+                     "cotrack run only (remove controller.trigger)");
+}
+
 void refuse_continuous_with_imperfections(const Scenario& s) {
   if ((s.controller.law != Law::continuous && s.controller.law != Law::kanayama) || s.imperfections.ideal()) return;
   const std::vector<std::string> keys = imperfection_keys(s.imperfections);

@@ -28,8 +28,10 @@ namespace {
 constexpr double kSameInstantS = 1e-6;
 
 RobotControllerOptions controller_options(const Scenario& s, const NodeOptions& o) {
-  if (s.controller.law == Law::continuous)
-    throw std::invalid_argument("a node needs a sampled law (controller.law: sampled or naive-hold)");
+  if (s.controller.law == Law::continuous || is_kanayama(s.controller.law))
+    throw std::invalid_argument("a node needs a sampled law of the paper (controller.law: sampled or naive-hold)");
+  if (!s.controller.trigger.periodic())
+    throw std::invalid_argument("a node broadcasts at every T0 (controller.trigger: periodic)");
   RobotControllerOptions c;
   c.law = s.controller.law;
   c.gains = s.controller.gains;

@@ -270,6 +270,14 @@ TEST(Processes, BadInputExitsTwoWithOneLine) {
       {uri, "plant --robot-prefix 9x" + d, "--robot-prefix"},
       {uri, "plant --rate 0" + d, "--rate"},
       {uri, "leader --duration 0 --domain " + domain.arg(), "--duration"},
+      // The network runs the paper's sampled-data laws, every T0.
+      {uri, "node --robot 1 --set controller.law=continuous" + d, "controller.law"},
+      {uri, "node --robot 1 --set controller.law=kanayama" + d, "controller.law: cotrack node runs a sampled-data law"},
+      {uri, "launch --out never-written --set 'controller.trigger={rule: threshold, c0: 0.01}'" + d,
+       "controller.trigger: cotrack launch broadcasts at every T0"},
+      {uri, "launch --out never-written --kill-node 9@1" + d, "--kill-node: expected ROBOT@SECONDS"},
+      {uri, "launch --out never-written --restart-node 2@5" + d, "--restart-node: robot 2's node is restarted"},
+      {uri, "plant --lockstep" + d, "--lockstep: lockstep needs the plant to be the clock"},
   };
   for (const Case& c : cases) {
     const auto r = run_with_env(c.env, c.args);
