@@ -43,8 +43,10 @@ NodeProcessReport run_node(const Participant& participant, const Scenario& s, co
   CmdVelWriter cmd(participant, topics.cmd_vel(i), o.cmd_vel, topics.robot_name(i) + "/base_link");
   std::optional<Writer<wire::Ready>> ready;
   if (o.clock == ClockSource::sim) ready.emplace(participant, topics.ready(i), QosProfile::ready());
+  // The node wakes for its in-neighbours' broadcasts, the clock and what it has due — not for
+  // each odometry message (100 Hz): it uses one per sample and takes them when it wakes. On a
+  // 2-core machine with 20 nodes those wake-ups were most of the CPU at each t_k.
   WaitSet waitset(participant);
-  waitset.attach(odom);
   for (const auto& r : heard) waitset.attach(r);
   clock.attach_to(waitset);
 
