@@ -215,9 +215,19 @@ TEST(Launch, AKilledNodeIsReportedStaleByItsNeighbourAndTheFormationRecoversAfte
   std::map<std::string, double> first;
   for (const auto& e : node4["events"]) first.emplace(e["kind"].get<std::string>(), e["t_s"].get<double>());
   ASSERT_TRUE(first.count("stale") && first.count("lost-path") && first.count("recovered")) << node4.dump();
-  EXPECT_GE(first["stale"], 10.0);
-  EXPECT_LE(first["stale"], 10.0 + 0.2 + 0.04 + 0.2);  // + the launch's notice of t = 10 (≤ 0.2 s)
-  EXPECT_GE(first["recovered"], 15.0);
+  // When the launch killed and restarted the node: it acts once it sees the clock pass 10 s
+  // and 15 s, which under unpaced lockstep may be some tenths later (it prints the time).
+  std::smatch killed_at, restarted_at;
+  ASSERT_TRUE(std::regex_search(r.log, killed_at, std::regex("t = ([0-9.]+) s: killed node 3"))) << r.log;
+  ASSERT_TRUE(std::regex_search(r.log, restarted_at, std::regex("t = ([0-9.]+) s: restarted node 3"))) << r.log;
+  const double kill_s = std::stod(killed_at[1].str()), restart_s = std::stod(restarted_at[1].str());
+  EXPECT_GE(kill_s, 10.0);
+  // Stale at the first latch more than stale_after (3·T0 = 0.12 s) after robot 3's last
+  // broadcast, which went out at most one sample after the kill was decided (the clock runs on
+  // while the signal is delivered: 0.2 s allowed for that).
+  EXPECT_GE(first["stale"], kill_s);
+  EXPECT_LE(first["stale"], kill_s + 0.12 + 0.04 + 0.2) << node4.dump();
+  EXPECT_GE(first["recovered"], restart_s);
   // The formation recovers: the tracking error, up to 3.5 m at the kill, is back below a
   // fifth of that at 30 s, and falls over the last 5 s.
   const std::vector<std::string> rows = testing::lines_of(testing::slurp(out / "errors.csv"));
