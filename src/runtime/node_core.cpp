@@ -60,8 +60,13 @@ NodeCore::NodeCore(const Scenario& s, int robot, NodeOptions options)
   for (const InNeighbour& nb : controller_.in_neighbours()) seen_k_.emplace_back(nb.j, INT64_MIN);
 }
 
+/// Finite and within the bounds of a robot's pose.
+bool plausible(const Pose& p) noexcept {
+  return std::abs(p.x) <= kAbsurdPosition_m && std::abs(p.y) <= kAbsurdPosition_m && std::abs(p.theta) <= kAbsurdHeading_rad;
+}
+
 void NodeCore::on_odometry(double stamp_s, const Pose& world, double now_s) {
-  if (!std::isfinite(stamp_s) || !std::isfinite(world.x) || !std::isfinite(world.y) || !std::isfinite(world.theta)) {
+  if (!std::isfinite(stamp_s) || !plausible(world)) {
     ++stats_.ignored;
     return;
   }
@@ -80,7 +85,8 @@ void NodeCore::on_odometry(double stamp_s, const Pose& world, double now_s) {
 }
 
 void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s) {
-  if (!controller_.hears(m.sender)) {  // not an in-edge: there is no channel to draw for
+  // Not an in-edge (there is no channel to draw for), or numbers no robot has.
+  if (!controller_.hears(m.sender) || !plausible(m.pose) || !std::isfinite(m.sent_at_s)) {
     ++stats_.ignored;
     return;
   }

@@ -192,3 +192,36 @@ TEST(NodeCore, WithoutOdometryANodeStopsSafely) {
 
 }  // namespace
 }  // namespace cotrack
+
+namespace cotrack {
+namespace {
+
+// A neighbour's message can be finite and still absurd: a pose of 1e308 m passes every
+// finiteness check, but the law's sums of such poses command about -1.3e308 m/s (measured
+// before the bound existed). A node ignores and counts it, as a non-finite one.
+TEST(NodeCore, ANeighbourWithAbsurdButFiniteNumbersIsIgnored) {
+  Scenario s = paper(1.0);
+  auto first_command = [&](std::optional<Pose> from_4) {
+    NodeCore node(s, 1);  // robot 1 hears the leader (0) and robot 4
+    node.on_odometry(0.0, s.robots[0].initial_pose, 0.0);
+    EXPECT_TRUE(node.poll(0.0).broadcast);
+    node.on_broadcast(message_of(0, 0, 0.0, s.leader.initial_pose()), 0.0);
+    if (from_4) node.on_broadcast(message_of(4, 0, 0.0, *from_4), 0.0);
+    const NodeStep st = node.poll(0.004);  // the gather's end (T0/10): latched either way
+    EXPECT_TRUE(st.latched && st.command);
+    return std::make_pair(st.command.value_or(Velocity{}), node.stats().ignored);
+  };
+  const auto [without, ignored_without] = first_command(std::nullopt);
+  const auto [absurd, ignored_absurd] = first_command(Pose{1e308, -1e308, 1e308});
+  EXPECT_EQ(ignored_without, 0u);
+  EXPECT_EQ(ignored_absurd, 1u);
+  EXPECT_TRUE(std::isfinite(absurd.v) && std::isfinite(absurd.omega));
+  EXPECT_EQ(absurd.v, without.v);  // as if robot 4 had not spoken
+  EXPECT_EQ(absurd.omega, without.omega);
+  const auto [just_inside, ignored_inside] = first_command(Pose{kAbsurdPosition_m, 0.0, 0.0});
+  EXPECT_EQ(ignored_inside, 0u);  // the bound is inclusive: 10^7 m is still a pose
+  EXPECT_NE(just_inside.v, without.v);
+}
+
+}  // namespace
+}  // namespace cotrack

@@ -23,7 +23,10 @@
 // keeps the network loop close to the paper's: data one sample old costs, at the paper's
 // 4 m/s, about a metre of formation error (docs/robustness.md).
 //
-// Faults: a neighbour silent longer than `runtime.stale_after` (3·T0) is left out of the sums
+// Faults: a message whose numbers are finite but absurd — a position beyond kAbsurdPosition_m
+// (10⁷ m) or a heading beyond kAbsurdHeading_rad (10⁹ rad, 1.6·10⁸ turns) — is ignored and
+// counted like a non-finite one: the law's sums of such numbers would command 10³⁰⁸ m/s. A
+// neighbour silent longer than `runtime.stale_after` (3·T0) is left out of the sums
 // until it speaks again (an event at each change); a node that hears none of its
 // in-neighbours reports that it lost its path to the leader; without odometry for
 // `runtime.odom_timeout` it commands zero velocity (a safe stop) and says so. A node started
@@ -45,6 +48,10 @@
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack {
+
+/// Bounds beyond which a received pose is not a robot's (see the faults above).
+inline constexpr double kAbsurdPosition_m = 1e7;
+inline constexpr double kAbsurdHeading_rad = 1e9;
 
 struct NodeOptions {
   double command_rate_hz = 50.0;
@@ -81,7 +88,7 @@ struct NodeStats {
   std::uint64_t gathered_all = 0;     ///< latches at which every in-neighbour's sample k was in
   std::uint64_t missed = 0;           ///< in-neighbour messages of sample k not in by the latch
   std::uint64_t dropped = 0;          ///< dropped by the receive-step channel
-  std::uint64_t ignored = 0;          ///< refused by the controller (not an in-neighbour, …)
+  std::uint64_t ignored = 0;          ///< refused (not an in-neighbour, non-finite or absurd numbers, …)
   std::uint64_t received = 0;
   std::uint64_t commands = 0;
   std::uint64_t safe_stops = 0;       ///< zero commands for want of odometry
