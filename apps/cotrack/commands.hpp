@@ -29,6 +29,9 @@ void refuse_imperfections(const Scenario& s, const std::string& command);
 /// Throws InputError naming controller.law when the continuous law is asked to run with an
 /// imperfection: it has no sampling instants to delay, lose, skew or switch.
 void refuse_continuous_with_imperfections(const Scenario& s);
+/// The scenario of `args` with further --set overrides, refused as above: what a study
+/// (sweep, compare) loads for each of its runs or laws.
+std::function<Scenario(const std::vector<std::string>& overrides)> study_loader(const ScenarioArgs& args);
 
 /// Throws InputError naming `drive` when a robot has a differential-drive base that
 /// `command` would not saturate (`why` says what it does instead).

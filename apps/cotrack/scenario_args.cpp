@@ -49,6 +49,16 @@ void refuse_off_network_laws(const Scenario& s, const std::string& command) {
                      "cotrack run only (remove controller.trigger)");
 }
 
+std::function<Scenario(const std::vector<std::string>& overrides)> study_loader(const ScenarioArgs& args) {
+  return [args](const std::vector<std::string>& overrides) {
+    ScenarioArgs a = args;
+    a.sets.insert(a.sets.end(), overrides.begin(), overrides.end());
+    Scenario s = load_scenario(a);
+    refuse_continuous_with_imperfections(s);
+    return s;
+  };
+}
+
 void refuse_continuous_with_imperfections(const Scenario& s) {
   if ((s.controller.law != Law::continuous && s.controller.law != Law::kanayama) || s.imperfections.ideal()) return;
   const std::vector<std::string> keys = imperfection_keys(s.imperfections);

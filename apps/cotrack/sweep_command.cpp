@@ -29,13 +29,7 @@ struct SweepArgs {
 
 int sweep(const SweepArgs& args) {
   SweepSpec spec;
-  spec.load = [args](const std::vector<std::string>& overrides) {
-    ScenarioArgs a = args.scenario;
-    a.sets.insert(a.sets.end(), overrides.begin(), overrides.end());
-    Scenario s = load_scenario(a);
-    refuse_continuous_with_imperfections(s);
-    return s;
-  };
+  spec.load = study_loader(args.scenario);
   spec.runs = args.runs;
   spec.seed = args.seed;
   if (!args.initial.empty()) spec.initial_radius = parse_initial_spec(args.initial);

@@ -142,7 +142,7 @@ class Plant {
   PlantReport run_real() {
     const std::int64_t t0 = system_now_ns();
     for (PlantRobot& r : robots_) r.base.command(Velocity{}, t0);  // at rest from the start on
-    const auto period = static_cast<std::int64_t>(std::llround(1e9 / options_.odom_rate_hz));
+    const std::int64_t period = odom_period_ns();
     const std::int64_t end =
         options_.duration_s ? t0 + nanoseconds_from_seconds(*options_.duration_s) : INT64_MAX;
     // The odometry instants: t0 + n·period until the leader's origin is heard, then on the
@@ -182,31 +182,53 @@ class Plant {
     return report_;
   }
 
+  /// Sim time: the odometry due at t (when t reaches the next multiple of the odometry period),
+  /// then the clock message of t — so a process woken by the clock finds that odometry there.
+  void publish_instant(std::int64_t t) {
+    if (t >= next_odom_ns_) {
+      publish_odometry(t);
+      next_odom_ns_ = ++odom_index_ * odom_period_ns();
+    }
+    publish_clock(t);
+  }
+
+  void publish_clock(std::int64_t t) {
+    clock_->write(wire::Clock{time_from_nanoseconds(t)});
+    ++report_.clock;
+  }
+
+  std::int64_t odom_period_ns() const { return std::llround(1e9 / options_.odom_rate_hz); }
+
+  /// Sim time, paced: waits until the wall clock reaches sim time `next` at real_time_factor
+  /// (none when 0), applying the commands (and lockstep answers) that arrive meanwhile from
+  /// `t`, where sim time still stands.
+  void pace_until(std::chrono::steady_clock::time_point wall0, std::int64_t t, std::int64_t next) {
+    if (options_.real_time_factor > 0) {
+      const auto wall = wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(
+                                    static_cast<double>(next) / options_.real_time_factor));
+      while (!stop_requested() && std::chrono::steady_clock::now() < wall)
+        if (waitset_.wait(std::min<std::chrono::nanoseconds>(wall - std::chrono::steady_clock::now(),
+                                                             std::chrono::milliseconds(50)))) {
+          take_commands(t);
+          if (options_.lockstep) take_answers();
+        }
+    }
+    take_commands(t);  // a command that arrives while sim time stands at t applies from t on
+  }
+
+  std::int64_t end_ns() const {
+    return options_.duration_s ? nanoseconds_from_seconds(*options_.duration_s) : INT64_MAX;
+  }
+
   PlantReport run_sim() {
     const std::int64_t step = nanoseconds_from_seconds(options_.clock_step_s);
-    const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / options_.odom_rate_hz));
-    const std::int64_t end = options_.duration_s ? nanoseconds_from_seconds(*options_.duration_s) : INT64_MAX;
+    const std::int64_t end = end_ns();
     const auto wall0 = std::chrono::steady_clock::now();
     std::int64_t t = 0;
-    std::int64_t next_odom = 0;
-    std::int64_t odom_index = 0;
     for (;;) {
-      if (t >= next_odom) {
-        publish_odometry(t);
-        next_odom = ++odom_index * period;
-      }
-      clock_->write(wire::Clock{time_from_nanoseconds(t)});
-      ++report_.clock;
+      publish_instant(t);
       if (t >= end || stop_requested()) break;
-      if (options_.real_time_factor > 0) {
-        const auto wall = wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(
-                                      static_cast<double>(t + step) / options_.real_time_factor));
-        while (!stop_requested() && std::chrono::steady_clock::now() < wall)
-          if (waitset_.wait(std::min<std::chrono::nanoseconds>(wall - std::chrono::steady_clock::now(),
-                                                               std::chrono::milliseconds(50))))
-            take_commands(t);
-      }
-      take_commands(t);  // a command that arrives while sim time stands at t applies from t on
+      pace_until(wall0, t, t + step);
       t = std::min(t + step, end);
       if (stop_requested()) break;
     }
@@ -277,8 +299,7 @@ class Plant {
       // node ignores odometry it already has).
       if (now - repeated > std::chrono::milliseconds(50)) {
         if (t == last_odometry_ns_) publish_odometry(t);
-        clock_->write(wire::Clock{time_from_nanoseconds(t)});
-        ++report_.clock;
+        publish_clock(t);
         repeated = now;
       }
       waitset_.wait(std::chrono::milliseconds(10));
@@ -286,36 +307,20 @@ class Plant {
   }
 
   PlantReport run_lockstep() {
-    const std::int64_t period = static_cast<std::int64_t>(std::llround(1e9 / options_.odom_rate_hz));
-    const std::int64_t end = options_.duration_s ? nanoseconds_from_seconds(*options_.duration_s) : INT64_MAX;
+    const std::int64_t end = end_ns();
     const auto wall0 = std::chrono::steady_clock::now();
     std::int64_t t = 0;
-    std::int64_t next_odom = 0;
-    std::int64_t odom_index = 0;
     for (;;) {
-      if (t >= next_odom) {
-        publish_odometry(t);
-        next_odom = ++odom_index * period;
-      }
-      clock_->write(wire::Clock{time_from_nanoseconds(t)});
-      ++report_.clock;
+      publish_instant(t);
       if (t >= end || stop_requested()) break;
       wait_for_nodes(t);
       if (stop_requested()) break;
       // Straight to the next instant anything is due.
-      std::int64_t next = std::min(next_odom, end);
+      std::int64_t next = std::min(next_odom_ns_, end);
       for (const PlantRobot& r : robots_)
         if (r.answer.waited_for && r.answer.heard) next = std::min(next, r.answer.until);
       next = std::max(next, t + 1);
-      if (options_.real_time_factor > 0) {
-        const auto wall = wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(
-                                      static_cast<double>(next) / options_.real_time_factor));
-        while (!stop_requested() && std::chrono::steady_clock::now() < wall)
-          if (waitset_.wait(std::min<std::chrono::nanoseconds>(wall - std::chrono::steady_clock::now(),
-                                                               std::chrono::milliseconds(50))))
-            take_commands(t), take_answers();
-      }
-      take_commands(t);
+      pace_until(wall0, t, next);
       t = next;
     }
     finish(1e-9 * static_cast<double>(t));
@@ -326,6 +331,8 @@ class Plant {
   PlantOptions options_;
   void (*log_)(const std::string&);
   std::int64_t last_odometry_ns_ = INT64_MIN;
+  std::int64_t next_odom_ns_ = 0;  // sim time: the next odometry instant, odom_index_ periods on
+  std::int64_t odom_index_ = 0;
   bool started_ = false;  // lockstep: the clock has left 0
   WaitSet waitset_;
   std::vector<PlantRobot> robots_;

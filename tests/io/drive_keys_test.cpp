@@ -17,10 +17,8 @@ namespace {
 using test::edit;
 using test::fails_at;
 using test::kValid;
+using test::load;
 
-Scenario load(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  return load_scenario_text(yaml, "test.yaml", overrides);
-}
 
 TEST(DriveKeys, NoneByDefault) {
   const Scenario s = load(kValid);

@@ -22,12 +22,10 @@ namespace {
 using test::dump;
 using test::edit;
 using test::kValid;
+using test::load;
 
 const std::string kPaperPath = COTRACK_SOURCE_DIR "/scenarios/paper.yaml";
 
-Scenario load(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  return load_scenario_text(yaml, "test.yaml", overrides);
-}
 
 /// kValid's static graph replaced by a schedule of two modes (lines 9-16).
 const std::string kModes = edit(kValid, "  edges:\n    - [0, 1]\n    - [1, 2, 2.0]\n",

@@ -15,10 +15,8 @@ namespace {
 using test::edit;
 using test::fails_at;
 using test::kValid;
+using test::load;
 
-Scenario load(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  return load_scenario_text(yaml, "test.yaml", overrides);
-}
 
 TEST(KanayamaKeys, WithAPeriodTheLawIsSampledWithoutItContinuous) {
   const Scenario s = load(edit(kValid, "law: sampled", "law: kanayama"));

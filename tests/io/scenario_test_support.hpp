@@ -100,6 +100,11 @@ inline std::string dump(const Scenario& s) {
   return out;
 }
 
+/// `yaml` loaded as the file test.yaml, with --set `overrides`.
+inline Scenario load(std::string_view yaml, const std::vector<std::string>& overrides = {}) {
+  return load_scenario_text(yaml, "test.yaml", overrides);
+}
+
 /// The InputError that loading `yaml` throws; a test failure if it throws nothing or
 /// anything else.
 inline InputError error_of(std::string_view yaml, const std::vector<std::string>& overrides = {},

@@ -21,13 +21,13 @@ gids: 'final-median', 'final-band', 'settle-median', 'settle-band', 'nominal', '
 import argparse
 import csv
 import math
-import os
 import sys
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from cotrack.plot import style
+from cotrack.plot.output import atomic_path
 
 RESERVED = ("run", "seed", "final_error", "settling_time", "decay_rate", "diverged")
 
@@ -163,9 +163,8 @@ def main(argv=None):
     except (OSError, ValueError, KeyError) as e:
         print(f"robustness: {e}", file=sys.stderr)
         return 2
-    tmp = args.out + ".tmp" + os.path.splitext(args.out)[1]
-    fig.savefig(tmp, dpi=style.DPI)
-    os.replace(tmp, args.out)  # nothing half-written
+    with atomic_path(args.out) as tmp:  # nothing half-written
+        fig.savefig(tmp, dpi=style.DPI)
     print(args.out)
     return 0
 

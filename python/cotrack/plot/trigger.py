@@ -14,12 +14,12 @@ gids: 'trigger-<predictor>', 'periodic'.
 
 import argparse
 import csv
-import os
 import sys
 
 from matplotlib.figure import Figure
 
 from cotrack.plot import style
+from cotrack.plot.output import atomic_path
 
 COLORS = {"hold": style.OKABE_ITO["orange"], "leader": style.OKABE_ITO["blue"]}
 LABELS = {"hold": "predictor: hold (last value)", "leader": "predictor: leader (moved by v0, ω0)"}
@@ -86,9 +86,8 @@ def main(argv=None):
     except (OSError, ValueError, KeyError) as e:
         print(f"cotrack.plot.trigger: error: {e}", file=sys.stderr)
         return 2
-    tmp = args.out + ".tmp" + os.path.splitext(args.out)[1]
-    fig.savefig(tmp, dpi=style.DPI)
-    os.replace(tmp, args.out)  # nothing half-written
+    with atomic_path(args.out) as tmp:  # nothing half-written
+        fig.savefig(tmp, dpi=style.DPI)
     print(args.out)
     return 0
 
