@@ -58,6 +58,13 @@ int run(const LeaderArgs& a) {
                a.clock_wait, domain);
     return 1;
   }
+  if (r.clock_stalled_ns) {
+    fmt::print(stderr,
+               "cotrack leader: the sim clock stood still at {:.9f} s for {} s after {} samples (did the simulator "
+               "stop?)\n",
+               1e-9 * static_cast<double>(*r.clock_stalled_ns), a.clock_wait, r.samples);
+    return 1;
+  }
   fmt::print("cotrack leader: stopped after {} samples; {} late by more than T0; worst send delay {:.3g} s\n",
              r.samples, r.late, r.worst_lateness_s);
   return 0;
@@ -95,7 +102,8 @@ Action add_leader_command(CLI::App& app) {
                   "With --subscriber-wait: also wait for this many subscribers of rt/leader/odom")
       ->type_name("N");
   cmd->add_option("--clock-wait", args->clock_wait,
-                  "Sim time: exit 1 if no rt/clock message arrives in S seconds (default 30)")
+                  "Sim time: exit 1 if no rt/clock message arrives in S seconds, or if the clock then "
+                  "stands still that long (default 30)")
       ->type_name("S");
   add_dds_options(cmd, args->dds, false);
   cmd->footer(kDdsFooter);

@@ -2,6 +2,7 @@
 
 #include <dds/ddsrt/log.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <mutex>
 
@@ -68,6 +69,14 @@ class Qos {
 dds_entity_t checked(dds_entity_t e, const std::string& what) {
   if (e < 0) throw DdsError(what, e);
   return e;
+}
+
+// dds_waitset_wait refuses a negative relative timeout (DDS_RETCODE_BAD_PARAMETER). A caller
+// that computes "deadline − now" can get one whenever it is preempted between its check and
+// its wait, so a deadline already past is a poll here, not an error: the plant died of exactly
+// that once on a loaded machine, and the sim clock stopped with it.
+dds_duration_t relative_timeout(std::chrono::nanoseconds timeout) noexcept {
+  return std::max<dds_duration_t>(timeout.count(), 0);
 }
 
 template <class M>
@@ -175,7 +184,7 @@ std::vector<Received<M>> Reader<M>::take() {
 
 template <class M>
 bool Reader<M>::wait(std::chrono::nanoseconds timeout) {
-  const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count());
+  const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0, relative_timeout(timeout));
   if (n < 0) throw DdsError("cannot wait on " + topic_name_, n);
   return n > 0;
 }
@@ -195,7 +204,7 @@ void WaitSet::attach_condition(dds_entity_t condition) {
 }
 
 bool WaitSet::wait(std::chrono::nanoseconds timeout) {
-  const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count());
+  const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0, relative_timeout(timeout));
   if (n < 0) throw DdsError("cannot wait on a DDS waitset", n);
   return n > 0;
 }

@@ -66,6 +66,7 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
   }
   report.origin = {round_up_to_second(*now + nanoseconds_from_seconds(options.start_delay_s)), options.clock};
   const OriginAnnouncer announcer(participant, report.origin);
+  const auto stall_limit = std::chrono::duration<double>(options.clock_wait_s);
   if (on_origin) on_origin(report.origin);
 
   const double T0 = scenario.controller.period_s;
@@ -76,10 +77,20 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
     const std::size_t k = current.k;
     const double t_k = stepper.time(k);
     const std::int64_t target = report.origin.ns + nanoseconds_from_seconds(t_k);
-    std::optional<std::int64_t> reached;
+    // A simulator that dies or hangs stops the clock: the wait is bounded by clock_wait_s of
+    // wall time without the clock moving, so the leader never outlives its clock silently.
+    std::optional<std::int64_t> reached = clock.now_ns();
+    auto moved_at = std::chrono::steady_clock::now();
     while (!stop_requested()) {
+      const std::optional<std::int64_t> before = reached;
       reached = clock.wait_until(target, std::chrono::milliseconds(200));
       if (reached && *reached >= target) break;
+      if (reached != before) {
+        moved_at = std::chrono::steady_clock::now();
+      } else if (std::chrono::steady_clock::now() - moved_at > stall_limit) {
+        report.clock_stalled_ns = reached;
+        return report;
+      }
     }
     if (stop_requested()) break;
     const wire::Time sent = time_from_nanoseconds(*clock.now_ns());

@@ -96,7 +96,7 @@ class Plant {
       const RobotSpec& spec = s.robots[static_cast<std::size_t>(id - 1)];
       PlantRobot r{id, SimulatedBase(spec.initial_pose, 0, spec.drive),
                    Writer<wire::Odometry>(p, names.odom(id), QosProfile::publish_default()),
-                   CmdVelReader(p, names.cmd_vel(id), o.cmd_vel), names.robot_name(id) + "/base_link"};
+                   CmdVelReader(p, names.cmd_vel(id), o.cmd_vel), names.robot_name(id) + "/base_link", nullptr, 0, NodeAnswer{}};
       r.cmd_vel.attach_to(waitset_);
       if (o.lockstep) {
         r.ready = std::make_unique<Reader<wire::Ready>>(p, names.ready(id), QosProfile::ready());

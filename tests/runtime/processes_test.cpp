@@ -212,9 +212,9 @@ TEST(Processes, ThePlantIsTheClockUnderSimTime) {
   ASSERT_TRUE(wait_for([&] {
     listen.drain();
     return !leader.running();
-  }, 60s)) << leader.log();
+  }, 60s)) << leader.log() << plant.log();
   listen.drain();
-  EXPECT_EQ(leader.poll(), 0) << leader.log();
+  EXPECT_EQ(leader.poll(), 0) << leader.log() << plant.log();
   EXPECT_NE(leader.log().find("stopped after 31 samples"), std::string::npos) << leader.log();
 
   // On sim time the leader answers within a few clock steps of t_k.
@@ -237,6 +237,35 @@ TEST(Processes, ThePlantIsTheClockUnderSimTime) {
 
   EXPECT_EQ(plant.stop(), 0) << plant.log();
   EXPECT_FALSE(plant.was_killed());
+}
+
+// A simulator that stops leaves its clock standing: the leader gives up after --clock-wait
+// seconds of wall time without the clock moving (exit 1, saying where it stood), instead of
+// waiting for ever.
+TEST(Processes, TheLeaderGivesUpWhenTheSimClockStandsStill) {
+  LoopbackDomain domain;
+  TempDir dir;
+  const Participant p(domain.id());
+  Writer<wire::Clock> sim(p, TopicNames::clock(), QosProfile::publish_default());
+  ChildProcess leader({COTRACK_CLI, "leader", kPaper, "--domain", domain.arg(), "--sim-time", "--start-delay", "0.5",
+                       "--clock-wait", "1"},
+                      dir.path() / "leader.log");
+  ASSERT_TRUE(wait_for([&] { return sim.matched_readers() >= 1; }, 10s)) << leader.log();
+  // 0.6 s of sim time, past the origin (t = 1 s on this clock, from its first tick at 0.1 s)
+  // into the broadcasts, then nothing.
+  for (int ms = 100; ms <= 1600; ms += 10) {
+    sim.write({time_from_nanoseconds(ms * 1'000'000LL)});
+    std::this_thread::sleep_for(2ms);
+  }
+  const auto stopped = std::chrono::steady_clock::now();
+  ASSERT_TRUE(wait_for([&] { return !leader.running(); }, 20s)) << leader.log();
+  const double waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped).count();
+  EXPECT_EQ(leader.poll(), 1) << leader.log();
+  EXPECT_NE(leader.log().find("the sim clock stood still at 1.600000000 s for 1 s"), std::string::npos)
+      << leader.log();
+  // 1 s of standing still, plus one 200 ms wait slice and the process's exit.
+  EXPECT_GE(waited_s, 1.0);
+  EXPECT_LT(waited_s, 5.0);
 }
 
 /// Runs cotrack with extra environment assignments (shell syntax) and its arguments.

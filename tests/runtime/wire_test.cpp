@@ -268,6 +268,24 @@ TEST(Wire, CmdVelAsTwistOrTwistStamped) {
   EXPECT_EQ(twist.rejected(), 0u);
 }
 
+// A caller that computes "deadline − now" gets a negative timeout when it is preempted between
+// its check and its wait; Cyclone refuses those (BAD_PARAMETER), which once killed the plant.
+TEST(Wire, AWaitWhoseDeadlineHasPassedOnlyLooks) {
+  LoopbackDomain domain;
+  const Participant p(domain.id());
+  Reader<wire::Clock> reader(p, "rt/clock", QosProfile::clock_subscribe());
+  WaitSet waitset(p);
+  waitset.attach(reader);
+  EXPECT_FALSE(reader.wait(-1ns));
+  EXPECT_FALSE(reader.wait(std::chrono::nanoseconds(-5'000'000'000)));
+  EXPECT_FALSE(waitset.wait(-1ns));
+  Writer<wire::Clock> sim(p, "rt/clock", QosProfile::publish_default());
+  ASSERT_TRUE(wait_for([&] { return sim.matched_readers() >= 1; }, 10s));
+  sim.write({time_from_nanoseconds(7)});
+  ASSERT_TRUE(wait_for([&] { return waitset.wait(-1ns); }, 10s)) << "a sample waiting is seen at once";
+  EXPECT_TRUE(reader.wait(-1ns));
+}
+
 TEST(Participant, BadConfigurationIsAnInputError) {
   LoopbackDomain domain;  // a domain of its own, then a configuration Cyclone refuses
   ::setenv("CYCLONEDDS_URI", "<CycloneDDS><Domain id=\"any\"><General><NoSuchSetting/></General></Domain></CycloneDDS>", 1);

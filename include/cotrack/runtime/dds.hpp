@@ -132,7 +132,8 @@ class Reader {
   /// Every sample waiting, oldest first. Messages that fail wire::is_valid are dropped and
   /// counted (rejected()).
   std::vector<Received<M>> take();
-  /// Blocks until a sample is waiting or `timeout` passes; true if one is.
+  /// Blocks until a sample is waiting or `timeout` passes; true if one is. A timeout of zero
+  /// or less only looks (a deadline already past is not an error).
   bool wait(std::chrono::nanoseconds timeout);
   std::uint32_t matched_writers() const;
   std::uint64_t accepted() const noexcept { return accepted_; }
@@ -158,7 +159,8 @@ class WaitSet {
   explicit WaitSet(const Participant& participant);
   template <class M>
   void attach(const Reader<M>& reader) { attach_condition(reader.condition()); }
-  /// Blocks until one attached reader has data or `timeout` passes; true if one has.
+  /// Blocks until one attached reader has data or `timeout` passes; true if one has. A
+  /// timeout of zero or less only looks.
   bool wait(std::chrono::nanoseconds timeout);
 
  private:

@@ -30,7 +30,8 @@ struct LeaderOptions {
   ClockSource clock = ClockSource::system;
   double start_delay_s = 1.0;         ///< origin ≥ now + this, on the fleet's clock
   std::optional<double> duration_s;   ///< the last instant sent is t ≥ duration (else: until stopped)
-  double clock_wait_s = 30.0;         ///< sim time: give up (exit 1) if no /clock arrives in this long
+  double clock_wait_s = 30.0;         ///< sim time: give up (exit 1) if no /clock arrives in this long,
+                                      ///< or if the clock then stands still this long (wall time)
   std::uint32_t odom_readers = 0;     ///< wait for this many subscribers of rt/leader/odom first
   double subscriber_wait_s = 0.0;     ///< the longest wait for the subscribers (wall time; 0: none)
 };
@@ -41,6 +42,7 @@ struct LeaderReport {
   std::uint64_t late = 0;             ///< sent more than one period after t_k
   double worst_lateness_s = 0.0;      ///< the largest (send time − t_k)
   bool clock_missing = false;         ///< sim time: no /clock arrived in clock_wait_s
+  std::optional<std::int64_t> clock_stalled_ns;  ///< sim time: the clock stood here for clock_wait_s
   bool subscribers_missing = false;   ///< went on without every subscriber it waited for
 };
 
