@@ -30,13 +30,6 @@ std::uint64_t SplitMix64::below(std::uint64_t bound) {
   return static_cast<std::uint64_t>(m >> 64);
 }
 
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
-  SplitMix64 a(seed ^ 0x6A09E667F3BCC909ULL);
-  SplitMix64 b(a.next() + stream * 0xD1B54A32D192ED03ULL);
-  b.next();
-  return b.next();
-}
-
 std::uint64_t hash_seed(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
   // Absorb one id at a time into a running hash. Each id is first offset by its own odd
   // constant (fractional bits of √3, √5, √7) and mixed, so hash_seed(s, a, b, c) and

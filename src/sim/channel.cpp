@@ -22,13 +22,7 @@ std::uint64_t key_of(std::uint64_t seed, DrawStream stream, std::uint64_t a, std
 
 double to_unit(std::uint64_t bits) noexcept { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
 
-// Sample k owns the sub-indices 8k … 8k + 7: one uniform (0) and the pairs of Box–Muller
-// uniforms (1, 2), (3, 4) of normals 0–1 and 2–3; no two draws of different k coincide.
-constexpr std::uint64_t kDrawsPerSample = 8;
-
-std::uint64_t mix(DrawKey key, std::int64_t k, int which) noexcept {
-  return derive_seed(key.bits, static_cast<std::uint64_t>(k) * kDrawsPerSample + static_cast<std::uint64_t>(which));
-}
+std::uint64_t mix(DrawKey key, std::int64_t k, int which) noexcept { return draw_bits(key, k, which); }
 
 /// Box–Muller on the pair p of sample k: two independent standard normals (r cos φ, r sin φ).
 std::pair<double, double> normal_pair(DrawKey key, std::int64_t k, int pair) noexcept {
@@ -45,8 +39,6 @@ std::pair<double, double> normal_pair(DrawKey key, std::int64_t k, int pair) noe
 DrawKey draw_key(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b) noexcept {
   return {key_of(seed, stream, a, b)};
 }
-
-double channel_uniform(DrawKey key, std::int64_t k) noexcept { return to_unit(mix(key, k, 0)); }
 
 double channel_normal(DrawKey key, std::int64_t k, int which) noexcept {
   const auto [a, b] = normal_pair(key, k, which / 2);  // which ∈ 0..3

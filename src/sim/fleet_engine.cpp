@@ -283,6 +283,12 @@ void FleetEngine::latch_range_network(std::size_t k, int begin, int end, std::ve
   // The channel's draws between the reads of the broadcasts keep too few of those (random)
   // reads in flight: the broadcasts of a robot a few rows ahead are fetched in advance.
   constexpr int kAhead = 4;
+  // Bernoulli loss alone (no delay, no per-edge override): Channel::transmit reduces to one
+  // uniform per message against p, inline here; the held message is chosen without a branch
+  // (a 30 % loss is a branch the predictor misses a third of the time).
+  const bool bernoulli_only = draws_.empty() && links_.empty() && !delayed &&
+                              channel.spec().loss_model == LossModel::bernoulli;
+  const double p_loss = channel.spec().loss_probability;
   for (int i = begin; i < end; ++i) {
     if (i + kAhead < end)
       for (std::uint32_t e = rs[i + kAhead - 1]; e < rs[i + kAhead]; ++e) __builtin_prefetch(&sent[src[e]]);
@@ -293,23 +299,31 @@ void FleetEngine::latch_range_network(std::size_t k, int begin, int end, std::ve
     for (std::uint32_t e = e0; e < e1; ++e) {
       EdgeState& es = edge_[e];
       const auto j = static_cast<std::size_t>(src[e]);
-      GilbertElliottLink stateless;  // Bernoulli loss: the chain is not used
-      const Transmission tr = channel.transmit(draws_.empty() ? EdgeDraws{es.loss, {}, {}, nullptr} : draws_[e], kk,
-                                               t_k, links_.empty() ? stateless : links_[e]);
-      ++(tr.delivered ? delivered : lost);
-      if (!delayed) {
-        if (tr.delivered) es.held = sent[j], es.k = static_cast<std::int32_t>(kk);
+      if (bernoulli_only) {
+        const bool got = !(channel_uniform(es.loss, kk) < p_loss);  // Channel::lost, Bernoulli
+        ++(got ? delivered : lost);
+        const RobotBroadcast& latest = got ? sent[j] : es.held;
+        es.held = latest;
+        es.k = got ? static_cast<std::int32_t>(kk) : es.k;
       } else {
-        // The newest message m ∈ [k − L, k] newer than the one held that has arrived by t_k;
-        // every older one not lost has arrived by t_{k−1} and was considered then.
-        double* arrival = &arrival_[e * static_cast<std::size_t>(depth)];
-        arrival[slot] = tr.delivered ? tr.arrival_s : HUGE_VAL;
-        for (std::int64_t m = kk; m > es.k && m >= kk - lag_; --m) {
-          const auto ms = static_cast<std::size_t>(m % depth);
-          if (arrived_by(arrival[ms], t_k)) {
-            es.held = past_[ms * nodes + j];
-            es.k = static_cast<std::int32_t>(m);
-            break;
+        GilbertElliottLink stateless;  // Bernoulli loss: the chain is not used
+        const Transmission tr = channel.transmit(draws_.empty() ? EdgeDraws{es.loss, {}, {}, nullptr} : draws_[e], kk,
+                                                 t_k, links_.empty() ? stateless : links_[e]);
+        ++(tr.delivered ? delivered : lost);
+        if (!delayed) {
+          if (tr.delivered) es.held = sent[j], es.k = static_cast<std::int32_t>(kk);
+        } else {
+          // The newest message m ∈ [k − L, k] newer than the one held that has arrived by t_k;
+          // every older one not lost has arrived by t_{k−1} and was considered then.
+          double* arrival = &arrival_[e * static_cast<std::size_t>(depth)];
+          arrival[slot] = tr.delivered ? tr.arrival_s : HUGE_VAL;
+          for (std::int64_t m = kk; m > es.k && m >= kk - lag_; --m) {
+            const auto ms = static_cast<std::size_t>(m % depth);
+            if (arrived_by(arrival[ms], t_k)) {
+              es.held = past_[ms * nodes + j];
+              es.k = static_cast<std::int32_t>(m);
+              break;
+            }
           }
         }
       }

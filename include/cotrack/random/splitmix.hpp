@@ -31,7 +31,14 @@ class SplitMix64 {
 };
 
 /// A seed derived from (seed, stream): independent streams for run r of a sweep, etc.
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream);
+/// Inline: the channels draw one per message and sample (sim/channel.hpp), in the fleet
+/// engine's innermost loop.
+inline std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
+  SplitMix64 a(seed ^ 0x6A09E667F3BCC909ULL);
+  SplitMix64 b(a.next() + stream * 0xD1B54A32D192ED03ULL);
+  b.next();
+  return b.next();
+}
 
 /// A seed that is a pure function of (seed, a, b, c), e.g. (scenario seed, sender, receiver,
 /// sample index k) for a channel: a message's draws come from SplitMix64(hash_seed(...)), so

@@ -25,6 +25,7 @@
 #include <unordered_map>
 
 #include "cotrack/model/pose.hpp"
+#include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/imperfections.hpp"
 
 namespace cotrack {
@@ -55,7 +56,18 @@ struct DrawKey {
   std::uint64_t bits = 0;
 };
 DrawKey draw_key(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b) noexcept;
-double channel_uniform(DrawKey key, std::int64_t k) noexcept;
+/// Sample k owns the sub-indices 8k … 8k + 7 of a key: one uniform (0) and the pairs of
+/// Box–Muller uniforms (1, 2), (3, 4) of normals 0–1 and 2–3; no two draws of different k
+/// coincide.
+inline constexpr std::uint64_t kDrawsPerSample = 8;
+/// The 64 random bits of sub-draw `which` of sample k.
+inline std::uint64_t draw_bits(DrawKey key, std::int64_t k, int which) noexcept {
+  return derive_seed(key.bits, static_cast<std::uint64_t>(k) * kDrawsPerSample + static_cast<std::uint64_t>(which));
+}
+/// U[0, 1) with 53 random bits (inline: one per message in the fleet engine's latch loop).
+inline double channel_uniform(DrawKey key, std::int64_t k) noexcept {
+  return static_cast<double>(draw_bits(key, k, 0) >> 11) * 0x1.0p-53;
+}
 double channel_normal(DrawKey key, std::int64_t k, int which) noexcept;
 
 /// The key `a` of the draws on the edge sender → receiver: sender · 2^32 + receiver.
