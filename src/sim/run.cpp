@@ -1,0 +1,247 @@
+#include "cotrack/sim/run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "cotrack/error.hpp"
+#include "cotrack/sim/fleet_engine.hpp"
+#include "cotrack/sim/sampling_grid.hpp"
+
+namespace cotrack {
+
+const char* engine_name(Engine engine) noexcept {
+  switch (engine) {
+    case Engine::automatic: return "auto";
+    case Engine::general: return "general";
+    case Engine::fleet: return "fleet";
+  }
+  return "auto";
+}
+
+std::optional<Engine> parse_engine(std::string_view text) {
+  for (Engine e : {Engine::automatic, Engine::general, Engine::fleet})
+    if (text == engine_name(e)) return e;
+  return std::nullopt;
+}
+
+namespace {
+
+/// The general simulator's output times, in its own arithmetic (closed_loop.cpp).
+std::size_t num_outputs(const Scenario& s) {
+  return static_cast<std::size_t>(std::floor(s.simulation.t_final_s / s.simulation.output_period_s + 1e-9)) + 1;
+}
+double output_time(const Scenario& s, std::size_t j) {
+  return std::min(static_cast<double>(j) * s.simulation.output_period_s, s.simulation.t_final_s);
+}
+
+/// Whether t is one of the fleet engine's sampling instants k·T0 < t_final, or t_final.
+bool is_sampling_instant(double t, double period_s, double t_final_s) {
+  if (t == t_final_s) return true;
+  const double k = std::nearbyint(t / period_s);
+  return k >= 0 && sample_time(static_cast<std::size_t>(k), period_s) == t;
+}
+
+/// What keeps the fleet engine from running the scenario exactly, or nothing.
+std::optional<EngineRefusal> fleet_obstacle(const Scenario& s, bool outputs_at_samples) {
+  if (s.controller.law == Law::continuous)
+    return EngineRefusal{"controller.law",
+                         "the fleet engine runs the sampled-data laws (sampled, naive-hold); the continuous law "
+                         "(cont-00) has no sampling instants and needs the general simulator"};
+  if (auto refusal = fleet_engine_refusal(s)) return refusal;
+  if (!outputs_at_samples) {
+    const double T0 = s.controller.period_s, t_final = s.simulation.t_final_s;
+    for (std::size_t j = 0, n = num_outputs(s); j < n; ++j) {
+      const double t = output_time(s, j);
+      if (!is_sampling_instant(t, T0, t_final))
+        return EngineRefusal{"simulation.output_period",
+                             "the output time t = " + std::to_string(t) +
+                                 " s is not a sampling instant k*T0 (T0 = controller.period); the fleet engine "
+                                 "knows the state at the sampling instants only"};
+    }
+  }
+  return std::nullopt;
+}
+
+EngineChoice choose(const Scenario& s, Engine requested, bool outputs_at_samples) {
+  if (requested == Engine::general) return {Engine::general, ""};
+  std::optional<EngineRefusal> why = fleet_obstacle(s, outputs_at_samples);
+  if (requested == Engine::fleet) {
+    if (why) throw InputError({s.source, 0, why->key}, "--engine fleet: " + why->reason);
+    return {Engine::fleet, ""};
+  }
+  const NetworkSpec& net = s.imperfections.network;
+  if (!why && (net.has_delay() || net.has_loss()))
+    why = EngineRefusal{net.has_delay() ? "network.delay" : "network.loss",
+                        "the fleet engine counts the network's traffic in total only; the general simulator "
+                        "counts it per node, as summary.json reports it"};
+  if (why) return {Engine::general, why->key + ": " + why->reason};
+  return {Engine::fleet, ""};
+}
+
+/// Thrown by the fleet observer to stop a run as diverged.
+struct Diverged {
+  double t;
+  std::string message;
+};
+
+/// The ideal network's traffic, node by node, as the general simulator counts it: at each of
+/// `latches` samples every node sends one message per out-edge, all delivered and latched.
+SimulationReport ideal_traffic(const Scenario& s, std::uint64_t latches) {
+  const auto n = static_cast<std::size_t>(s.num_robots());
+  SimulationReport r;
+  r.nodes.resize(n + 1);
+  for (std::size_t i = 0; i <= n; ++i) r.nodes[i].samples = latches;
+  for (int i = 1; i <= static_cast<int>(n); ++i) {
+    NodeTraffic& me = r.nodes[static_cast<std::size_t>(i)];
+    me.broadcasts = latches;
+    for (const InNeighbour& nb : s.graph.in_neighbours(i)) {
+      me.latched += latches;
+      NodeTraffic& from = r.nodes[static_cast<std::size_t>(nb.j)];
+      from.sent += latches;
+      from.delivered += latches;
+    }
+  }
+  for (const NodeTraffic& t : r.nodes) {
+    r.total.sent += t.sent, r.total.delivered += t.delivered, r.total.samples += t.samples;
+    r.total.latched += t.latched, r.total.broadcasts += t.broadcasts;
+  }
+  return r;
+}
+
+RunStream run_general(const Scenario& s, const RunObserver& observer, const RunOptions& o, EngineChoice choice) {
+  RunStream out{std::move(choice), {}, {}};
+  SimulationOptions so;
+  so.progress = o.progress;
+  so.max_abs_state = o.max_abs_state;
+  so.max_steps = o.max_steps;
+  so.outputs_at_samples = o.outputs_at_samples;
+  try {
+    out.network = simulate(s, observer, so);
+  } catch (const SimulationDiverged& e) {
+    out.outcome = {true, e.time(), e.what()};
+  }
+  return out;
+}
+
+RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOptions& o, EngineChoice choice) {
+  RunStream out{std::move(choice), {}, {}};
+  const double T0 = s.controller.period_s, t_final = s.simulation.t_final_s;
+  std::vector<Pose> initial;
+  std::vector<Offset> offsets;
+  bool any_offset = false;
+  for (const RobotSpec& r : s.robots) {
+    initial.push_back(shift_by_offset(r.initial_pose, r.offset));
+    offsets.push_back(r.offset);
+    any_offset = any_offset || r.offset.px != 0 || r.offset.py != 0;
+  }
+  if (!any_offset) offsets.clear();
+  FleetEngineOptions fo;
+  fo.threads = std::max(1, o.threads);
+  fo.imperfections = s.imperfections;
+  fo.seed = s.seed;
+  if (o.leader_track && (o.leader_track->period() != T0 || o.leader_track->t_final() != t_final))
+    throw std::invalid_argument("stream_run: the leader track does not match the scenario");
+  FleetEngine engine =
+      o.leader_track ? FleetEngine(o.leader_track, s.controller.law, s.controller.gains,
+                                   InAdjacency::from_digraph(s.graph), std::move(initial), std::move(offsets), fo)
+                     : FleetEngine(s.leader, T0, t_final, s.controller.law, s.controller.gains,
+                                   InAdjacency::from_digraph(s.graph), std::move(initial), std::move(offsets), fo);
+
+  // The schedule: every output time is a sampling instant (choose_engine checked it), so
+  // walking both in order, sample k is reported when it is the next output time.
+  const std::size_t outputs = o.outputs_at_samples ? engine.num_intervals() + 1 : num_outputs(s);
+  auto time_of = [&](std::size_t j) {
+    if (!o.outputs_at_samples) return output_time(s, j);
+    return j < engine.num_intervals() ? sample_time(j, T0) : t_final;
+  };
+  const auto nodes = static_cast<std::size_t>(s.num_robots()) + 1;
+  std::vector<Pose> world(nodes);
+  std::vector<Velocity> inputs(nodes);
+  std::size_t j = 0;
+  const bool bounded = std::isfinite(o.max_abs_state);
+  try {
+    engine.run([&](const FleetEngine& e, std::size_t k) {
+      const double t = e.time();
+      if (k > o.max_steps)
+        throw Diverged{t, "the step budget of " + std::to_string(o.max_steps) + " steps ran out at t = " +
+                              std::to_string(t) + " s"};
+      const bool output = j < outputs && time_of(j) == t;
+      if (bounded || output)
+        for (std::size_t n = 0; n < nodes; ++n) world[n] = e.world_pose(static_cast<int>(n));
+      if (bounded)
+        for (const Pose& p : world)
+          if (std::abs(p.x) > o.max_abs_state || std::abs(p.y) > o.max_abs_state ||
+              std::abs(p.theta) > o.max_abs_state)
+            throw Diverged{t, "the state exceeded " + std::to_string(o.max_abs_state) + " at t = " +
+                                  std::to_string(t) + " s"};
+      if (output) {
+        for (std::size_t n = 0; n < nodes; ++n) inputs[n] = e.input(static_cast<int>(n));
+        for (; j < outputs && time_of(j) == t; ++j)
+          observer(Sample{t, world, e.shifted_poses(), inputs, inputs});  // no drive: as commanded
+      }
+      if (o.progress && (output || k % 1024 == 0)) o.progress(t / t_final);
+    });
+  } catch (const Diverged& d) {
+    out.outcome = {true, d.t, d.message};
+  }
+  out.fleet_max_turn_rad = engine.max_turn_per_interval();
+  if (out.outcome.diverged) return out;
+  if (engine.diverged()) {
+    // The engine stops at the first sample with a non-finite pose; it is the current one.
+    out.outcome = {true, engine.time(), "the state became non-finite at t = " + std::to_string(engine.time()) + " s"};
+    return out;
+  }
+  const NetworkSpec& net = s.imperfections.network;
+  if (net.has_delay() || net.has_loss()) {
+    out.network.total = engine.traffic();  // the engine counts in total only
+  } else {
+    // The general simulator latches at t_final only when it reports an output there.
+    std::uint64_t latches = engine.num_intervals() + 1;
+    if (!o.outputs_at_samples && output_time(s, num_outputs(s) - 1) != t_final) --latches;
+    out.network = ideal_traffic(s, latches);
+  }
+  return out;
+}
+
+}  // namespace
+
+EngineChoice choose_engine(const Scenario& scenario, Engine requested) {
+  return choose(scenario, requested, false);
+}
+
+RunStream stream_run(const Scenario& scenario, const RunObserver& observer, const RunOptions& options) {
+  if (options.outputs_at_samples && scenario.controller.law == Law::continuous)
+    throw std::invalid_argument("stream_run: the continuous law has no sampling instants to report at");
+  EngineChoice choice = choose(scenario, options.engine, options.outputs_at_samples);
+  if (choice.engine == Engine::fleet) return run_fleet(scenario, observer, options, std::move(choice));
+  return run_general(scenario, observer, options, std::move(choice));
+}
+
+RunRecord simulate_run(const Scenario& scenario, const RunOptions& options) {
+  RunRecord r;
+  r.nodes = scenario.num_robots() + 1;
+  const auto nodes = static_cast<std::size_t>(r.nodes);
+  const std::size_t expected = options.outputs_at_samples
+                                   ? count_intervals(scenario.controller.period_s, scenario.simulation.t_final_s) + 1
+                                   : num_outputs(scenario);
+  const std::size_t reserve = std::min<std::size_t>(expected, std::size_t{1} << 16);  // grows past that
+  r.t.reserve(reserve);
+  r.poses.reserve(reserve * nodes);
+  r.inputs.reserve(reserve * nodes);
+  r.commanded.reserve(reserve * nodes);
+  RunStream s = stream_run(scenario, [&](const Sample& x) {
+    r.t.push_back(x.t);
+    r.poses.insert(r.poses.end(), x.poses.begin(), x.poses.end());
+    r.inputs.insert(r.inputs.end(), x.inputs.begin(), x.inputs.end());
+    r.commanded.insert(r.commanded.end(), x.commanded.begin(), x.commanded.end());
+  }, options);
+  r.engine = std::move(s.engine);
+  r.outcome = std::move(s.outcome);
+  r.network = std::move(s.network);
+  r.fleet_max_turn_rad = s.fleet_max_turn_rad;
+  return r;
+}
+
+}  // namespace cotrack
