@@ -23,6 +23,7 @@
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/run.hpp"
 #include "plotting.hpp"
 #include "terminal.hpp"
 
@@ -35,6 +36,7 @@ struct RunArgs {
   bool plot = false;
   bool lyapunov = false;
   bool force = false;
+  std::string engine = "auto";
 };
 
 /// What `cotrack run` will cost, from the scenario alone (docs/reliability.md).
@@ -166,8 +168,14 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
 }
 
 int run(const RunArgs& args) {
+  const std::optional<Engine> requested = parse_engine(args.engine);
+  if (!requested)
+    throw InputError({"--engine", 0, "--engine"}, "expected auto, general or fleet, got \"" + args.engine + "\"");
   Scenario scenario = load_scenario(args.scenario);
   refuse_continuous_with_imperfections(scenario);
+  // The engine (sim/run.hpp): --engine fleet on a scenario it cannot run exactly is refused
+  // here, naming the key, before anything is written.
+  const EngineChoice engine = choose_engine(scenario, *requested);
   // --lyapunov checks the paper's claims (Theorems 1-3), which are about its own periodic law.
   if (args.lyapunov && is_kanayama(scenario.controller.law))
     throw InputError({scenario.source, 0, "controller.law"},
@@ -205,7 +213,8 @@ int run(const RunArgs& args) {
   const bool any_drive = scenario.any_drive();
   ProgressBar bar("simulating " + scenario.name);
   InterruptScope interrupt;  // Ctrl-C: stop at the next progress report, remove the staging folder
-  SimulationOptions options;
+  RunOptions options;
+  options.engine = engine.engine;
   options.progress = [&](double f) {
     InterruptScope::throw_if_interrupted();
     bar.update(f);
@@ -240,26 +249,22 @@ int run(const RunArgs& args) {
   const std::optional<LeaderDemand> demand = leader_demand(scenario);
   if (demand) fmt::print(stderr, "cotrack: {}\n", leader_demand_warning(*demand));
 
-  bool diverged = false;
-  std::string reason;
-  SimulationReport report;
-  try {
-    report = simulate(scenario, [&](const Sample& s) {
-      writer.add(s);
-      metrics.add(s.t, s.shifted_poses);
-      if (any_drive) drive.add(s.t, s.commanded);
-      if (scenario.bodies.any()) bodies.add(s.t, s.poses);
-      if (lyapunov) lyapunov->add(s);
-    }, options);
-  } catch (const SimulationDiverged& e) {
-    diverged = true;  // keep what was computed up to the divergence: it is a result too
-    reason = e.what();
-  }
+  // A divergence is the run's outcome: what was computed up to it is a result too, and kept.
+  const RunStream result = stream_run(scenario, [&](const Sample& s) {
+    writer.add(s);
+    metrics.add(s.t, s.shifted_poses);
+    if (any_drive) drive.add(s.t, s.commanded);
+    if (scenario.bodies.any()) bodies.add(s.t, s.poses);
+    if (lyapunov) lyapunov->add(s);
+  }, options);
+  const bool diverged = result.outcome.diverged;
+  const std::string& reason = result.outcome.message;
+  const SimulationReport& report = result.network;
   bar.finish();
   writer.close();
   nlohmann::ordered_json summary =
       summary_json(scenario, metrics.summary(),
-                   {.engine = "simulator", .num_robots = scenario.num_robots(), .diverged = diverged,
+                   {.engine = result.engine.engine == Engine::fleet ? "fleet" : "simulator", .num_robots = scenario.num_robots(), .diverged = diverged,
                     .diverged_reason = reason, .per_robot = true});
   if (lyapunov) lyapunov->finish(summary);
   summary["network"] = network_json(scenario, report);
@@ -270,6 +275,15 @@ int run(const RunArgs& args) {
   write_json(staged.file("summary.json"), summary);
   staged.commit();
   print_summary(summary, folder);
+  if (result.engine.engine == Engine::fleet) {
+    fmt::print("  engine: fleet (exact for this scenario; --engine general runs the general simulator)\n");
+    if (result.fleet_max_turn_rad > 0.5)
+      fmt::print(stderr,
+                 "cotrack: note: a robot turned by {:.2g} rad against the leader within one sampling interval; "
+                 "above about 0.5 rad the fleet engine's quadrature is no longer at rounding level (about 1e-9 "
+                 "at 1.5 rad). --engine general integrates at the scenario's tolerances.\n",
+                 result.fleet_max_turn_rad);
+  }
   const analysis::Assumption2 a2 = analysis::assumption2(scenario);
   if (!a2.pe.pass && a2.omega_bar.pass == false && a2.pe.value == 0.0)
     fmt::print("  note: the leader does not turn (omega0 = 0: Assumption 2's persistent excitation fails, "
@@ -305,7 +319,8 @@ Action add_run_command(CLI::App& app) {
       "Examples:\n"
       "  cotrack run                                   # the paper's example, sampled law\n"
       "  cotrack run scenarios/paper.yaml --set controller.law=continuous\n"
-      "  cotrack run my.yaml --out results/my --set controller.period=0.1 --plot");
+      "  cotrack run my.yaml --out results/my --set controller.period=0.1 --plot\n"
+      "  cotrack run big.yaml --engine general          # the general simulator, whatever the scenario");
   cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML); see docs/scenario-format.md");
   cmd->add_option("--out", args->out, "Output folder (default: cotrack-out/<scenario name>)");
   cmd->add_option("--set", args->scenario.sets,
@@ -315,6 +330,12 @@ Action add_run_command(CLI::App& app) {
   cmd->add_flag("--lyapunov", args->lyapunov,
                 "Also write lyapunov.csv (V0, V1, W1, W3, Ω, the norm and the K-exponential "
                 "envelope) and check the paper's claims along the run");
+  cmd->add_option("--engine", args->engine,
+                  "auto (default): the fleet engine where it is exact (a sampled law, a static graph, no "
+                  "trigger, drive, compensation or clocks, no network delay or loss, every output time a "
+                  "sampling instant), else the general simulator; general; fleet (exit 2 naming the key if "
+                  "it cannot run the scenario exactly). docs/outputs.md")
+      ->type_name("auto|general|fleet");
   cmd->add_flag("--force", args->force,
                 "Run even above the limits on output size and work (docs/reliability.md)");
   cmd->add_flag("--plot", args->plot,

@@ -22,6 +22,7 @@
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/generated_fleet.hpp"
+#include "cotrack/sim/run.hpp"
 
 namespace cotrack {
 
@@ -183,43 +184,31 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
 
   // This run's draws of the channel and the sensor (delay, loss, noise, clocks, schedule).
   const std::uint64_t draws_seed = derive_seed(out.seed, 2);
-  RunMetrics metrics;
-  if (s.controller.law == Law::continuous || fleet_engine_refusal(s)) {
-    // The general simulator: the continuous law, and what the engine refuses (imperfections, drives).
-    Scenario copy = s;
-    if (!s.imperfections.clocks.ideal()) {
-      // Clock phases and drifts are drawn when a scenario loads, from its seed: load this
-      // run's copy with the run's seed, so every run draws its own clocks.
-      std::vector<std::string> ov = pt.overrides;
-      ov.push_back("seed=" + std::to_string(draws_seed));
-      copy = spec_.load(ov);
-    }
-    for (std::size_t i = 0; i < world.size(); ++i) copy.robots[i].initial_pose = world[i];
-    copy.graph = graph.to_digraph();
-    copy.seed = draws_seed;
-    try {
-      simulate(copy, [&](const Sample& x) { metrics.add(x.t, x.shifted_poses); });
-    } catch (const SimulationDiverged&) {
-      out.diverged = true;
-    }
-  } else {
-    std::vector<Pose> shifted(world.size());
-    std::vector<Offset> offsets(world.size());
-    for (std::size_t i = 0; i < world.size(); ++i) {
-      shifted[i] = shift_by_offset(world[i], s.robots[i].offset);
-      offsets[i] = s.robots[i].offset;
-    }
-    FleetEngineOptions o = spec_.engine;
-    o.threads = 1;  // threads go over runs
-    o.imperfections = s.imperfections;
-    o.seed = draws_seed;
-    FleetEngine engine(pt.track, s.controller.law, s.controller.gains, std::move(graph), std::move(shifted),
-                       std::move(offsets), o);
-    engine.run([&](const FleetEngine& e, std::size_t) {
-      metrics.add(e.time(), e.shifted_poses());
-    });
-    out.diverged = engine.diverged();
+  // One run through the run contract (sim/run.hpp). The engine is the study's, as it has
+  // always been: the fleet engine for every run it can take (delay, loss and noise
+  // included), measured at its sampling instants, its leader's track shared by the grid
+  // point's runs; the general simulator, at the output times, for the continuous law and
+  // what the fleet engine refuses.
+  const bool fleet = pt.track != nullptr;
+  Scenario copy = s;
+  if (!s.imperfections.clocks.ideal()) {
+    // Clock phases and drifts are drawn when a scenario loads, from its seed: load this
+    // run's copy with the run's seed, so every run draws its own clocks.
+    std::vector<std::string> ov = pt.overrides;
+    ov.push_back("seed=" + std::to_string(draws_seed));
+    copy = spec_.load(ov);
   }
+  for (std::size_t i = 0; i < world.size(); ++i) copy.robots[i].initial_pose = world[i];
+  copy.graph = graph.to_digraph();
+  copy.seed = draws_seed;
+  RunOptions options;
+  options.engine = fleet ? Engine::fleet : Engine::general;
+  options.outputs_at_samples = fleet;
+  options.leader_track = pt.track;
+  options.threads = 1;  // threads go over runs
+  RunMetrics metrics;
+  const RunStream result = stream_run(copy, [&](const Sample& x) { metrics.add(x.t, x.shifted_poses); }, options);
+  out.diverged = result.outcome.diverged;
   const RunSummary sum = metrics.summary();
   out.final_error = out.diverged ? std::nan("") : sum.final_max_error;
   if (!out.diverged) out.settling_time = sum.settling_time_s, out.decay_rate = sum.decay_rate_per_s;

@@ -82,6 +82,10 @@ struct SimulationOptions {
   double max_abs_state = HUGE_VAL;
   /// Stop with SimulationDiverged after this many integrator steps (default: never).
   std::size_t max_steps = static_cast<std::size_t>(-1);
+  /// Outputs at the leader's sampling instants t_k = k·T0 (k < K) and t_final
+  /// (sim/sampling_grid.hpp) instead of t_j = j·output_period: the schedule of studies that
+  /// measure at the samples (study/sweep.cpp through sim/run.hpp). Sampled laws only.
+  bool outputs_at_samples = false;
 };
 
 /// Thrown when the state stops being finite or the integrator cannot meet its tolerance.

@@ -19,7 +19,10 @@
 // naive-hold runs are carried by the fleet engine, the leader's track shared by all runs of
 // a grid point, with network delay, loss and sensing noise; continuous runs, and runs with
 // an imperfection the engine refuses (network.compensation, clocks, graph.schedule:
-// fleet_engine_refusal), by the core's simulate(), at its output times.
+// fleet_engine_refusal), by the core's simulate(), at its output times. Every run goes through
+// the run contract (sim/run.hpp, stream_run): the fleet engine asked for explicitly, with
+// RunOptions::outputs_at_samples and the grid point's shared leader track; a divergence is the
+// run's outcome (diverged = 1, no metrics).
 //
 // Rows are written in run order whatever the thread count, each as soon as it and every
 // earlier run are done, so an interrupted file is always a prefix of the full one; resuming
