@@ -1,6 +1,7 @@
 #include "cotrack/sim/run.hpp"
 
 #include <algorithm>
+#include <span>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -168,8 +169,16 @@ RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOpt
         throw Diverged{t, "the step budget of " + std::to_string(o.max_steps) + " steps ran out at t = " +
                               std::to_string(t) + " s"};
       const bool output = j < outputs && time_of(j) == t;
-      if (bounded || output)
-        for (std::size_t n = 0; n < nodes; ++n) world[n] = e.world_pose(static_cast<int>(n));
+      const std::span<const Pose> shifted = e.shifted_poses();
+      if (bounded || output) {
+        // World poses, as FleetEngine::world_pose (unshift_by_offset, Remark 1), inline: a
+        // sweep calls this at every sample of every run.
+        world[0] = shifted[0];
+        for (std::size_t n = 1; n < nodes; ++n) {
+          const Offset& p = s.robots[n - 1].offset;
+          world[n] = {shifted[n].x + p.px, shifted[n].y + p.py, shifted[n].theta};
+        }
+      }
       if (bounded)
         for (const Pose& p : world)
           if (std::abs(p.x) > o.max_abs_state || std::abs(p.y) > o.max_abs_state ||
@@ -177,9 +186,13 @@ RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOpt
             throw Diverged{t, "the state exceeded " + std::to_string(o.max_abs_state) + " at t = " +
                                   std::to_string(t) + " s"};
       if (output) {
-        for (std::size_t n = 0; n < nodes; ++n) inputs[n] = e.input(static_cast<int>(n));
+        // FleetEngine::input inline: the law's HoldPolicy at the sample itself (now = t_k).
+        const LeaderBroadcast& b = e.leader().broadcast;
+        const HoldPolicy hold = e.hold();
+        inputs[0] = {b.v0, b.omega0};
+        for (std::size_t n = 1; n < nodes; ++n) inputs[n] = hold.command(e.latched(static_cast<int>(n)), b, b);
         for (; j < outputs && time_of(j) == t; ++j)
-          observer(Sample{t, world, e.shifted_poses(), inputs, inputs});  // no drive: as commanded
+          observer(Sample{t, world, shifted, inputs, inputs});  // no drive: as commanded
       }
       if (o.progress && (output || k % 1024 == 0)) o.progress(t / t_final);
     });
