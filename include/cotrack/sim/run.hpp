@@ -46,8 +46,9 @@
 // this contract (`cotrack run --engine general` writes the files it always wrote). Where
 // `automatic` takes the fleet engine the two differ by the integrators' own errors only
 // (the general simulator's tolerance 1e-12 per step against the quadrature's rounding
-// level): on the paper scenario the largest difference of any pose component over the run
-// is below 1e-9 (measured in tests/sim/run_test.cpp; docs/performance.md).
+// level): on the paper scenario the largest difference of any pose component over 100 s is
+// 3.5e-12, against the scale K·(abs + rel·max|x|) = 2e-7 that the error control would allow
+// at one step per interval (tests/sim/run_test.cpp asserts the scale; docs/performance.md).
 
 #include <cmath>
 #include <cstddef>
