@@ -264,10 +264,16 @@ int run(const RunArgs& args) {
   writer.close();
   nlohmann::ordered_json summary =
       summary_json(scenario, metrics.summary(),
-                   {.engine = result.engine.engine == Engine::fleet ? "fleet" : "simulator", .num_robots = scenario.num_robots(), .diverged = diverged,
+                   {.engine = "simulator", .num_robots = scenario.num_robots(), .diverged = diverged,
                     .diverged_reason = reason, .per_robot = true});
   if (lyapunov) lyapunov->finish(summary);
   summary["network"] = network_json(scenario, report);
+  if (result.engine.engine == Engine::fleet) {
+    // `engine` names the schema of a `cotrack run` summary; which engine computed it is said
+    // here, only when it was the fleet engine (a general run's file is as it always was).
+    summary["run_engine"] = "fleet";
+    summary["max_turn_per_interval"] = result.fleet_max_turn_rad;
+  }
   const std::vector<RobotDriveSummary> drives = drive.summary();
   const BodiesSummary body_summary = bodies.summary();
   if (any_drive) summary["drive"] = drive_json(scenario, drives, demand);

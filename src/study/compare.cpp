@@ -1,5 +1,7 @@
 #include "cotrack/study/compare.hpp"
 
+#include "cotrack/sim/run.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -66,9 +68,8 @@ CompareRun compare_one(const CompareSpec& spec, const std::string& law, std::siz
   const auto n = static_cast<double>(s.num_robots());
   double last_t = 0.0, last_power = 0.0, last_excess = 0.0;
   bool first = true;
-  SimulationOptions options;
+  RunOptions options;  // the engine `cotrack run` takes (sim/run.hpp), so a row is that run
   options.progress = progress;
-  SimulationReport report;
   auto add = [&](const Sample& x) {
     metrics.add(x.t, x.shifted_poses);
     turned.assign(x.shifted_poses.begin(), x.shifted_poses.end());
@@ -92,11 +93,9 @@ CompareRun compare_one(const CompareSpec& spec, const std::string& law, std::siz
     last_power /= n;
     last_excess /= n;
   };
-  try {
-    report = simulate(s, add, options);
-  } catch (const SimulationDiverged&) {
-    out.diverged = true;
-  }
+  const RunStream result = stream_run(s, add, options);
+  const SimulationReport& report = result.network;
+  out.diverged = result.outcome.diverged;
   const RunSummary sum = metrics.summary();
   out.final_error = sum.final_max_error;
   out.settling_time_s = out.diverged ? std::nullopt : sum.settling_time_s;

@@ -45,8 +45,14 @@ TEST(RunEngineCli, AutoTakesTheFleetEngineOnThePaperScenarioWithTheSameOutputTim
   const ChildResult g = cli({"run", paper, "--set", "simulation.t_final=10", "--engine", "general", "--out",
                              (tmp.path() / "general").string()});
   ASSERT_EQ(g.status, 0) << g.err;
-  EXPECT_TRUE(has(slurp(tmp.path() / "auto" / "summary.json"), "\"engine\": \"fleet\""));
-  EXPECT_TRUE(has(slurp(tmp.path() / "general" / "summary.json"), "\"engine\": \"simulator\""));
+  // `engine` names the run summary's schema; `run_engine` the fleet engine, when it ran.
+  const std::string sa = slurp(tmp.path() / "auto" / "summary.json");
+  const std::string sg = slurp(tmp.path() / "general" / "summary.json");
+  EXPECT_TRUE(has(sa, "\"engine\": \"simulator\""));
+  EXPECT_TRUE(has(sa, "\"run_engine\": \"fleet\""));
+  EXPECT_TRUE(has(sa, "\"max_turn_per_interval\": "));
+  EXPECT_TRUE(has(sg, "\"engine\": \"simulator\""));
+  EXPECT_FALSE(has(sg, "run_engine"));
   EXPECT_TRUE(has(a.out, "engine: fleet"));
   EXPECT_FALSE(has(g.out, "engine: fleet"));
   const std::string ta = slurp(tmp.path() / "auto" / "trajectory.csv");
@@ -61,7 +67,7 @@ TEST(RunEngineCli, AutoTakesTheGeneralSimulatorWhereTheFleetIsNotExact) {
   const ChildResult r = cli({"run", "--set", "controller.law=continuous", "--set", "simulation.t_final=2", "--out",
                              (tmp.path() / "out").string()});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_TRUE(has(slurp(tmp.path() / "out" / "summary.json"), "\"engine\": \"simulator\""));
+  EXPECT_FALSE(has(slurp(tmp.path() / "out" / "summary.json"), "run_engine"));
 }
 
 TEST(RunEngineCli, FleetOnAScenarioItCannotRunExactlyIsOneLineNamingTheKey) {
@@ -103,7 +109,7 @@ TEST(RunEngineCli, ADivergingRunOnTheFleetEngineKeepsItsOutputsAndExitsOne) {
   EXPECT_TRUE(has(r.out, "DIVERGED: the state exceeded")) << r.out;
   const std::string summary = slurp(out / "summary.json");
   EXPECT_TRUE(has(summary, "\"diverged\": true"));
-  EXPECT_TRUE(has(summary, "\"engine\": \"fleet\""));
+  EXPECT_TRUE(has(summary, "\"run_engine\": \"fleet\""));
   EXPECT_GT(cotrack::testing::lines_of(slurp(out / "trajectory.csv")).size(), 5u);
 }
 
