@@ -117,7 +117,11 @@ struct Sweep::Point {
   std::shared_ptr<const LeaderTrack> track;  // null for the continuous law
 };
 
-Sweep::Sweep(SweepSpec spec) : spec_(std::move(spec)) {
+namespace {
+std::atomic<std::uint64_t> next_sweep_id{1};
+}  // namespace
+
+Sweep::Sweep(SweepSpec spec) : spec_(std::move(spec)), id_(next_sweep_id.fetch_add(1)) {
   if (!spec_.load) throw std::invalid_argument("Sweep: no scenario loader");
   if (spec_.runs < 1) throw InputError({"--runs", 0, "--runs"}, "expected at least one run");
   if (spec_.threads < 1) throw InputError({"--threads", 0, "--threads"}, "expected at least one thread");
@@ -190,14 +194,26 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
   // point's runs; the general simulator, at the output times, for the continuous law and
   // what the fleet engine refuses.
   const bool fleet = pt.track != nullptr;
-  Scenario copy = s;
+  // This run's scenario: the grid point's, with the run's initial poses, graph and seed. Each
+  // worker thread keeps one copy per grid point and overwrites those three fields every run
+  // (a copy re-parses the leader's expressions, which would cost more than a short run).
+  thread_local struct {
+    std::uint64_t sweep = 0;
+    std::size_t point = 0;
+    std::optional<Scenario> scenario;
+  } cached;
+  std::optional<Scenario> own;
   if (!s.imperfections.clocks.ideal()) {
     // Clock phases and drifts are drawn when a scenario loads, from its seed: load this
     // run's copy with the run's seed, so every run draws its own clocks.
     std::vector<std::string> ov = pt.overrides;
     ov.push_back("seed=" + std::to_string(draws_seed));
-    copy = spec_.load(ov);
+    own.emplace(spec_.load(ov));
+  } else if (cached.sweep != id_ || cached.point != g || !cached.scenario) {
+    cached.scenario.emplace(s);
+    cached.sweep = id_, cached.point = g;
   }
+  Scenario& copy = own ? *own : *cached.scenario;
   for (std::size_t i = 0; i < world.size(); ++i) copy.robots[i].initial_pose = world[i];
   copy.graph = graph.to_digraph();
   copy.seed = draws_seed;

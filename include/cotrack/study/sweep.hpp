@@ -131,6 +131,7 @@ class Sweep {
   std::size_t grid_size_ = 1;
   std::vector<std::vector<double>> grid_values_;
   std::vector<std::shared_ptr<Point>> points_;
+  std::uint64_t id_ = 0;  // unique per Sweep: keys each worker thread's copy of a grid point's scenario
 };
 
 }  // namespace cotrack
