@@ -1,5 +1,6 @@
 #include "cotrack/runtime/dds.hpp"
 
+#include <dds/ddsi/ddsi_serdata.h>
 #include <dds/ddsrt/log.h>
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <mutex>
 
 #include "cotrack/error.hpp"
+#include "cotrack/runtime/cdr.hpp"
 #include "cotrack/runtime/conversions.hpp"
 #include "type_support.hpp"
 
@@ -158,25 +160,34 @@ Reader<M>::Reader(const Participant& participant, const std::string& topic, cons
 
 template <class M>
 std::vector<Received<M>> Reader<M>::take() {
+  // The serialized samples, decoded by wire::decode (cdr.hpp, fuzzed by tests/fuzz), not by
+  // Cyclone's dds_take: Cyclone 0.10.2 accepts an XCDR2-encapsulated sample of a final type
+  // on receipt, and its deserializer then reads past an Odometry whose normalized body is
+  // short (288 bytes beyond the sample). decode refuses anything but XCDR1.
   constexpr std::size_t kBatch = 32;
   std::vector<Received<M>> out;
+  std::vector<unsigned char> bytes;
   for (;;) {
-    void* samples[kBatch] = {nullptr};
+    ddsi_serdata* samples[kBatch] = {nullptr};
     dds_sample_info_t infos[kBatch];
-    const dds_return_t n = dds_take(reader_.get(), samples, infos, kBatch, kBatch);
+    const dds_return_t n = dds_takecdr(reader_.get(), samples, kBatch, infos, DDS_ANY_STATE);
     if (n < 0) throw DdsError("cannot take from " + topic_name_, n);
     const std::int64_t now = system_now_ns();
     for (dds_return_t i = 0; i < n; ++i) {
+      if (infos[i].valid_data) {
+        bytes.resize(ddsi_serdata_size(samples[i]));
+        ddsi_serdata_to_ser(samples[i], 0, bytes.size(), bytes.data());
+      }
+      ddsi_serdata_unref(samples[i]);
       if (!infos[i].valid_data) continue;
-      M m = detail::from_c(*static_cast<const typename detail::TypeSupport<M>::C*>(samples[i]));
-      if (!wire::is_valid(m)) {
+      wire::Decoded<M> d = wire::decode<M>(bytes.data(), bytes.size());
+      if (!d.message) {
         ++rejected_;
         continue;
       }
       ++accepted_;
-      out.push_back({std::move(m), infos[i].source_timestamp, now});
+      out.push_back({std::move(*d.message), infos[i].source_timestamp, now});
     }
-    if (n > 0) dds_return_loan(reader_.get(), samples, n);
     if (static_cast<std::size_t>(n) < kBatch) break;
   }
   return out;

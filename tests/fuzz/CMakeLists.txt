@@ -2,7 +2,7 @@
 # (scripts/fuzz configures this folder on its own: cmake -S tests/fuzz -B build/fuzz).
 # Only the sources the readers need are compiled, instrumented for coverage.
 cmake_minimum_required(VERSION 3.25)
-project(cotrack_fuzz LANGUAGES CXX)
+project(cotrack_fuzz LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
@@ -15,6 +15,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
+find_package(CycloneDDS 0.10 REQUIRED)
+find_program(COTRACK_IDLC idlc REQUIRED)
 
 option(COTRACK_FUZZ_COVERAGE "Instead: the replay main with source-based coverage (llvm-cov), no sanitizers" OFF)
 if(COTRACK_FUZZ_COVERAGE)
@@ -35,6 +37,33 @@ add_library(cotrack_fuzz_core STATIC
   ${COTRACK_ROOT}/src/sim/scenario.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/targets.cpp)
 target_include_directories(cotrack_fuzz_core PUBLIC ${COTRACK_ROOT}/include)
+
+# The wire_message target: the runtime's decoder (src/runtime/cdr.cpp) on the C types idlc
+# generates from idl/ (the flags of cmake/runtime.cmake), Cyclone's library uninstrumented.
+set(IDL_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated/idl)
+set(IDL_SOURCES)
+file(GLOB_RECURSE IDL_FILES ${COTRACK_ROOT}/idl/*.idl)
+foreach(idl IN LISTS IDL_FILES)
+  file(RELATIVE_PATH type ${COTRACK_ROOT}/idl ${idl})
+  string(REGEX REPLACE "\\.idl$" "" type ${type})
+  get_filename_component(dir ${type} DIRECTORY)
+  add_custom_command(
+    OUTPUT ${IDL_OUT}/${type}.c ${IDL_OUT}/${type}.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${IDL_OUT}/${dir}
+    COMMAND ${COTRACK_IDLC} -x final -t -I ${COTRACK_ROOT}/idl -o ${IDL_OUT}/${dir} ${idl}
+    DEPENDS ${IDL_FILES}
+    VERBATIM)
+  list(APPEND IDL_SOURCES ${IDL_OUT}/${type}.c)
+endforeach()
+add_library(cotrack_fuzz_wire STATIC
+  ${COTRACK_ROOT}/src/runtime/cdr.cpp
+  ${COTRACK_ROOT}/src/runtime/conversions.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/wire_target.cpp
+  ${IDL_SOURCES})
+target_include_directories(cotrack_fuzz_wire PUBLIC ${COTRACK_ROOT}/include PRIVATE ${IDL_OUT})
+target_compile_options(cotrack_fuzz_wire PUBLIC ${CORE_FLAGS})
+target_link_libraries(cotrack_fuzz_wire PUBLIC CycloneDDS::ddsc)
+target_link_libraries(cotrack_fuzz_core PUBLIC cotrack_fuzz_wire)
 target_compile_options(cotrack_fuzz_core PUBLIC ${CORE_FLAGS})
 target_link_libraries(cotrack_fuzz_core PUBLIC
   Eigen3::Eigen Boost::headers yaml-cpp fmt::fmt nlohmann_json::nlohmann_json PkgConfig::MUPARSER Threads::Threads)
@@ -46,7 +75,7 @@ if(COTRACK_FUZZ_COVERAGE)
   return()
 endif()
 
-foreach(target IN ITEMS scenario expression graph_file sweep_resume)
+foreach(target IN ITEMS scenario expression graph_file sweep_resume wire_message)
   add_executable(fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/libfuzzer_main.cpp)
   target_compile_definitions(fuzz_${target} PRIVATE COTRACK_FUZZ_TARGET=${target})
   target_link_libraries(fuzz_${target} PRIVATE cotrack_fuzz_core)

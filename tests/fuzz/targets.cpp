@@ -97,6 +97,7 @@ Target target_named(std::string_view name) {
   if (name == "expression") return expression;
   if (name == "graph_file") return graph_file;
   if (name == "sweep_resume") return sweep_resume;
+  if (name == "wire_message") return wire_message;
   return nullptr;
 }
 

@@ -22,6 +22,10 @@ int expression(const std::uint8_t* data, std::size_t size);
 int graph_file(const std::uint8_t* data, std::size_t size);
 /// A sweep's CSV found when resuming (resume_point), for a 2-shard study of 10 runs.
 int sweep_resume(const std::uint8_t* data, std::size_t size);
+/// A DDS sample as a reader receives it (tests/fuzz/wire_target.cpp): byte 0 picks the wire
+/// type, the rest is its serialized form (runtime/cdr.hpp). Its contract differs: decode never
+/// throws, it returns a message or a refusal.
+int wire_message(const std::uint8_t* data, std::size_t size);
 
 /// The target of a name ("scenario", ...), or nullptr.
 Target target_named(std::string_view name);

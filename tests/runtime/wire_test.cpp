@@ -6,10 +6,15 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "cotrack/error.hpp"
+#include "cotrack/runtime/cdr.hpp"
 #include "cotrack/runtime/clock.hpp"
 #include "cotrack/runtime/cmd_vel.hpp"
 #include "cotrack/runtime/conversions.hpp"
@@ -284,6 +289,150 @@ TEST(Wire, AWaitWhoseDeadlineHasPassedOnlyLooks) {
   sim.write({time_from_nanoseconds(7)});
   ASSERT_TRUE(wait_for([&] { return waitset.wait(-1ns); }, 10s)) << "a sample waiting is seen at once";
   EXPECT_TRUE(reader.wait(-1ns));
+}
+
+// ---- the decoder of the bytes a reader is handed (runtime/cdr.hpp) ------------------------
+
+/// One sample of each wire type, with every field set and strings of several lengths.
+struct Samples {
+  wire::Header header{{1'700'000'003, 250'000'000}, "system"};
+  wire::Twist twist{{0.75, -0.0, 1e-300}, {0.0, 2.5e-3, -0.4}};
+  wire::TwistStamped stamped{{{12, 345}, "robot1/base_link"}, {{0.1, 0.2, 0.3}, {0.4, 0.5, 0.6}}};
+  wire::Odometry odom = [] {
+    wire::Odometry o = odometry_of({3.5, -1.25, 2.5}, {0.8, -0.3}, {1'700'000'000, 999'999'999}, "world", "robot2/base_link");
+    for (std::size_t i = 0; i < 36; ++i) o.pose.covariance[i] = 0.5 * static_cast<double>(i), o.twist.covariance[i] = -0.25 * static_cast<double>(i);
+    return o;
+  }();
+  wire::Clock clock{{42, 7}};
+  wire::Broadcast broadcast = broadcast_msg(4, -1234567890123LL, {-1.0, 2.0, 40.0}, {5, 6});
+  wire::Ready ready{{{3, 4}, "robot7"}, 7, {5, 999'999'999}, 18'446'744'073'709'551'615ULL};
+};
+
+/// The bytes a Cyclone reader hands over for `m`, sent on its own topic.
+template <class M>
+std::vector<unsigned char> wire_bytes(const Participant& p, const std::string& topic, const M& m) {
+  Reader<M> reader(p, topic, QosProfile::subscribe_best_effort());
+  Writer<M> writer(p, topic, QosProfile::publish_default());
+  EXPECT_TRUE(wait_for([&] { return writer.matched_readers() >= 1; }, 10s));
+  writer.write(m);
+  return next_serialized(reader.handle());
+}
+
+/// COTRACK_WIRE_CORPUS=DIR writes the fuzz seeds (tests/fuzz/corpus/wire_message): byte 0
+/// names the type (tests/fuzz/wire_target.cpp), then the bytes as handed over.
+void write_seed(const char* name, int type, const std::vector<unsigned char>& bytes) {
+  const char* dir = std::getenv("COTRACK_WIRE_CORPUS");
+  if (!dir) return;
+  std::ofstream out(std::filesystem::path(dir) / name, std::ios::binary);
+  out.put(static_cast<char>(type));
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+}
+
+template <class M>
+void check_decoder(const Participant& p, const std::string& topic, const M& m, const char* name, int type) {
+  SCOPED_TRACE(name);
+  const std::vector<unsigned char> got = wire_bytes(p, topic, m);
+  ASSERT_FALSE(got.empty());
+  write_seed((std::string(name) + "-le").c_str(), type, got);
+  // encode() writes exactly what Cyclone's writer put on the wire...
+  EXPECT_EQ(wire::encode(m), got);
+  // ...and decode() reads it back to the same message (compared through its encoding, to the bit).
+  const wire::Decoded<M> d = wire::decode<M>(got.data(), got.size());
+  ASSERT_TRUE(d.message) << wire::refusal_name(d.refusal);
+  EXPECT_EQ(d.refusal, wire::Refusal::none);
+  EXPECT_EQ(wire::encode(*d.message), got);
+  // Big-endian (another host's writer): the same message.
+  const std::vector<std::uint8_t> be = wire::encode(m, wire::ByteOrder::big);
+  EXPECT_EQ(be[1], 0x00);
+  EXPECT_NE(be, got);
+  write_seed((std::string(name) + "-be").c_str(), type, be);
+  const wire::Decoded<M> dbe = wire::decode<M>(be.data(), be.size());
+  ASSERT_TRUE(dbe.message);
+  EXPECT_EQ(wire::encode(*dbe.message), got);
+  // Every truncation is refused (the 4-byte header alone too), never read past.
+  for (std::size_t n = 0; n < got.size() - (got[3] & 3); ++n) {
+    const std::vector<unsigned char> cut(got.begin(), got.begin() + static_cast<std::ptrdiff_t>(n));
+    const wire::Decoded<M> c = wire::decode<M>(cut.data(), cut.size());
+    EXPECT_FALSE(c.message) << "accepted " << n << " of " << got.size() << " bytes";
+  }
+}
+
+TEST(Wire, TheDecoderReadsExactlyTheBytesAReaderIsHanded) {
+  LoopbackDomain domain;
+  const Participant p(domain.id());
+  const Samples s;
+  check_decoder(p, "rt/cotrack/origin_test", s.header, "header", 0);
+  check_decoder(p, "rt/robot1/cmd_vel", s.twist, "twist", 1);
+  check_decoder(p, "rt/robot1/cmd_vel_stamped", s.stamped, "twist-stamped", 2);
+  check_decoder(p, "rt/robot2/odom", s.odom, "odometry", 3);
+  check_decoder(p, "rt/clock", s.clock, "clock", 4);
+  check_decoder(p, "rt/robot4/cotrack/broadcast", s.broadcast, "broadcast", 5);
+  check_decoder(p, "rt/robot7/cotrack/ready", s.ready, "ready", 6);
+}
+
+TEST(Wire, TheDecoderRefusesAndSaysWhy) {
+  const Samples s;
+  const std::vector<std::uint8_t> ok = wire::encode(s.broadcast);
+  auto refusal = [](std::vector<std::uint8_t> b) { return wire::decode<wire::Broadcast>(b.data(), b.size()).refusal; };
+  EXPECT_EQ(refusal({}), wire::Refusal::short_header);
+  EXPECT_EQ(refusal({0x00, 0x01, 0x00}), wire::Refusal::short_header);
+  EXPECT_EQ(refusal({0x00, 0x01, 0x00, 0x03}), wire::Refusal::short_header);  // 3 bytes of padding, no body
+  auto with = [&](std::size_t at, std::uint8_t v) {
+    std::vector<std::uint8_t> b = ok;
+    b[at] = v;
+    return b;
+  };
+  EXPECT_EQ(refusal(with(1, 0x03)), wire::Refusal::encoding);  // PL_CDR_LE: a mutable type's encoding
+  EXPECT_EQ(refusal(with(0, 0x01)), wire::Refusal::encoding);
+  EXPECT_EQ(refusal(with(1, 0x07)), wire::Refusal::encoding);  // XCDR2 (src/runtime/cdr.cpp says why)
+  // frame_id's length (at body offset 8) beyond the bytes, or without its NUL.
+  EXPECT_EQ(refusal(with(4 + 8, 0xff)), wire::Refusal::body);
+  EXPECT_EQ(refusal(with(4 + 12, 'x')), wire::Refusal::body);
+  std::vector<std::uint8_t> big(wire::kMaxSerializedSize + 1, 0);
+  big[1] = 0x01;
+  EXPECT_EQ(refusal(big), wire::Refusal::too_large);
+  // Decoded, but not a message a reader may use: what wire::is_valid refuses.
+  wire::Broadcast nan = s.broadcast;
+  nan.x = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(refusal(wire::encode(nan)), wire::Refusal::invalid);
+  wire::Broadcast late = s.broadcast;
+  late.header.stamp.nanosec = 1'000'000'000u;
+  EXPECT_EQ(refusal(wire::encode(late)), wire::Refusal::invalid);
+  EXPECT_EQ(refusal(ok), wire::Refusal::none);
+}
+
+TEST(Wire, AReaderRefusesAnXcdr2SampleThatCyclonesDeserializerWouldOverrun) {
+  // The wire_message fuzz target's crash (tests/fuzz/corpus/wire_message/crash-xcdr2-odometry-
+  // overread): an Odometry in an XCDR2 encapsulation that Cyclone 0.10.2 accepts on receipt
+  // and whose deserialization (dds_take) reads 288 bytes past the sample. Written here as raw
+  // serialized data, as a peer would send it; the reader decodes it with wire::decode, which
+  // refuses it and counts it.
+  std::ifstream in(std::filesystem::path(COTRACK_SOURCE_DIR) / "tests/fuzz/corpus/wire_message/crash-xcdr2-odometry-overread",
+                   std::ios::binary);
+  const std::vector<unsigned char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(file.size(), 5u);
+  ASSERT_EQ(file[0] % 7, 3) << "the seed's type byte names Odometry";
+  ASSERT_EQ(file[2], 0x07) << "CDR2_LE";
+  LoopbackDomain domain;
+  const Participant p(domain.id());
+  Reader<wire::Odometry> reader(p, "rt/robot1/odom", QosProfile::subscribe_best_effort());
+  Writer<wire::Odometry> writer(p, "rt/robot1/odom", QosProfile::publish_default());
+  ASSERT_TRUE(wait_for([&] { return writer.matched_readers() >= 1; }, 10s));
+  // A genuine sample first, for the topic's sertype (Cyclone 0.10 has no public getter).
+  writer.write(odometry_of({1, 2, 0.5}, {0.1, 0.0}, {1, 0}, "world", "robot1/base_link"));
+  ddsi_serdata* genuine = nullptr;
+  dds_sample_info_t info;
+  ASSERT_TRUE(wait_for([&] { return dds_takecdr(reader.handle(), &genuine, 1, &info, DDS_ANY_STATE) == 1; }, 10s));
+  ddsrt_iovec_t iov{const_cast<unsigned char*>(file.data() + 1), file.size() - 1};
+  ddsi_serdata* bad = ddsi_serdata_from_ser_iov(genuine->type, SDK_DATA, 1, &iov, file.size() - 1);
+  ddsi_serdata_unref(genuine);
+  ASSERT_NE(bad, nullptr) << "Cyclone accepts these bytes on receipt";
+  ASSERT_EQ(dds_writecdr(writer.handle(), bad), DDS_RETCODE_OK);  // takes over the reference
+  ASSERT_TRUE(wait_for([&] {
+    EXPECT_TRUE(reader.take().empty());
+    return reader.rejected() == 1;
+  }, 10s));
+  EXPECT_EQ(reader.accepted(), 0u);
 }
 
 TEST(Participant, BadConfigurationIsAnInputError) {

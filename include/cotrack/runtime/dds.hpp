@@ -129,7 +129,8 @@ template <class M>
 class Reader {
  public:
   Reader(const Participant& participant, const std::string& topic, const QosProfile& qos);
-  /// Every sample waiting, oldest first. Messages that fail wire::is_valid are dropped and
+  /// Every sample waiting, oldest first, decoded from its bytes by wire::decode (cdr.hpp).
+  /// Samples it refuses — not XCDR1, malformed, or failing wire::is_valid — are dropped and
   /// counted (rejected()).
   std::vector<Received<M>> take();
   /// Blocks until a sample is waiting or `timeout` passes; true if one is. A timeout of zero
