@@ -51,6 +51,7 @@ struct LaunchArgs {
   double real_time_factor = 1.0;
   bool paced = false;
   double origin_wait = 30.0;
+  int rt_priority = 0;
   std::vector<std::string> kill_nodes, restart_nodes;  // ROBOT@T
 };
 
@@ -141,6 +142,8 @@ int run(const LaunchArgs& a) {
                              : "expected a factor in [0, 100] (0: as fast as the nodes answer)");
   if (a.paced && !a.sim_time) throw InputError({"--paced", 0, ""}, "a paced clock needs --sim-time");
   runtime::parse_cmd_vel_type(a.cmd_vel);
+  if (a.rt_priority < 0 || a.rt_priority > 99)
+    throw InputError({"--rt-priority", 0, ""}, "expected a SCHED_FIFO priority in 1..99 (0: the normal scheduler)");
   std::vector<Fault> faults = parse_faults(a, s.num_robots());
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
   StagedDirectory staged(a.out);  // fails early (exit 2) if it cannot be written
@@ -187,7 +190,8 @@ int run(const LaunchArgs& a) {
     node_index[static_cast<std::size_t>(i)] = sup.start(fmt::format("node {}", i),
               argv({"node"}, {"--robot", std::to_string(i), "--rate", fmt::format("{}", a.rate), "--cmd-vel", a.cmd_vel,
                               "--robot-prefix", a.dds.robot_prefix, "--loss", fmt::format("{}", a.loss), "--seed",
-                              std::to_string(a.seed), "--report", (logs / fmt::format("node-{}.json", i)).string()}),
+                              std::to_string(a.seed), "--rt-priority", std::to_string(a.rt_priority), "--report",
+                              (logs / fmt::format("node-{}.json", i)).string()}),
               logs / fmt::format("node-{}.log", i));
   // Nothing moves before the leader fixes t = 0. It is started once this launch's recorder has
   // discovered every base's odometry (a DDS reader drops what a writer it has not matched yet
@@ -346,6 +350,7 @@ int run(const LaunchArgs& a) {
   nlohmann::ordered_json summary = summary_json(rec, metrics.summary(), RunFacts{"network", n, false, "", true});
   nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
   double lat50 = 0, lat99 = 0, jit99 = 0, lag99 = 0;
+  int realtime_nodes = 0;
   std::uint64_t received = 0, dropped = 0, missed = 0, samples = 0;
   for (int i = 1; i <= n; ++i) {
     std::ifstream in(logs / fmt::format("node-{}.json", i));
@@ -360,6 +365,7 @@ int run(const LaunchArgs& a) {
     dropped += j.value("dropped", std::uint64_t{0});
     missed += j.value("missed", std::uint64_t{0});
     samples += j.value("samples", std::uint64_t{0});
+    realtime_nodes += j.value("realtime", false) ? 1 : 0;
     nodes.push_back(j);
   }
   summary["launch"] = {{"clock", !a.sim_time ? "system" : a.no_plant ? "sim" : a.paced ? "sim, paced" : "sim, lockstep"},
@@ -375,6 +381,8 @@ int run(const LaunchArgs& a) {
                        {"odom_to_cmd_vel_p99_s", lat99},
                        {"sample_jitter_p99_s", jit99},
                        {"latch_lag_p99_s", lag99},
+                       {"rt_priority", a.rt_priority},
+                       {"nodes_under_sched_fifo", realtime_nodes},
                        {"odometry_heard", [&] {
                           nlohmann::ordered_json o = nlohmann::ordered_json::array();
                           for (std::size_t r = 0; r < heard.size(); ++r)
@@ -427,6 +435,10 @@ Action add_launch_command(CLI::App& app) {
   cmd->add_flag("--no-plant", args->no_plant, "Odometry comes from real robots or another simulator");
   cmd->add_option("--cmd-vel", args->cmd_vel, "twist (default) or twist-stamped")->type_name("TYPE");
   cmd->add_option("--rate", args->rate, "Each node's cmd_vel rate in Hz (default 50)")->type_name("HZ");
+  cmd->add_option("--rt-priority", args->rt_priority,
+                  "Each node's control thread under SCHED_FIFO at this priority (1..99) where permitted\n"
+                  "(default 0: the normal scheduler; summary.json says how many nodes got it)")
+      ->type_name("P");
   cmd->add_option("--loss", args->loss, "Fraction of broadcasts each node drops on receipt, seeded (default 0)")
       ->type_name("P");
   cmd->add_option("--seed", args->seed, "Seed of --loss")->type_name("S");

@@ -28,6 +28,7 @@ struct NodeArgs {
   double loss = 0.0;
   std::uint64_t seed = 0;
   std::string report;
+  int rt_priority = 0;
 };
 
 void log_line(const std::string& line) {
@@ -76,6 +77,7 @@ nlohmann::ordered_json report_json(const NodeArgs& a, const runtime::NodeProcess
           {"stamp_offset_mean_s", r.clock_offset_s},
           {"ready_sent", r.ready_sent},
           {"holds_expired", r.holds_expired},
+          {"realtime", r.realtime},
           {"events", events_json(r.events)},
           {"cpu_s", cpu_seconds()}};
 }
@@ -97,6 +99,9 @@ int run(const NodeArgs& a) {
     o.core.receive_channel.loss_probability = a.loss;
   }
   o.core.seed = a.seed;
+  if (a.rt_priority < 0 || a.rt_priority > 99)
+    throw InputError({"--rt-priority", 0, ""}, "expected a SCHED_FIFO priority in 1..99 (0: the normal scheduler)");
+  o.rt_priority = a.rt_priority;
   if (!std::isnan(a.duration)) {
     if (!(a.duration > 0)) throw InputError({"--duration", 0, ""}, "expected a positive number of seconds");
     o.duration_s = a.duration;
@@ -151,6 +156,10 @@ Action add_node_command(CLI::App& app) {
                   "(for studies and tests; default 0)")
       ->type_name("P");
   cmd->add_option("--seed", args->seed, "Seed of --loss (default 0)")->type_name("S");
+  cmd->add_option("--rt-priority", args->rt_priority,
+                  "Run the control thread under SCHED_FIFO at this priority (1..99) if permitted (root,\n"
+                  "CAP_SYS_NICE or RLIMIT_RTPRIO); refused, it says so and runs on (default 0: normal scheduler)")
+      ->type_name("P");
   cmd->add_option("--report", args->report, "Write the node's counts and timings to this JSON file at exit")
       ->type_name("FILE");
   add_dds_options(cmd, args->dds);

@@ -1,10 +1,14 @@
 #include "cotrack/runtime/node_process.hpp"
 
 #include <fmt/format.h>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/prctl.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <optional>
 #include <thread>
 #include <vector>
@@ -53,6 +57,21 @@ NodeProcessReport run_node(const Participant& participant, const Scenario& s, co
   auto say = [&](const std::string& line) {
     if (log) log(line);
   };
+  // Its timers expire when due: the kernel's default slack for a normal thread (50 µs) would
+  // be added to the wake-up at every t_k. (A real-time thread has none.)
+  ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  if (o.rt_priority > 0) {
+    // This thread only (Linux: a tid): the wake-up at t_k then preempts every normal task —
+    // another build, Cyclone's receive threads, the plant. Refused without the privilege.
+    sched_param sp{};
+    sp.sched_priority = o.rt_priority;
+    const int rc = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp);
+    report.realtime = rc == 0;
+    if (rc != 0)
+      say(fmt::format("robot {}: SCHED_FIFO priority {} refused ({}); running under the normal scheduler", i,
+                      o.rt_priority, std::strerror(rc)));
+  }
+
   std::optional<TimeOrigin> origin;
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::nanoseconds(nanoseconds_from_seconds(o.origin_wait_s));
   while (!origin && !stop_requested()) {
@@ -183,11 +202,30 @@ NodeProcessReport run_node(const Participant& participant, const Scenario& s, co
           break;
       }
     }
-    // Sleep until the next thing due or a message. Under sim time the clock moves with /clock
-    // messages, which wake the wait set; a held gather wakes within 1 ms to check its wall limit.
-    const double due = core.next_wakeup_s() - t;
-    const double wait = o.clock == ClockSource::sim ? (holding_since ? 1e-3 : 0.05) : due;
-    if (wait > 0) waitset.wait(std::chrono::nanoseconds(std::max<std::int64_t>(nanoseconds_from_seconds(std::min(wait, 0.1)), 50'000)));
+    // Sleep until the next thing due, or (in a gather, and under sim time) a message.
+    //
+    // System clock, outside a gather: nothing a message could change is due before
+    // next_wakeup — a broadcast that comes in meanwhile is of a sample already latched or of
+    // one whose t_k is not yet reached, and is taken at the wake-up. So the node sleeps to the
+    // absolute instant on the clock t_k is defined on (CLOCK_REALTIME, TIMER_ABSTIME): a
+    // relative time-out computed from the clock read at the top of this iteration woke it
+    // late by whatever the iteration had cost since (0.8 ms at p99 with 20 nodes on 2 cores),
+    // and every broadcast of a late neighbour woke it for nothing. In a gather it waits on the
+    // wait set, to the gather's end counted from a fresh reading of the clock.
+    const std::int64_t due_ns = origin->ns + nanoseconds_from_seconds(core.next_wakeup_s());
+    if (o.clock == ClockSource::system) {
+      if (core.awaiting_odometry(seconds(system_now_ns()))) {
+        odom.wait(std::chrono::milliseconds(1));  // a node that has had no odometry yet: until it comes
+      } else if (!core.gathering()) {
+        clock.wait_until(due_ns, std::chrono::milliseconds(100));
+      } else if (const std::int64_t left_ns = due_ns - system_now_ns(); left_ns > 0) {
+        waitset.wait(std::chrono::nanoseconds(std::min<std::int64_t>(left_ns, 100'000'000)));
+      }
+    } else {
+      // Under sim time the clock moves with /clock messages, which wake the wait set; a held
+      // gather wakes within 1 ms to check its wall limit.
+      waitset.wait(std::chrono::milliseconds(holding_since ? 1 : 50));
+    }
   }
   report.stats = core.stats();
   report.clock_offset_s = report.offset_samples ? offset_sum / static_cast<double>(report.offset_samples) : 0.0;

@@ -44,6 +44,10 @@ struct NodeProcessOptions {
   double origin_wait_s = 30.0;       ///< give up (exit 1) without an origin
   double lockstep_hold_s = 0.5;      ///< sim time: the longest wall time a gather holds the clock
   double connect_wait_s = 10.0;      ///< the longest wait for its neighbours and base to be discovered
+  /// SCHED_FIFO priority (1..99) for the control thread, if the system permits it (root,
+  /// CAP_SYS_NICE or RLIMIT_RTPRIO); 0: the normal scheduler. Never required: refused, the node
+  /// says so and runs on under the normal scheduler. Cyclone's own threads are not changed.
+  int rt_priority = 0;
 };
 
 struct NodeProcessReport {
@@ -53,6 +57,7 @@ struct NodeProcessReport {
   std::uint64_t ready_sent = 0;   ///< sim time: Ready messages published
   std::uint64_t holds_expired = 0;  ///< sim time: gathers that held the clock for lockstep_hold_s
   std::vector<NodeEvent> events;    ///< what it logged, in order
+  bool realtime = false;            ///< the control thread ran under SCHED_FIFO (rt_priority granted)
   NodeStats stats;
 };
 
