@@ -307,6 +307,8 @@ TEST(Processes, BadInputExitsTwoWithOneLine) {
       {uri, "launch --out never-written --kill-node 9@1" + d, "--kill-node: expected ROBOT@SECONDS"},
       {uri, "launch --out never-written --restart-node 2@5" + d, "--restart-node: robot 2's node is restarted"},
       {uri, "plant --lockstep" + d, "--lockstep: lockstep needs the plant to be the clock"},
+      {uri, "node --robot 1 --rt-priority 100" + d, "--rt-priority: expected a SCHED_FIFO priority in 1..99"},
+      {uri, "launch --out never-written --rt-priority -1" + d, "--rt-priority: expected a SCHED_FIFO priority"},
   };
   for (const Case& c : cases) {
     const auto r = run_with_env(c.env, c.args);
