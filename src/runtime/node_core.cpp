@@ -213,7 +213,7 @@ NodeStep NodeCore::poll(double now_s) {
       step.latched = true;
     }
   }
-  if (now_s >= next_command_s_ || step.latched) {
+  if ((now_s >= next_command_s_ && !gathering_) || step.latched) {
     // The command takes effect when the node latches, and then at the command rate.
     next_command_s_ = (std::floor(now_s / command_period_ + 1e-9) + 1) * command_period_;
     const bool silent = now_s - last_odom_arrival_s_ > odom_timeout_;
@@ -246,7 +246,7 @@ bool NodeCore::awaiting_odometry(double now_s) const noexcept {
 }
 
 double NodeCore::next_wakeup_s() const noexcept {
-  double t = next_command_s_;
+  double t = gathering_ ? HUGE_VAL : next_command_s_;
   if (next_k_) {
     const double t_k = sample_time(*next_k_);
     // At t_k itself, waiting for its odometry: until the wait's end at the latest.

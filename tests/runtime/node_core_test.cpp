@@ -124,7 +124,7 @@ TEST(NodeCore, LossAtTheReceiveStepIsTheSimulatorsLossModel) {
   // The receive step draws on the simulator's channel with the same key (sender, receiver,
   // k): with the same seed the nodes lose exactly the simulator's messages. What remains is
   // the gather: a node cannot know a message is lost, so at a sample with a loss it waits the
-  // whole gather g before it latches, and commands the old feedback meanwhile. That costs
+  // whole gather g before it latches, and its base holds the previous command meanwhile. That costs
   // O(g), and the network run tends to the simulator's loss model as g → 0.
   Scenario s = paper(6.0);
   NodeOptions o;
@@ -169,6 +169,36 @@ TEST(NodeCore, AKilledNodeIsReportedStaleAndTheFormationRecoversAfterItsRestart)
   // The paper's loop decays at about 0.12 /s (`cotrack run`: decay rate): 15 s after the
   // restart the error is down by e^{-1.8} ≈ 1/6.
   EXPECT_LT(at_end, at_restart / 5);
+}
+
+TEST(NodeCore, TheCommandDueAtTkGoesOutAtTheLatchWithSampleKsFeedback) {
+  // A command due while the node gathers would carry sample k−1's feedback and be replaced at
+  // the latch a moment later: it is sent at the latch instead, and the node sleeps to the
+  // gather's end, not to the command instant already past.
+  const Scenario s = paper(1.0);
+  NodeCore node(s, 1);
+  auto hear_all = [&](std::int64_t k, double t) {
+    for (const InNeighbour& nb : s.graph.in_neighbours(1))
+      node.on_broadcast(message_of(nb.j, k, t, nb.j == 0 ? s.leader.initial_pose() : s.robots[static_cast<std::size_t>(nb.j - 1)].initial_pose), t);
+  };
+  node.on_odometry(0.0, s.robots[0].initial_pose, 0.0);
+  ASSERT_TRUE(node.poll(0.0).broadcast);
+  hear_all(0, 0.0001);
+  ASSERT_TRUE(node.poll(0.0001).latched);
+  ASSERT_TRUE(node.poll(0.02).command);  // the command rate (50 Hz) between samples
+  node.on_odometry(0.04, s.robots[0].initial_pose, 0.04);
+  NodeStep st = node.poll(0.04);  // t_1: a command is due as well
+  ASSERT_TRUE(st.broadcast);
+  EXPECT_FALSE(st.command);
+  EXPECT_TRUE(node.gathering());
+  EXPECT_DOUBLE_EQ(node.next_wakeup_s(), 0.04 + 0.004);  // the gather's end (T0/10)
+  const std::uint64_t commands = node.stats().commands;
+  hear_all(1, 0.0405);
+  st = node.poll(0.0405);
+  EXPECT_TRUE(st.latched);
+  ASSERT_TRUE(st.command);
+  EXPECT_EQ(node.stats().commands, commands + 1);
+  EXPECT_DOUBLE_EQ(node.next_wakeup_s(), 0.06);  // then the command rate again
 }
 
 TEST(NodeCore, WithoutOdometryANodeStopsSafely) {

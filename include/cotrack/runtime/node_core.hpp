@@ -16,8 +16,11 @@
 //                        in — a neighbour whose message did not come in time is latched with
 //                        the newest it has, and counted. It waits only for the neighbours it
 //                        can expect: not for one already silent longer than `runtime.stale_after`;
-//   latch … t_{k+1}      cmd_vel at the command rate: the latched feedback plus v0(t), ω0(t)
-//                        evaluated afresh at every command (cont-000).
+//   latch … t_{k+1}      cmd_vel at the latch, then at the command rate: the latched feedback
+//                        plus v0(t), ω0(t) evaluated afresh at every command (cont-000). A
+//                        command falling due while the node gathers would carry sample k−1's
+//                        feedback and be replaced at the latch: it is sent at the latch (one
+//                        write less per node in the busiest instant, docs/runtime.md "Jitter").
 //
 // Latching the data of instant k, gathered, instead of whatever is there at t_k, is what
 // keeps the network loop close to the paper's: data one sample old costs, at the paper's
