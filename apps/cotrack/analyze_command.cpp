@@ -108,23 +108,9 @@ void print_report(const Scenario& s, const analysis::ScenarioAnalysis& a) {
   }
 }
 
-/// "A:B:N" → (A, B, N), with a message naming --sweep-period on failure.
-std::tuple<double, double, int> parse_sweep(const std::string& text) {
-  const SourceLocation where{"--sweep-period", 0, "--sweep-period"};
-  double a = 0, b = 0;
-  int n = 0;
-  char c1 = 0, c2 = 0;
-  char rest = 0;
-  if (std::sscanf(text.c_str(), "%lf%c%lf%c%d%c", &a, &c1, &b, &c2, &n, &rest) != 5 || c1 != ':' || c2 != ':')
-    throw InputError(where, "'" + text + "' is not A:B:N (expected e.g. 0.01:2:40)");
-  if (!(a > 0) || !(b > a) || n < 2 || !std::isfinite(b))
-    throw InputError(where, "'" + text + "': expected 0 < A < B and N ≥ 2");
-  return {a, b, n};
-}
-
 void write_sweep(const Scenario& s, const analysis::ScenarioAnalysis& a, const std::string& spec,
                  const std::filesystem::path& folder) {
-  const auto [lo, hi, n] = parse_sweep(spec);
+  const auto [lo, hi, n] = parse_period_sweep(spec);
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) throw InputError({folder.string(), 0, "--out"}, "cannot create the folder: " + ec.message());
@@ -156,27 +142,9 @@ int analyze(const AnalyzeArgs& args) {
   LoadOptions load;
   load.require_spanning_tree = false;  // a failed Assumption 3 is reported, not refused
   const Scenario s = load_scenario(args.scenario, load);
-  if (is_kanayama(s.controller.law))
-    throw InputError({s.source, 0, "controller.law"},
-                     "cotrack analyze certifies the paper's laws (Theorems 1-3); Kanayama's law has no "
-                     "certificate here; use `cotrack run` or `cotrack compare`");
-  if (!s.controller.trigger.periodic())
-    throw InputError({s.source, 0, "controller.trigger"},
-                     "cotrack analyze certifies the paper's periodic sampled loop; event-triggered broadcasting "
-                     "has no certificate here; use `cotrack run`");
-  refuse_imperfections(s, "analyze");
-  refuse_drive(s, "analyze", "judges the paper's loop, whose commands are unbounded");
-  check_leader_turn(s, args.force);  // M is measured on the leader's integrated path
-  const double n = s.num_robots();
-  refuse_above(n, Limits::max_dense_robots,
-               fmt::format("cotrack analyze would decompose dense {0}x{0} matrices (eigenvalues, SVDs: O(N^3), "
-                           "about {1:.2g} s)", s.num_robots(), 3.0 * std::pow(n / 1000.0, 3)),
-               s.source, "robots", "analyze fewer robots", args.force);
+  check_analyze_request(s, args.force);  // what analyze refuses (cotrack/io/requests.hpp)
   if (!args.sweep.empty()) {  // bad input fails before the long work
-    const int points = std::get<2>(parse_sweep(args.sweep));
-    refuse_above(points, Limits::max_period_sweep_points,
-                 fmt::format("cotrack analyze --sweep-period would run {} simulations of the whole horizon", points),
-                 "--sweep-period", "--sweep-period", "use fewer periods N in A:B:N", args.force);
+    check_period_sweep(args.sweep, args.force);
   }
   analysis::AnalyzeOptions options;
   options.empirical_limit = !args.no_empirical;

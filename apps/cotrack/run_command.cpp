@@ -20,6 +20,8 @@
 #include "cotrack/io/analysis_json.hpp"
 #include "cotrack/io/body_report.hpp"
 #include "cotrack/io/network_report.hpp"
+#include "cotrack/io/requests.hpp"
+#include "cotrack/io/run_report.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/sim/closed_loop.hpp"
@@ -37,84 +39,24 @@ struct RunArgs {
   bool force = false;
 };
 
-/// What `cotrack run` will cost, from the scenario alone (docs/reliability.md).
-struct RunEstimate {
-  double outputs = 0;        ///< output times
-  double rows = 0;           ///< CSV rows of trajectory.csv and errors.csv
-  double bytes = 0;          ///< their size (about 102 and 137 bytes a row on the paper's example)
-  double robot_samples = 0;  ///< robots × (sampling intervals, or the continuous law's steps)
-  const char* work_key = "controller.period";
-};
-
-RunEstimate estimate_run(const Scenario& s) {
-  RunEstimate e;
-  const double n = s.num_robots();
-  const double t_final = s.simulation.t_final_s;
-  e.outputs = std::floor(t_final / s.simulation.output_period_s) + 2;
-  e.rows = e.outputs * (2 * n + 1);
-  e.bytes = e.outputs * ((n + 1) * 105 + n * 140);
-  if (s.controller.law == Law::continuous) {
-    // Dormand–Prince is stable for h·|λ| below about 3.3; |λ(k H)| <= k · 2 max row sum of H
-    // (Gershgorin), k the larger gain: the stiffest mode sets the step.
-    double row = 0;
-    const Eigen::MatrixXd H = s.graph.H();
-    for (Eigen::Index i = 0; i < H.rows(); ++i) row = std::max(row, H.row(i).cwiseAbs().sum());
-    const double k = std::max(s.controller.gains.kv, s.controller.gains.komega);
-    e.work_key = s.controller.gains.komega >= s.controller.gains.kv ? "controller.komega" : "controller.kv";
-    e.robot_samples = n * std::max(e.outputs, t_final * k * row / 3.3);
-  } else {
-    e.robot_samples = n * std::max(e.outputs, t_final / s.controller.period_s);
-    if (e.outputs > t_final / s.controller.period_s) e.work_key = "simulation.output_period";
-  }
-  return e;
-}
-
-/// lyapunov.csv and the checks of the paper's claims along the run (--lyapunov).
-class LyapunovOutput {
+/// lyapunov.csv (--lyapunov), written from the rows the RunReport evaluates.
+class LyapunovCsv {
  public:
-  LyapunovOutput(const Scenario& s, const std::filesystem::path& folder)
-      : analysis_(analysis::analyze_scenario(s, no_empirical())) {
-    if (!analysis_.constants) {
-      for (const std::string& u : analysis_.unavailable) reason_ += (reason_.empty() ? "" : "; ") + u;
-      return;
-    }
-    monitor_.emplace(s, analysis_);
+  LyapunovCsv(const RunReport& report, const std::filesystem::path& folder) {
+    if (!report.lyapunov_available()) return;
     csv_.emplace(folder / "lyapunov.csv");
     csv_->write("t,V0,V1,W1,W3,Omega,norm,kexp_bound\n");
   }
-  void add(const Sample& sample) {
-    if (!monitor_) return;
-    const analysis::LyapunovRow r = monitor_->add(sample);
-    csv_->write(fmt::format("{},{},{},{},{},{},{},{}\n", r.t, r.V0, r.V1, r.W1, r.W3, r.Omega,
-                            r.norm, r.kexp_bound));
+  void add(const analysis::LyapunovRow& r) {
+    csv_->write(fmt::format("{},{},{},{},{},{},{},{}\n", r.t, r.V0, r.V1, r.W1, r.W3, r.Omega, r.norm,
+                            r.kexp_bound));
   }
-  /// Closes the CSV and adds the checks to the summary; returns the number of violations.
-  std::size_t finish(nlohmann::ordered_json& summary) {
-    if (!monitor_) {
-      summary["lyapunov"] = {{"available", false}, {"reason", reason_}};
-      summary["violations"] = 0;
-      fmt::print(stderr, "cotrack: --lyapunov: not available: {}\n", reason_);
-      return 0;
-    }
-    csv_->close();
-    nlohmann::ordered_json j = lyapunov_checks_json(monitor_->checks());
-    j["available"] = true;
-    summary["lyapunov"] = j;
-    summary["violations"] = monitor_->checks().violations();
-    return monitor_->checks().violations();
+  void close() {
+    if (csv_) csv_->close();
   }
-  const analysis::LyapunovChecks* checks() const { return monitor_ ? &monitor_->checks() : nullptr; }
 
  private:
-  static analysis::AnalyzeOptions no_empirical() {
-    analysis::AnalyzeOptions o;
-    o.empirical_limit = false;
-    return o;
-  }
-  analysis::ScenarioAnalysis analysis_;
-  std::optional<analysis::LyapunovMonitor> monitor_;
   std::optional<TextFile> csv_;
-  std::string reason_;
 };
 
 void print_claim(const char* what, const analysis::ClaimCheck& c) {
@@ -167,28 +109,9 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
 
 int run(const RunArgs& args) {
   Scenario scenario = load_scenario(args.scenario);
-  refuse_continuous_with_imperfections(scenario);
-  // --lyapunov checks the paper's claims (Theorems 1-3), which are about its own periodic law.
-  if (args.lyapunov && is_kanayama(scenario.controller.law))
-    throw InputError({scenario.source, 0, "controller.law"},
-                     "--lyapunov checks the paper's claims about its own laws; Kanayama's law has no such claims here");
-  if (args.lyapunov && !scenario.controller.trigger.periodic())
-    throw InputError({scenario.source, 0, "controller.trigger"},
-                     "--lyapunov checks the paper's claims about periodic sampling; remove controller.trigger");
-  // The cost, before anything is started or written.
-  const RunEstimate cost = estimate_run(scenario);
-  refuse_bytes_above(cost.bytes, Limits::max_output_bytes,
-               fmt::format("cotrack run would write {} rows (about {}) to trajectory.csv and errors.csv",
-                           human_count(cost.rows), human_bytes(cost.bytes)),
-               scenario.source, "simulation.output_period",
-               "raise simulation.output_period or lower simulation.t_final", args.force);
-  refuse_above(cost.robot_samples, Limits::max_run_robot_samples,
-               fmt::format("cotrack run would simulate {} robot-samples ({} robots; at 1-2 µs each, about {:.2g} s)",
-                           human_count(cost.robot_samples), scenario.num_robots(), cost.robot_samples * 1.5e-6),
-               scenario.source, cost.work_key,
-               std::string("change ") + cost.work_key + ", lower simulation.t_final, or use cotrack fleet",
-               args.force);
-  check_leader_turn(scenario, args.force);
+  // What the run refuses and costs, before anything is started or written (cotrack/io/requests.hpp).
+  const RunBackstops backstops = check_run_request(scenario, args.lyapunov, args.force);
+  const RunEstimate& cost = backstops.cost;
   if (cost.robot_samples > 1e7 || cost.bytes > 1e9)
     fmt::print(stderr, "cotrack: run: about {} robot-samples (~{:.2g} s) and {} rows ({}) of CSV\n",
                human_count(cost.robot_samples), cost.robot_samples * 1.5e-6, human_count(cost.rows),
@@ -199,10 +122,6 @@ int run(const RunArgs& args) {
 
   StagedDirectory staged(folder);  // fails early (exit 2) if the folder cannot be written
   RunWriter writer(scenario, staged.staging());
-  RunMetrics metrics;
-  DriveMetrics drive = DriveMetrics::of(scenario);
-  BodyMetrics bodies(scenario.bodies, scenario.num_robots());
-  const bool any_drive = scenario.any_drive();
   ProgressBar bar("simulating " + scenario.name);
   InterruptScope interrupt;  // Ctrl-C: stop at the next progress report, remove the staging folder
   SimulationOptions options;
@@ -210,34 +129,17 @@ int run(const RunArgs& args) {
     InterruptScope::throw_if_interrupted();
     bar.update(f);
   };
-  if (scenario.controller.law != Law::continuous && scenario.num_robots() <= 300) {
-    // (Up to 300 robots: the θ-limit is a dense eigen-decomposition, O(N³), 0.1 s at 300.)
-    // Beyond the θ-limit the heading errors grow geometrically (ρ(I − kω T0 H) > 1), every
-    // interval turning the robots faster and costing more steps: the run stops, as diverged,
-    // once a state component passes 1e6 (a heading of 1e6 rad), instead of running on for hours.
-    double limit = HUGE_VAL;
-    try {
-      limit = analysis::theta_limit(scenario.graph.H(), scenario.controller.gains.komega);
-    } catch (const std::domain_error&) {  // no spanning tree (the loader refuses that already)
-    }
-    if (scenario.controller.period_s >= limit) {
-      options.max_abs_state = 1e6;
-      fmt::print(stderr,
-                 "cotrack: note: controller.period T0 = {} s is beyond the heading limit {:.3g} s "
-                 "(rho(I - komega T0 H) >= 1 for komega = {}): the headings diverge; the run stops once a "
-                 "state component passes 1e6. Lower controller.period or controller.komega to converge.\n",
-                 scenario.controller.period_s, limit, scenario.controller.gains.komega);
-    }
-  }
-  if (!args.force)  // a backstop for what the estimate cannot see (docs/reliability.md)
-    options.max_steps = static_cast<std::size_t>(1e6 + 1000 * cost.robot_samples / scenario.num_robots());
+  if (!backstops.note.empty()) fmt::print(stderr, "cotrack: note: {}\n", backstops.note);
+  options.max_abs_state = backstops.max_abs_state;
+  options.max_steps = backstops.max_steps;
 
-  std::optional<LyapunovOutput> lyapunov;
-  if (args.lyapunov) lyapunov.emplace(scenario, staged.staging());
+  RunReport report_of_run(scenario, args.lyapunov);
+  std::optional<LyapunovCsv> lyapunov;
+  if (args.lyapunov) lyapunov.emplace(report_of_run, staged.staging());
 
   // Up front, once the outputs can be written: a leader faster than the robots' wheels can
   // follow (a warning, not an error).
-  const std::optional<LeaderDemand> demand = leader_demand(scenario);
+  const std::optional<LeaderDemand>& demand = report_of_run.demand();
   if (demand) fmt::print(stderr, "cotrack: {}\n", leader_demand_warning(*demand));
 
   bool diverged = false;
@@ -246,10 +148,7 @@ int run(const RunArgs& args) {
   try {
     report = simulate(scenario, [&](const Sample& s) {
       writer.add(s);
-      metrics.add(s.t, s.shifted_poses);
-      if (any_drive) drive.add(s.t, s.commanded);
-      if (scenario.bodies.any()) bodies.add(s.t, s.poses);
-      if (lyapunov) lyapunov->add(s);
+      if (const std::optional<analysis::LyapunovRow> row = report_of_run.add(s); row && lyapunov) lyapunov->add(*row);
     }, options);
   } catch (const SimulationDiverged& e) {
     diverged = true;  // keep what was computed up to the divergence: it is a result too
@@ -257,16 +156,15 @@ int run(const RunArgs& args) {
   }
   bar.finish();
   writer.close();
-  nlohmann::ordered_json summary =
-      summary_json(scenario, metrics.summary(),
-                   {.engine = "simulator", .num_robots = scenario.num_robots(), .diverged = diverged,
-                    .diverged_reason = reason, .per_robot = true});
-  if (lyapunov) lyapunov->finish(summary);
-  summary["network"] = network_json(scenario, report);
-  const std::vector<RobotDriveSummary> drives = drive.summary();
-  const BodiesSummary body_summary = bodies.summary();
-  if (any_drive) summary["drive"] = drive_json(scenario, drives, demand);
-  if (scenario.bodies.any()) summary["bodies"] = bodies_json(body_summary);
+  if (lyapunov) lyapunov->close();
+  if (args.lyapunov && !report_of_run.lyapunov_available())
+    fmt::print(stderr, "cotrack: --lyapunov: not available: {}\n", report_of_run.lyapunov_reason());
+  const nlohmann::ordered_json summary = report_of_run.summary(
+      {.engine = "simulator", .num_robots = scenario.num_robots(), .diverged = diverged,
+       .diverged_reason = reason, .per_robot = true},
+      report);
+  const std::vector<RobotDriveSummary> drives = report_of_run.drives();
+  const BodiesSummary body_summary = report_of_run.bodies();
   write_json(staged.file("summary.json"), summary);
   staged.commit();
   print_summary(summary, folder);
@@ -279,10 +177,10 @@ int run(const RunArgs& args) {
     fmt::print("  note: the leader's omega0 is not persistently exciting on [0, t_final] (Assumption 2: {}); "
                "without it the lateral error need not converge\n", a2.pe.note);
   fmt::print("{}", network_block(scenario, report));
-  if (any_drive) fmt::print("{}", drive_block(drives));
+  if (scenario.any_drive()) fmt::print("{}", drive_block(drives));
   fmt::print("{}", bodies_block(body_summary));
-  if (lyapunov && lyapunov->checks()) {
-    const analysis::LyapunovChecks& c = *lyapunov->checks();
+  if (report_of_run.checks()) {
+    const analysis::LyapunovChecks& c = *report_of_run.checks();
     fmt::print("Lyapunov checks along the run (lyapunov.csv; tolerance relative 1e-9):\n");
     print_claim("Ω non-increasing (der-omega)", c.omega_nonincreasing);
     print_claim("V0(t_k+1) ≤ ϱ² V0(t_k) (sp-rho)", c.v0_contraction);

@@ -12,29 +12,6 @@ Scenario load_scenario(const ScenarioArgs& args, const LoadOptions& options) {
   return load_scenario_file(args.path, args.sets, options);
 }
 
-void refuse_imperfections(const Scenario& s, const std::string& command) {
-  const Imperfections& m = s.imperfections;
-  const char* key = m.network.has_delay()                              ? "network.delay"
-                    : m.network.has_loss()                             ? "network.loss"
-                    : m.network.compensation != Compensation::none     ? "network.compensation"
-                    : m.noise.any()                                    ? "sensing.noise"
-                    : !m.clocks.ideal()                                ? "clocks"
-                    : !m.schedule.is_static()                          ? "graph.schedule"
-                                                                       : nullptr;
-  if (key)
-    throw InputError({s.source, 0, key},
-                     "cotrack " + command + " does not simulate this imperfection yet, and will not "
-                     "silently run the ideal loop instead; remove the key (cotrack validate accepts it)");
-}
-
-void refuse_drive(const Scenario& s, const std::string& command, const std::string& why) {
-  for (const RobotSpec& r : s.robots)
-    if (r.drive)
-      throw InputError({s.source, 0, "drive"},
-                       "robot " + std::to_string(r.id) + " has a differential-drive base, and cotrack " + command +
-                           " " + why + "; `cotrack run` saturates it, or remove drive");
-}
-
 void refuse_off_network_laws(const Scenario& s, const std::string& command) {
   if (s.controller.law == Law::continuous || is_kanayama(s.controller.law))
     throw InputError({s.source, 0, "controller.law"},
@@ -57,17 +34,6 @@ std::function<Scenario(const std::vector<std::string>& overrides)> study_loader(
     refuse_continuous_with_imperfections(s);
     return s;
   };
-}
-
-void refuse_continuous_with_imperfections(const Scenario& s) {
-  if ((s.controller.law != Law::continuous && s.controller.law != Law::kanayama) || s.imperfections.ideal()) return;
-  const std::vector<std::string> keys = imperfection_keys(s.imperfections);
-  throw InputError({s.source, 0, "controller.law"},
-                   std::string(s.controller.law == Law::kanayama ? "Kanayama's law without a period"
-                                                                 : "the continuous law") +
-                       " has no sampling instants, so " + keys.front() +
-                       " cannot act on it; use controller.law: sampled or naive-hold" +
-                       (s.controller.law == Law::kanayama ? ", or give controller.period" : ""));
 }
 
 }  // namespace cotrack::cli

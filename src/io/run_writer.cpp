@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "cotrack/error.hpp"
+#include "cotrack/io/run_report.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/model/error_coordinates.hpp"
 
@@ -64,10 +65,8 @@ void RunWriter::add(const Sample& s) {
   }
   trajectory_.write(buffer_);
   buffer_.clear();
-  const Pose& leader = s.shifted_poses[0];
   for (std::size_t i = 1; i < s.poses.size(); ++i) {
-    const FormationError e = formation_error(s.shifted_poses[i], leader);
-    const ErrorCoordinates c = error_coordinates(s.shifted_poses[i], leader);
+    const auto [e, c] = errors_at(s, i);
     fmt::format_to(out, "{},{},{},{},{},{},{},{}\n", s.t, scenario_.robots[i - 1].id, e.ex, e.ey,
                    e.etheta, c.xbar, c.ybar, c.thetabar);
   }

@@ -1534,6 +1534,24 @@ std::string read_file(const std::string& path) {
 
 const std::vector<std::string>& scenario_schema_keys() { return kSchema; }
 
+std::string read_scenario_file(const std::string& path) {
+  return guarded(path, [&] { return read_file(path); });
+}
+
+std::string scenario_yaml(std::string_view yaml, const std::string& source_name,
+                          const std::vector<std::string>& overrides) {
+  return guarded(source_name, [&] {
+    // Validated first, so what is written is a scenario the loader accepts.
+    (void)load_unchecked(yaml, source_name, overrides, {});
+    YAML::Node root = parse_document(yaml, source_name);
+    std::vector<std::string> set_keys;
+    for (const std::string& text : overrides) apply_override(root, parse_override(text), set_keys, source_name);
+    YAML::Emitter out;
+    out << root;
+    return std::string(out.c_str()) + "\n";
+  });
+}
+
 Scenario load_scenario_text(std::string_view yaml, const std::string& source_name,
                             const std::vector<std::string>& overrides, const LoadOptions& options) {
   return guarded(source_name, [&] { return load_unchecked(yaml, source_name, overrides, options); });

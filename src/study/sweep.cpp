@@ -235,13 +235,83 @@ std::string Sweep::format_row(const SweepRunResult& x) const {
   return row;
 }
 
+std::size_t Sweep::shard_runs() const {
+  const std::size_t total = total_runs();
+  const auto shard = static_cast<std::size_t>(spec_.shard), shards = static_cast<std::size_t>(spec_.shards);
+  return total > shard ? (total - shard + shards - 1) / shards : 0;
+}
+
+void Sweep::for_each_result(std::size_t first, const std::function<void(const SweepRunResult&)>& consume) const {
+  const auto shard = static_cast<std::size_t>(spec_.shard), shards = static_cast<std::size_t>(spec_.shards);
+  auto run_of = [&](std::size_t q) { return shard + q * shards; };
+  // Workers take runs in order; the caller's thread consumes each result once every earlier
+  // one is done.
+  const std::size_t todo = shard_runs() > first ? shard_runs() - first : 0;
+  std::vector<std::optional<SweepRunResult>> results(todo);
+  std::mutex mu;
+  std::condition_variable cv;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t q = next.fetch_add(1);
+      if (q >= todo || stop) return;
+      std::optional<SweepRunResult> result;
+      try {
+        result = run_one(run_of(first + q));
+      } catch (...) {
+        std::lock_guard lock(mu);
+        if (!failure) failure = std::current_exception();
+        stop = true;
+        cv.notify_all();
+        return;
+      }
+      std::lock_guard lock(mu);
+      results[q] = std::move(result);
+      cv.notify_all();
+    }
+  };
+  const int nthreads = static_cast<int>(
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(spec_.threads, 1)), std::max<std::size_t>(todo, 1)));
+  std::vector<std::jthread> pool;
+  for (int t = 0; t < nthreads; ++t) pool.emplace_back(worker);
+  try {
+    for (std::size_t q = 0; q < todo; ++q) {
+      std::unique_lock lock(mu);
+      cv.wait(lock, [&] { return results[q].has_value() || stop.load(); });
+      if (!results[q]) break;
+      const SweepRunResult result = std::move(*results[q]);
+      results[q].reset();
+      lock.unlock();
+      consume(result);
+    }
+  } catch (...) {
+    stop = true;  // the workers finish the run they are in, then return
+    pool.clear();
+    throw;
+  }
+  stop = true;
+  pool.clear();
+  if (failure) std::rethrow_exception(failure);
+}
+
+std::vector<SweepRunResult> Sweep::results(const std::function<void(std::size_t, std::size_t)>& progress) const {
+  std::vector<SweepRunResult> out;
+  out.reserve(shard_runs());
+  for_each_result(0, [&](const SweepRunResult& r) {
+    out.push_back(r);
+    if (progress) progress(out.size(), shard_runs());
+  });
+  return out;
+}
+
 SweepReport Sweep::run(const std::string& csv_path, bool resume,
                        const std::function<void(std::size_t, std::size_t)>& progress) const {
   SweepReport rep;
   rep.total_runs = total_runs();
   const auto shard = static_cast<std::size_t>(spec_.shard), shards = static_cast<std::size_t>(spec_.shards);
-  rep.shard_runs = rep.total_runs > shard ? (rep.total_runs - shard + shards - 1) / shards : 0;
-  auto run_of = [&](std::size_t q) { return shard + q * shards; };
+  rep.shard_runs = shard_runs();
   const std::string head = header();
 
   // Resume: keep the complete rows, in order, that this study would have written.
@@ -268,57 +338,25 @@ SweepReport Sweep::run(const std::string& csv_path, bool resume,
   if (!out) throw InputError({csv_path, 0, "--out"}, std::string("cannot write the output file: ") + std::strerror(errno));
   int write_error = 0;
 
-  // Workers take runs in order; the writer emits each row once every earlier one is done.
-  const std::size_t todo = rep.shard_runs - done;
-  std::vector<std::string> rows(todo);
-  std::vector<char> ready(todo, 0);
-  std::mutex mu;
-  std::condition_variable cv;
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t q = next.fetch_add(1);
-      if (q >= todo || stop) return;
-      std::string row;
-      try {
-        row = format_row(run_one(run_of(done + q)));
-      } catch (...) {
-        std::lock_guard lock(mu);
-        if (!failure) failure = std::current_exception();
-        stop = true;
-        cv.notify_all();
-        return;
+  // A failed write (a full disk, a file size limit) stops the study: the file keeps its
+  // complete rows (a cut last line is dropped by --resume), and the error names it.
+  struct WriteFailed {};
+  try {
+    for_each_result(done, [&](const SweepRunResult& result) {
+      const std::string row = format_row(result);
+      if (std::fputs(row.c_str(), out) < 0 || std::fputc('\n', out) == EOF || std::fflush(out) != 0) {
+        write_error = errno;
+        throw WriteFailed{};
       }
-      std::lock_guard lock(mu);
-      rows[q] = std::move(row);
-      ready[q] = 1;
-      cv.notify_all();
-    }
-  };
-  const int nthreads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(spec_.threads), std::max<std::size_t>(todo, 1)));
-  std::vector<std::jthread> pool;
-  for (int t = 0; t < nthreads; ++t) pool.emplace_back(worker);
-  for (std::size_t q = 0; q < todo; ++q) {
-    std::unique_lock lock(mu);
-    cv.wait(lock, [&] { return ready[q] || stop.load(); });
-    if (!ready[q]) break;
-    const std::string row = std::move(rows[q]);
-    lock.unlock();
-    // A failed write (a full disk, a file size limit) stops the study: the file keeps its
-    // complete rows (a cut last line is dropped by --resume), and the error names it.
-    if (std::fputs(row.c_str(), out) < 0 || std::fputc('\n', out) == EOF || std::fflush(out) != 0) {
-      write_error = errno;
-      break;
-    }
-    ++rep.written;
-    if (progress) progress(done + q + 1, rep.shard_runs);
+      ++rep.written;
+      if (progress) progress(done + rep.written, rep.shard_runs);
+    });
+  } catch (const WriteFailed&) {
+  } catch (...) {
+    std::fclose(out);
+    throw;
   }
-  stop = true;
-  pool.clear();
   if (std::fclose(out) != 0 && !write_error) write_error = errno;
-  if (failure) std::rethrow_exception(failure);
   if (write_error)
     throw InputError({csv_path, 0, "--out"},
                      std::string("write failed: ") + std::strerror(write_error) + " after " +

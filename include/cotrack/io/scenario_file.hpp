@@ -74,6 +74,16 @@ Scenario load_scenario_text(std::string_view yaml, const std::string& source_nam
                             const std::vector<std::string>& overrides = {},
                             const LoadOptions& options = {});
 
+/// The text of a scenario file, read as load_scenario_file reads it: regular files only, at
+/// most ScenarioLimits::max_bytes (InputError naming the file otherwise).
+std::string read_scenario_file(const std::string& path);
+
+/// The scenario document `yaml` with `overrides` applied, written back as YAML: the text that
+/// load_scenario_text reads into the same scenario as load_scenario_text(yaml, source_name,
+/// overrides). Validated first (InputError as load_scenario_text). Comments are not kept.
+std::string scenario_yaml(std::string_view yaml, const std::string& source_name,
+                          const std::vector<std::string>& overrides = {});
+
 /// Every key of the format as a dotted pattern, "[]" standing for any list index
 /// ("robots[].pose", "graph.edges[][]"), in the order docs/scenario-format.md lists them.
 const std::vector<std::string>& scenario_schema_keys();

@@ -114,6 +114,16 @@ class Sweep {
   /// A result as one CSV line (no newline), numbers with 17 significant digits.
   std::string format_row(const SweepRunResult& result) const;
 
+  /// The runs of this shard (r ≡ shard mod shards).
+  std::size_t shard_runs() const;
+  /// Runs this shard's runs from its `first` on, `threads` at a time, and hands each result
+  /// to `consume` in run order, on the calling thread, as soon as it and every earlier one
+  /// are done. `consume` may throw to stop: the workers end the run they are in, and the
+  /// exception propagates (so does a run's own).
+  void for_each_result(std::size_t first, const std::function<void(const SweepRunResult&)>& consume) const;
+  /// This shard's results in run order, in memory (`progress(done, total)` may throw to stop).
+  std::vector<SweepRunResult> results(const std::function<void(std::size_t, std::size_t)>& progress = {}) const;
+
   /// Runs this shard's runs into `csv_path`. With `resume`, keeps the complete rows already
   /// there (the header must match) and continues; without, starts a new file.
   /// `progress(done, total)` is called from the writing thread.

@@ -1,0 +1,75 @@
+#pragma once
+// What `cotrack run` reports of one run, computed from its outputs as they come, so that the
+// command line (which writes them to a run folder) and the Python module (which returns
+// them as arrays) report the same numbers:
+//
+// - errors_at(sample, i): robot i's row of errors.csv, the formation error
+//   (ex, ey, eθ) = (x_i − x_0 − p^x_i0, y_i − y_0 − p^y_i0, θ_i − θ_0) and the (error-sys)
+//   coordinates (x̄, ȳ, θ̄) of its shifted pose against the leader's;
+// - RunReport: the run metrics (analysis/run_metrics.hpp), the drive and body reports, and
+//   with `lyapunov` the Lyapunov functions and the checks of Theorems 1–3 along the run
+//   (analysis/lyapunov_monitor.hpp), then summary.json in the schema of docs/outputs.md.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cotrack/analysis/bodies.hpp"
+#include "cotrack/analysis/drive_metrics.hpp"
+#include "cotrack/analysis/lyapunov_monitor.hpp"
+#include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/analysis/scenario_analysis.hpp"
+#include "cotrack/io/run_writer.hpp"
+#include "cotrack/model/error_coordinates.hpp"
+#include "cotrack/sim/closed_loop.hpp"
+
+namespace cotrack {
+
+/// One follower's row of errors.csv at an output.
+struct FollowerErrors {
+  FormationError error;     ///< (ex, ey, eθ)
+  ErrorCoordinates bar;     ///< (x̄, ȳ, θ̄), (error-sys)
+};
+
+/// Follower i's (1..N, the sample's index) errors at `sample`.
+FollowerErrors errors_at(const Sample& sample, std::size_t i);
+
+class RunReport {
+ public:
+  /// With `lyapunov`, the Lyapunov functions are evaluated at every output when the
+  /// scenario's constants exist (every assumption holds), and said unavailable otherwise.
+  RunReport(const Scenario& scenario, bool lyapunov);
+  RunReport(const RunReport&) = delete;
+  RunReport& operator=(const RunReport&) = delete;
+
+  /// Takes one output; returns its row of lyapunov.csv when the functions are evaluated.
+  std::optional<analysis::LyapunovRow> add(const Sample& sample);
+
+  /// lyapunov was asked and the constants exist: rows come from add().
+  bool lyapunov_available() const noexcept { return monitor_.has_value(); }
+  /// Why not, when lyapunov was asked and is not available.
+  const std::string& lyapunov_reason() const noexcept { return reason_; }
+  const analysis::LyapunovChecks* checks() const { return monitor_ ? &monitor_->checks() : nullptr; }
+  /// The leader asks more than a robot's drive gives (computed once, up front).
+  const std::optional<LeaderDemand>& demand() const noexcept { return demand_; }
+  std::vector<RobotDriveSummary> drives() const { return drive_.summary(); }
+  BodiesSummary bodies() const { return bodies_.summary(); }
+
+  /// summary.json of `cotrack run`: the common keys (summary_json), then lyapunov and
+  /// violations (if asked), network, drive (with a drive), bodies (with safety or arena).
+  nlohmann::ordered_json summary(const RunFacts& facts, const SimulationReport& network) const;
+
+ private:
+  const Scenario& scenario_;
+  bool lyapunov_ = false;
+  analysis::ScenarioAnalysis analysis_;
+  std::optional<analysis::LyapunovMonitor> monitor_;
+  std::string reason_;
+  RunMetrics metrics_;
+  DriveMetrics drive_;
+  BodyMetrics bodies_;
+  std::optional<LeaderDemand> demand_;
+};
+
+}  // namespace cotrack

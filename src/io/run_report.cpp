@@ -1,0 +1,64 @@
+#include "cotrack/io/run_report.hpp"
+
+#include "cotrack/io/analysis_json.hpp"
+#include "cotrack/io/body_report.hpp"
+#include "cotrack/io/network_report.hpp"
+
+namespace cotrack {
+
+FollowerErrors errors_at(const Sample& s, std::size_t i) {
+  const Pose& leader = s.shifted_poses[0];
+  return {formation_error(s.shifted_poses[i], leader), error_coordinates(s.shifted_poses[i], leader)};
+}
+
+namespace {
+analysis::AnalyzeOptions no_empirical() {
+  analysis::AnalyzeOptions o;
+  o.empirical_limit = false;
+  return o;
+}
+}  // namespace
+
+RunReport::RunReport(const Scenario& s, bool lyapunov)
+    : scenario_(s),
+      lyapunov_(lyapunov),
+      drive_(DriveMetrics::of(s)),
+      bodies_(s.bodies, s.num_robots()),
+      demand_(leader_demand(s)) {
+  if (!lyapunov) return;
+  analysis_ = analysis::analyze_scenario(s, no_empirical());
+  if (!analysis_.constants) {
+    for (const std::string& u : analysis_.unavailable) reason_ += (reason_.empty() ? "" : "; ") + u;
+    return;
+  }
+  monitor_.emplace(s, analysis_);
+}
+
+std::optional<analysis::LyapunovRow> RunReport::add(const Sample& s) {
+  metrics_.add(s.t, s.shifted_poses);
+  if (scenario_.any_drive()) drive_.add(s.t, s.commanded);
+  if (scenario_.bodies.any()) bodies_.add(s.t, s.poses);
+  if (monitor_) return monitor_->add(s);
+  return std::nullopt;
+}
+
+nlohmann::ordered_json RunReport::summary(const RunFacts& facts, const SimulationReport& network) const {
+  nlohmann::ordered_json summary = summary_json(scenario_, metrics_.summary(), facts);
+  if (lyapunov_) {
+    if (!monitor_) {
+      summary["lyapunov"] = {{"available", false}, {"reason", reason_}};
+      summary["violations"] = 0;
+    } else {
+      nlohmann::ordered_json j = lyapunov_checks_json(monitor_->checks());
+      j["available"] = true;
+      summary["lyapunov"] = j;
+      summary["violations"] = monitor_->checks().violations();
+    }
+  }
+  summary["network"] = network_json(scenario_, network);
+  if (scenario_.any_drive()) summary["drive"] = drive_json(scenario_, drive_.summary(), demand_);
+  if (scenario_.bodies.any()) summary["bodies"] = bodies_json(bodies_.summary());
+  return summary;
+}
+
+}  // namespace cotrack
