@@ -47,6 +47,10 @@ add_library(cotrack STATIC ${COTRACK_SOURCES})
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sim/sincos_batch_avx.cpp PROPERTIES COMPILE_OPTIONS "-mavx")
 target_include_directories(cotrack PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated)
+# Position-independent, so the Python extension (python/CMakeLists.txt) can link it too;
+# without semantic interposition the compiler still inlines and calls directly inside it.
+set_target_properties(cotrack PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(cotrack PRIVATE -fno-semantic-interposition)
 target_link_libraries(cotrack PUBLIC
   Eigen3::Eigen Boost::headers yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
   PkgConfig::MUPARSER PkgConfig::SLEEF Threads::Threads)
@@ -60,6 +64,12 @@ add_executable(cotrack_cli ${COTRACK_APP_SOURCES})
 set_target_properties(cotrack_cli PROPERTIES OUTPUT_NAME cotrack)
 target_link_libraries(cotrack_cli PRIVATE cotrack cotrack_runtime CLI11::CLI11)
 target_compile_definitions(cotrack_cli PRIVATE COTRACK_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
+
+# ---- the Python module cotrack._core (docs/python.md) --------------------------
+option(COTRACK_PYTHON "Build the Python module (pybind11, Debian's python3)" ON)
+if(COTRACK_PYTHON AND NOT COTRACK_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 # ---- tests -------------------------------------------------------------------
 include(CTest)

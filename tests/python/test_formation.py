@@ -12,7 +12,7 @@ from matplotlib.patches import Polygon
 
 import fixtures
 from cotrack.plot import formation_figure, load_run, robot_color
-from cotrack.plot.formation import instant_indices
+from cotrack.plot.fig_formation import instant_indices
 from cotrack.plot.style import OKABE_ITO
 
 

@@ -1,4 +1,8 @@
-"""Figures of a cotrack run folder.
+"""Figures of a cotrack run: a :class:`cotrack.Run` in memory or a run folder.
+
+    >>> import cotrack, cotrack.plot
+    >>> run = cotrack.simulate(cotrack.paper_scenario())
+    >>> fig = cotrack.plot.formation(run)        # also errors, lyapunov, sampling, animate
 
 Each figure is a function returning a :class:`matplotlib.figure.Figure` (no pyplot,
 no global state); the command line ``python3 -m cotrack.plot DIR`` renders them all.
@@ -22,11 +26,19 @@ _EXPORTS = {
     "RunDataError": "runio",
     "load_run": "runio",
     "load_sampling": "runio",
-    # figures
-    "formation_figure": "formation",
-    "errors_figure": "errors",
-    "lyapunov_figure": "lyapunov",
-    "sampling_figure": "sampling",
+    # figures by short names: a Run in memory, a RunData or a run folder
+    "formation": "figures",
+    "errors": "figures",
+    "lyapunov": "figures",
+    "sampling": "figures",
+    "animate": "figures",
+    "run_data": "runio",
+    "sampling_data": "runio",
+    # figures of a RunData
+    "formation_figure": "fig_formation",
+    "errors_figure": "fig_errors",
+    "lyapunov_figure": "fig_lyapunov",
+    "sampling_figure": "fig_sampling",
     "write_formation_gif": "animation",
     # styling and output
     "robot_color": "style",

@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
 from cotrack.plot import style
-from cotrack.plot.formation import formation_order, marker_length, triangle
+from cotrack.plot.fig_formation import formation_order, marker_length, triangle
 from cotrack.plot.output import atomic_path
 
 MAX_SECONDS = 15.0

@@ -141,16 +141,16 @@ def _render(args):
             paths = [write_formation_gif(run, stem("formation.gif"))]
         else:
             if name == "formation":
-                from cotrack.plot.formation import formation_figure
+                from cotrack.plot.fig_formation import formation_figure
                 fig = formation_figure(run)
             elif name == "errors":
-                from cotrack.plot.errors import errors_figure
+                from cotrack.plot.fig_errors import errors_figure
                 fig = errors_figure(run)
             elif name == "lyapunov":
-                from cotrack.plot.lyapunov import lyapunov_figure
+                from cotrack.plot.fig_lyapunov import lyapunov_figure
                 fig = lyapunov_figure(run)
             else:
-                from cotrack.plot.sampling import sampling_figure
+                from cotrack.plot.fig_sampling import sampling_figure
                 fig = sampling_figure(sweep, run=run)
             paths = save_figure(fig, stem(name), formats=args.formats)
         for path in paths:

@@ -113,7 +113,12 @@ def formation_figure(run, instants=6, figsize=(8.0, 6.2), title=None, trails=Tru
     ``instants`` is a count (start and end included) or a sequence of output-time indices.
     """
     fig = Figure(figsize=figsize, layout="constrained")
-    ax = fig.add_subplot()
+    draw_formation(fig.add_subplot(), run, instants=instants, title=title, trails=trails)
+    return fig
+
+
+def draw_formation(ax, run, instants=6, title=None, trails=True):
+    """Draw the formation figure of a RunData into the Matplotlib axes ``ax``."""
     n = run.num_followers
     leader = run.leader_xy
     centroid = run.centroid_xy
@@ -169,4 +174,4 @@ def formation_figure(run, instants=6, figsize=(8.0, 6.2), title=None, trails=Tru
     handles.extend(robot_legend_handles(n))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0),
               borderaxespad=0.0)
-    return fig
+    return ax

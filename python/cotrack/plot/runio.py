@@ -9,6 +9,11 @@ Files (see docs/figures.md):
     lyapunov.csv    t,V0,V1,W1,W3,Omega,norm,kexp_bound   (optional)
     sampling.csv    period,final_error,max_error,converged (optional, + sampling.json)
 
+The figures also draw a :class:`cotrack.Run` held in memory (``cotrack.simulate``):
+:func:`run_data` turns a Run, a RunData or a folder into a RunData, and
+:func:`sampling_data` a report of ``cotrack.analyze(..., sweep_period=...)`` or a
+sampling.csv into a SamplingSweep.
+
 Every problem with a file raises :class:`RunDataError`, which names the file and, where
 it applies, the line (1-based, the header being line 1).
 """
@@ -408,3 +413,64 @@ def load_sampling(csv_path, json_path=None):
         name=name if isinstance(name, str) else None,
         **limits,
     )
+
+
+def _in_memory_run(run):
+    """A RunData of a cotrack.Run (duck-typed: it has t, poses, errors and summary)."""
+    summary = dict(run.summary)
+
+    def number(key):
+        value = summary.get(key)
+        return None if value is None else float(value)
+
+    offsets = summary.get("offsets")
+    return RunData(
+        directory="<memory>",
+        name=str(summary.get("scenario") or "run"),
+        law=summary.get("law"),
+        kv=number("kv"), komega=number("komega"), period=number("period_s"),
+        t_final=number("t_final_s"), final_max_error=number("final_max_error"),
+        settling_time=number("settling_time_s"), decay_rate=number("decay_rate_per_s"),
+        offsets=None if offsets is None else np.asarray(offsets, dtype=float),
+        times=np.asarray(run.t), poses=np.asarray(run.poses), inputs=np.asarray(run.inputs),
+        error_times=np.asarray(run.t), errors=np.asarray(run.errors),
+        bars=np.asarray(run.bar_errors), lyapunov=run.lyapunov, summary=summary,
+    )
+
+
+def run_data(source, lyapunov=True):
+    """A RunData from a RunData, a run folder (path) or a cotrack.Run in memory."""
+    if isinstance(source, RunData):
+        return source
+    if isinstance(source, (str, os.PathLike)):
+        return load_run(source, lyapunov=lyapunov)
+    if all(hasattr(source, a) for a in ("t", "poses", "errors", "bar_errors", "summary")):
+        return _in_memory_run(source)
+    raise TypeError(f"expected a cotrack.Run, a RunData or a run folder, got {type(source).__name__}")
+
+
+def sampling_data(source):
+    """A SamplingSweep from a SamplingSweep, a sampling.csv path, or the dict that
+    ``cotrack.analyze(..., sweep_period=(A, B, N))`` returns."""
+    if isinstance(source, SamplingSweep):
+        return source
+    if isinstance(source, (str, os.PathLike)):
+        return load_sampling(source)
+    if isinstance(source, dict) and "sweep_period" in source:
+        sweep = source["sweep_period"]
+        limits = source.get("sampling") or {}
+
+        def limit(key):
+            value = limits.get(key)
+            return float(value) if isinstance(value, (int, float)) and value > 0 else None
+
+        period = np.asarray(sweep["period"], dtype=float)
+        order = np.argsort(period, kind="stable")
+        return SamplingSweep(
+            path="<memory>", period=period[order],
+            final_error=np.asarray(sweep["final_error"], dtype=float)[order],
+            max_error=np.asarray(sweep["max_error"], dtype=float)[order],
+            converged=np.asarray(sweep["converged"], dtype=bool)[order],
+            T_star=limit("T_star"), theta_limit=limit("theta_limit"),
+            empirical_limit=limit("empirical_limit"), name=source.get("name"))
+    raise TypeError("expected a SamplingSweep, a sampling.csv path, or analyze(..., sweep_period=...)'s report")

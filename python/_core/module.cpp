@@ -1,0 +1,365 @@
+// cotrack._core: the library as Python sees it (pybind11). The Python layer
+// (python/cotrack/api.py) gives it its documented shape; this file only converts.
+//
+// Every run, analysis and sweep goes through the library functions the command line calls
+// (cotrack/io/requests.hpp for what a request refuses and its backstops, run_adapter.hpp for
+// the run itself, cotrack/io/run_report.hpp for errors and summary.json,
+// cotrack/io/analysis_json.hpp, cotrack/study/sweep.hpp), so its numbers are the CLI's bits.
+//
+// The GIL is released while C++ works. Long work reports progress through
+// PythonProgress, which at most every 20 ms takes the GIL back, lets Python handle a pending
+// signal (Ctrl-C raises KeyboardInterrupt there) and calls the user's callback; an exception
+// there stops the run by unwinding it (the library's progress callbacks may throw), and is
+// raised in Python once the GIL is held again.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cotrack/analysis/sampling_limit.hpp"
+#include "cotrack/analysis/scenario_analysis.hpp"
+#include "cotrack/analysis/spacing.hpp"
+#include "cotrack/embedded_scenarios.hpp"
+#include "cotrack/error.hpp"
+#include "cotrack/io/analysis_json.hpp"
+#include "cotrack/io/body_report.hpp"
+#include "cotrack/io/requests.hpp"
+#include "cotrack/io/run_report.hpp"
+#include "cotrack/io/scenario_file.hpp"
+#include "cotrack/study/sweep.hpp"
+#include "run_adapter.hpp"
+
+namespace py = pybind11;
+
+namespace cotrack::python {
+namespace {
+
+/// Thrown through C++ frames when Python raised (the error indicator is set).
+struct PythonRaised {};
+
+/// The progress callback of a run: see the file's comment. Called without the GIL.
+class PythonProgress {
+ public:
+  explicit PythonProgress(const py::object& callback) : callback_(callback) {}
+  void operator()(double fraction) {
+    const auto now = std::chrono::steady_clock::now();
+    if (started_ && now - last_ < std::chrono::milliseconds(20) && fraction < 1.0) return;
+    started_ = true;
+    last_ = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw PythonRaised{};
+    if (!callback_.is_none()) {
+      try {
+        callback_(fraction);
+      } catch (py::error_already_set& e) {
+        e.restore();
+        throw PythonRaised{};
+      }
+    }
+  }
+
+ private:
+  const py::object& callback_;
+  bool started_ = false;
+  std::chrono::steady_clock::time_point last_;
+};
+
+/// A numpy array that owns `data` (no copy), of `shape`.
+template <typename T>
+py::array_t<T> owned(std::vector<T>&& data, std::vector<py::ssize_t> shape) {
+  auto* heap = new std::vector<T>(std::move(data));
+  py::capsule free(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>(shape, heap->data(), free);
+}
+
+std::shared_ptr<Scenario> load(const std::string& text, const std::string& source,
+                               const std::vector<std::string>& overrides, bool require_spanning_tree) {
+  LoadOptions options;
+  options.require_spanning_tree = require_spanning_tree;
+  py::gil_scoped_release nogil;
+  return std::make_shared<Scenario>(load_scenario_text(text, source, overrides, options));
+}
+
+py::dict simulate(const std::shared_ptr<Scenario>& ptr, bool lyapunov, const std::string& engine,
+                  const py::object& progress) {
+  const Scenario& s = *ptr;
+  const std::size_t nodes = s.robots.size() + 1, followers = s.robots.size();
+  std::vector<double> t, poses, inputs, commanded, errors, bars;
+  std::vector<analysis::LyapunovRow> rows;
+  std::vector<std::string> notes;
+  std::optional<RunReport> report;
+  AdaptedRun run;
+  std::string summary;
+  bool raised = false;
+  PythonProgress tick(progress);
+  {
+    py::gil_scoped_release nogil;
+    const RunBackstops backstops = check_run_request(s, lyapunov, /*force=*/false);
+    if (!backstops.note.empty()) notes.push_back(backstops.note);
+    const auto outputs = static_cast<std::size_t>(std::min(backstops.cost.outputs, 1e7));
+    t.reserve(outputs);
+    poses.reserve(outputs * nodes * 3);
+    inputs.reserve(outputs * nodes * 2);
+    commanded.reserve(outputs * nodes * 2);
+    errors.reserve(outputs * followers * 3);
+    bars.reserve(outputs * followers * 3);
+    report.emplace(s, lyapunov);
+    if (report->demand()) notes.push_back(leader_demand_warning(*report->demand()));
+    if (lyapunov && !report->lyapunov_available())
+      notes.push_back("lyapunov: not available: " + report->lyapunov_reason());
+    auto observe = [&](const Sample& x) {
+      t.push_back(x.t);
+      for (std::size_t i = 0; i < nodes; ++i) {
+        poses.insert(poses.end(), {x.poses[i].x, x.poses[i].y, x.poses[i].theta});
+        inputs.insert(inputs.end(), {x.inputs[i].v, x.inputs[i].omega});
+        commanded.insert(commanded.end(), {x.commanded[i].v, x.commanded[i].omega});
+      }
+      for (std::size_t i = 1; i < nodes; ++i) {
+        const FollowerErrors e = errors_at(x, i);
+        errors.insert(errors.end(), {e.error.ex, e.error.ey, e.error.etheta});
+        bars.insert(bars.end(), {e.bar.xbar, e.bar.ybar, e.bar.thetabar});
+      }
+      if (const std::optional<analysis::LyapunovRow> r = report->add(x)) rows.push_back(*r);
+    };
+    try {
+      run = run_scenario(s, observe, backstops, std::ref(tick), engine);
+      summary = report->summary({.engine = run.facts_engine, .num_robots = s.num_robots(), .diverged = run.diverged,
+                                 .diverged_reason = run.reason, .per_robot = true},
+                                run.network)
+                    .dump();
+    } catch (const PythonRaised&) {
+      raised = true;
+    }
+  }
+  if (raised) throw py::error_already_set();
+  const auto n = static_cast<py::ssize_t>(t.size());
+  const auto N1 = static_cast<py::ssize_t>(nodes), N = static_cast<py::ssize_t>(followers);
+  py::dict out;
+  out["t"] = owned(std::move(t), {n});
+  out["poses"] = owned(std::move(poses), {n, N1, 3});
+  out["inputs"] = owned(std::move(inputs), {n, N1, 2});
+  out["commanded"] = owned(std::move(commanded), {n, N1, 2});
+  out["errors"] = owned(std::move(errors), {n, N, 3});
+  out["bar_errors"] = owned(std::move(bars), {n, N, 3});
+  out["summary"] = py::module_::import("json").attr("loads")(summary);
+  out["engine"] = run.engine;
+  out["engine_why"] = run.engine_why;
+  out["diverged"] = run.diverged;
+  out["diverged_at_s"] = run.diverged ? run.diverged_at_s : std::nan("");
+  out["notes"] = notes;
+  if (lyapunov && report->lyapunov_available()) {
+    const auto m = static_cast<py::ssize_t>(rows.size());
+    std::vector<double> cols[8];
+    for (auto& c : cols) c.reserve(rows.size());
+    for (const analysis::LyapunovRow& r : rows) {
+      const double v[8] = {r.t, r.V0, r.V1, r.W1, r.W3, r.Omega, r.norm, r.kexp_bound};
+      for (int k = 0; k < 8; ++k) cols[k].push_back(v[k]);
+    }
+    const char* names[8] = {"t", "V0", "V1", "W1", "W3", "Omega", "norm", "kexp_bound"};
+    py::dict l;
+    for (int k = 0; k < 8; ++k) l[names[k]] = owned(std::move(cols[k]), {m});
+    out["lyapunov"] = l;
+  } else {
+    out["lyapunov"] = py::none();
+  }
+  return out;
+}
+
+py::dict analyze(const std::shared_ptr<Scenario>& ptr, bool empirical, const std::string& sweep_period,
+                 const py::object& progress) {
+  const Scenario& s = *ptr;
+  std::string report;
+  std::vector<double> period, final_error, max_error;
+  std::vector<bool> converged;
+  bool raised = false;
+  PythonProgress tick(progress);
+  {
+    py::gil_scoped_release nogil;
+    check_analyze_request(s, /*force=*/false);
+    if (!sweep_period.empty()) check_period_sweep(sweep_period, /*force=*/false);
+    try {
+      analysis::AnalyzeOptions options;
+      options.empirical_limit = empirical;
+      tick(0.0);
+      report = analysis_json(s, analysis::analyze_scenario(s, options)).dump();
+      if (!sweep_period.empty()) {
+        const auto [lo, hi, n] = parse_period_sweep(sweep_period);
+        const std::vector<double> periods = analysis::log_spaced(lo, hi, n);
+        for (std::size_t k = 0; k < periods.size(); ++k) {
+          const analysis::PeriodTrial trial = analysis::try_period(s, periods[k]);
+          period.push_back(trial.period_s);
+          final_error.push_back(trial.final_error);
+          max_error.push_back(trial.max_error);
+          converged.push_back(trial.converged);
+          tick(static_cast<double>(k + 1) / static_cast<double>(periods.size()));
+        }
+      }
+    } catch (const PythonRaised&) {
+      raised = true;
+    }
+  }
+  if (raised) throw py::error_already_set();
+  py::dict out;
+  out["report"] = py::module_::import("json").attr("loads")(report);
+  if (!sweep_period.empty()) {
+    py::dict sweep;
+    sweep["period"] = owned(std::move(period), {static_cast<py::ssize_t>(period.size())});
+    const auto m = static_cast<py::ssize_t>(final_error.size());
+    sweep["final_error"] = owned(std::move(final_error), {m});
+    sweep["max_error"] = owned(std::move(max_error), {m});
+    py::array_t<bool> c(m);
+    for (py::ssize_t k = 0; k < m; ++k) c.mutable_at(k) = converged[static_cast<std::size_t>(k)];
+    sweep["converged"] = c;
+    out["sweep_period"] = sweep;
+  }
+  return out;
+}
+
+py::dict sweep(const std::string& text, const std::string& source, const std::vector<std::string>& overrides,
+               std::size_t runs, std::uint64_t seed, const std::string& initial, const std::string& graph,
+               const std::vector<std::string>& params, int threads, int shard, int shards,
+               const py::object& progress) {
+  std::vector<SweepRunResult> results;
+  std::string header;
+  std::vector<std::string> keys;
+  bool raised = false;
+  PythonProgress tick(progress);
+  {
+    py::gil_scoped_release nogil;
+    SweepSpec spec;
+    // What `cotrack sweep` loads for each grid point (apps/cotrack: study_loader).
+    spec.load = [text, source, overrides](const std::vector<std::string>& extra) {
+      std::vector<std::string> all = overrides;
+      all.insert(all.end(), extra.begin(), extra.end());
+      Scenario s = load_scenario_text(text, source, all);
+      refuse_continuous_with_imperfections(s);
+      return s;
+    };
+    spec.runs = runs;
+    spec.seed = seed;
+    if (!initial.empty()) spec.initial_radius = parse_initial_spec(initial);
+    if (!graph.empty()) spec.graph = parse_graph_family(graph, {"--graph", 0, "--graph"});
+    for (const std::string& p : params) spec.params.push_back(parse_sweep_param(p));
+    for (const SweepParam& p : spec.params) keys.push_back(p.key);
+    spec.threads = std::max(threads, 1);
+    spec.shard = shard;
+    spec.shards = shards;
+    if (shards < 1 || shard < 0 || shard >= shards)
+      throw InputError({"--shard", 0, "--shard"}, "expected 0 <= I < M in shard I/M, got " + std::to_string(shard) +
+                                                      "/" + std::to_string(shards));
+    const Sweep study(std::move(spec));
+    header = study.header();
+    try {
+      results = study.results([&](std::size_t done, std::size_t total) {
+        tick(total ? static_cast<double>(done) / static_cast<double>(total) : 1.0);
+      });
+    } catch (const PythonRaised&) {
+      raised = true;
+    }
+  }
+  if (raised) throw py::error_already_set();
+  const auto n = static_cast<py::ssize_t>(results.size());
+  std::vector<std::uint64_t> run(results.size()), seeds(results.size());
+  std::vector<double> values(results.size() * keys.size()), final_error(results.size()),
+      settling(results.size()), decay(results.size());
+  py::array_t<bool> diverged(n);
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const SweepRunResult& r = results[k];
+    run[k] = r.run;
+    seeds[k] = r.seed;
+    for (std::size_t p = 0; p < keys.size(); ++p) values[k * keys.size() + p] = r.values[p];
+    final_error[k] = r.final_error;
+    settling[k] = r.settling_time.value_or(std::nan(""));
+    decay[k] = r.decay_rate.value_or(std::nan(""));
+    diverged.mutable_at(static_cast<py::ssize_t>(k)) = r.diverged;
+  }
+  py::dict out;
+  out["header"] = header;
+  out["params"] = keys;
+  out["run"] = owned(std::move(run), {n});
+  out["seed"] = owned(std::move(seeds), {n});
+  out["values"] = owned(std::move(values), {n, static_cast<py::ssize_t>(keys.size())});
+  out["final_error"] = owned(std::move(final_error), {n});
+  out["settling_time"] = owned(std::move(settling), {n});
+  out["decay_rate"] = owned(std::move(decay), {n});
+  out["diverged"] = diverged;
+  return out;
+}
+
+}  // namespace
+}  // namespace cotrack::python
+
+PYBIND11_MODULE(_core, m) {
+  using namespace cotrack;
+  using namespace cotrack::python;
+  m.doc() = "cotrack's C++ library (pybind11); use the package cotrack, documented in docs/python.md.";
+
+  // InputError: the Python class of cotrack/_errors.py, with the file, line and key.
+  static py::object input_error = py::module_::import("cotrack._errors").attr("InputError");
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      py::object err = input_error(e.what(), e.where().file, e.where().line, e.where().key, e.message());
+      PyErr_SetObject(input_error.ptr(), err.ptr());
+    }
+  });
+
+  py::class_<Scenario, std::shared_ptr<Scenario>>(m, "CoreScenario", "A loaded, validated scenario (C++).")
+      .def_property_readonly("name", [](const Scenario& s) { return s.name; })
+      .def_property_readonly("source", [](const Scenario& s) { return s.source; })
+      .def_property_readonly("num_robots", [](const Scenario& s) { return s.num_robots(); })
+      .def_property_readonly("robot_ids",
+                             [](const Scenario& s) {
+                               std::vector<int> ids{0};
+                               for (const RobotSpec& r : s.robots) ids.push_back(r.id);
+                               return ids;
+                             })
+      .def_property_readonly("offsets",
+                             [](const Scenario& s) {
+                               std::vector<std::vector<double>> o;
+                               for (const RobotSpec& r : s.robots) o.push_back({r.offset.px, r.offset.py});
+                               return o;
+                             })
+      .def_property_readonly("initial_poses",
+                             [](const Scenario& s) {
+                               const Pose& l = s.leader.initial_pose();
+                               std::vector<std::vector<double>> p{{l.x, l.y, l.theta}};
+                               for (const RobotSpec& r : s.robots)
+                                 p.push_back({r.initial_pose.x, r.initial_pose.y, r.initial_pose.theta});
+                               return p;
+                             })
+      .def_property_readonly("law", [](const Scenario& s) { return std::string(law_name(s.controller.law)); })
+      .def_property_readonly("kv", [](const Scenario& s) { return s.controller.gains.kv; })
+      .def_property_readonly("komega", [](const Scenario& s) { return s.controller.gains.komega; })
+      .def_property_readonly("period_s", [](const Scenario& s) { return s.controller.period_s; })
+      .def_property_readonly("t_final_s", [](const Scenario& s) { return s.simulation.t_final_s; })
+      .def_property_readonly("output_period_s", [](const Scenario& s) { return s.simulation.output_period_s; });
+
+  m.def("load", &cotrack::python::load, py::arg("text"), py::arg("source"), py::arg("overrides"),
+        py::arg("require_spanning_tree") = true, "load_scenario_text: InputError for bad input.");
+  m.def(
+      "read_scenario_file",
+      [](const std::string& path) {
+        py::gil_scoped_release nogil;
+        return read_scenario_file(path);
+      },
+      py::arg("path"), "The file's text, read as the CLI reads it (regular files, at most 1 MiB).");
+  m.def("scenario_yaml", &scenario_yaml, py::arg("text"), py::arg("source"), py::arg("overrides"),
+        "The document with the overrides applied, as YAML.");
+  m.attr("paper_yaml") = std::string(embedded::kPaperScenario);
+  m.attr("paper_source") = std::string("<embedded paper scenario>");
+  m.def("simulate", &cotrack::python::simulate, py::arg("scenario"), py::arg("lyapunov"), py::arg("engine"), py::arg("progress"));
+  m.def("analyze", &cotrack::python::analyze, py::arg("scenario"), py::arg("empirical"), py::arg("sweep_period"),
+        py::arg("progress"));
+  m.def("sweep", &cotrack::python::sweep, py::arg("text"), py::arg("source"), py::arg("overrides"), py::arg("runs"), py::arg("seed"),
+        py::arg("initial"), py::arg("graph"), py::arg("params"), py::arg("threads"), py::arg("shard"),
+        py::arg("shards"), py::arg("progress"));
+}
