@@ -12,6 +12,8 @@
 
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/graph/generators.hpp"
+#include "cotrack/io/requests.hpp"
+#include "cotrack/io/run_report.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
@@ -41,6 +43,31 @@ void BM_PaperCoreSampled(benchmark::State& state) { paper_core(state, Law::sampl
 void BM_PaperCoreContinuous(benchmark::State& state) { paper_core(state, Law::continuous); }
 BENCHMARK(BM_PaperCoreSampled)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperCoreContinuous)->Unit(benchmark::kMillisecond);
+
+/// What `cotrack run` computes of the paper's example, without writing it: the request's
+/// checks and backstops, the run, errors.csv's numbers and the report (metrics,
+/// summary.json). The Python module's cotrack.simulate does this and returns arrays
+/// (bench/python_simulate.py; scripts/bench --only python compares the two).
+void BM_PaperRunReport(benchmark::State& state) {
+  const Scenario s = load_scenario_text(embedded::kPaperScenario, "<embedded paper scenario>");
+  for (auto _ : state) {
+    const RunBackstops backstops = check_run_request(s, false, false);
+    RunReport report(s, false);
+    SimulationOptions options;
+    options.max_abs_state = backstops.max_abs_state;
+    options.max_steps = backstops.max_steps;
+    double sum = 0;
+    const SimulationReport network = simulate(s, [&](const Sample& x) {
+      for (std::size_t i = 1; i < x.poses.size(); ++i) sum += errors_at(x, i).error.ex;
+      report.add(x);
+    }, options);
+    const std::string summary =
+        report.summary({.engine = "simulator", .num_robots = s.num_robots(), .per_robot = true}, network).dump();
+    benchmark::DoNotOptimize(sum);
+    benchmark::DoNotOptimize(summary.data());
+  }
+}
+BENCHMARK(BM_PaperRunReport)->Unit(benchmark::kMillisecond);
 
 /// The same run with every robot on a differential-drive base that saturates the transient:
 /// r = 0.1 m, L = 0.5 m, wheels up to 50 rad/s (5 m/s straight; the leader needs 42.6 rad/s),

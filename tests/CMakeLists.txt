@@ -25,6 +25,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
   add_subdirectory(python)
 endif()
 
+# The Python module cotrack._core, when it is built (python/CMakeLists.txt).
+if(TARGET cotrack_core)
+  add_subdirectory(python_api)
+endif()
+
 # A layer may add non-GoogleTest checks (e.g. an independent NumPy computation).
 foreach(layer IN LISTS COTRACK_TEST_LAYERS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/extra.cmake)

@@ -23,27 +23,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A valid scenario, one key per line (the cases below name these line numbers).
-const std::string kValid =
-    "name: cli-test\n"                                  // 1
-    "leader:\n"                                         // 2
-    "  pose: [0, 0, 0]\n"                               // 3
-    "  v: \"1 + 0.1*sin(t)\"\n"                         // 4
-    "  omega: \"0.5\"\n"                                // 5
-    "robots:\n"                                         // 6
-    "  - {id: 1, pose: [1, 0, 0]}\n"                    // 7
-    "  - {id: 2, pose: [0, 1, 0], offset: [0, 1]}\n"    // 8
-    "graph:\n"                                          // 9
-    "  edges:\n"                                        // 10
-    "    - [0, 1]\n"                                    // 11
-    "    - [1, 2, 2.0]\n"                               // 12
-    "controller:\n"                                     // 13
-    "  law: sampled\n"                                  // 14
-    "  kv: 1\n"                                         // 15
-    "  komega: 0.5\n"                                   // 16
-    "  period: 0.1\n"                                   // 17
-    "simulation:\n"                                     // 18
-    "  t_final: 1\n";                                   // 19
+/// tests/cli/data/bad_inputs.json: the valid scenario and the bad inputs made from it, one
+/// table for these tests and the Python module's (tests/python/test_api.py).
+const nlohmann::json& table() {
+  static const nlohmann::json t = nlohmann::json::parse(
+      cotrack::testing::slurp(std::filesystem::path(COTRACK_SOURCE_DIR) / "tests/cli/data/bad_inputs.json"));
+  return t;
+}
+
+std::string valid_scenario() {
+  std::string text;
+  for (const auto& line : table()["valid"]) text += line.get<std::string>();
+  return text;
+}
+
+// A valid scenario, one key per line (the cases name its line numbers).
+const std::string kValid = valid_scenario();
 
 std::string edit(std::string text, const std::string& from, const std::string& to) {
   const std::size_t pos = text.find(from);
@@ -66,61 +61,15 @@ struct BadInput {
 void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
 
 std::vector<BadInput> bad_inputs() {
-  return {
-      {"malformed_yaml", edit(kValid, "  kv: 1\n", "  kv: 1: 2\n"), 15, "", "malformed YAML"},
-      {"unknown_key", edit(kValid, "  period: 0.1", "  perod: 0.1"), 17, "controller.perod",
-       "did you mean 'period'"},
-      {"wrong_type", edit(kValid, "  kv: 1\n", "  kv: fast\n"), 15, "controller.kv", "'fast'"},
-      {"missing_field", edit(kValid, "  omega: \"0.5\"\n", ""), 3, "leader.omega",
-       "missing required key 'omega'"},
-      {"period_not_positive", edit(kValid, "  period: 0.1", "  period: 0"), 17, "controller.period",
-       "> 0"},
-      {"non_finite", edit(kValid, "  t_final: 1", "  t_final: .inf"), 19, "simulation.t_final",
-       "not finite"},
-      {"edge_unknown_robot", edit(kValid, "[1, 2, 2.0]", "[3, 2, 2.0]"), 12, "graph.edges[1]",
-       "unknown node 3"},
-      {"self_loop", edit(kValid, "[1, 2, 2.0]", "[2, 2, 2.0]"), 12, "graph.edges[1]", "self-loop"},
-      {"duplicate_edge", edit(kValid, "    - [1, 2, 2.0]\n", "    - [1, 2, 2.0]\n    - [1, 2]\n"), 13,
-       "graph.edges[2]", "duplicate edge 1 -> 2"},
-      {"duplicate_id", edit(kValid, "{id: 2,", "{id: 1,"), 8, "robots[1].id", "duplicate robot id 1"},
-      {"no_spanning_tree", edit(kValid, "    - [0, 1]\n", "    - [2, 1]\n"), 11, "graph.edges",
-       "robots 1, 2 cannot be reached from the leader (node 0)"},
-      {"bad_expression", edit(kValid, "  v: \"1 + 0.1*sin(t)\"", "  v: \"1 + \""), 4, "leader.v",
-       "does not parse"},
-      {"non_finite_expression", edit(kValid, "  v: \"1 + 0.1*sin(t)\"", "  v: \"1/t\""), 4,
-       "leader.v", "not finite at t = 0"},
-      // The imperfection keys (lines 20 on, appended to the valid base).
-      {"negative_delay", kValid + "network:\n  delay: -0.01\n", 21, "network.delay", ">= 0, got -0.01"},
-      {"loss_above_one", kValid + "network:\n  loss: 1.2\n", 21, "network.loss", "probability in [0, 1]"},
-      {"unknown_compensation", kValid + "network:\n  compensation: smith\n", 21, "network.compensation",
-       "expected one of none, leader"},
-      {"negative_seed", kValid + "seed: -1\n", 20, "seed", "an integer >= 0"},
-      {"clock_of_unknown_robot", kValid + "clocks:\n  robots: [{id: 5, phase: 0.01}]\n", 21, "clocks.robots[0].id",
-       "unknown robot id 5"},
-      {"mode_edge_unknown_robot",
-       edit(kValid, "  edges:\n    - [0, 1]\n    - [1, 2, 2.0]\n",
-            "  schedule:\n    modes:\n      - {from: 0, edges: [[0, 1], [1, 2]]}\n"
-            "      - {from: 0.5, edges: [[0, 3]]}\n"),
-       13, "graph.schedule.modes[1].edges[0]", "unknown node 3"},
-      {"modes_out_of_order",
-       edit(kValid, "  edges:\n    - [0, 1]\n    - [1, 2, 2.0]\n",
-            "  schedule:\n    modes:\n      - {from: 0, edges: [[0, 1], [1, 2]]}\n"
-            "      - {from: 0.5, edges: [[0, 2]]}\n      - {from: 0.2, edges: [[0, 1]]}\n"),
-       14, "graph.schedule.modes[2].from", "modes must be in time order"},
-      // Differential-drive bases, bodies and arena (appended at line 20 on).
-      {"negative_wheel_radius", kValid + "drive:\n  wheel_radius: -0.1\n  axle_length: 0.1\n  max_wheel_speed: 5\n", 21,
-       "drive.wheel_radius", "expected a wheel radius (m) > 0, got -0.1"},
-      {"unknown_drive_preset", kValid + "drive: turtlebot3-burgr\n", 20, "drive",
-       "did you mean 'turtlebot3-burger'?"},
-      {"unknown_saturation",
-       edit(kValid, "{id: 1, pose: [1, 0, 0]}",
-            "{id: 1, pose: [1, 0, 0], drive: {wheel_radius: 0.1, axle_length: 0.1, max_wheel_speed: 5, saturation: "
-            "scale}}"),
-       7, "robots[0].drive.saturation", "expected one of clip, keep-curvature"},
-      {"safety_radius_not_positive", kValid + "safety:\n  radius: -1\n", 21, "safety.radius", "> 0, got -1"},
-      {"arena_empty_range", kValid + "arena: {x: [1, 0], y: [0, 1]}\n", 20, "arena.x",
-       "expected x_min < x_max, got [1, 0]"},
-  };
+  std::vector<BadInput> cases;
+  for (const auto& c : table()["cases"]) {
+    const std::string yaml = c.contains("edit") ? edit(kValid, c["edit"][0].get<std::string>(),
+                                                       c["edit"][1].get<std::string>())
+                                                : kValid + c["append"].get<std::string>();
+    cases.push_back({c["name"].get<std::string>(), yaml, c["line"].get<int>(), c["key"].get<std::string>(),
+                     c["fragment"].get<std::string>()});
+  }
+  return cases;
 }
 
 std::string shell_quote(const std::string& s) {

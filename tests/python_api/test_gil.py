@@ -1,0 +1,109 @@
+"""Every run releases the GIL and honours Ctrl-C; memory does not grow run after run.
+Run serially by ctest (RUN_SERIAL): the timing compares one run with two in parallel."""
+
+import os
+import signal
+import threading
+import time
+import unittest
+
+import cotrack
+from test_api import VALID
+
+
+class GilAndSignals(unittest.TestCase):
+    """Every run releases the GIL and honours Ctrl-C."""
+
+    def test_two_threads_take_less_than_one_and_a_half_times_one(self):
+        s = cotrack.paper_scenario({"simulation.t_final": 1000})  # about 50 ms a run
+        cotrack.simulate(s)  # warm up
+
+        def one():
+            t0 = time.perf_counter()
+            cotrack.simulate(s)
+            return time.perf_counter() - t0
+
+        def two():
+            spans = []
+
+            def timed():
+                t0 = time.perf_counter()
+                cotrack.simulate(s)
+                spans.append((t0, time.perf_counter()))
+
+            t0 = time.perf_counter()
+            threads = [threading.Thread(target=timed) for _ in range(2)]
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join()
+            return time.perf_counter() - t0, spans
+
+        # The runs overlap in time whatever the load: a run that held the GIL would keep the
+        # other thread from even starting its run until it ended.
+        _, spans = two()
+        (a0, a1), (b0, b1) = spans
+        overlap = min(a1, b1) - max(a0, b0)
+        self.assertGreater(overlap, 0.8 * min(a1 - a0, b1 - b0), f"the two runs overlap {overlap:.3f} s only")
+
+        # The wall times, the best of seven each: the ratio needs a second core free for the
+        # second thread; on a machine busy with other work (load average at or above the cores
+        # less one) there is none to measure with, and that is said instead of guessed.
+        load, cores = os.getloadavg()[0], os.cpu_count() or 1
+        if cores < 2 or load > cores - 1:
+            self.skipTest(f"no free core to measure two threads with: load average {load:.2f} on {cores} cores "
+                          f"(the runs did overlap: {overlap:.3f} s)")
+        single = min(one() for _ in range(7))
+        pair = min(two()[0] for _ in range(7))
+        self.assertLess(pair, 1.5 * single, f"one run {single:.3f} s, two in parallel {pair:.3f} s")
+
+    def test_a_thousand_runs_grow_memory_by_less_than_a_mebibyte(self):
+        s = cotrack.load_scenario(VALID)
+
+        def rss():
+            with open("/proc/self/statm") as f:
+                return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+        for _ in range(100):  # warm up: allocator pools, module caches
+            cotrack.simulate(s)
+        before = rss()
+        for _ in range(1000):
+            run = cotrack.simulate(s)
+        del run
+        grown = rss() - before
+        self.assertLess(grown, 1 << 20, f"grew by {grown} bytes")
+
+    def test_ctrl_c_interrupts_a_long_run_promptly(self):
+        s = cotrack.paper_scenario({"simulation.t_final": 5000})
+        sent = []
+
+        def interrupt():
+            time.sleep(0.3)
+            sent.append(time.perf_counter())
+            os.kill(os.getpid(), signal.SIGINT)
+
+        threading.Thread(target=interrupt).start()
+        t0 = time.perf_counter()
+        with self.assertRaises(KeyboardInterrupt):
+            cotrack.simulate(s)
+        raised = time.perf_counter()
+        self.assertTrue(sent)
+        self.assertLess(raised - sent[0], 0.5, "KeyboardInterrupt came late")
+        self.assertLess(raised - t0, 5.0)
+
+    def test_a_progress_callback_that_raises_stops_the_run(self):
+        seen = []
+
+        def progress(fraction):
+            seen.append(fraction)
+            if fraction > 0.2:
+                raise RuntimeError("enough")
+
+        with self.assertRaisesRegex(RuntimeError, "enough"):
+            cotrack.simulate(cotrack.paper_scenario({"simulation.t_final": 2000}), progress=progress)
+        self.assertLess(seen[-1], 0.5)
+        self.assertEqual(seen, sorted(seen))
+
+
+if __name__ == "__main__":
+    unittest.main()
