@@ -25,6 +25,7 @@
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/run.hpp"
 #include "plotting.hpp"
 #include "terminal.hpp"
 
@@ -37,6 +38,7 @@ struct RunArgs {
   bool plot = false;
   bool lyapunov = false;
   bool force = false;
+  std::string engine = "auto";
 };
 
 /// lyapunov.csv (--lyapunov), written from the rows the RunReport evaluates.
@@ -108,9 +110,14 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
 }
 
 int run(const RunArgs& args) {
+  const std::optional<Engine> requested = parse_engine(args.engine);
+  if (!requested)
+    throw InputError({"--engine", 0, "--engine"}, "expected auto, general or fleet, got \"" + args.engine + "\"");
   Scenario scenario = load_scenario(args.scenario);
-  // What the run refuses and costs, before anything is started or written (cotrack/io/requests.hpp).
-  const RunBackstops backstops = check_run_request(scenario, args.lyapunov, args.force);
+  // What the run refuses and costs, and its engine, before anything is started or written
+  // (cotrack/io/requests.hpp; --engine fleet on a scenario it cannot run exactly is refused,
+  // naming the key).
+  const RunBackstops backstops = check_run_request(scenario, args.lyapunov, args.force, *requested);
   const RunEstimate& cost = backstops.cost;
   if (cost.robot_samples > 1e7 || cost.bytes > 1e9)
     fmt::print(stderr, "cotrack: run: about {} robot-samples (~{:.2g} s) and {} rows ({}) of CSV\n",
@@ -124,7 +131,8 @@ int run(const RunArgs& args) {
   RunWriter writer(scenario, staged.staging());
   ProgressBar bar("simulating " + scenario.name);
   InterruptScope interrupt;  // Ctrl-C: stop at the next progress report, remove the staging folder
-  SimulationOptions options;
+  RunOptions options;
+  options.engine = backstops.engine.engine;
   options.progress = [&](double f) {
     InterruptScope::throw_if_interrupted();
     bar.update(f);
@@ -142,32 +150,32 @@ int run(const RunArgs& args) {
   const std::optional<LeaderDemand>& demand = report_of_run.demand();
   if (demand) fmt::print(stderr, "cotrack: {}\n", leader_demand_warning(*demand));
 
-  bool diverged = false;
-  std::string reason;
-  SimulationReport report;
-  try {
-    report = simulate(scenario, [&](const Sample& s) {
-      writer.add(s);
-      if (const std::optional<analysis::LyapunovRow> row = report_of_run.add(s); row && lyapunov) lyapunov->add(*row);
-    }, options);
-  } catch (const SimulationDiverged& e) {
-    diverged = true;  // keep what was computed up to the divergence: it is a result too
-    reason = e.what();
-  }
+  // A divergence is the run's outcome: what was computed up to it is a result too, and kept.
+  const RunStream result = stream_run(scenario, [&](const Sample& s) {
+    writer.add(s);
+    if (const std::optional<analysis::LyapunovRow> row = report_of_run.add(s); row && lyapunov) lyapunov->add(*row);
+  }, options);
+  const bool diverged = result.outcome.diverged;
+  const SimulationReport& report = result.network;
   bar.finish();
   writer.close();
   if (lyapunov) lyapunov->close();
   if (args.lyapunov && !report_of_run.lyapunov_available())
     fmt::print(stderr, "cotrack: --lyapunov: not available: {}\n", report_of_run.lyapunov_reason());
   const nlohmann::ordered_json summary = report_of_run.summary(
-      {.engine = "simulator", .num_robots = scenario.num_robots(), .diverged = diverged,
-       .diverged_reason = reason, .per_robot = true},
+      {.engine = summary_engine(result.engine.engine), .num_robots = scenario.num_robots(), .diverged = diverged,
+       .diverged_reason = result.outcome.message, .per_robot = true},
       report);
   const std::vector<RobotDriveSummary> drives = report_of_run.drives();
   const BodiesSummary body_summary = report_of_run.bodies();
   write_json(staged.file("summary.json"), summary);
   staged.commit();
   print_summary(summary, folder);
+  if (result.engine.engine == Engine::fleet) {
+    fmt::print("  engine: fleet (exact for this scenario; --engine general runs the general simulator)\n");
+    if (const std::string note = fleet_turn_note(result.fleet_max_turn_rad); !note.empty())
+      fmt::print(stderr, "cotrack: note: {}\n", note);
+  }
   const analysis::Assumption2 a2 = analysis::assumption2(scenario);
   if (!a2.pe.pass && a2.omega_bar.pass == false && a2.pe.value == 0.0)
     fmt::print("  note: the leader does not turn (omega0 = 0: Assumption 2's persistent excitation fails, "
@@ -203,7 +211,8 @@ Action add_run_command(CLI::App& app) {
       "Examples:\n"
       "  cotrack run                                   # the paper's example, sampled law\n"
       "  cotrack run scenarios/paper.yaml --set controller.law=continuous\n"
-      "  cotrack run my.yaml --out results/my --set controller.period=0.1 --plot");
+      "  cotrack run my.yaml --out results/my --set controller.period=0.1 --plot\n"
+      "  cotrack run big.yaml --engine general          # the general simulator, whatever the scenario");
   cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML); see docs/scenario-format.md");
   cmd->add_option("--out", args->out, "Output folder (default: cotrack-out/<scenario name>)");
   cmd->add_option("--set", args->scenario.sets,
@@ -213,6 +222,12 @@ Action add_run_command(CLI::App& app) {
   cmd->add_flag("--lyapunov", args->lyapunov,
                 "Also write lyapunov.csv (V0, V1, W1, W3, Ω, the norm and the K-exponential "
                 "envelope) and check the paper's claims along the run");
+  cmd->add_option("--engine", args->engine,
+                  "auto (default): the fleet engine where it is exact (a sampled law, a static graph, no "
+                  "trigger, drive, compensation or clocks, no network delay or loss, every output time a "
+                  "sampling instant), else the general simulator; general; fleet (exit 2 naming the key if "
+                  "it cannot run the scenario exactly). docs/outputs.md")
+      ->type_name("auto|general|fleet");
   cmd->add_flag("--force", args->force,
                 "Run even above the limits on output size and work (docs/reliability.md)");
   cmd->add_flag("--plot", args->plot,

@@ -30,6 +30,7 @@
 #include "cotrack/error.hpp"
 #include "cotrack/io/analysis_json.hpp"
 #include "cotrack/io/body_report.hpp"
+#include "cotrack/io/fleet_run.hpp"
 #include "cotrack/io/requests.hpp"
 #include "cotrack/io/run_report.hpp"
 #include "cotrack/io/scenario_file.hpp"
@@ -71,6 +72,8 @@ class PythonProgress {
   std::chrono::steady_clock::time_point last_;
 };
 
+const char* engine_name_of(Engine e) { return cotrack::engine_name(e); }
+
 /// A numpy array that owns `data` (no copy), of `shape`.
 template <typename T>
 py::array_t<T> owned(std::vector<T>&& data, std::vector<py::ssize_t> shape) {
@@ -87,21 +90,23 @@ std::shared_ptr<Scenario> load(const std::string& text, const std::string& sourc
   return std::make_shared<Scenario>(load_scenario_text(text, source, overrides, options));
 }
 
-py::dict simulate(const std::shared_ptr<Scenario>& ptr, bool lyapunov, const std::string& engine,
+py::dict simulate(const std::shared_ptr<Scenario>& ptr, bool lyapunov, const std::string& engine_name,
                   const py::object& progress) {
   const Scenario& s = *ptr;
+  const std::optional<Engine> engine = parse_engine(engine_name);
+  if (!engine) throw py::value_error("engine='" + engine_name + "': expected 'auto', 'general' or 'fleet'");
   const std::size_t nodes = s.robots.size() + 1, followers = s.robots.size();
   std::vector<double> t, poses, inputs, commanded, errors, bars;
   std::vector<analysis::LyapunovRow> rows;
   std::vector<std::string> notes;
   std::optional<RunReport> report;
-  AdaptedRun run;
+  RunStream run;
   std::string summary;
   bool raised = false;
   PythonProgress tick(progress);
   {
     py::gil_scoped_release nogil;
-    const RunBackstops backstops = check_run_request(s, lyapunov, /*force=*/false);
+    const RunBackstops backstops = check_run_request(s, lyapunov, /*force=*/false, *engine);
     if (!backstops.note.empty()) notes.push_back(backstops.note);
     const auto outputs = static_cast<std::size_t>(std::min(backstops.cost.outputs, 1e7));
     t.reserve(outputs);
@@ -129,11 +134,14 @@ py::dict simulate(const std::shared_ptr<Scenario>& ptr, bool lyapunov, const std
       if (const std::optional<analysis::LyapunovRow> r = report->add(x)) rows.push_back(*r);
     };
     try {
-      run = run_scenario(s, observe, backstops, std::ref(tick), engine);
-      summary = report->summary({.engine = run.facts_engine, .num_robots = s.num_robots(), .diverged = run.diverged,
-                                 .diverged_reason = run.reason, .per_robot = true},
+      run = run_scenario(s, observe, backstops, std::ref(tick));
+      summary = report->summary({.engine = summary_engine(run.engine.engine), .num_robots = s.num_robots(),
+                                 .diverged = run.outcome.diverged, .diverged_reason = run.outcome.message,
+                                 .per_robot = true},
                                 run.network)
                     .dump();
+      if (run.engine.engine == Engine::fleet)
+        if (const std::string note = fleet_turn_note(run.fleet_max_turn_rad); !note.empty()) notes.push_back(note);
     } catch (const PythonRaised&) {
       raised = true;
     }
@@ -149,10 +157,10 @@ py::dict simulate(const std::shared_ptr<Scenario>& ptr, bool lyapunov, const std
   out["errors"] = owned(std::move(errors), {n, N, 3});
   out["bar_errors"] = owned(std::move(bars), {n, N, 3});
   out["summary"] = py::module_::import("json").attr("loads")(summary);
-  out["engine"] = run.engine;
-  out["engine_why"] = run.engine_why;
-  out["diverged"] = run.diverged;
-  out["diverged_at_s"] = run.diverged ? run.diverged_at_s : std::nan("");
+  out["engine"] = std::string(engine_name_of(run.engine.engine));
+  out["engine_why"] = run.engine.why;
+  out["diverged"] = run.outcome.diverged;
+  out["diverged_at_s"] = run.outcome.diverged_at_s;
   out["notes"] = notes;
   if (lyapunov && report->lyapunov_available()) {
     const auto m = static_cast<py::ssize_t>(rows.size());
@@ -293,6 +301,52 @@ py::dict sweep(const std::string& text, const std::string& source, const std::ve
   return out;
 }
 
+py::dict fleet(const std::shared_ptr<Scenario>& ptr, std::int64_t robots, const std::string& graph,
+               const std::string& initial, std::uint64_t seed, int threads, const std::string& record,
+               const py::object& progress) {
+  const Scenario& s = *ptr;
+  std::vector<double> t, poses;
+  std::vector<int> recorded;
+  std::string summary, note, plan_note;
+  bool raised = false;
+  PythonProgress tick(progress);
+  {
+    py::gil_scoped_release nogil;
+    FleetPlan plan = plan_fleet(s, {.robots = robots, .graph = graph, .initial = initial, .seed = seed,
+                                    .threads = threads, .record = record, .force = false});
+    plan_note = plan.note;
+    recorded = plan.record;
+    try {
+      const FleetResult result = run_fleet(
+          std::move(plan),
+          [&](const FleetEngine& e, std::size_t) {
+            t.push_back(e.time());
+            for (int i : recorded) {
+              const Pose p = e.world_pose(i);
+              poses.insert(poses.end(), {p.x, p.y, p.theta});
+            }
+          },
+          std::ref(tick));
+      summary = result.summary.dump();
+      note = result.note;
+    } catch (const PythonRaised&) {
+      raised = true;
+    }
+  }
+  if (raised) throw py::error_already_set();
+  const auto n = static_cast<py::ssize_t>(t.size());
+  py::dict out;
+  out["t"] = owned(std::move(t), {n});
+  out["poses"] = owned(std::move(poses), {n, static_cast<py::ssize_t>(recorded.size()), 3});
+  out["recorded"] = recorded;
+  out["summary"] = py::module_::import("json").attr("loads")(summary);
+  std::vector<std::string> notes;
+  if (!plan_note.empty()) notes.push_back(plan_note);
+  if (!note.empty()) notes.push_back(note);
+  out["notes"] = notes;
+  return out;
+}
+
 }  // namespace
 }  // namespace cotrack::python
 
@@ -362,4 +416,6 @@ PYBIND11_MODULE(_core, m) {
   m.def("sweep", &cotrack::python::sweep, py::arg("text"), py::arg("source"), py::arg("overrides"), py::arg("runs"), py::arg("seed"),
         py::arg("initial"), py::arg("graph"), py::arg("params"), py::arg("threads"), py::arg("shard"),
         py::arg("shards"), py::arg("progress"));
+  m.def("fleet", &cotrack::python::fleet, py::arg("scenario"), py::arg("robots"), py::arg("graph"),
+        py::arg("initial"), py::arg("seed"), py::arg("threads"), py::arg("record"), py::arg("progress"));
 }

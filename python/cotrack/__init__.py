@@ -14,6 +14,8 @@ The API (docs/python.md):
     analyze(scenario, *, sweep_period=None, empirical=True) -> dict
     sweep(scenario, *, runs, seed, initial=None, param=None, graph=None, threads=None,
           client=None) -> SweepResult (a numpy structured array)
+    fleet(scenario=None, *, robots=None, graph=None, initial=None, seed=1, threads=None,
+          record=None) -> FleetRun                         one large run (cotrack fleet)
     InputError                                            bad input, as the CLI says it
 
 Sub-packages:
@@ -38,6 +40,7 @@ _EXPORTS = {
     "Scenario": "api",
     "Run": "api",
     "SweepResult": "api",
+    "FleetRun": "api",
     "load_scenario": "api",
     "paper_scenario": "api",
     "simulate": "api",

@@ -17,7 +17,7 @@ import numpy as np
 from . import _core
 from ._errors import InputError
 
-__all__ = ["Scenario", "Run", "SweepResult", "load_scenario", "paper_scenario", "simulate",
+__all__ = ["Scenario", "Run", "FleetRun", "SweepResult", "load_scenario", "paper_scenario", "simulate",
            "analyze", "sweep", "fleet", "InputError"]
 
 ENGINES = ("auto", "general", "fleet")
@@ -404,6 +404,57 @@ def _dask_sweep(client, request):
     return merged[order].view(SweepResult)
 
 
-def fleet(*args, **kwargs):
-    """One large run on the fleet engine (``cotrack fleet``), returning its recorded robots."""
-    raise NotImplementedError("cotrack.fleet needs the run contract (cotrack/sim/run.hpp)")
+class FleetRun:
+    """One large run on the fleet engine (:func:`fleet`): ``cotrack fleet``'s record.csv and
+    summary.json in memory.
+
+    t         (K+1,)        the sampling instants t_k = k·T0 (and t_final)
+    poses     (K+1, R, 3)   world poses x, y, θ of the R recorded robots, in ``recorded`` order
+    recorded  list          the robots recorded (0 is the leader)
+    summary   dict          summary.json of ``cotrack fleet``
+    notes     list          what ``cotrack fleet`` would print as notes
+    """
+
+    def __init__(self, raw):
+        self.t = raw["t"]
+        self.poses = raw["poses"]
+        self.recorded = list(raw["recorded"])
+        self.summary = raw["summary"]
+        self.notes = list(raw["notes"])
+
+    @property
+    def diverged(self):
+        return bool(self.summary.get("diverged"))
+
+    def __repr__(self):
+        return (f"<cotrack.FleetRun: {self.summary.get('num_robots')} robots, {len(self.t)} samples, "
+                f"recorded {self.recorded}, final max error {self.summary.get('final_max_error')!r}>")
+
+
+def fleet(scenario=None, *, robots=None, graph=None, initial=None, seed=1, threads=None, record=None,
+          progress=None):
+    """One large run of the sampled-data law on the fleet engine: ``cotrack fleet``.
+
+    ``scenario`` gives the leader, the gains, the period and the horizon (default: the
+    paper's). ``robots=N`` makes up N robots around the leader (zero offsets; a random:3 graph
+    unless ``graph``); without it the scenario's own robots run. ``initial``: "random:R" or R;
+    ``seed`` of the graph and the initial states; ``threads`` over robots (default every core;
+    the same bits for any count). ``record``: the robots whose poses are kept at every sample,
+    e.g. ``[0, 1, 2]`` (0 is the leader). The same checks and limits as the command line
+    (InputError). Returns a :class:`FleetRun`.
+    """
+    s = paper_scenario() if scenario is None else _scenario(scenario)
+    if record is None:
+        record_text = ""
+    elif isinstance(record, str):
+        record_text = record
+    else:
+        record_text = ",".join(str(int(i)) for i in record)
+    raw = _core.fleet(s._core, 0 if robots is None else int(robots), "" if graph is None else str(graph),
+                      _initial_text(initial), int(seed), (os.cpu_count() or 1) if threads is None else int(threads),
+                      record_text, progress)
+    if raw["notes"]:
+        import warnings
+        for note in raw["notes"]:
+            warnings.warn(f"cotrack: {note}", RuntimeWarning, stacklevel=2)
+    return FleetRun(raw)

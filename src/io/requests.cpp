@@ -117,8 +117,11 @@ RunEstimate estimate_run(const Scenario& s) {
   return e;
 }
 
-RunBackstops check_run_request(const Scenario& scenario, bool lyapunov, bool force) {
+RunBackstops check_run_request(const Scenario& scenario, bool lyapunov, bool force, Engine requested) {
   refuse_continuous_with_imperfections(scenario);
+  // The engine (sim/run.hpp): --engine fleet on a scenario it cannot run exactly is refused
+  // here, naming the key, before anything is written.
+  const EngineChoice engine = choose_engine(scenario, requested);
   // --lyapunov checks the paper's claims (Theorems 1-3), which are about its own periodic law.
   if (lyapunov && is_kanayama(scenario.controller.law))
     throw InputError({scenario.source, 0, "controller.law"},
@@ -127,6 +130,7 @@ RunBackstops check_run_request(const Scenario& scenario, bool lyapunov, bool for
     throw InputError({scenario.source, 0, "controller.trigger"},
                      "--lyapunov checks the paper's claims about periodic sampling; remove controller.trigger");
   RunBackstops b;
+  b.engine = engine;
   // The cost, before anything is started or written.
   b.cost = estimate_run(scenario);
   const RunEstimate& cost = b.cost;

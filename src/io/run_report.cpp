@@ -1,5 +1,7 @@
 #include "cotrack/io/run_report.hpp"
 
+#include <fmt/format.h>
+
 #include "cotrack/io/analysis_json.hpp"
 #include "cotrack/io/body_report.hpp"
 #include "cotrack/io/network_report.hpp"
@@ -9,6 +11,17 @@ namespace cotrack {
 FollowerErrors errors_at(const Sample& s, std::size_t i) {
   const Pose& leader = s.shifted_poses[0];
   return {formation_error(s.shifted_poses[i], leader), error_coordinates(s.shifted_poses[i], leader)};
+}
+
+const char* summary_engine(Engine engine) { return engine == Engine::fleet ? "fleet" : "simulator"; }
+
+std::string fleet_turn_note(double max_turn_rad) {
+  if (!(max_turn_rad > 0.5)) return {};
+  return fmt::format(
+      "a robot turned by {:.2g} rad against the leader within one sampling interval; above about 0.5 rad the "
+      "fleet engine's quadrature is no longer at rounding level (about 1e-9 at 1.5 rad). --engine general "
+      "integrates at the scenario's tolerances.",
+      max_turn_rad);
 }
 
 namespace {

@@ -88,6 +88,14 @@ class SimulateIsTheCli(unittest.TestCase):
         self.assertTrue(summary["lyapunov"]["available"])
         self.assertEqual(run.poses.shape, (501, 5, 3))
 
+    def test_each_engine(self):
+        for engine in ("general", "fleet"):
+            with self.subTest(engine):
+                run = cotrack.simulate(cotrack.paper_scenario({"simulation.t_final": 10}), engine=engine)
+                self.assertEqual(run.engine, engine)
+                summary = self.check_run(["--set", "simulation.t_final=10", "--engine", engine], run)
+                self.assertEqual(summary["engine"], "simulator" if engine == "general" else "fleet")
+
     def test_a_file_with_the_continuous_law_and_an_override(self):
         with tempfile.TemporaryDirectory() as tmp:
             path = pathlib.Path(tmp) / "valid.yaml"
@@ -143,6 +151,23 @@ class AnalyzeAndSweepAreTheCli(unittest.TestCase):
             sweep = report["sweep_period"]
             for k, name in enumerate(("period", "final_error", "max_error", "converged")):
                 same_bits(self, rows[:, k], np.asarray(sweep[name], dtype=float), name)
+
+    def test_fleet_equals_record_csv_and_summary_json(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = pathlib.Path(tmp) / "big"
+            cli("fleet", "--robots", 300, "--record", "0,1,299", "--set", "simulation.t_final=5", "--seed", 4,
+                "--threads", 2, "--out", out)
+            run = cotrack.fleet(robots=300, record=[0, 1, 299], scenario=cotrack.paper_scenario(
+                {"simulation.t_final": 5}), seed=4, threads=1)
+            _, rows = read_csv(out / "record.csv")
+            rows = np.asarray(rows).reshape(len(run.t), 3, 5)
+            same_bits(self, rows[:, 0, 0], run.t, "t")
+            same_bits(self, rows[:, :, 2:5], run.poses, "poses")
+            self.assertEqual(run.recorded, [0, 1, 299])
+            summary = json.loads((out / "summary.json").read_text())
+            for timing in ("wall_s", "ns_per_robot_interval", "threads"):  # the clock's and the request's
+                summary.pop(timing), run.summary.pop(timing)
+            self.assertEqual(summary, run.summary)  # the same bits for any thread count
 
     def test_sweep_equals_the_csv(self):
         with tempfile.TemporaryDirectory() as tmp:
@@ -235,6 +260,12 @@ class BadInputIsTheCli(unittest.TestCase):
                  lambda: cotrack.sweep(path, runs=2, seed=0, initial="disc:1")),
                 (["sweep", path, "--runs", 2, "--graph", "tree", "--out", out],
                  lambda: cotrack.sweep(path, runs=2, seed=0, graph="tree")),
+                (["run", "--set", "controller.law=continuous", "--engine", "fleet", "--out", out],
+                 lambda: cotrack.simulate(cotrack.paper_scenario({"controller.law": "continuous"}), engine="fleet")),
+                (["fleet", "--robots", 10, "--record", "0,11", "--out", out],
+                 lambda: cotrack.fleet(robots=10, record=[0, 11])),
+                (["fleet", "--set", "safety.radius=0.1", "--out", out],
+                 lambda: cotrack.fleet(cotrack.paper_scenario({"safety.radius": 0.1}))),
                 (["run", "--set", "simulation.output_period=1e-9", "--out", out],
                  lambda: cotrack.simulate(cotrack.paper_scenario({"simulation.output_period": 1e-9}))),
             ]

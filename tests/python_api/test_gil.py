@@ -15,12 +15,16 @@ class GilAndSignals(unittest.TestCase):
     """Every run releases the GIL and honours Ctrl-C."""
 
     def test_two_threads_take_less_than_one_and_a_half_times_one(self):
-        s = cotrack.paper_scenario({"simulation.t_final": 1000})  # about 50 ms a run
-        cotrack.simulate(s)  # warm up
+        s = cotrack.paper_scenario({"simulation.t_final": 1000})
+
+        def simulate():
+            cotrack.simulate(s, engine="general")  # about 50 ms a run
+
+        simulate()  # warm up
 
         def one():
             t0 = time.perf_counter()
-            cotrack.simulate(s)
+            simulate()
             return time.perf_counter() - t0
 
         def two():
@@ -28,7 +32,7 @@ class GilAndSignals(unittest.TestCase):
 
             def timed():
                 t0 = time.perf_counter()
-                cotrack.simulate(s)
+                simulate()
                 spans.append((t0, time.perf_counter()))
 
             t0 = time.perf_counter()
@@ -73,23 +77,40 @@ class GilAndSignals(unittest.TestCase):
         grown = rss() - before
         self.assertLess(grown, 1 << 20, f"grew by {grown} bytes")
 
-    def test_ctrl_c_interrupts_a_long_run_promptly(self):
-        s = cotrack.paper_scenario({"simulation.t_final": 5000})
-        sent = []
+    def interrupted(self, call):
+        """Ctrl-C (SIGINT to this process) 0.1 s after `call(progress)` has started running;
+        returns how long KeyboardInterrupt took to arrive."""
+        started, sent = threading.Event(), []
 
         def interrupt():
-            time.sleep(0.3)
+            self.assertTrue(started.wait(30))
+            time.sleep(0.1)
             sent.append(time.perf_counter())
             os.kill(os.getpid(), signal.SIGINT)
 
-        threading.Thread(target=interrupt).start()
-        t0 = time.perf_counter()
+        sender = threading.Thread(target=interrupt)
+        sender.start()
         with self.assertRaises(KeyboardInterrupt):
-            cotrack.simulate(s)
+            call(lambda fraction: started.set())
+            time.sleep(5)  # (not reached: the run takes several seconds)
         raised = time.perf_counter()
+        sender.join()
         self.assertTrue(sent)
-        self.assertLess(raised - sent[0], 0.5, "KeyboardInterrupt came late")
-        self.assertLess(raised - t0, 5.0)
+        return raised - sent[0]
+
+    def test_ctrl_c_interrupts_a_long_run_promptly(self):
+        for engine, t_final, dt in (("general", 5000, 0.04), ("fleet", 500000, 4)):  # several seconds each
+            with self.subTest(engine):
+                s = cotrack.paper_scenario({"simulation.t_final": t_final, "simulation.output_period": dt})
+                late = self.interrupted(lambda p: cotrack.simulate(s, engine=engine, progress=p))
+                self.assertLess(late, 0.5, "KeyboardInterrupt came late")
+        with self.subTest("fleet"):
+            late = self.interrupted(lambda p: cotrack.fleet(robots=20000, progress=p, threads=1))
+            self.assertLess(late, 0.5)
+        with self.subTest("sweep"):
+            late = self.interrupted(lambda p: cotrack.sweep(cotrack.paper_scenario(), runs=100000, seed=1,
+                                                            threads=1, progress=p))
+            self.assertLess(late, 1.0)  # a sweep stops after the run in progress (about 1 ms each)
 
     def test_a_progress_callback_that_raises_stops_the_run(self):
         seen = []
@@ -100,7 +121,7 @@ class GilAndSignals(unittest.TestCase):
                 raise RuntimeError("enough")
 
         with self.assertRaisesRegex(RuntimeError, "enough"):
-            cotrack.simulate(cotrack.paper_scenario({"simulation.t_final": 2000}), progress=progress)
+            cotrack.simulate(cotrack.paper_scenario({"simulation.t_final": 2000}), engine="general", progress=progress)
         self.assertLess(seen[-1], 0.5)
         self.assertEqual(seen, sorted(seen))
 

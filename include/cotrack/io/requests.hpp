@@ -18,6 +18,7 @@
 #include <string>
 #include <tuple>
 
+#include "cotrack/sim/run.hpp"
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack {
@@ -92,6 +93,8 @@ RunEstimate estimate_run(const Scenario& s);
 /// The backstops a run of `cotrack run` is simulated under, decided from the scenario.
 struct RunBackstops {
   RunEstimate cost;
+  /// The engine that runs it (sim/run.hpp, choose_engine).
+  EngineChoice engine;
   /// Stop as diverged once a state component passes this: set (1e6) when T0 is beyond the
   /// heading limit, where ρ(I − kω T0 H) ≥ 1 and every interval turns the robots faster.
   double max_abs_state = HUGE_VAL;
@@ -101,10 +104,11 @@ struct RunBackstops {
   std::string note;
 };
 
-/// Checks a request of `cotrack run` (with --lyapunov if `lyapunov`, --force if `force`) and
-/// returns its backstops: InputError for what the run refuses (an imperfection under the
-/// continuous law, --lyapunov with Kanayama's law or a trigger) and for a cost above the limits.
-RunBackstops check_run_request(const Scenario& s, bool lyapunov, bool force);
+/// Checks a request of `cotrack run` (with --lyapunov if `lyapunov`, --force if `force`,
+/// --engine `engine`) and returns its engine and backstops: InputError for what the run
+/// refuses (an imperfection under the continuous law, --engine fleet where the fleet engine is
+/// not exact, --lyapunov with Kanayama's law or a trigger) and for a cost above the limits.
+RunBackstops check_run_request(const Scenario& s, bool lyapunov, bool force, Engine engine = Engine::automatic);
 
 /// Checks a request of `cotrack analyze`: InputError for Kanayama's law, a trigger, an
 /// imperfection, a drive, a leader turning too far, more than max_dense_robots robots.

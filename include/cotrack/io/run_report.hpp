@@ -23,6 +23,7 @@
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/model/error_coordinates.hpp"
 #include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/run.hpp"
 
 namespace cotrack {
 
@@ -34,6 +35,13 @@ struct FollowerErrors {
 
 /// Follower i's (1..N, the sample's index) errors at `sample`.
 FollowerErrors errors_at(const Sample& sample, std::size_t i);
+
+/// summary.json's "engine" of a run of `cotrack run`: "fleet" or "simulator" (the general one).
+const char* summary_engine(Engine engine);
+
+/// What `cotrack run` notes after a fleet-engine run whose largest turn per interval was
+/// `max_turn_rad` (empty below 0.5 rad, where its quadrature is at rounding level).
+std::string fleet_turn_note(double max_turn_rad);
 
 class RunReport {
  public:
