@@ -162,10 +162,7 @@ int run(const RunArgs& args) {
   if (lyapunov) lyapunov->close();
   if (args.lyapunov && !report_of_run.lyapunov_available())
     fmt::print(stderr, "cotrack: --lyapunov: not available: {}\n", report_of_run.lyapunov_reason());
-  const nlohmann::ordered_json summary = report_of_run.summary(
-      {.engine = summary_engine(result.engine.engine), .num_robots = scenario.num_robots(), .diverged = diverged,
-       .diverged_reason = result.outcome.message, .per_robot = true},
-      report);
+  const nlohmann::ordered_json summary = report_of_run.summary(result);
   const std::vector<RobotDriveSummary> drives = report_of_run.drives();
   const BodiesSummary body_summary = report_of_run.bodies();
   write_json(staged.file("summary.json"), summary);
