@@ -50,6 +50,9 @@ class PythonProgress {
  public:
   explicit PythonProgress(const py::object& callback) : callback_(callback) {}
   void operator()(double fraction) {
+    // The clock is read at every 8th report only (a run reports at every output: reading it
+    // each time would cost 2500 clock reads in the paper's 5 ms run).
+    if (started_ && ++calls_ % 8 != 0 && fraction < 1.0) return;
     const auto now = std::chrono::steady_clock::now();
     if (started_ && now - last_ < std::chrono::milliseconds(20) && fraction < 1.0) return;
     started_ = true;
@@ -69,10 +72,17 @@ class PythonProgress {
  private:
   const py::object& callback_;
   bool started_ = false;
+  unsigned calls_ = 0;
   std::chrono::steady_clock::time_point last_;
 };
 
 const char* engine_name_of(Engine e) { return cotrack::engine_name(e); }
+
+/// `n` more elements at the end of `v` (its reserve makes this cheap); where they start.
+double* grow(std::vector<double>& v, std::size_t n) {
+  v.resize(v.size() + n);
+  return v.data() + v.size() - n;
+}
 
 /// A numpy array that owns `data` (no copy), of `shape`.
 template <typename T>
@@ -119,27 +129,32 @@ py::dict simulate(const std::shared_ptr<Scenario>& ptr, bool lyapunov, const std
     if (report->demand()) notes.push_back(leader_demand_warning(*report->demand()));
     if (lyapunov && !report->lyapunov_available())
       notes.push_back("lyapunov: not available: " + report->lyapunov_reason());
+    // Each output appends its rows in place (no temporaries): the arrays of trajectory.csv,
+    // errors.csv and lyapunov.csv, row-major, leader first.
     auto observe = [&](const Sample& x) {
       t.push_back(x.t);
+      double* p = grow(poses, nodes * 3);
+      double* u = grow(inputs, nodes * 2);
+      double* c = grow(commanded, nodes * 2);
       for (std::size_t i = 0; i < nodes; ++i) {
-        poses.insert(poses.end(), {x.poses[i].x, x.poses[i].y, x.poses[i].theta});
-        inputs.insert(inputs.end(), {x.inputs[i].v, x.inputs[i].omega});
-        commanded.insert(commanded.end(), {x.commanded[i].v, x.commanded[i].omega});
+        p[3 * i] = x.poses[i].x, p[3 * i + 1] = x.poses[i].y, p[3 * i + 2] = x.poses[i].theta;
+        u[2 * i] = x.inputs[i].v, u[2 * i + 1] = x.inputs[i].omega;
+        c[2 * i] = x.commanded[i].v, c[2 * i + 1] = x.commanded[i].omega;
       }
+      double* e = grow(errors, followers * 3);
+      double* b = grow(bars, followers * 3);
       for (std::size_t i = 1; i < nodes; ++i) {
-        const FollowerErrors e = errors_at(x, i);
-        errors.insert(errors.end(), {e.error.ex, e.error.ey, e.error.etheta});
-        bars.insert(bars.end(), {e.bar.xbar, e.bar.ybar, e.bar.thetabar});
+        const FollowerErrors f = errors_at(x, i);
+        double* ei = e + 3 * (i - 1);
+        double* bi = b + 3 * (i - 1);
+        ei[0] = f.error.ex, ei[1] = f.error.ey, ei[2] = f.error.etheta;
+        bi[0] = f.bar.xbar, bi[1] = f.bar.ybar, bi[2] = f.bar.thetabar;
       }
       if (const std::optional<analysis::LyapunovRow> r = report->add(x)) rows.push_back(*r);
     };
     try {
       run = run_scenario(s, observe, backstops, std::ref(tick));
-      summary = report->summary({.engine = summary_engine(run.engine.engine), .num_robots = s.num_robots(),
-                                 .diverged = run.outcome.diverged, .diverged_reason = run.outcome.message,
-                                 .per_robot = true},
-                                run.network)
-                    .dump();
+      summary = report->summary(run).dump();
       if (run.engine.engine == Engine::fleet)
         if (const std::string note = fleet_turn_note(run.fleet_max_turn_rad); !note.empty()) notes.push_back(note);
     } catch (const PythonRaised&) {

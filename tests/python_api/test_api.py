@@ -94,7 +94,7 @@ class SimulateIsTheCli(unittest.TestCase):
                 run = cotrack.simulate(cotrack.paper_scenario({"simulation.t_final": 10}), engine=engine)
                 self.assertEqual(run.engine, engine)
                 summary = self.check_run(["--set", "simulation.t_final=10", "--engine", engine], run)
-                self.assertEqual(summary["engine"], "simulator" if engine == "general" else "fleet")
+                self.assertEqual(summary.get("run_engine", "general"), engine)
 
     def test_a_file_with_the_continuous_law_and_an_override(self):
         with tempfile.TemporaryDirectory() as tmp:
