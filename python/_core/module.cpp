@@ -16,6 +16,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <malloc.h>
+
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -41,6 +44,42 @@ namespace py = pybind11;
 
 namespace cotrack::python {
 namespace {
+
+/// A loaded scenario as Python holds it. Its leader's expressions must not be evaluated by two
+/// threads at once (muparser keeps a scratch stack: leader/expression.hpp), and Python
+/// threads may run the same Scenario in parallel: a call leases it (ScenarioLease).
+struct CoreScenario {
+  explicit CoreScenario(Scenario s) : scenario(std::move(s)) {}
+  Scenario scenario;
+  std::atomic<bool> busy{false};
+};
+
+/// The scenario for one call: the object itself when no other call is using it, else a copy
+/// made for this call (a copy re-parses the expressions' text, which nothing changes, so it
+/// may be made while another thread runs the original).
+class ScenarioLease {
+ public:
+  explicit ScenarioLease(CoreScenario& c) : core_(c), mine_(!c.busy.exchange(true)) {
+    if (!mine_) copy_.emplace(c.scenario);
+  }
+  ~ScenarioLease() {
+    if (mine_) core_.busy = false;
+  }
+  ScenarioLease(const ScenarioLease&) = delete;
+  ScenarioLease& operator=(const ScenarioLease&) = delete;
+  const Scenario& get() const { return mine_ ? core_.scenario : *copy_; }
+
+ private:
+  CoreScenario& core_;
+  bool mine_;
+  std::optional<Scenario> copy_;
+};
+
+/// A lease made without the GIL (a copy re-parses the expressions).
+std::optional<ScenarioLease> release_and_lease(CoreScenario& c) {
+  py::gil_scoped_release nogil;
+  return std::optional<ScenarioLease>(std::in_place, c);
+}
 
 /// Thrown through C++ frames when Python raised (the error indicator is set).
 struct PythonRaised {};
@@ -78,35 +117,59 @@ class PythonProgress {
 
 const char* engine_name_of(Engine e) { return cotrack::engine_name(e); }
 
+/// An allocator that leaves the doubles a resize() adds uninitialised: the observer writes
+/// every one of them next (zeroing 1 MB first costs the paper's run 0.05 ms).
+template <typename T>
+struct UninitAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = UninitAllocator<U>;
+  };
+  UninitAllocator() = default;
+  template <typename U>
+  UninitAllocator(const UninitAllocator<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+};
+using Buffer = std::vector<double, UninitAllocator<double>>;
+
 /// `n` more elements at the end of `v` (its reserve makes this cheap); where they start.
-double* grow(std::vector<double>& v, std::size_t n) {
+double* grow(Buffer& v, std::size_t n) {
   v.resize(v.size() + n);
   return v.data() + v.size() - n;
 }
 
 /// A numpy array that owns `data` (no copy), of `shape`.
-template <typename T>
-py::array_t<T> owned(std::vector<T>&& data, std::vector<py::ssize_t> shape) {
-  auto* heap = new std::vector<T>(std::move(data));
-  py::capsule free(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
-  return py::array_t<T>(shape, heap->data(), free);
+template <typename V>
+py::array_t<typename V::value_type> owned(V&& data, std::vector<py::ssize_t> shape) {
+  auto* heap = new V(std::move(data));
+  py::capsule free(heap, [](void* p) { delete static_cast<V*>(p); });
+  return py::array_t<typename V::value_type>(shape, heap->data(), free);
 }
 
-std::shared_ptr<Scenario> load(const std::string& text, const std::string& source,
-                               const std::vector<std::string>& overrides, bool require_spanning_tree) {
+std::shared_ptr<CoreScenario> load(const std::string& text, const std::string& source,
+                                   const std::vector<std::string>& overrides, bool require_spanning_tree) {
   LoadOptions options;
   options.require_spanning_tree = require_spanning_tree;
   py::gil_scoped_release nogil;
-  return std::make_shared<Scenario>(load_scenario_text(text, source, overrides, options));
+  return std::make_shared<CoreScenario>(load_scenario_text(text, source, overrides, options));
 }
 
-py::dict simulate(const std::shared_ptr<Scenario>& ptr, bool lyapunov, const std::string& engine_name,
+py::dict simulate(const std::shared_ptr<CoreScenario>& ptr, bool lyapunov, const std::string& engine_name,
                   const py::object& progress) {
-  const Scenario& s = *ptr;
+  const std::optional<ScenarioLease> lease = release_and_lease(*ptr);
+  const Scenario& s = lease->get();
   const std::optional<Engine> engine = parse_engine(engine_name);
   if (!engine) throw py::value_error("engine='" + engine_name + "': expected 'auto', 'general' or 'fleet'");
   const std::size_t nodes = s.robots.size() + 1, followers = s.robots.size();
-  std::vector<double> t, poses, inputs, commanded, errors, bars;
+  std::vector<double> t;
+  Buffer poses, inputs, commanded, errors, bars;
   std::vector<analysis::LyapunovRow> rows;
   std::vector<std::string> notes;
   std::optional<RunReport> report;
@@ -195,9 +258,10 @@ py::dict simulate(const std::shared_ptr<Scenario>& ptr, bool lyapunov, const std
   return out;
 }
 
-py::dict analyze(const std::shared_ptr<Scenario>& ptr, bool empirical, const std::string& sweep_period,
+py::dict analyze(const std::shared_ptr<CoreScenario>& ptr, bool empirical, const std::string& sweep_period,
                  const py::object& progress) {
-  const Scenario& s = *ptr;
+  const std::optional<ScenarioLease> lease = release_and_lease(*ptr);
+  const Scenario& s = lease->get();
   std::string report;
   std::vector<double> period, final_error, max_error;
   std::vector<bool> converged;
@@ -316,10 +380,11 @@ py::dict sweep(const std::string& text, const std::string& source, const std::ve
   return out;
 }
 
-py::dict fleet(const std::shared_ptr<Scenario>& ptr, std::int64_t robots, const std::string& graph,
+py::dict fleet(const std::shared_ptr<CoreScenario>& ptr, std::int64_t robots, const std::string& graph,
                const std::string& initial, std::uint64_t seed, int threads, const std::string& record,
                const py::object& progress) {
-  const Scenario& s = *ptr;
+  const std::optional<ScenarioLease> lease = release_and_lease(*ptr);
+  const Scenario& s = lease->get();
   std::vector<double> t, poses;
   std::vector<int> recorded;
   std::string summary, note, plan_note;
@@ -368,6 +433,12 @@ py::dict fleet(const std::shared_ptr<Scenario>& ptr, std::int64_t robots, const 
 PYBIND11_MODULE(_core, m) {
   using namespace cotrack;
   using namespace cotrack::python;
+  // A run's arrays are a few MB, allocated by one call and freed when its Run goes. glibc
+  // would hand them back to the kernel at every free and fault them in again at the next run:
+  // 290 page faults, 0.35 ms of the paper's 1.6 ms (bench/results.md). Memory up to these
+  // thresholds stays with the process instead (set once, when the module is imported).
+  mallopt(M_MMAP_THRESHOLD, 16 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
   m.doc() = "cotrack's C++ library (pybind11); use the package cotrack, documented in docs/python.md.";
 
   // InputError: the Python class of cotrack/_errors.py, with the file, line and key.
@@ -381,36 +452,48 @@ PYBIND11_MODULE(_core, m) {
     }
   });
 
-  py::class_<Scenario, std::shared_ptr<Scenario>>(m, "CoreScenario", "A loaded, validated scenario (C++).")
-      .def_property_readonly("name", [](const Scenario& s) { return s.name; })
-      .def_property_readonly("source", [](const Scenario& s) { return s.source; })
-      .def_property_readonly("num_robots", [](const Scenario& s) { return s.num_robots(); })
+  py::class_<CoreScenario, std::shared_ptr<CoreScenario>>(m, "CoreScenario", "A loaded, validated scenario (C++).")
+      .def_property_readonly("name", [](const CoreScenario& c) {
+                               const Scenario& s = c.scenario; return s.name; })
+      .def_property_readonly("source", [](const CoreScenario& c) {
+                               const Scenario& s = c.scenario; return s.source; })
+      .def_property_readonly("num_robots", [](const CoreScenario& c) {
+                               const Scenario& s = c.scenario; return s.num_robots(); })
       .def_property_readonly("robot_ids",
-                             [](const Scenario& s) {
+                             [](const CoreScenario& c) {
+                               const Scenario& s = c.scenario;
                                std::vector<int> ids{0};
                                for (const RobotSpec& r : s.robots) ids.push_back(r.id);
                                return ids;
                              })
       .def_property_readonly("offsets",
-                             [](const Scenario& s) {
+                             [](const CoreScenario& c) {
+                               const Scenario& s = c.scenario;
                                std::vector<std::vector<double>> o;
                                for (const RobotSpec& r : s.robots) o.push_back({r.offset.px, r.offset.py});
                                return o;
                              })
       .def_property_readonly("initial_poses",
-                             [](const Scenario& s) {
+                             [](const CoreScenario& c) {
+                               const Scenario& s = c.scenario;
                                const Pose& l = s.leader.initial_pose();
                                std::vector<std::vector<double>> p{{l.x, l.y, l.theta}};
                                for (const RobotSpec& r : s.robots)
                                  p.push_back({r.initial_pose.x, r.initial_pose.y, r.initial_pose.theta});
                                return p;
                              })
-      .def_property_readonly("law", [](const Scenario& s) { return std::string(law_name(s.controller.law)); })
-      .def_property_readonly("kv", [](const Scenario& s) { return s.controller.gains.kv; })
-      .def_property_readonly("komega", [](const Scenario& s) { return s.controller.gains.komega; })
-      .def_property_readonly("period_s", [](const Scenario& s) { return s.controller.period_s; })
-      .def_property_readonly("t_final_s", [](const Scenario& s) { return s.simulation.t_final_s; })
-      .def_property_readonly("output_period_s", [](const Scenario& s) { return s.simulation.output_period_s; });
+      .def_property_readonly("law", [](const CoreScenario& c) {
+                               const Scenario& s = c.scenario; return std::string(law_name(s.controller.law)); })
+      .def_property_readonly("kv", [](const CoreScenario& c) {
+                               const Scenario& s = c.scenario; return s.controller.gains.kv; })
+      .def_property_readonly("komega", [](const CoreScenario& c) {
+                               const Scenario& s = c.scenario; return s.controller.gains.komega; })
+      .def_property_readonly("period_s", [](const CoreScenario& c) {
+                               const Scenario& s = c.scenario; return s.controller.period_s; })
+      .def_property_readonly("t_final_s", [](const CoreScenario& c) {
+                               const Scenario& s = c.scenario; return s.simulation.t_final_s; })
+      .def_property_readonly("output_period_s", [](const CoreScenario& c) {
+                               const Scenario& s = c.scenario; return s.simulation.output_period_s; });
 
   m.def("load", &cotrack::python::load, py::arg("text"), py::arg("source"), py::arg("overrides"),
         py::arg("require_spanning_tree") = true, "load_scenario_text: InputError for bad input.");

@@ -61,6 +61,26 @@ class GilAndSignals(unittest.TestCase):
         pair = min(two()[0] for _ in range(7))
         self.assertLess(pair, 1.5 * single, f"one run {single:.3f} s, two in parallel {pair:.3f} s")
 
+    def test_one_scenario_in_many_threads_runs_as_in_one(self):
+        # The leader's expressions may not be evaluated by two threads at once: a call that
+        # finds the scenario busy runs a copy of it. Every thread's run is the sequential one.
+        for engine in ("general", "fleet"):
+            s = cotrack.paper_scenario({"simulation.t_final": 20})
+            alone = cotrack.simulate(s, engine=engine)
+            runs = [None] * 4
+
+            def simulate(k):
+                runs[k] = cotrack.simulate(s, engine=engine)
+
+            threads = [threading.Thread(target=simulate, args=(k,)) for k in range(4)]
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join()
+            for run in runs:
+                self.assertEqual(run.poses.tobytes(), alone.poses.tobytes())
+                self.assertEqual(run.summary, alone.summary)
+
     def test_a_thousand_runs_grow_memory_by_less_than_a_mebibyte(self):
         s = cotrack.load_scenario(VALID)
 
