@@ -79,17 +79,20 @@ class Scenario:
         self._core = _core.load(text, source, list(self.overrides))
 
     # the C++ scenario's facts
-    name = property(lambda self: self._core.name)
-    num_robots = property(lambda self: self._core.num_robots)
-    robot_ids = property(lambda self: np.asarray(self._core.robot_ids, dtype=int))
-    offsets = property(lambda self: np.asarray(self._core.offsets, dtype=float).reshape(-1, 2))
-    initial_poses = property(lambda self: np.asarray(self._core.initial_poses, dtype=float))
-    law = property(lambda self: self._core.law)
-    kv = property(lambda self: self._core.kv)
-    komega = property(lambda self: self._core.komega)
-    period_s = property(lambda self: self._core.period_s)
-    t_final_s = property(lambda self: self._core.t_final_s)
-    output_period_s = property(lambda self: self._core.output_period_s)
+    name = property(lambda self: self._core.name, doc="The scenario's name.")
+    num_robots = property(lambda self: self._core.num_robots, doc="N, the robots that follow the leader.")
+    robot_ids = property(lambda self: np.asarray(self._core.robot_ids, dtype=int),
+                         doc="0 (the leader), then the robots' ids in file order: the order of every array.")
+    offsets = property(lambda self: np.asarray(self._core.offsets, dtype=float).reshape(-1, 2),
+                       doc="(N, 2) the formation offsets (p^x, p^y) of Remark 1.")
+    initial_poses = property(lambda self: np.asarray(self._core.initial_poses, dtype=float),
+                             doc="(N+1, 3) the initial world poses, leader first.")
+    law = property(lambda self: self._core.law, doc="controller.law: continuous, sampled, naive-hold, kanayama.")
+    kv = property(lambda self: self._core.kv, doc="The gain kv of (cont-00)/(cont-000).")
+    komega = property(lambda self: self._core.komega, doc="The gain kω of (cont-00)/(cont-000).")
+    period_s = property(lambda self: self._core.period_s, doc="T0, the sampling period, s.")
+    t_final_s = property(lambda self: self._core.t_final_s, doc="The horizon, s.")
+    output_period_s = property(lambda self: self._core.output_period_s, doc="The output period, s.")
 
     def with_overrides(self, overrides):
         """A new scenario: this one with further overrides, e.g. ``{"controller.period": 0.1}``
@@ -194,6 +197,7 @@ class Run:
 
     @property
     def num_followers(self):
+        """N, the robots that follow the leader."""
         return self.poses.shape[1] - 1
 
     def to_frame(self):
@@ -307,6 +311,7 @@ class SweepResult(np.ndarray):
 
     @property
     def columns(self):
+        """The names of the fields: the CSV header of ``cotrack sweep``."""
         return list(self.dtype.names)
 
 
@@ -424,6 +429,7 @@ class FleetRun:
 
     @property
     def diverged(self):
+        """The run stopped: a pose was no longer finite (summary["diverged_at"] says when)."""
         return bool(self.summary.get("diverged"))
 
     def __repr__(self):
