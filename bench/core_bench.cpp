@@ -17,6 +17,7 @@
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/run.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
 #include "cotrack/study/sweep.hpp"
 
@@ -45,24 +46,24 @@ BENCHMARK(BM_PaperCoreSampled)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperCoreContinuous)->Unit(benchmark::kMillisecond);
 
 /// What `cotrack run` computes of the paper's example, without writing it: the request's
-/// checks and backstops, the run, errors.csv's numbers and the report (metrics,
-/// summary.json). The Python module's cotrack.simulate does this and returns arrays
+/// checks, engine (auto: the fleet engine here) and backstops, the run through the run
+/// contract, errors.csv's numbers and the report (metrics, summary.json). The Python module's cotrack.simulate does this and returns arrays
 /// (bench/python_simulate.py; scripts/bench --only python compares the two).
 void BM_PaperRunReport(benchmark::State& state) {
   const Scenario s = load_scenario_text(embedded::kPaperScenario, "<embedded paper scenario>");
   for (auto _ : state) {
-    const RunBackstops backstops = check_run_request(s, false, false);
+    const RunBackstops backstops = check_run_request(s, false, false, Engine::automatic);
     RunReport report(s, false);
-    SimulationOptions options;
+    RunOptions options;
+    options.engine = backstops.engine.engine;
     options.max_abs_state = backstops.max_abs_state;
     options.max_steps = backstops.max_steps;
     double sum = 0;
-    const SimulationReport network = simulate(s, [&](const Sample& x) {
+    const RunStream run = stream_run(s, [&](const Sample& x) {
       for (std::size_t i = 1; i < x.poses.size(); ++i) sum += errors_at(x, i).error.ex;
       report.add(x);
     }, options);
-    const std::string summary =
-        report.summary({.engine = "simulator", .num_robots = s.num_robots(), .per_robot = true}, network).dump();
+    const std::string summary = report.summary(run).dump();
     benchmark::DoNotOptimize(sum);
     benchmark::DoNotOptimize(summary.data());
   }
