@@ -13,8 +13,6 @@ FollowerErrors errors_at(const Sample& s, std::size_t i) {
   return {formation_error(s.shifted_poses[i], leader), error_coordinates(s.shifted_poses[i], leader)};
 }
 
-const char* summary_engine(Engine engine) { return engine == Engine::fleet ? "fleet" : "simulator"; }
-
 std::string fleet_turn_note(double max_turn_rad) {
   if (!(max_turn_rad > 0.5)) return {};
   return fmt::format(
@@ -55,8 +53,11 @@ std::optional<analysis::LyapunovRow> RunReport::add(const Sample& s) {
   return std::nullopt;
 }
 
-nlohmann::ordered_json RunReport::summary(const RunFacts& facts, const SimulationReport& network) const {
-  nlohmann::ordered_json summary = summary_json(scenario_, metrics_.summary(), facts);
+nlohmann::ordered_json RunReport::summary(const RunStream& run) const {
+  nlohmann::ordered_json summary =
+      summary_json(scenario_, metrics_.summary(),
+                   {.engine = "simulator", .num_robots = scenario_.num_robots(), .diverged = run.outcome.diverged,
+                    .diverged_reason = run.outcome.message, .per_robot = true});
   if (lyapunov_) {
     if (!monitor_) {
       summary["lyapunov"] = {{"available", false}, {"reason", reason_}};
@@ -68,7 +69,13 @@ nlohmann::ordered_json RunReport::summary(const RunFacts& facts, const Simulatio
       summary["violations"] = monitor_->checks().violations();
     }
   }
-  summary["network"] = network_json(scenario_, network);
+  summary["network"] = network_json(scenario_, run.network);
+  if (run.engine.engine == Engine::fleet) {
+    // `engine` names the schema of a `cotrack run` summary; which engine computed it is said
+    // here, only when it was the fleet engine (a general run's file is as it always was).
+    summary["run_engine"] = "fleet";
+    summary["max_turn_per_interval"] = run.fleet_max_turn_rad;
+  }
   if (scenario_.any_drive()) summary["drive"] = drive_json(scenario_, drive_.summary(), demand_);
   if (scenario_.bodies.any()) summary["bodies"] = bodies_json(bodies_.summary());
   return summary;

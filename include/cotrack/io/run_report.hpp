@@ -36,9 +36,6 @@ struct FollowerErrors {
 /// Follower i's (1..N, the sample's index) errors at `sample`.
 FollowerErrors errors_at(const Sample& sample, std::size_t i);
 
-/// summary.json's "engine" of a run of `cotrack run`: "fleet" or "simulator" (the general one).
-const char* summary_engine(Engine engine);
-
 /// What `cotrack run` notes after a fleet-engine run whose largest turn per interval was
 /// `max_turn_rad` (empty below 0.5 rad, where its quadrature is at rounding level).
 std::string fleet_turn_note(double max_turn_rad);
@@ -64,9 +61,11 @@ class RunReport {
   std::vector<RobotDriveSummary> drives() const { return drive_.summary(); }
   BodiesSummary bodies() const { return bodies_.summary(); }
 
-  /// summary.json of `cotrack run`: the common keys (summary_json), then lyapunov and
-  /// violations (if asked), network, drive (with a drive), bodies (with safety or arena).
-  nlohmann::ordered_json summary(const RunFacts& facts, const SimulationReport& network) const;
+  /// summary.json of `cotrack run` for the run `run` (its outcome, network, engine): the common
+  /// keys (summary_json, engine "simulator": the schema of a run summary), then lyapunov and
+  /// violations (if asked), network, run_engine and max_turn_per_interval (when the fleet
+  /// engine ran), drive (with a drive), bodies (with safety or arena).
+  nlohmann::ordered_json summary(const RunStream& run) const;
 
  private:
   const Scenario& scenario_;
