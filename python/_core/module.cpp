@@ -168,6 +168,7 @@ py::dict simulate(const std::shared_ptr<CoreScenario>& ptr, bool lyapunov, const
   const std::optional<Engine> engine = parse_engine(engine_name);
   if (!engine) throw py::value_error("engine='" + engine_name + "': expected 'auto', 'general' or 'fleet'");
   const std::size_t nodes = s.robots.size() + 1, followers = s.robots.size();
+  const bool drives = s.any_drive();
   std::vector<double> t;
   Buffer poses, inputs, commanded, errors, bars;
   std::vector<analysis::LyapunovRow> rows;
@@ -185,7 +186,7 @@ py::dict simulate(const std::shared_ptr<CoreScenario>& ptr, bool lyapunov, const
     t.reserve(outputs);
     poses.reserve(outputs * nodes * 3);
     inputs.reserve(outputs * nodes * 2);
-    commanded.reserve(outputs * nodes * 2);
+    if (drives) commanded.reserve(outputs * nodes * 2);
     errors.reserve(outputs * followers * 3);
     bars.reserve(outputs * followers * 3);
     report.emplace(s, lyapunov);
@@ -198,11 +199,13 @@ py::dict simulate(const std::shared_ptr<CoreScenario>& ptr, bool lyapunov, const
       t.push_back(x.t);
       double* p = grow(poses, nodes * 3);
       double* u = grow(inputs, nodes * 2);
-      double* c = grow(commanded, nodes * 2);
       for (std::size_t i = 0; i < nodes; ++i) {
         p[3 * i] = x.poses[i].x, p[3 * i + 1] = x.poses[i].y, p[3 * i + 2] = x.poses[i].theta;
         u[2 * i] = x.inputs[i].v, u[2 * i + 1] = x.inputs[i].omega;
-        c[2 * i] = x.commanded[i].v, c[2 * i + 1] = x.commanded[i].omega;
+      }
+      if (drives) {  // without a drive the commands are the inputs (Sample::commanded)
+        double* c = grow(commanded, nodes * 2);
+        for (std::size_t i = 0; i < nodes; ++i) c[2 * i] = x.commanded[i].v, c[2 * i + 1] = x.commanded[i].omega;
       }
       double* e = grow(errors, followers * 3);
       double* b = grow(bars, followers * 3);
@@ -231,7 +234,7 @@ py::dict simulate(const std::shared_ptr<CoreScenario>& ptr, bool lyapunov, const
   out["t"] = owned(std::move(t), {n});
   out["poses"] = owned(std::move(poses), {n, N1, 3});
   out["inputs"] = owned(std::move(inputs), {n, N1, 2});
-  out["commanded"] = owned(std::move(commanded), {n, N1, 2});
+  out["commanded"] = drives ? py::object(owned(std::move(commanded), {n, N1, 2})) : py::object(out["inputs"]);
   out["errors"] = owned(std::move(errors), {n, N, 3});
   out["bar_errors"] = owned(std::move(bars), {n, N, 3});
   out["summary"] = py::module_::import("json").attr("loads")(summary);

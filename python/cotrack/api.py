@@ -166,7 +166,8 @@ class Run:
     t           (n,)          output times, s
     poses       (n, N+1, 3)   world poses x, y, θ (θ unwrapped), leader first  [trajectory.csv]
     inputs      (n, N+1, 2)   (v, ω) applied from t on                         [trajectory.csv]
-    commanded   (n, N+1, 2)   (v, ω) the laws command (before a drive saturates them)
+    commanded   (n, N+1, 2)   (v, ω) the laws command (before a drive saturates them; without
+                              a drive they are the inputs, and this is the inputs array itself)
     errors      (n, N, 3)     (ex, ey, eθ)                                     [errors.csv]
     bar_errors  (n, N, 3)     (x̄, ȳ, θ̄), the (error-sys) coordinates          [errors.csv]
     summary     dict          summary.json

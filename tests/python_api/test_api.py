@@ -86,6 +86,7 @@ class SimulateIsTheCli(unittest.TestCase):
         run = cotrack.simulate(cotrack.paper_scenario({"simulation.t_final": 20}), lyapunov=True)
         summary = self.check_run(["--set", "simulation.t_final=20", "--lyapunov"], run)
         self.assertTrue(summary["lyapunov"]["available"])
+        self.assertIs(run.commanded, run.inputs)  # no drive: the commands are the inputs
         self.assertEqual(run.poses.shape, (501, 5, 3))
 
     def test_each_engine(self):
@@ -113,6 +114,9 @@ class SimulateIsTheCli(unittest.TestCase):
                 run = cotrack.simulate(path)
             summary = self.check_run([path], run)
             self.assertIn("drive", summary)
+            # the burger's wheels saturate the laws' commands: what was applied is not what was asked
+            self.assertEqual(run.commanded.shape, run.inputs.shape)
+            self.assertFalse(np.array_equal(run.commanded, run.inputs))
             self.assertGreater(summary["network"]["total"]["lost"], 0)
 
     def test_a_diverging_run_keeps_its_outputs(self):

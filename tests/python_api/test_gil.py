@@ -1,6 +1,7 @@
 """Every run releases the GIL and honours Ctrl-C; memory does not grow run after run.
 Run serially by ctest (RUN_SERIAL): the timing compares one run with two in parallel."""
 
+import hashlib
 import os
 import signal
 import threading
@@ -9,6 +10,27 @@ import unittest
 
 import cotrack
 from test_api import VALID
+
+
+def best(work, repeat=7):
+    """The best wall time of `work()` over `repeat` calls."""
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        work()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def best_pair(work, repeat=7):
+    """The best wall time of `work()` run by two threads at once."""
+    def pair():
+        threads = [threading.Thread(target=work) for _ in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    return best(pair, repeat)
 
 
 class GilAndSignals(unittest.TestCase):
@@ -21,11 +43,6 @@ class GilAndSignals(unittest.TestCase):
             cotrack.simulate(s, engine="general")  # about 50 ms a run
 
         simulate()  # warm up
-
-        def one():
-            t0 = time.perf_counter()
-            simulate()
-            return time.perf_counter() - t0
 
         def two():
             spans = []
@@ -50,16 +67,29 @@ class GilAndSignals(unittest.TestCase):
         overlap = min(a1, b1) - max(a0, b0)
         self.assertGreater(overlap, 0.8 * min(a1 - a0, b1 - b0), f"the two runs overlap {overlap:.3f} s only")
 
-        # The wall times, the best of seven each: the ratio needs a second core free for the
-        # second thread; on a machine busy with other work (load average at or above the cores
-        # less one) there is none to measure with, and that is said instead of guessed.
-        load, cores = os.getloadavg()[0], os.cpu_count() or 1
-        if cores < 2 or load > cores - 1:
-            self.skipTest(f"no free core to measure two threads with: load average {load:.2f} on {cores} cores "
-                          f"(the runs did overlap: {overlap:.3f} s)")
-        single = min(one() for _ in range(7))
-        pair = min(two()[0] for _ in range(7))
-        self.assertLess(pair, 1.5 * single, f"one run {single:.3f} s, two in parallel {pair:.3f} s")
+        # The wall times. The ratio needs a second core free for the second thread: on a machine
+        # busy with other work there is none to measure with, and that is said instead of
+        # guessed. Each of ten rounds times a probe known to release the GIL (hashlib on 16 MB)
+        # alone and in two threads, then a run alone and two in parallel; the rounds where the
+        # probe's two threads took at most 1.3x its one had a free core, and there two runs must
+        # take less than 1.5x one (the best of those rounds: the machine is shared).
+        data = b"x" * (16 << 20)
+
+        def probe():
+            hashlib.sha256(data).digest()
+
+        rounds = []
+        for _ in range(10):
+            probe_ratio = best_pair(probe, 1) / best(probe, 1)
+            rounds.append((probe_ratio, best_pair(simulate, 1) / best(simulate, 1)))
+        free = [run_ratio for probe_ratio, run_ratio in rounds if probe_ratio <= 1.3]
+        if not free:
+            load, cores = os.getloadavg()[0], os.cpu_count() or 1
+            self.skipTest(f"no free core to measure two threads with: two threads of hashlib took "
+                          f"{min(r[0] for r in rounds):.2f}x one at best (load average {load:.2f} on {cores} cores); "
+                          f"the runs did overlap: {overlap:.3f} s")
+        self.assertLess(min(free), 1.5, f"two runs in parallel against one, in the rounds with a free core: "
+                                        f"{', '.join(f'{r:.2f}' for r in free)}")
 
     def test_one_scenario_in_many_threads_runs_as_in_one(self):
         # The leader's expressions may not be evaluated by two threads at once: a call that
