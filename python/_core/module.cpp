@@ -430,6 +430,24 @@ py::dict fleet(const std::shared_ptr<CoreScenario>& ptr, std::int64_t robots, co
   return out;
 }
 
+/// For bench/python_simulate.py: what cotrack.simulate does, in C++ alone, without keeping
+/// arrays — the request's checks and engine, the run through the run contract, errors.csv's
+/// numbers and the report (bench/core_bench.cpp: BM_PaperRunReport). Timed against simulate()
+/// in one process, one call after the other, so both see the same load.
+double bench_cpp_run(const std::shared_ptr<CoreScenario>& ptr) {
+  const std::optional<ScenarioLease> lease = release_and_lease(*ptr);
+  const Scenario& s = lease->get();
+  py::gil_scoped_release nogil;
+  const RunBackstops backstops = check_run_request(s, false, false, Engine::automatic);
+  RunReport report(s, false);
+  double sum = 0;
+  const RunStream run = run_scenario(s, [&](const Sample& x) {
+    for (std::size_t i = 1; i < x.poses.size(); ++i) sum += errors_at(x, i).error.ex;
+    report.add(x);
+  }, backstops, {});
+  return sum + static_cast<double>(report.summary(run).dump().size());
+}
+
 }  // namespace
 }  // namespace cotrack::python
 
@@ -517,6 +535,8 @@ PYBIND11_MODULE(_core, m) {
   m.def("sweep", &cotrack::python::sweep, py::arg("text"), py::arg("source"), py::arg("overrides"), py::arg("runs"), py::arg("seed"),
         py::arg("initial"), py::arg("graph"), py::arg("params"), py::arg("threads"), py::arg("shard"),
         py::arg("shards"), py::arg("progress"));
+  m.def("_bench_cpp_run", &cotrack::python::bench_cpp_run, py::arg("scenario"),
+        "The C++ side of bench/python_simulate.py (BM_PaperRunReport's work); not an API.");
   m.def("fleet", &cotrack::python::fleet, py::arg("scenario"), py::arg("robots"), py::arg("graph"),
         py::arg("initial"), py::arg("seed"), py::arg("threads"), py::arg("record"), py::arg("progress"));
 }
