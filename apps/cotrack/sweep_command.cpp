@@ -39,25 +39,10 @@ int sweep(const SweepArgs& args) {
                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!args.shard.empty()) std::tie(spec.shard, spec.shards) = parse_shard(args.shard);
 
-  // Reports of `cotrack run` that the sweep's columns do not carry: said, not silently dropped.
-  // (A drive changes the runs themselves, and the sweep simulates it.)
-  if (const Scenario s = spec.load({}); s.bodies.any())
-    fmt::print(stderr, "cotrack: note: {} reported by `cotrack run` only; the sweep's rows do not carry it\n",
-               s.bodies.safety_radius_m && s.bodies.arena ? "safety and arena are"
-               : s.bodies.safety_radius_m                  ? "safety is"
-                                                          : "arena is");
-  // The size of the study before any grid point is built: runs x grid points, this shard's.
-  double total = static_cast<double>(spec.runs);
-  for (const SweepParam& p : spec.params) total *= p.count;
-  const double mine = std::ceil(total / spec.shards);
-  const double bytes = mine * (60.0 + 20.0 * static_cast<double>(spec.params.size()));
-  refuse_above(mine, Limits::max_sweep_runs,
-               fmt::format("cotrack sweep would do {} runs{} in this process, each a whole simulation, and "
-                           "write about {}", human_count(mine), spec.shards > 1 ? " (its shard)" : "",
-                           human_bytes(bytes)),
-               "--runs", "--runs", "lower --runs or a --param's N, or split it with --shard I/M", args.force);
-  refuse_bytes_above(bytes, Limits::max_output_bytes, fmt::format("cotrack sweep would write about {}", human_bytes(bytes)),
-               args.out, "--out", "lower --runs", args.force);
+  // What the study refuses and costs, before any grid point is built (cotrack/io/requests.hpp).
+  const SweepCost cost = check_sweep_request(spec, args.out, args.force);
+  if (!cost.note.empty()) fmt::print(stderr, "cotrack: note: {}\n", cost.note);
+  const double mine = cost.runs, bytes = cost.bytes;
   if (mine > 1e5)
     fmt::print(stderr, "cotrack: sweep: {} runs in this process, about {} of CSV\n", human_count(mine),
                human_bytes(bytes));

@@ -317,7 +317,7 @@ py::dict sweep(const std::string& text, const std::string& source, const std::ve
                const std::vector<std::string>& params, int threads, int shard, int shards,
                const py::object& progress) {
   std::vector<SweepRunResult> results;
-  std::string header;
+  std::string header, sweep_note;
   std::vector<std::string> keys;
   bool raised = false;
   PythonProgress tick(progress);
@@ -339,11 +339,10 @@ py::dict sweep(const std::string& text, const std::string& source, const std::ve
     for (const std::string& p : params) spec.params.push_back(parse_sweep_param(p));
     for (const SweepParam& p : spec.params) keys.push_back(p.key);
     spec.threads = std::max(threads, 1);
-    spec.shard = shard;
-    spec.shards = shards;
-    if (shards < 1 || shard < 0 || shard >= shards)
-      throw InputError({"--shard", 0, "--shard"}, "expected 0 <= I < M in shard I/M, got " + std::to_string(shard) +
-                                                      "/" + std::to_string(shards));
+    // shard=(I, M) as `--shard I/M`, with its checks and message
+    std::tie(spec.shard, spec.shards) = parse_shard(std::to_string(shard) + "/" + std::to_string(shards));
+    // What `cotrack sweep` refuses and costs (cotrack/io/requests.hpp); its note is the CLI's.
+    sweep_note = check_sweep_request(spec, "", /*force=*/false).note;
     const Sweep study(std::move(spec));
     header = study.header();
     try {
@@ -372,6 +371,7 @@ py::dict sweep(const std::string& text, const std::string& source, const std::ve
   }
   py::dict out;
   out["header"] = header;
+  out["notes"] = sweep_note.empty() ? std::vector<std::string>{} : std::vector<std::string>{sweep_note};
   out["params"] = keys;
   out["run"] = owned(std::move(run), {n});
   out["seed"] = owned(std::move(seeds), {n});

@@ -368,7 +368,12 @@ def _sweep_request(scenario, runs, seed, initial, param, graph):
 
 def _sweep_shard(request, threads, shard, shards, progress=None):
     """One shard of a sweep (a Dask task): rows r ≡ shard (mod shards), in run order."""
-    return _rows(_core.sweep(threads=threads, shard=shard, shards=shards, progress=progress, **request))
+    raw = _core.sweep(threads=threads, shard=shard, shards=shards, progress=progress, **request)
+    if raw["notes"]:
+        import warnings
+        for note in raw["notes"]:
+            warnings.warn(f"cotrack: {note}", RuntimeWarning, stacklevel=3)
+    return _rows(raw)
 
 
 def sweep(scenario, *, runs, seed, initial=None, param=None, graph=None, threads=None, client=None,

@@ -188,6 +188,31 @@ void check_analyze_request(const Scenario& s, bool force) {
                s.source, "robots", "analyze fewer robots", force);
 }
 
+SweepCost check_sweep_request(const SweepSpec& spec, const std::string& out, bool force) {
+  SweepCost c;
+  // Reports of `cotrack run` that the sweep's columns do not carry: said, not silently dropped.
+  // (A drive changes the runs themselves, and the sweep simulates it.)
+  if (const Scenario s = spec.load({}); s.bodies.any())
+    c.note = fmt::format("{} reported by `cotrack run` only; the sweep's rows do not carry it",
+                         s.bodies.safety_radius_m && s.bodies.arena ? "safety and arena are"
+                         : s.bodies.safety_radius_m                  ? "safety is"
+                                                                    : "arena is");
+  // The size of the study before any grid point is built: runs x grid points, this shard's.
+  double total = static_cast<double>(spec.runs);
+  for (const SweepParam& p : spec.params) total *= p.count;
+  c.runs = std::ceil(total / spec.shards);
+  c.bytes = c.runs * (60.0 + 20.0 * static_cast<double>(spec.params.size()));
+  refuse_above(c.runs, RequestLimits::max_sweep_runs,
+               fmt::format("cotrack sweep would do {} runs{} in this process, each a whole simulation, and "
+                           "write about {}", human_count(c.runs), spec.shards > 1 ? " (its shard)" : "",
+                           human_bytes(c.bytes)),
+               "--runs", "--runs", "lower --runs or a --param's N, or split it with --shard I/M", force);
+  refuse_bytes_above(c.bytes, RequestLimits::max_output_bytes,
+                     fmt::format("cotrack sweep would write about {}", human_bytes(c.bytes)), out, "--out",
+                     "lower --runs", force);
+  return c;
+}
+
 std::tuple<double, double, int> parse_period_sweep(const std::string& text) {
   const SourceLocation where{"--sweep-period", 0, "--sweep-period"};
   double a = 0, b = 0;

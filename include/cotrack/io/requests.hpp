@@ -20,6 +20,7 @@
 
 #include "cotrack/sim/run.hpp"
 #include "cotrack/sim/scenario.hpp"
+#include "cotrack/study/sweep.hpp"
 
 namespace cotrack {
 
@@ -113,6 +114,17 @@ RunBackstops check_run_request(const Scenario& s, bool lyapunov, bool force, Eng
 /// Checks a request of `cotrack analyze`: InputError for Kanayama's law, a trigger, an
 /// imperfection, a drive, a leader turning too far, more than max_dense_robots robots.
 void check_analyze_request(const Scenario& s, bool force);
+
+/// What a `cotrack sweep` request would do in this process (its shard).
+struct SweepCost {
+  double runs = 0;    ///< runs × grid points, this shard's
+  double bytes = 0;   ///< of CSV, about 60 bytes a row and 20 a parameter
+  /// Said before the study (empty if nothing): reports of `cotrack run` the rows do not carry.
+  std::string note;
+};
+/// Refuses more than max_sweep_runs runs (naming --runs) or max_output_bytes of CSV (naming
+/// --out, `out`) unless `force`; loads the base scenario once for the note.
+SweepCost check_sweep_request(const SweepSpec& spec, const std::string& out, bool force);
 
 /// `--sweep-period A:B:N` of `cotrack analyze`: "A:B:N" → (A, B, N), InputError naming
 /// --sweep-period unless 0 < A < B finite and N ≥ 2.
