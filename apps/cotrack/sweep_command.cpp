@@ -48,9 +48,25 @@ int sweep(const SweepArgs& args) {
                human_bytes(bytes));
   const Sweep study(std::move(spec));
   ProgressBar bar("sweep");
-  const SweepReport rep = study.run(args.out, args.resume, [&](std::size_t done, std::size_t total) {
-    bar.update(total ? static_cast<double>(done) / static_cast<double>(total) : 1.0);
-  });
+  // Ctrl-C stops the study after the row being written: every row on disk is complete
+  // (each is flushed as it goes), so the file is a prefix that --resume continues.
+  InterruptScope interrupt;
+  std::size_t rows = 0, of = 0;
+  SweepReport rep;
+  try {
+    rep = study.run(args.out, args.resume, [&](std::size_t done, std::size_t total) {
+      rows = done, of = total;
+      bar.update(total ? static_cast<double>(done) / static_cast<double>(total) : 1.0);
+      InterruptScope::throw_if_interrupted();
+    });
+  } catch (const Interrupted&) {
+    bar.finish();
+    fmt::print(stderr,
+               "cotrack: sweep interrupted (Ctrl-C) after {} of {} runs; {} keeps them, and the same command "
+               "with --resume continues\n",
+               rows, of, args.out);
+    return 130;
+  }
   bar.finish();
   fmt::print("{} runs of {} in {} ({} already there, {} written)\n", rep.shard_runs, rep.total_runs,
              args.out, rep.already_done, rep.written);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -146,6 +147,37 @@ TEST(ResourceBoundsCli, ForcedThenInterruptedRunLeavesNothing) {
   EXPECT_NE(r.err.find("cotrack: interrupted"), std::string::npos) << r.err;
   EXPECT_LT(r.elapsed_s, 10.0);
   EXPECT_TRUE(entries(tmp.path()).empty());  // no folder, no staging folder
+}
+
+// Ctrl-C in a sweep: exit 130 after the row being written, the file holding only complete
+// rows in run order (so --resume continues it), and a message saying how many.
+TEST(ResourceBoundsCli, AnInterruptedSweepKeepsItsCompleteRowsAndSaysHowMany) {
+  TempDir tmp;
+  const fs::path csv = tmp.path() / "mc.csv";
+  ChildLimits limits;
+  limits.timeout_s = 60;
+  limits.send_sigint_after_ms = 1500;
+  // 10^6 paper runs from random initial states (about 1 ms each): far more than fit in 1.5 s.
+  const ChildResult r = cli({"sweep", "--runs", "1000000", "--seed", "1", "--initial", "random:2", "--threads", "1",
+                             "--out", csv.string()},
+                            limits);
+  EXPECT_FALSE(r.timed_out);
+  ASSERT_EQ(r.status, 130) << r.err;
+  const std::string text = cotrack::testing::slurp(csv);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n') << "the last row is complete";
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_GE(lines.size(), 2u) << "the header and at least one row";
+  for (std::size_t i = 1; i < lines.size(); ++i)
+    ASSERT_EQ(lines[i].substr(0, lines[i].find(',')), std::to_string(i - 1)) << "rows in run order";
+  const std::size_t rows = lines.size() - 1;
+  EXPECT_NE(r.err.find("sweep interrupted (Ctrl-C) after " + std::to_string(rows) + " of 1000000 runs"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("--resume continues"), std::string::npos) << r.err;
+  EXPECT_LT(r.elapsed_s, 20.0);
 }
 
 TEST(ResourceBoundsCli, AFullDiskLeavesNoHalfWrittenRun) {
