@@ -22,13 +22,12 @@ std::uint64_t key_of(std::uint64_t seed, DrawStream stream, std::uint64_t a, std
 
 double to_unit(std::uint64_t bits) noexcept { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
 
-std::uint64_t mix(DrawKey key, std::int64_t k, int which) noexcept { return draw_bits(key, k, which); }
 
 /// Box–Muller on the pair p of sample k: two independent standard normals (r cos φ, r sin φ).
 std::pair<double, double> normal_pair(DrawKey key, std::int64_t k, int pair) noexcept {
   // 1 − u1 ∈ (0, 1], so the log is finite.
-  const double u1 = to_unit(mix(key, k, 2 * pair + 1));
-  const double u2 = to_unit(mix(key, k, 2 * pair + 2));
+  const double u1 = to_unit(draw_bits(key, k, 2 * pair + 1));
+  const double u2 = to_unit(draw_bits(key, k, 2 * pair + 2));
   const double r = std::sqrt(-2.0 * std::log(1.0 - u1)), phi = 2.0 * std::numbers::pi * u2;
   return {r * std::cos(phi), r * std::sin(phi)};
 }

@@ -129,26 +129,10 @@ RunStream run_general(const Scenario& s, const RunObserver& observer, const RunO
 RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOptions& o, EngineChoice choice) {
   RunStream out{std::move(choice), {}, {}};
   const double T0 = s.controller.period_s, t_final = s.simulation.t_final_s;
-  std::vector<Pose> initial;
-  std::vector<Offset> offsets;
-  bool any_offset = false;
-  for (const RobotSpec& r : s.robots) {
-    initial.push_back(shift_by_offset(r.initial_pose, r.offset));
-    offsets.push_back(r.offset);
-    any_offset = any_offset || r.offset.px != 0 || r.offset.py != 0;
-  }
-  if (!any_offset) offsets.clear();
   FleetEngineOptions fo;
   fo.threads = std::max(1, o.threads);
-  fo.imperfections = s.imperfections;
-  fo.seed = s.seed;
-  if (o.leader_track && (o.leader_track->period() != T0 || o.leader_track->t_final() != t_final))
-    throw std::invalid_argument("stream_run: the leader track does not match the scenario");
-  FleetEngine engine =
-      o.leader_track ? FleetEngine(o.leader_track, s.controller.law, s.controller.gains,
-                                   InAdjacency::from_digraph(s.graph), std::move(initial), std::move(offsets), fo)
-                     : FleetEngine(s.leader, T0, t_final, s.controller.law, s.controller.gains,
-                                   InAdjacency::from_digraph(s.graph), std::move(initial), std::move(offsets), fo);
+  // The scenario's fleet, imperfections and seed, on the shared leader track if one is given.
+  FleetEngine engine = FleetEngine::from_scenario(s, fo, o.leader_track);
 
   // The schedule: every output time is a sampling instant (choose_engine checked it), so
   // walking both in order, sample k is reported when it is the next output time.
