@@ -16,6 +16,7 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "commands.hpp"
@@ -26,6 +27,7 @@
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/node_process.hpp"
+#include "cotrack/runtime/plant.hpp"
 #include "cotrack/runtime/stop.hpp"
 #include "cotrack/runtime/supervisor.hpp"
 #include "cotrack/sim/closed_loop.hpp"
@@ -52,6 +54,7 @@ struct LaunchArgs {
   bool paced = false;
   double origin_wait = 30.0;
   int rt_priority = 0;
+  std::optional<double> odom_lead;  // the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  // ROBOT@T
 };
 
@@ -144,6 +147,17 @@ int run(const LaunchArgs& a) {
   runtime::parse_cmd_vel_type(a.cmd_vel);
   if (a.rt_priority < 0 || a.rt_priority > 99)
     throw InputError({"--rt-priority", 0, ""}, "expected a SCHED_FIFO priority in 1..99 (0: the normal scheduler)");
+  if (!(a.rate > 0) || !std::isfinite(a.rate) || a.rate > 10000)
+    throw InputError({"--rate", 0, ""}, "expected a cmd_vel rate in (0, 10000] Hz");
+  if (a.odom_lead) {
+    const double odom_period_s = 1.0 / runtime::PlantOptions{}.odom_rate_hz;
+    if (!(*a.odom_lead >= 0) || !(*a.odom_lead < odom_period_s))
+      throw InputError({"--odom-lead", 0, ""}, fmt::format("expected seconds in [0, {}) (one odometry period of the "
+                                                           "plant)", odom_period_s));
+    if (a.sim_time || a.no_plant)
+      throw InputError({"--odom-lead", 0, ""}, a.sim_time ? "under --sim-time odometry falls on the clock's instants"
+                                                          : "with --no-plant there is no plant to lead");
+  }
   std::vector<Fault> faults = parse_faults(a, s.num_robots());
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
   StagedDirectory staged(a.out);  // fails early (exit 2) if it cannot be written
@@ -175,12 +189,16 @@ int run(const LaunchArgs& a) {
     if (a.sim_time) head.push_back("--sim-time");
     return head;
   };
+  // Odometry between the sampling instants' bursts unless told otherwise (runtime/plant.hpp).
+  const double odom_lead_s =
+      a.odom_lead.value_or(runtime::odom_lead_between_bursts_s(runtime::PlantOptions{}.odom_rate_hz, a.rate));
   runtime::Supervisor sup;
   if (!a.no_plant)
     sup.start("plant",
               argv({"plant"}, [&] {
                 std::vector<std::string> v{"--cmd-vel", a.cmd_vel, "--robot-prefix", a.dds.robot_prefix};
                 if (a.sim_time) v.insert(v.end(), {"--real-time-factor", fmt::format("{}", a.real_time_factor)});
+                if (!a.sim_time) v.insert(v.end(), {"--odom-lead", fmt::format("{}", odom_lead_s)});
                 if (a.sim_time && !a.paced) v.insert(v.end(), {"--lockstep", "--odom-readers", "2"});
                 return v;
               }()),
@@ -370,6 +388,7 @@ int run(const LaunchArgs& a) {
   }
   summary["launch"] = {{"clock", !a.sim_time ? "system" : a.no_plant ? "sim" : a.paced ? "sim, paced" : "sim, lockstep"},
                        {"command_rate_hz", a.rate},
+                       {"odom_lead_s", a.sim_time || a.no_plant ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(odom_lead_s)},
                        {"duration_s", duration},
                        {"ended", interrupted ? "interrupted" : clock_stalled ? "clock stopped" : "duration reached"},
                        {"outputs", times.size()},
@@ -435,6 +454,11 @@ Action add_launch_command(CLI::App& app) {
   cmd->add_flag("--no-plant", args->no_plant, "Odometry comes from real robots or another simulator");
   cmd->add_option("--cmd-vel", args->cmd_vel, "twist (default) or twist-stamped")->type_name("TYPE");
   cmd->add_option("--rate", args->rate, "Each node's cmd_vel rate in Hz (default 50)")->type_name("HZ");
+  cmd->add_option("--odom-lead", args->odom_lead,
+                  "System clock: the plant's odometry this many seconds before each t_k (default\n"
+                  "min(half an odometry period, a quarter of a command period): 5 ms at 50 Hz, midway\n"
+                  "between the sampling instants; see docs/runtime.md, \"Jitter\")")
+      ->type_name("S");
   cmd->add_option("--rt-priority", args->rt_priority,
                   "Each node's control thread under SCHED_FIFO at this priority (1..99) where permitted\n"
                   "(default 0: the normal scheduler; summary.json says how many nodes got it)")

@@ -349,4 +349,8 @@ PlantReport run_plant(const Participant& participant, const Scenario& scenario, 
   return plant.run();
 }
 
+double odom_lead_between_bursts_s(double odom_rate_hz, double command_rate_hz) {
+  return std::min(0.5 / odom_rate_hz, 0.25 / command_rate_hz);  // see the header
+}
+
 }  // namespace cotrack::runtime

@@ -274,6 +274,7 @@ TEST(Launch, RealTimeFleetOfFourStaysCloseToTheInProcessRunFor20Seconds) {
   EXPECT_GT(one_sample_old, 0.1);
   EXPECT_LT(deviation, one_sample_old / 10) << deviation << " vs " << one_sample_old << "\n" << r.log;
   EXPECT_GE(l["outputs"].get<int>(), 500);  // t = 0, 0.04, …, 20 (the very last may come after the stop)
+  EXPECT_DOUBLE_EQ(l["odom_lead_s"].get<double>(), 0.005);  // runtime/plant.hpp: 100 Hz odometry, 50 Hz cmd_vel
   // Every node took every sample of [0, 20 s] (501) — a restarted or stalled one would skip.
   for (const auto& node : l["nodes"]) EXPECT_GE(node["samples"].get<int>(), 501) << node.dump();
   expect_no_orphans(child_pids(r.log));

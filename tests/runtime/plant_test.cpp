@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <optional>
+
 #include "cotrack/error.hpp"
 #include "cotrack/model/arc.hpp"
 #include "cotrack/runtime/plant.hpp"
@@ -28,6 +31,42 @@ TEST(Plant, CmdVelTypes) {
   EXPECT_EQ(parse_cmd_vel_type("twist-stamped"), CmdVelType::twist_stamped);
   EXPECT_THROW(parse_cmd_vel_type("Twist"), InputError);
   EXPECT_STREQ(cmd_vel_type_name(CmdVelType::twist_stamped), "twist-stamped");
+}
+
+// The launch's odometry lead: min(half an odometry period, a quarter of a command period).
+TEST(Plant, TheLaunchsOdometryLeadFallsBetweenTheBurstsAndStaysExact) {
+  EXPECT_DOUBLE_EQ(odom_lead_between_bursts_s(100, 50), 0.005);   // the defaults: midway between t_k's
+  EXPECT_DOUBLE_EQ(odom_lead_between_bursts_s(100, 100), 0.0025);  // a quarter of a 10 ms command period
+  EXPECT_DOUBLE_EQ(odom_lead_between_bursts_s(50, 10), 0.01);
+  // Defaults, T0 = 40 ms: every odometry instant t_k − lead + m/100 is 5 ms from every
+  // sampling instant and every command instant (the 50 Hz grid), so the bursts never meet.
+  const double lead = odom_lead_between_bursts_s(100, 50);
+  for (int m = 0; m < 400; ++m) {
+    const double odom = 4.0 - lead + m * 0.01;
+    const double to_command_grid = std::abs(odom / 0.02 - std::round(odom / 0.02)) * 0.02;
+    EXPECT_NEAR(to_command_grid, 0.005, 1e-9) << odom;
+  }
+  // Exactness: the node advances the odometry of t_k − lead along its last command, sent at
+  // t_k − 1/command_rate. If that command reached the base within 1/command_rate − lead, the
+  // advance is the base's own pose at t_k; a command that arrives later is not.
+  const double period = 1.0 / 50;
+  const Velocity before{0.4, -0.2}, last{1.0, 0.6};
+  auto advanced_minus_true = [&](double latency_s) {
+    SimulatedBase base({0, 0, 0.3}, 0);
+    base.command(before, 0);
+    const auto ns = [](double t) { return static_cast<std::int64_t>(std::llround(t * 1e9)); };
+    const double t_k = 1.0 + period, arrival = 1.0 + latency_s;  // sent at 1.0 = t_k − period
+    // The base is driven forward in time: the command, and the odometry, in the order they happen.
+    std::optional<Pose> odom;
+    if (arrival > t_k - lead) odom = base.pose_at(ns(t_k - lead));
+    base.command(last, ns(arrival));
+    if (!odom) odom = base.pose_at(ns(t_k - lead));
+    const Pose truth = base.pose_at(ns(t_k));
+    const Pose adv = advance_along_arc(*odom, last, lead);
+    return std::hypot(adv.x - truth.x, adv.y - truth.y);
+  };
+  EXPECT_LT(advanced_minus_true(0.75 * period - 1e-4), 1e-12);  // within the latency budget: exact
+  EXPECT_GT(advanced_minus_true(0.75 * period + 1e-3), 1e-5);   // beyond it: not
 }
 
 }  // namespace

@@ -309,6 +309,9 @@ TEST(Processes, BadInputExitsTwoWithOneLine) {
       {uri, "plant --lockstep" + d, "--lockstep: lockstep needs the plant to be the clock"},
       {uri, "node --robot 1 --rt-priority 100" + d, "--rt-priority: expected a SCHED_FIFO priority in 1..99"},
       {uri, "launch --out never-written --rt-priority -1" + d, "--rt-priority: expected a SCHED_FIFO priority"},
+      {uri, "launch --out never-written --odom-lead 0.01" + d, "--odom-lead: expected seconds in [0, 0.01)"},
+      {uri, "launch --out never-written --sim-time --odom-lead 0.002" + d, "--odom-lead: under --sim-time"},
+      {uri, "launch --out never-written --rate -5" + d, "--rate: expected a cmd_vel rate"},
   };
   for (const Case& c : cases) {
     const auto r = run_with_env(c.env, c.args);

@@ -10,9 +10,10 @@
 // (it waits on the command readers, so that is within microseconds of its arrival). Odometry
 // goes out at origin − odom_lead_s + m/rate once the leader's origin is heard (before: from the
 // plant's start), stamped with that instant and the pose there. With a rate that divides 1/T0
-// every sample t_k thus has odometry stamped t_k − lead (1 ms), in before t_k on loopback: the
-// node advances it along its command by the lead, exactly, and the plant's writes do not
-// compete with the nodes waking at t_k.
+// every sample t_k thus has odometry stamped t_k − lead, in before t_k on loopback: the node
+// advances it along its last command by the lead, exactly as long as that command was already
+// applied at t_k − lead (below), and the plant's writes do not compete with the nodes waking
+// at t_k. `cotrack plant` alone leads by 1 ms; `cotrack launch` by odom_lead_between_bursts_s.
 //
 // Sim time (ClockSource::sim): the plant *is* the clock. It publishes rosgraph_msgs/Clock on
 // rt/clock, and odometry stamped with sim time whenever sim time reaches the next multiple of
@@ -116,5 +117,22 @@ void validate(const PlantOptions& options, const Scenario& scenario);
 /// event (lockstep: a node left behind, or back).
 PlantReport run_plant(const Participant& participant, const Scenario& scenario, const PlantOptions& options,
                       void (*log)(const std::string&) = nullptr);
+
+/// The odometry lead `cotrack launch` gives its plant: the odometry of t_k goes out at
+/// t_k − lead with
+///
+///     lead = min( 1 / (2 · odom_rate),  1 / (4 · command_rate) ).
+///
+/// - Exactness: the node advances that odometry to t_k along its last command, sent at the
+///   previous command instant c ≥ t_k − 1/command_rate (commands fall on the command-rate grid
+///   and at the latch). The advance is exact when the base already applied it at t_k − lead,
+///   i.e. when the command's latency is at most 1/command_rate − lead: with a quarter period
+///   of lead, three quarters of a command period (15 ms at 50 Hz) are left for the latency,
+///   against the few ms measured on loopback at p99.
+/// - Load: the plant's odometry for every robot (and its deliveries to each node and to the
+///   launch's recorder) is a burst of writes; at 100 Hz and a lead of half an odometry period
+///   those bursts fall midway between the sampling instants, where the twenty nodes wake,
+///   not 1 ms before them (docs/runtime.md, "Jitter").
+double odom_lead_between_bursts_s(double odom_rate_hz, double command_rate_hz);
 
 }  // namespace cotrack::runtime
