@@ -54,6 +54,7 @@ struct LaunchArgs {
   bool paced = false;
   double origin_wait = 30.0;
   int rt_priority = 0;
+  int nodes_per_process = 1;        // robots' controllers hosted by one node process
   std::optional<double> odom_lead;  // the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  // ROBOT@T
 };
@@ -158,7 +159,13 @@ int run(const LaunchArgs& a) {
       throw InputError({"--odom-lead", 0, ""}, a.sim_time ? "under --sim-time odometry falls on the clock's instants"
                                                           : "with --no-plant there is no plant to lead");
   }
+  if (a.nodes_per_process < 1)
+    throw InputError({"--nodes-per-process", 0, ""}, "expected a number of robots per node process, 1 or more");
   std::vector<Fault> faults = parse_faults(a, s.num_robots());
+  if (a.nodes_per_process > 1 && !faults.empty())
+    throw InputError({a.kill_nodes.empty() ? "--restart-node" : "--kill-node", 0, ""},
+                     "a killed node would take the other robots of its process with it: faults need "
+                     "--nodes-per-process 1");
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
   StagedDirectory staged(a.out);  // fails early (exit 2) if it cannot be written
   const fs::path logs = staged.staging() / "logs";
@@ -203,14 +210,21 @@ int run(const LaunchArgs& a) {
                 return v;
               }()),
               logs / "plant.log");
+  // One node process per robot, or per --nodes-per-process consecutive robots (a container).
   std::vector<std::size_t> node_index(static_cast<std::size_t>(n + 1));
-  for (int i = 1; i <= n; ++i)
-    node_index[static_cast<std::size_t>(i)] = sup.start(fmt::format("node {}", i),
-              argv({"node"}, {"--robot", std::to_string(i), "--rate", fmt::format("{}", a.rate), "--cmd-vel", a.cmd_vel,
-                              "--robot-prefix", a.dds.robot_prefix, "--loss", fmt::format("{}", a.loss), "--seed",
-                              std::to_string(a.seed), "--rt-priority", std::to_string(a.rt_priority), "--report",
-                              (logs / fmt::format("node-{}.json", i)).string()}),
-              logs / fmt::format("node-{}.log", i));
+  for (int first = 1; first <= n; first += a.nodes_per_process) {
+    const int last = std::min(n, first + a.nodes_per_process - 1);
+    const bool alone = first == last;
+    const std::string ids = alone ? std::to_string(first) : fmt::format("{}-{}", first, last);
+    const std::size_t index = sup.start(
+        fmt::format("node {}", ids),
+        argv({"node"}, {alone ? "--robot" : "--robots", ids, "--rate", fmt::format("{}", a.rate), "--cmd-vel",
+                        a.cmd_vel, "--robot-prefix", a.dds.robot_prefix, "--loss", fmt::format("{}", a.loss), "--seed",
+                        std::to_string(a.seed), "--rt-priority", std::to_string(a.rt_priority), "--report",
+                        (logs / "node-{}.json").string()}),
+        logs / fmt::format("node-{}.log", ids));
+    for (int i = first; i <= last; ++i) node_index[static_cast<std::size_t>(i)] = index;
+  }
   // Nothing moves before the leader fixes t = 0. It is started once this launch's recorder has
   // discovered every base's odometry (a DDS reader drops what a writer it has not matched yet
   // sends), and it fixes t = 0 once its pinned nodes and the recorder subscribe to it.
@@ -227,9 +241,11 @@ int run(const LaunchArgs& a) {
   sup.start("leader", argv({"leader"}, {"--subscriber-wait", "30", "--odom-readers", "1"}), logs / "leader.log");
   std::string pids;
   for (const pid_t p : sup.pids()) pids += (pids.empty() ? "" : " ") + std::to_string(p);
-  fmt::print("cotrack launch: {} on DDS domain {}: {}leader and {} node(s), {} clock, for {} s (logs in {}/logs; "
+  const int node_processes = (n + a.nodes_per_process - 1) / a.nodes_per_process;
+  fmt::print("cotrack launch: {} on DDS domain {}: {}leader and {} node(s){}, {} clock, for {} s (logs in {}/logs; "
              "pids {})\n",
              s.name, domain, a.no_plant ? "" : "plant, ", n,
+             node_processes == n ? std::string() : fmt::format(" in {} process(es)", node_processes),
              !a.sim_time ? "system" : a.no_plant ? "sim" : a.paced ? "sim (paced)" : "sim (lockstep)", duration, a.out,
              pids);
   std::fflush(stdout);
@@ -401,6 +417,7 @@ int run(const LaunchArgs& a) {
                        {"sample_jitter_p99_s", jit99},
                        {"latch_lag_p99_s", lag99},
                        {"rt_priority", a.rt_priority},
+                       {"nodes_per_process", a.nodes_per_process},
                        {"nodes_under_sched_fifo", realtime_nodes},
                        {"odometry_heard", [&] {
                           nlohmann::ordered_json o = nlohmann::ordered_json::array();
@@ -454,6 +471,11 @@ Action add_launch_command(CLI::App& app) {
   cmd->add_flag("--no-plant", args->no_plant, "Odometry comes from real robots or another simulator");
   cmd->add_option("--cmd-vel", args->cmd_vel, "twist (default) or twist-stamped")->type_name("TYPE");
   cmd->add_option("--rate", args->rate, "Each node's cmd_vel rate in Hz (default 50)")->type_name("HZ");
+  cmd->add_option("--nodes-per-process", args->nodes_per_process,
+                  "Host M consecutive robots' controllers in each node process (default 1: one process\n"
+                  "per robot). Fewer processes wake at each t_k on a machine shared by many robots\n"
+                  "(docs/runtime.md, \"Jitter\"); each robot keeps its own controller, topics and report")
+      ->type_name("M");
   cmd->add_option("--odom-lead", args->odom_lead,
                   "System clock: the plant's odometry this many seconds before each t_k (default\n"
                   "min(half an odometry period, a quarter of a command period): 5 ms at 50 Hz, midway\n"

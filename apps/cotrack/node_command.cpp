@@ -21,6 +21,7 @@ struct NodeArgs {
   ScenarioArgs scenario;
   DdsArgs dds;
   int robot = 0;
+  std::string robots;  // --robots LIST: several robots in this process
   bool sim_time = false;
   std::string cmd_vel = "twist";
   double rate = 50.0;
@@ -55,10 +56,11 @@ nlohmann::ordered_json events_json(const std::vector<NodeEvent>& events) {
   return out;
 }
 
-nlohmann::ordered_json report_json(const NodeArgs& a, const runtime::NodeProcessReport& r) {
+nlohmann::ordered_json report_json(const runtime::NodeProcessReport& r, std::size_t hosted) {
   const NodeStats& s = r.stats;
   using runtime::quantile;
-  return {{"robot", a.robot},
+  const double cpu = cpu_seconds();
+  return {{"robot", r.robot},
           {"samples", s.samples},
           {"gathered_all", s.gathered_all},
           {"missed", s.missed},
@@ -79,14 +81,16 @@ nlohmann::ordered_json report_json(const NodeArgs& a, const runtime::NodeProcess
           {"holds_expired", r.holds_expired},
           {"realtime", r.realtime},
           {"events", events_json(r.events)},
-          {"cpu_s", cpu_seconds()}};
+          // A robot's share of its process's CPU (the process's, when it hosts only this robot).
+          {"cpu_s", cpu / static_cast<double>(hosted)},
+          {"robots_in_process", hosted},
+          {"process_cpu_s", cpu}};
 }
 
 int run(const NodeArgs& a) {
   const Scenario scenario = load_scenario(a.scenario);
   refuse_continuous_with_imperfections(scenario);
   runtime::NodeProcessOptions o;
-  o.robot = a.robot;
   o.clock = a.sim_time ? runtime::ClockSource::sim : runtime::ClockSource::system;
   o.cmd_vel = runtime::parse_cmd_vel_type(a.cmd_vel);
   o.robot_prefix = a.dds.robot_prefix;
@@ -106,25 +110,38 @@ int run(const NodeArgs& a) {
     if (!(a.duration > 0)) throw InputError({"--duration", 0, ""}, "expected a positive number of seconds");
     o.duration_s = a.duration;
   }
-  if (a.robot < 1 || a.robot > scenario.num_robots())
-    throw InputError({"--robot", 0, ""}, fmt::format("robot {} is not in {} (ids 1..{})", a.robot, scenario.source,
-                                                      scenario.num_robots()));
+  if (a.robots.empty()) {
+    if (a.robot < 1 || a.robot > scenario.num_robots())
+      throw InputError({"--robot", 0, ""}, fmt::format("robot {} is not in {} (ids 1..{})", a.robot, scenario.source,
+                                                        scenario.num_robots()));
+    o.robots = {a.robot};
+  } else {
+    o.robots = runtime::parse_robot_list(a.robots, scenario.num_robots());
+  }
+  if (o.robots.size() > 1 && !a.report.empty() && a.report.find("{}") == std::string::npos)
+    throw InputError({"--report", 0, ""}, "with several --robots the report's name needs {} for the robot id, "
+                                          "e.g. --report node-{}.json");
   refuse_off_network_laws(scenario, "node");
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
   runtime::install_stop_handlers();
   const runtime::Participant participant(domain);
-  log_line(fmt::format("robot {} of {} on DDS domain {}, T0 = {} s, cmd_vel at {} Hz, {} clock", a.robot,
+  log_line(fmt::format("robot {} of {} on DDS domain {}, T0 = {} s, cmd_vel at {} Hz, {} clock", runtime::robot_list_text(o.robots),
                        scenario.name, domain, scenario.controller.period_s, a.rate,
                        a.sim_time ? "sim (rt/clock)" : "system"));
-  const runtime::NodeProcessReport r = runtime::run_node(participant, scenario, o, &log_line);
-  if (r.origin_missing) {
+  const std::vector<runtime::NodeProcessReport> reports = runtime::run_nodes(participant, scenario, o, &log_line);
+  if (!reports.empty() && reports.front().origin_missing) {
     log_line("no time origin on rt/cotrack/origin (is `cotrack leader` running on this domain?)");
     return 1;
   }
-  const nlohmann::ordered_json j = report_json(a, r);
-  if (!a.report.empty()) write_json(a.report, j);
-  log_line(fmt::format("robot {}: stopped after {} samples ({} with every in-neighbour gathered), {} commands", a.robot,
-                       r.stats.samples, r.stats.gathered_all, r.stats.commands));
+  for (const runtime::NodeProcessReport& r : reports) {
+    if (!a.report.empty()) {
+      std::string path = a.report;
+      if (const auto at = path.find("{}"); at != std::string::npos) path.replace(at, 2, std::to_string(r.robot));
+      write_json(path, report_json(r, reports.size()));
+    }
+    log_line(fmt::format("robot {}: stopped after {} samples ({} with every in-neighbour gathered), {} commands",
+                         r.robot, r.stats.samples, r.stats.gathered_all, r.stats.commands));
+  }
   return 0;
 }
 
@@ -134,7 +151,8 @@ Action add_node_command(CLI::App& app) {
   auto args = std::make_shared<NodeArgs>();
   CLI::App* cmd = app.add_subcommand(
       "node",
-      "Robot I's controller over DDS: the law of the simulator (cont-000), one process per robot.\n"
+      "Robot I's controller over DDS: the law of the simulator (cont-000), one process per robot\n"
+      "(or several in one process: --robots).\n"
       "At each t_k = k·T0 after the leader's origin it broadcasts its offset-shifted pose from its\n"
       "odometry (rt/<prefix>I/odom), gathers its in-neighbours' broadcasts of sample k for at most\n"
       "runtime.gather (default T0/10), latches, and publishes cmd_vel at the command rate with\n"
@@ -142,10 +160,21 @@ Action add_node_command(CLI::App& app) {
       "Examples:\n"
       "  cotrack node scenarios/paper.yaml --robot 2                 # system clock, Twist at 50 Hz\n"
       "  cotrack node scenarios/paper.yaml --robot 2 --sim-time --cmd-vel twist-stamped\n"
-      "  cotrack node tb3.yaml --robot 1 --robot-prefix tb3_ --domain 30");
+      "  cotrack node tb3.yaml --robot 1 --robot-prefix tb3_ --domain 30\n"
+      "  cotrack node scenarios/chain20.yaml --robots 1-10 --report out/node-{}.json");
   cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML; default: the paper's example)");
   cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
-  cmd->add_option("--robot", args->robot, "The robot id I (1..N)")->required()->type_name("I");
+  CLI::Option* one = cmd->add_option("--robot", args->robot, "The robot id I (1..N)")->type_name("I");
+  CLI::Option* several =
+      cmd->add_option("--robots", args->robots,
+                      "Host several robots' controllers in this process, e.g. 1-10 (as a ROS 2 component\n"
+                      "container: one participant and thread, each robot its own controller and topics)")
+          ->type_name("LIST");
+  one->excludes(several);
+  several->excludes(one);
+  cmd->callback([one, several] {
+    if (one->count() == 0 && several->count() == 0) throw CLI::RequiredError("--robot or --robots");
+  });
   cmd->add_flag("--sim-time", args->sim_time, "Follow rt/clock (as ROS 2's use_sim_time) instead of the system clock");
   cmd->add_option("--cmd-vel", args->cmd_vel, "twist (Humble bases, default) or twist-stamped (Jazzy)")
       ->type_name("TYPE");
@@ -160,7 +189,9 @@ Action add_node_command(CLI::App& app) {
                   "Run the control thread under SCHED_FIFO at this priority (1..99) if permitted (root,\n"
                   "CAP_SYS_NICE or RLIMIT_RTPRIO); refused, it says so and runs on (default 0: normal scheduler)")
       ->type_name("P");
-  cmd->add_option("--report", args->report, "Write the node's counts and timings to this JSON file at exit")
+  cmd->add_option("--report", args->report,
+                  "Write the node's counts and timings to this JSON file at exit ({} in the name: the\n"
+                  "robot id, one file per robot; needed with several --robots)")
       ->type_name("FILE");
   add_dds_options(cmd, args->dds);
   cmd->footer(kDdsFooter);

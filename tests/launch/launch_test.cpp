@@ -38,8 +38,8 @@ std::vector<pid_t> child_pids(const std::string& log) {
 }
 
 /// No process with these pids is left (the launch reaped them; the pids are not reused this fast).
-void expect_no_orphans(const std::vector<pid_t>& pids) {
-  ASSERT_EQ(pids.size(), 6u);  // plant, leader, four nodes
+void expect_no_orphans(const std::vector<pid_t>& pids, std::size_t started = 6) {
+  ASSERT_EQ(pids.size(), started);  // plant, leader and the node processes (four, one per robot, by default)
   for (pid_t p : pids) {
     errno = 0;
     EXPECT_EQ(::kill(p, 0), -1) << "process " << p << " outlived the launch";
@@ -161,6 +161,37 @@ TEST(Launch, LockstepFleetIsTheNaiveHoldAtOneCommandPerSampleAndItsDeviationShri
     expect_no_orphans(child_pids(r->log));
   }
   for (const fs::path& p : {sampled, naive, out25, out100}) fs::remove_all(p);
+}
+
+// Two robots per node process (--nodes-per-process 2: two processes for the paper's four
+// robots) run the same law as one per process: at one command per sample the lockstep run is
+// again the naive hold, to rounding (see above), and each robot reports on its own.
+TEST(Launch, RobotsHostedTwoPerProcessRunTheSameLawAsRobotsAlone) {
+  constexpr double kHorizon = 10.0;
+  const fs::path naive = run_in_process("hosted-naive", kHorizon, "--set controller.law=naive-hold");
+  testing::LoopbackDomain d;
+  const fs::path out = scratch("hosted");
+  const Launched r = launch(d, out, {"--sim-time", "--duration", "10", "--rate", "25", "--real-time-factor", "0",
+                                     "--nodes-per-process", "2"},
+                            std::chrono::seconds(180));
+  ASSERT_EQ(r.status, 0) << r.log;
+  const auto& l = r.summary["launch"];
+  EXPECT_EQ(l["outputs"].get<int>(), 251);  // t = 0, 0.04, …, 10
+  EXPECT_LT(largest_distance(out, naive), 1e-9) << r.log;
+  EXPECT_EQ(l["nodes_per_process"].get<int>(), 2);
+  EXPECT_EQ(l["messages"]["missed_at_latch"].get<int>(), 0);
+  ASSERT_EQ(l["nodes"].size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    const auto& node = l["nodes"][static_cast<std::size_t>(i)];
+    EXPECT_EQ(node["robot"].get<int>(), i + 1);
+    EXPECT_EQ(node["robots_in_process"].get<int>(), 2);
+    EXPECT_GE(node["samples"].get<int>(), 251) << node.dump();
+    EXPECT_DOUBLE_EQ(node["cpu_s"].get<double>() * 2, node["process_cpu_s"].get<double>());
+  }
+  expect_no_expired_holds(l);
+  expect_no_orphans(child_pids(r.log), 4);  // plant, leader, two node processes
+  fs::remove_all(naive);
+  fs::remove_all(out);
 }
 
 // The bases saturate: scenarios/turtlebot3.yaml puts the paper's example on TurtleBot3 Burger

@@ -2,6 +2,15 @@
 // Robot i's controller as a process on the network (`cotrack node SCENARIO --robot I`): the
 // transport around NodeCore (runtime/node_core.hpp).
 //
+// A process may host several robots' controllers (`--robots 1-10`), as a ROS 2 component
+// container hosts several nodes: one DDS participant, one clock and one thread for all, each
+// robot with its own NodeCore, topics, odometry and report, exactly as if alone. Nothing
+// about the law changes: each robot reads the clock afresh before its turn (so the host's work
+// for the robots before it counts in its sampling jitter), and a broadcast between two robots
+// of one host still goes through DDS (Cyclone hands it over in memory) and the receive-step
+// channel. What it saves on a machine shared by many robots is the processes: at each t_k one
+// wake-up and one receive thread per host, not per robot (docs/runtime.md, "Jitter").
+//
 // It waits for the leader's time origin (rt/cotrack/origin, transient-local) and for DDS to
 // match its topics with its in-neighbours', out-neighbours' and base's (at most
 // connect_wait_s), then, on the
@@ -35,7 +44,7 @@
 namespace cotrack::runtime {
 
 struct NodeProcessOptions {
-  int robot = 0;
+  std::vector<int> robots;  ///< the robots this process hosts (ids 1..N, increasing), one or more
   ClockSource clock = ClockSource::system;
   CmdVelType cmd_vel = CmdVelType::twist;
   std::string robot_prefix = "robot";
@@ -51,6 +60,7 @@ struct NodeProcessOptions {
 };
 
 struct NodeProcessReport {
+  int robot = 0;
   bool origin_missing = false;
   double clock_offset_s = 0.0;   ///< mean (arrival − send stamp) of the broadcasts heard
   std::uint64_t offset_samples = 0;
@@ -61,9 +71,13 @@ struct NodeProcessReport {
   NodeStats stats;
 };
 
-/// Runs until stop_requested() or the duration; `log` receives one line per event.
-NodeProcessReport run_node(const Participant& participant, const Scenario& scenario, const NodeProcessOptions& options,
-                           void (*log)(const std::string&) = nullptr);
+/// Runs until stop_requested() or the duration; `log` receives one line per event. One report
+/// per hosted robot, in the order of options.robots.
+std::vector<NodeProcessReport> run_nodes(const Participant& participant, const Scenario& scenario,
+                                         const NodeProcessOptions& options, void (*log)(const std::string&) = nullptr);
+
+/// "1-3,5": increasing robot ids, runs of consecutive ones as ranges.
+std::string robot_list_text(const std::vector<int>& robots);
 
 /// p-quantile (0 ≤ p ≤ 1) of a sample (0 if empty), by sorting a copy.
 double quantile(std::vector<double> values, double p);
