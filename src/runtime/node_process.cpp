@@ -217,9 +217,10 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
     h.last_ready = r;
     h.ready_sent_at = wall;
   };
-  // What robot h does at clock time now: take its odometry and broadcasts, poll its core,
-  // send what is due, answer the clock and log its events.
-  auto step = [&](HostedRobot& h, std::int64_t now_ns) {
+  // What robot h does at clock time now, in two halves: it takes its odometry and broadcasts
+  // and polls its core (sense: where its sample is taken), then sends what is due, answers the
+  // clock and logs its events (act).
+  auto sense = [&](HostedRobot& h, std::int64_t now_ns) {
     const double t = seconds(now_ns);
     for (const Received<wire::Odometry>& m : h.odom.take()) {
       const std::optional<PlanarOdometry> p = planar_of(m.message);
@@ -234,34 +235,43 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
         ++h.report.offset_samples;
         h.core.on_broadcast(message_of(m.message.robot_id, m.message.k, sent, pose_of(m.message)), t);
       }
-    const NodeStep out = h.core.poll(t);
+    return h.core.poll(t);
+  };
+  auto act = [&](HostedRobot& h, const NodeStep& out, std::int64_t now_ns) {
     if (out.broadcast)
       h.own.write(broadcast_msg(h.i, out.broadcast->k, out.broadcast->pose, time_from_nanoseconds(now_ns)));
     if (out.command) h.cmd.write(*out.command, time_from_nanoseconds(now_ns));
-    if (h.ready) answer_clock(h, now_ns, t);
+    if (h.ready) answer_clock(h, now_ns, seconds(now_ns));
     for (const NodeEvent& e : h.core.take_events()) {
       h.report.events.push_back(e);
       log_event(e, h.i, s, say);
     }
   };
 
+  struct Turn {
+    std::int64_t now_ns;
+    NodeStep step;
+  };
+  std::vector<Turn> turns(robots.size());
   while (!stop_requested()) {
     if (!clock.now_ns()) {  // sim time before the first /clock: nothing is commanded
       clock.wait_until(INT64_MIN + 1, std::chrono::milliseconds(100));
       continue;
     }
-    // Each robot reads the clock afresh: what the host did for the robots before it is part
-    // of its lateness (its sampling jitter), as another process's work would be.
-    bool past_duration = false;
-    for (auto& h : robots) {
+    // Every robot senses, then every robot acts: inputs first, outputs after, so no robot's
+    // sample waits for the writes of the robots before it. Each reads the clock afresh: what
+    // the host did for the robots before it is part of its lateness (its sampling jitter), as
+    // another process's work would be. (A broadcast of a robot of this host is heard by its
+    // co-hosted out-neighbours at the next turn, at once: Cyclone delivers it in memory and
+    // wakes the wait set.)
+    std::size_t sensed = 0;
+    for (; sensed < robots.size(); ++sensed) {
       const std::int64_t now_ns = *clock.now_ns();
-      if (o.duration_s && seconds(now_ns) > *o.duration_s) {
-        past_duration = true;
-        break;
-      }
-      step(*h, now_ns);
+      if (o.duration_s && seconds(now_ns) > *o.duration_s) break;
+      turns[sensed] = {now_ns, sense(*robots[sensed], now_ns)};
     }
-    if (past_duration) break;
+    for (std::size_t r = 0; r < sensed; ++r) act(*robots[r], turns[r].step, turns[r].now_ns);
+    if (sensed < robots.size()) break;  // past the duration
     // Sleep until the next thing due to any robot, or (in a gather, and under sim time) a
     // message.
     //
