@@ -312,6 +312,28 @@ TEST(Launch, RealTimeFleetOfFourStaysCloseToTheInProcessRunFor20Seconds) {
   for (const fs::path& p : {ideal, stale, out}) fs::remove_all(p);
 }
 
+// The same claim with two robots per node process, on the system clock for 10 s: the host's
+// gathers and sleeps over several robots keep every sample and the same closeness.
+TEST(Launch, RealTimeFleetHostedTwoPerProcessStaysCloseToTheInProcessRun) {
+  testing::LoopbackDomain d;
+  const fs::path out = scratch("realtime-hosted");
+  const Launched r = launch(d, out, {"--duration", "10", "--nodes-per-process", "2"}, std::chrono::seconds(120));
+  ASSERT_EQ(r.status, 0) << r.log;
+  const auto& l = r.summary["launch"];
+  const fs::path ideal = run_in_process("rth-ideal", 10, ""),
+                 stale = run_in_process("rth-stale", 10, "--set network.delay=0.04");
+  const double one_sample_old = distance_at_end(ideal, stale);
+  const double deviation = l["deviation_from_simulation_m"].get<double>();
+  EXPECT_GT(one_sample_old, 0.1);
+  EXPECT_LT(deviation, one_sample_old / 10) << deviation << " vs " << one_sample_old << "\n" << r.log;
+  for (const auto& node : l["nodes"]) {
+    EXPECT_GE(node["samples"].get<int>(), 251) << node.dump();  // t = 0, 0.04, …, 10
+    EXPECT_EQ(node["robots_in_process"].get<int>(), 2);
+  }
+  expect_no_orphans(child_pids(r.log), 4);
+  for (const fs::path& p : {ideal, stale, out}) fs::remove_all(p);
+}
+
 TEST(Launch, BroadcastsDroppedAtTheReceiveStepFollowTheSimulatorsLossModel) {
   testing::LoopbackDomain d;
   const fs::path out = scratch("loss");
