@@ -295,37 +295,39 @@ int run(const LaunchArgs& a) {
   Scenario rec = s;
   rec.simulation.t_final_s = duration;
   RunWriter writer(rec, staged.staging());
-  RunMetrics metrics;
+  // The output times the odometry of every node covers, first: the last one is the run
+  // metrics' horizon (they then hold nothing per sample).
   std::vector<double> times;
-  std::vector<Pose> world(static_cast<std::size_t>(n + 1)), shifted(world.size());
-  std::vector<Velocity> inputs(world.size());
-  std::vector<std::vector<Pose>> recorded;
   for (std::size_t j = 0;; ++j) {
     const double t = static_cast<double>(j) * s.simulation.output_period_s;
     if (t > duration + 1e-9) break;
     bool all = true;
-    for (std::size_t r = 0; r <= static_cast<std::size_t>(n) && all; ++r) {
-      const auto h = at(heard[r], t);
-      if (!h) {
-        all = false;
-        break;
-      }
-      world[r] = h->pose;
-      inputs[r] = h->u;
-      shifted[r] = r == 0 ? h->pose : shift_by_offset(h->pose, s.robots[r - 1].offset);
+    for (std::size_t r = 0; r <= static_cast<std::size_t>(n) && all; ++r) all = at(heard[r], t).has_value();
+    if (all) times.push_back(t);
+  }
+  if (times.empty()) {
+    writer.close();
+    fmt::print(stderr, "cotrack launch: no output time was covered by the odometry of every robot and the leader\n");
+    return 1;
+  }
+  RunMetrics metrics(RunMetricsOptions{.horizon_s = times.back()});
+  std::vector<Pose> world(static_cast<std::size_t>(n + 1)), shifted(world.size());
+  std::vector<Velocity> inputs(world.size());
+  std::vector<std::vector<Pose>> recorded;  // for the comparison with the in-process run below
+  recorded.reserve(times.size());
+  for (const double t : times) {
+    for (std::size_t r = 0; r <= static_cast<std::size_t>(n); ++r) {
+      const Heard h = *at(heard[r], t);
+      world[r] = h.pose;
+      inputs[r] = h.u;
+      shifted[r] = r == 0 ? h.pose : shift_by_offset(h.pose, s.robots[r - 1].offset);
     }
-    if (!all) continue;
-    times.push_back(t);
     recorded.push_back(world);
     const Sample sample{t, world, shifted, inputs, inputs};  // no drive: applied = commanded
     writer.add(sample);
     metrics.add(t, shifted);
   }
   writer.close();
-  if (times.empty()) {
-    fmt::print(stderr, "cotrack launch: no output time was covered by the odometry of every robot and the leader\n");
-    return 1;
-  }
 
   // The in-process simulation of the same scenario at the same times.
   double deviation = 0.0;

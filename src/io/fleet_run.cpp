@@ -158,7 +158,9 @@ FleetResult run_fleet(FleetPlan&& plan, const FleetEngine::Observer& observer,
   options.seed = s.seed;
   FleetEngine engine(s.leader, s.controller.period_s, s.simulation.t_final_s, s.controller.law, s.controller.gains,
                      std::move(plan.graph), std::move(plan.shifted), std::move(plan.offsets), options);
-  RunMetrics metrics;
+  // The engine reports every sample k = 0..K, the last at t_K = t_final exactly
+  // (sim/sampling_grid.hpp): the metrics stream, holding nothing per sample.
+  RunMetrics metrics(RunMetricsOptions{.horizon_s = s.simulation.t_final_s});
   const std::size_t K = engine.num_intervals();
   engine.run([&](const FleetEngine& e, std::size_t k) {
     metrics.add(e.time(), e.shifted_poses());

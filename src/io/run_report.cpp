@@ -33,6 +33,7 @@ analysis::AnalyzeOptions no_empirical() {
 RunReport::RunReport(const Scenario& s, bool lyapunov)
     : scenario_(s),
       lyapunov_(lyapunov),
+      metrics_(RunMetricsOptions{.horizon_s = last_output_time(s)}),
       drive_(DriveMetrics::of(s)),
       bodies_(s.bodies, s.num_robots()),
       demand_(leader_demand(s)) {

@@ -204,6 +204,11 @@ RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOpt
 
 }  // namespace
 
+double last_output_time(const Scenario& scenario, bool outputs_at_samples) {
+  if (outputs_at_samples) return scenario.simulation.t_final_s;
+  return output_time(scenario, num_outputs(scenario) - 1);
+}
+
 EngineChoice choose_engine(const Scenario& scenario, Engine requested) {
   return choose(scenario, requested, false);
 }

@@ -63,7 +63,9 @@ CompareRun compare_one(const CompareSpec& spec, const std::string& law, std::siz
   out.law = law;
   out.run = run;
   out.seed = compare_draws(spec) ? derive_seed(spec.seed, run) : 0;
-  RunMetrics metrics, wrapped;
+  // The curves E(t) are the figures' (out.t, out.error): held, by request.
+  const RunMetricsOptions keep{.horizon_s = last_output_time(s), .keep_history = true};
+  RunMetrics metrics(keep), wrapped(keep);
   std::vector<Pose> turned;
   const auto n = static_cast<double>(s.num_robots());
   double last_t = 0.0, last_power = 0.0, last_excess = 0.0;

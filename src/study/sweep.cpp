@@ -222,7 +222,7 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
   options.outputs_at_samples = fleet;
   options.leader_track = pt.track;
   options.threads = 1;  // threads go over runs
-  RunMetrics metrics;
+  RunMetrics metrics(RunMetricsOptions{.horizon_s = last_output_time(copy, options.outputs_at_samples)});
   const RunStream result = stream_run(copy, [&](const Sample& x) { metrics.add(x.t, x.shifted_poses); }, options);
   out.diverged = result.outcome.diverged;
   const RunSummary sum = metrics.summary();

@@ -126,6 +126,13 @@ struct RunStream {
   double fleet_max_turn_rad = 0.0;
 };
 
+/// The time of a run's last output, known before it starts and the same for both engines:
+/// t_final with outputs_at_samples (the sampling grid ends at t_K = t_final), else the last
+/// output time min(j·Δ_out, t_final), j = ⌊t_final/Δ_out + 1e-9⌋ — below t_final when t_final
+/// is not a multiple of Δ_out. A run that diverges stops before it. (The horizon of the run
+/// metrics, analysis/run_metrics.hpp.)
+double last_output_time(const Scenario& scenario, bool outputs_at_samples = false);
+
 /// Runs the scenario, calling `observer` at each output time (streaming: memory stays flat
 /// on long runs). Bad input and a refused engine are InputError; a divergence is the outcome.
 RunStream stream_run(const Scenario& scenario, const RunObserver& observer, const RunOptions& options = {});
