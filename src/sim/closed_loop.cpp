@@ -53,7 +53,10 @@ class Simulator {
     opt.gains = s.controller.gains;
     opt.tracking = s.controller.kanayama;
     opt.trigger = s.controller.trigger;
-    if (!opt.trigger.periodic() && opt.trigger.predictor == TriggerPredictor::leader)
+    // Only the trigger's leader predictor reads the leader's recorded poses: they are kept
+    // for it alone (one per leader sample, 32 B), so other runs stay flat in memory.
+    record_leader_ = !opt.trigger.periodic() && opt.trigger.predictor == TriggerPredictor::leader;
+    if (record_leader_)
       // The trigger's leader predictor (T3): in closed form from the leader's poses at the two
       // instants when both are leader samples (a shared clock), else integrated. The sender
       // and its receivers call it with the same arguments, so they predict the same bits.
@@ -186,7 +189,8 @@ class Simulator {
                                        measured_pose(s_.imperfections.noise, s_.seed, static_cast<int>(n), k, truth));
     if (n == 0) {
       ++traffic_[0].samples;
-      if (leader_t_.empty() || tau > leader_t_.back()) leader_t_.push_back(tau), leader_pose_.push_back(truth);
+      if (record_leader_ && (leader_t_.empty() || tau > leader_t_.back()))
+        leader_t_.push_back(tau), leader_pose_.push_back(truth);
     }
     // Event-triggered broadcasting: the robot stays silent unless (T1) holds.
     if (n > 0 && !robot(n).decide_broadcast()) return;
@@ -474,6 +478,7 @@ class Simulator {
   std::vector<signed char> pattern_a_, pattern_b_;
   std::vector<Pose> world_;
   std::vector<Pose> shifted_;
+  bool record_leader_ = false;      // the trigger's leader predictor: keep the two below
   std::vector<double> leader_t_;    // the leader's sampling instants so far (increasing)
   std::vector<Pose> leader_pose_;   // its pose at each of them
   std::vector<std::int64_t> next_k_;
