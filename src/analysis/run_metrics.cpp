@@ -11,12 +11,17 @@ namespace {
 double norm3(const FormationError& e) {
   return std::sqrt(e.ex * e.ex + e.ey * e.ey + e.etheta * e.etheta);
 }
+/// max(worst, n) where a NaN, once met, stays: a robot whose pose is not a number makes E not a
+/// number (std::max would skip it and read the fleet as close).
+void raise_to(double& worst, double n) {
+  if (!std::isnan(worst) && !(n <= worst)) worst = n;
+}
 }  // namespace
 
 double max_formation_error(std::span<const Pose> shifted_poses) {
   double worst = 0.0;
   for (std::size_t i = 1; i < shifted_poses.size(); ++i)
-    worst = std::max(worst, norm3(formation_error(shifted_poses[i], shifted_poses[0])));
+    raise_to(worst, norm3(formation_error(shifted_poses[i], shifted_poses[0])));
   return worst;
 }
 
@@ -49,7 +54,7 @@ void RunMetrics::add(double t, std::span<const Pose> shifted_poses) {
   for (std::size_t i = 1; i < shifted_poses.size(); ++i) {
     const FormationError e = formation_error(shifted_poses[i], shifted_poses[0]);
     const double n = norm3(e);
-    worst = std::max(worst, n);
+    raise_to(worst, n);
     last_.push_back({static_cast<int>(i), e, n});
   }
   if (holds_history_) {

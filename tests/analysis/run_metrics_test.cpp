@@ -211,5 +211,23 @@ TEST(RunMetricsStreaming, ASampleAfterTheHorizonIsACallersError) {
   EXPECT_THROW(RunMetrics(RunMetricsOptions{.horizon_s = HUGE_VAL}), std::invalid_argument);
 }
 
+// A follower whose pose is not a number makes E not a number, whichever robot it is: the
+// fleet does not read as close (std::max would have skipped it).
+TEST(RunMetricsStreaming, APoseThatIsNotANumberMakesTheErrorNotANumber) {
+  const std::vector<Pose> fine{{0, 0, 0}, {1e-4, 0, 0}, {0, 1e-4, 0}};
+  for (std::size_t bad = 1; bad <= 2; ++bad) {
+    std::vector<Pose> poses = fine;
+    poses[bad].x = std::nan("");
+    EXPECT_TRUE(std::isnan(max_formation_error(poses))) << bad;
+    RunMetrics m({.horizon_s = 2.0});
+    m.add(0.0, fine);
+    m.add(1.0, fine);
+    m.add(2.0, poses);
+    const RunSummary sum = m.summary();
+    EXPECT_TRUE(std::isnan(sum.final_max_error)) << bad;
+    EXPECT_FALSE(sum.settling_time_s.has_value()) << bad;  // below the threshold before, not at the end
+  }
+}
+
 }  // namespace
 }  // namespace cotrack
