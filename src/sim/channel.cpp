@@ -1,8 +1,8 @@
 #include "cotrack/sim/channel.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
-#include <numbers>
 
 #include "cotrack/graph/generators.hpp"
 #include "cotrack/random/splitmix.hpp"
@@ -13,35 +13,18 @@ namespace {
 
 // Chained derive_seed: each id enters through a full SplitMix64 avalanche, so nearby keys
 // (k, k + 1; edge 1→2, 2→1) give unrelated draws. The chain's first three links (seed,
-// stream, a, b) are the DrawKey; the last one is the sample index.
+// stream, a, b) are the DrawKey (kept as the last link's prefix); the last one is the sample
+// index.
 std::uint64_t key_of(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b) noexcept {
   std::uint64_t s = derive_seed(seed, static_cast<std::uint64_t>(stream));
   s = derive_seed(s, a);
   return derive_seed(s, b);
 }
 
-double to_unit(std::uint64_t bits) noexcept { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
-
-
-/// Box–Muller on the pair p of sample k: two independent standard normals (r cos φ, r sin φ).
-std::pair<double, double> normal_pair(DrawKey key, std::int64_t k, int pair) noexcept {
-  // 1 − u1 ∈ (0, 1], so the log is finite.
-  const double u1 = to_unit(draw_bits(key, k, 2 * pair + 1));
-  const double u2 = to_unit(draw_bits(key, k, 2 * pair + 2));
-  const double r = std::sqrt(-2.0 * std::log(1.0 - u1)), phi = 2.0 * std::numbers::pi * u2;
-  return {r * std::cos(phi), r * std::sin(phi)};
-}
-
-
 }  // namespace
 
 DrawKey draw_key(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b) noexcept {
-  return {key_of(seed, stream, a, b)};
-}
-
-double channel_normal(DrawKey key, std::int64_t k, int which) noexcept {
-  const auto [a, b] = normal_pair(key, k, which / 2);  // which ∈ 0..3
-  return which % 2 == 0 ? a : b;
+  return {derive_seed_prefix(key_of(seed, stream, a, b))};
 }
 
 double channel_uniform(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b,
@@ -52,6 +35,46 @@ double channel_uniform(std::uint64_t seed, DrawStream stream, std::uint64_t a, s
 double channel_normal(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b, std::int64_t k,
                       int which) noexcept {
   return channel_normal(draw_key(seed, stream, a, b), k, which);
+}
+
+namespace {
+
+/// bits[r] = draw_bits(keys[r], k, 1 + which) and the ziggurat's fast path on them: out[r]
+/// its normal, miss[r] ≠ 0 where the draw needs the slow path (out[r] then unset). Integer
+/// work and one rounded multiply, so every clone and lane gives the scalar code's bits. The
+/// AVX-512 clone (x86-64-v4) converts the 53-bit integers and gathers the table in vectors;
+/// the baseline one runs the same loop one lane at a time.
+__attribute__((target_clones("arch=x86-64-v4", "default"))) void normals_fast(
+    const ZigguratTable& t, const DrawKey* keys, std::uint64_t add, double* __restrict out,
+    std::uint64_t* __restrict bits, std::uint64_t* __restrict miss, int n) noexcept {
+#pragma omp simd
+  for (int r = 0; r < n; ++r) {
+    const std::uint64_t b = splitmix_mix(keys[r].prefix + add);
+    bits[r] = b;
+    const std::uint64_t i = b & 0xFF;
+    const double x = static_cast<double>(static_cast<std::int64_t>(b >> 11)) * 0x1.0p-53 * t.x[i];
+    miss[r] = !(x < t.x[i + 1]);
+    out[r] = (b & 0x100) ? -x : x;
+  }
+}
+
+}  // namespace
+
+void channel_normals(const ZigguratTable& table, const DrawKey* keys, std::int64_t k, int which, double* out,
+                     std::size_t n) noexcept {
+  // draw_bits: derive_seed_from(prefix, 8k + 1 + which) = mix(prefix + (8k + 1 + which)·c').
+  const std::uint64_t index =
+      static_cast<std::uint64_t>(k) * kDrawsPerSample + 1 + static_cast<std::uint64_t>(which);
+  const std::uint64_t add = index * kDeriveSeedStreamFactor;
+  constexpr std::size_t kChunk = 64;
+  alignas(64) std::uint64_t bits[kChunk];
+  alignas(64) std::uint64_t miss[kChunk];
+  for (std::size_t base = 0; base < n; base += kChunk) {
+    const int m = static_cast<int>(std::min(kChunk, n - base));
+    normals_fast(table, keys + base, add, out + base, bits, miss, m);
+    for (int r = 0; r < m; ++r)
+      if (miss[r]) [[unlikely]] out[base + r] = ziggurat_normal_slow(table, bits[r]);
+  }
 }
 
 Channel::Channel(NetworkSpec spec, std::uint64_t seed) : spec_(std::move(spec)), seed_(seed) {}
@@ -115,19 +138,6 @@ Transmission Channel::transmit(int sender, int receiver, std::int64_t k, double 
     return transmit(sender, receiver, k, sent_at_s, unused);
   }
   return transmit(sender, receiver, k, sent_at_s, links_[edge_key(sender, receiver)]);
-}
-
-Pose measured_pose(const SensingNoise& noise, DrawKey key, std::int64_t k, const Pose& truth) noexcept {
-  // Normals 0, 1 (x, y) from one Box–Muller pair, 2 (θ) from the next: what
-  // channel_normal(key, k, 0..2) gives, with one log and one cos/sin fewer.
-  Pose m = truth;
-  if (noise.sigma_x > 0 || noise.sigma_y > 0) {
-    const auto [nx, ny] = normal_pair(key, k, 0);
-    if (noise.sigma_x > 0) m.x += noise.sigma_x * nx;
-    if (noise.sigma_y > 0) m.y += noise.sigma_y * ny;
-  }
-  if (noise.sigma_theta > 0) m.theta += noise.sigma_theta * normal_pair(key, k, 1).first;
-  return m;
 }
 
 Pose measured_pose(const SensingNoise& noise, std::uint64_t seed, int robot, std::int64_t k,

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <barrier>
+#include <bit>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -289,6 +290,14 @@ void FleetEngine::latch_range_network(std::size_t k, int begin, int end, std::ve
   const bool bernoulli_only = draws_.empty() && links_.empty() && !delayed &&
                               channel.spec().loss_model == LossModel::bernoulli;
   const double p_loss = channel.spec().loss_probability;
+  const std::uint64_t lost_below = !(p_loss > 0.0) ? 0
+                                   : p_loss >= 1.0 ? std::uint64_t{1} << 53
+                                                   : static_cast<std::uint64_t>(std::ceil(p_loss * 0x1.0p53));
+  std::uint64_t lost_bernoulli = 0, sent_bernoulli = 0;
+  struct BroadcastBits {
+    std::uint64_t a, b;
+  };
+  static_assert(sizeof(BroadcastBits) == sizeof(RobotBroadcast));
   for (int i = begin; i < end; ++i) {
     if (i + kAhead < end)
       for (std::uint32_t e = rs[i + kAhead - 1]; e < rs[i + kAhead]; ++e) __builtin_prefetch(&sent[src[e]]);
@@ -300,11 +309,18 @@ void FleetEngine::latch_range_network(std::size_t k, int begin, int end, std::ve
       EdgeState& es = edge_[e];
       const auto j = static_cast<std::size_t>(src[e]);
       if (bernoulli_only) {
-        const bool got = !(channel_uniform(es.loss, kk) < p_loss);  // Channel::lost, Bernoulli
-        ++(got ? delivered : lost);
-        const RobotBroadcast& latest = got ? sent[j] : es.held;
-        es.held = latest;
-        es.k = got ? static_cast<std::int32_t>(kk) : es.k;
+        // Channel::lost, Bernoulli: u < p with u = m·2^−53, m = the draw's top 53 bits, is
+        // m < lost_below exactly. Then masks instead of branches.
+        const std::uint64_t m = draw_bits(es.loss, kk, 0) >> 11;
+        const std::uint64_t got = m >= lost_below ? 1 : 0;
+        lost_bernoulli += 1 - got;
+        const std::uint64_t keep_new = 0 - got;
+        const auto fresh = std::bit_cast<BroadcastBits>(sent[j]);
+        const auto held = std::bit_cast<BroadcastBits>(es.held);
+        es.held = std::bit_cast<RobotBroadcast>(BroadcastBits{(fresh.a & keep_new) | (held.a & ~keep_new),
+                                                              (fresh.b & keep_new) | (held.b & ~keep_new)});
+        es.k = static_cast<std::int32_t>((static_cast<std::uint32_t>(kk) & static_cast<std::uint32_t>(keep_new)) |
+                                         (static_cast<std::uint32_t>(es.k) & ~static_cast<std::uint32_t>(keep_new)));
       } else {
         GilbertElliottLink stateless;  // Bernoulli loss: the chain is not used
         const Transmission tr = channel.transmit(draws_.empty() ? EdgeDraws{es.loss, {}, {}, nullptr} : draws_[e], kk,
@@ -335,6 +351,7 @@ void FleetEngine::latch_range_network(std::size_t k, int begin, int end, std::ve
       age_sum += age;
       age_max = std::max(age_max, age);
     }
+    if (bernoulli_only) sent_bernoulli += e1 - e0;
     latched += heard;
     max_age = std::max(max_age, age_max);
     age_sum_[static_cast<std::size_t>(i)] += age_sum;
@@ -342,6 +359,8 @@ void FleetEngine::latch_range_network(std::size_t k, int begin, int end, std::ve
     pending_heard = heard;
   }
   if (end > begin) law(end - 1, inboxes[(end - 1) & 1], pending_heard);
+  lost += lost_bernoulli;
+  delivered += sent_bernoulli - lost_bernoulli;
   counts.sent += delivered + lost;
   counts.delivered += delivered;
   counts.lost += lost;
@@ -449,7 +468,7 @@ bool FleetEngine::update_range(std::size_t k, int begin, int end, double& max_ha
   const IntervalConstants<N> c(leader_at(k), rule());
   constexpr int kBlock = 64;
   alignas(64) double th[kBlock], dv[kBlock], om[kBlock], z0r[kBlock], z0i[kBlock], c1[kBlock], s1[kBlock],
-      dx[kBlock], dy[kBlock], mx[kBlock], my[kBlock];
+      dx[kBlock], dy[kBlock], mx[kBlock], my[kBlock], nx[kBlock], ny[kBlock], nt[kBlock];
   const std::int64_t next = static_cast<std::int64_t>(k) + 1;
   RobotBroadcast* ring = past_.empty() ? nullptr
                                        : &past_[static_cast<std::size_t>(next % (lag_ + 1)) * (static_cast<std::size_t>(n_) + 1)];
@@ -458,6 +477,7 @@ bool FleetEngine::update_range(std::size_t k, int begin, int end, double& max_ha
   UnitComplex* heading = heading_.data();
   RobotBroadcast* sent = sent_.data();
   const ConsensusFeedback* fb = fb_.data();
+  const ZigguratTable& normals = ziggurat_table();  // the sensing noise's (Noisy)
   for (int i0 = begin; i0 < end; i0 += kBlock) {
     const int nb = std::min(end - i0, kBlock), nv = (nb + 3) & ~3;  // lanes, padded to 4
     for (int r = 0; r < nv; ++r) {
@@ -491,10 +511,16 @@ bool FleetEngine::update_range(std::size_t k, int begin, int end, double& max_ha
       finite = finite && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
     }
     if constexpr (Noisy) {  // it broadcasts (θ, x̃) of its measured pose
+      // measured_pose(noise_, noise_key_[i], next, poses[i]), its normals a block at a time.
+      const DrawKey* keys = &noise_key_[static_cast<std::size_t>(i0)];
+      if (noise_.sigma_x > 0) channel_normals(normals, keys, next, 0, nx, static_cast<std::size_t>(nb));
+      if (noise_.sigma_y > 0) channel_normals(normals, keys, next, 1, ny, static_cast<std::size_t>(nb));
+      if (noise_.sigma_theta > 0) channel_normals(normals, keys, next, 2, nt, static_cast<std::size_t>(nb));
       for (int r = 0; r < nb; ++r) {
-        const auto i = static_cast<std::size_t>(i0 + r);
-        const Pose m = measured_pose(noise_, noise_key_[i], next, poses[i]);
-        mx[r] = m.x, my[r] = m.y, th[r] = m.theta;
+        const Pose& p = poses[i0 + r];
+        mx[r] = noise_.sigma_x > 0 ? p.x + noise_.sigma_x * nx[r] : p.x;
+        my[r] = noise_.sigma_y > 0 ? p.y + noise_.sigma_y * ny[r] : p.y;
+        th[r] = noise_.sigma_theta > 0 ? p.theta + noise_.sigma_theta * nt[r] : p.theta;
       }
       if (noise_.sigma_theta > 0) sincos_batch(th, c1, s1, static_cast<std::size_t>(nb));
       for (int r = 0; r < nb; ++r) sent[i0 + r] = broadcast_of({mx[r], my[r], th[r]}, c1[r], s1[r]);

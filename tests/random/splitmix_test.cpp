@@ -23,6 +23,24 @@ TEST(SplitMix64, StreamIsFixed) {
   EXPECT_EQ(derive_seed(1, 7), 0xBEC75900D34C1334ULL);
 }
 
+TEST(SplitMix64, DeriveSeedInTwoHalvesIsDeriveSeed) {
+  // derive_seed as its header defines it, with SplitMix64 objects; the prefix/from split
+  // (the channels' DrawKey) must give the same bits for any seed and stream.
+  auto reference = [](std::uint64_t seed, std::uint64_t stream) {
+    SplitMix64 a(seed ^ 0x6A09E667F3BCC909ULL);
+    SplitMix64 b(a.next() + stream * 0xD1B54A32D192ED03ULL);
+    b.next();
+    return b.next();
+  };
+  SplitMix64 r(11);
+  for (int n = 0; n < 10000; ++n) {
+    const std::uint64_t seed = n < 3 ? static_cast<std::uint64_t>(n) : r.next();
+    const std::uint64_t stream = n % 2 ? r.next() : static_cast<std::uint64_t>(n);
+    ASSERT_EQ(derive_seed(seed, stream), reference(seed, stream)) << n;
+    ASSERT_EQ(derive_seed_from(derive_seed_prefix(seed), stream), reference(seed, stream)) << n;
+  }
+}
+
 TEST(SplitMix64, BelowStaysInRangeAndCoversIt) {
   SplitMix64 r(3);
   std::vector<int> count(7, 0);

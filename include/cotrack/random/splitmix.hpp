@@ -30,14 +30,34 @@ class SplitMix64 {
   std::uint64_t state_;
 };
 
-/// A seed derived from (seed, stream): independent streams for run r of a sweep, etc.
-/// Inline: the channels draw one per message and sample (sim/channel.hpp), in the fleet
-/// engine's innermost loop.
+/// splitmix64's output function: a bijection of 64-bit words with full avalanche.
+inline std::uint64_t splitmix_mix(std::uint64_t z) noexcept {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+/// derive_seed (below) in two halves, for callers that derive many streams of one seed:
+///     derive_seed(seed, stream) == derive_seed_from(derive_seed_prefix(seed), stream),
+/// the prefix being the part that depends on the seed alone (two of the three rounds).
+inline std::uint64_t derive_seed_prefix(std::uint64_t seed) noexcept {
+  constexpr std::uint64_t gamma = 0x9E3779B97F4A7C15ULL;
+  // SplitMix64 a(seed ^ c).next(), then SplitMix64 b(that + stream·c') advanced twice: b's
+  // second output is mix(that + stream·c' + 2γ).
+  return splitmix_mix((seed ^ 0x6A09E667F3BCC909ULL) + gamma) + 2 * gamma;
+}
+/// The odd constant that spreads the stream ids in derive_seed.
+inline constexpr std::uint64_t kDeriveSeedStreamFactor = 0xD1B54A32D192ED03ULL;
+inline std::uint64_t derive_seed_from(std::uint64_t prefix, std::uint64_t stream) noexcept {
+  return splitmix_mix(prefix + stream * kDeriveSeedStreamFactor);
+}
+
+/// A seed derived from (seed, stream): independent streams for run r of a sweep, etc.:
+/// SplitMix64 a(seed ^ 0x6A09E667F3BCC909), SplitMix64 b(a.next() + stream · 0xD1B54A32D192ED03),
+/// b.next() dropped, b.next() returned. Inline: the channels draw one per message and
+/// sample (sim/channel.hpp), in the fleet engine's innermost loop.
 inline std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
-  SplitMix64 a(seed ^ 0x6A09E667F3BCC909ULL);
-  SplitMix64 b(a.next() + stream * 0xD1B54A32D192ED03ULL);
-  b.next();
-  return b.next();
+  return derive_seed_from(derive_seed_prefix(seed), stream);
 }
 
 /// A seed that is a pure function of (seed, a, b, c), e.g. (scenario seed, sender, receiver,

@@ -19,13 +19,16 @@
 //   chain starts good. Its stationary loss rate is
 //       (p_bg·loss_good + p_gb·loss_bad) / (p_gb + p_bg);
 // - sensing noise of robot i at sample k: the measured pose is the true one plus
-//   (σ_x n_1, σ_y n_2, σ_θ n_3), n standard normals (Box–Muller).
+//   (σ_x n_1, σ_y n_2, σ_θ n_3), n_1, n_2, n_3 independent standard normals, each from one
+//   64-bit draw of the robot's key by the ziggurat (random/ziggurat.hpp).
 
+#include <cstddef>
 #include <cstdint>
 #include <unordered_map>
 
 #include "cotrack/model/pose.hpp"
 #include "cotrack/random/splitmix.hpp"
+#include "cotrack/random/ziggurat.hpp"
 #include "cotrack/sim/imperfections.hpp"
 
 namespace cotrack {
@@ -43,8 +46,7 @@ enum class DrawStream : std::uint64_t { delay = 1, loss = 2, chain = 3, noise = 
 /// U[0, 1) for (seed, stream, a, b, k): a pure function.
 double channel_uniform(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b, std::int64_t k) noexcept;
 /// A standard normal for the same key; `which` ∈ 0..3 picks one of four independent normals of
-/// one key and k (Box–Muller pairs: 0 and 1 are r cos φ and r sin φ of one pair, 2 and 3 of
-/// the next).
+/// one key and k (the ziggurat on sub-draw 1 + which, below).
 double channel_normal(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b, std::int64_t k,
                       int which) noexcept;
 
@@ -53,22 +55,37 @@ double channel_normal(std::uint64_t seed, DrawStream stream, std::uint64_t a, st
 /// channel_uniform(draw_key(seed, s, a, b), k) == channel_uniform(seed, s, a, b, k), and the
 /// same for channel_normal, bit for bit.
 struct DrawKey {
-  std::uint64_t bits = 0;
+  /// derive_seed_prefix of the key's hash h: a draw is derive_seed(h, index), one SplitMix64
+  /// round from here (derive_seed_from).
+  std::uint64_t prefix = 0;
 };
 DrawKey draw_key(std::uint64_t seed, DrawStream stream, std::uint64_t a, std::uint64_t b) noexcept;
-/// Sample k owns the sub-indices 8k … 8k + 7 of a key: one uniform (0) and the pairs of
-/// Box–Muller uniforms (1, 2), (3, 4) of normals 0–1 and 2–3; no two draws of different k
-/// coincide.
+/// Sample k owns the sub-indices 8k … 8k + 7 of a key: one uniform (0) and the draws of
+/// normals 0–3 (1 … 4); no two draws of different k coincide.
 inline constexpr std::uint64_t kDrawsPerSample = 8;
-/// The 64 random bits of sub-draw `which` of sample k.
+/// The 64 random bits of sub-draw `which` of sample k: derive_seed(h, 8k + which).
 inline std::uint64_t draw_bits(DrawKey key, std::int64_t k, int which) noexcept {
-  return derive_seed(key.bits, static_cast<std::uint64_t>(k) * kDrawsPerSample + static_cast<std::uint64_t>(which));
+  return derive_seed_from(key.prefix,
+                          static_cast<std::uint64_t>(k) * kDrawsPerSample + static_cast<std::uint64_t>(which));
 }
 /// U[0, 1) with 53 random bits (inline: one per message in the fleet engine's latch loop).
 inline double channel_uniform(DrawKey key, std::int64_t k) noexcept {
   return static_cast<double>(draw_bits(key, k, 0) >> 11) * 0x1.0p-53;
 }
-double channel_normal(DrawKey key, std::int64_t k, int which) noexcept;
+/// Normal `which` ∈ 0..3 of sample k: ziggurat_normal(draw_bits(key, k, 1 + which)).
+inline double channel_normal(const ZigguratTable& table, DrawKey key, std::int64_t k, int which) noexcept {
+  return ziggurat_normal(table, draw_bits(key, k, 1 + which));
+}
+inline double channel_normal(DrawKey key, std::int64_t k, int which) noexcept {
+  return channel_normal(ziggurat_table(), key, k, which);
+}
+/// out[r] = channel_normal(keys[r], k, which) for r < n, bit for bit: the fleet engine's
+/// batch over a block of robots. The draws' bits and the ziggurat's fast path run in a loop
+/// the compiler vectorises (integer arithmetic, one rounded multiply: the same bits in every
+/// lane and for any n, ChannelNormals.BatchEqualsOneAtATime); the misses then take
+/// ziggurat_normal_slow one by one.
+void channel_normals(const ZigguratTable& table, const DrawKey* keys, std::int64_t k, int which, double* out,
+                     std::size_t n) noexcept;
 
 /// The key `a` of the draws on the edge sender → receiver: sender · 2^32 + receiver.
 constexpr std::uint64_t edge_key(int sender, int receiver) noexcept {
@@ -133,7 +150,19 @@ Pose measured_pose(const SensingNoise& noise, std::uint64_t seed, int robot, std
 inline DrawKey noise_key(std::uint64_t seed, int robot) noexcept {
   return draw_key(seed, DrawStream::noise, static_cast<std::uint64_t>(robot), 0);
 }
-/// Same as measured_pose(noise, seed, robot, k, truth), from the robot's key.
-Pose measured_pose(const SensingNoise& noise, DrawKey robot_key, std::int64_t k, const Pose& truth) noexcept;
+/// Same as measured_pose(noise, seed, robot, k, truth), from the robot's key and the
+/// ziggurat's table (inline: the fleet engine's per-robot loop). x, y and θ take normals
+/// 0, 1 and 2 of sample k; a σ of 0 adds nothing (and draws nothing).
+inline Pose measured_pose(const SensingNoise& noise, const ZigguratTable& table, DrawKey robot_key, std::int64_t k,
+                          const Pose& truth) noexcept {
+  Pose m = truth;
+  if (noise.sigma_x > 0) m.x += noise.sigma_x * channel_normal(table, robot_key, k, 0);
+  if (noise.sigma_y > 0) m.y += noise.sigma_y * channel_normal(table, robot_key, k, 1);
+  if (noise.sigma_theta > 0) m.theta += noise.sigma_theta * channel_normal(table, robot_key, k, 2);
+  return m;
+}
+inline Pose measured_pose(const SensingNoise& noise, DrawKey robot_key, std::int64_t k, const Pose& truth) noexcept {
+  return measured_pose(noise, ziggurat_table(), robot_key, k, truth);
+}
 
 }  // namespace cotrack
