@@ -77,6 +77,34 @@ void channel_normals(const ZigguratTable& table, const DrawKey* keys, std::int64
   }
 }
 
+namespace {
+
+__attribute__((target_clones("arch=x86-64-v4", "default"))) void delivered_fast(
+    const DrawKey* keys, std::uint64_t add, std::uint64_t lost_below, std::uint64_t* __restrict delivered,
+    int n) noexcept {
+#pragma omp simd
+  for (int r = 0; r < n; ++r)
+    delivered[r] = (splitmix_mix(keys[r].prefix + add) >> 11) >= lost_below ? ~std::uint64_t{0} : 0;
+}
+
+}  // namespace
+
+std::uint64_t bernoulli_lost_below(double p) noexcept {
+  // p·2^53 is exact (a power-of-two scaling), so m < p·2^53 ⇔ m < ⌈p·2^53⌉ for integers m.
+  if (!(p > 0.0)) return 0;
+  if (p >= 1.0) return std::uint64_t{1} << 53;
+  return static_cast<std::uint64_t>(std::ceil(p * 0x1.0p53));
+}
+
+void bernoulli_delivered(const DrawKey* keys, std::int64_t k, std::uint64_t lost_below, std::uint64_t* delivered,
+                         std::size_t n) noexcept {
+  // draw_bits(key, k, 0) = mix(prefix + 8k·c').
+  const std::uint64_t add = static_cast<std::uint64_t>(k) * kDrawsPerSample * kDeriveSeedStreamFactor;
+  constexpr std::size_t kChunk = 1 << 20;  // int lanes
+  for (std::size_t base = 0; base < n; base += kChunk)
+    delivered_fast(keys + base, add, lost_below, delivered + base, static_cast<int>(std::min(kChunk, n - base)));
+}
+
 Channel::Channel(NetworkSpec spec, std::uint64_t seed) : spec_(std::move(spec)), seed_(seed) {}
 
 const EdgeLoss* Channel::edge_override(int sender, int receiver) const noexcept {

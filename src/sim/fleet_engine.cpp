@@ -125,13 +125,14 @@ FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, std::optional
     if (net.has_delay()) lag_ = static_cast<int>(std::ceil(net.delay_s.hi / period_));
     const std::size_t edges = graph_.num_edges();
     edge_.resize(edges);
+    loss_key_.resize(edges);
     const bool gilbert_elliott = net.loss_model == LossModel::gilbert_elliott;
     if (gilbert_elliott || !net.delay_s.constant() || !net.edge_loss.empty()) draws_.resize(edges);
     if (gilbert_elliott) links_.resize(edges);
     for (int i = 1; i <= n_; ++i)
       for (std::uint32_t e = graph_.row_start[i - 1]; e < graph_.row_start[i]; ++e) {
         const EdgeDraws d = channel_->edge_draws(graph_.source[e], i);
-        edge_[e].loss = d.loss;
+        loss_key_[e] = d.loss;
         if (!draws_.empty()) draws_[e] = d;
       }
     if (net.has_delay()) {
@@ -226,6 +227,7 @@ std::size_t FleetEngine::memory_bytes() const noexcept {
          offsets_.capacity() * sizeof(Offset) + graph_.row_start.capacity() * sizeof(std::uint32_t) +
          graph_.source.capacity() * sizeof(std::int32_t) + graph_.weight.capacity() * sizeof(double) +
          noise_key_.capacity() * sizeof(DrawKey) + edge_.capacity() * sizeof(EdgeState) +
+         loss_key_.capacity() * sizeof(DrawKey) +
          draws_.capacity() * sizeof(EdgeDraws) + links_.capacity() * sizeof(GilbertElliottLink) +
          arrival_.capacity() * sizeof(double) + past_.capacity() * sizeof(RobotBroadcast) +
          age_sum_.capacity() * sizeof(double);
@@ -289,18 +291,24 @@ void FleetEngine::latch_range_network(std::size_t k, int begin, int end, std::ve
   // (a 30 % loss is a branch the predictor misses a third of the time).
   const bool bernoulli_only = draws_.empty() && links_.empty() && !delayed &&
                               channel.spec().loss_model == LossModel::bernoulli;
-  const double p_loss = channel.spec().loss_probability;
-  const std::uint64_t lost_below = !(p_loss > 0.0) ? 0
-                                   : p_loss >= 1.0 ? std::uint64_t{1} << 53
-                                                   : static_cast<std::uint64_t>(std::ceil(p_loss * 0x1.0p53));
+  const std::uint64_t lost_below = bernoulli_lost_below(channel.spec().loss_probability);
   std::uint64_t lost_bernoulli = 0, sent_bernoulli = 0;
+  // The delivered masks of the edges [w0, w1), drawn a chunk at a time (bernoulli_delivered);
+  // the range's edges are met in order.
+  constexpr std::uint32_t kMaskChunk = 256;
+  alignas(64) std::uint64_t delivered_mask[kMaskChunk];
+  const std::uint32_t e_last = rs[end - 1];
+  std::uint32_t w0 = 0, w1 = rs[begin - 1];
+  const DrawKey* loss_key = loss_key_.data();
   struct BroadcastBits {
     std::uint64_t a, b;
   };
   static_assert(sizeof(BroadcastBits) == sizeof(RobotBroadcast));
   for (int i = begin; i < end; ++i) {
-    if (i + kAhead < end)
+    if (i + kAhead < end) {
       for (std::uint32_t e = rs[i + kAhead - 1]; e < rs[i + kAhead]; ++e) __builtin_prefetch(&sent[src[e]]);
+      __builtin_prefetch(&edge_[rs[i + kAhead - 1]], 1);  // the held messages, a few rows ahead
+    }
     const std::uint32_t e0 = rs[i - 1], e1 = rs[i];
     ReceivedBroadcast* inbox = inboxes[i & 1];
     std::size_t heard = 0;
@@ -308,22 +316,31 @@ void FleetEngine::latch_range_network(std::size_t k, int begin, int end, std::ve
     for (std::uint32_t e = e0; e < e1; ++e) {
       EdgeState& es = edge_[e];
       const auto j = static_cast<std::size_t>(src[e]);
+      RobotBroadcast held_now;
+      std::int32_t k_now;
       if (bernoulli_only) {
-        // Channel::lost, Bernoulli: u < p with u = m·2^−53, m = the draw's top 53 bits, is
-        // m < lost_below exactly. Then masks instead of branches.
-        const std::uint64_t m = draw_bits(es.loss, kk, 0) >> 11;
-        const std::uint64_t got = m >= lost_below ? 1 : 0;
-        lost_bernoulli += 1 - got;
-        const std::uint64_t keep_new = 0 - got;
+        // Channel::lost, Bernoulli, for a chunk of edges at once; then masks, not branches
+        // (a 30 % loss is a branch the predictor misses a third of the time).
+        if (e == w1) {
+          w0 = e;
+          w1 = std::min(e_last, e + kMaskChunk);
+          bernoulli_delivered(loss_key + w0, kk, lost_below, delivered_mask, w1 - w0);
+          // The next chunk's keys are read in one burst: fetched now, they arrive in time.
+          for (std::uint32_t q = w1; q < std::min(e_last, w1 + kMaskChunk); q += 8) __builtin_prefetch(loss_key + q);
+        }
+        const std::uint64_t keep_new = delivered_mask[e - w0];
+        lost_bernoulli += 1 - (keep_new & 1);
         const auto fresh = std::bit_cast<BroadcastBits>(sent[j]);
         const auto held = std::bit_cast<BroadcastBits>(es.held);
-        es.held = std::bit_cast<RobotBroadcast>(BroadcastBits{(fresh.a & keep_new) | (held.a & ~keep_new),
-                                                              (fresh.b & keep_new) | (held.b & ~keep_new)});
-        es.k = static_cast<std::int32_t>((static_cast<std::uint32_t>(kk) & static_cast<std::uint32_t>(keep_new)) |
-                                         (static_cast<std::uint32_t>(es.k) & ~static_cast<std::uint32_t>(keep_new)));
+        held_now = std::bit_cast<RobotBroadcast>(BroadcastBits{(fresh.a & keep_new) | (held.a & ~keep_new),
+                                                               (fresh.b & keep_new) | (held.b & ~keep_new)});
+        k_now = static_cast<std::int32_t>((static_cast<std::uint32_t>(kk) & static_cast<std::uint32_t>(keep_new)) |
+                                          (static_cast<std::uint32_t>(es.k) & ~static_cast<std::uint32_t>(keep_new)));
+        es.held = held_now;
+        es.k = k_now;
       } else {
         GilbertElliottLink stateless;  // Bernoulli loss: the chain is not used
-        const Transmission tr = channel.transmit(draws_.empty() ? EdgeDraws{es.loss, {}, {}, nullptr} : draws_[e], kk,
+        const Transmission tr = channel.transmit(draws_.empty() ? EdgeDraws{loss_key[e], {}, {}, nullptr} : draws_[e], kk,
                                                  t_k, links_.empty() ? stateless : links_[e]);
         ++(tr.delivered ? delivered : lost);
         if (!delayed) {
@@ -342,12 +359,14 @@ void FleetEngine::latch_range_network(std::size_t k, int begin, int end, std::ve
             }
           }
         }
+        held_now = es.held;
+        k_now = es.k;
       }
-      if (es.k < 0) continue;  // not heard yet: left out of the sums
+      if (k_now < 0) continue;  // not heard yet: left out of the sums
       inbox[heard].weight = w[e];
-      inbox[heard].from = es.held;
+      inbox[heard].from = held_now;
       ++heard;
-      const double age = t_k - sample_time(es.k);
+      const double age = t_k - sample_time(k_now);
       age_sum += age;
       age_max = std::max(age_max, age);
     }

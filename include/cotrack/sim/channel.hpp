@@ -87,6 +87,16 @@ inline double channel_normal(DrawKey key, std::int64_t k, int which) noexcept {
 void channel_normals(const ZigguratTable& table, const DrawKey* keys, std::int64_t k, int which, double* out,
                      std::size_t n) noexcept;
 
+/// Bernoulli loss in integers: with m the top 53 bits of the loss draw, u = m·2^−53 < p
+/// exactly when m < bernoulli_lost_below(p) (⌈p·2^53⌉, 0 for p ≤ 0 or NaN, 2^53 for p ≥ 1).
+std::uint64_t bernoulli_lost_below(double p) noexcept;
+/// Message k on a run of edges under Bernoulli loss: delivered[r] = all ones when message k
+/// on the edge of keys[r] arrives, 0 when it is lost — !(channel_uniform(keys[r], k) < p)
+/// with lost_below = bernoulli_lost_below(p), as Channel::transmit decides (the fleet
+/// engine's batch: a loop the compiler vectorises, ChannelLoss.BatchDecidesAsTheChannel).
+void bernoulli_delivered(const DrawKey* keys, std::int64_t k, std::uint64_t lost_below, std::uint64_t* delivered,
+                         std::size_t n) noexcept;
+
 /// The key `a` of the draws on the edge sender → receiver: sender · 2^32 + receiver.
 constexpr std::uint64_t edge_key(int sender, int receiver) noexcept {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(sender)) << 32) | static_cast<std::uint32_t>(receiver);

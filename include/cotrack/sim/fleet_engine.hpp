@@ -241,12 +241,12 @@ class FleetEngine {
   int lag_ = 0;                         // L: a message arrives at most L samples late
   struct EdgeState {                    // per in-edge, CSR order
     RobotBroadcast held;                // the last message latched
-    DrawKey loss;                       // its loss draws' key
     std::int32_t k = -1;                // the latched message's index, −1: not heard yet
   };
   std::vector<EdgeState> edge_;
+  std::vector<DrawKey> loss_key_;       // per in-edge: its loss draws' key (contiguous: batched)
   std::vector<EdgeDraws> draws_;        // per edge, with Gilbert–Elliott loss, a non-constant
-                                        // delay or per-edge losses (else edge_[e].loss is all)
+                                        // delay or per-edge losses (else loss_key_[e] is all)
   std::vector<GilbertElliottLink> links_;  // per edge, Gilbert–Elliott loss
   std::vector<double> arrival_;         // per edge, ring of L + 1 (delay): arrival, +inf if lost
   std::vector<RobotBroadcast> past_;    // ring of L + 1 samples × (N + 1) broadcasts (delay)

@@ -1,6 +1,6 @@
-// The sensing noise's draws (sim/channel.hpp): the fleet engine's batch equals the one-at-a-
-// time normal bit for bit, and the three components of a robot's noise are independent
-// standard normals across robots and samples.
+// The channel's batched draws (sim/channel.hpp): the fleet engine's batches of normals and
+// of Bernoulli losses equal the one-at-a-time draws bit for bit, and the three components of
+// a robot's sensing noise are independent standard normals across robots and samples.
 
 #include <gtest/gtest.h>
 
@@ -36,6 +36,32 @@ TEST(ChannelNormals, BatchEqualsOneAtATime) {
       }
     }
   EXPECT_GT(slow, 100);  // the slow paths were among them (1.5 % of 80 400 draws)
+}
+
+TEST(ChannelLoss, BatchDecidesAsTheChannel) {
+  // bernoulli_delivered against Channel::transmit's u < p, for p at and around the edges
+  // (0, 1, the ulp-sized thresholds) and for edge counts 1 … 300.
+  std::vector<DrawKey> keys;
+  for (int i = 0; i < 300; ++i) keys.push_back(draw_key(5, DrawStream::loss, edge_key(i, i + 1), 0));
+  std::vector<std::uint64_t> mask(keys.size());
+  for (double p : {0.0, 1e-300, 0x1.0p-53, 0.3, 0.5, 0.7, 1.0 - 0x1.0p-53, 1.0, 2.0}) {
+    const std::uint64_t below = bernoulli_lost_below(p);
+    for (std::int64_t k : {0LL, 3LL, 4096LL}) {
+      const std::size_t n = 1 + static_cast<std::size_t>(k + static_cast<std::int64_t>(p * 1000)) % keys.size();
+      bernoulli_delivered(keys.data(), k, below, mask.data(), n);
+      for (std::size_t r = 0; r < n; ++r) {
+        const bool delivered = !(channel_uniform(keys[r], k) < p);
+        ASSERT_EQ(mask[r], delivered ? ~std::uint64_t{0} : 0) << p << " " << k << " " << r;
+      }
+    }
+  }
+  // And the count of a 30 % loss over many draws is 30 %.
+  int lost = 0;
+  for (std::int64_t k = 0; k < 1000; ++k) {
+    bernoulli_delivered(keys.data(), k, bernoulli_lost_below(0.3), mask.data(), keys.size());
+    for (std::uint64_t m : mask) lost += m == 0;
+  }
+  EXPECT_NEAR(lost / 300000.0, 0.3, 5 * std::sqrt(0.3 * 0.7 / 300000.0));
 }
 
 TEST(ChannelNormals, MeasuredPoseTakesNormalsZeroToTwo) {
