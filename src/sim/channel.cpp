@@ -44,18 +44,23 @@ namespace {
 /// work and one rounded multiply, so every clone and lane gives the scalar code's bits. The
 /// AVX-512 clone (x86-64-v4) converts the 53-bit integers and gathers the table in vectors;
 /// the baseline one runs the same loop one lane at a time.
-__attribute__((target_clones("arch=x86-64-v4", "default"))) void normals_fast(
+/// Returns the number of misses.
+__attribute__((target_clones("arch=x86-64-v4", "default"))) std::uint64_t normals_fast(
     const ZigguratTable& t, const DrawKey* keys, std::uint64_t add, double* __restrict out,
     std::uint64_t* __restrict bits, std::uint64_t* __restrict miss, int n) noexcept {
-#pragma omp simd
+  std::uint64_t misses = 0;
+#pragma omp simd reduction(+ : misses)
   for (int r = 0; r < n; ++r) {
     const std::uint64_t b = splitmix_mix(keys[r].prefix + add);
     bits[r] = b;
     const std::uint64_t i = b & 0xFF;
     const double x = static_cast<double>(static_cast<std::int64_t>(b >> 11)) * 0x1.0p-53 * t.x[i];
-    miss[r] = !(x < t.x[i + 1]);
+    const std::uint64_t m = !(x < t.x[i + 1]);
+    miss[r] = m;
+    misses += m;
     out[r] = (b & 0x100) ? -x : x;
   }
+  return misses;
 }
 
 }  // namespace
@@ -71,9 +76,12 @@ void channel_normals(const ZigguratTable& table, const DrawKey* keys, std::int64
   alignas(64) std::uint64_t miss[kChunk];
   for (std::size_t base = 0; base < n; base += kChunk) {
     const int m = static_cast<int>(std::min(kChunk, n - base));
-    normals_fast(table, keys + base, add, out + base, bits, miss, m);
-    for (int r = 0; r < m; ++r)
-      if (miss[r]) [[unlikely]] out[base + r] = ziggurat_normal_slow(table, bits[r]);
+    std::uint64_t misses = normals_fast(table, keys + base, add, out + base, bits, miss, m);
+    for (int r = 0; misses > 0; ++r)  // a miss is 1.5 % of draws: none in 38 % of chunks
+      if (miss[r]) {
+        out[base + static_cast<std::size_t>(r)] = ziggurat_normal_slow(table, bits[r]);
+        --misses;
+      }
   }
 }
 
