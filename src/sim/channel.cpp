@@ -42,8 +42,9 @@ namespace {
 /// bits[r] = draw_bits(keys[r], k, 1 + which) and the ziggurat's fast path on them: out[r]
 /// its normal, miss[r] ≠ 0 where the draw needs the slow path (out[r] then unset). Integer
 /// work and one rounded multiply, so every clone and lane gives the scalar code's bits. The
-/// AVX-512 clone (x86-64-v4) converts the 53-bit integers and gathers the table in vectors;
-/// the baseline one runs the same loop one lane at a time.
+/// AVX-512 clone (x86-64-v4) hashes, converts and compares eight lanes at once (the table's
+/// look-ups are lane by lane loads; hardware gathers measured slower); the baseline one runs
+/// the same loop one lane at a time.
 /// Returns the number of misses.
 __attribute__((target_clones("arch=x86-64-v4", "default"))) std::uint64_t normals_fast(
     const ZigguratTable& t, const DrawKey* keys, std::uint64_t add, double* __restrict out,
