@@ -148,13 +148,9 @@ int run(const LaunchArgs& a) {
   runtime::parse_cmd_vel_type(a.cmd_vel);
   if (a.rt_priority < 0 || a.rt_priority > 99)
     throw InputError({"--rt-priority", 0, ""}, "expected a SCHED_FIFO priority in 1..99 (0: the normal scheduler)");
-  if (!(a.rate > 0) || !std::isfinite(a.rate) || a.rate > 10000)
-    throw InputError({"--rate", 0, ""}, "expected a cmd_vel rate in (0, 10000] Hz");
+  runtime::check_command_rate(a.rate);
   if (a.odom_lead) {
-    const double odom_period_s = 1.0 / runtime::PlantOptions{}.odom_rate_hz;
-    if (!(*a.odom_lead >= 0) || !(*a.odom_lead < odom_period_s))
-      throw InputError({"--odom-lead", 0, ""}, fmt::format("expected seconds in [0, {}) (one odometry period of the "
-                                                           "plant)", odom_period_s));
+    runtime::check_odom_lead(*a.odom_lead, runtime::PlantOptions{}.odom_rate_hz);
     if (a.sim_time || a.no_plant)
       throw InputError({"--odom-lead", 0, ""}, a.sim_time ? "under --sim-time odometry falls on the clock's instants"
                                                           : "with --no-plant there is no plant to lead");

@@ -94,8 +94,7 @@ int run(const NodeArgs& a) {
   o.clock = a.sim_time ? runtime::ClockSource::sim : runtime::ClockSource::system;
   o.cmd_vel = runtime::parse_cmd_vel_type(a.cmd_vel);
   o.robot_prefix = a.dds.robot_prefix;
-  if (!(a.rate > 0) || !std::isfinite(a.rate) || a.rate > 10000)
-    throw InputError({"--rate", 0, ""}, "expected a command rate in (0, 10000] Hz");
+  runtime::check_command_rate(a.rate);
   o.core.command_rate_hz = a.rate;
   if (!(a.loss >= 0 && a.loss <= 1)) throw InputError({"--loss", 0, ""}, "expected a probability in [0, 1]");
   if (a.loss > 0) {

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "cotrack/error.hpp"
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/stop.hpp"
@@ -314,6 +315,11 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
         h->report.offset_samples ? h->offset_sum / static_cast<double>(h->report.offset_samples) : 0.0;
   }
   return reports();
+}
+
+void check_command_rate(double hz) {
+  if (!(hz > 0) || !std::isfinite(hz) || hz > 10000)
+    throw InputError({"--rate", 0, ""}, "expected a cmd_vel rate in (0, 10000] Hz");
 }
 
 std::string robot_list_text(const std::vector<int>& robots) {

@@ -36,8 +36,7 @@ void SimulatedBase::command(const Velocity& u, std::int64_t t_ns) {
 void validate(const PlantOptions& o, const Scenario& s) {
   if (!(o.odom_rate_hz > 0) || !std::isfinite(o.odom_rate_hz) || o.odom_rate_hz > 10000)
     throw InputError({"--rate", 0, ""}, "expected an odometry rate in (0, 10000] Hz");
-  if (!(o.odom_lead_s >= 0) || !(o.odom_lead_s < 1.0 / o.odom_rate_hz))
-    throw InputError({"--odom-lead", 0, ""}, "expected seconds in [0, one odometry period)");
+  check_odom_lead(o.odom_lead_s, o.odom_rate_hz);
   if (o.clock == ClockSource::sim) {
     if (!(o.clock_step_s >= 1e-6) || !(o.clock_step_s <= 1.0))
       throw InputError({"--clock-step", 0, ""}, "expected a step of the simulated clock in [1e-6, 1] s");
@@ -347,6 +346,12 @@ PlantReport run_plant(const Participant& participant, const Scenario& scenario, 
   validate(options, scenario);
   Plant plant(participant, scenario, options, log);
   return plant.run();
+}
+
+void check_odom_lead(double lead_s, double odom_rate_hz) {
+  const double period_s = 1.0 / odom_rate_hz;
+  if (!(lead_s >= 0) || !(lead_s < period_s))
+    throw InputError({"--odom-lead", 0, ""}, fmt::format("expected seconds in [0, {}) (one odometry period)", period_s));
 }
 
 double odom_lead_between_bursts_s(double odom_rate_hz, double command_rate_hz) {

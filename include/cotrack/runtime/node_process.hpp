@@ -76,6 +76,9 @@ struct NodeProcessReport {
 std::vector<NodeProcessReport> run_nodes(const Participant& participant, const Scenario& scenario,
                                          const NodeProcessOptions& options, void (*log)(const std::string&) = nullptr);
 
+/// A node's cmd_vel rate must lie in (0, 10000] Hz: InputError ("--rate") otherwise.
+void check_command_rate(double hz);
+
 /// "1-3,5": increasing robot ids, runs of consecutive ones as ranges.
 std::string robot_list_text(const std::vector<int>& robots);
 

@@ -135,4 +135,7 @@ PlantReport run_plant(const Participant& participant, const Scenario& scenario, 
 ///   not 1 ms before them (docs/runtime.md, "Jitter").
 double odom_lead_between_bursts_s(double odom_rate_hz, double command_rate_hz);
 
+/// An odometry lead must lie in [0, one odometry period): InputError ("--odom-lead") otherwise.
+void check_odom_lead(double lead_s, double odom_rate_hz);
+
 }  // namespace cotrack::runtime
