@@ -54,6 +54,8 @@ struct LaunchArgs {
   bool paced = false;
   double origin_wait = 30.0;
   int rt_priority = 0;
+  int control_threads = 0;          // each node's --control-threads (0: its default)
+  double sched_slice = runtime::NodeProcessOptions{}.sched_slice_s;  // each node's --sched-slice
   int nodes_per_process = 1;        // robots' controllers hosted by one node process
   std::optional<double> odom_lead;  // the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  // ROBOT@T
@@ -149,6 +151,8 @@ int run(const LaunchArgs& a) {
   if (a.rt_priority < 0 || a.rt_priority > 99)
     throw InputError({"--rt-priority", 0, ""}, "expected a SCHED_FIFO priority in 1..99 (0: the normal scheduler)");
   runtime::check_command_rate(a.rate);
+  runtime::check_control_threads(a.control_threads);
+  runtime::check_sched_slice(a.sched_slice);
   if (a.odom_lead) {
     runtime::check_odom_lead(*a.odom_lead, runtime::PlantOptions{}.odom_rate_hz);
     if (a.sim_time || a.no_plant)
@@ -216,7 +220,9 @@ int run(const LaunchArgs& a) {
         fmt::format("node {}", ids),
         argv({"node"}, {alone ? "--robot" : "--robots", ids, "--rate", fmt::format("{}", a.rate), "--cmd-vel",
                         a.cmd_vel, "--robot-prefix", a.dds.robot_prefix, "--loss", fmt::format("{}", a.loss), "--seed",
-                        std::to_string(a.seed), "--rt-priority", std::to_string(a.rt_priority), "--report",
+                        std::to_string(a.seed), "--rt-priority", std::to_string(a.rt_priority),
+                        "--control-threads", std::to_string(a.control_threads), "--sched-slice",
+                        fmt::format("{}", a.sched_slice), "--report",
                         (logs / "node-{}.json").string()}),
         logs / fmt::format("node-{}.log", ids));
     for (int i = first; i <= last; ++i) node_index[static_cast<std::size_t>(i)] = index;
@@ -383,6 +389,8 @@ int run(const LaunchArgs& a) {
   nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
   double lat50 = 0, lat99 = 0, jit99 = 0, lag99 = 0;
   int realtime_nodes = 0;
+  std::size_t control_threads = 0;  // the most any node process ran
+  int sliced_nodes = 0;
   std::uint64_t received = 0, dropped = 0, missed = 0, samples = 0;
   for (int i = 1; i <= n; ++i) {
     std::ifstream in(logs / fmt::format("node-{}.json", i));
@@ -398,6 +406,8 @@ int run(const LaunchArgs& a) {
     missed += j.value("missed", std::uint64_t{0});
     samples += j.value("samples", std::uint64_t{0});
     realtime_nodes += j.value("realtime", false) ? 1 : 0;
+    control_threads = std::max(control_threads, j.value("control_threads", std::size_t{1}));
+    sliced_nodes += j.value("sched_slice_s", 0.0) > 0 ? 1 : 0;
     nodes.push_back(j);
   }
   summary["launch"] = {{"clock", !a.sim_time ? "system" : a.no_plant ? "sim" : a.paced ? "sim, paced" : "sim, lockstep"},
@@ -417,6 +427,9 @@ int run(const LaunchArgs& a) {
                        {"rt_priority", a.rt_priority},
                        {"nodes_per_process", a.nodes_per_process},
                        {"nodes_under_sched_fifo", realtime_nodes},
+                       {"control_threads", control_threads},
+                       {"sched_slice_s", a.sched_slice},
+                       {"nodes_with_sched_slice", sliced_nodes},
                        {"odometry_heard", [&] {
                           nlohmann::ordered_json o = nlohmann::ordered_json::array();
                           for (std::size_t r = 0; r < heard.size(); ++r)
@@ -483,6 +496,14 @@ Action add_launch_command(CLI::App& app) {
                   "Each node's control thread under SCHED_FIFO at this priority (1..99) where permitted\n"
                   "(default 0: the normal scheduler; summary.json says how many nodes got it)")
       ->type_name("P");
+  cmd->add_option("--control-threads", args->control_threads,
+                  "Each node process's control threads, one per core, all woken at each due instant;\n"
+                  "the first to run takes the sample (default 0: two where there are two cores; 1: one)")
+      ->type_name("N");
+  cmd->add_option("--sched-slice", args->sched_slice,
+                  "The time slice each node's control threads ask of the normal scheduler (Linux >= 6.12):\n"
+                  "woken at t_k, they preempt a task with a longer one (default 0.0001 s; 0: the kernel's)")
+      ->type_name("S");
   cmd->add_option("--loss", args->loss, "Fraction of broadcasts each node drops on receipt, seeded (default 0)")
       ->type_name("P");
   cmd->add_option("--seed", args->seed, "Seed of --loss")->type_name("S");

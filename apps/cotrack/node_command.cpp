@@ -30,6 +30,8 @@ struct NodeArgs {
   std::uint64_t seed = 0;
   std::string report;
   int rt_priority = 0;
+  int control_threads = 0;  // 0: the default (two on two cores or more)
+  double sched_slice = runtime::NodeProcessOptions{}.sched_slice_s;
 };
 
 void log_line(const std::string& line) {
@@ -80,6 +82,8 @@ nlohmann::ordered_json report_json(const runtime::NodeProcessReport& r, std::siz
           {"ready_sent", r.ready_sent},
           {"holds_expired", r.holds_expired},
           {"realtime", r.realtime},
+          {"control_threads", r.control_threads},
+          {"sched_slice_s", r.sched_slice_s},
           {"events", events_json(r.events)},
           // A robot's share of its process's CPU (the process's, when it hosts only this robot).
           {"cpu_s", cpu / static_cast<double>(hosted)},
@@ -105,6 +109,10 @@ int run(const NodeArgs& a) {
   if (a.rt_priority < 0 || a.rt_priority > 99)
     throw InputError({"--rt-priority", 0, ""}, "expected a SCHED_FIFO priority in 1..99 (0: the normal scheduler)");
   o.rt_priority = a.rt_priority;
+  runtime::check_control_threads(a.control_threads);
+  o.control_threads = a.control_threads;
+  runtime::check_sched_slice(a.sched_slice);
+  o.sched_slice_s = a.sched_slice;
   if (!std::isnan(a.duration)) {
     if (!(a.duration > 0)) throw InputError({"--duration", 0, ""}, "expected a positive number of seconds");
     o.duration_s = a.duration;
@@ -188,6 +196,17 @@ Action add_node_command(CLI::App& app) {
                   "Run the control thread under SCHED_FIFO at this priority (1..99) if permitted (root,\n"
                   "CAP_SYS_NICE or RLIMIT_RTPRIO); refused, it says so and runs on (default 0: normal scheduler)")
       ->type_name("P");
+  cmd->add_option("--control-threads", args->control_threads,
+                  "Threads that wake at each due instant, one per core; the first to run takes the\n"
+                  "sample (default 0: two where the process may use two cores; 1: a single thread;\n"
+                  "under --sim-time always one). A virtual machine can take one vCPU away for ms\n"
+                  "(docs/runtime.md, \"Jitter\")")
+      ->type_name("N");
+  cmd->add_option("--sched-slice", args->sched_slice,
+                  "The time slice each control thread asks of the normal scheduler (Linux >= 6.12,\n"
+                  "no privilege needed): woken, it preempts a task with a longer one at once\n"
+                  "(default 0.0001 s, the kernel's shortest; 0: the kernel's default, about 1.5 ms)")
+      ->type_name("S");
   cmd->add_option("--report", args->report,
                   "Write the node's counts and timings to this JSON file at exit ({} in the name: the\n"
                   "robot id, one file per robot; needed with several --robots)")

@@ -4,13 +4,19 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstring>
 #include <functional>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <thread>
 #include <vector>
@@ -107,6 +113,46 @@ void log_event(const NodeEvent& e, int i, const Scenario& s, const std::function
   }
 }
 
+
+/// What a host waits for after a turn.
+struct HostWait {
+  enum class Kind { first_clock, sim_messages, odometry, until, messages, done } kind = Kind::done;
+  std::int64_t due_ns = 0;           // until, messages: the instant on the system clock
+  HostedRobot* awaiting = nullptr;   // odometry: the robot that has had none yet
+  std::chrono::nanoseconds timeout{};  // sim_messages
+};
+
+/// The kernel's scheduling attributes of a thread (struct sched_attr of sched_setattr(2),
+/// declared here: glibc has no wrapper for it).
+struct SchedAttr {
+  std::uint32_t size = sizeof(SchedAttr);
+  std::uint32_t sched_policy = 0;
+  std::uint64_t sched_flags = 0;
+  std::int32_t sched_nice = 0;
+  std::uint32_t sched_priority = 0;
+  std::uint64_t sched_runtime = 0;
+  std::uint64_t sched_deadline = 0;
+  std::uint64_t sched_period = 0;
+};
+
+/// The cores this process may run on (its affinity mask), in increasing order.
+std::vector<int> allowed_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> out;
+  if (::sched_getaffinity(0, sizeof set, &set) != 0) return out;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) out.push_back(c);
+  return out;
+}
+
+void pin_to_core(int core) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(core, &set);
+  ::pthread_setaffinity_np(::pthread_self(), sizeof set, &set);  // best effort: unpinned, it still works
+}
+
 }  // namespace
 
 std::vector<NodeProcessReport> run_nodes(const Participant& participant, const Scenario& s,
@@ -133,23 +179,6 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
   for (const auto& h : robots)
     for (const auto& r : h->heard) waitset.attach(r);
   clock.attach_to(waitset);
-
-  // Its timers expire when due: the kernel's default slack for a normal thread (50 µs) would
-  // be added to the wake-up at every t_k. (A real-time thread has none.)
-  ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
-  bool realtime = false;
-  if (o.rt_priority > 0) {
-    // This thread only (Linux: a tid): the wake-up at t_k then preempts every normal task —
-    // another build, Cyclone's receive threads, the plant. Refused without the privilege.
-    sched_param sp{};
-    sp.sched_priority = o.rt_priority;
-    const int rc = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp);
-    realtime = rc == 0;
-    if (rc != 0)
-      say(fmt::format("robot {}: SCHED_FIFO priority {} refused ({}); running under the normal scheduler",
-                      robot_list_text(o.robots), o.rt_priority, std::strerror(rc)));
-  }
-  for (auto& h : robots) h->report.realtime = realtime;
 
   std::optional<TimeOrigin> origin;
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::nanoseconds(nanoseconds_from_seconds(o.origin_wait_s));
@@ -254,11 +283,9 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
     NodeStep step;
   };
   std::vector<Turn> turns(robots.size());
-  while (!stop_requested()) {
-    if (!clock.now_ns()) {  // sim time before the first /clock: nothing is commanded
-      clock.wait_until(INT64_MIN + 1, std::chrono::milliseconds(100));
-      continue;
-    }
+  // One turn of the host: what is due to every robot now, then what to wait for next.
+  auto turn = [&]() -> HostWait {
+    if (!clock.now_ns()) return {HostWait::Kind::first_clock};  // sim time before the first /clock: nothing is commanded
     // Every robot senses, then every robot acts: inputs first, outputs after, so no robot's
     // sample waits for the writes of the robots before it. Each reads the clock afresh: what
     // the host did for the robots before it is part of its lateness (its sampling jitter), as
@@ -272,7 +299,7 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
       turns[sensed] = {now_ns, sense(*robots[sensed], now_ns)};
     }
     for (std::size_t r = 0; r < sensed; ++r) act(*robots[r], turns[r].step, turns[r].now_ns);
-    if (sensed < robots.size()) break;  // past the duration
+    if (sensed < robots.size()) return {HostWait::Kind::done};  // past the duration
     // Sleep until the next thing due to any robot, or (in a gather, and under sim time) a
     // message.
     //
@@ -295,19 +322,106 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
       if (!awaiting && o.clock == ClockSource::system && h->core.awaiting_odometry(now_s)) awaiting = h.get();
     }
     const std::int64_t due_ns = origin->ns + nanoseconds_from_seconds(next_s);
-    if (o.clock == ClockSource::system) {
-      if (awaiting) {
-        awaiting->odom.wait(std::chrono::milliseconds(1));  // a robot that has had no odometry yet: until it comes
-      } else if (!gathering) {
-        clock.wait_until(due_ns, std::chrono::milliseconds(100));
-      } else if (const std::int64_t left_ns = due_ns - system_now_ns(); left_ns > 0) {
-        waitset.wait(std::chrono::nanoseconds(std::min<std::int64_t>(left_ns, 100'000'000)));
-      }
-    } else {
+    if (o.clock == ClockSource::sim)
       // Under sim time the clock moves with /clock messages, which wake the wait set; a held
       // gather wakes within 1 ms to check its wall limit.
-      waitset.wait(std::chrono::milliseconds(holding ? 1 : 50));
+      return {HostWait::Kind::sim_messages, 0, nullptr, std::chrono::milliseconds(holding ? 1 : 50)};
+    if (awaiting) return {HostWait::Kind::odometry, 0, awaiting};  // no odometry yet: until it comes
+    return {gathering ? HostWait::Kind::messages : HostWait::Kind::until, due_ns};
+  };
+  // Blocks for what a turn asked, outside the lock. Only the first control thread waits on
+  // DDS (the wait set, a reader); the others sleep to the same instant on their own cores.
+  auto wait_for = [&](const HostWait& w, bool first) {
+    switch (w.kind) {
+      case HostWait::Kind::first_clock:
+        clock.wait_until(INT64_MIN + 1, std::chrono::milliseconds(100));
+        break;
+      case HostWait::Kind::sim_messages:
+        waitset.wait(w.timeout);
+        break;
+      case HostWait::Kind::odometry:
+        if (first) w.awaiting->odom.wait(std::chrono::milliseconds(1));
+        else std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        break;
+      case HostWait::Kind::until:
+        clock.wait_until(w.due_ns, std::chrono::milliseconds(100));
+        break;
+      case HostWait::Kind::messages:
+        if (const std::int64_t left_ns = w.due_ns - system_now_ns(); left_ns > 0) {
+          if (first) waitset.wait(std::chrono::nanoseconds(std::min<std::int64_t>(left_ns, 100'000'000)));
+          else clock.wait_until(w.due_ns, std::chrono::milliseconds(100));
+        }
+        break;
+      case HostWait::Kind::done:
+        break;
     }
+  };
+
+  // The control threads: each takes the host's turn whenever it wakes (under one lock, so the
+  // robots' cores see one turn at a time, in order), then waits for the next. With several,
+  // each is pinned to its own core and all wake at each due instant: the first to run does
+  // the sample and the others find it done. On a virtual machine a vCPU can be taken away for
+  // several ms (measured on the 2-core CI guest: 3–20 ms, both while it runs a task and while
+  // the woken thread is queued on it), and the thread queued there waits with it; the copy on
+  // the other core does not (docs/runtime.md, "Jitter").
+  const std::vector<int> cores = allowed_cores();
+  const std::size_t threads = control_thread_count(o, cores.size());
+  std::mutex turn_lock;
+  bool finished = false;
+  std::exception_ptr failure;
+  std::vector<char> realtime(threads, 0), sliced(threads, 0);  // one per thread, written by that thread only
+  auto control = [&](std::size_t index) {
+    try {
+      if (threads > 1) pin_to_core(cores[index % cores.size()]);
+      // Its timers expire when due: the kernel's default slack for a normal thread (50 µs)
+      // would be added to the wake-up at every t_k. (A real-time thread has none.)
+      ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+      if (o.sched_slice_s > 0)
+        sliced[index] = request_sched_slice(o.sched_slice_s) ? 1 : 0;
+      if (o.rt_priority > 0) {
+        // This thread only (Linux: a tid): the wake-up at t_k then preempts every normal task —
+        // another build, Cyclone's receive threads, the plant. Refused without the privilege.
+        sched_param sp{};
+        sp.sched_priority = o.rt_priority;
+        const int rc = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp);
+        realtime[index] = rc == 0 ? 1 : 0;
+        if (rc != 0 && index == 0)
+          say(fmt::format("robot {}: SCHED_FIFO priority {} refused ({}); running under the normal scheduler",
+                          robot_list_text(o.robots), o.rt_priority, std::strerror(rc)));
+      }
+      for (;;) {
+        HostWait w;
+        {
+          const std::lock_guard<std::mutex> hold(turn_lock);
+          if (finished || stop_requested()) return;
+          w = turn();
+          if (w.kind == HostWait::Kind::done) {
+            finished = true;
+            return;
+          }
+        }
+        wait_for(w, index == 0);
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> hold(turn_lock);
+      if (!failure) failure = std::current_exception();
+      finished = true;
+    }
+  };
+  if (threads == 1) {
+    control(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(control, t);
+    for (std::thread& t : pool) t.join();
+  }
+  if (failure) std::rethrow_exception(failure);
+  const bool all_realtime = std::all_of(realtime.begin(), realtime.end(), [](char r) { return r != 0; });
+  const bool all_sliced = std::all_of(sliced.begin(), sliced.end(), [](char r) { return r != 0; });
+  for (auto& h : robots) {
+    h->report.realtime = all_realtime;
+    h->report.control_threads = threads;
+    h->report.sched_slice_s = all_sliced ? o.sched_slice_s : 0.0;
   }
   for (auto& h : robots) {
     h->report.stats = h->core.stats();
@@ -315,6 +429,36 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
         h->report.offset_samples ? h->offset_sum / static_cast<double>(h->report.offset_samples) : 0.0;
   }
   return reports();
+}
+
+std::size_t control_thread_count(const NodeProcessOptions& o, std::size_t cores) {
+  if (o.clock != ClockSource::system || cores < 2) return 1;  // sim time: the clock moves by messages
+  const std::size_t wanted = o.control_threads > 0 ? static_cast<std::size_t>(o.control_threads) : 2;
+  return std::min(wanted, cores);
+}
+
+bool request_sched_slice(double seconds) {
+  const auto slice_ns = static_cast<std::uint64_t>(std::llround(seconds * 1e9));
+  SchedAttr attr;
+  attr.sched_policy = SCHED_OTHER;
+  errno = 0;
+  attr.sched_nice = ::getpriority(PRIO_PROCESS, 0);  // this thread's (Linux), kept as it is
+  attr.sched_runtime = slice_ns;
+  if (::syscall(SYS_sched_setattr, 0, &attr, 0U) != 0) return false;
+  if (slice_ns == 0) return true;  // the default restored
+  SchedAttr back;
+  if (::syscall(SYS_sched_getattr, 0, &back, sizeof back, 0U) != 0) return false;
+  return back.sched_runtime == slice_ns;
+}
+
+void check_sched_slice(double s) {
+  if (!(s == 0 || (s >= 1e-4 && s <= 0.1)))
+    throw InputError({"--sched-slice", 0, ""}, "expected a time slice in [0.0001, 0.1] s (the kernel's range), or 0 for its default");
+}
+
+void check_control_threads(int n) {
+  if (n < 0 || n > 64)
+    throw InputError({"--control-threads", 0, ""}, "expected a number of control threads in 1..64 (0: the default)");
 }
 
 void check_command_rate(double hz) {

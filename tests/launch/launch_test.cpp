@@ -1,8 +1,10 @@
 // `cotrack launch` end to end on a loopback DDS domain: the leader, the plant and four nodes
 // as processes, against the in-process simulation; stopping leaves no process behind.
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -326,10 +328,25 @@ TEST(Launch, RealTimeFleetHostedTwoPerProcessStaysCloseToTheInProcessRun) {
   const double deviation = l["deviation_from_simulation_m"].get<double>();
   EXPECT_GT(one_sample_old, 0.1);
   EXPECT_LT(deviation, one_sample_old / 10) << deviation << " vs " << one_sample_old << "\n" << r.log;
+  // Each host runs a control thread per core (two at most by default), all woken at each due
+  // instant: the first takes the sample, and the others find it done — no sample, broadcast or
+  // command twice. The paper's graph has 6 edges: one broadcast each per sample.
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  ASSERT_EQ(::sched_getaffinity(0, sizeof set, &set), 0);
+  const int threads = std::min(2, CPU_COUNT(&set));
+  EXPECT_EQ(l["control_threads"].get<int>(), threads);
+  int most_samples = 0;
   for (const auto& node : l["nodes"]) {
     EXPECT_GE(node["samples"].get<int>(), 251) << node.dump();  // t = 0, 0.04, …, 10
+    EXPECT_LE(node["samples"].get<int>(), 256) << node.dump();  // one sample taken twice would double it
+    EXPECT_LE(node["commands"].get<int>(), 2 * 256) << node.dump();  // 50 Hz: two per T0
     EXPECT_EQ(node["robots_in_process"].get<int>(), 2);
+    EXPECT_EQ(node["control_threads"].get<int>(), threads);
+    most_samples = std::max(most_samples, node["samples"].get<int>());
   }
+  const auto& m = l["messages"];
+  EXPECT_LE(m["received"].get<int>() + m["dropped"].get<int>(), 6 * most_samples) << m.dump();
   expect_no_orphans(child_pids(r.log), 4);
   for (const fs::path& p : {ideal, stale, out}) fs::remove_all(p);
 }

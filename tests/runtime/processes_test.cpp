@@ -317,6 +317,10 @@ TEST(Processes, BadInputExitsTwoWithOneLine) {
        "--kill-node: a killed node would take the other robots of its process with it"},
       {uri, "node --robots 1-2 --report node.json" + d, "--report: with several --robots the report's name needs {}"},
       {uri, "node --robots 1-9" + d, "--robots: robot 9 is not in the scenario"},
+      {uri, "node --robot 1 --control-threads 65" + d, "--control-threads: expected a number of control threads"},
+      {uri, "launch --out never-written --control-threads -1" + d, "--control-threads: expected a number"},
+      {uri, "node --robot 1 --sched-slice 0.00005" + d, "--sched-slice: expected a time slice in [0.0001, 0.1] s"},
+      {uri, "launch --out never-written --sched-slice 0.5" + d, "--sched-slice: expected a time slice"},
   };
   for (const Case& c : cases) {
     const auto r = run_with_env(c.env, c.args);

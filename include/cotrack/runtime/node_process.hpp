@@ -3,13 +3,21 @@
 // transport around NodeCore (runtime/node_core.hpp).
 //
 // A process may host several robots' controllers (`--robots 1-10`), as a ROS 2 component
-// container hosts several nodes: one DDS participant, one clock and one thread for all, each
-// robot with its own NodeCore, topics, odometry and report, exactly as if alone. Nothing
+// container hosts several nodes: one DDS participant, one clock and one control loop for all,
+// each robot with its own NodeCore, topics, odometry and report, exactly as if alone. Nothing
 // about the law changes: each robot reads the clock afresh before its turn (so the host's work
 // for the robots before it counts in its sampling jitter), and a broadcast between two robots
 // of one host still goes through DDS (Cyclone hands it over in memory) and the receive-step
 // channel. What it saves on a machine shared by many robots is the processes: at each t_k one
 // wake-up and one receive thread per host, not per robot (docs/runtime.md, "Jitter").
+//
+// On the system clock that loop is run by control threads, one per core (two by default),
+// each pinned to its core and each sleeping to the same due instant; whichever wakes first
+// takes the host's turn under a lock, and the others, one after another, find nothing left
+// due. A turn is a pure function of the clock and the messages taken, so who runs it does not
+// change what is done: the robots' cores see one turn at a time, in clock order. It matters on
+// a virtual machine, where a vCPU is taken away for milliseconds at a time: the thread queued
+// on that vCPU waits, the one on the other core does not (docs/runtime.md, "Jitter").
 //
 // It waits for the leader's time origin (rt/cotrack/origin, transient-local) and for DDS to
 // match its topics with its in-neighbours', out-neighbours' and base's (at most
@@ -57,6 +65,14 @@ struct NodeProcessOptions {
   /// CAP_SYS_NICE or RLIMIT_RTPRIO); 0: the normal scheduler. Never required: refused, the node
   /// says so and runs on under the normal scheduler. Cyclone's own threads are not changed.
   int rt_priority = 0;
+  /// Control threads that wake at each due instant, each pinned to its own core; the first to
+  /// run takes the host's turn (control_thread_count). 0: the default, two where the process
+  /// may use two cores or more. Under sim time always one.
+  int control_threads = 0;
+  /// The time slice each control thread asks for under the normal scheduler (Linux ≥ 6.12's
+  /// EEVDF: a woken thread with a shorter slice than the running task's preempts it at once).
+  /// 0: the kernel's default (0.75·(1 + log2 CPUs) ms). Ignored under SCHED_FIFO.
+  double sched_slice_s = 1e-4;
 };
 
 struct NodeProcessReport {
@@ -67,7 +83,9 @@ struct NodeProcessReport {
   std::uint64_t ready_sent = 0;   ///< sim time: Ready messages published
   std::uint64_t holds_expired = 0;  ///< sim time: gathers that held the clock for lockstep_hold_s
   std::vector<NodeEvent> events;    ///< what it logged, in order
-  bool realtime = false;            ///< the control thread ran under SCHED_FIFO (rt_priority granted)
+  bool realtime = false;            ///< every control thread ran under SCHED_FIFO (rt_priority granted)
+  std::size_t control_threads = 1;  ///< the threads that took this host's turns
+  double sched_slice_s = 0.0;       ///< the slice every control thread got (0: the kernel's default)
   NodeStats stats;
 };
 
@@ -75,6 +93,24 @@ struct NodeProcessReport {
 /// per hosted robot, in the order of options.robots.
 std::vector<NodeProcessReport> run_nodes(const Participant& participant, const Scenario& scenario,
                                          const NodeProcessOptions& options, void (*log)(const std::string&) = nullptr);
+
+/// How many control threads a host runs on `cores` allowed cores: one under sim time or on
+/// one core, else options.control_threads (0: two), at most one per core.
+std::size_t control_thread_count(const NodeProcessOptions& options, std::size_t cores);
+
+/// Asks for a time slice of `seconds` for the calling thread under the normal scheduler
+/// (EEVDF, Linux 6.12 and later: sched_attr::sched_runtime of a SCHED_OTHER thread, 0.1–100 ms;
+/// 0 restores the kernel's default; no privilege needed). A woken thread whose slice is shorter
+/// than the running task's preempts it (the kernel's PREEMPT_SHORT) instead of waiting for that
+/// task's slice to run out — up to the base slice, 0.75·(1 + log2 CPUs) ms: 1.5 ms on 2 cores.
+/// True if the kernel took it (read back: an older kernel accepts the call, ignores the field).
+bool request_sched_slice(double seconds);
+
+/// --sched-slice must be 0 or lie in [1e-4, 0.1] s (the kernel's range): InputError otherwise.
+void check_sched_slice(double seconds);
+
+/// --control-threads must lie in 0..64 (0: the default): InputError otherwise.
+void check_control_threads(int n);
 
 /// A node's cmd_vel rate must lie in (0, 10000] Hz: InputError ("--rate") otherwise.
 void check_command_rate(double hz);
