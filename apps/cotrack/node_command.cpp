@@ -205,7 +205,7 @@ Action add_node_command(CLI::App& app) {
   cmd->add_option("--sched-slice", args->sched_slice,
                   "The time slice each control thread asks of the normal scheduler (Linux >= 6.12,\n"
                   "no privilege needed): woken, it preempts a task with a longer one at once\n"
-                  "(default 0.0001 s, the kernel's shortest; 0: the kernel's default, about 1.5 ms)")
+                  "(default 0.0001 s, the kernel's shortest; 0: the kernel's default, 1.4 ms on 2 cores)")
       ->type_name("S");
   cmd->add_option("--report", args->report,
                   "Write the node's counts and timings to this JSON file at exit ({} in the name: the\n"

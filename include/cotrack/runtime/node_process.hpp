@@ -14,8 +14,8 @@
 // On the system clock that loop is run by control threads, one per core (two by default),
 // each pinned to its core and each sleeping to the same due instant; whichever wakes first
 // takes the host's turn under a lock, and the others, one after another, find nothing left
-// due. A turn is a pure function of the clock and the messages taken, so who runs it does not
-// change what is done: the robots' cores see one turn at a time, in clock order. It matters on
+// due. What a turn does depends on the clock and the messages taken, not on the thread that
+// runs it: the robots' cores see one turn at a time, in clock order. It matters on
 // a virtual machine, where a vCPU is taken away for milliseconds at a time: the thread queued
 // on that vCPU waits, the one on the other core does not (docs/runtime.md, "Jitter").
 //
@@ -71,7 +71,7 @@ struct NodeProcessOptions {
   int control_threads = 0;
   /// The time slice each control thread asks for under the normal scheduler (Linux ≥ 6.12's
   /// EEVDF: a woken thread with a shorter slice than the running task's preempts it at once).
-  /// 0: the kernel's default (0.75·(1 + log2 CPUs) ms). Ignored under SCHED_FIFO.
+  /// 0: the kernel's default (0.7·(1 + log2 CPUs) ms: 1.4 ms on 2 cores). Ignored under SCHED_FIFO.
   double sched_slice_s = 1e-4;
 };
 
@@ -102,7 +102,7 @@ std::size_t control_thread_count(const NodeProcessOptions& options, std::size_t 
 /// (EEVDF, Linux 6.12 and later: sched_attr::sched_runtime of a SCHED_OTHER thread, 0.1–100 ms;
 /// 0 restores the kernel's default; no privilege needed). A woken thread whose slice is shorter
 /// than the running task's preempts it (the kernel's PREEMPT_SHORT) instead of waiting for that
-/// task's slice to run out — up to the base slice, 0.75·(1 + log2 CPUs) ms: 1.5 ms on 2 cores.
+/// task's slice to run out — up to the base slice, 0.7·(1 + log2 CPUs) ms: 1.4 ms on 2 cores.
 /// True if the kernel took it (read back: an older kernel accepts the call, ignores the field).
 bool request_sched_slice(double seconds);
 
