@@ -1,8 +1,11 @@
 // How many control threads a node host runs (runtime/node_process.hpp): one per core at most,
 // two by default on the system clock, one under sim time, where the clock moves by messages.
 #include <gtest/gtest.h>
+#include <sys/syscall.h>
 #include <sys/utsname.h>
+#include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -67,6 +70,12 @@ long proc_slice_ns() {
 // older kernel accepts the call and ignores it, and the read-back says so. On a thread of its
 // own, so that the test's thread keeps its attributes.
 TEST(SchedSlice, TheKernelGrantsTheShortestSliceFromLinux612On) {
+  // A sandbox may refuse the calls themselves (seccomp): then there is nothing to check.
+  struct {
+    std::uint32_t size = 48;
+    std::uint32_t rest[11] = {};
+  } attr;
+  if (::syscall(SYS_sched_getattr, 0, &attr, sizeof attr, 0U) != 0) GTEST_SKIP() << "sched_getattr refused here";
   bool granted = false, restored = false;
   long shown = -1, shown_after = -1;
   std::thread t([&] {
