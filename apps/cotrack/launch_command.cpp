@@ -148,8 +148,7 @@ int run(const LaunchArgs& a) {
                              : "expected a factor in [0, 100] (0: as fast as the nodes answer)");
   if (a.paced && !a.sim_time) throw InputError({"--paced", 0, ""}, "a paced clock needs --sim-time");
   runtime::parse_cmd_vel_type(a.cmd_vel);
-  if (a.rt_priority < 0 || a.rt_priority > 99)
-    throw InputError({"--rt-priority", 0, ""}, "expected a SCHED_FIFO priority in 1..99 (0: the normal scheduler)");
+  runtime::check_rt_priority(a.rt_priority);
   runtime::check_command_rate(a.rate);
   runtime::check_control_threads(a.control_threads);
   runtime::check_sched_slice(a.sched_slice);

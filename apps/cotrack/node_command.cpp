@@ -106,8 +106,7 @@ int run(const NodeArgs& a) {
     o.core.receive_channel.loss_probability = a.loss;
   }
   o.core.seed = a.seed;
-  if (a.rt_priority < 0 || a.rt_priority > 99)
-    throw InputError({"--rt-priority", 0, ""}, "expected a SCHED_FIFO priority in 1..99 (0: the normal scheduler)");
+  runtime::check_rt_priority(a.rt_priority);
   o.rt_priority = a.rt_priority;
   runtime::check_control_threads(a.control_threads);
   o.control_threads = a.control_threads;

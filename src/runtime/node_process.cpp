@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cerrno>
 #include <cstring>
 #include <functional>
 #include <exception>
@@ -422,8 +421,6 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
     h->report.realtime = all_realtime;
     h->report.control_threads = threads;
     h->report.sched_slice_s = all_sliced ? o.sched_slice_s : 0.0;
-  }
-  for (auto& h : robots) {
     h->report.stats = h->core.stats();
     h->report.clock_offset_s =
         h->report.offset_samples ? h->offset_sum / static_cast<double>(h->report.offset_samples) : 0.0;
@@ -441,7 +438,6 @@ bool request_sched_slice(double seconds) {
   const auto slice_ns = static_cast<std::uint64_t>(std::llround(seconds * 1e9));
   SchedAttr attr;
   attr.sched_policy = SCHED_OTHER;
-  errno = 0;
   attr.sched_nice = ::getpriority(PRIO_PROCESS, 0);  // this thread's (Linux), kept as it is
   attr.sched_runtime = slice_ns;
   if (::syscall(SYS_sched_setattr, 0, &attr, 0U) != 0) return false;
@@ -454,6 +450,11 @@ bool request_sched_slice(double seconds) {
 void check_sched_slice(double s) {
   if (!(s == 0 || (s >= 1e-4 && s <= 0.1)))
     throw InputError({"--sched-slice", 0, ""}, "expected a time slice in [0.0001, 0.1] s (the kernel's range), or 0 for its default");
+}
+
+void check_rt_priority(int p) {
+  if (p < 0 || p > 99)
+    throw InputError({"--rt-priority", 0, ""}, "expected a SCHED_FIFO priority in 1..99 (0: the normal scheduler)");
 }
 
 void check_control_threads(int n) {

@@ -109,6 +109,9 @@ bool request_sched_slice(double seconds);
 /// --sched-slice must be 0 or lie in [1e-4, 0.1] s (the kernel's range): InputError otherwise.
 void check_sched_slice(double seconds);
 
+/// --rt-priority must lie in 0..99 (0: the normal scheduler): InputError otherwise.
+void check_rt_priority(int priority);
+
 /// --control-threads must lie in 0..64 (0: the default): InputError otherwise.
 void check_control_threads(int n);
 
