@@ -31,6 +31,7 @@
 #include "cotrack/runtime/stop.hpp"
 #include "cotrack/runtime/supervisor.hpp"
 #include "cotrack/sim/closed_loop.hpp"
+#include "control_thread_args.hpp"
 #include "dds_args.hpp"
 
 namespace cotrack::cli {
@@ -53,9 +54,7 @@ struct LaunchArgs {
   double real_time_factor = 1.0;
   bool paced = false;
   double origin_wait = 30.0;
-  int rt_priority = 0;
-  int control_threads = 0;          // each node's --control-threads (0: its default)
-  double sched_slice = runtime::NodeProcessOptions{}.sched_slice_s;  // each node's --sched-slice
+  ControlThreadArgs control;        // each node's and the leader's control threads
   int nodes_per_process = 1;        // robots' controllers hosted by one node process
   std::optional<double> odom_lead;  // the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  // ROBOT@T
@@ -148,10 +147,8 @@ int run(const LaunchArgs& a) {
                              : "expected a factor in [0, 100] (0: as fast as the nodes answer)");
   if (a.paced && !a.sim_time) throw InputError({"--paced", 0, ""}, "a paced clock needs --sim-time");
   runtime::parse_cmd_vel_type(a.cmd_vel);
-  runtime::check_rt_priority(a.rt_priority);
+  a.control.options();  // checked here, before any process starts
   runtime::check_command_rate(a.rate);
-  runtime::check_control_threads(a.control_threads);
-  runtime::check_sched_slice(a.sched_slice);
   if (a.odom_lead) {
     runtime::check_odom_lead(*a.odom_lead, runtime::PlantOptions{}.odom_rate_hz);
     if (a.sim_time || a.no_plant)
@@ -215,15 +212,13 @@ int run(const LaunchArgs& a) {
     const int last = std::min(n, first + a.nodes_per_process - 1);
     const bool alone = first == last;
     const std::string ids = alone ? std::to_string(first) : fmt::format("{}-{}", first, last);
-    const std::size_t index = sup.start(
-        fmt::format("node {}", ids),
-        argv({"node"}, {alone ? "--robot" : "--robots", ids, "--rate", fmt::format("{}", a.rate), "--cmd-vel",
-                        a.cmd_vel, "--robot-prefix", a.dds.robot_prefix, "--loss", fmt::format("{}", a.loss), "--seed",
-                        std::to_string(a.seed), "--rt-priority", std::to_string(a.rt_priority),
-                        "--control-threads", std::to_string(a.control_threads), "--sched-slice",
-                        fmt::format("{}", a.sched_slice), "--report",
-                        (logs / "node-{}.json").string()}),
-        logs / fmt::format("node-{}.log", ids));
+    std::vector<std::string> node_args{alone ? "--robot" : "--robots", ids, "--rate", fmt::format("{}", a.rate),
+                                       "--cmd-vel", a.cmd_vel, "--robot-prefix", a.dds.robot_prefix, "--loss",
+                                       fmt::format("{}", a.loss), "--seed", std::to_string(a.seed), "--report",
+                                       (logs / "node-{}.json").string()};
+    for (const std::string& arg : a.control.argv()) node_args.push_back(arg);
+    const std::size_t index =
+        sup.start(fmt::format("node {}", ids), argv({"node"}, node_args), logs / fmt::format("node-{}.log", ids));
     for (int i = first; i <= last; ++i) node_index[static_cast<std::size_t>(i)] = index;
   }
   // Nothing moves before the leader fixes t = 0. It is started once this launch's recorder has
@@ -239,7 +234,12 @@ int run(const LaunchArgs& a) {
     while (!recorder_ready() && !runtime::stop_requested() && std::chrono::steady_clock::now() < limit)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  sup.start("leader", argv({"leader"}, {"--subscriber-wait", "30", "--odom-readers", "1"}), logs / "leader.log");
+  {
+    std::vector<std::string> leader_args{"--subscriber-wait", "30", "--odom-readers", "1", "--report",
+                                         (logs / "leader.json").string()};
+    for (const std::string& arg : a.control.argv()) leader_args.push_back(arg);
+    sup.start("leader", argv({"leader"}, leader_args), logs / "leader.log");
+  }
   std::string pids;
   for (const pid_t p : sup.pids()) pids += (pids.empty() ? "" : " ") + std::to_string(p);
   const int node_processes = (n + a.nodes_per_process - 1) / a.nodes_per_process;
@@ -409,6 +409,13 @@ int run(const LaunchArgs& a) {
     sliced_nodes += j.value("sched_slice_s", 0.0) > 0 ? 1 : 0;
     nodes.push_back(j);
   }
+  // The leader's send delays (send time − t_k): robot 1 latches without the leader's sample
+  // once its gather (T0/10) has passed.
+  nlohmann::ordered_json leader(nullptr);
+  if (std::ifstream in(logs / "leader.json"); in) {
+    leader = nlohmann::ordered_json::parse(in, nullptr, false);
+    if (leader.is_discarded()) leader = nullptr;
+  }
   summary["launch"] = {{"clock", !a.sim_time ? "system" : a.no_plant ? "sim" : a.paced ? "sim, paced" : "sim, lockstep"},
                        {"command_rate_hz", a.rate},
                        {"odom_lead_s", a.sim_time || a.no_plant ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(odom_lead_s)},
@@ -423,12 +430,13 @@ int run(const LaunchArgs& a) {
                        {"odom_to_cmd_vel_p99_s", lat99},
                        {"sample_jitter_p99_s", jit99},
                        {"latch_lag_p99_s", lag99},
-                       {"rt_priority", a.rt_priority},
+                       {"rt_priority", a.control.rt_priority},
                        {"nodes_per_process", a.nodes_per_process},
                        {"nodes_under_sched_fifo", realtime_nodes},
                        {"control_threads", control_threads},
-                       {"sched_slice_s", a.sched_slice},
+                       {"sched_slice_s", a.control.sched_slice},
                        {"nodes_with_sched_slice", sliced_nodes},
+                       {"leader", leader},
                        {"odometry_heard", [&] {
                           nlohmann::ordered_json o = nlohmann::ordered_json::array();
                           for (std::size_t r = 0; r < heard.size(); ++r)
@@ -491,18 +499,7 @@ Action add_launch_command(CLI::App& app) {
                   "min(half an odometry period, a quarter of a command period): 5 ms at 50 Hz, midway\n"
                   "between the sampling instants; see docs/runtime.md, \"Jitter\")")
       ->type_name("S");
-  cmd->add_option("--rt-priority", args->rt_priority,
-                  "Each node's control thread under SCHED_FIFO at this priority (1..99) where permitted\n"
-                  "(default 0: the normal scheduler; summary.json says how many nodes got it)")
-      ->type_name("P");
-  cmd->add_option("--control-threads", args->control_threads,
-                  "Each node process's control threads, one per core, all woken at each due instant;\n"
-                  "the first to run takes the sample (default 0: two where there are two cores; 1: one)")
-      ->type_name("N");
-  cmd->add_option("--sched-slice", args->sched_slice,
-                  "The time slice each node's control threads ask of the normal scheduler (Linux >= 6.12):\n"
-                  "woken at t_k, they preempt a task with a longer one (default 0.0001 s; 0: the kernel's)")
-      ->type_name("S");
+  add_control_thread_options(cmd, args->control, "each node's and the leader's control threads", "the turn");
   cmd->add_option("--loss", args->loss, "Fraction of broadcasts each node drops on receipt, seeded (default 0)")
       ->type_name("P");
   cmd->add_option("--seed", args->seed, "Seed of --loss")->type_name("S");

@@ -4,8 +4,12 @@
 
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
 
 #include "commands.hpp"
+#include "control_thread_args.hpp"
+#include "cotrack/io/run_writer.hpp"
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/leader_process.hpp"
@@ -24,7 +28,25 @@ struct LeaderArgs {
   double clock_wait = 30.0;
   double subscriber_wait = 0.0;
   std::uint32_t odom_readers = 0;
+  ControlThreadArgs control;
+  std::string report;
 };
+
+void log_refused(const std::string& line) {
+  fmt::print(stderr, "cotrack leader: {}\n", line);
+  std::fflush(stderr);
+}
+
+nlohmann::ordered_json report_json(const runtime::LeaderReport& r) {
+  return {{"samples", r.samples},
+          {"late", r.late},
+          {"send_delay_p50_s", r.lateness_p50_s},
+          {"send_delay_p99_s", r.lateness_p99_s},
+          {"send_delay_max_s", r.worst_lateness_s},
+          {"realtime", r.threads.realtime},
+          {"control_threads", r.threads.threads},
+          {"sched_slice_s", r.threads.sched_slice_s}};
+}
 
 void print_origin(const runtime::TimeOrigin& o) {
   fmt::print("cotrack leader: t = 0 at {}.{:09d} s on the {} clock (announced on {})\n", o.ns / 1'000'000'000,
@@ -41,6 +63,7 @@ int run(const LeaderArgs& a) {
   o.clock_wait_s = a.clock_wait;
   o.subscriber_wait_s = a.subscriber_wait;
   o.odom_readers = a.odom_readers;
+  o.control = a.control.options();
   runtime::validate(o, scenario);
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
 
@@ -50,7 +73,7 @@ int run(const LeaderArgs& a) {
              scenario.controller.period_s, a.sim_time ? "sim (rt/clock)" : "system",
              runtime::TopicNames::leader_broadcast());
   std::fflush(stdout);
-  const runtime::LeaderReport r = runtime::run_leader(participant, scenario, o, &print_origin);
+  const runtime::LeaderReport r = runtime::run_leader(participant, scenario, o, &print_origin, &log_refused);
   if (r.subscribers_missing)
     fmt::print(stderr, "cotrack leader: went on after {} s without every subscriber it waited for\n", a.subscriber_wait);
   if (r.clock_missing) {
@@ -65,8 +88,10 @@ int run(const LeaderArgs& a) {
                1e-9 * static_cast<double>(*r.clock_stalled_ns), a.clock_wait, r.samples);
     return 1;
   }
-  fmt::print("cotrack leader: stopped after {} samples; {} late by more than T0; worst send delay {:.3g} s\n",
-             r.samples, r.late, r.worst_lateness_s);
+  if (!a.report.empty()) write_json(a.report, report_json(r));
+  fmt::print("cotrack leader: stopped after {} samples; {} late by more than T0; send delay p50 {:.3g} s, p99 {:.3g} s, "
+             "worst {:.3g} s ({} control thread(s))\n",
+             r.samples, r.late, r.lateness_p50_s, r.lateness_p99_s, r.worst_lateness_s, r.threads.threads);
   return 0;
 }
 
@@ -105,6 +130,11 @@ Action add_leader_command(CLI::App& app) {
                   "Sim time: exit 1 if no rt/clock message arrives in S seconds, or if the clock then "
                   "stands still that long (default 30)")
       ->type_name("S");
+  add_control_thread_options(cmd, args->control, "the threads that send at each t_k", "the instant");
+  cmd->add_option("--report", args->report,
+                  "Write the leader's counts and send delays (send time - t_k: p50, p99, max) to this JSON\n"
+                  "file at exit")
+      ->type_name("FILE");
   add_dds_options(cmd, args->dds, false);
   cmd->footer(kDdsFooter);
   return [args] { return run(*args); };

@@ -12,6 +12,7 @@
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/node_process.hpp"
 #include "cotrack/runtime/stop.hpp"
+#include "control_thread_args.hpp"
 #include "dds_args.hpp"
 
 namespace cotrack::cli {
@@ -29,9 +30,7 @@ struct NodeArgs {
   double loss = 0.0;
   std::uint64_t seed = 0;
   std::string report;
-  int rt_priority = 0;
-  int control_threads = 0;  // 0: the default (two on two cores or more)
-  double sched_slice = runtime::NodeProcessOptions{}.sched_slice_s;
+  ControlThreadArgs control;
 };
 
 void log_line(const std::string& line) {
@@ -106,12 +105,7 @@ int run(const NodeArgs& a) {
     o.core.receive_channel.loss_probability = a.loss;
   }
   o.core.seed = a.seed;
-  runtime::check_rt_priority(a.rt_priority);
-  o.rt_priority = a.rt_priority;
-  runtime::check_control_threads(a.control_threads);
-  o.control_threads = a.control_threads;
-  runtime::check_sched_slice(a.sched_slice);
-  o.sched_slice_s = a.sched_slice;
+  o.control = a.control.options();
   if (!std::isnan(a.duration)) {
     if (!(a.duration > 0)) throw InputError({"--duration", 0, ""}, "expected a positive number of seconds");
     o.duration_s = a.duration;
@@ -191,21 +185,7 @@ Action add_node_command(CLI::App& app) {
                   "(for studies and tests; default 0)")
       ->type_name("P");
   cmd->add_option("--seed", args->seed, "Seed of --loss (default 0)")->type_name("S");
-  cmd->add_option("--rt-priority", args->rt_priority,
-                  "Run the control thread under SCHED_FIFO at this priority (1..99) if permitted (root,\n"
-                  "CAP_SYS_NICE or RLIMIT_RTPRIO); refused, it says so and runs on (default 0: normal scheduler)")
-      ->type_name("P");
-  cmd->add_option("--control-threads", args->control_threads,
-                  "Threads that wake at each due instant, one per core; the first to run takes the\n"
-                  "sample (default 0: two where the process may use two cores; 1: a single thread;\n"
-                  "under --sim-time always one). A virtual machine can take one vCPU away for ms\n"
-                  "(docs/runtime.md, \"Jitter\")")
-      ->type_name("N");
-  cmd->add_option("--sched-slice", args->sched_slice,
-                  "The time slice each control thread asks of the normal scheduler (Linux >= 6.12,\n"
-                  "no privilege needed): woken, it preempts a task with a longer one at once\n"
-                  "(default 0.0001 s, the kernel's shortest; 0: the kernel's default, 1.4 ms on 2 cores)")
-      ->type_name("S");
+  add_control_thread_options(cmd, args->control, "the control threads", "the sample");
   cmd->add_option("--report", args->report,
                   "Write the node's counts and timings to this JSON file at exit ({} in the name: the\n"
                   "robot id, one file per robot; needed with several --robots)")

@@ -1,12 +1,16 @@
 #include "cotrack/runtime/leader_process.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <thread>
+#include <vector>
 
 #include "cotrack/error.hpp"
+#include "cotrack/runtime/control_threads.hpp"
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/node_process.hpp"
 #include "cotrack/runtime/stop.hpp"
 #include "cotrack/sim/leader_track.hpp"
 
@@ -35,10 +39,13 @@ void validate(const LeaderOptions& o, const Scenario& s) {
     throw InputError({"--clock-wait", 0, ""}, "expected a positive number of seconds");
   if (!(s.controller.period_s > 0))
     throw InputError({s.source, 0, "controller.period"}, "the leader needs a positive sampling period");
+  check_rt_priority(o.control.rt_priority);
+  check_control_threads(o.control.threads);
+  check_sched_slice(o.control.sched_slice_s);
 }
 
 LeaderReport run_leader(const Participant& participant, const Scenario& scenario, const LeaderOptions& options,
-                        void (*on_origin)(const TimeOrigin&)) {
+                        void (*on_origin)(const TimeOrigin&), void (*on_refused)(const std::string&)) {
   validate(options, scenario);
   LeaderReport report;
   FleetClock clock(participant, options.clock);
@@ -66,45 +73,62 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
   }
   report.origin = {round_up_to_second(*now + nanoseconds_from_seconds(options.start_delay_s)), options.clock};
   const OriginAnnouncer announcer(participant, report.origin);
-  const auto stall_limit = std::chrono::duration<double>(options.clock_wait_s);
   if (on_origin) on_origin(report.origin);
 
   const double T0 = scenario.controller.period_s;
   const LeaderStepper stepper(scenario.leader, T0, options.duration_s.value_or(kEndlessHorizonS));
   LeaderInterval current = stepper.first();
   LeaderInterval next;
-  for (;;) {
-    const std::size_t k = current.k;
-    const double t_k = stepper.time(k);
-    const std::int64_t target = report.origin.ns + nanoseconds_from_seconds(t_k);
-    // A simulator that dies or hangs stops the clock: the wait is bounded by clock_wait_s of
-    // wall time without the clock moving, so the leader never outlives its clock silently.
-    std::optional<std::int64_t> reached = clock.now_ns();
-    auto moved_at = std::chrono::steady_clock::now();
-    while (!stop_requested()) {
-      const std::optional<std::int64_t> before = reached;
-      reached = clock.wait_until(target, std::chrono::milliseconds(200));
-      if (reached && *reached >= target) break;
-      if (reached != before) {
+  auto target_of = [&](std::size_t k) { return report.origin.ns + nanoseconds_from_seconds(stepper.time(k)); };
+  std::int64_t target = target_of(current.k);
+  // A simulator that dies or hangs stops the clock: the wait is bounded by clock_wait_s of
+  // wall time without the clock moving, so the leader never outlives its clock silently.
+  const auto stall_limit = std::chrono::duration<double>(options.clock_wait_s);
+  std::optional<std::int64_t> seen = clock.now_ns();
+  auto moved_at = std::chrono::steady_clock::now();
+  std::vector<double> lateness_s;
+  struct Until {
+    std::int64_t ns;
+  };
+  // One turn: send the instant t_k if the clock has reached it, then wait for the next. Under
+  // the lock of the control threads (runtime/control_threads.hpp): on the system clock two of
+  // them, on two cores, sleep to each t_k and the first awake sends it.
+  auto turn = [&]() -> std::optional<Until> {
+    if (stop_requested()) return std::nullopt;
+    const std::optional<std::int64_t> reached = clock.now_ns();
+    if (!reached || *reached < target) {
+      if (reached != seen) {
+        seen = reached;
         moved_at = std::chrono::steady_clock::now();
       } else if (std::chrono::steady_clock::now() - moved_at > stall_limit) {
         report.clock_stalled_ns = reached;
-        return report;
+        return std::nullopt;
       }
+      return Until{target};
     }
-    if (stop_requested()) break;
+    const std::size_t k = current.k;
     const wire::Time sent = time_from_nanoseconds(*clock.now_ns());
     broadcast.write(broadcast_msg(0, static_cast<std::int64_t>(k), current.pose, sent));
     odom.write(odometry_of(current.pose, {current.broadcast.v0, current.broadcast.omega0},
                            time_from_nanoseconds(target), "world", "leader"));
     ++report.samples;
     const double lateness = 1e-9 * static_cast<double>(nanoseconds_of(sent) - target);
-    report.worst_lateness_s = std::max(report.worst_lateness_s, lateness);
+    lateness_s.push_back(lateness);
     if (lateness > T0) ++report.late;
-    if (k >= stepper.num_intervals()) break;
+    if (k >= stepper.num_intervals()) return std::nullopt;
     stepper.advance(current, next);
     current = next;
-  }
+    target = target_of(current.k);
+    return Until{target};
+  };
+  auto wait = [&](const Until& u, bool) { clock.wait_until(u.ns, std::chrono::milliseconds(200)); };
+  const std::size_t threads = control_thread_count(options.clock, options.control, allowed_cores().size());
+  report.threads = run_control_threads<Until>(threads, options.control, turn, wait, [&](const std::string& line) {
+    if (on_refused) on_refused(line);
+  });
+  report.worst_lateness_s = lateness_s.empty() ? 0.0 : *std::max_element(lateness_s.begin(), lateness_s.end());
+  report.lateness_p50_s = quantile(lateness_s, 0.5);
+  report.lateness_p99_s = quantile(lateness_s, 0.99);
   return report;
 }
 

@@ -1,21 +1,13 @@
 #include "cotrack/runtime/node_process.hpp"
 
 #include <fmt/format.h>
-#include <pthread.h>
-#include <sched.h>
-#include <sys/prctl.h>
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <functional>
-#include <exception>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <thread>
 #include <vector>
@@ -120,37 +112,6 @@ struct HostWait {
   HostedRobot* awaiting = nullptr;   // odometry: the robot that has had none yet
   std::chrono::nanoseconds timeout{};  // sim_messages
 };
-
-/// The kernel's scheduling attributes of a thread (struct sched_attr of sched_setattr(2),
-/// declared here: glibc has no wrapper for it).
-struct SchedAttr {
-  std::uint32_t size = sizeof(SchedAttr);
-  std::uint32_t sched_policy = 0;
-  std::uint64_t sched_flags = 0;
-  std::int32_t sched_nice = 0;
-  std::uint32_t sched_priority = 0;
-  std::uint64_t sched_runtime = 0;
-  std::uint64_t sched_deadline = 0;
-  std::uint64_t sched_period = 0;
-};
-
-/// The cores this process may run on (its affinity mask), in increasing order.
-std::vector<int> allowed_cores() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  std::vector<int> out;
-  if (::sched_getaffinity(0, sizeof set, &set) != 0) return out;
-  for (int c = 0; c < CPU_SETSIZE; ++c)
-    if (CPU_ISSET(c, &set)) out.push_back(c);
-  return out;
-}
-
-void pin_to_core(int core) {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(core, &set);
-  ::pthread_setaffinity_np(::pthread_self(), sizeof set, &set);  // best effort: unpinned, it still works
-}
 
 }  // namespace
 
@@ -356,110 +317,27 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
     }
   };
 
-  // The control threads: each takes the host's turn whenever it wakes (under one lock, so the
-  // robots' cores see one turn at a time, in order), then waits for the next. With several,
-  // each is pinned to its own core and all wake at each due instant: the first to run does
-  // the sample and the others find it done. On a virtual machine a vCPU can be taken away for
-  // several ms (measured on the 2-core CI guest: 3–20 ms, both while it runs a task and while
-  // the woken thread is queued on it), and the thread queued there waits with it; the copy on
-  // the other core does not (docs/runtime.md, "Jitter").
-  const std::vector<int> cores = allowed_cores();
-  const std::size_t threads = control_thread_count(o, cores.size());
-  std::mutex turn_lock;
-  bool finished = false;
-  std::exception_ptr failure;
-  std::vector<char> realtime(threads, 0), sliced(threads, 0);  // one per thread, written by that thread only
-  auto control = [&](std::size_t index) {
-    try {
-      if (threads > 1) pin_to_core(cores[index % cores.size()]);
-      // Its timers expire when due: the kernel's default slack for a normal thread (50 µs)
-      // would be added to the wake-up at every t_k. (A real-time thread has none.)
-      ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
-      if (o.sched_slice_s > 0)
-        sliced[index] = request_sched_slice(o.sched_slice_s) ? 1 : 0;
-      if (o.rt_priority > 0) {
-        // This thread only (Linux: a tid): the wake-up at t_k then preempts every normal task —
-        // another build, Cyclone's receive threads, the plant. Refused without the privilege.
-        sched_param sp{};
-        sp.sched_priority = o.rt_priority;
-        const int rc = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp);
-        realtime[index] = rc == 0 ? 1 : 0;
-        if (rc != 0 && index == 0)
-          say(fmt::format("robot {}: SCHED_FIFO priority {} refused ({}); running under the normal scheduler",
-                          robot_list_text(o.robots), o.rt_priority, std::strerror(rc)));
-      }
-      for (;;) {
-        HostWait w;
-        {
-          const std::lock_guard<std::mutex> hold(turn_lock);
-          if (finished || stop_requested()) return;
-          w = turn();
-          if (w.kind == HostWait::Kind::done) {
-            finished = true;
-            return;
-          }
-        }
-        wait_for(w, index == 0);
-      }
-    } catch (...) {
-      const std::lock_guard<std::mutex> hold(turn_lock);
-      if (!failure) failure = std::current_exception();
-      finished = true;
-    }
-  };
-  if (threads == 1) {
-    control(0);
-  } else {
-    std::vector<std::thread> pool;
-    for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(control, t);
-    for (std::thread& t : pool) t.join();
-  }
-  if (failure) std::rethrow_exception(failure);
-  const bool all_realtime = std::all_of(realtime.begin(), realtime.end(), [](char r) { return r != 0; });
-  const bool all_sliced = std::all_of(sliced.begin(), sliced.end(), [](char r) { return r != 0; });
+  // The control threads (runtime/control_threads.hpp): under the normal scheduler or
+  // SCHED_FIFO, one or one per core, each taking the host's turn whenever it wakes.
+  const std::size_t threads = control_thread_count(o.clock, o.control, allowed_cores().size());
+  const ControlThreadsReport got = run_control_threads<HostWait>(
+      threads, o.control,
+      [&]() -> std::optional<HostWait> {
+        if (stop_requested()) return std::nullopt;
+        const HostWait w = turn();
+        if (w.kind == HostWait::Kind::done) return std::nullopt;
+        return w;
+      },
+      wait_for, [&](const std::string& line) { say(fmt::format("robot {}: {}", robot_list_text(o.robots), line)); });
   for (auto& h : robots) {
-    h->report.realtime = all_realtime;
-    h->report.control_threads = threads;
-    h->report.sched_slice_s = all_sliced ? o.sched_slice_s : 0.0;
+    h->report.realtime = got.realtime;
+    h->report.control_threads = got.threads;
+    h->report.sched_slice_s = got.sched_slice_s;
     h->report.stats = h->core.stats();
     h->report.clock_offset_s =
         h->report.offset_samples ? h->offset_sum / static_cast<double>(h->report.offset_samples) : 0.0;
   }
   return reports();
-}
-
-std::size_t control_thread_count(const NodeProcessOptions& o, std::size_t cores) {
-  if (o.clock != ClockSource::system || cores < 2) return 1;  // sim time: the clock moves by messages
-  const std::size_t wanted = o.control_threads > 0 ? static_cast<std::size_t>(o.control_threads) : 2;
-  return std::min(wanted, cores);
-}
-
-bool request_sched_slice(double seconds) {
-  const auto slice_ns = static_cast<std::uint64_t>(std::llround(seconds * 1e9));
-  SchedAttr attr;
-  attr.sched_policy = SCHED_OTHER;
-  attr.sched_nice = ::getpriority(PRIO_PROCESS, 0);  // this thread's (Linux), kept as it is
-  attr.sched_runtime = slice_ns;
-  if (::syscall(SYS_sched_setattr, 0, &attr, 0U) != 0) return false;
-  if (slice_ns == 0) return true;  // the default restored
-  SchedAttr back;
-  if (::syscall(SYS_sched_getattr, 0, &back, sizeof back, 0U) != 0) return false;
-  return back.sched_runtime == slice_ns;
-}
-
-void check_sched_slice(double s) {
-  if (!(s == 0 || (s >= 1e-4 && s <= 0.1)))
-    throw InputError({"--sched-slice", 0, ""}, "expected a time slice in [0.0001, 0.1] s (the kernel's range), or 0 for its default");
-}
-
-void check_rt_priority(int p) {
-  if (p < 0 || p > 99)
-    throw InputError({"--rt-priority", 0, ""}, "expected a SCHED_FIFO priority in 1..99 (0: the normal scheduler)");
-}
-
-void check_control_threads(int n) {
-  if (n < 0 || n > 64)
-    throw InputError({"--control-threads", 0, ""}, "expected a number of control threads in 1..64 (0: the default)");
 }
 
 void check_command_rate(double hz) {

@@ -321,6 +321,9 @@ TEST(Processes, BadInputExitsTwoWithOneLine) {
       {uri, "launch --out never-written --control-threads -1" + d, "--control-threads: expected a number"},
       {uri, "node --robot 1 --sched-slice 0.00005" + d, "--sched-slice: expected a time slice in [0.0001, 0.1] s"},
       {uri, "launch --out never-written --sched-slice 0.5" + d, "--sched-slice: expected a time slice"},
+      {uri, "leader --control-threads 65" + d, "--control-threads: expected a number of control threads"},
+      {uri, "leader --sched-slice 0.2" + d, "--sched-slice: expected a time slice"},
+      {uri, "leader --rt-priority 100" + d, "--rt-priority: expected a SCHED_FIFO priority"},
   };
   for (const Case& c : cases) {
     const auto r = run_with_env(c.env, c.args);

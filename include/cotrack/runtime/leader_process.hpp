@@ -12,6 +12,11 @@
 //    rt/leader/cotrack/broadcast (robot_id 0, sample index k, header stamp = the time it was
 //    sent) and publishes it on rt/leader/odom (stamp = origin + t_k, twist = (v0, ω0)(t_k)).
 //
+// On the system clock its instants are kept by control threads (runtime/control_threads.hpp),
+// as a node's are: robot 1 gathers the leader's broadcast of t_k for at most runtime.gather
+// (T0/10 = 4 ms) and latches without it after that, so the leader's send delay is part of the
+// loop's. Two threads, one per core, sleep to each t_k; the first awake sends it.
+//
 // The poses are the reference (re-01) integrated by the same leader stepper as the fleet
 // engine (sim/leader_track.hpp: heading increments by collocation, positions by Gauss–Lobatto),
 // from k = 0 on, whatever the wall clock does: a late instant is still sent, with its own
@@ -19,8 +24,10 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "cotrack/runtime/clock.hpp"
+#include "cotrack/runtime/control_threads.hpp"
 #include "cotrack/runtime/dds.hpp"
 #include "cotrack/sim/scenario.hpp"
 
@@ -34,6 +41,7 @@ struct LeaderOptions {
                                       ///< or if the clock then stands still this long (wall time)
   std::uint32_t odom_readers = 0;     ///< wait for this many subscribers of rt/leader/odom first
   double subscriber_wait_s = 0.0;     ///< the longest wait for the subscribers (wall time; 0: none)
+  ControlThreadOptions control;       ///< the threads that send at each t_k, their slice, SCHED_FIFO
 };
 
 struct LeaderReport {
@@ -41,6 +49,9 @@ struct LeaderReport {
   std::uint64_t samples = 0;          ///< instants t_k broadcast
   std::uint64_t late = 0;             ///< sent more than one period after t_k
   double worst_lateness_s = 0.0;      ///< the largest (send time − t_k)
+  double lateness_p50_s = 0.0;        ///< its median and p99 over the instants sent
+  double lateness_p99_s = 0.0;
+  ControlThreadsReport threads;       ///< the threads that sent them, and what they got
   bool clock_missing = false;         ///< sim time: no /clock arrived in clock_wait_s
   std::optional<std::int64_t> clock_stalled_ns;  ///< sim time: the clock stood here for clock_wait_s
   bool subscribers_missing = false;   ///< went on without every subscriber it waited for
@@ -50,8 +61,10 @@ struct LeaderReport {
 void validate(const LeaderOptions& options, const Scenario& scenario);
 
 /// Announces the origin, then broadcasts until the duration passes or stop_requested().
-/// `on_origin`, if given, is called once the origin is announced.
+/// `on_origin`, if given, is called once the origin is announced; `on_refused` with one line if
+/// SCHED_FIFO was asked and refused.
 LeaderReport run_leader(const Participant& participant, const Scenario& scenario, const LeaderOptions& options,
-                        void (*on_origin)(const TimeOrigin&) = nullptr);
+                        void (*on_origin)(const TimeOrigin&) = nullptr,
+                        void (*on_refused)(const std::string&) = nullptr);
 
 }  // namespace cotrack::runtime

@@ -13,11 +13,8 @@
 //
 // On the system clock that loop is run by control threads, one per core (two by default),
 // each pinned to its core and each sleeping to the same due instant; whichever wakes first
-// takes the host's turn under a lock, and the others, one after another, find nothing left
-// due. What a turn does depends on the clock and the messages taken, not on the thread that
-// runs it: the robots' cores see one turn at a time, in clock order. It matters on
-// a virtual machine, where a vCPU is taken away for milliseconds at a time: the thread queued
-// on that vCPU waits, the one on the other core does not (docs/runtime.md, "Jitter").
+// takes the host's turn (runtime/control_threads.hpp, which says why: on a virtual machine a
+// vCPU is taken away for milliseconds at a time, and the thread queued on it waits with it).
 //
 // It waits for the leader's time origin (rt/cotrack/origin, transient-local) and for DDS to
 // match its topics with its in-neighbours', out-neighbours' and base's (at most
@@ -46,6 +43,7 @@
 
 #include "cotrack/runtime/clock.hpp"
 #include "cotrack/runtime/cmd_vel.hpp"
+#include "cotrack/runtime/control_threads.hpp"
 #include "cotrack/runtime/dds.hpp"
 #include "cotrack/runtime/node_core.hpp"
 
@@ -61,18 +59,7 @@ struct NodeProcessOptions {
   double origin_wait_s = 30.0;       ///< give up (exit 1) without an origin
   double lockstep_hold_s = 0.5;      ///< sim time: the longest wall time a gather holds the clock
   double connect_wait_s = 10.0;      ///< the longest wait for its neighbours and base to be discovered
-  /// SCHED_FIFO priority (1..99) for the control thread, if the system permits it (root,
-  /// CAP_SYS_NICE or RLIMIT_RTPRIO); 0: the normal scheduler. Never required: refused, the node
-  /// says so and runs on under the normal scheduler. Cyclone's own threads are not changed.
-  int rt_priority = 0;
-  /// Control threads that wake at each due instant, each pinned to its own core; the first to
-  /// run takes the host's turn (control_thread_count). 0: the default, two where the process
-  /// may use two cores or more. Under sim time always one.
-  int control_threads = 0;
-  /// The time slice each control thread asks for under the normal scheduler (Linux ≥ 6.12's
-  /// EEVDF: a woken thread with a shorter slice than the running task's preempts it at once).
-  /// 0: the kernel's default (0.7·(1 + log2 CPUs) ms: 1.4 ms on 2 cores). Ignored under SCHED_FIFO.
-  double sched_slice_s = 1e-4;
+  ControlThreadOptions control;      ///< control threads, their slice, SCHED_FIFO
 };
 
 struct NodeProcessReport {
@@ -93,27 +80,6 @@ struct NodeProcessReport {
 /// per hosted robot, in the order of options.robots.
 std::vector<NodeProcessReport> run_nodes(const Participant& participant, const Scenario& scenario,
                                          const NodeProcessOptions& options, void (*log)(const std::string&) = nullptr);
-
-/// How many control threads a host runs on `cores` allowed cores: one under sim time or on
-/// one core, else options.control_threads (0: two), at most one per core.
-std::size_t control_thread_count(const NodeProcessOptions& options, std::size_t cores);
-
-/// Asks for a time slice of `seconds` for the calling thread under the normal scheduler
-/// (EEVDF, Linux 6.12 and later: sched_attr::sched_runtime of a SCHED_OTHER thread, 0.1–100 ms;
-/// 0 restores the kernel's default; no privilege needed). A woken thread whose slice is shorter
-/// than the running task's preempts it (the kernel's PREEMPT_SHORT) instead of waiting for that
-/// task's slice to run out — up to the base slice, 0.7·(1 + log2 CPUs) ms: 1.4 ms on 2 cores.
-/// True if the kernel took it (read back: an older kernel accepts the call, ignores the field).
-bool request_sched_slice(double seconds);
-
-/// --sched-slice must be 0 or lie in [1e-4, 0.1] s (the kernel's range): InputError otherwise.
-void check_sched_slice(double seconds);
-
-/// --rt-priority must lie in 0..99 (0: the normal scheduler): InputError otherwise.
-void check_rt_priority(int priority);
-
-/// --control-threads must lie in 0..64 (0: the default): InputError otherwise.
-void check_control_threads(int n);
 
 /// A node's cmd_vel rate must lie in (0, 10000] Hz: InputError ("--rate") otherwise.
 void check_command_rate(double hz);
