@@ -79,8 +79,13 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
   const LeaderStepper stepper(scenario.leader, T0, options.duration_s.value_or(kEndlessHorizonS));
   LeaderInterval current = stepper.first();
   LeaderInterval next;
-  auto target_of = [&](std::size_t k) { return report.origin.ns + nanoseconds_from_seconds(stepper.time(k)); };
-  std::int64_t target = target_of(current.k);
+  auto instant_of = [&](std::size_t k) { return report.origin.ns + nanoseconds_from_seconds(stepper.time(k)); };
+  // When sample k goes out: at t_k; sample 0 start_lead_s ahead (stamped t_0), as the nodes'
+  // (NodeOptions::start_lead_s): the leader's pose at t_0 is known before t_0, and robot 1's
+  // first latch then waits for nothing.
+  const double lead_s = options.clock == ClockSource::system ? T0 / 2 : 0.0;
+  auto due_of = [&](std::size_t k) { return instant_of(k) - (k == 0 ? nanoseconds_from_seconds(lead_s) : 0); };
+  std::int64_t target = due_of(current.k);
   // A simulator that dies or hangs stops the clock: the wait is bounded by clock_wait_s of
   // wall time without the clock moving, so the leader never outlives its clock silently.
   const auto stall_limit = std::chrono::duration<double>(options.clock_wait_s);
@@ -107,18 +112,18 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
       return Until{target};
     }
     const std::size_t k = current.k;
-    const wire::Time sent = time_from_nanoseconds(*clock.now_ns());
-    broadcast.write(broadcast_msg(0, static_cast<std::int64_t>(k), current.pose, sent));
+    const std::int64_t t_k = instant_of(k), sent_ns = *clock.now_ns();
+    broadcast.write(broadcast_msg(0, static_cast<std::int64_t>(k), current.pose, time_from_nanoseconds(std::max(sent_ns, t_k))));
     odom.write(odometry_of(current.pose, {current.broadcast.v0, current.broadcast.omega0},
-                           time_from_nanoseconds(target), "world", "leader"));
+                           time_from_nanoseconds(t_k), "world", "leader"));
     ++report.samples;
-    const double lateness = 1e-9 * static_cast<double>(nanoseconds_of(sent) - target);
+    const double lateness = 1e-9 * static_cast<double>(sent_ns - target);
     lateness_s.push_back(lateness);
     if (lateness > T0) ++report.late;
     if (k >= stepper.num_intervals()) return std::nullopt;
     stepper.advance(current, next);
     current = next;
-    target = target_of(current.k);
+    target = due_of(current.k);
     return Until{target};
   };
   auto wait = [&](const Until& u, bool) { clock.wait_until(u.ns, std::chrono::milliseconds(200)); };

@@ -189,6 +189,13 @@ NodeStep NodeCore::poll(double now_s) {
   if (!next_k_) next_k_ = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(now_s / period_ - 1e-9)));
   // The jitter of the sampling instant: when the node first sees its clock past t_k (before
   // any wait for its own odometry of t_k).
+  // The fleet's start: at rest until its first command, the robot's pose at t_0 is its pose
+  // now, so sample 0's broadcast can go out ahead (stamped t_0: what a receiver, its channel
+  // and its staleness see is a broadcast of t_0).
+  if (sample_0_ahead_due(now_s)) {
+    step.broadcast = controller_.broadcast_at(0, 0.0, shift_by_offset(own_pose_at(0.0), offset_));
+    sent_sample_0_ahead_ = true;
+  }
   if (!gathering_ && now_s >= sample_time(*next_k_) && jitter_seen_k_ != *next_k_) {
     jitter_seen_k_ = *next_k_;
     stats_.sample_jitter_s.push_back(now_s - sample_time(*next_k_));
@@ -202,8 +209,9 @@ NodeStep NodeCore::poll(double now_s) {
     }
     const double t_k = sample_time(*next_k_);
     first_sample_s_ = std::min(first_sample_s_, t_k);
-    const Pose own = shift_by_offset(own_pose_at(t_k), offset_);
-    step.broadcast = controller_.broadcast_at(*next_k_, t_k, own);
+    // Sent ahead at the start (below): the message latched is the one its neighbours hold.
+    if (!(sent_sample_0_ahead_ && *next_k_ == 0))
+      step.broadcast = controller_.broadcast_at(*next_k_, t_k, shift_by_offset(own_pose_at(t_k), offset_));
     gathering_ = true;
     gather_until_ = t_k + gather_;
   }
@@ -245,8 +253,18 @@ bool NodeCore::awaiting_odometry(double now_s) const noexcept {
   return odometry_.back().stamp_s < t_k - kSameInstantS && now_s < t_k + options_.odom_wait_s;
 }
 
+bool NodeCore::sample_0_ahead_pending() const noexcept {
+  return options_.start_lead_s > 0 && !sent_sample_0_ahead_ && next_k_ && *next_k_ == 0 && !latched_once_ &&
+         !gathering_ && stats_.commands == 0;
+}
+
+bool NodeCore::sample_0_ahead_due(double now_s) const noexcept {
+  return sample_0_ahead_pending() && now_s < 0.0 && now_s >= -options_.start_lead_s && !odometry_.empty();
+}
+
 double NodeCore::next_wakeup_s() const noexcept {
   double t = gathering_ ? HUGE_VAL : next_command_s_;
+  if (sample_0_ahead_pending() && last_poll_s_ < -options_.start_lead_s) t = std::min(t, -options_.start_lead_s);
   if (next_k_) {
     const double t_k = sample_time(*next_k_);
     // At t_k itself, waiting for its odometry: until the wait's end at the latest.

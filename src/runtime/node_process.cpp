@@ -31,12 +31,23 @@ double quantile(std::vector<double> v, double p) {
 
 namespace {
 
+/// The core's options in this process. On the system clock sample 0's broadcast goes out T0/2
+/// before t_0 (NodeOptions::start_lead_s): ample for a first delivery on a fresh link, which
+/// took up to 4 ms under ASan where a later one takes 1 ms, and well inside the second the
+/// leader leaves before t_0. Under sim time the clock jumps to t_0 and a lockstep latch has no
+/// lag to save.
+NodeOptions core_options(const NodeProcessOptions& o, const Scenario& s) {
+  NodeOptions c = o.core;
+  if (o.clock == ClockSource::system && c.start_lead_s == 0) c.start_lead_s = s.controller.period_s / 2;
+  return c;
+}
+
 /// One hosted robot's controller and its topics, and what its loop keeps between wake-ups.
 struct HostedRobot {
   HostedRobot(const Participant& participant, const Scenario& s, int robot, const NodeProcessOptions& o,
               const TopicNames& topics)
       : i(robot),
-        core(s, robot, o.core),  // checks the robot id and the law first
+        core(s, robot, core_options(o, s)),  // checks the robot id and the law first
         odom(participant, topics.odom(robot), QosProfile::subscribe_best_effort()),
         own(participant, topics.broadcast(robot), QosProfile::broadcast()),
         cmd(participant, topics.cmd_vel(robot), o.cmd_vel, topics.robot_name(robot) + "/base_link"),
@@ -167,6 +178,11 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
                         o.connect_wait_s));
   }
   auto seconds = [&](std::int64_t ns) { return 1e-9 * static_cast<double>(ns - origin->ns); };
+  // Before the start each base is told to stand still: what it does anyway until its first
+  // command, said once, so that the first delivery on the cmd_vel link — which costs ms more
+  // than the later ones on a fresh link — is not the first command's, at t_0.
+  if (o.clock == ClockSource::system && seconds(system_now_ns()) < 0)
+    for (const auto& h : robots) h->cmd.write(Velocity{}, time_from_nanoseconds(system_now_ns()));
 
   // The heading is unwrapped from the first odometry on; its branch is the scenario's choice:
   // as is, or nearest the leader's heading θ0(t) at that first odometry — θ0(0) for a node that
@@ -228,8 +244,12 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
     return h.core.poll(t);
   };
   auto act = [&](HostedRobot& h, const NodeStep& out, std::int64_t now_ns) {
+    // Stamped when sent, and never before the instant its pose is of: sample 0's, sent ahead
+    // at the start (NodeCore), is stamped t_0.
     if (out.broadcast)
-      h.own.write(broadcast_msg(h.i, out.broadcast->k, out.broadcast->pose, time_from_nanoseconds(now_ns)));
+      h.own.write(broadcast_msg(h.i, out.broadcast->k, out.broadcast->pose,
+                                time_from_nanoseconds(std::max(now_ns, origin->ns + nanoseconds_from_seconds(
+                                                                                         out.broadcast->sent_at_s)))));
     if (out.command) h.cmd.write(*out.command, time_from_nanoseconds(now_ns));
     if (h.ready) answer_clock(h, now_ns, seconds(now_ns));
     for (const NodeEvent& e : h.core.take_events()) {

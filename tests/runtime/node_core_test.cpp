@@ -201,6 +201,66 @@ TEST(NodeCore, TheCommandDueAtTkGoesOutAtTheLatchWithSampleKsFeedback) {
   EXPECT_DOUBLE_EQ(node.next_wakeup_s(), 0.06);  // then the command rate again
 }
 
+// At the fleet's start every robot is at rest until its first command, so its pose at t_0 is
+// its pose before t_0: sample 0's broadcast goes out start_lead_s ahead, stamped t_0, and the
+// first latch, at t_0, waits for nothing. What it latches and commands is exactly what a node
+// broadcasting at t_0 latches and commands from the same messages.
+TEST(NodeCore, AtTheStartSampleZerosBroadcastGoesOutAheadStampedT0AndTheFirstLatchWaitsForNothing) {
+  const Scenario s = paper(1.0);
+  NodeOptions ahead;
+  ahead.start_lead_s = 0.02;
+  NodeCore early(s, 2, ahead), on_time(s, 2);  // robot 2 hears robot 1 only
+  for (NodeCore* n : {&early, &on_time}) n->on_odometry(-0.05, s.robots[1].initial_pose, -0.05);
+  EXPECT_FALSE(early.poll(-0.05).broadcast);
+  EXPECT_DOUBLE_EQ(early.next_wakeup_s(), -0.02);
+  const NodeStep sent = early.poll(-0.02);
+  ASSERT_TRUE(sent.broadcast);
+  EXPECT_EQ(sent.broadcast->k, 0);
+  EXPECT_EQ(sent.broadcast->sent_at_s, 0.0);  // stamped t_0
+  EXPECT_FALSE(sent.command);                  // the base stays at rest until t_0
+  EXPECT_FALSE(early.gathering());
+  EXPECT_FALSE(on_time.poll(-0.02).broadcast);  // without a lead: nothing before t_0
+  const BroadcastMessage from_1 = message_of(1, 0, 0.0, shift_by_offset(s.robots[0].initial_pose, s.robots[0].offset));
+  early.on_broadcast(from_1, -0.015);
+  const NodeStep first = early.poll(0.0);
+  EXPECT_FALSE(first.broadcast);  // already out: not sent twice
+  EXPECT_TRUE(first.latched);
+  ASSERT_TRUE(first.command);
+  ASSERT_EQ(early.stats().latch_lag_s.size(), 1u);
+  EXPECT_EQ(early.stats().latch_lag_s[0], 0.0);
+  EXPECT_EQ(early.stats().gathered_all, 1u);
+  // The node without a lead broadcasts the same message at t_0 and, given robot 1's, commands
+  // the same velocity.
+  const NodeStep at_t0 = on_time.poll(0.0);
+  ASSERT_TRUE(at_t0.broadcast);
+  EXPECT_EQ(at_t0.broadcast->pose.x, sent.broadcast->pose.x);
+  EXPECT_EQ(at_t0.broadcast->pose.y, sent.broadcast->pose.y);
+  EXPECT_EQ(at_t0.broadcast->pose.theta, sent.broadcast->pose.theta);
+  on_time.on_broadcast(from_1, 0.0);
+  const NodeStep latched = on_time.poll(0.0);
+  ASSERT_TRUE(latched.latched && latched.command);
+  EXPECT_EQ(first.command->v, latched.command->v);
+  EXPECT_EQ(first.command->omega, latched.command->omega);
+}
+
+TEST(NodeCore, OnlyARobotAtRestBeforeTheStartSendsAhead) {
+  const Scenario s = paper(2.0);
+  NodeOptions ahead;
+  ahead.start_lead_s = 0.02;
+  // Without odometry in the window it cannot know its pose: it broadcasts at t_0, as usual.
+  NodeCore blind(s, 2, ahead);
+  EXPECT_FALSE(blind.poll(-0.01).broadcast);
+  blind.on_odometry(0.0, s.robots[1].initial_pose, 0.0);
+  EXPECT_TRUE(blind.poll(0.0).broadcast);
+  // A node (re)started after the start joins at the fleet's next sample, moving: nothing ahead.
+  NodeCore late(s, 2, ahead);
+  late.on_odometry(0.99, s.robots[1].initial_pose, 0.99);
+  EXPECT_FALSE(late.poll(0.99).broadcast);
+  const NodeStep st = late.poll(1.0);
+  ASSERT_TRUE(st.broadcast);
+  EXPECT_EQ(st.broadcast->k, 25);
+}
+
 TEST(NodeCore, WithoutOdometryANodeStopsSafely) {
   Scenario s = paper(1.0);
   NodeCore node(s, 1);

@@ -10,7 +10,11 @@
 //                        last command (as applied by its base; odom_wait_s can make it wait for
 //                        the odometry of t_k first)
 //                        (advance_along_arc, model/arc.hpp: what its base did meanwhile);
-//   t_k                  it broadcasts (k, t_k, shifted pose);
+//   t_k                  it broadcasts (k, t_k, shifted pose) — at the fleet's start, where
+//                        every robot is at rest until its first command, sample 0's goes out
+//                        start_lead_s ahead (its pose at t_0 is its pose then), so the first
+//                        latch waits for no message: the base's first command, which takes the
+//                        robot from rest to the law's speed, is not held back by a gather;
 //   t_k … t_k + g        it gathers its in-neighbours' broadcasts stamped k, at most g
 //                        (`runtime.gather`, default T0/10), and latches as soon as all are
 //                        in — a neighbour whose message did not come in time is latched with
@@ -67,6 +71,11 @@ struct NodeOptions {
   /// newest older one along its last command (default 0: it advances at once — exact while the
   /// base applied that command, and no wait delays its broadcast).
   double odom_wait_s = 0.0;
+  /// The fleet's start: a node that has not commanded its base yet (so the robot is at rest,
+  /// and its pose at t_0 = 0 is its pose now) sends its broadcast of sample 0 this long before
+  /// t_0, stamped t_0, so that at t_0 its out-neighbours hold it and latch at once. 0: at t_0,
+  /// as every later sample (the default; a lockstep clock has no lag to save).
+  double start_lead_s = 0.0;
 };
 
 /// Something a node says once per change.
@@ -141,6 +150,10 @@ class NodeCore {
   double sample_time(std::int64_t k) const { return cotrack::sample_time(static_cast<std::size_t>(k), period_); }
   LeaderBroadcast leader_at(double t) const { return {t, leader_.v0(t), leader_.omega0(t)}; }
   void latch(double now_s);
+  /// Sample 0's broadcast is still to go out ahead of t_0 (NodeOptions::start_lead_s) …
+  bool sample_0_ahead_pending() const noexcept;
+  /// … and goes out at `now`: in [−start_lead_s, 0), with odometry to take the pose from.
+  bool sample_0_ahead_due(double now_s) const noexcept;
   /// Hands an arrived message to the controller and counts the receipt.
   void deliver(const BroadcastMessage& message);
   /// In-neighbours whose broadcast of the current sample has not arrived; with
@@ -171,6 +184,7 @@ class NodeCore {
   bool gathering_ = false;
   double gather_until_ = 0.0;
   bool latched_once_ = false;
+  bool sent_sample_0_ahead_ = false;  // the broadcast of sample 0 went out before t_0
   double first_sample_s_ = HUGE_VAL;  // t_k of the first sample this node took
   double last_poll_s_ = -HUGE_VAL;
   std::int64_t jitter_seen_k_ = -1;   // the sample whose jitter is recorded
