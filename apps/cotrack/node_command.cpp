@@ -71,6 +71,8 @@ nlohmann::ordered_json report_json(const runtime::NodeProcessReport& r, std::siz
           {"commands", s.commands},
           {"safe_stops", s.safe_stops},
           {"own_pose_advanced", s.own_pose_advanced},
+          {"sample_0_sent_ahead", s.sample_0_sent_ahead},
+          {"first_latch_wait_s", s.first_latch_wait_s},
           {"latch_lag_p50_s", quantile(s.latch_lag_s, 0.5)},
           {"latch_lag_p99_s", quantile(s.latch_lag_s, 0.99)},
           {"sample_jitter_p50_s", quantile(s.sample_jitter_s, 0.5)},

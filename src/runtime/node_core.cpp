@@ -166,6 +166,9 @@ void NodeCore::latch(double now_s) {
   stats_.missed += static_cast<std::uint64_t>(missing);
   if (missing == 0) ++stats_.gathered_all;
   stats_.latch_lag_s.push_back(now_s - t_k);
+  if (!latched_once_)
+    stats_.first_latch_wait_s =
+        now_s - t_k - (jitter_seen_k_ == *next_k_ && !stats_.sample_jitter_s.empty() ? stats_.sample_jitter_s.back() : 0.0);
   for (int j : rec.became_stale) events_.push_back({NodeEvent::Kind::stale, t_k, j, 0});
   for (int j : rec.recovered) events_.push_back({NodeEvent::Kind::recovered, t_k, j, 0});
   const bool lost = rec.heard == 0 && !controller_.in_neighbours().empty();
@@ -194,7 +197,7 @@ NodeStep NodeCore::poll(double now_s) {
   // and its staleness see is a broadcast of t_0).
   if (sample_0_ahead_due(now_s)) {
     step.broadcast = controller_.broadcast_at(0, 0.0, shift_by_offset(own_pose_at(0.0), offset_));
-    sent_sample_0_ahead_ = true;
+    sent_sample_0_ahead_ = stats_.sample_0_sent_ahead = true;
   }
   if (!gathering_ && now_s >= sample_time(*next_k_) && jitter_seen_k_ != *next_k_) {
     jitter_seen_k_ = *next_k_;

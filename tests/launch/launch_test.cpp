@@ -294,7 +294,9 @@ TEST(Launch, AKilledNodeIsReportedStaleByItsNeighbourAndTheFormationRecoversAfte
 // 0.1 ms after it is sent, and a loaded machine wakes a process late. Those lags vary with the
 // machine, so the tolerance is the claim the gather exists for (docs/runtime.md): the fleet stays
 // at least ten times closer to the paper's loop than a loop latching data one sample old — and
-// that every node takes every sample.
+// that every node takes every sample. The costliest lag is the first command's, which takes a
+// robot from rest to the law's 4–5 m/s (docs/runtime.md, "The start"): so sample 0's broadcasts
+// go out ahead of t_0, and no node's first latch waits for a message.
 TEST(Launch, RealTimeFleetOfFourStaysCloseToTheInProcessRunFor20Seconds) {
   testing::LoopbackDomain d;
   const fs::path out = scratch("realtime");
@@ -309,7 +311,18 @@ TEST(Launch, RealTimeFleetOfFourStaysCloseToTheInProcessRunFor20Seconds) {
   EXPECT_GE(l["outputs"].get<int>(), 500);  // t = 0, 0.04, …, 20 (the very last may come after the stop)
   EXPECT_DOUBLE_EQ(l["odom_lead_s"].get<double>(), 0.005);  // runtime/plant.hpp: 100 Hz odometry, 50 Hz cmd_vel
   // Every node took every sample of [0, 20 s] (501) — a restarted or stalled one would skip.
-  for (const auto& node : l["nodes"]) EXPECT_GE(node["samples"].get<int>(), 501) << node.dump();
+  for (const auto& node : l["nodes"]) {
+    EXPECT_GE(node["samples"].get<int>(), 501) << node.dump();
+    EXPECT_TRUE(node["sample_0_sent_ahead"].get<bool>()) << node.dump();
+    EXPECT_EQ(node["first_latch_wait_s"].get<double>(), 0.0) << node.dump();
+  }
+  // The leader's instants are kept as a node's are: on two threads where there are two cores.
+  ASSERT_TRUE(l["leader"].is_object()) << l.dump();
+  EXPECT_GE(l["leader"]["samples"].get<int>(), 501) << l["leader"].dump();
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  ASSERT_EQ(::sched_getaffinity(0, sizeof set, &set), 0);
+  EXPECT_EQ(l["leader"]["control_threads"].get<int>(), std::min(2, CPU_COUNT(&set))) << l["leader"].dump();
   expect_no_orphans(child_pids(r.log));
   for (const fs::path& p : {ideal, stale, out}) fs::remove_all(p);
 }

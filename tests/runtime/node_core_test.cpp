@@ -229,6 +229,8 @@ TEST(NodeCore, AtTheStartSampleZerosBroadcastGoesOutAheadStampedT0AndTheFirstLat
   ASSERT_EQ(early.stats().latch_lag_s.size(), 1u);
   EXPECT_EQ(early.stats().latch_lag_s[0], 0.0);
   EXPECT_EQ(early.stats().gathered_all, 1u);
+  EXPECT_TRUE(early.stats().sample_0_sent_ahead);
+  EXPECT_EQ(early.stats().first_latch_wait_s, 0.0);
   // The node without a lead broadcasts the same message at t_0 and, given robot 1's, commands
   // the same velocity.
   const NodeStep at_t0 = on_time.poll(0.0);
@@ -238,9 +240,18 @@ TEST(NodeCore, AtTheStartSampleZerosBroadcastGoesOutAheadStampedT0AndTheFirstLat
   EXPECT_EQ(at_t0.broadcast->pose.theta, sent.broadcast->pose.theta);
   on_time.on_broadcast(from_1, 0.0);
   const NodeStep latched = on_time.poll(0.0);
+  EXPECT_FALSE(on_time.stats().sample_0_sent_ahead);
   ASSERT_TRUE(latched.latched && latched.command);
   EXPECT_EQ(first.command->v, latched.command->v);
   EXPECT_EQ(first.command->omega, latched.command->omega);
+  // Without the lead, a first latch whose neighbour's message comes 0.3 ms after t_0 waits
+  // that long.
+  NodeCore waits(s, 2);
+  waits.on_odometry(-0.05, s.robots[1].initial_pose, -0.05);
+  ASSERT_TRUE(waits.poll(0.0).broadcast);
+  waits.on_broadcast(from_1, 0.0003);
+  ASSERT_TRUE(waits.poll(0.0003).latched);
+  EXPECT_DOUBLE_EQ(waits.stats().first_latch_wait_s, 0.0003);
 }
 
 TEST(NodeCore, OnlyARobotAtRestBeforeTheStartSendsAhead) {

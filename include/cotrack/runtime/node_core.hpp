@@ -108,6 +108,10 @@ struct NodeStats {
   std::vector<double> latch_lag_s;    ///< latch time − t_k
   std::vector<double> sample_jitter_s;  ///< time the node first saw its clock past t_k, − t_k
   std::vector<double> odom_to_command_s;  ///< arrival of the odometry a sample used → the cmd_vel of that latch
+  bool sample_0_sent_ahead = false;   ///< its broadcast of sample 0 went out before t_0 (start_lead_s)
+  /// How long its first latch waited for messages after the node saw its clock past that t_k
+  /// (latch lag − sampling jitter of that sample); negative before the first latch.
+  double first_latch_wait_s = -1.0;
 };
 
 class NodeCore {
