@@ -11,6 +11,9 @@
 // 2. At each t_k = k·T0 after the origin it sends the leader's pose at t_k on
 //    rt/leader/cotrack/broadcast (robot_id 0, sample index k, header stamp = the time it was
 //    sent) and publishes it on rt/leader/odom (stamp = origin + t_k, twist = (v0, ω0)(t_k)).
+//    On the system clock sample 0 goes out T0/2 before t_0, stamped t_0 (the leader's pose at
+//    t_0 is known before it; the nodes do the same, runtime/node_core.hpp), so that robot 1's
+//    first latch waits for nothing.
 //
 // On the system clock its instants are kept by control threads (runtime/control_threads.hpp),
 // as a node's are: robot 1 gathers the leader's broadcast of t_k for at most runtime.gather

@@ -18,7 +18,9 @@
 //
 // It waits for the leader's time origin (rt/cotrack/origin, transient-local) and for DDS to
 // match its topics with its in-neighbours', out-neighbours' and base's (at most
-// connect_wait_s), then, on the
+// connect_wait_s). Before t_0 it tells each base to stand still (a zero cmd_vel), and on the
+// system clock each robot's broadcast of sample 0 goes out T0/2 ahead, stamped t_0
+// (NodeOptions::start_lead_s: at rest, its pose at t_0 is its pose then). Then, on the
 // fleet's clock (system, or rt/clock under --sim-time), reads its own odometry
 // (rt/<prefix>I/odom, nav_msgs/Odometry: the heading unwrapped from the first message on,
 // runtime.initial_branch), the broadcasts of its in-neighbours only (rt/<prefix>j/cotrack/
