@@ -31,28 +31,30 @@ struct ControlThreadArgs {
   }
 };
 
-/// `whose`: whose threads these are in the help ("the control thread", "each node's control
-/// threads", …); `what`: what the first thread to wake takes ("the sample", "the broadcast").
+/// `whose`: whose control threads, "" for the process's own (`cotrack node`, `cotrack leader`)
+/// or e.g. "each node's and the leader's " (`cotrack launch`); `work`: what the first thread to
+/// wake takes ("the sample", "the instant").
 inline void add_control_thread_options(CLI::App* cmd, ControlThreadArgs& a, const std::string& whose,
-                                       const std::string& what) {
+                                       const std::string& work) {
+  const std::string the = whose.empty() ? "the " : whose;
   cmd->add_option("--rt-priority", a.rt_priority,
-                  fmt::format("Run {} under SCHED_FIFO at this priority (1..99) where permitted (root,\n"
-                              "CAP_SYS_NICE or RLIMIT_RTPRIO); refused, it says so and runs on (default 0:\n"
-                              "the normal scheduler)",
-                              whose))
+                  fmt::format("Run {}control threads under SCHED_FIFO at this priority (1..99) where\n"
+                              "permitted (root, CAP_SYS_NICE or RLIMIT_RTPRIO); refused, it says so and runs\n"
+                              "on (default 0: the normal scheduler)",
+                              the))
       ->type_name("P");
   cmd->add_option("--control-threads", a.threads,
-                  fmt::format("Threads for {} that wake at each due instant, one per core; the first to run\n"
-                              "takes {} (default 0: two where the process may use two cores; 1: a single\n"
-                              "thread; under --sim-time always one). A virtual machine can take one vCPU\n"
-                              "away for ms (docs/runtime.md, \"Jitter\")",
-                              whose, what))
+                  fmt::format("How many control threads ({}one per core at most): each sleeps to every due\n"
+                              "instant and the first to run takes {} (default 0: two where the process may\n"
+                              "use two cores; 1: a single thread; under --sim-time always one). A virtual\n"
+                              "machine can take one vCPU away for ms (docs/runtime.md, \"Jitter\")",
+                              whose.empty() ? "" : whose.substr(0, whose.size() - 1) + ", ", work))
       ->type_name("N");
   cmd->add_option("--sched-slice", a.sched_slice,
-                  fmt::format("The time slice {} ask(s) of the normal scheduler (Linux >= 6.12, no\n"
-                              "privilege needed): woken, it preempts a task with a longer one at once\n"
+                  fmt::format("The time slice {}control threads ask of the normal scheduler (Linux >= 6.12,\n"
+                              "no privilege needed): woken, a thread preempts a task with a longer one at once\n"
                               "(default 0.0001 s, the kernel's shortest; 0: the kernel's default, 1.4 ms on 2 cores)",
-                              whose))
+                              the))
       ->type_name("S");
 }
 

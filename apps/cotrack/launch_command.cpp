@@ -499,7 +499,7 @@ Action add_launch_command(CLI::App& app) {
                   "min(half an odometry period, a quarter of a command period): 5 ms at 50 Hz, midway\n"
                   "between the sampling instants; see docs/runtime.md, \"Jitter\")")
       ->type_name("S");
-  add_control_thread_options(cmd, args->control, "each node's and the leader's control threads", "the turn");
+  add_control_thread_options(cmd, args->control, "each node's and the leader's ", "the sample");
   cmd->add_option("--loss", args->loss, "Fraction of broadcasts each node drops on receipt, seeded (default 0)")
       ->type_name("P");
   cmd->add_option("--seed", args->seed, "Seed of --loss")->type_name("S");

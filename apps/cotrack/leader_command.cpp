@@ -130,7 +130,7 @@ Action add_leader_command(CLI::App& app) {
                   "Sim time: exit 1 if no rt/clock message arrives in S seconds, or if the clock then "
                   "stands still that long (default 30)")
       ->type_name("S");
-  add_control_thread_options(cmd, args->control, "the threads that send at each t_k", "the instant");
+  add_control_thread_options(cmd, args->control, "", "that instant's broadcast");
   cmd->add_option("--report", args->report,
                   "Write the leader's counts and send delays (send time - t_k: p50, p99, max) to this JSON\n"
                   "file at exit")

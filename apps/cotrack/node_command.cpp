@@ -187,7 +187,7 @@ Action add_node_command(CLI::App& app) {
                   "(for studies and tests; default 0)")
       ->type_name("P");
   cmd->add_option("--seed", args->seed, "Seed of --loss (default 0)")->type_name("S");
-  add_control_thread_options(cmd, args->control, "the control threads", "the sample");
+  add_control_thread_options(cmd, args->control, "", "the sample");
   cmd->add_option("--report", args->report,
                   "Write the node's counts and timings to this JSON file at exit ({} in the name: the\n"
                   "robot id, one file per robot; needed with several --robots)")
