@@ -80,11 +80,13 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
   LeaderInterval current = stepper.first();
   LeaderInterval next;
   auto instant_of = [&](std::size_t k) { return report.origin.ns + nanoseconds_from_seconds(stepper.time(k)); };
-  // When sample k goes out: at t_k; sample 0 start_lead_s ahead (stamped t_0), as the nodes'
-  // (NodeOptions::start_lead_s): the leader's pose at t_0 is known before t_0, and robot 1's
-  // first latch then waits for nothing.
-  const double lead_s = options.clock == ClockSource::system ? T0 / 2 : 0.0;
-  auto due_of = [&](std::size_t k) { return instant_of(k) - (k == 0 ? nanoseconds_from_seconds(lead_s) : 0); };
+  // When sample k goes out: on the system clock T0/2 before t_k, stamped t_k. The leader is a
+  // reference whose pose at t_k is known before t_k, so a robot pinned to it holds the sample
+  // when its own t_k comes (NodeCore holds a sample it has not reached), its gather never waits
+  // for the leader, and the leader's wake-ups fall midway between the sampling instants, where
+  // they take no core from the nodes' at t_k. Under sim time the clock jumps to t_k: at t_k.
+  const std::int64_t lead_ns = options.clock == ClockSource::system ? nanoseconds_from_seconds(T0 / 2) : 0;
+  auto due_of = [&](std::size_t k) { return instant_of(k) - lead_ns; };
   std::int64_t target = due_of(current.k);
   // A simulator that dies or hangs stops the clock: the wait is bounded by clock_wait_s of
   // wall time without the clock moving, so the leader never outlives its clock silently.
@@ -95,7 +97,7 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
   struct Until {
     std::int64_t ns;
   };
-  // One turn: send the instant t_k if the clock has reached it, then wait for the next. Under
+  // One turn: send sample k if the clock has reached its due instant, then wait for the next. Under
   // the lock of the control threads (runtime/control_threads.hpp): on the system clock two of
   // them, on two cores, sleep to each t_k and the first awake sends it.
   auto turn = [&]() -> std::optional<Until> {

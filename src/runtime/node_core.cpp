@@ -109,6 +109,14 @@ void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s) {
 }
 
 void NodeCore::deliver(const BroadcastMessage& m) {
+  // Of a sample this node has not reached yet (the leader's go out ahead of their instants,
+  // runtime/leader_process.hpp; a neighbour may run ahead of a stalled node): held until it
+  // has, so that no latch uses a pose from after its own t_k, as none does in the simulator.
+  // Beyond max_index_gap the controller refuses it (counted as ignored).
+  if (next_k_ && m.k > *next_k_ && m.k - *next_k_ <= options_.max_index_gap) {
+    ahead_.push_back(m);
+    return;
+  }
   const Receipt r = controller_.receive(m);
   if (r == Receipt::accepted) ++stats_.received;
   else if (r != Receipt::superseded) ++stats_.ignored;
@@ -190,6 +198,7 @@ NodeStep NodeCore::poll(double now_s) {
   // A node joins at the fleet's next sample (a restarted one too): no past sample is replayed.
   // Nothing is sampled before t = 0, the leader's origin.
   if (!next_k_) next_k_ = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(now_s / period_ - 1e-9)));
+  release_reached_samples();
   // The jitter of the sampling instant: when the node first sees its clock past t_k (before
   // any wait for its own odometry of t_k).
   // The fleet's start: at rest until its first command, the robot's pose at t_0 is its pose
@@ -254,6 +263,16 @@ bool NodeCore::awaiting_odometry(double now_s) const noexcept {
   if (now_s < t_k) return false;
   if (odometry_.empty()) return true;
   return odometry_.back().stamp_s < t_k - kSameInstantS && now_s < t_k + options_.odom_wait_s;
+}
+
+void NodeCore::release_reached_samples() {
+  if (ahead_.empty()) return;
+  std::stable_sort(ahead_.begin(), ahead_.end(), [](const BroadcastMessage& a, const BroadcastMessage& b) { return a.k < b.k; });
+  std::size_t n = 0;
+  while (n < ahead_.size() && ahead_[n].k <= *next_k_) ++n;
+  std::vector<BroadcastMessage> reached(ahead_.begin(), ahead_.begin() + static_cast<std::ptrdiff_t>(n));
+  ahead_.erase(ahead_.begin(), ahead_.begin() + static_cast<std::ptrdiff_t>(n));
+  for (const BroadcastMessage& m : reached) deliver(m);
 }
 
 bool NodeCore::sample_0_ahead_pending() const noexcept {

@@ -254,6 +254,35 @@ TEST(NodeCore, AtTheStartSampleZerosBroadcastGoesOutAheadStampedT0AndTheFirstLat
   EXPECT_DOUBLE_EQ(waits.stats().first_latch_wait_s, 0.0003);
 }
 
+// The leader's broadcasts go out ahead of their instants (runtime/leader_process.hpp), and a
+// neighbour may run ahead of a stalled node: a message of a sample the node has not reached is
+// held until it has, so a latch never uses a pose from after its own t_k.
+TEST(NodeCore, AMessageOfASampleNotReachedYetIsHeldUntilItsSample) {
+  const Scenario s = paper(1.0);
+  NodeCore node(s, 2), reference(s, 2);  // robot 2 hears robot 1 only
+  const Pose p1 = shift_by_offset(s.robots[0].initial_pose, s.robots[0].offset);
+  const Pose moved{p1.x + 0.2, p1.y - 0.1, p1.theta + 0.05};
+  for (NodeCore* n : {&node, &reference}) {
+    n->on_odometry(0.0, s.robots[1].initial_pose, 0.0);
+    ASSERT_TRUE(n->poll(0.0).broadcast);  // sample 0 taken: now gathering it
+    n->on_broadcast(message_of(1, 0, 0.0, p1), 0.0001);
+  }
+  // Robot 1's sample 1 comes while robot 2 still gathers sample 0 (it stalled): held.
+  node.on_broadcast(message_of(1, 1, 0.04, moved), 0.0001);
+  const NodeStep a = node.poll(0.0001), b = reference.poll(0.0001);
+  ASSERT_TRUE(a.latched && b.latched && a.command && b.command);
+  EXPECT_EQ(a.command->v, b.command->v);  // sample 0 latched with robot 1's sample 0 only
+  EXPECT_EQ(a.command->omega, b.command->omega);
+  EXPECT_EQ(node.stats().received, 1u);  // the early one is not received yet
+  // At t_1 it is robot 1's sample 1, delivered once the node reaches it: the latch needs no wait.
+  node.on_odometry(0.04, s.robots[1].initial_pose, 0.04);
+  const NodeStep at_1 = node.poll(0.04);
+  ASSERT_TRUE(at_1.broadcast);
+  EXPECT_TRUE(at_1.latched);
+  EXPECT_EQ(node.stats().received, 2u);
+  EXPECT_EQ(node.stats().gathered_all, 2u);
+}
+
 TEST(NodeCore, OnlyARobotAtRestBeforeTheStartSendsAhead) {
   const Scenario s = paper(2.0);
   NodeOptions ahead;

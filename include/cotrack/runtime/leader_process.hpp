@@ -10,15 +10,14 @@
 //    rt/cotrack/origin (clock.hpp), transient-local.
 // 2. At each t_k = k·T0 after the origin it sends the leader's pose at t_k on
 //    rt/leader/cotrack/broadcast (robot_id 0, sample index k, header stamp = the time it was
-//    sent) and publishes it on rt/leader/odom (stamp = origin + t_k, twist = (v0, ω0)(t_k)).
-//    On the system clock sample 0 goes out T0/2 before t_0, stamped t_0 (the leader's pose at
-//    t_0 is known before it; the nodes do the same, runtime/node_core.hpp), so that robot 1's
-//    first latch waits for nothing.
+//    sent, and never before t_k) and publishes it on rt/leader/odom (stamp = origin + t_k, twist = (v0, ω0)(t_k)).
+//    On the system clock each sample goes out T0/2 before t_k, stamped t_k: the leader's pose
+//    at t_k is known before t_k, so the robots pinned to it hold it when their t_k comes
+//    (NodeCore holds a sample it has not reached yet) and never wait for it, and its wake-ups
+//    fall midway between the sampling instants, away from the nodes'.
 //
 // On the system clock its instants are kept by control threads (runtime/control_threads.hpp),
-// as a node's are: robot 1 gathers the leader's broadcast of t_k for at most runtime.gather
-// (T0/10 = 4 ms) and latches without it after that, so the leader's send delay is part of the
-// loop's. Two threads, one per core, sleep to each t_k; the first awake sends it.
+// as a node's are: two threads, one per core, sleep to each due instant; the first awake sends.
 //
 // The poses are the reference (re-01) integrated by the same leader stepper as the fleet
 // engine (sim/leader_track.hpp: heading increments by collocation, positions by Gauss–Lobatto),

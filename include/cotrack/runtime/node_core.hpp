@@ -158,8 +158,11 @@ class NodeCore {
   bool sample_0_ahead_pending() const noexcept;
   /// … and goes out at `now`: in [−start_lead_s, 0), with odometry to take the pose from.
   bool sample_0_ahead_due(double now_s) const noexcept;
-  /// Hands an arrived message to the controller and counts the receipt.
+  /// Hands an arrived message to the controller and counts the receipt — or, of a sample not
+  /// reached yet, holds it in ahead_ until it is.
   void deliver(const BroadcastMessage& message);
+  /// Delivers the held messages of the samples reached (next_k_ and before), in sample order.
+  void release_reached_samples();
   /// In-neighbours whose broadcast of the current sample has not arrived; with
   /// `expected_only`, only those still expected (heard within stale_after, or not heard yet
   /// while the node has run for less than stale_after).
@@ -183,6 +186,7 @@ class NodeCore {
     bool operator>(const Pending& o) const { return arrival_s > o.arrival_s; }
   };
   std::priority_queue<Pending, std::vector<Pending>, std::greater<>> pending_;
+  std::vector<BroadcastMessage> ahead_;  // arrived, of samples after next_k_
   std::optional<std::int64_t> next_k_;
   std::vector<std::pair<int, std::int64_t>> seen_k_;  // per in-neighbour: newest k at the receive step
   bool gathering_ = false;
