@@ -359,7 +359,10 @@ TEST(Launch, RealTimeFleetHostedTwoPerProcessStaysCloseToTheInProcessRun) {
     most_samples = std::max(most_samples, node["samples"].get<int>());
   }
   const auto& m = l["messages"];
-  EXPECT_LE(m["received"].get<int>() + m["dropped"].get<int>(), 6 * most_samples) << m.dump();
+  // At most one broadcast per edge and sample, and the leader's of the sample after robot 1's
+  // last: it comes T0/2 ahead of its instant and is handed over once robot 1 has latched its
+  // last sample (NodeCore holds a sample not reached yet).
+  EXPECT_LE(m["received"].get<int>() + m["dropped"].get<int>(), 6 * most_samples + 1) << m.dump();
   expect_no_orphans(child_pids(r.log), 4);
   for (const fs::path& p : {ideal, stale, out}) fs::remove_all(p);
 }
