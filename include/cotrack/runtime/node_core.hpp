@@ -15,7 +15,7 @@
 //                        start_lead_s ahead (its pose at t_0 is its pose then), so the first
 //                        latch waits for no message: the base's first command, which takes the
 //                        robot from rest to the law's speed, is not held back by a gather;
-//   t_k … t_k + g        it gathers its in-neighbours' broadcasts stamped k, at most g
+//   t_k … t_k + g        it gathers its in-neighbours' broadcasts of sample k, at most g
 //                        (`runtime.gather`, default T0/10), and latches as soon as all are
 //                        in — a neighbour whose message did not come in time is latched with
 //                        the newest it has, and counted. It waits only for the neighbours it
@@ -25,6 +25,10 @@
 //                        command falling due while the node gathers would carry sample k−1's
 //                        feedback and be replaced at the latch: it is sent at the latch (one
 //                        write less per node in the busiest instant, docs/runtime.md "Jitter").
+//
+// A broadcast of a sample the node has not reached yet (the leader's come T0/2 ahead of their
+// instants; a neighbour may run ahead of a stalled node) is held until the node reaches it:
+// no latch uses a pose from after its own t_k, as none does in the simulator.
 //
 // Latching the data of instant k, gathered, instead of whatever is there at t_k, is what
 // keeps the network loop close to the paper's: data one sample old costs, at the paper's
