@@ -99,7 +99,7 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
   };
   // One turn: send sample k if the clock has reached its due instant, then wait for the next. Under
   // the lock of the control threads (runtime/control_threads.hpp): on the system clock two of
-  // them, on two cores, sleep to each t_k and the first awake sends it.
+  // them, on two cores, sleep to each due instant and the first awake sends.
   auto turn = [&]() -> std::optional<Until> {
     if (stop_requested()) return std::nullopt;
     const std::optional<std::int64_t> reached = clock.now_ns();

@@ -199,8 +199,6 @@ NodeStep NodeCore::poll(double now_s) {
   // Nothing is sampled before t = 0, the leader's origin.
   if (!next_k_) next_k_ = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(now_s / period_ - 1e-9)));
   release_reached_samples();
-  // The jitter of the sampling instant: when the node first sees its clock past t_k (before
-  // any wait for its own odometry of t_k).
   // The fleet's start: at rest until its first command, the robot's pose at t_0 is its pose
   // now, so sample 0's broadcast can go out ahead (stamped t_0: what a receiver, its channel
   // and its staleness see is a broadcast of t_0).
@@ -208,6 +206,8 @@ NodeStep NodeCore::poll(double now_s) {
     step.broadcast = controller_.broadcast_at(0, 0.0, shift_by_offset(own_pose_at(0.0), offset_));
     sent_sample_0_ahead_ = stats_.sample_0_sent_ahead = true;
   }
+  // The jitter of the sampling instant: when the node first sees its clock past t_k (before
+  // any wait for its own odometry of t_k).
   if (!gathering_ && now_s >= sample_time(*next_k_) && jitter_seen_k_ != *next_k_) {
     jitter_seen_k_ = *next_k_;
     stats_.sample_jitter_s.push_back(now_s - sample_time(*next_k_));
@@ -218,10 +218,11 @@ NodeStep NodeCore::poll(double now_s) {
     if (current > *next_k_) {
       events_.push_back({NodeEvent::Kind::skipped_samples, now_s, 0, current - *next_k_});
       next_k_ = current;
+      release_reached_samples();  // the messages of the sample it now takes, held until now
     }
     const double t_k = sample_time(*next_k_);
     first_sample_s_ = std::min(first_sample_s_, t_k);
-    // Sent ahead at the start (below): the message latched is the one its neighbours hold.
+    // Sent ahead at the start (above): the message latched is the one its neighbours hold.
     if (!(sent_sample_0_ahead_ && *next_k_ == 0))
       step.broadcast = controller_.broadcast_at(*next_k_, t_k, shift_by_offset(own_pose_at(t_k), offset_));
     gathering_ = true;
