@@ -65,6 +65,11 @@ nlohmann::ordered_json report_json(const runtime::NodeProcessReport& r, std::siz
           {"samples", s.samples},
           {"gathered_all", s.gathered_all},
           {"missed", s.missed},
+          {"missed_by_neighbour", [&] {
+             nlohmann::ordered_json m = nlohmann::ordered_json::object();
+             for (const auto& [j, count] : s.missed_by_neighbour) m[j == 0 ? "leader" : std::to_string(j)] = count;
+             return m;
+           }()},
           {"received", s.received},
           {"dropped", s.dropped},
           {"ignored", s.ignored},

@@ -57,7 +57,10 @@ NodeCore::NodeCore(const Scenario& s, int robot, NodeOptions options)
       channel_(options_.receive_channel, options_.seed) {
   if (!(options_.command_rate_hz > 0) || !std::isfinite(options_.command_rate_hz))
     throw std::invalid_argument("the command rate must be positive");
-  for (const InNeighbour& nb : controller_.in_neighbours()) seen_k_.emplace_back(nb.j, INT64_MIN);
+  for (const InNeighbour& nb : controller_.in_neighbours()) {
+    seen_k_.emplace_back(nb.j, INT64_MIN);
+    stats_.missed_by_neighbour.emplace_back(nb.j, 0);
+  }
 }
 
 /// Finite and within the bounds of a robot's pose.
@@ -127,12 +130,16 @@ bool NodeCore::expected(const BroadcastMessage* held) const {
   return held ? t_k - held->sent_at_s <= stale_after_ : t_k - first_sample_s_ <= stale_after_;
 }
 
+bool NodeCore::missing_from(int j) const {
+  const BroadcastMessage* m = controller_.held_from(j);
+  return !(m && m->k >= *next_k_);
+}
+
 int NodeCore::missing_of_current_sample(bool expected_only) const {
   int missing = 0;
   for (const InNeighbour& nb : controller_.in_neighbours()) {
-    const BroadcastMessage* m = controller_.held_from(nb.j);
-    if (m && m->k >= *next_k_) continue;
-    if (expected_only && !expected(m)) continue;
+    if (!missing_from(nb.j)) continue;
+    if (expected_only && !expected(controller_.held_from(nb.j))) continue;
     ++missing;
   }
   return missing;
@@ -169,6 +176,7 @@ Pose NodeCore::own_pose_at(double t_k) {
 void NodeCore::latch(double now_s) {
   const double t_k = sample_time(*next_k_);
   const int missing = missing_of_current_sample();
+  for (auto& [j, count] : stats_.missed_by_neighbour) count += missing_from(j) ? 1 : 0;
   const LatchRecord& rec = controller_.latch(leader_at(t_k));
   ++stats_.samples;
   stats_.missed += static_cast<std::uint64_t>(missing);

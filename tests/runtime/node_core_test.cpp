@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <vector>
 
 #include "cotrack/model/arc.hpp"
@@ -281,6 +282,49 @@ TEST(NodeCore, AMessageOfASampleNotReachedYetIsHeldUntilItsSample) {
   EXPECT_TRUE(at_1.latched);
   EXPECT_EQ(node.stats().received, 2u);
   EXPECT_EQ(node.stats().gathered_all, 2u);
+}
+
+// A node that stalled past a whole sample skips to the current one; the messages of that
+// sample, which came during the stall and were held as not reached yet, are handed over at once
+// and its latch misses nothing.
+TEST(NodeCore, ANodeThatSkipsToTheCurrentSampleLatchesItWithTheMessagesHeldForIt) {
+  const Scenario s = paper(1.0);
+  NodeCore node(s, 2);  // robot 2 hears robot 1 only
+  const Pose p1 = shift_by_offset(s.robots[0].initial_pose, s.robots[0].offset);
+  node.on_odometry(0.0, s.robots[1].initial_pose, 0.0);
+  ASSERT_TRUE(node.poll(0.0).broadcast);
+  node.on_broadcast(message_of(1, 0, 0.0, p1), 0.0001);
+  ASSERT_TRUE(node.poll(0.0001).latched);
+  // Stalled until 0.125 s, past t_3 and its gather: robot 1's samples 1–3 are taken together.
+  node.on_odometry(0.12, s.robots[1].initial_pose, 0.125);
+  for (std::int64_t k = 1; k <= 3; ++k) node.on_broadcast(message_of(1, k, 0.04 * static_cast<double>(k), p1), 0.125);
+  const NodeStep st = node.poll(0.125);
+  ASSERT_TRUE(st.broadcast);
+  EXPECT_EQ(st.broadcast->k, 3);
+  EXPECT_TRUE(st.latched);
+  EXPECT_EQ(node.stats().missed, 0u);
+  EXPECT_EQ(node.stats().gathered_all, 2u);
+  const std::vector<NodeEvent> events = node.take_events();
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front().kind, NodeEvent::Kind::skipped_samples);
+  EXPECT_EQ(events.front().count, 2);
+}
+
+// Misses are counted per in-neighbour too, so a report says which link was late.
+TEST(NodeCore, MissesAreCountedPerInNeighbour) {
+  const Scenario s = paper(1.0);
+  NodeCore node(s, 3);  // robot 3 hears robots 2 and 1
+  node.on_odometry(0.0, s.robots[2].initial_pose, 0.0);
+  ASSERT_TRUE(node.poll(0.0).broadcast);
+  node.on_broadcast(message_of(2, 0, 0.0, shift_by_offset(s.robots[1].initial_pose, s.robots[1].offset)), 0.001);
+  EXPECT_FALSE(node.poll(0.001).latched);  // robot 1's is still expected
+  ASSERT_TRUE(node.poll(0.004).latched);   // the gather's end (T0/10)
+  std::map<int, std::uint64_t> by;
+  for (const auto& [j, count] : node.stats().missed_by_neighbour) by[j] = count;
+  EXPECT_EQ(by.size(), 2u);
+  EXPECT_EQ(by[1], 1u);
+  EXPECT_EQ(by[2], 0u);
+  EXPECT_EQ(node.stats().missed, 1u);
 }
 
 TEST(NodeCore, OnlyARobotAtRestBeforeTheStartSendsAhead) {

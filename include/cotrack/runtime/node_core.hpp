@@ -103,6 +103,8 @@ struct NodeStats {
   std::uint64_t samples = 0;          ///< latches
   std::uint64_t gathered_all = 0;     ///< latches at which every in-neighbour's sample k was in
   std::uint64_t missed = 0;           ///< in-neighbour messages of sample k not in by the latch
+  /// The same, per in-neighbour (j, count), in the order of the graph's in-edges (0: the leader).
+  std::vector<std::pair<int, std::uint64_t>> missed_by_neighbour;
   std::uint64_t dropped = 0;          ///< dropped by the receive-step channel
   std::uint64_t ignored = 0;          ///< refused (not an in-neighbour, non-finite or absurd numbers, …)
   std::uint64_t received = 0;
@@ -171,6 +173,8 @@ class NodeCore {
   /// `expected_only`, only those still expected (heard within stale_after, or not heard yet
   /// while the node has run for less than stale_after).
   int missing_of_current_sample(bool expected_only = false) const;
+  /// Whether in-neighbour j's broadcast of the current sample has not arrived.
+  bool missing_from(int j) const;
   /// Whether a neighbour holding `held` (nullptr: never heard) is expected to speak at this sample.
   bool expected(const BroadcastMessage* held) const;
 
