@@ -10,7 +10,7 @@
 #include "cotrack/runtime/control_threads.hpp"
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
-#include "cotrack/runtime/node_process.hpp"
+#include "cotrack/runtime/quantile.hpp"
 #include "cotrack/runtime/stop.hpp"
 #include "cotrack/sim/leader_track.hpp"
 

@@ -48,6 +48,7 @@
 #include "cotrack/runtime/control_threads.hpp"
 #include "cotrack/runtime/dds.hpp"
 #include "cotrack/runtime/node_core.hpp"
+#include "cotrack/runtime/quantile.hpp"  // the report's p50 and p99
 
 namespace cotrack::runtime {
 
@@ -88,8 +89,5 @@ void check_command_rate(double hz);
 
 /// "1-3,5": increasing robot ids, runs of consecutive ones as ranges.
 std::string robot_list_text(const std::vector<int>& robots);
-
-/// p-quantile (0 ≤ p ≤ 1) of a sample (0 if empty), by sorting a copy.
-double quantile(std::vector<double> values, double p);
 
 }  // namespace cotrack::runtime
