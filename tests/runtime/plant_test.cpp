@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "cotrack/error.hpp"
-#include "cotrack/model/arc.hpp"
+#include "cotrack/model/arc.hpp"  // the exactness test below advances odometry as a node does
 #include "cotrack/runtime/plant.hpp"
 
 namespace cotrack::runtime {
@@ -17,11 +17,17 @@ TEST(SimulatedBase, HoldsEachCommandUntilTheNext) {
   EXPECT_EQ(base.pose_at(5'000'000'000).x, 1.0);  // at rest until commanded
   base.command({1.0, 0.5}, 2'000'000'000);
   base.command({0.5, -1.0}, 3'000'000'000);
-  const Pose expected = advance_along_arc(advance_along_arc({1, 2, 0.5}, {1.0, 0.5}, 1.0), {0.5, -1.0}, 0.25);
+  // The unicycle's arc in closed form, written out here (not the plant's advance_along_arc):
+  // for (v, ω) held over dt from (x, y, θ), θ' = θ + ω dt, x' = x + (v/ω)(sin θ' − sin θ),
+  // y' = y − (v/ω)(cos θ' − cos θ). At rest from 1 s to 2 s, (1, 0.5) from 2 s to 3 s (θ 0.5 → 1),
+  // then (0.5, −1) for 0.25 s (θ 1 → 0.75).
+  const double x1 = 1 + 2 * (std::sin(1.0) - std::sin(0.5)), y1 = 2 - 2 * (std::cos(1.0) - std::cos(0.5));
+  const double x2 = x1 - 0.5 * (std::sin(0.75) - std::sin(1.0)), y2 = y1 + 0.5 * (std::cos(0.75) - std::cos(1.0));
   const Pose p = base.pose_at(3'250'000'000);
-  EXPECT_DOUBLE_EQ(p.x, expected.x);
-  EXPECT_DOUBLE_EQ(p.y, expected.y);
-  EXPECT_DOUBLE_EQ(p.theta, expected.theta);
+  // Rounding only: the plant may evaluate the arc in another (equivalent) form.
+  EXPECT_NEAR(p.x, x2, 1e-14);
+  EXPECT_NEAR(p.y, y2, 1e-14);
+  EXPECT_NEAR(p.theta, 0.75, 1e-15);
   base.command({0, 0}, 2'500'000'000);  // a command stamped in the past applies from now on
   EXPECT_EQ(base.since_ns(), 3'000'000'000);
 }
