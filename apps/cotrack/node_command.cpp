@@ -5,12 +5,12 @@
 
 #include <cmath>
 #include <limits>
-#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/node_process.hpp"
+#include "cotrack/runtime/node_report.hpp"
 #include "cotrack/runtime/stop.hpp"
 #include "control_thread_args.hpp"
 #include "dds_args.hpp"
@@ -44,57 +44,6 @@ double cpu_seconds() {
   ::getrusage(RUSAGE_SELF, &u);
   auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
   return s(u.ru_utime) + s(u.ru_stime);
-}
-
-nlohmann::ordered_json events_json(const std::vector<NodeEvent>& events) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (const NodeEvent& e : events) {
-    nlohmann::ordered_json j = {{"t_s", e.t_s}, {"kind", event_name(e.kind)}};
-    if (e.kind == NodeEvent::Kind::stale || e.kind == NodeEvent::Kind::recovered) j["neighbour"] = e.neighbour;
-    if (e.kind == NodeEvent::Kind::skipped_samples) j["count"] = e.count;
-    out.push_back(std::move(j));
-  }
-  return out;
-}
-
-nlohmann::ordered_json report_json(const runtime::NodeProcessReport& r, std::size_t hosted) {
-  const NodeStats& s = r.stats;
-  using runtime::quantile;
-  const double cpu = cpu_seconds();
-  return {{"robot", r.robot},
-          {"samples", s.samples},
-          {"gathered_all", s.gathered_all},
-          {"missed", s.missed},
-          {"missed_by_neighbour", [&] {
-             nlohmann::ordered_json m = nlohmann::ordered_json::object();
-             for (const auto& [j, count] : s.missed_by_neighbour) m[j == 0 ? "leader" : std::to_string(j)] = count;
-             return m;
-           }()},
-          {"received", s.received},
-          {"dropped", s.dropped},
-          {"ignored", s.ignored},
-          {"commands", s.commands},
-          {"safe_stops", s.safe_stops},
-          {"own_pose_advanced", s.own_pose_advanced},
-          {"sample_0_sent_ahead", s.sample_0_sent_ahead},
-          {"first_latch_wait_s", s.first_latch_wait_s},
-          {"latch_lag_p50_s", quantile(s.latch_lag_s, 0.5)},
-          {"latch_lag_p99_s", quantile(s.latch_lag_s, 0.99)},
-          {"sample_jitter_p50_s", quantile(s.sample_jitter_s, 0.5)},
-          {"sample_jitter_p99_s", quantile(s.sample_jitter_s, 0.99)},
-          {"odom_to_cmd_vel_p50_s", quantile(s.odom_to_command_s, 0.5)},
-          {"odom_to_cmd_vel_p99_s", quantile(s.odom_to_command_s, 0.99)},
-          {"stamp_offset_mean_s", r.clock_offset_s},
-          {"ready_sent", r.ready_sent},
-          {"holds_expired", r.holds_expired},
-          {"realtime", r.realtime},
-          {"control_threads", r.control_threads},
-          {"sched_slice_s", r.sched_slice_s},
-          {"events", events_json(r.events)},
-          // A robot's share of its process's CPU (the process's, when it hosts only this robot).
-          {"cpu_s", cpu / static_cast<double>(hosted)},
-          {"robots_in_process", hosted},
-          {"process_cpu_s", cpu}};
 }
 
 int run(const NodeArgs& a) {
@@ -144,7 +93,7 @@ int run(const NodeArgs& a) {
     if (!a.report.empty()) {
       std::string path = a.report;
       if (const auto at = path.find("{}"); at != std::string::npos) path.replace(at, 2, std::to_string(r.robot));
-      write_json(path, report_json(r, reports.size()));
+      write_json(path, runtime::to_json(runtime::node_report_of(r, reports.size(), cpu_seconds())));
     }
     log_line(fmt::format("robot {}: stopped after {} samples ({} with every in-neighbour gathered), {} commands",
                          r.robot, r.stats.samples, r.stats.gathered_all, r.stats.commands));

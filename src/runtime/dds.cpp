@@ -214,6 +214,11 @@ void WaitSet::attach_condition(dds_entity_t condition) {
   checked(dds_waitset_attach(waitset_.get(), condition, 0), "cannot attach to a DDS waitset");
 }
 
+void WaitSet::attach_matched_status(dds_entity_t reader) {
+  checked(dds_set_status_mask(reader, DDS_SUBSCRIPTION_MATCHED_STATUS), "cannot watch a DDS reader's matches");
+  checked(dds_waitset_attach(waitset_.get(), reader, 0), "cannot attach to a DDS waitset");
+}
+
 bool WaitSet::wait(std::chrono::nanoseconds timeout) {
   const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0, relative_timeout(timeout));
   if (n < 0) throw DdsError("cannot wait on a DDS waitset", n);

@@ -84,6 +84,7 @@ std::string TopicNames::robot_name(int robot) const { return prefix_ + std::to_s
 std::string TopicNames::cmd_vel(int robot) const { return "rt/" + robot_name(robot) + "/cmd_vel"; }
 std::string TopicNames::odom(int robot) const { return "rt/" + robot_name(robot) + "/odom"; }
 std::string TopicNames::ready(int robot) const { return "rt/" + robot_name(robot) + "/cotrack/ready"; }
+std::string TopicNames::started(int robot) const { return "rt/" + robot_name(robot) + "/cotrack/started"; }
 std::string TopicNames::broadcast(int robot) const {
   return robot == 0 ? leader_broadcast() : "rt/" + robot_name(robot) + "/cotrack/broadcast";
 }

@@ -142,6 +142,19 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
     for (const auto& r : h->heard) waitset.attach(r);
   clock.attach_to(waitset);
 
+  // Up: each robot's topics exist and it waits for the origin. Said once per robot, kept
+  // (transient-local) for a launch that subscribes later; `cotrack launch` starts the leader
+  // only once every node has said it (runtime/launch.hpp).
+  std::vector<Writer<wire::Ready>> started;
+  for (const auto& h : robots) {
+    started.emplace_back(participant, topics.started(h->i), QosProfile::started());
+    wire::Ready up;
+    up.header.stamp = time_from_nanoseconds(system_now_ns());
+    up.header.frame_id = h->name;
+    up.robot_id = h->i;
+    started.back().write(up);
+  }
+
   std::optional<TimeOrigin> origin;
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::nanoseconds(nanoseconds_from_seconds(o.origin_wait_s));
   while (!origin && !stop_requested()) {

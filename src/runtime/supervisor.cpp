@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <thread>
 
@@ -18,9 +19,10 @@ int decode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + 
 }  // namespace
 
 std::size_t Supervisor::start(const std::string& name, const std::vector<std::string>& argv,
-                              const std::filesystem::path& log) {
-  const pid_t pid = spawn(name, argv, log, false);
-  children_.push_back({name, argv, log, pid, true, 0});
+                              const std::filesystem::path& log, const Environment& env) {
+  Child c{name, argv, env, log, 0, true, 0};
+  c.pid = spawn(c, false);
+  children_.push_back(std::move(c));
   return children_.size() - 1;
 }
 
@@ -37,26 +39,38 @@ void Supervisor::kill(std::size_t index) {
 void Supervisor::restart(std::size_t index) {
   Child& c = children_.at(index);
   if (c.running) return;
-  c.pid = spawn(c.name, c.argv, c.log, true);
+  c.pid = spawn(c, true);
   c.running = true;
   c.status = 0;
 }
 
-pid_t Supervisor::spawn(const std::string& name, const std::vector<std::string>& argv, const std::filesystem::path& log,
-                        bool append) {
+pid_t Supervisor::spawn(const Child& child, bool append) {
   std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  for (const std::string& a : child.argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  const std::string log_path = log.string();
+  // The child's environment, built before fork (after it, only async-signal-safe calls): the
+  // launch's own with child.env's variables set (replaced where the launch has them).
+  std::vector<std::string> vars;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string var(*e);
+    const std::string key = var.substr(0, var.find('='));
+    if (std::none_of(child.env.begin(), child.env.end(), [&](const auto& kv) { return kv.first == key; }))
+      vars.push_back(var);
+  }
+  for (const auto& [key, value] : child.env) vars.push_back(key + "=" + value);
+  std::vector<char*> envp;
+  for (const std::string& v : vars) envp.push_back(const_cast<char*>(v.c_str()));
+  envp.push_back(nullptr);
+  const std::string log_path = child.log.string();
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error("cannot start " + name + ": fork failed");
+  if (pid < 0) throw std::runtime_error("cannot start " + child.name + ": fork failed");
   if (pid == 0) {  // only async-signal-safe calls until exec
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(127);  // the launch died between fork and prctl
     const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
     if (fd >= 0) ::dup2(fd, 1), ::dup2(fd, 2);
-    ::execv(args[0], args.data());
+    ::execve(args[0], args.data(), envp.data());
     ::_exit(127);
   }
   return pid;

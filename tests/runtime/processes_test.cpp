@@ -333,6 +333,29 @@ TEST(Processes, BadInputExitsTwoWithOneLine) {
   }
 }
 
+// Start-up by readiness (runtime/launch.hpp): with --no-plant and no base on the network, the
+// nodes announce themselves but no odometry is ever matched, so the launch gives up after
+// --ready-wait naming the bases — not the nodes, which were ready — and writes nothing.
+TEST(Processes, ALaunchNamesWhatNeverBecameReadyAndWritesNothing) {
+  const LoopbackDomain domain;
+  const TempDir dir;
+  const auto out = dir.path() / "out";
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = cotrack::testing::run_command("launch " + kPaper + " --no-plant --sim-time --duration 1 --ready-wait 3 --out " +
+                                               out.string() + " --domain " + domain.arg());
+  const double waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("not ready after 3 s: the bases (no odometry of robots 1, 2, 3, 4 on rt/robotI/odom); "
+                          "stopped every process (nothing written)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("node 1"), std::string::npos) << "the nodes announced themselves\n" << r.output;
+  EXPECT_EQ(r.output.find("leader"), std::string::npos) << "the leader is not started before\n" << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_GE(waited_s, 3.0);
+  EXPECT_LT(waited_s, 20.0);  // bounded: the wait, the processes' start and their stop
+}
+
 TEST(Processes, HelpTeachesTheWireFormat) {
   for (const char* cmd : {"plant", "leader"}) {
     const auto r = cotrack::testing::run_command(std::string(cmd) + " --help");

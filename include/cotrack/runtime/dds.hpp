@@ -96,6 +96,9 @@ struct QosProfile {
   /// The leader's time origin (rt/cotrack/origin), published and subscribed: reliable,
   /// transient-local, keep-last 1, so a process that joins late still receives it.
   static QosProfile origin() { return {Reliability::reliable, Durability::transient_local, 1}; }
+  /// A process's start-up announcement to its launch (rt/<prefix>I/cotrack/started):
+  /// reliable, transient-local, keep-last 1, so a launch that subscribes late still hears it.
+  static QosProfile started() { return {Reliability::reliable, Durability::transient_local, 1}; }
 };
 
 /// A received message with what DDS says about it.
@@ -160,12 +163,17 @@ class WaitSet {
   explicit WaitSet(const Participant& participant);
   template <class M>
   void attach(const Reader<M>& reader) { attach_condition(reader.condition()); }
+  /// Wakes wait() when `reader` matches or loses a writer (its subscription-matched status;
+  /// reading matched_writers() resets it), so that discovery is waited for, not polled.
+  template <class M>
+  void attach_matched(const Reader<M>& reader) { attach_matched_status(reader.handle()); }
   /// Blocks until one attached reader has data or `timeout` passes; true if one has. A
   /// timeout of zero or less only looks.
   bool wait(std::chrono::nanoseconds timeout);
 
  private:
   void attach_condition(dds_entity_t condition);
+  void attach_matched_status(dds_entity_t reader);
   Entity waitset_;
 };
 

@@ -12,6 +12,7 @@
 //   rt/<prefix>I/cotrack/broadcast  cotrack_msgs/Broadcast                (node → neighbours)
 //   rt/leader/cotrack/broadcast     cotrack_msgs/Broadcast                (leader → pinned robots)
 //   rt/<prefix>I/cotrack/ready      cotrack_msgs/Ready                    (node → lockstep simulator, sim time)
+//   rt/<prefix>I/cotrack/started    cotrack_msgs/Ready                    (node → launch, once, transient-local)
 //   rt/leader/odom                  nav_msgs/Odometry                     (leader → viewers)
 //   rt/cotrack/origin               std_msgs/Header                       (leader → all, transient-local)
 //   rt/clock                        rosgraph_msgs/Clock                   (simulator → all, --sim-time)
@@ -48,6 +49,9 @@ class TopicNames {
   std::string broadcast(int robot) const;
   /// Robot `robot`'s answers to the simulated clock (cotrack_msgs/Ready).
   std::string ready(int robot) const;
+  /// Robot `robot`'s node announcing that it is up (cotrack_msgs/Ready, robot_id = robot):
+  /// its topics exist and it waits for the leader's origin (runtime/launch.hpp waits for it).
+  std::string started(int robot) const;
 
   static std::string leader_broadcast() { return "rt/leader/cotrack/broadcast"; }
   static std::string leader_odom() { return "rt/leader/odom"; }

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cotrack::runtime {
@@ -23,8 +24,13 @@ class Supervisor {
   Supervisor& operator=(const Supervisor&) = delete;
   ~Supervisor() { stop_all(); }
 
-  /// Starts `argv` (argv[0] a path) with output to `log`; returns its index.
-  std::size_t start(const std::string& name, const std::vector<std::string>& argv, const std::filesystem::path& log);
+  /// Variables set in a child's environment on top of the launch's own.
+  using Environment = std::vector<std::pair<std::string, std::string>>;
+
+  /// Starts `argv` (argv[0] a path) with output to `log` and `env` added to its environment;
+  /// returns its index.
+  std::size_t start(const std::string& name, const std::vector<std::string>& argv, const std::filesystem::path& log,
+                    const Environment& env = {});
   /// A child that has exited since the last call (reaped), with its exit status, if any.
   struct Exit {
     std::size_t index;
@@ -48,13 +54,13 @@ class Supervisor {
   struct Child {
     std::string name;
     std::vector<std::string> argv;
+    Environment env;
     std::filesystem::path log;
     pid_t pid;
     bool running;
     int status;
   };
-  pid_t spawn(const std::string& name, const std::vector<std::string>& argv, const std::filesystem::path& log,
-              bool append);
+  pid_t spawn(const Child& child, bool append);
   std::vector<Child> children_;
 };
 

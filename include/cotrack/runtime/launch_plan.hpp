@@ -1,0 +1,93 @@
+#pragma once
+// `cotrack launch`'s plan: which processes start, in what order, with which arguments and
+// environment, and which faults it injects — a plain value, computed by a pure function of
+// the scenario and the options (plan_launch), so that what a launch will do is tested
+// without starting anything. runtime/launch.hpp carries a plan out.
+//
+// The processes, in start order: the plant (unless no_plant), the node processes (one per
+// robot, or one per nodes_per_process consecutive robots), then the leader, which starts
+// only once every other process is ready (runtime/launch.hpp) because it fixes t = 0.
+// Every process reads the same scenario (its file and --set overrides), joins the same
+// domain, and follows the same clock (--sim-time). A later caller adds per-process
+// arguments or environment (a ROS 2 remapping, a security enclave, a recorder) by editing
+// the plan's PlannedProcess before it is carried out.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cotrack/runtime/control_threads.hpp"
+#include "cotrack/sim/scenario.hpp"
+
+namespace cotrack::runtime {
+
+/// What `cotrack launch` was asked (its options, before any check).
+struct LaunchOptions {
+  std::string scenario_path;               ///< empty: the paper's example
+  std::vector<std::string> scenario_sets;  ///< --set KEY=VALUE, in order
+  std::uint32_t domain = 0;
+  std::string robot_prefix = "robot";
+  double duration_s = std::numeric_limits<double>::quiet_NaN();  ///< NaN: simulation.t_final
+  bool sim_time = false;
+  bool no_plant = false;
+  std::string cmd_vel = "twist";
+  double rate_hz = 50.0;  ///< each node's cmd_vel rate
+  double loss = 0.0;      ///< each node's receive-step loss
+  std::uint64_t seed = 0;
+  double clock_timeout_s = 5.0;
+  double real_time_factor = 1.0;
+  bool paced = false;
+  double ready_wait_s = 30.0;  ///< the longest wall time a process may take to become ready
+  ControlThreadOptions control;  ///< each node's and the leader's control threads
+  int nodes_per_process = 1;
+  std::optional<double> odom_lead_s;  ///< the plant's --odom-lead (its default when absent)
+  std::vector<std::string> kill_nodes, restart_nodes;  ///< ROBOT@T
+};
+
+enum class LaunchRole { plant, node, leader };
+
+/// One process of the plan.
+struct PlannedProcess {
+  std::string name;  ///< "plant", "node 3", "node 1-5", "leader": in messages and logs
+  LaunchRole role = LaunchRole::node;
+  std::vector<std::string> args;  ///< after the executable, the subcommand first
+  std::vector<std::pair<std::string, std::string>> env;  ///< set in its environment, on top of the launch's
+  std::string log;                ///< its output's file name in the logs folder
+  int first_robot = 0, last_robot = 0;  ///< node: the robots it hosts (0 otherwise)
+};
+
+/// A planned fault: robot's node killed (or restarted) once the fleet's clock passes t_s.
+struct PlannedFault {
+  int robot = 0;
+  double t_s = 0.0;
+  bool restart = false;
+  std::size_t process = 0;  ///< the index of its node process in LaunchPlan::processes
+};
+
+struct LaunchPlan {
+  double duration_s = 0.0;                ///< seconds of the fleet's clock
+  std::string clock;                      ///< "system", "sim", "sim, paced", "sim, lockstep"
+  std::optional<double> odom_lead_s;      ///< the plant's lead on the system clock (else none)
+  std::vector<PlannedProcess> processes;  ///< in start order, the leader last
+  std::vector<PlannedFault> faults;       ///< by time
+  std::size_t node_processes = 0;
+
+  /// The index of the node process hosting `robot` (1..N).
+  std::size_t process_of_robot(int robot) const;
+  /// The leader's index (the last process).
+  std::size_t leader() const { return processes.size() - 1; }
+};
+
+/// The plan for `scenario` (as loaded from options.scenario_path with its sets), its logs and
+/// reports in `logs`. InputError naming the option when the options cannot work.
+LaunchPlan plan_launch(const Scenario& scenario, const LaunchOptions& options, const std::filesystem::path& logs);
+
+/// The control threads' options on a child's command line.
+std::vector<std::string> control_thread_argv(const ControlThreadOptions& o);
+
+}  // namespace cotrack::runtime

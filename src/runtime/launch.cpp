@@ -1,0 +1,324 @@
+#include "cotrack/runtime/launch.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/io/run_writer.hpp"
+#include "cotrack/io/staged_directory.hpp"
+#include "cotrack/runtime/clock.hpp"
+#include "cotrack/runtime/launch_report.hpp"
+#include "cotrack/runtime/node_report.hpp"
+#include "cotrack/runtime/odometry_recorder.hpp"
+#include "cotrack/runtime/stop.hpp"
+#include "cotrack/runtime/supervisor.hpp"
+#include "cotrack/sim/closed_loop.hpp"
+
+namespace cotrack::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string joined(const std::vector<std::string>& parts, const char* sep = ", ") {
+  std::string out;
+  for (const std::string& p : parts) out += (out.empty() ? "" : sep) + p;
+  return out;
+}
+
+/// "2" or "2, 5" with "robot"/"robots" before it.
+std::string robots_text(const std::vector<int>& robots) {
+  std::vector<std::string> ids;
+  for (const int r : robots) ids.push_back(std::to_string(r));
+  return (robots.size() == 1 ? "robot " : "robots ") + joined(ids);
+}
+
+/// The last `lines` lines of a process's log, each prefixed with its name.
+std::string log_tail(const fs::path& log, const std::string& name, std::size_t lines = 8) {
+  std::ifstream in(log);
+  std::vector<std::string> all;
+  for (std::string line; std::getline(in, line);) all.push_back(line);
+  std::string out;
+  for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i)
+    out += "  " + name + ": " + all[i] + "\n";
+  return out;
+}
+
+/// The processes a launch runs and the first failure among them.
+struct Processes {
+  Supervisor sup;
+  const LaunchPlan& plan;
+  fs::path logs;
+  std::string failure, failed_log;
+
+  void start(std::size_t p, const std::string& exe) {
+    const PlannedProcess& pp = plan.processes[p];
+    std::vector<std::string> argv{exe};
+    argv.insert(argv.end(), pp.args.begin(), pp.args.end());
+    const std::size_t index = sup.start(pp.name, argv, logs / pp.log, pp.env);
+    (void)index;  // the supervisor's index is the plan's: both count the processes started, in order
+  }
+  /// Records the first child that exits, with its log's last lines.
+  void check() {
+    if (const auto e = sup.poll_exit(); e && failure.empty()) {
+      failure = fmt::format("{} exited with status {}", e->name, e->status);
+      // Its log goes with the staged folder: keep its last lines in the message.
+      failed_log += log_tail(logs / plan.processes[e->index].log, e->name);
+    }
+  }
+};
+
+}  // namespace
+
+int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, const std::string& exe,
+               const LaunchConsole& console, const std::function<void(LaunchPlan&)>& adjust) {
+  plan_launch(s, o, "logs");  // the options checked before anything is created
+  StagedDirectory staged(out);  // fails early (exit 2) if it cannot be written
+  const fs::path logs = staged.staging() / "logs";
+  LaunchPlan plan = plan_launch(s, o, logs);
+  if (adjust) adjust(plan);
+  fs::create_directories(logs);
+  const double duration = plan.duration_s;
+  const int n = s.num_robots();
+
+  install_stop_handlers();
+  const Participant participant(o.domain);
+  const TopicNames topics(o.robot_prefix);
+  OdometryRecorder recorder(participant, topics, n);
+  OriginListener origin_listener(participant);
+  FleetClock clock(participant, o.sim_time ? ClockSource::sim : ClockSource::system);
+  // Each robot's node announces itself once up (transient-local: heard however late we look).
+  std::vector<Reader<wire::Ready>> started;
+  for (int i = 1; i <= n; ++i) started.emplace_back(participant, topics.started(i), QosProfile::started());
+
+  Processes procs{{}, plan, logs, {}, {}};
+  // 1. The plant and the nodes, then each of them ready (runtime/launch.hpp).
+  for (std::size_t p = 0; p < plan.leader(); ++p) procs.start(p, exe);
+  {
+    WaitSet woken(participant);
+    recorder.attach_matched(woken);
+    for (const auto& r : started) woken.attach(r);
+    std::vector<bool> up(static_cast<std::size_t>(n + 1), false);
+    std::vector<std::size_t> unready;  // processes not ready, in plan order
+    std::string odometry_missing;
+    auto still_unready = [&] {
+      for (std::size_t r = 0; r < started.size(); ++r)
+        for (const auto& m : started[r].take())
+          if (m.message.robot_id == static_cast<std::int32_t>(r + 1)) up[r + 1] = true;
+      unready.clear();
+      const std::vector<int> unheard = recorder.robots_unheard();
+      odometry_missing = unheard.empty() ? "" : "no odometry of " + robots_text(unheard);
+      for (std::size_t p = 0; p < plan.leader(); ++p) {
+        const PlannedProcess& pp = plan.processes[p];
+        bool ready = true;
+        if (pp.role == LaunchRole::plant) ready = unheard.empty();
+        for (int i = pp.first_robot; pp.role == LaunchRole::node && i <= pp.last_robot; ++i)
+          ready = ready && up[static_cast<std::size_t>(i)];
+        if (!ready) unready.push_back(p);
+      }
+      return !unready.empty() || (o.no_plant && !unheard.empty());
+    };
+    const Clock::time_point limit =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.ready_wait_s));
+    while (still_unready() && procs.failure.empty() && !stop_requested()) {
+      if (Clock::now() >= limit) {
+        std::vector<std::string> who;
+        for (const std::size_t p : unready) {
+          const PlannedProcess& pp = plan.processes[p];
+          who.push_back(pp.role == LaunchRole::plant ? "the plant (" + odometry_missing + ")" : pp.name);
+          procs.failed_log += log_tail(logs / pp.log, pp.name, 4);
+        }
+        if (o.no_plant && !odometry_missing.empty())
+          who.push_back(fmt::format("the bases ({} on rt/{}I/odom)", odometry_missing, o.robot_prefix));
+        procs.failure = fmt::format("not ready after {} s: {}", o.ready_wait_s, joined(who, "; "));
+        break;
+      }
+      // Woken by a match or an announcement; at most 100 ms, to see a process that exits.
+      woken.wait(std::min<Clock::duration>(limit - Clock::now(), std::chrono::milliseconds(100)));
+      procs.check();
+    }
+  }
+  // The leader fixes t = 0 once its pinned nodes and the recorder subscribe to it.
+  if (procs.failure.empty() && !stop_requested()) {
+    procs.start(plan.leader(), exe);
+    std::string pids;
+    for (const pid_t p : procs.sup.pids()) pids += (pids.empty() ? "" : " ") + std::to_string(p);
+    console.info(fmt::format(
+        "cotrack launch: {} on DDS domain {}: {}leader and {} node(s){}, {} clock, for {} s (logs in {}/logs; pids {})",
+        s.name, o.domain, o.no_plant ? "" : "plant, ", n,
+        plan.node_processes == static_cast<std::size_t>(n) ? std::string()
+                                                           : fmt::format(" in {} process(es)", plan.node_processes),
+        !o.sim_time ? "system" : o.no_plant ? "sim" : o.paced ? "sim (paced)" : "sim (lockstep)", duration,
+        out.string(), pids));
+  }
+  // The leader is ready when it announces the origin.
+  std::optional<TimeOrigin> origin;
+  {
+    const auto limit = Clock::now() + std::chrono::duration<double>(o.ready_wait_s);
+    while (!origin && procs.failure.empty() && !stop_requested()) {
+      origin = origin_listener.wait(std::chrono::milliseconds(100));
+      procs.check();
+      if (!origin && Clock::now() > limit) {
+        procs.failure = fmt::format("not ready after {} s: the leader (no time origin on {})", o.ready_wait_s,
+                                    TopicNames::origin());
+        procs.failed_log += log_tail(logs / plan.processes[plan.leader()].log, "leader", 4);
+      }
+    }
+  }
+
+  // 2. The run.
+  std::vector<LaunchReport::Fault> faults;
+  for (const PlannedFault& f : plan.faults) faults.push_back({f, false});
+  bool clock_stalled = false;
+  if (origin) {
+    auto last_change = Clock::now();
+    std::int64_t last_ns = INT64_MIN;
+    while (procs.failure.empty() && !stop_requested()) {
+      recorder.take(origin->ns);
+      procs.check();
+      const std::optional<std::int64_t> now = clock.wait_until(INT64_MAX, std::chrono::milliseconds(5));
+      if (now && *now != last_ns) last_ns = *now, last_change = Clock::now();
+      const double t = now ? 1e-9 * static_cast<double>(*now - origin->ns) : 0.0;
+      for (LaunchReport::Fault& f : faults) {
+        if (f.done || !now || t < f.planned.t_s) continue;
+        if (f.planned.restart) procs.sup.restart(f.planned.process);
+        else procs.sup.kill(f.planned.process);
+        f.done = true;
+        console.info(fmt::format("cotrack launch: t = {:.3f} s: {} node {}{}", t,
+                                 f.planned.restart ? "restarted" : "killed", f.planned.robot,
+                                 f.planned.restart ? fmt::format(" (pid {})", procs.sup.pids()[f.planned.process])
+                                                   : std::string()));
+      }
+      if (now && t > duration) {
+        // The odometry of the last instants may still be on its way (the leader publishes its
+        // own once it sees the clock): a short, bounded last look.
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        recorder.take(origin->ns);
+        break;
+      }
+      if (Clock::now() - last_change > std::chrono::duration<double>(o.clock_timeout_s)) {
+        clock_stalled = true;
+        break;
+      }
+    }
+  }
+  const bool interrupted = stop_requested();
+  procs.sup.stop_all();
+  if (!procs.failure.empty()) {
+    std::string message = fmt::format("cotrack launch: {}; stopped every process (nothing written)\n{}",
+                                      procs.failure, procs.failed_log);
+    if (message.back() == '\n') message.pop_back();
+    console.error(message);
+    return 1;
+  }
+
+  // 3. The outputs, at the scenario's output times the odometry covers.
+  const std::vector<OdometryTrack>& heard = recorder.tracks();
+  Scenario rec = s;
+  rec.simulation.t_final_s = duration;
+  RunWriter writer(rec, staged.staging());
+  // The output times the odometry of every node covers, first: the last one is the run
+  // metrics' horizon (they then hold nothing per sample).
+  std::vector<double> times;
+  for (std::size_t j = 0;; ++j) {
+    const double t = static_cast<double>(j) * s.simulation.output_period_s;
+    if (t > duration + 1e-9) break;
+    bool all = true;
+    for (std::size_t r = 0; r <= static_cast<std::size_t>(n) && all; ++r) all = heard[r].at(t).has_value();
+    if (all) times.push_back(t);
+  }
+  if (times.empty()) {
+    writer.close();
+    console.error("cotrack launch: no output time was covered by the odometry of every robot and the leader");
+    return 1;
+  }
+  RunMetrics metrics(RunMetricsOptions{.horizon_s = times.back()});
+  std::vector<Pose> world(static_cast<std::size_t>(n + 1)), shifted(world.size());
+  std::vector<Velocity> inputs(world.size());
+  std::vector<std::vector<Pose>> recorded;  // for the comparison with the in-process run below
+  recorded.reserve(times.size());
+  for (const double t : times) {
+    for (std::size_t r = 0; r <= static_cast<std::size_t>(n); ++r) {
+      const HeardOdometry h = *heard[r].at(t);
+      world[r] = h.pose;
+      inputs[r] = h.u;
+      shifted[r] = r == 0 ? h.pose : shift_by_offset(h.pose, s.robots[r - 1].offset);
+    }
+    recorded.push_back(world);
+    const Sample sample{t, world, shifted, inputs, inputs};  // no drive: applied = commanded
+    writer.add(sample);
+    metrics.add(t, shifted);
+  }
+  writer.close();
+
+  // The in-process simulation of the same scenario at the same times.
+  double deviation = 0.0;
+  {
+    Scenario ref = s;
+    ref.simulation.t_final_s = times.back();
+    if (o.loss > 0) {
+      // The nodes drop on receipt with the simulator's own channel, on the same key
+      // (sender, receiver, k) and seed: the reference loses exactly the same messages.
+      ref.imperfections.network.loss_model = LossModel::bernoulli;
+      ref.imperfections.network.loss_probability = o.loss;
+      ref.seed = o.seed;
+    }
+    std::size_t m = 0;
+    simulate(ref, [&](const Sample& x) {
+      while (m < times.size() && times[m] < x.t - 1e-9) ++m;
+      if (m < times.size() && std::abs(times[m] - x.t) <= 1e-9)
+        for (std::size_t r = 0; r < x.poses.size(); ++r)
+          deviation = std::max(deviation, std::hypot(x.poses[r].x - recorded[m][r].x, x.poses[r].y - recorded[m][r].y));
+    });
+  }
+
+  LaunchReport report;
+  report.clock = plan.clock;
+  report.command_rate_hz = o.rate_hz;
+  report.odom_lead_s = plan.odom_lead_s;
+  report.duration_s = duration;
+  report.ended = interrupted ? "interrupted" : clock_stalled ? "clock stopped" : "duration reached";
+  report.outputs = times.size();
+  report.deviation_from_simulation_m = deviation;
+  report.reference = o.loss > 0 ? "cotrack run with network.loss = --loss, seed = --seed" : "cotrack run";
+  report.rt_priority = o.control.rt_priority;
+  report.nodes_per_process = o.nodes_per_process;
+  report.sched_slice_s = o.control.sched_slice_s;
+  for (int i = 1; i <= n; ++i)
+    if (auto r = read_node_report(logs / fmt::format("node-{}.json", i))) report.nodes.push_back(std::move(*r));
+  // The leader's send delays (send time − t_k): robot 1 latches without the leader's sample
+  // once its gather (T0/10) has passed.
+  report.leader = nullptr;
+  if (std::ifstream in(logs / "leader.json"); in) {
+    report.leader = nlohmann::ordered_json::parse(in, nullptr, false);
+    if (report.leader.is_discarded()) report.leader = nullptr;
+  }
+  for (std::size_t r = 0; r < heard.size(); ++r) {
+    const auto& h = heard[r].heard();
+    report.odometry_heard.push_back({r, h.size(), h.empty() ? std::nullopt : std::optional<double>(h.front().t),
+                                     h.empty() ? std::nullopt : std::optional<double>(h.back().t)});
+  }
+  report.faults = faults;
+  const NodeTotals totals = node_totals(report.nodes);
+  nlohmann::ordered_json summary = summary_json(rec, metrics.summary(), RunFacts{"network", n, false, "", true});
+  summary["launch"] = to_json(report);
+  write_json(staged.file("summary.json"), summary);
+  staged.commit();
+  console.info(fmt::format("cotrack launch: {} output times; final max formation error {:.3e} m; deviation from "
+                           "`cotrack run` {:.3e} m; odom→cmd_vel p50 {:.3g} ms, p99 {:.3g} ms; sampling jitter p99 "
+                           "{:.3g} ms{}",
+                           times.size(), summary["final_max_error"].get<double>(), deviation,
+                           1e3 * totals.odom_to_cmd_vel_p50_s, 1e3 * totals.odom_to_cmd_vel_p99_s,
+                           1e3 * totals.sample_jitter_p99_s, clock_stalled ? " (the clock stopped)" : ""));
+  return 0;
+}
+
+}  // namespace cotrack::runtime

@@ -1,0 +1,158 @@
+#include "cotrack/runtime/launch_plan.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "cotrack/error.hpp"
+#include "cotrack/runtime/cmd_vel.hpp"
+#include "cotrack/runtime/node_process.hpp"
+#include "cotrack/runtime/plant.hpp"
+
+namespace cotrack::runtime {
+namespace {
+
+/// "3@10.5" → robot 3 at 10.5 s (InputError naming `option` otherwise).
+PlannedFault parse_fault(const std::string& text, const char* option, int num_robots, bool restart) {
+  const auto at = text.find('@');
+  int robot = 0;
+  double t = NAN;
+  try {
+    std::size_t used = 0;
+    if (at != std::string::npos) {
+      robot = std::stoi(text.substr(0, at), &used);
+      if (used != at) robot = 0;
+      const std::string ts = text.substr(at + 1);
+      t = std::stod(ts, &used);
+      if (used != ts.size()) t = NAN;
+    }
+  } catch (const std::exception&) {
+    robot = 0;
+  }
+  if (robot < 1 || robot > num_robots || !(t >= 0) || !std::isfinite(t))
+    throw InputError({option, 0, ""}, fmt::format("expected ROBOT@SECONDS with a robot in 1..{} and seconds ≥ 0, got '{}'",
+                                                  num_robots, text));
+  return {robot, t, restart, 0};
+}
+
+std::vector<PlannedFault> parse_faults(const LaunchOptions& o, int num_robots) {
+  std::vector<PlannedFault> faults;
+  for (const std::string& k : o.kill_nodes) faults.push_back(parse_fault(k, "--kill-node", num_robots, false));
+  for (const std::string& r : o.restart_nodes) {
+    const PlannedFault f = parse_fault(r, "--restart-node", num_robots, true);
+    const bool killed_before = std::any_of(faults.begin(), faults.end(), [&](const PlannedFault& k) {
+      return !k.restart && k.robot == f.robot && k.t_s < f.t_s;
+    });
+    if (!killed_before)
+      throw InputError({"--restart-node", 0, ""},
+                       fmt::format("robot {}'s node is restarted at {} s but not killed before (--kill-node)", f.robot, f.t_s));
+    faults.push_back(f);
+  }
+  std::stable_sort(faults.begin(), faults.end(), [](const PlannedFault& x, const PlannedFault& y) { return x.t_s < y.t_s; });
+  return faults;
+}
+
+void check(const Scenario& s, const LaunchOptions& o, double duration) {
+  if (!(duration > 0) || !std::isfinite(duration)) throw InputError({"--duration", 0, ""}, "expected positive seconds");
+  if (!(o.clock_timeout_s > 0)) throw InputError({"--clock-timeout", 0, ""}, "expected positive seconds");
+  if (!(o.real_time_factor >= 0) || !(o.real_time_factor <= 100) || (o.paced && o.real_time_factor == 0))
+    throw InputError({"--real-time-factor", 0, ""},
+                     o.paced ? "expected a factor in (0, 100] for a paced clock"
+                             : "expected a factor in [0, 100] (0: as fast as the nodes answer)");
+  if (o.paced && !o.sim_time) throw InputError({"--paced", 0, ""}, "a paced clock needs --sim-time");
+  parse_cmd_vel_type(o.cmd_vel);
+  check_rt_priority(o.control.rt_priority);
+  check_control_threads(o.control.threads);
+  check_sched_slice(o.control.sched_slice_s);
+  check_command_rate(o.rate_hz);
+  if (o.odom_lead_s) {
+    check_odom_lead(*o.odom_lead_s, PlantOptions{}.odom_rate_hz);
+    if (o.sim_time || o.no_plant)
+      throw InputError({"--odom-lead", 0, ""}, o.sim_time ? "under --sim-time odometry falls on the clock's instants"
+                                                          : "with --no-plant there is no plant to lead");
+  }
+  if (o.nodes_per_process < 1)
+    throw InputError({"--nodes-per-process", 0, ""}, "expected a number of robots per node process, 1 or more");
+  if (!(o.ready_wait_s > 0) || !std::isfinite(o.ready_wait_s))
+    throw InputError({"--ready-wait", 0, ""}, "expected positive seconds");
+  (void)s;
+}
+
+}  // namespace
+
+std::vector<std::string> control_thread_argv(const ControlThreadOptions& o) {
+  return {"--rt-priority", std::to_string(o.rt_priority), "--control-threads", std::to_string(o.threads),
+          "--sched-slice", fmt::format("{}", o.sched_slice_s)};
+}
+
+std::size_t LaunchPlan::process_of_robot(int robot) const {
+  for (std::size_t p = 0; p < processes.size(); ++p)
+    if (processes[p].role == LaunchRole::node && processes[p].first_robot <= robot && robot <= processes[p].last_robot)
+      return p;
+  throw std::out_of_range(fmt::format("no node process hosts robot {}", robot));
+}
+
+LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::filesystem::path& logs) {
+  LaunchPlan plan;
+  plan.duration_s = std::isnan(o.duration_s) ? s.simulation.t_final_s : o.duration_s;
+  check(s, o, plan.duration_s);
+  const int n = s.num_robots();
+  std::vector<PlannedFault> faults = parse_faults(o, n);
+  if (o.nodes_per_process > 1 && !faults.empty())
+    throw InputError({o.kill_nodes.empty() ? "--restart-node" : "--kill-node", 0, ""},
+                     "a killed node would take the other robots of its process with it: faults need "
+                     "--nodes-per-process 1");
+  plan.clock = !o.sim_time ? "system" : o.no_plant ? "sim" : o.paced ? "sim, paced" : "sim, lockstep";
+  // Odometry between the sampling instants' bursts unless told otherwise (runtime/plant.hpp).
+  const double odom_lead_s = o.odom_lead_s.value_or(odom_lead_between_bursts_s(PlantOptions{}.odom_rate_hz, o.rate_hz));
+  if (!o.sim_time && !o.no_plant) plan.odom_lead_s = odom_lead_s;
+
+  // What every process is given: the scenario, the domain, the clock.
+  std::vector<std::string> scenario;
+  if (!o.scenario_path.empty()) scenario.push_back(o.scenario_path);
+  for (const std::string& set : o.scenario_sets) scenario.insert(scenario.end(), {"--set", set});
+  auto args = [&](std::string command, const std::vector<std::string>& own) {
+    std::vector<std::string> v{std::move(command)};
+    v.insert(v.end(), scenario.begin(), scenario.end());
+    v.insert(v.end(), {"--domain", std::to_string(o.domain)});
+    v.insert(v.end(), own.begin(), own.end());
+    if (o.sim_time) v.push_back("--sim-time");
+    return v;
+  };
+  const std::vector<std::string> control = control_thread_argv(o.control);
+
+  if (!o.no_plant) {
+    std::vector<std::string> v{"--cmd-vel", o.cmd_vel, "--robot-prefix", o.robot_prefix};
+    if (o.sim_time) v.insert(v.end(), {"--real-time-factor", fmt::format("{}", o.real_time_factor)});
+    if (!o.sim_time) v.insert(v.end(), {"--odom-lead", fmt::format("{}", odom_lead_s)});
+    if (o.sim_time && !o.paced) v.insert(v.end(), {"--lockstep", "--odom-readers", "2"});
+    plan.processes.push_back({"plant", LaunchRole::plant, args("plant", v), {}, "plant.log", 0, 0});
+  }
+  // One node process per robot, or per nodes_per_process consecutive robots (a container).
+  for (int first = 1; first <= n; first += o.nodes_per_process) {
+    const int last = std::min(n, first + o.nodes_per_process - 1);
+    const bool alone = first == last;
+    const std::string ids = alone ? std::to_string(first) : fmt::format("{}-{}", first, last);
+    std::vector<std::string> v{alone ? "--robot" : "--robots", ids, "--rate", fmt::format("{}", o.rate_hz),
+                               "--cmd-vel", o.cmd_vel, "--robot-prefix", o.robot_prefix, "--loss",
+                               fmt::format("{}", o.loss), "--seed", std::to_string(o.seed), "--report",
+                               (logs / "node-{}.json").string()};
+    v.insert(v.end(), control.begin(), control.end());
+    plan.processes.push_back(
+        {fmt::format("node {}", ids), LaunchRole::node, args("node", v), {}, fmt::format("node-{}.log", ids), first, last});
+    ++plan.node_processes;
+  }
+  // The leader fixes t = 0 once its pinned nodes and the launch's recorder subscribe to it.
+  {
+    std::vector<std::string> v{"--subscriber-wait", "30", "--odom-readers", "1", "--report", (logs / "leader.json").string()};
+    v.insert(v.end(), control.begin(), control.end());
+    plan.processes.push_back({"leader", LaunchRole::leader, args("leader", v), {}, "leader.log", 0, 0});
+  }
+  for (PlannedFault& f : faults) f.process = plan.process_of_robot(f.robot);
+  plan.faults = std::move(faults);
+  return plan;
+}
+
+}  // namespace cotrack::runtime
