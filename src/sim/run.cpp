@@ -154,7 +154,13 @@ RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOpt
                               std::to_string(t) + " s"};
       const bool output = j < outputs && time_of(j) == t;
       const std::span<const Pose> shifted = e.shifted_poses();
-      if (bounded || output) {
+      if (k == 0) {
+        // At t = 0 the scenario's own world poses: the engine holds shifted poses, and
+        // unshifting shift_by_offset(p) rounds (robot 1 of the paper at x = -0.33 came out
+        // as -0.33000000000000007), where the general simulator reports p as given.
+        world[0] = s.leader.initial_pose();
+        for (std::size_t n = 1; n < nodes; ++n) world[n] = s.robots[n - 1].initial_pose;
+      } else if (bounded || output) {
         // World poses, as FleetEngine::world_pose (unshift_by_offset, Remark 1), inline: a
         // sweep calls this at every sample of every run.
         world[0] = shifted[0];
