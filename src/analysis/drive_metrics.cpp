@@ -4,6 +4,8 @@
 #include <utility>
 #include <cmath>
 
+#include "cotrack/sim/output_schedule.hpp"
+
 namespace cotrack {
 
 DriveMetrics::DriveMetrics(std::vector<const DriveSpec*> drives)
@@ -53,9 +55,11 @@ namespace {
 
 /// The times leader_demand samples: n + 1 evenly spaced over [0, t_final].
 std::size_t leader_samples(const Scenario& s, std::size_t samples) {
-  const auto outputs =
-      static_cast<std::size_t>(std::floor(s.simulation.t_final_s / s.simulation.output_period_s + 1e-9));
-  return std::max<std::size_t>(1, std::min(samples, outputs));
+  // The intervals between the run's output times (sim/output_schedule.hpp), in a double:
+  // this is asked before a request is refused, whatever its output period.
+  const double output_intervals = OutputSchedule::count(s.simulation.output_period_s, s.simulation.t_final_s) - 1;
+  const std::size_t n = output_intervals < static_cast<double>(samples) ? static_cast<std::size_t>(output_intervals) : samples;
+  return std::max<std::size_t>(1, n);
 }
 
 double leader_sample_time(const Scenario& s, std::size_t k, std::size_t n) {

@@ -11,6 +11,7 @@
 #include "cotrack/analysis/certificates.hpp"
 #include "cotrack/error.hpp"
 #include "cotrack/io/network_report.hpp"
+#include "cotrack/sim/output_schedule.hpp"
 
 namespace cotrack {
 
@@ -98,7 +99,8 @@ RunEstimate estimate_run(const Scenario& s) {
   RunEstimate e;
   const double n = s.num_robots();
   const double t_final = s.simulation.t_final_s;
-  e.outputs = std::floor(t_final / s.simulation.output_period_s) + 2;
+  // The output times (sim/output_schedule.hpp) and one to spare.
+  e.outputs = OutputSchedule::count(s.simulation.output_period_s, t_final) + 1;
   e.rows = e.outputs * (2 * n + 1);
   e.bytes = e.outputs * ((n + 1) * 105 + n * 140);
   if (s.controller.law == Law::continuous) {

@@ -21,6 +21,7 @@
 #include "cotrack/runtime/stop.hpp"
 #include "cotrack/runtime/supervisor.hpp"
 #include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/output_schedule.hpp"
 
 namespace cotrack::runtime {
 namespace {
@@ -228,9 +229,9 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   // The output times the odometry of every node covers, first: the last one is the run
   // metrics' horizon (they then hold nothing per sample).
   std::vector<double> times;
-  for (std::size_t j = 0;; ++j) {
-    const double t = static_cast<double>(j) * s.simulation.output_period_s;
-    if (t > duration + 1e-9) break;
+  const OutputSchedule schedule = OutputSchedule::unclamped(s.simulation.output_period_s, duration);
+  for (std::size_t j = 0; j < schedule.size(); ++j) {
+    const double t = schedule.time(j);
     bool all = true;
     for (std::size_t r = 0; r <= static_cast<std::size_t>(n) && all; ++r) all = heard[r].at(t).has_value();
     if (all) times.push_back(t);

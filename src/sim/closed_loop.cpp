@@ -11,6 +11,7 @@
 #include "cotrack/sim/active_graph.hpp"
 #include "cotrack/sim/channel.hpp"
 #include "cotrack/sim/leader_path.hpp"
+#include "cotrack/sim/output_schedule.hpp"
 #include "cotrack/sim/sample_clock.hpp"
 #include "cotrack/sim/sampling_grid.hpp"
 
@@ -85,25 +86,17 @@ class Simulator {
 
   SimulationReport run() {
     State x = initial_state();
-    const SimulationSpec& sim = s_.simulation;
-    // Output grid t_j = j·Δ; the last one is clamped to t_final against rounding.
-    num_outputs_ = static_cast<std::size_t>(std::floor(sim.t_final_s / sim.output_period_s + 1e-9)) + 1;
-    if (options_.outputs_at_samples) {
-      if (hold_.continuous()) throw std::invalid_argument("simulate: the continuous law has no sampling instants");
-      num_intervals_ = count_intervals(s_.controller.period_s, sim.t_final_s);
-      num_outputs_ = num_intervals_ + 1;
-    }
+    if (options_.outputs_at_samples && hold_.continuous())
+      throw std::invalid_argument("simulate: the continuous law has no sampling instants");
+    schedule_ = OutputSchedule::of(s_, options_.outputs_at_samples);
+    num_outputs_ = schedule_->size();
     if (hold_.continuous()) run_continuous(x);
     else run_sampled(x);
     return report();
   }
 
  private:
-  double output_time(std::size_t j) const {
-    if (options_.outputs_at_samples)
-      return j < num_intervals_ ? sample_time(j, s_.controller.period_s) : s_.simulation.t_final_s;
-    return std::min(static_cast<double>(j) * s_.simulation.output_period_s, s_.simulation.t_final_s);
-  }
+  double output_time(std::size_t j) const { return schedule_->time(j); }
 
   State initial_state() const {
     State x(3 * (n_ + 1));
@@ -468,8 +461,8 @@ class Simulator {
   std::vector<std::vector<std::vector<int>>> out_;  // per graph segment, per node: receivers
   std::priority_queue<InFlight, std::vector<InFlight>, std::greater<>> in_flight_;
   std::uint64_t order_ = 0;
-  std::size_t num_outputs_ = 0;
-  std::size_t num_intervals_ = 0;  // with outputs_at_samples
+  std::optional<OutputSchedule> schedule_;  // set by run()
+  std::size_t num_outputs_ = 0;             // schedule_->size()
   std::size_t steps_ = 0;
   std::vector<Velocity> inputs_;     // applied (after the drives)
   std::vector<Velocity> commanded_;  // the laws' commands

@@ -7,7 +7,9 @@
 #include <string>
 
 #include "cotrack/error.hpp"
+#include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
+#include "cotrack/sim/output_schedule.hpp"
 #include "cotrack/sim/sampling_grid.hpp"
 
 namespace cotrack {
@@ -29,14 +31,6 @@ std::optional<Engine> parse_engine(std::string_view text) {
 
 namespace {
 
-/// The general simulator's output times, in its own arithmetic (closed_loop.cpp).
-std::size_t num_outputs(const Scenario& s) {
-  return static_cast<std::size_t>(std::floor(s.simulation.t_final_s / s.simulation.output_period_s + 1e-9)) + 1;
-}
-double output_time(const Scenario& s, std::size_t j) {
-  return std::min(static_cast<double>(j) * s.simulation.output_period_s, s.simulation.t_final_s);
-}
-
 /// Whether t is one of the fleet engine's sampling instants k·T0 < t_final, or t_final.
 bool is_sampling_instant(double t, double period_s, double t_final_s) {
   if (t == t_final_s) return true;
@@ -53,8 +47,9 @@ std::optional<EngineRefusal> fleet_obstacle(const Scenario& s, bool outputs_at_s
   if (auto refusal = fleet_engine_refusal(s)) return refusal;
   if (!outputs_at_samples) {
     const double T0 = s.controller.period_s, t_final = s.simulation.t_final_s;
-    for (std::size_t j = 0, n = num_outputs(s); j < n; ++j) {
-      const double t = output_time(s, j);
+    const OutputSchedule schedule = OutputSchedule::of(s);
+    for (std::size_t j = 0, n = schedule.size(); j < n; ++j) {
+      const double t = schedule.time(j);
       if (!is_sampling_instant(t, T0, t_final))
         return EngineRefusal{"simulation.output_period",
                              "the output time t = " + std::to_string(t) +
@@ -128,7 +123,7 @@ RunStream run_general(const Scenario& s, const RunObserver& observer, const RunO
 
 RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOptions& o, EngineChoice choice) {
   RunStream out{std::move(choice), {}, {}};
-  const double T0 = s.controller.period_s, t_final = s.simulation.t_final_s;
+  const double t_final = s.simulation.t_final_s;
   FleetEngineOptions fo;
   fo.threads = std::max(1, o.threads);
   // The scenario's fleet, imperfections and seed, on the shared leader track if one is given.
@@ -136,11 +131,9 @@ RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOpt
 
   // The schedule: every output time is a sampling instant (choose_engine checked it), so
   // walking both in order, sample k is reported when it is the next output time.
-  const std::size_t outputs = o.outputs_at_samples ? engine.num_intervals() + 1 : num_outputs(s);
-  auto time_of = [&](std::size_t j) {
-    if (!o.outputs_at_samples) return output_time(s, j);
-    return j < engine.num_intervals() ? sample_time(j, T0) : t_final;
-  };
+  const OutputSchedule schedule = OutputSchedule::of(s, o.outputs_at_samples);
+  const std::size_t outputs = schedule.size();
+  auto time_of = [&](std::size_t j) { return schedule.time(j); };
   const auto nodes = static_cast<std::size_t>(s.num_robots()) + 1;
   std::vector<Pose> world(nodes);
   std::vector<Velocity> inputs(nodes);
@@ -202,7 +195,7 @@ RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOpt
   } else {
     // The general simulator latches at t_final only when it reports an output there.
     std::uint64_t latches = engine.num_intervals() + 1;
-    if (!o.outputs_at_samples && output_time(s, num_outputs(s) - 1) != t_final) --latches;
+    if (schedule.last() != t_final) --latches;
     out.network = ideal_traffic(s, latches);
   }
   return out;
@@ -211,8 +204,7 @@ RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOpt
 }  // namespace
 
 double last_output_time(const Scenario& scenario, bool outputs_at_samples) {
-  if (outputs_at_samples) return scenario.simulation.t_final_s;
-  return output_time(scenario, num_outputs(scenario) - 1);
+  return OutputSchedule::of(scenario, outputs_at_samples).last();
 }
 
 EngineChoice choose_engine(const Scenario& scenario, Engine requested) {
@@ -231,9 +223,7 @@ RunRecord simulate_run(const Scenario& scenario, const RunOptions& options) {
   RunRecord r;
   r.nodes = scenario.num_robots() + 1;
   const auto nodes = static_cast<std::size_t>(r.nodes);
-  const std::size_t expected = options.outputs_at_samples
-                                   ? count_intervals(scenario.controller.period_s, scenario.simulation.t_final_s) + 1
-                                   : num_outputs(scenario);
+  const std::size_t expected = OutputSchedule::of(scenario, options.outputs_at_samples).size();
   const std::size_t reserve = std::min<std::size_t>(expected, std::size_t{1} << 16);  // grows past that
   r.t.reserve(reserve);
   r.poses.reserve(reserve * nodes);

@@ -7,7 +7,8 @@
 // refused, or run under the same backstops, with the same message wherever it is made.
 //
 // Cost of `cotrack run` (estimate_run), for N robots, horizon t_final, output period Δ:
-//   outputs = ⌊t_final / Δ⌋ + 2, rows = outputs · (2N + 1),
+//   outputs = ⌊t_final / Δ + 1e-9⌋ + 2 (the output times of sim/output_schedule.hpp, and one
+//   to spare), rows = outputs · (2N + 1),
 //   robot-samples = N · max(outputs, t_final / T0)             (sampled laws)
 //                 = N · max(outputs, t_final · k · r / 3.3)    (continuous law (cont-00)),
 // k = max(kv, kω), r the largest absolute row sum of H: Dormand–Prince is stable for

@@ -4,7 +4,8 @@
 //
 // State: the world poses of the leader and the followers, stacked as
 // [x0 y0 θ0  x1 y1 θ1  …  xN yN θN]; headings are not wrapped. Each robot shares its
-// offset-shifted pose (Remark 1) with its out-neighbours (sim/fleet_views.hpp), so the
+// offset-shifted pose (Remark 1) with its out-neighbours (its RobotController's broadcast,
+// shifted here from the world pose by shift_by_offset), so the
 // laws only ever see shifted poses; the shift is constant, so the shifted robot is again
 // a unicycle.
 //
@@ -30,7 +31,8 @@
 // every message that has arrived by τ, (3) lets those nodes latch, then (4) emits an output
 // at τ if there is one; the integrator restarts at every sample (the right-hand side jumps).
 // With no imperfection the instants are t_k = k·T0 for every robot and the run is the paper's
-// loop, bit for bit as before the controller object existed (tests/sim/ideal_digest_test.cpp).
+// loop, bit for bit as before the controller object existed (the stored digests of
+// IdealNetwork.PaperOutputsAreTheStoredDigests, tests/sim/imperfections_test.cpp).
 //
 // Event-triggered broadcasting (`controller.trigger`, control/trigger.hpp): at its sample a
 // robot asks its controller whether (T1) holds; if not, nothing goes on the network and its
@@ -57,20 +59,10 @@
 #include <vector>
 
 #include "cotrack/model/pose.hpp"
+#include "cotrack/sim/run_contract.hpp"  // Sample, NodeTraffic, SimulationReport
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack {
-
-/// What the simulator reports at each output time. Index 0 is the leader, 1..N followers.
-struct Sample {
-  double t = 0.0;
-  std::span<const Pose> poses;          ///< world-frame poses (offsets added back)
-  std::span<const Pose> shifted_poses;  ///< offset-shifted poses (leader unshifted)
-  std::span<const Velocity> inputs;     ///< (v, ω) applied from t on (leader: v0(t), ω0(t))
-  /// (v, ω) the laws command from t on: `inputs` before a robot's drive saturates them
-  /// (model/drive.hpp); the same numbers for a robot without a drive.
-  std::span<const Velocity> commanded;
-};
 
 struct SimulationOptions {
   /// Called now and then with the fraction of simulated time done, in [0, 1]: at every
@@ -99,29 +91,8 @@ class SimulationDiverged : public std::runtime_error {
   double t_;
 };
 
-/// The network traffic of one node over a run.
-struct NodeTraffic {
-  std::uint64_t sent = 0;       ///< messages put on its out-edges (one per receiver)
-  std::uint64_t delivered = 0;  ///< of those, delivered (some may arrive after t_final)
-  std::uint64_t lost = 0;       ///< of those, lost by the channel
-  std::uint64_t samples = 0;    ///< latches (robots; the leader: broadcasts)
-  std::uint64_t latched = 0;    ///< messages its latches used (robots)
-  std::uint64_t broadcasts = 0; ///< samples at which it broadcast (robots; all of them unless triggered)
-  std::uint64_t suppressed = 0; ///< samples the trigger (control/trigger.hpp, (T1)) kept silent
-  double mean_age_s = 0.0;      ///< mean age t_k − sent of what it latched
-  double max_age_s = 0.0;
-};
-
-/// What a run's network did; nodes[0] is the leader, nodes[i] robot i.
-struct SimulationReport {
-  std::vector<NodeTraffic> nodes;
-  NodeTraffic total;                       ///< sums, and the age over every latched message
-  double time_without_spanning_tree_s = 0.0;
-  std::vector<std::pair<double, double>> intervals_without_spanning_tree;
-};
-
 /// Simulates the scenario from t = 0 to t_final, calling `on_output` at every output time
-/// t_j = j·output_period ≤ t_final (j = 0, 1, …). std::invalid_argument if the continuous
+/// of OutputSchedule::of(scenario, options.outputs_at_samples) (sim/output_schedule.hpp). std::invalid_argument if the continuous
 /// law is asked to run with an imperfection (it has no sampling instants to delay or lose).
 SimulationReport simulate(const Scenario& scenario, const std::function<void(const Sample&)>& on_output,
                           const SimulationOptions& options = {});

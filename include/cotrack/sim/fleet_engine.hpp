@@ -88,9 +88,10 @@
 #include "cotrack/leader/reference.hpp"
 #include "cotrack/model/pose.hpp"
 #include "cotrack/sim/channel.hpp"
-#include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/imperfections.hpp"
 #include "cotrack/sim/leader_track.hpp"
+#include "cotrack/sim/run_contract.hpp"  // NodeTraffic
+#include "cotrack/sim/sampling_grid.hpp"
 #include "cotrack/sim/scenario.hpp"
 #include "cotrack/sim/unit_complex.hpp"
 
@@ -208,7 +209,7 @@ class FleetEngine {
     double max_age_s = 0.0;
   };
   double sample_time(std::int64_t k) const noexcept {
-    return static_cast<std::size_t>(k) < num_intervals_ ? static_cast<double>(k) * period_ : t_final_;
+    return grid_time(static_cast<std::size_t>(k), num_intervals_, period_, t_final_);
   }
   void set_broadcast(std::int64_t k, int i, const Pose& truth, double c, double s) noexcept;
   template <Law L> void run_impl(std::size_t k_end, const Observer& observer);

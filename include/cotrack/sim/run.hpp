@@ -15,12 +15,13 @@
 //
 // - ONE schedule. Outputs come at the scenario's output times t_j = min(j·Δ_out, t_final),
 //   j = 0 … ⌊t_final/Δ_out + 1e-9⌋ (simulation.output_period), as the general simulator has
-//   always written them. The fleet engine samples at t_k = k·T0 (k < K) and t_K = t_final
+//   always written them (OutputSchedule, sim/output_schedule.hpp, for both). The fleet engine samples at t_k = k·T0 (k < K) and t_K = t_final
 //   (sim/sampling_grid.hpp); it reports the samples that are output times, so it can take a
 //   run only if every output time is, bit for bit, one of its sampling instants. At an output
 //   time that is a sampling instant both report the state with the feedback latched there.
-// - ONE observer, RunObserver, a Sample (sim/closed_loop.hpp): world poses (offsets added
-//   back; the fleet engine unshifts its own), shifted poses, the applied and the commanded
+// - ONE observer, RunObserver, a Sample (sim/run_contract.hpp): world poses (offsets added
+//   back; the fleet engine unshifts its own, but at t = 0 reports the scenario's initial
+//   poses as given, as the general simulator does), shifted poses, the applied and the commanded
 //   (v, ω), leader first.
 // - ONE outcome. A run finishes, or diverges at t (the state stopped being finite, passed
 //   RunOptions::max_abs_state, ran out of max_steps or the integrator's tolerance failed):
@@ -60,8 +61,8 @@
 #include <vector>
 
 #include "cotrack/model/pose.hpp"
-#include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/leader_track.hpp"
+#include "cotrack/sim/run_contract.hpp"  // Sample, NodeTraffic, SimulationReport
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack {

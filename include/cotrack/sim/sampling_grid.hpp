@@ -6,7 +6,8 @@
 // t_k is computed as k * period, never by accumulating t += period (docs/design.md): the
 // products are exact up to one rounding, a sum would drift by k roundings. Every engine that
 // samples (the core simulator, the fleet engine's leader) counts its intervals here, so they
-// agree on K and on every t_k bit for bit.
+// agree on K and on every t_k bit for bit. The output schedule at the samples
+// (sim/output_schedule.hpp) is this grid.
 
 #include <cstddef>
 
@@ -19,5 +20,11 @@ std::size_t count_intervals(double period, double t_final);
 
 /// t_k = k·T0, as k * period.
 inline double sample_time(std::size_t k, double period) noexcept { return static_cast<double>(k) * period; }
+
+/// Instant k of the grid of K = `intervals` intervals: t_k = k·T0 for k < K, the end
+/// t_K = t_final for k ≥ K (the one place that says the last sample is t_final).
+inline double grid_time(std::size_t k, std::size_t intervals, double period, double t_final) noexcept {
+  return k < intervals ? sample_time(k, period) : t_final;
+}
 
 }  // namespace cotrack
