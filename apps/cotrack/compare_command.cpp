@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "cotrack/analysis/quantile.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/study/compare.hpp"
@@ -31,17 +32,6 @@ std::string number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (std::isnan(v)) return "nan";
   return fmt::format("{:.17g}", v);
-}
-
-/// The q-quantile (linear between order statistics) of `v`, which it sorts.
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  if (v.empty()) return std::nan("");
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  // inf − inf is nan: a column of infinities stays infinite.
-  return v[lo] == v[hi] ? v[lo] : v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 std::string shown(double v, const char* unit = "") {

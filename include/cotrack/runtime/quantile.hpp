@@ -1,12 +1,11 @@
 #pragma once
-// The quantiles the runtime's reports give (latch lag, sampling jitter, send delay, …).
+// The quantiles the runtime's reports give (latch lag, sampling jitter, send delay, …): the
+// one quantile of analysis/quantile.hpp, NaN for an empty sample (written as null in JSON).
 
-#include <vector>
+#include "cotrack/analysis/quantile.hpp"
 
 namespace cotrack::runtime {
 
-/// p-quantile (0 ≤ p ≤ 1) of a sample (0 if empty), by sorting a copy: linear between the
-/// order statistics at p·(n − 1).
-double quantile(std::vector<double> values, double p);
+using cotrack::quantile;
 
 }  // namespace cotrack::runtime
