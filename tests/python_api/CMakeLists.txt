@@ -18,5 +18,5 @@ foreach(suite IN ITEMS api cluster gil)
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(python_${suite} PROPERTIES ENVIRONMENT "${COTRACK_PY_ENV}" TIMEOUT 900 LABELS python)
 endforeach()
-# Two runs in parallel against one: nothing else of ctest runs meanwhile.
+# How late Ctrl-C interrupts a run is bounded: nothing else of ctest runs meanwhile.
 set_tests_properties(python_gil PROPERTIES RUN_SERIAL TRUE)

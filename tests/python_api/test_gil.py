@@ -1,7 +1,6 @@
 """Every run releases the GIL and honours Ctrl-C; memory does not grow run after run.
-Run serially by ctest (RUN_SERIAL): the timing compares one run with two in parallel."""
+Run serially by ctest (RUN_SERIAL): the Ctrl-C checks bound how late KeyboardInterrupt comes."""
 
-import hashlib
 import os
 import signal
 import threading
@@ -12,84 +11,50 @@ import cotrack
 from test_api import VALID
 
 
-def best(work, repeat=7):
-    """The best wall time of `work()` over `repeat` calls."""
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        work()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+def ticks_during(call):
+    """Runs `call()` in this thread while another Python thread records the time every
+    millisecond or so; returns how many of its ticks fell in the middle half of the call, and
+    the call's length. A call that holds the GIL leaves the other thread no bytecode to run
+    until it returns, so none of its ticks can fall inside (only within a switch interval of
+    the start, before the call is entered); a call that releases it leaves it ticking."""
+    ticks, stop, started = [], threading.Event(), threading.Event()
 
+    def ticker():
+        started.set()
+        while not stop.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.001)
 
-def best_pair(work, repeat=7):
-    """The best wall time of `work()` run by two threads at once."""
-    def pair():
-        threads = [threading.Thread(target=work) for _ in range(2)]
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-    return best(pair, repeat)
+    thread = threading.Thread(target=ticker)
+    thread.start()
+    started.wait()
+    t0 = time.monotonic()
+    call()
+    t1 = time.monotonic()
+    stop.set()
+    thread.join()
+    quarter = (t1 - t0) / 4
+    return sum(1 for t in ticks if t0 + quarter < t < t1 - quarter), t1 - t0
 
 
 class GilAndSignals(unittest.TestCase):
     """Every run releases the GIL and honours Ctrl-C."""
 
-    def test_two_threads_take_less_than_one_and_a_half_times_one(self):
-        s = cotrack.paper_scenario({"simulation.t_final": 1000})
-
-        def simulate():
-            cotrack.simulate(s, engine="general")  # about 50 ms a run
-
-        simulate()  # warm up
-
-        def two():
-            spans = []
-
-            def timed():
-                t0 = time.perf_counter()
-                simulate()
-                spans.append((t0, time.perf_counter()))
-
-            t0 = time.perf_counter()
-            threads = [threading.Thread(target=timed) for _ in range(2)]
-            for t in threads:
-                t.start()
-            for t in threads:
-                t.join()
-            return time.perf_counter() - t0, spans
-
-        # The runs overlap in time whatever the load: a run that held the GIL would keep the
-        # other thread from even starting its run until it ended.
-        _, spans = two()
-        (a0, a1), (b0, b1) = spans
-        overlap = min(a1, b1) - max(a0, b0)
-        self.assertGreater(overlap, 0.8 * min(a1 - a0, b1 - b0), f"the two runs overlap {overlap:.3f} s only")
-
-        # The wall times. The ratio needs a second core free for the second thread: on a machine
-        # busy with other work there is none to measure with, and that is said instead of
-        # guessed. Each of ten rounds times a probe known to release the GIL (hashlib on 16 MB)
-        # alone and in two threads, then a run alone and two in parallel; the rounds where the
-        # probe's two threads took at most 1.3x its one had a free core, and there two runs must
-        # take less than 1.5x one (the best of those rounds: the machine is shared).
-        data = b"x" * (16 << 20)
-
-        def probe():
-            hashlib.sha256(data).digest()
-
-        rounds = []
-        for _ in range(10):
-            probe_ratio = best_pair(probe, 1) / best(probe, 1)
-            rounds.append((probe_ratio, best_pair(simulate, 1) / best(simulate, 1)))
-        free = [run_ratio for probe_ratio, run_ratio in rounds if probe_ratio <= 1.3]
-        if not free:
-            load, cores = os.getloadavg()[0], os.cpu_count() or 1
-            self.skipTest(f"no free core to measure two threads with: two threads of hashlib took "
-                          f"{min(r[0] for r in rounds):.2f}x one at best (load average {load:.2f} on {cores} cores); "
-                          f"the runs did overlap: {overlap:.3f} s")
-        self.assertLess(min(free), 1.5, f"two runs in parallel against one, in the rounds with a free core: "
-                                        f"{', '.join(f'{r:.2f}' for r in free)}")
+    def test_another_thread_runs_python_while_a_run_is_in_the_library(self):
+        # The method can fail: a builtin that holds the GIL (sum over a range, all in C) leaves
+        # the ticker nothing in the middle of its call.
+        # It is made long enough (a fifth of a second at least) for its middle half to be far
+        # from a switch interval (5 ms) at either end.
+        n, span = 5_000_000, 0.0
+        while span < 0.2:
+            held, span = ticks_during(lambda: sum(range(n)))
+            n *= 2
+        self.assertEqual(held, 0, f"{held} ticks during a call that holds the GIL ({span:.2f} s)")
+        for engine, t_final in (("general", 4000), ("fleet", 400000)):
+            with self.subTest(engine):
+                s = cotrack.paper_scenario({"simulation.t_final": t_final, "simulation.output_period": 1})
+                ticked, span = ticks_during(lambda: cotrack.simulate(s, engine=engine))
+                self.assertGreater(ticked, 0, f"no Python ran in the middle {span / 2:.2f} s of a {span:.2f} s run")
 
     def test_one_scenario_in_many_threads_runs_as_in_one(self):
         # The leader's expressions may not be evaluated by two threads at once: a call that

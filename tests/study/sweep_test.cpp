@@ -1,6 +1,7 @@
 // Sweeps: deterministic order, resume after an interruption, shards, parameter grids.
 
 #include "support/text_files.hpp"
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,10 +11,10 @@
 #include <sstream>
 
 #include "cotrack/analysis/run_metrics.hpp"
-#include "cotrack/analysis/spacing.hpp"
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/run.hpp"
 #include "cotrack/study/sweep.hpp"
 
 namespace cotrack {
@@ -123,8 +124,17 @@ TEST_F(SweepTest, ParametersSpanTheirGridFirstKeySlowest) {
   EXPECT_EQ(rows[1].substr(rows[1].find(',', rows[1].find(',') + 1)), rows[2].substr(rows[2].find(',', rows[2].find(',') + 1)));
 }
 
-TEST(SweepParam, LogRangesAreTheAnalysisLogGridAndLinearOnesEndExactly) {
-  EXPECT_EQ(parse_sweep_param("k=0.7:1.7:9:log").values(), analysis::log_spaced(0.7, 1.7, 9));
+TEST(SweepParam, LogRangesAreGeometricAndLinearOnesEndExactly) {
+  // Powers of two, hand-computed: 1·16^(k/4) and 0.5·(1/16)^(k/4) are exact in binary.
+  EXPECT_EQ(parse_sweep_param("k=1:16:5:log").values(), (std::vector<double>{1.0, 2.0, 4.0, 8.0, 16.0}));
+  EXPECT_EQ(parse_sweep_param("k=0.5:0.03125:5:log").values(),
+            (std::vector<double>{0.5, 0.25, 0.125, 0.0625, 0.03125}));
+  // 0.7 … 1.7 in 9: the ends as written, the middle value √(0.7·1.7) = √1.19.
+  const std::vector<double> log = parse_sweep_param("k=0.7:1.7:9:log").values();
+  ASSERT_EQ(log.size(), 9u);
+  EXPECT_EQ(log.front(), 0.7);
+  EXPECT_EQ(log.back(), 1.7);
+  EXPECT_DOUBLE_EQ(log[4], 1.0908712114635715);  // √1.19 = 1.09087121146357144…
   const std::vector<double> lin = parse_sweep_param("k=0.1:0.7:4").values();
   EXPECT_EQ(lin.front(), 0.1);
   EXPECT_EQ(lin.back(), 0.7);
@@ -148,9 +158,34 @@ TEST_F(SweepTest, MetricsMatchTheCoresRunOfTheSameScenario) {
 
 TEST_F(SweepTest, TheContinuousLawRunsThroughTheCore) {
   SweepSpec spec = paper_spec(2.0, 3, {"controller.law=continuous"});
+  spec.initial_radius.reset();  // every run is the paper's start: the core's one run below
   spec.threads = 2;
   Sweep(spec).run(file("c.csv"), false);
-  EXPECT_EQ(lines_of(slurp(file("c.csv"))).size(), 4u);
+  const auto rows = lines_of(slurp(file("c.csv")));
+  ASSERT_EQ(rows.size(), 4u);
+  // The same scenario run by the core (the general simulator, as the sweep must take for the
+  // continuous law) and measured over the same horizon: the rows carry its numbers, printed.
+  const Scenario s = spec.load({});
+  ASSERT_EQ(s.controller.law, Law::continuous);
+  RunMetrics metrics(RunMetricsOptions{.horizon_s = last_output_time(s)});
+  simulate(s, [&](const Sample& x) { metrics.add(x.t, x.shifted_poses); });
+  const RunSummary core = metrics.summary();
+  const std::string final_error = fmt::format("{:.17g}", core.final_max_error);
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    // run,seed,final_error,settling_time,decay_rate,diverged
+    const std::string row = rows[r];
+    const std::string tail = row.substr(row.find(',', row.find(',') + 1) + 1);
+    EXPECT_EQ(tail.substr(0, tail.find(',')), final_error) << row;
+    EXPECT_EQ(tail.substr(tail.rfind(',') + 1), "0") << row;  // not diverged
+  }
+  // And it is the continuous law that ran: the sampled law (cont-000) ends elsewhere.
+  RunMetrics sampled(RunMetricsOptions{.horizon_s = last_output_time(s)});
+  Scenario z = s;
+  z.controller.law = Law::sampled;
+  simulate(z, [&](const Sample& x) { sampled.add(x.t, x.shifted_poses); });
+  EXPECT_NE(fmt::format("{:.17g}", sampled.summary().final_max_error), final_error);
+  // The error decays under (cont-00): less at t = 2 s than the peak over the run.
+  EXPECT_LT(core.final_max_error, core.peak_max_error);
 }
 
 TEST_F(SweepTest, BadInputIsAnInputErrorNamingItsKey) {
