@@ -7,7 +7,8 @@
 #include <random>
 
 #include "cotrack/control/laws.hpp"
-#include "cotrack/sim/fleet_views.hpp"
+#include "cotrack/control/robot_controller.hpp"
+#include "cotrack/graph/digraph.hpp"
 
 namespace cotrack {
 namespace {
@@ -42,30 +43,42 @@ TEST(Laws, SampledAndNaiveHoldDifferOnlyInTheLeaderTerm) {
 TEST(Distributed, PerturbingANonNeighbourLeavesTheCommandBitIdentical) {
   // Paper graph: robot 2 hears only robot 1. Robots 3 and 4 are not its in-neighbours.
   const Digraph g(4, {{0, 1, 1.0}, {1, 2, 1.0}, {2, 3, 1.0}, {3, 4, 1.0}, {4, 1, 1.0}, {1, 3, 1.0}});
-  FleetViews fleet(g, {1.0, 0.5});
+  RobotControllerOptions o;
+  o.law = Law::sampled;
+  o.gains = {1.0, 0.5};
+  // Robot 2's controller, as it runs on the robot: every node's broadcast of sample k reaches
+  // it (a broadcast medium), it keeps what its in-neighbours sent and latches.
+  RobotController robot2(2, g.in_neighbours(2), o);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-5, 5);
-  std::vector<Pose> poses(5);
+  std::vector<Pose> poses(5);  // offset-shifted, 0 = leader
   for (Pose& p : poses) p = {u(rng), u(rng), u(rng)};
-  const LeaderBroadcast b{1.0, 4.1, 0.7};
-  auto command = [&](int i) {
-    fleet.communicate(poses);
-    return continuous_law(fleet.view(i, b));
+  std::int64_t k = 0;
+  auto command = [&] {
+    const LeaderBroadcast b{0.04 * static_cast<double>(k), 4.1, 0.7};
+    for (int j : {0, 1, 3, 4}) {
+      const Receipt r = robot2.receive(message_of(j, k, b.t, poses[static_cast<std::size_t>(j)]));
+      EXPECT_EQ(r, j == 1 ? Receipt::accepted : Receipt::not_in_neighbour) << "from node " << j;
+    }
+    robot2.broadcast_at(k, b.t, poses[2]);
+    robot2.latch(b);
+    ++k;
+    return robot2.command(b);
   };
-  const Velocity before = command(2);
+  const Velocity before = command();
   for (int other : {3, 4}) {
     poses[static_cast<std::size_t>(other)].x += 1.234;
     poses[static_cast<std::size_t>(other)].theta -= 0.5;
   }
-  const Velocity after = command(2);
+  const Velocity after = command();
   EXPECT_EQ(std::memcmp(&before, &after, sizeof before), 0);
   // The leader is not robot 2's in-neighbour either: moving it changes nothing.
   poses[0].y += 3.0;
-  const Velocity after_leader = command(2);
+  const Velocity after_leader = command();
   EXPECT_EQ(std::memcmp(&before, &after_leader, sizeof before), 0);
   // ... while perturbing its in-neighbour 1 does change it (the test can fail).
   poses[1].theta += 1e-9;
-  const Velocity after_neighbour = command(2);
+  const Velocity after_neighbour = command();
   EXPECT_NE(before.omega, after_neighbour.omega);
 }
 

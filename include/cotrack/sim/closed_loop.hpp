@@ -4,7 +4,7 @@
 //
 // State: the world poses of the leader and the followers, stacked as
 // [x0 y0 θ0  x1 y1 θ1  …  xN yN θN]; headings are not wrapped. Each robot shares its
-// offset-shifted pose (Remark 1) with its out-neighbours (sim/fleet_views.hpp), so the
+// offset-shifted pose (Remark 1) with its out-neighbours' controllers, so the
 // laws only ever see shifted poses; the shift is constant, so the shifted robot is again
 // a unicycle.
 //
