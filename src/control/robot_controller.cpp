@@ -41,38 +41,38 @@ void RobotController::set_in_neighbours(std::span<const InNeighbour> in_neighbou
   // Any other list would silently leave robots without their reference.
   if (hold_.tracks_reference() && (in_neighbours.size() != 1 || in_neighbours[0].j != 0))
     throw std::invalid_argument("RobotController: Kanayama's law hears the leader (node 0) and only the leader");
-  std::vector<Mailbox> boxes;
-  boxes.reserve(in_neighbours.size());
-  for (const InNeighbour& nb : in_neighbours) {
+  for (std::size_t e = 0; e < in_neighbours.size(); ++e) {
+    const InNeighbour& nb = in_neighbours[e];
     if (nb.j == id_ || nb.j < 0 || !(nb.weight > 0))
       throw std::invalid_argument("RobotController: bad in-neighbour");
-    if (!boxes.empty() && nb.j <= boxes.back().edge.j)
+    if (e > 0 && nb.j <= in_neighbours[e - 1].j)
       throw std::invalid_argument("RobotController: in-neighbours must be sorted by id");
-    Mailbox box{nb, std::nullopt, false};
-    if (const Mailbox* old = mailbox_of(nb.j)) box.newest = old->newest, box.stale = old->stale;
-    boxes.push_back(std::move(box));
   }
-  boxes_ = std::move(boxes);
+  LatchTable mailbox(in_neighbours.size(), LatchTable::Columns::message);
+  for (std::size_t e = 0; e < in_neighbours.size(); ++e)
+    if (const std::size_t old = edge_of(in_neighbours[e].j); old != kNoEdge) mailbox.carry(e, mailbox_, old);
+  mailbox_ = std::move(mailbox);
   neighbours_.assign(in_neighbours.begin(), in_neighbours.end());
-  inbox_.reserve(boxes_.size());
+  inbox_.reserve(neighbours_.size());
 }
 
-RobotController::Mailbox* RobotController::mailbox_of(int j) noexcept {
+std::size_t RobotController::edge_of(int j) const noexcept {
   // In-neighbour lists are short and sorted: a binary search beats a map.
-  auto it = std::lower_bound(boxes_.begin(), boxes_.end(), j,
-                             [](const Mailbox& b, int id) { return b.edge.j < id; });
-  return it != boxes_.end() && it->edge.j == j ? &*it : nullptr;
+  auto it = std::lower_bound(neighbours_.begin(), neighbours_.end(), j,
+                             [](const InNeighbour& nb, int id) { return nb.j < id; });
+  return it != neighbours_.end() && it->j == j ? static_cast<std::size_t>(it - neighbours_.begin()) : kNoEdge;
 }
 
-const BroadcastMessage* RobotController::held_from(int j) const noexcept {
-  Mailbox* box = const_cast<RobotController*>(this)->mailbox_of(j);
-  return box && box->newest ? &*box->newest : nullptr;
+std::optional<BroadcastMessage> RobotController::held_from(int j) const noexcept {
+  const std::size_t e = edge_of(j);
+  if (e == kNoEdge || !mailbox_.heard(e)) return std::nullopt;
+  return BroadcastMessage{j, mailbox_.k(e), mailbox_.sent_at_s(e), mailbox_.pose(e), mailbox_.broadcast(e)};
 }
 
 Receipt RobotController::receive(const BroadcastMessage& m) {
-  Mailbox* box = mailbox_of(m.sender);
+  const std::size_t e = edge_of(m.sender);
   Receipt r = Receipt::accepted;
-  if (!box) r = Receipt::not_in_neighbour;
+  if (e == kNoEdge) r = Receipt::not_in_neighbour;
   else if (!finite(m)) r = Receipt::non_finite;
   else if (record_.k >= 0 && options_.max_index_gap != INT64_MAX &&
            (m.k > record_.k + options_.max_index_gap || m.k < record_.k - options_.max_index_gap))
@@ -81,8 +81,8 @@ Receipt RobotController::receive(const BroadcastMessage& m) {
     ++counters_.ignored;
     return r;
   }
-  if (box->newest && m.k < box->newest->k) return Receipt::superseded;  // reordered: keep the newer
-  box->newest = m;
+  // Reordered: the newer one held stays (the latch table's rule).
+  if (!mailbox_.receive(e, m.k, m.sent_at_s, m.pose, m.broadcast)) return Receipt::superseded;
   ++counters_.received;
   return Receipt::accepted;
 }
@@ -121,37 +121,33 @@ const LatchRecord& RobotController::latch(const LeaderBroadcast& leader_at_sampl
   record_.became_stale.clear();
   record_.recovered.clear();
   inbox_.clear();
-  for (Mailbox& box : boxes_) {
-    if (!box.newest) {
-      ++record_.left_out;
-      continue;
-    }
-    const BroadcastMessage& m = *box.newest;
-    const double age = t_k - m.sent_at_s;
-    const bool stale = age > options_.stale_after_s;
-    if (stale != box.stale) (stale ? record_.became_stale : record_.recovered).push_back(box.edge.j);
-    box.stale = stale;
-    if (stale) {
+  for (std::size_t e = 0; e < neighbours_.size(); ++e) {
+    const EdgeLatch l = mailbox_.latch(e, t_k, options_.stale_after_s);
+    if (l.change != EdgeLatch::Change::none)
+      (l.change == EdgeLatch::Change::became_stale ? record_.became_stale : record_.recovered)
+          .push_back(neighbours_[e].j);
+    if (!l.in_sums) {
       ++record_.left_out;
       continue;
     }
     // A message from the same instant needs no prediction (and keeps the ideal loop's bits).
-    const RobotBroadcast b = options_.compensate && m.sent_at_s != t_k
-                                 ? broadcast_of(options_.compensate(m.pose, m.sent_at_s, t_k))
-                                 : m.broadcast;
-    inbox_.push_back({box.edge.weight, b});
+    const double sent_at = mailbox_.sent_at_s(e);
+    const RobotBroadcast b = options_.compensate && sent_at != t_k
+                                 ? broadcast_of(options_.compensate(mailbox_.pose(e), sent_at, t_k))
+                                 : mailbox_.broadcast(e);
+    inbox_.push_back({neighbours_[e].weight, b});
     ++record_.heard;
-    record_.sum_age_s += age;
-    record_.max_age_s = std::max(record_.max_age_s, age);
+    record_.sum_age_s += l.age_s;
+    record_.max_age_s = std::max(record_.max_age_s, l.age_s);
   }
   if (hold_.tracks_reference()) {
     // (K1) against the leader's latched pose (its only in-neighbour), then (K4)'s feedback.
     errors_ = {};
-    for (const Mailbox& box : boxes_) {
-      if (box.edge.j != 0 || !box.newest || box.stale) continue;
-      const BroadcastMessage& m = *box.newest;
-      const Pose leader = options_.compensate && m.sent_at_s != t_k ? options_.compensate(m.pose, m.sent_at_s, t_k)
-                                                                   : m.pose;
+    for (std::size_t e = 0; e < neighbours_.size(); ++e) {
+      if (neighbours_[e].j != 0 || !mailbox_.heard(e) || mailbox_.stale(e)) continue;
+      const double sent_at = mailbox_.sent_at_s(e);
+      const Pose leader = options_.compensate && sent_at != t_k ? options_.compensate(mailbox_.pose(e), sent_at, t_k)
+                                                                : mailbox_.pose(e);
       errors_ = cotrack::tracking_errors(leader, own_.pose);
     }
     tracking_ = kanayama_feedback(errors_, options_.tracking);

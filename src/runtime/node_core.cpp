@@ -103,8 +103,8 @@ void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s) {
       ++stats_.dropped;
       return;
     }
-    if (t.arrival_s > now_s) {
-      pending_.push({t.arrival_s, m});
+    if (!arrived_by(t.arrival_s, now_s)) {
+      pending_.push(t.arrival_s, m);
       return;
     }
   }
@@ -125,21 +125,23 @@ void NodeCore::deliver(const BroadcastMessage& m) {
   else if (r != Receipt::superseded) ++stats_.ignored;
 }
 
-bool NodeCore::expected(const BroadcastMessage* held) const {
-  const double t_k = sample_time(*next_k_);
-  return held ? t_k - held->sent_at_s <= stale_after_ : t_k - first_sample_s_ <= stale_after_;
+bool NodeCore::expected(std::size_t e) const {
+  // The latch leaves a neighbour out once its message is older than stale_after; one never
+  // heard is measured from the node's first sample.
+  const LatchTable& held = controller_.mailbox();
+  return fresh(sample_time(*next_k_) - (held.heard(e) ? held.sent_at_s(e) : first_sample_s_), stale_after_);
 }
 
-bool NodeCore::missing_from(int j) const {
-  const BroadcastMessage* m = controller_.held_from(j);
-  return !(m && m->k >= *next_k_);
+bool NodeCore::missing_from(std::size_t e) const {
+  const LatchTable& held = controller_.mailbox();
+  return !(held.heard(e) && held.k(e) >= *next_k_);
 }
 
 int NodeCore::missing_of_current_sample(bool expected_only) const {
   int missing = 0;
-  for (const InNeighbour& nb : controller_.in_neighbours()) {
-    if (!missing_from(nb.j)) continue;
-    if (expected_only && !expected(controller_.held_from(nb.j))) continue;
+  for (std::size_t e = 0; e < controller_.in_neighbours().size(); ++e) {
+    if (!missing_from(e)) continue;
+    if (expected_only && !expected(e)) continue;
     ++missing;
   }
   return missing;
@@ -148,8 +150,8 @@ int NodeCore::missing_of_current_sample(bool expected_only) const {
 int NodeCore::awaiting_from_network() const {
   if (!gathering_) return 0;
   int awaiting = 0;
-  for (const auto& [j, k] : seen_k_)
-    if (k < *next_k_ && expected(controller_.held_from(j))) ++awaiting;
+  for (std::size_t e = 0; e < seen_k_.size(); ++e)  // seen_k_ is in the controller's in-edge order
+    if (seen_k_[e].second < *next_k_ && expected(e)) ++awaiting;
   return awaiting;
 }
 
@@ -176,7 +178,8 @@ Pose NodeCore::own_pose_at(double t_k) {
 void NodeCore::latch(double now_s) {
   const double t_k = sample_time(*next_k_);
   const int missing = missing_of_current_sample();
-  for (auto& [j, count] : stats_.missed_by_neighbour) count += missing_from(j) ? 1 : 0;
+  for (std::size_t e = 0; e < stats_.missed_by_neighbour.size(); ++e)  // in the controller's in-edge order
+    stats_.missed_by_neighbour[e].second += missing_from(e) ? 1 : 0;
   const LatchRecord& rec = controller_.latch(leader_at(t_k));
   ++stats_.samples;
   stats_.missed += static_cast<std::uint64_t>(missing);
@@ -198,11 +201,7 @@ void NodeCore::latch(double now_s) {
 NodeStep NodeCore::poll(double now_s) {
   NodeStep step;
   last_poll_s_ = now_s;
-  while (!pending_.empty() && pending_.top().arrival_s <= now_s) {
-    const BroadcastMessage m = pending_.top().message;
-    pending_.pop();
-    deliver(m);
-  }
+  pending_.deliver_until(now_s, [this](const BroadcastMessage& m) { deliver(m); });
   // A node joins at the fleet's next sample (a restarted one too): no past sample is replayed.
   // Nothing is sampled before t = 0, the leader's origin.
   if (!next_k_) next_k_ = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(now_s / period_ - 1e-9)));
@@ -302,7 +301,7 @@ double NodeCore::next_wakeup_s() const noexcept {
     const double sample = awaiting_odometry(last_poll_s_) ? t_k + options_.odom_wait_s : t_k;
     t = std::min(t, gathering_ ? gather_until_ : sample);
   }
-  if (!pending_.empty()) t = std::min(t, pending_.top().arrival_s);
+  if (!pending_.empty()) t = std::min(t, pending_.next_arrival_s());
   return t;
 }
 

@@ -4,9 +4,9 @@
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <optional>
-#include <queue>
 #include <string>
 
+#include "cotrack/control/delivery_queue.hpp"
 #include "cotrack/control/robot_controller.hpp"
 #include "cotrack/sim/active_graph.hpp"
 #include "cotrack/sim/channel.hpp"
@@ -25,13 +25,10 @@ Pose pose_at(const State& x, std::size_t node) {
   return {x[3 * node], x[3 * node + 1], x[3 * node + 2]};
 }
 
-/// A message on its way: it reaches `receiver` at `arrival`.
+/// A message on its way to `receiver` (DeliveryQueue: by arrival, equal arrivals as sent).
 struct InFlight {
-  double arrival_s;
-  std::uint64_t order;  // send order, so equal arrivals are delivered as sent
   int receiver;
   BroadcastMessage message;
-  bool operator>(const InFlight& o) const { return arrival_s != o.arrival_s ? arrival_s > o.arrival_s : order > o.order; }
 };
 
 class Simulator {
@@ -203,17 +200,13 @@ class Simulator {
         continue;
       }
       ++tr.delivered;
-      in_flight_.push({t.arrival_s, order_++, r, m});
+      in_flight_.push(t.arrival_s, {r, m});
     }
   }
 
   /// Every message that has arrived by τ reaches its receiver.
   void deliver_until(double tau) {
-    while (!in_flight_.empty() && arrived_by(in_flight_.top().arrival_s, tau)) {
-      const InFlight& f = in_flight_.top();
-      robot(static_cast<std::size_t>(f.receiver)).receive(f.message);
-      in_flight_.pop();
-    }
+    in_flight_.deliver_until(tau, [this](const InFlight& f) { robot(static_cast<std::size_t>(f.receiver)).receive(f.message); });
   }
 
   /// Robot i latches at its sample τ, on the graph in effect then.
@@ -466,8 +459,7 @@ class Simulator {
   ActiveGraph graph_;
   std::vector<RobotController> controllers_;  // robot i at i − 1
   std::vector<std::vector<std::vector<int>>> out_;  // per graph segment, per node: receivers
-  std::priority_queue<InFlight, std::vector<InFlight>, std::greater<>> in_flight_;
-  std::uint64_t order_ = 0;
+  DeliveryQueue<InFlight> in_flight_;
   std::size_t num_outputs_ = 0;
   std::size_t num_intervals_ = 0;  // with outputs_at_samples
   std::size_t steps_ = 0;

@@ -118,13 +118,11 @@ FleetEngine::FleetEngine(std::shared_ptr<const LeaderTrack> track, std::optional
   }
   const NetworkSpec& net = imp.network;
   if (net.has_delay() || net.has_loss()) {
-    if (num_intervals_ >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-      throw std::invalid_argument("FleetEngine: too many samples for an imperfect network");
     channel_.emplace(net, seed);
     // Message m arrives by t_m + max delay ≤ t_{m+L} (to the arrival tolerance).
     if (net.has_delay()) lag_ = static_cast<int>(std::ceil(net.delay_s.hi / period_));
     const std::size_t edges = graph_.num_edges();
-    edge_.resize(edges);
+    latch_ = LatchTable(edges);
     loss_key_.resize(edges);
     const bool gilbert_elliott = net.loss_model == LossModel::gilbert_elliott;
     if (gilbert_elliott || !net.delay_s.constant() || !net.edge_loss.empty()) draws_.resize(edges);
@@ -226,7 +224,7 @@ std::size_t FleetEngine::memory_bytes() const noexcept {
          sent_.capacity() * sizeof(RobotBroadcast) + fb_.capacity() * sizeof(ConsensusFeedback) +
          offsets_.capacity() * sizeof(Offset) + graph_.row_start.capacity() * sizeof(std::uint32_t) +
          graph_.source.capacity() * sizeof(std::int32_t) + graph_.weight.capacity() * sizeof(double) +
-         noise_key_.capacity() * sizeof(DrawKey) + edge_.capacity() * sizeof(EdgeState) +
+         noise_key_.capacity() * sizeof(DrawKey) + latch_.memory_bytes() +
          loss_key_.capacity() * sizeof(DrawKey) +
          draws_.capacity() * sizeof(EdgeDraws) + links_.capacity() * sizeof(GilbertElliottLink) +
          arrival_.capacity() * sizeof(double) + past_.capacity() * sizeof(RobotBroadcast) +
@@ -300,27 +298,22 @@ void FleetEngine::latch_range_network(std::size_t k, int begin, int end, std::ve
   const std::uint32_t e_last = rs[end - 1];
   std::uint32_t w0 = 0, w1 = rs[begin - 1];
   const DrawKey* loss_key = loss_key_.data();
-  struct BroadcastBits {
-    std::uint64_t a, b;
-  };
-  static_assert(sizeof(BroadcastBits) == sizeof(RobotBroadcast));
+  LatchTable& table = latch_;
   for (int i = begin; i < end; ++i) {
     if (i + kAhead < end) {
       for (std::uint32_t e = rs[i + kAhead - 1]; e < rs[i + kAhead]; ++e) __builtin_prefetch(&sent[src[e]]);
-      __builtin_prefetch(&edge_[rs[i + kAhead - 1]], 1);  // the held messages, a few rows ahead
+      // The held messages, a few rows ahead.
+      __builtin_prefetch(table.broadcast_data() + rs[i + kAhead - 1], 1);
+      __builtin_prefetch(table.k_data() + rs[i + kAhead - 1], 1);
     }
     const std::uint32_t e0 = rs[i - 1], e1 = rs[i];
     ReceivedBroadcast* inbox = inboxes[i & 1];
     std::size_t heard = 0;
     double age_sum = 0.0, age_max = 0.0;
     for (std::uint32_t e = e0; e < e1; ++e) {
-      EdgeState& es = edge_[e];
       const auto j = static_cast<std::size_t>(src[e]);
-      RobotBroadcast held_now;
-      std::int32_t k_now;
       if (bernoulli_only) {
-        // Channel::lost, Bernoulli, for a chunk of edges at once; then masks, not branches
-        // (a 30 % loss is a branch the predictor misses a third of the time).
+        // Channel::lost, Bernoulli, for a chunk of edges at once; then masks, not branches.
         if (e == w1) {
           w0 = e;
           w1 = std::min(e_last, e + kMaskChunk);
@@ -330,43 +323,29 @@ void FleetEngine::latch_range_network(std::size_t k, int begin, int end, std::ve
         }
         const std::uint64_t keep_new = delivered_mask[e - w0];
         lost_bernoulli += 1 - (keep_new & 1);
-        const auto fresh = std::bit_cast<BroadcastBits>(sent[j]);
-        const auto held = std::bit_cast<BroadcastBits>(es.held);
-        held_now = std::bit_cast<RobotBroadcast>(BroadcastBits{(fresh.a & keep_new) | (held.a & ~keep_new),
-                                                               (fresh.b & keep_new) | (held.b & ~keep_new)});
-        k_now = static_cast<std::int32_t>((static_cast<std::uint32_t>(kk) & static_cast<std::uint32_t>(keep_new)) |
-                                          (static_cast<std::uint32_t>(es.k) & ~static_cast<std::uint32_t>(keep_new)));
-        es.held = held_now;
-        es.k = k_now;
+        table.receive_current(e, kk, sent[j], keep_new);
       } else {
         GilbertElliottLink stateless;  // Bernoulli loss: the chain is not used
         const Transmission tr = channel.transmit(draws_.empty() ? EdgeDraws{loss_key[e], {}, {}, nullptr} : draws_[e], kk,
                                                  t_k, links_.empty() ? stateless : links_[e]);
         ++(tr.delivered ? delivered : lost);
         if (!delayed) {
-          if (tr.delivered) es.held = sent[j], es.k = static_cast<std::int32_t>(kk);
+          // Arrived at once: message k, the newest there is.
+          if (tr.delivered) table.receive_current(e, kk, sent[j], ~std::uint64_t{0});
         } else {
-          // The newest message m ∈ [k − L, k] newer than the one held that has arrived by t_k;
-          // every older one not lost has arrived by t_{k−1} and was considered then.
+          // Every message m < k − L not lost has arrived by t_{k−1} and was considered then.
           double* arrival = &arrival_[e * static_cast<std::size_t>(depth)];
           arrival[slot] = tr.delivered ? tr.arrival_s : HUGE_VAL;
-          for (std::int64_t m = kk; m > es.k && m >= kk - lag_; --m) {
-            const auto ms = static_cast<std::size_t>(m % depth);
-            if (arrived_by(arrival[ms], t_k)) {
-              es.held = past_[ms * nodes + j];
-              es.k = static_cast<std::int32_t>(m);
-              break;
-            }
-          }
+          table.receive_newest_arrived(
+              e, kk, std::max<std::int64_t>(0, kk - lag_), t_k, [&](std::int64_t m) { return arrival[static_cast<std::size_t>(m % depth)]; },
+              [&](std::int64_t m) -> const RobotBroadcast& { return past_[static_cast<std::size_t>(m % depth) * nodes + j]; });
         }
-        held_now = es.held;
-        k_now = es.k;
       }
-      if (k_now < 0) continue;  // not heard yet: left out of the sums
+      if (!table.heard(e)) continue;  // not heard yet: left out of the sums
       inbox[heard].weight = w[e];
-      inbox[heard].from = held_now;
+      inbox[heard].from = table.broadcast(e);
       ++heard;
-      const double age = t_k - sample_time(k_now);
+      const double age = t_k - sample_time(table.k(e));
       age_sum += age;
       age_max = std::max(age_max, age);
     }

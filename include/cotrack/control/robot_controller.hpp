@@ -1,6 +1,8 @@
 #pragma once
-// One robot's controller, as it runs on the robot: the seam that the simulator, the fleet
-// engine and the network runtime all call.
+// One robot's controller, as it runs on the robot: the seam that the simulator and the network
+// runtime call. The fleet engine runs the same seam for a whole fleet at once: the same latch
+// table (latch_table.hpp), one row of which is this controller's mailbox, and the same law
+// (laws.hpp) and HoldPolicy (below).
 //
 // Robot i samples at its own instants t_k (k = 0, 1, …). At t_k it
 //
@@ -13,7 +15,9 @@
 //          (Δv_i, Δω_i) = (−k_v e_x̃i, −k_ω e_θi)               — consensus_feedback(), laws.hpp
 //
 //      A neighbour it has not heard from yet, or whose newest message is older than
-//      `stale_after_s`, is left out of the sums;
+//      `stale_after_s`, is left out of the sums. What it holds per in-edge, and which of it
+//      enters the sums, is its row of a LatchTable (latch_table.hpp): the only place that
+//      rule is written;
 //   3. until its next sample, commands (cont-000) ω_i(t) = Δω_i + ω_0(t), v_i(t) = Δv_i + v_0(t)
 //      (`command`), or the naive hold with v_0, ω_0 frozen at t_k. The continuous law (cont-00)
 //      is the same object latched at every instant.
@@ -41,6 +45,7 @@
 #include <span>
 #include <vector>
 
+#include "cotrack/control/latch_table.hpp"
 #include "cotrack/control/laws.hpp"
 #include "cotrack/control/local_view.hpp"
 #include "cotrack/control/trigger.hpp"
@@ -179,24 +184,23 @@ class RobotController {
   const LatchRecord& last_latch() const noexcept { return record_; }
   const ControllerCounters& counters() const noexcept { return counters_; }
   /// The newest message held from in-neighbour j, if any.
-  const BroadcastMessage* held_from(int j) const noexcept;
+  std::optional<BroadcastMessage> held_from(int j) const noexcept;
   std::span<const InNeighbour> in_neighbours() const noexcept { return neighbours_; }
   /// Whether node j is one of its in-neighbours.
-  bool hears(int j) const noexcept { return const_cast<RobotController*>(this)->mailbox_of(j) != nullptr; }
+  bool hears(int j) const noexcept { return edge_of(j) != kNoEdge; }
+  /// Its row of the latch table: per in-edge (in_neighbours() order) what it holds.
+  const LatchTable& mailbox() const noexcept { return mailbox_; }
 
  private:
-  struct Mailbox {
-    InNeighbour edge;
-    std::optional<BroadcastMessage> newest;
-    bool stale = false;
-  };
-  Mailbox* mailbox_of(int j) noexcept;
+  static constexpr std::size_t kNoEdge = static_cast<std::size_t>(-1);
+  /// The index of in-neighbour j in in_neighbours() (and the mailbox), or kNoEdge.
+  std::size_t edge_of(int j) const noexcept;
 
   int id_;
   HoldPolicy hold_;
   RobotControllerOptions options_;
   std::vector<InNeighbour> neighbours_;
-  std::vector<Mailbox> boxes_;                 // one per in-neighbour, same order
+  LatchTable mailbox_;                         // one row: an edge per in-neighbour, same order
   std::vector<ReceivedBroadcast> inbox_;       // the view's neighbours at the latch
   BroadcastMessage own_;
   std::optional<BroadcastMessage> last_sent_;  // the basis of its receivers' prediction

@@ -49,10 +49,10 @@
 #include <cstdint>
 #include <deque>
 #include <optional>
-#include <queue>
 #include <string>
 #include <vector>
 
+#include "cotrack/control/delivery_queue.hpp"
 #include "cotrack/control/robot_controller.hpp"
 #include "cotrack/sim/channel.hpp"
 #include "cotrack/sim/sampling_grid.hpp"
@@ -173,10 +173,13 @@ class NodeCore {
   /// `expected_only`, only those still expected (heard within stale_after, or not heard yet
   /// while the node has run for less than stale_after).
   int missing_of_current_sample(bool expected_only = false) const;
-  /// Whether in-neighbour j's broadcast of the current sample has not arrived.
-  bool missing_from(int j) const;
-  /// Whether a neighbour holding `held` (nullptr: never heard) is expected to speak at this sample.
-  bool expected(const BroadcastMessage* held) const;
+  /// Whether the broadcast of the current sample on in-edge e (the controller's in-neighbour
+  /// order) has not arrived.
+  bool missing_from(std::size_t e) const;
+  /// Whether the in-neighbour of in-edge e is expected to speak at this sample: by the latch's
+  /// staleness rule (control/latch_table.hpp), heard within stale_after, or not heard yet while
+  /// the node has run for less than stale_after.
+  bool expected(std::size_t e) const;
 
   const LeaderReference leader_;
   int robot_;
@@ -188,12 +191,7 @@ class NodeCore {
   RobotController controller_;
   Channel channel_;
   std::deque<Odometry> odometry_;
-  struct Pending {
-    double arrival_s;
-    BroadcastMessage message;
-    bool operator>(const Pending& o) const { return arrival_s > o.arrival_s; }
-  };
-  std::priority_queue<Pending, std::vector<Pending>, std::greater<>> pending_;
+  DeliveryQueue<BroadcastMessage> pending_;  // delayed by the receive-step channel
   std::vector<BroadcastMessage> ahead_;  // arrived, of samples after next_k_
   std::optional<std::int64_t> next_k_;
   std::vector<std::pair<int, std::int64_t>> seen_k_;  // per in-neighbour: newest k at the receive step

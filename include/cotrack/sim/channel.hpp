@@ -26,19 +26,13 @@
 #include <cstdint>
 #include <unordered_map>
 
+#include "cotrack/control/delivery_queue.hpp"  // arrived_by: when a transmission has arrived
 #include "cotrack/model/pose.hpp"
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/random/ziggurat.hpp"
 #include "cotrack/sim/imperfections.hpp"
 
 namespace cotrack {
-
-/// A message that arrives within this time after an instant counts as arrived by it: a delay
-/// of exactly m·T0 then means m samples, whatever the rounding of t_k + d.
-inline constexpr double kArrivalTolerance_s = 1e-9;
-
-/// Whether a message arriving at `arrival_s` is there by the instant `t_s`.
-constexpr bool arrived_by(double arrival_s, double t_s) noexcept { return arrival_s <= t_s + kArrivalTolerance_s; }
 
 /// Independent streams of draws.
 enum class DrawStream : std::uint64_t { delay = 1, loss = 2, chain = 3, noise = 4, clock = 5, link = 6 };

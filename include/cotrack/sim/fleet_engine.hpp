@@ -61,7 +61,9 @@
 //   A neighbour not heard yet is left out of the sums, which run over the heard in-edges in
 //   CSR order, exactly as RobotController sums them. A node's broadcasts of the last
 //   L + 1 samples are kept in a ring, L = ⌈max delay / T0⌉ (a message is at most L samples
-//   late), and each in-edge keeps the message it latched and its index;
+//   late), and each in-edge keeps the message it latched and its index in one LatchTable
+//   (control/latch_table.hpp), the controllers' rule: receive_current for a message of t_k
+//   (branch-free under Bernoulli loss), receive_newest_arrived over the ring with a delay;
 // - with sensing noise, robot i's broadcast and its own feedback use its measured pose
 //   measured_pose(noise, seed, i, k, true shifted pose); its true pose integrates on;
 // - Gilbert–Elliott loss keeps its chain per edge (GilbertElliottLink).
@@ -82,6 +84,7 @@
 #include <string>
 #include <vector>
 
+#include "cotrack/control/latch_table.hpp"
 #include "cotrack/control/laws.hpp"
 #include "cotrack/control/robot_controller.hpp"
 #include "cotrack/graph/generators.hpp"
@@ -239,11 +242,7 @@ class FleetEngine {
   std::vector<DrawKey> noise_key_;      // per node (0 unused), with sensing noise
   std::optional<Channel> channel_;      // with delay or loss
   int lag_ = 0;                         // L: a message arrives at most L samples late
-  struct EdgeState {                    // per in-edge, CSR order
-    RobotBroadcast held;                // the last message latched
-    std::int32_t k = -1;                // the latched message's index, −1: not heard yet
-  };
-  std::vector<EdgeState> edge_;
+  LatchTable latch_;                    // per in-edge, CSR order: the message held, its index
   std::vector<DrawKey> loss_key_;       // per in-edge: its loss draws' key (contiguous: batched)
   std::vector<EdgeDraws> draws_;        // per edge, with Gilbert–Elliott loss, a non-constant
                                         // delay or per-edge losses (else loss_key_[e] is all)
