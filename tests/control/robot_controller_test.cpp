@@ -25,18 +25,25 @@ TEST(RobotController, LatchIsTheConsensusFeedbackOfTheLocalView) {
   c.receive(message_of(0, 0, 0.0, leader));
   c.receive(message_of(3, 0, 0.0, three));
   c.broadcast_at(0, 0.0, self);
-  const LeaderBroadcast l{0.0, 4.0, 0.8};
-  const LatchRecord& r = c.latch(l);
+  const LatchRecord& r = c.latch({0.0, 4.0, 0.8});
   EXPECT_EQ(r.heard, 2);
   EXPECT_EQ(r.left_out, 0);
-  const ReceivedBroadcast in[] = {{1.0, broadcast_of(leader)}, {0.5, broadcast_of(three)}};
-  const ConsensusFeedback f = consensus_feedback({broadcast_of(self), in, l, {1.0, 0.5}});
-  EXPECT_EQ(c.feedback().dv, f.dv);
-  EXPECT_EQ(c.feedback().domega, f.domega);
+  // (cont-000) by hand, a_20 = 1, a_23 = 0.5, k_v = 1, k_ω = 0.5, x̃ = cos θ x + sin θ y (Tr-01):
+  //   x̃_2 = cos 0.3 + 2 sin 0.3 = 1.5463769…,  x̃_0 = 0.5 sin 0.1 = 0.0499167…,
+  //   x̃_3 = −cos 0.4 − 0.2 sin 0.4 = −0.9989447…;
+  //   e_θ2 = 1·(0.3 − 0.1) + 0.5·(0.3 + 0.4) = 0.55,  Δω = −0.5·0.55 = −0.275;
+  //   e_x̃2 = 1·(x̃_2 − x̃_0) + 0.5·(x̃_2 − x̃_3) = 2.7691210…,  Δv = −e_x̃2.
+  const double x2 = std::cos(0.3) * 1.0 + std::sin(0.3) * 2.0, x0 = std::sin(0.1) * 0.5,
+               x3 = -std::cos(0.4) - std::sin(0.4) * 0.2;
+  const double dv = -(1.0 * (x2 - x0) + 0.5 * (x2 - x3)), domega = -0.5 * (1.0 * 0.2 + 0.5 * 0.7);
+  EXPECT_NEAR(c.feedback().dv, dv, 1e-15);
+  EXPECT_NEAR(c.feedback().dv, -2.7691209765813, 1e-12);
+  EXPECT_NEAR(c.feedback().domega, domega, 1e-16);
+  EXPECT_NEAR(c.feedback().domega, -0.275, 1e-15);
   // (cont-000): the leader's velocities stay exact between samples.
   const Velocity u = c.command({0.02, 4.5, 0.7});
-  EXPECT_EQ(u.v, f.dv + 4.5);
-  EXPECT_EQ(u.omega, f.domega + 0.7);
+  EXPECT_EQ(u.v, c.feedback().dv + 4.5);
+  EXPECT_EQ(u.omega, c.feedback().domega + 0.7);
 }
 
 TEST(RobotController, NaiveHoldFreezesTheLeaderVelocitiesAtTheSample) {
@@ -56,8 +63,11 @@ TEST(RobotController, UnheardNeighboursAreLeftOutOfTheSums) {
   const LatchRecord& r = c.latch({0.0, 4.0, 0.8});
   EXPECT_EQ(r.heard, 1);
   EXPECT_EQ(r.left_out, 1);
-  const ReceivedBroadcast in[] = {{0.5, broadcast_of(three)}};
-  EXPECT_EQ(c.feedback().domega, consensus_feedback({broadcast_of(self), in, {}, {1.0, 0.5}}).domega);
+  // Robot 3 alone (a_23 = 0.5): Δω = −0.5·0.5·(0.3 + 0.4) = −0.175,
+  // Δv = −0.5·(x̃_2 − x̃_3) = −0.5·(1.5463769… + 0.9989447…) = −1.2726608….
+  EXPECT_NEAR(c.feedback().domega, -0.175, 1e-15);
+  EXPECT_NEAR(c.feedback().dv, -0.5 * (std::cos(0.3) + 2 * std::sin(0.3) + std::cos(0.4) + 0.2 * std::sin(0.4)), 1e-15);
+  EXPECT_NEAR(c.feedback().dv, -1.27266078245645, 1e-12);
 }
 
 TEST(RobotController, RefusesWhatIsNotAnInNeighbourNonFiniteOrOutOfIndexRange) {
@@ -80,8 +90,9 @@ TEST(RobotController, KeepsTheNewestMessageWhenDeliveriesAreReordered) {
   RobotController c(2, two_in_neighbours(), options());
   EXPECT_EQ(c.receive(message_of(3, 5, 0.20, {5, 0, 0})), Receipt::accepted);
   EXPECT_EQ(c.receive(message_of(3, 4, 0.16, {4, 0, 0})), Receipt::superseded);
-  ASSERT_NE(c.held_from(3), nullptr);
+  ASSERT_TRUE(c.held_from(3));
   EXPECT_EQ(c.held_from(3)->k, 5);
+  EXPECT_EQ(c.held_from(3)->pose.x, 5.0);
 }
 
 TEST(RobotController, StaleNeighboursAreLeftOutUntilTheySpeakAgain) {
@@ -123,8 +134,10 @@ TEST(RobotController, ChangingTheInNeighboursKeepsWhatItHeardFromThoseWhoStay) {
   c.receive(message_of(3, 0, 0.0, {1, 0, 0}));
   const std::vector<InNeighbour> now{{1, 1.0}, {3, 0.5}};
   c.set_in_neighbours(now);
-  EXPECT_NE(c.held_from(3), nullptr);
-  EXPECT_EQ(c.held_from(0), nullptr);
+  ASSERT_TRUE(c.held_from(3));
+  EXPECT_EQ(c.held_from(3)->pose.x, 1.0);
+  EXPECT_FALSE(c.held_from(0));
+  EXPECT_FALSE(c.held_from(1));  // new: not heard yet
   EXPECT_EQ(c.receive(message_of(0, 1, 0.04, {0, 0, 0})), Receipt::not_in_neighbour);
 }
 
