@@ -4,8 +4,8 @@
 //
 // State: the world poses of the leader and the followers, stacked as
 // [x0 y0 θ0  x1 y1 θ1  …  xN yN θN]; headings are not wrapped. Each robot shares its
-// offset-shifted pose (Remark 1) with its out-neighbours (its RobotController's broadcast,
-// shifted here from the world pose by shift_by_offset), so the
+// offset-shifted pose (Remark 1) with its out-neighbours' controllers (shifted here from the
+// world pose by shift_by_offset at the send), so the
 // laws only ever see shifted poses; the shift is constant, so the shifted robot is again
 // a unicycle.
 //
