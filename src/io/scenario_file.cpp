@@ -38,7 +38,7 @@
 #include <utility>
 
 #include "cotrack/graph/generators.hpp"
-#include "cotrack/random/splitmix.hpp"  // SplitMix64, derive_seed
+#include "cotrack/sim/clock_draws.hpp"
 #include "cotrack/leader/expression.hpp"
 
 namespace cotrack {
@@ -996,10 +996,8 @@ double read_drift(const Reader& r, const YAML::Node& n, const std::string& k) {
 }
 
 /// clocks: resolved to one RobotClock per robot (id order). A phase or drift given as a
-/// range is drawn per robot: robot i's draws come from
-/// SplitMix64(derive_seed(derive_seed(seed, kClockDrawStream), i)), its first uniform() for
-/// the phase and its second for the drift, drawn whether or not they are used. An entry of
-/// clocks.robots overrides what it names. The jitter must keep the samples in order:
+/// range is drawn per robot from the seed by the simulator's rule (sim/clock_draws.hpp). An
+/// entry of clocks.robots overrides what it names. The jitter must keep the samples in order:
 /// 6 sigma < T0 (1 + drift 1e-6) / 2, drift being the robot's own or, when drawn, the lower
 /// end of its range (so the verdict does not depend on the seed).
 ClocksSpec read_clocks(const Reader& r, const YAML::Node& node, int n, const ControllerSpec& controller,
@@ -1022,17 +1020,7 @@ ClocksSpec read_clocks(const Reader& r, const YAML::Node& node, int n, const Con
   if (node["jitter"].IsDefined())
     jitter = r.non_negative(node["jitter"], "clocks.jitter", "a jitter sigma (seconds)");
 
-  const std::uint64_t stream = derive_seed(seed, kClockDrawStream);
-  spec.robots.resize(static_cast<std::size_t>(n));
-  for (int i = 1; i <= n; ++i) {
-    SplitMix64 rng(derive_seed(stream, static_cast<std::uint64_t>(i)));
-    const double u_phase = rng.uniform();
-    const double u_drift = rng.uniform();
-    RobotClock& c = spec.robots[static_cast<std::size_t>(i - 1)];
-    c.phase_s = phase.constant() ? phase.lo : phase.lo + (phase.hi - phase.lo) * u_phase;
-    c.drift_ppm = drift.constant() ? drift.lo : drift.lo + (drift.hi - drift.lo) * u_drift;
-    c.jitter_s = jitter;
-  }
+  spec.robots = draw_robot_clocks(n, phase, drift, jitter, seed);
   // Which key each robot's jitter and drift come from, for the ordering check below.
   std::vector<std::optional<std::size_t>> jitter_entry(static_cast<std::size_t>(n));  // in clocks.robots
   std::vector<double> worst_drift(static_cast<std::size_t>(n), drift.lo);

@@ -34,6 +34,7 @@ add_library(cotrack_fuzz_core STATIC
   ${COTRACK_ROOT}/src/graph/generators.cpp
   ${COTRACK_ROOT}/src/random/splitmix.cpp
   ${COTRACK_ROOT}/src/study/resume.cpp
+  ${COTRACK_ROOT}/src/sim/clock_draws.cpp
   ${COTRACK_ROOT}/src/sim/scenario.cpp
   ${COTRACK_ROOT}/src/model/drive.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/targets.cpp)

@@ -17,9 +17,9 @@
 //
 // The imperfection keys (seed, network, sensing, clocks, graph.schedule) fill
 // Scenario::imperfections and Scenario::seed; absent, they are Imperfections{} and 0. Clock
-// phases and drifts given as ranges are drawn here, per robot, from the seed (the stream is
-// documented in docs/scenario-format.md and sim/imperfections.hpp). With graph.schedule.modes
-// the scenario's graph is the union of the modes' edges.
+// phases and drifts given as ranges are drawn when the scenario is loaded, per robot, from
+// the seed, by the simulator's rule (sim/clock_draws.hpp, docs/scenario-format.md). With
+// graph.schedule.modes the scenario's graph is the union of the modes' edges.
 //
 // List indices are 0-based positions in the file's lists (robots[0] is the first robot
 // written, whatever its id). A key outside the schema, a malformed override, or a bad

@@ -85,14 +85,9 @@ struct RobotClock {
   bool ideal() const noexcept { return phase_s == 0.0 && drift_ppm == 0.0 && jitter_s == 0.0; }
 };
 
-/// The stream of the clock draws made when a scenario file is loaded (io/scenario_file.cpp):
-/// robot i's phase and drift come from SplitMix64(derive_seed(derive_seed(seed,
-/// kClockDrawStream), i)), its first uniform() for the phase, its second for the drift.
-/// Other draws from the seed must use other streams. The value spells "clock" in ASCII.
-inline constexpr std::uint64_t kClockDrawStream = 0x636C6F636BULL;
-
 /// Asynchronous sampling. `robots[i-1]` is robot i's clock, resolved when the scenario is
-/// loaded (given per robot, or drawn from the seed); empty: every clock ideal.
+/// loaded (given per robot, or drawn from the seed by sim/clock_draws.hpp); empty: every
+/// clock ideal.
 struct ClocksSpec {
   std::vector<RobotClock> robots;
   bool ideal() const noexcept {
