@@ -28,7 +28,13 @@ else()
 endif()
 add_library(cotrack_fuzz_core STATIC
   ${COTRACK_ROOT}/src/error.cpp
+  ${COTRACK_ROOT}/src/io/message_text.cpp
   ${COTRACK_ROOT}/src/io/scenario_file.cpp
+  ${COTRACK_ROOT}/src/io/scenario_overrides.cpp
+  ${COTRACK_ROOT}/src/io/scenario_schema.cpp
+  ${COTRACK_ROOT}/src/io/scenario_sections.cpp
+  ${COTRACK_ROOT}/src/io/yaml_guard.cpp
+  ${COTRACK_ROOT}/src/io/yaml_reader.cpp
   ${COTRACK_ROOT}/src/leader/expression.cpp
   ${COTRACK_ROOT}/src/graph/digraph.cpp
   ${COTRACK_ROOT}/src/graph/generators.cpp
