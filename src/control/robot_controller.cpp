@@ -29,9 +29,10 @@ RobotController::RobotController(int id, std::span<const InNeighbour> in_neighbo
       throw std::invalid_argument("RobotController: trigger c0, c1, alpha must be finite and >= 0");
     if (t.predictor == TriggerPredictor::leader && !options_.compensate)
       throw std::invalid_argument("RobotController: the leader predictor needs the motion predictor (compensate)");
+    // An invariant, not the user's message: the scenario reader refuses the hold predictor with
+    // network.compensation: leader and says why, naming the key (io/scenario_sections.cpp).
     if (t.predictor == TriggerPredictor::hold && options_.compensate)
-      throw std::invalid_argument(
-          "RobotController: receivers that compensate would not latch the hold prediction; use the leader predictor");
+      throw std::invalid_argument("RobotController: the hold predictor with compensating receivers");
   }
   set_in_neighbours(in_neighbours);
 }

@@ -28,10 +28,12 @@ namespace {
 constexpr double kSameInstantS = 1e-6;
 
 RobotControllerOptions controller_options(const Scenario& s, const NodeOptions& o) {
+  // Invariants, not the user's messages: `cotrack node` and `cotrack launch` refuse these laws
+  // and triggers first and say why, naming the file and key (refuse_off_network_laws).
   if (s.controller.law == Law::continuous || is_kanayama(s.controller.law))
-    throw std::invalid_argument("a node needs a sampled law of the paper (controller.law: sampled or naive-hold)");
+    throw std::invalid_argument("NodeCore: a law other than sampled or naive-hold");
   if (!s.controller.trigger.periodic())
-    throw std::invalid_argument("a node broadcasts at every T0 (controller.trigger: periodic)");
+    throw std::invalid_argument("NodeCore: an event trigger");
   RobotControllerOptions c;
   c.law = s.controller.law;
   c.gains = s.controller.gains;

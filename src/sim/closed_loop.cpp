@@ -47,8 +47,10 @@ class Simulator {
     if (hold_.continuous() && !imp.ideal())
       throw std::invalid_argument(
           "the continuous law has no sampling instants: network, sensing, clocks and graph.schedule need a sampled law");
+    // An invariant, not the user's message: the scenario reader refuses Kanayama's law with a
+    // graph schedule and says why, naming graph.schedule and its line (io/scenario_sections.cpp).
     if (hold_.tracks_reference() && !imp.schedule.is_static())
-      throw std::invalid_argument("Kanayama's law uses no graph: a graph schedule cannot act on it");
+      throw std::invalid_argument("Simulator: Kanayama's law with a graph schedule");
     RobotControllerOptions opt;
     opt.law = s.controller.law;
     opt.gains = s.controller.gains;
