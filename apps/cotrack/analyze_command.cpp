@@ -177,8 +177,7 @@ Action add_analyze_command(CLI::App& app) {
       "  cotrack analyze\n"
       "  cotrack analyze scenarios/paper.yaml --json report.json\n"
       "  cotrack analyze --sweep-period 0.01:2:40 --out results/paper   # sampling.csv for a plot");
-  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML)");
-  cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
+  add_scenario_options(cmd, args->scenario);
   cmd->add_option("--json", args->json_path, "Also write the report as JSON to FILE")->type_name("FILE");
   cmd->add_option("--sweep-period", args->sweep,
                   "Run the sampled law at N periods spaced logarithmically in [A, B] and write "

@@ -9,17 +9,9 @@
 #include "cotrack/io/requests.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/scenario.hpp"
+#include "scenario_args.hpp"
 
 namespace cotrack::cli {
-
-/// Options shared by commands that read a scenario.
-struct ScenarioArgs {
-  std::string path;                ///< empty: the embedded paper scenario
-  std::vector<std::string> sets;   ///< --set KEY=VALUE
-};
-
-/// Loads the scenario named by the arguments (the embedded paper scenario if none).
-Scenario load_scenario(const ScenarioArgs& args, const LoadOptions& options = {});
 
 // What the commands refuse of a scenario (cotrack/io/requests.hpp).
 using cotrack::refuse_continuous_with_imperfections;

@@ -135,7 +135,7 @@ Action add_compare_command(CLI::App& app) {
       "  cotrack compare --out out/compare                       # the paper's example, four laws\n"
       "  cotrack compare --laws sampled,kanayama --set controller.period=0.2 --out out/t02\n"
       "  cotrack compare --runs 20 --initial random:2 --seed 1 --out out/mc --plot");
-  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML); default: the paper's example");
+  add_scenario_options(cmd, args->scenario, {.each = " for every law"});
   cmd->add_option("--laws", args->laws,
                   "Comma-separated laws to run, in this order: sampled, continuous, kanayama, naive-hold "
                   "(default all four). kanayama is sampled at controller.period when the scenario gives one")
@@ -149,8 +149,6 @@ Action add_compare_command(CLI::App& app) {
                   "random:R — initial positions uniform in a disc of radius R around the scenario's, "
                   "headings uniform in (-pi, pi]; the same states for every law")
       ->type_name("random:R");
-  cmd->add_option("--set", args->scenario.sets, "Override a scenario key for every law (repeatable)")
-      ->type_name("KEY=VALUE");
   cmd->add_option("--out", args->out, "Output folder (default: cotrack-out/<scenario name>-compare)");
   cmd->add_flag("--plot", args->plot,
                 "Draw compare.png/svg: the max formation error of each law over time (median and "

@@ -101,8 +101,7 @@ Action add_fleet_command(CLI::App& app) {
       "  cotrack fleet --robots 100000 --record 0,1,2 --out big\n"
       "  cotrack fleet --robots 1000000 --graph random:3 --set simulation.t_final=40 --out huge\n"
       "  cotrack fleet my.yaml --initial random:1 --record 1 --out mine   (the scenario's robots)");
-  cmd->add_option("SCENARIO", args->scenario.path,
-                  "Scenario file (YAML) for the leader, gains, period and duration; default: the paper's");
+  add_scenario_options(cmd, args->scenario, {.reads = " for the leader, gains, period and duration"});
   cmd->add_option("--robots", args->robots,
                   "Make up N robots around the leader (zero offsets, random:3 graph unless --graph); "
                   "default: the scenario's robots")
@@ -118,7 +117,6 @@ Action add_fleet_command(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "Seed of the graph and the initial states (default 1)");
   cmd->add_option("--threads", args->threads, "Threads over robots (default: all cores; 2048 robots at least each)");
   cmd->add_option("--record", args->record, "Robots to record, e.g. 0,1,2 (0 is the leader)")->type_name("LIST");
-  cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
   cmd->add_option("--out", args->out, "Output folder (written whole or not at all)")->required();
   cmd->add_flag("--force", args->force, "Run even above the limits on memory, work and output (docs/reliability.md)");
   return [args] { return fleet(*args); };

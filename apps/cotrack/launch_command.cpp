@@ -110,8 +110,7 @@ Action add_launch_command(CLI::App& app) {
       "  cotrack launch scenarios/paper.yaml --out out/fast --sim-time --real-time-factor 0   # unpaced\n"
       "  cotrack launch scenarios/paper.yaml --out out/rt --duration 20 --rate 100\n"
       "  cotrack launch tb3.yaml --out out/lab --no-plant --robot-prefix tb3_   # real bases' odometry");
-  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML; default: the paper's example)");
-  cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
+  add_scenario_options(cmd, args->scenario);
   cmd->add_option("--out", args->out, "Output folder (required)")->required()->type_name("DIR");
   cmd->add_option("--duration", args->duration, "Seconds of the fleet's clock (default: simulation.t_final)")
       ->type_name("S");

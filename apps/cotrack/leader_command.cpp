@@ -109,8 +109,7 @@ Action add_leader_command(CLI::App& app) {
       "  cotrack leader scenarios/paper.yaml                  # system clock, t = 0 in 1-2 s\n"
       "  cotrack leader scenarios/paper.yaml --sim-time       # follows rt/clock\n"
       "  cotrack leader my.yaml --duration 30 --domain 7");
-  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML; default: the paper's example)");
-  cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
+  add_scenario_options(cmd, args->scenario);
   cmd->add_flag("--sim-time", args->sim_time, "Follow rosgraph_msgs/Clock on rt/clock instead of the system clock");
   cmd->add_option("--start-delay", args->start_delay,
                   "t = 0 is at least S seconds after start, rounded up to a whole second of the clock\n"

@@ -118,8 +118,7 @@ Action add_node_command(CLI::App& app) {
       "  cotrack node scenarios/paper.yaml --robot 2 --sim-time --cmd-vel twist-stamped\n"
       "  cotrack node tb3.yaml --robot 1 --robot-prefix tb3_ --domain 30\n"
       "  cotrack node scenarios/chain20.yaml --robots 1-10 --report out/node-{}.json");
-  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML; default: the paper's example)");
-  cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
+  add_scenario_options(cmd, args->scenario);
   CLI::Option* one = cmd->add_option("--robot", args->robot, "The robot id I (1..N)")->type_name("I");
   CLI::Option* several =
       cmd->add_option("--robots", args->robots,

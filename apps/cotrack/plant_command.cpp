@@ -91,8 +91,7 @@ Action add_plant_command(CLI::App& app) {
       "  cotrack plant scenarios/paper.yaml --sim-time           # also publishes rt/clock\n"
       "  cotrack plant scenarios/paper.yaml --sim-time --lockstep --real-time-factor 0   # as fast as the nodes\n"
       "  cotrack plant my.yaml --cmd-vel twist-stamped --robot-prefix tb3_ --domain 7");
-  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML; default: the paper's example)");
-  cmd->add_option("--set", args->scenario.sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
+  add_scenario_options(cmd, args->scenario);
   cmd->add_option("--robots", args->robots, "Robots to simulate, e.g. 1,3,5-8 (default: all)")->type_name("LIST");
   cmd->add_option("--rate", args->rate, "Odometry rate, Hz (default 100)")->type_name("HZ");
   cmd->add_option("--odom-lead", args->odom_lead,

@@ -210,12 +210,8 @@ Action add_run_command(CLI::App& app) {
       "  cotrack run scenarios/paper.yaml --set controller.law=continuous\n"
       "  cotrack run my.yaml --out results/my --set controller.period=0.1 --plot\n"
       "  cotrack run big.yaml --engine general          # the general simulator, whatever the scenario");
-  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML); see docs/scenario-format.md");
+  add_scenario_options(cmd, args->scenario);
   cmd->add_option("--out", args->out, "Output folder (default: cotrack-out/<scenario name>)");
-  cmd->add_option("--set", args->scenario.sets,
-                  "Override a scenario key, e.g. --set controller.period=0.1 "
-                  "--set leader.omega='0.8+0.4*sin(t)' (repeatable)")
-      ->type_name("KEY=VALUE");
   cmd->add_flag("--lyapunov", args->lyapunov,
                 "Also write lyapunov.csv (V0, V1, W1, W3, Ω, the norm and the K-exponential "
                 "envelope) and check the paper's claims along the run");

@@ -86,7 +86,7 @@ Action add_sweep_command(CLI::App& app) {
       "  cotrack sweep --runs 10000 --seed 1 --initial random:2 --out mc.csv\n"
       "  cotrack sweep --runs 20 --param controller.period=0.01:0.5:25:log --out period.csv\n"
       "  cotrack sweep my.yaml --runs 100 --graph random:3 --shard 3/8 --out part3.csv");
-  cmd->add_option("SCENARIO", args->scenario.path, "Scenario file (YAML); default: the paper's example");
+  add_scenario_options(cmd, args->scenario, {.each = " for every run"});
   cmd->add_option("--runs", args->runs, "Runs per parameter point (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->seed, "Seed of the study; run r uses a seed derived from (seed, r)");
   cmd->add_option("--out", args->out, "Output CSV file")->required();
@@ -102,8 +102,6 @@ Action add_sweep_command(CLI::App& app) {
                   "Vary a scenario key over A..B in N steps, linear or (':log') geometric; repeatable, "
                   "the grid is the product")
       ->type_name("KEY=A:B:N[:log]");
-  cmd->add_option("--set", args->scenario.sets, "Override a scenario key for every run (repeatable)")
-      ->type_name("KEY=VALUE");
   cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)");
   cmd->add_option("--shard", args->shard, "Run only runs r with r mod M = I (cluster job arrays)")
       ->type_name("I/M");

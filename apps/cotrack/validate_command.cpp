@@ -187,8 +187,7 @@ Action add_validate_command(CLI::App& app) {
       "Check a scenario file and print what it describes: robots, edges, law, and the\n"
       "assumptions that can be checked without simulating.\n\n"
       "Example:\n  cotrack validate scenarios/paper.yaml");
-  cmd->add_option("SCENARIO", args->path, "Scenario file (YAML)")->required();
-  cmd->add_option("--set", args->sets, "Override a scenario key (repeatable)")->type_name("KEY=VALUE");
+  add_scenario_options(cmd, *args, {.required = true});
   return [args] { return validate(*args); };
 }
 
