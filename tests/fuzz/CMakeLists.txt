@@ -28,12 +28,19 @@ else()
 endif()
 add_library(cotrack_fuzz_core STATIC
   ${COTRACK_ROOT}/src/error.cpp
+  ${COTRACK_ROOT}/src/io/message_text.cpp
   ${COTRACK_ROOT}/src/io/scenario_file.cpp
+  ${COTRACK_ROOT}/src/io/scenario_overrides.cpp
+  ${COTRACK_ROOT}/src/io/scenario_schema.cpp
+  ${COTRACK_ROOT}/src/io/scenario_sections.cpp
+  ${COTRACK_ROOT}/src/io/yaml_guard.cpp
+  ${COTRACK_ROOT}/src/io/yaml_reader.cpp
   ${COTRACK_ROOT}/src/leader/expression.cpp
   ${COTRACK_ROOT}/src/graph/digraph.cpp
   ${COTRACK_ROOT}/src/graph/generators.cpp
   ${COTRACK_ROOT}/src/random/splitmix.cpp
   ${COTRACK_ROOT}/src/study/resume.cpp
+  ${COTRACK_ROOT}/src/sim/clock_draws.cpp
   ${COTRACK_ROOT}/src/sim/scenario.cpp
   ${COTRACK_ROOT}/src/model/drive.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/targets.cpp)
