@@ -50,3 +50,11 @@ file(GLOB COTRACK_RUNTIME_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ru
 add_library(cotrack_runtime STATIC ${COTRACK_RUNTIME_SOURCES} ${COTRACK_IDL_SOURCES})
 target_include_directories(cotrack_runtime PRIVATE ${COTRACK_IDL_OUT})
 target_link_libraries(cotrack_runtime PUBLIC cotrack CycloneDDS::ddsc)
+
+# cotrack_msgs' .msg files, embedded for the ros2msg schemas of MCAP recordings
+# (runtime/ros2_mcap.hpp): a recording carries the definitions as the repository has them.
+file(READ ${PROJECT_SOURCE_DIR}/msg/Broadcast.msg COTRACK_BROADCAST_MSG)
+file(READ ${PROJECT_SOURCE_DIR}/msg/Ready.msg COTRACK_READY_MSG)
+configure_file(cmake/ros2_msg_files.hpp.in ${PROJECT_BINARY_DIR}/generated/cotrack/ros2_msg_files.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/msg/Broadcast.msg ${PROJECT_SOURCE_DIR}/msg/Ready.msg)

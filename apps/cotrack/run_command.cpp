@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "budget.hpp"
+#include "mcap_args.hpp"
 #include "cotrack/analysis/bodies.hpp"
 #include "cotrack/analysis/certificates.hpp"
 #include "cotrack/analysis/drive_metrics.hpp"
@@ -24,6 +25,7 @@
 #include "cotrack/io/run_report.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
+#include "cotrack/runtime/run_recording.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/run.hpp"
 #include "plotting.hpp"
@@ -39,6 +41,7 @@ struct RunArgs {
   bool lyapunov = false;
   bool force = false;
   std::string engine = "auto";
+  std::string mcap;  // --mcap FILE: the run as the fleet's ROS 2 topics (docs/recording.md)
 };
 
 /// lyapunov.csv (--lyapunov), written from the rows the RunReport evaluates.
@@ -141,6 +144,10 @@ int run(const RunArgs& args) {
   options.max_abs_state = backstops.max_abs_state;
   options.max_steps = backstops.max_steps;
 
+  // --mcap: the same samples as the fleet's topics, renamed into place with the other outputs.
+  std::optional<runtime::RunRecording> mcap;
+  if (!args.mcap.empty()) mcap.emplace(scenario, mcap_path(args.mcap, staged));
+
   RunReport report_of_run(scenario, args.lyapunov);
   std::optional<LyapunovCsv> lyapunov;
   if (args.lyapunov) lyapunov.emplace(report_of_run, staged.staging());
@@ -153,6 +160,7 @@ int run(const RunArgs& args) {
   // A divergence is the run's outcome: what was computed up to it is a result too, and kept.
   const RunStream result = stream_run(scenario, [&](const Sample& s) {
     writer.add(s);
+    if (mcap) mcap->add(s);
     if (const std::optional<analysis::LyapunovRow> row = report_of_run.add(s); row && lyapunov) lyapunov->add(*row);
   }, options);
   const bool diverged = result.outcome.diverged;
@@ -160,6 +168,7 @@ int run(const RunArgs& args) {
   bar.finish();
   writer.close();
   if (lyapunov) lyapunov->close();
+  if (mcap) mcap->close();
   if (args.lyapunov && !report_of_run.lyapunov_available())
     fmt::print(stderr, "cotrack: --lyapunov: not available: {}\n", report_of_run.lyapunov_reason());
   const nlohmann::ordered_json summary = report_of_run.summary(result);
@@ -225,6 +234,10 @@ Action add_run_command(CLI::App& app) {
                   "sampling instant), else the general simulator; general; fleet (exit 2 naming the key if "
                   "it cannot run the scenario exactly). docs/outputs.md")
       ->type_name("auto|general|fleet");
+  cmd->add_option("--mcap", args->mcap,
+                  "Also write the run as the fleet's ROS 2 topics (odometry, cmd_vel, broadcasts, the leader)\n"
+                  "at its output times in an MCAP file, for Foxglove or `ros2 bag` (docs/recording.md)")
+      ->type_name("FILE");
   cmd->add_flag("--force", args->force,
                 "Run even above the limits on output size and work (docs/reliability.md)");
   cmd->add_flag("--plot", args->plot,
