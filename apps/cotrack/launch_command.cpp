@@ -44,6 +44,7 @@ struct LaunchArgs {
   int nodes_per_process = 1;        // robots' controllers hosted by one node process
   std::optional<double> odom_lead;  // the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  // ROBOT@T
+  std::string mcap;                 // --mcap FILE: every topic as it went over DDS
 };
 
 std::string self_exe() {
@@ -76,6 +77,7 @@ runtime::LaunchOptions launch_options(const LaunchArgs& a) {
   o.odom_lead_s = a.odom_lead;
   o.kill_nodes = a.kill_nodes;
   o.restart_nodes = a.restart_nodes;
+  o.mcap_path = a.mcap;
   return o;
 }
 
@@ -154,6 +156,11 @@ Action add_launch_command(CLI::App& app) {
   cmd->add_option("--restart-node", args->restart_nodes,
                   "Start a killed node again at T s (repeatable), e.g. --restart-node 3@15")
       ->type_name("I@T");
+  cmd->add_option("--mcap", args->mcap,
+                  "Also record every topic of the fleet as it goes over DDS (odometry, cmd_vel, broadcasts,\n"
+                  "the leader, the origin; /clock under --sim-time) into an MCAP file for Foxglove or\n"
+                  "`ros2 bag` (docs/recording.md)")
+      ->type_name("FILE");
   add_dds_options(cmd, args->dds);
   cmd->footer(kDdsFooter);
   return [args] { return run(*args); };

@@ -11,7 +11,6 @@
 
 #include "commands.hpp"
 #include "budget.hpp"
-#include "mcap_args.hpp"
 #include "cotrack/analysis/bodies.hpp"
 #include "cotrack/analysis/certificates.hpp"
 #include "cotrack/analysis/drive_metrics.hpp"
@@ -20,6 +19,7 @@
 #include "cotrack/analysis/scenario_analysis.hpp"
 #include "cotrack/io/analysis_json.hpp"
 #include "cotrack/io/body_report.hpp"
+#include "cotrack/io/mcap_writer.hpp"
 #include "cotrack/io/network_report.hpp"
 #include "cotrack/io/requests.hpp"
 #include "cotrack/io/run_report.hpp"
@@ -146,7 +146,7 @@ int run(const RunArgs& args) {
 
   // --mcap: the same samples as the fleet's topics, renamed into place with the other outputs.
   std::optional<runtime::RunRecording> mcap;
-  if (!args.mcap.empty()) mcap.emplace(scenario, mcap_path(args.mcap, staged));
+  if (!args.mcap.empty()) mcap.emplace(scenario, staged_output_path(args.mcap, staged));
 
   RunReport report_of_run(scenario, args.lyapunov);
   std::optional<LyapunovCsv> lyapunov;

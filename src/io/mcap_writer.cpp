@@ -85,6 +85,14 @@ std::string map_of(const std::map<std::string, std::string>& m) {
 
 }  // namespace
 
+std::filesystem::path staged_output_path(const std::string& file, const StagedDirectory& staged) {
+  namespace fs = std::filesystem;
+  const fs::path f(file);
+  if (fs::weakly_canonical(fs::absolute(f).parent_path()) == fs::weakly_canonical(fs::absolute(staged.target())))
+    return staged.file(f.filename().string());
+  return f;
+}
+
 std::uint32_t crc32(std::span<const std::uint8_t> bytes) noexcept {
   boost::crc_32_type crc;
   crc.process_bytes(bytes.data(), bytes.size());

@@ -12,10 +12,12 @@
 #include <vector>
 
 #include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/io/mcap_writer.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/runtime/clock.hpp"
 #include "cotrack/runtime/launch_report.hpp"
+#include "cotrack/runtime/mcap_recorder.hpp"
 #include "cotrack/runtime/node_report.hpp"
 #include "cotrack/runtime/odometry_recorder.hpp"
 #include "cotrack/runtime/stop.hpp"
@@ -98,6 +100,14 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   // Each robot's node announces itself once up (transient-local: heard however late we look).
   std::vector<Reader<wire::Ready>> started;
   for (int i = 1; i <= n; ++i) started.emplace_back(participant, topics.started(i), QosProfile::started());
+  // --mcap: a recorder of every topic, subscribed before any process starts (docs/recording.md).
+  std::optional<McapRecorder> mcap;
+  if (!o.mcap_path.empty()) {
+    std::vector<int> ids;
+    for (const RobotSpec& r : s.robots) ids.push_back(r.id);
+    mcap.emplace(o.domain, ids, staged_output_path(o.mcap_path, staged),
+                 McapRecorderOptions{o.robot_prefix, parse_cmd_vel_type(o.cmd_vel), o.sim_time});
+  }
 
   Processes procs{{}, plan, logs, {}, {}};
   // 1. The plant and the nodes, then each of them ready (runtime/launch.hpp).
@@ -119,7 +129,9 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
       for (std::size_t p = 0; p < plan.leader(); ++p) {
         const PlannedProcess& pp = plan.processes[p];
         bool ready = true;
-        if (pp.role == LaunchRole::plant) ready = unheard.empty();
+        // The plant is ready once every base's odometry is matched, by --mcap's recorder too.
+        if (pp.role == LaunchRole::plant)
+          ready = unheard.empty() && (!mcap || mcap->robot_odometry_matched() == static_cast<std::size_t>(n));
         for (int i = pp.first_robot; pp.role == LaunchRole::node && i <= pp.last_robot; ++i)
           ready = ready && up[static_cast<std::size_t>(i)];
         if (!ready) unready.push_back(p);
@@ -219,6 +231,7 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
     console.error(message);
     return 1;
   }
+  if (mcap) mcap->close();
 
   // 3. The outputs, at the scenario's output times the odometry covers.
   const std::vector<OdometryTrack>& heard = recorder.tracks();

@@ -120,6 +120,13 @@ class McapWriter {
   bool closed_ = false;
 };
 
+class StagedDirectory;
+
+/// Where a command that stages its output folder writes a file the user named (`--mcap FILE`):
+/// FILE itself, or, when FILE is in that folder, the same name in its staging copy — the commit
+/// that renames the staging folder onto the output folder would otherwise replace it.
+std::filesystem::path staged_output_path(const std::string& file, const StagedDirectory& staged);
+
 /// The CRC-32 (ISO-HDLC, as zlib's crc32) of `bytes`.
 std::uint32_t crc32(std::span<const std::uint8_t> bytes) noexcept;
 

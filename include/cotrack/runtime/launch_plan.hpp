@@ -47,6 +47,7 @@ struct LaunchOptions {
   int nodes_per_process = 1;
   std::optional<double> odom_lead_s;  ///< the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  ///< ROBOT@T
+  std::string mcap_path;  ///< --mcap FILE: every topic recorded (runtime/mcap_recorder.hpp); empty: none
 };
 
 enum class LaunchRole { plant, node, leader };

@@ -1,0 +1,243 @@
+// runtime/ros2_mcap.hpp (the ros2 profile's schemas, QoS metadata and topic names) and
+// runtime/mcap_recorder.hpp (a fleet's topics recorded over loopback DDS): what is recorded
+// is read back from the file by this test's own record parser and decoded by wire::decode.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cotrack/runtime/cdr.hpp"
+#include "cotrack/runtime/conversions.hpp"
+#include "cotrack/runtime/dds.hpp"
+#include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/mcap_recorder.hpp"
+#include "cotrack/runtime/ros2_mcap.hpp"
+#include "support/loopback_dds.hpp"
+
+namespace cotrack::runtime {
+namespace {
+
+namespace fs = std::filesystem;
+using Bytes = std::vector<std::uint8_t>;
+
+const std::string kRule = "\n" + std::string(80, '=') + "\nMSG: ";
+
+TEST(Ros2Mcap, OdometrysSchemaIsItsDefinitionThenEachDependencyOnceDepthFirst) {
+  const std::string d = ros2msg_definition("nav_msgs/msg/Odometry");
+  const std::string expected =
+      "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/PoseWithCovariance pose\n"
+      "geometry_msgs/TwistWithCovariance twist\n" +
+      kRule + "geometry_msgs/PoseWithCovariance\ngeometry_msgs/Pose pose\nfloat64[36] covariance\n" +
+      kRule + "geometry_msgs/Pose\ngeometry_msgs/Point position\ngeometry_msgs/Quaternion orientation\n" +
+      kRule + "geometry_msgs/Point\nfloat64 x\nfloat64 y\nfloat64 z\n" +
+      kRule + "geometry_msgs/Quaternion\nfloat64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1\n" +
+      kRule + "geometry_msgs/TwistWithCovariance\ngeometry_msgs/Twist twist\nfloat64[36] covariance\n" +
+      kRule + "geometry_msgs/Twist\ngeometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n" +
+      kRule + "geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z\n" +
+      kRule + "std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id\n" +
+      kRule + "builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n";
+  EXPECT_EQ(d, expected);
+}
+
+TEST(Ros2Mcap, BroadcastsSchemaIsTheRepositorysMsgFileWithItsDependencies) {
+  std::ifstream in(fs::path(COTRACK_SOURCE_DIR) / "msg" / "Broadcast.msg");
+  const std::string file((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_FALSE(file.empty());
+  EXPECT_EQ(ros2msg_definition("cotrack_msgs/msg/Broadcast"),
+            file + kRule + "std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id\n" + kRule +
+                "builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n");
+  EXPECT_THROW(ros2msg_definition("sensor_msgs/msg/Imu"), std::invalid_argument);
+}
+
+TEST(Ros2Mcap, OfferedQosIsAYamlListOfOneProfileInRosbag2sFormat) {
+  const YAML::Node reliable = YAML::Load(offered_qos_profiles_yaml(QosProfile::publish_default()));
+  ASSERT_TRUE(reliable.IsSequence());
+  ASSERT_EQ(reliable.size(), 1u);
+  const YAML::Node p = reliable[0];
+  EXPECT_EQ(p["history"].as<std::string>(), "keep_last");
+  EXPECT_EQ(p["depth"].as<int>(), 10);
+  EXPECT_EQ(p["reliability"].as<std::string>(), "reliable");
+  EXPECT_EQ(p["durability"].as<std::string>(), "volatile");
+  for (const char* d : {"deadline", "lifespan", "liveliness_lease_duration"}) {
+    EXPECT_EQ(p[d]["sec"].as<std::int64_t>(), 9223372036) << d;  // RMW_DURATION_INFINITE
+    EXPECT_EQ(p[d]["nsec"].as<std::int64_t>(), 854775807) << d;
+  }
+  EXPECT_EQ(p["liveliness"].as<std::string>(), "automatic");
+  EXPECT_FALSE(p["avoid_ros_namespace_conventions"].as<bool>());
+  const YAML::Node b = YAML::Load(offered_qos_profiles_yaml(QosProfile::broadcast()))[0];
+  EXPECT_EQ(b["reliability"].as<std::string>(), "best_effort");
+  EXPECT_EQ(b["depth"].as<int>(), 1);
+  EXPECT_EQ(YAML::Load(offered_qos_profiles_yaml(QosProfile::origin()))[0]["durability"].as<std::string>(),
+            "transient_local");
+}
+
+TEST(Ros2Mcap, TopicsAreRosNames) {
+  EXPECT_EQ(ros_topic_of("rt/robot1/odom"), "/robot1/odom");
+  EXPECT_EQ(ros_topic_of("rt/cotrack/origin"), "/cotrack/origin");
+  EXPECT_EQ(ros_topic_of("plain"), "/plain");
+}
+
+/// The messages of an MCAP file, by topic: a pass over its records (chunks opened).
+struct ReadBack {
+  std::map<std::string, std::vector<Bytes>> by_topic;
+  std::map<std::string, std::string> type_of_topic;
+  std::map<std::string, std::string> qos_of_topic;
+};
+
+std::uint64_t le(const Bytes& b, std::size_t at, int n) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < n; ++i) v |= std::uint64_t{b.at(at + static_cast<std::size_t>(i))} << (8 * i);
+  return v;
+}
+std::string str_at(const Bytes& b, std::size_t& at) {
+  const auto n = static_cast<std::size_t>(le(b, at, 4));
+  std::string s(b.begin() + static_cast<std::ptrdiff_t>(at + 4), b.begin() + static_cast<std::ptrdiff_t>(at + 4 + n));
+  at += 4 + n;
+  return s;
+}
+
+void parse_records(const Bytes& b, std::size_t from, std::size_t to, ReadBack& out,
+                   std::map<std::uint16_t, std::string>& topic_of, std::map<std::uint16_t, std::string>& schema_of) {
+  for (std::size_t at = from; at < to;) {
+    const std::uint8_t op = b.at(at);
+    const std::size_t len = static_cast<std::size_t>(le(b, at + 1, 8));
+    const std::size_t c = at + 9;
+    if (op == 0x0F) return;  // Data End: the summary repeats what was read
+    if (op == 0x03) {
+      std::size_t p = c + 2;
+      schema_of[static_cast<std::uint16_t>(le(b, c, 2))] = str_at(b, p);
+    } else if (op == 0x04) {
+      std::size_t p = c + 4;
+      const std::string topic = str_at(b, p);
+      topic_of[static_cast<std::uint16_t>(le(b, c, 2))] = topic;
+      out.type_of_topic[topic] = schema_of[static_cast<std::uint16_t>(le(b, c + 2, 2))];
+      str_at(b, p);  // encoding
+      p += 4;        // the map's length: one entry
+      if (str_at(b, p) == "offered_qos_profiles") out.qos_of_topic[topic] = str_at(b, p);
+    } else if (op == 0x05) {
+      out.by_topic[topic_of.at(static_cast<std::uint16_t>(le(b, c, 2)))].emplace_back(
+          b.begin() + static_cast<std::ptrdiff_t>(c + 22), b.begin() + static_cast<std::ptrdiff_t>(c + len));
+    } else if (op == 0x06) {
+      const std::size_t records = c + 8 + 8 + 8 + 4 + 4 + static_cast<std::size_t>(le(b, c + 28, 4)) + 8;
+      parse_records(b, records, c + len, out, topic_of, schema_of);
+    }
+    at = c + len;
+  }
+}
+
+ReadBack read_back(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const Bytes b((std::istreambuf_iterator<char>(in)), {});
+  ReadBack out;
+  std::map<std::uint16_t, std::string> topic_of, schema_of;
+  parse_records(b, 8, b.size() - 8, out, topic_of, schema_of);
+  return out;
+}
+
+// A recorder on loopback DDS records what publishers send, as sent: the odometry and the
+// broadcasts of two robots and the leader, the origin published before the recorder existed
+// (transient-local), and nothing on topics nobody publishes.
+TEST(McapRecorder, RecordsEverySampleAsItWasSent) {
+  cotrack::testing::LoopbackDomain domain;
+  const Participant p(domain.id());
+  const TopicNames names;
+  Writer<wire::Header> origin(p, TopicNames::origin(), QosProfile::origin());
+  origin.write({{1700000000, 5}, "system"});
+  const fs::path file = fs::temp_directory_path() / ("cotrack-recorder-" + std::to_string(::getpid()) + ".mcap");
+  McapRecorder recorder(domain.id(), {1, 2}, file);
+  Writer<wire::Odometry> leader_odom(p, TopicNames::leader_odom(), QosProfile::publish_default());
+  Writer<wire::Odometry> odom1(p, names.odom(1), QosProfile::publish_default());
+  Writer<wire::Odometry> odom2(p, names.odom(2), QosProfile::publish_default());
+  Writer<wire::Broadcast> bc1(p, names.broadcast(1), QosProfile::broadcast());
+  const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while ((recorder.robot_odometry_matched() < 2 || bc1.matched_readers() < 1 || leader_odom.matched_readers() < 1) &&
+         std::chrono::steady_clock::now() < limit)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(recorder.robot_odometry_matched(), 2u);
+
+  std::vector<wire::Odometry> sent1, sent2, sent0;
+  std::vector<wire::Broadcast> sent_bc;
+  for (int k = 0; k < 20; ++k) {
+    const wire::Time stamp{100, static_cast<std::uint32_t>(k * 1000)};
+    sent0.push_back(odometry_of({0.1 * k, -1.0, 0.01 * k}, {4.0, 0.8}, stamp, "world", "leader"));
+    sent1.push_back(odometry_of({1.0 + k, 2.0, 3.5 + k}, {0.5, -0.25}, stamp, "world", "robot1/base_link"));
+    sent2.push_back(odometry_of({-1.0 * k, 0.0, -3.0}, {0.0, 0.0}, stamp, "world", "robot2/base_link"));
+    sent_bc.push_back(broadcast_msg(1, k, {0.5 * k, 0.25, 1.0 - k}, stamp));
+    leader_odom.write(sent0.back());
+    odom1.write(sent1.back());
+    odom2.write(sent2.back());
+    bc1.write(sent_bc.back());
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  // Best effort on loopback: everything arrives unless a queue overflows (1000 deep here).
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  recorder.close();
+  EXPECT_EQ(recorder.messages(), 81u);
+
+  const ReadBack r = read_back(file);
+  fs::remove(file);
+  auto odometry_equal = [](const wire::Odometry& a, const wire::Odometry& b) {
+    return a.header.stamp.sec == b.header.stamp.sec && a.header.stamp.nanosec == b.header.stamp.nanosec &&
+           a.header.frame_id == b.header.frame_id && a.child_frame_id == b.child_frame_id &&
+           a.pose.pose.position.x == b.pose.pose.position.x && a.pose.pose.position.y == b.pose.pose.position.y &&
+           a.pose.pose.orientation.z == b.pose.pose.orientation.z && a.pose.pose.orientation.w == b.pose.pose.orientation.w &&
+           a.twist.twist.linear.x == b.twist.twist.linear.x && a.twist.twist.angular.z == b.twist.twist.angular.z;
+  };
+  const std::map<std::string, const std::vector<wire::Odometry>*> odoms{
+      {"/leader/odom", &sent0}, {"/robot1/odom", &sent1}, {"/robot2/odom", &sent2}};
+  for (const auto& [topic, sent] : odoms) {
+    ASSERT_EQ(r.by_topic.count(topic), 1u) << topic;
+    const std::vector<Bytes>& got = r.by_topic.at(topic);
+    ASSERT_EQ(got.size(), sent->size()) << topic;
+    EXPECT_EQ(r.type_of_topic.at(topic), "nav_msgs/msg/Odometry");
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      // The bytes as they went over the wire: Cyclone's writer sends exactly wire::encode's.
+      EXPECT_EQ(got[k], wire::encode((*sent)[k])) << topic << " #" << k;
+      const wire::Decoded<wire::Odometry> d = wire::decode<wire::Odometry>(got[k].data(), got[k].size());
+      ASSERT_TRUE(d.message) << topic << " #" << k;
+      EXPECT_TRUE(odometry_equal(*d.message, (*sent)[k])) << topic << " #" << k;
+    }
+  }
+  const std::vector<Bytes>& bcs = r.by_topic.at("/robot1/cotrack/broadcast");
+  ASSERT_EQ(bcs.size(), sent_bc.size());
+  EXPECT_EQ(r.type_of_topic.at("/robot1/cotrack/broadcast"), "cotrack_msgs/msg/Broadcast");
+  EXPECT_NE(r.qos_of_topic.at("/robot1/cotrack/broadcast").find("reliability: best_effort"), std::string::npos);
+  for (std::size_t k = 0; k < bcs.size(); ++k) {
+    const auto d = wire::decode<wire::Broadcast>(bcs[k].data(), bcs[k].size());
+    ASSERT_TRUE(d.message);
+    EXPECT_EQ(d.message->k, static_cast<std::int64_t>(k));
+    EXPECT_EQ(d.message->x, sent_bc[k].x);
+    EXPECT_EQ(d.message->theta, sent_bc[k].theta);
+  }
+  // The origin, written before the recorder subscribed: had from the writer's history.
+  ASSERT_EQ(r.by_topic.count("/cotrack/origin"), 1u);
+  const auto o = wire::decode<wire::Header>(r.by_topic.at("/cotrack/origin")[0].data(), r.by_topic.at("/cotrack/origin")[0].size());
+  ASSERT_TRUE(o.message);
+  EXPECT_EQ(o.message->stamp.sec, 1700000000);
+  EXPECT_EQ(o.message->frame_id, "system");
+  // Nobody published cmd_vel or robot 2's broadcasts: no channel for them.
+  EXPECT_EQ(r.by_topic.count("/robot1/cmd_vel"), 0u);
+  EXPECT_EQ(r.type_of_topic.count("/robot2/cotrack/broadcast"), 0u);
+}
+
+TEST(McapRecorder, ARecorderNotClosedLeavesNoFile) {
+  cotrack::testing::LoopbackDomain domain;
+  const fs::path dir = fs::temp_directory_path() / ("cotrack-recorder-unclosed-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  { McapRecorder recorder(domain.id(), {1}, dir / "x.mcap"); }
+  EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cotrack::runtime
