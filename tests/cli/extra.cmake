@@ -1,0 +1,13 @@
+# MCAP recordings read back by an independent reader from the npm registry (tests/mcap:
+# @mcap/core, @foxglove/rosmsg2-serialization; docs/recording.md). npm ci installs the locked
+# packages into the build tree once; each check skips (one line) without Node or the packages.
+set(mcap_work ${CMAKE_CURRENT_BINARY_DIR}/mcap)
+set(mcap_check ${CMAKE_CURRENT_SOURCE_DIR}/mcap/check.sh)
+add_test(NAME mcap_npm_install COMMAND ${mcap_check} install ${PROJECT_SOURCE_DIR} ${mcap_work})
+set_tests_properties(mcap_npm_install PROPERTIES FIXTURES_SETUP mcap_npm SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS mcap)
+add_test(NAME mcap_reader_run COMMAND ${mcap_check} run ${PROJECT_SOURCE_DIR} ${mcap_work} $<TARGET_FILE:cotrack_cli>)
+set_tests_properties(mcap_reader_run PROPERTIES FIXTURES_REQUIRED mcap_npm SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS mcap)
+# A lockstep sim-time launch (six processes): alone, as tests/launch.
+add_test(NAME mcap_reader_launch COMMAND ${mcap_check} launch ${PROJECT_SOURCE_DIR} ${mcap_work} $<TARGET_FILE:cotrack_cli>)
+set_tests_properties(mcap_reader_launch PROPERTIES FIXTURES_REQUIRED mcap_npm SKIP_RETURN_CODE 77 TIMEOUT 600
+                     RUN_SERIAL TRUE LABELS "mcap;launch")
