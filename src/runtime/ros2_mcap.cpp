@@ -115,19 +115,23 @@ std::string ros2msg_definition(const std::string& ros_type) {
 }
 
 std::string offered_qos_profiles_yaml(const QosProfile& qos) {
-  // rmw's names of the policies; the durations cotrack leaves unset are infinite, which rmw
+  // The policies as rmw's enum values (rmw/types.h: history keep_last 1; reliability reliable 1,
+  // best_effort 2; durability transient_local 1, volatile 2; liveliness automatic 1), the form
+  // rosbag2 wrote up to its bag version 8 and reads from a file that names no version — an MCAP
+  // file without rosbag2's own metadata record, as this one — while its version-9 names
+  // ("reliable") would fail there. The durations cotrack leaves unset are infinite, which rmw
   // reports as RMW_DURATION_INFINITE = {9223372036 s, 854775807 ns}.
-  const char* reliability = qos.reliability == QosProfile::Reliability::reliable ? "reliable" : "best_effort";
-  const char* durability = qos.durability == QosProfile::Durability::transient_local ? "transient_local" : "volatile";
+  const int reliability = qos.reliability == QosProfile::Reliability::reliable ? 1 : 2;
+  const int durability = qos.durability == QosProfile::Durability::transient_local ? 1 : 2;
   constexpr const char* infinite = "\n    sec: 9223372036\n    nsec: 854775807";
   return fmt::format(
-      "- history: keep_last\n"
+      "- history: 1\n"
       "  depth: {}\n"
       "  reliability: {}\n"
       "  durability: {}\n"
       "  deadline:{}\n"
       "  lifespan:{}\n"
-      "  liveliness: automatic\n"
+      "  liveliness: 1\n"
       "  liveliness_lease_duration:{}\n"
       "  avoid_ros_namespace_conventions: false",
       qos.depth, reliability, durability, infinite, infinite, infinite);

@@ -71,7 +71,7 @@ for (const [id, channel] of reader.channelsById) {
   check(channel.messageEncoding === "cdr", `${channel.topic}: message encoding ${channel.messageEncoding}`);
   const qos = channel.metadata.get("offered_qos_profiles");
   check(
-    typeof qos === "string" && /^- history: keep_last\n  depth: \d+\n  reliability: (reliable|best_effort)\n  durability: (volatile|transient_local)\n/.test(qos),
+    typeof qos === "string" && /^- history: 1\n  depth: \d+\n  reliability: [12]\n  durability: [12]\n/.test(qos),
     `${channel.topic}: offered_qos_profiles missing or not rosbag2's YAML: ${JSON.stringify(qos)}`,
   );
   const schema = reader.schemasById.get(channel.schemaId);

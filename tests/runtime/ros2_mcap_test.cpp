@@ -64,21 +64,22 @@ TEST(Ros2Mcap, OfferedQosIsAYamlListOfOneProfileInRosbag2sFormat) {
   ASSERT_TRUE(reliable.IsSequence());
   ASSERT_EQ(reliable.size(), 1u);
   const YAML::Node p = reliable[0];
-  EXPECT_EQ(p["history"].as<std::string>(), "keep_last");
+  // rmw's enum values (rmw/types.h): keep_last 1, reliable 1, best_effort 2, transient_local 1,
+  // volatile 2, automatic 1.
+  EXPECT_EQ(p["history"].as<int>(), 1);
   EXPECT_EQ(p["depth"].as<int>(), 10);
-  EXPECT_EQ(p["reliability"].as<std::string>(), "reliable");
-  EXPECT_EQ(p["durability"].as<std::string>(), "volatile");
+  EXPECT_EQ(p["reliability"].as<int>(), 1);
+  EXPECT_EQ(p["durability"].as<int>(), 2);
   for (const char* d : {"deadline", "lifespan", "liveliness_lease_duration"}) {
     EXPECT_EQ(p[d]["sec"].as<std::int64_t>(), 9223372036) << d;  // RMW_DURATION_INFINITE
     EXPECT_EQ(p[d]["nsec"].as<std::int64_t>(), 854775807) << d;
   }
-  EXPECT_EQ(p["liveliness"].as<std::string>(), "automatic");
+  EXPECT_EQ(p["liveliness"].as<int>(), 1);
   EXPECT_FALSE(p["avoid_ros_namespace_conventions"].as<bool>());
   const YAML::Node b = YAML::Load(offered_qos_profiles_yaml(QosProfile::broadcast()))[0];
-  EXPECT_EQ(b["reliability"].as<std::string>(), "best_effort");
+  EXPECT_EQ(b["reliability"].as<int>(), 2);
   EXPECT_EQ(b["depth"].as<int>(), 1);
-  EXPECT_EQ(YAML::Load(offered_qos_profiles_yaml(QosProfile::origin()))[0]["durability"].as<std::string>(),
-            "transient_local");
+  EXPECT_EQ(YAML::Load(offered_qos_profiles_yaml(QosProfile::origin()))[0]["durability"].as<int>(), 1);
 }
 
 TEST(Ros2Mcap, TopicsAreRosNames) {
@@ -211,7 +212,7 @@ TEST(McapRecorder, RecordsEverySampleAsItWasSent) {
   const std::vector<Bytes>& bcs = r.by_topic.at("/robot1/cotrack/broadcast");
   ASSERT_EQ(bcs.size(), sent_bc.size());
   EXPECT_EQ(r.type_of_topic.at("/robot1/cotrack/broadcast"), "cotrack_msgs/msg/Broadcast");
-  EXPECT_NE(r.qos_of_topic.at("/robot1/cotrack/broadcast").find("reliability: best_effort"), std::string::npos);
+  EXPECT_NE(r.qos_of_topic.at("/robot1/cotrack/broadcast").find("reliability: 2"), std::string::npos);
   for (std::size_t k = 0; k < bcs.size(); ++k) {
     const auto d = wire::decode<wire::Broadcast>(bcs[k].data(), bcs[k].size());
     ASSERT_TRUE(d.message);

@@ -12,8 +12,8 @@
 //   ROS 2's geometry_msgs/Quaternion), without ROS 2's comments.
 // - Channel: topic the ROS name (`/robot1/odom`, the DDS topic without `rt`), message encoding
 //   `cdr`, metadata `offered_qos_profiles`: a YAML list of the publisher's QoS in rosbag2's
-//   format (its version 9 and later: policies by name, durations as sec/nsec, infinite =
-//   2^63 − 1 ns as rmw reports it; offered_qos_profiles_yaml).
+//   format (policies as rmw's numbers, which rosbag2 reads from a file without its metadata
+//   record; durations as sec/nsec, infinite as rmw reports it; offered_qos_profiles_yaml).
 // - Message: the serialized sample as it goes over DDS, its 4-byte encapsulation header
 //   (CDR little-endian `00 01`) included, as rosbag2 stores it.
 
