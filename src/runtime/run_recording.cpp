@@ -1,6 +1,7 @@
 #include "cotrack/runtime/run_recording.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
@@ -8,10 +9,14 @@
 namespace cotrack::runtime {
 namespace {
 
-bool sends_at_every_sample(const Scenario& s) {
+/// Whether each robot sends, at every t_k, its true shifted pose at t_k (the Sample's): not
+/// under an event trigger or clocks of its own (other instants), nor with sensing noise or
+/// compensation (the simulator sends a measured or predicted pose, which the Sample lacks).
+bool sends_its_pose_at_every_sample(const Scenario& s) {
   const Law law = s.controller.law;
   const bool sampled = law == Law::sampled || law == Law::naive_hold || law == Law::kanayama_sampled;
-  return sampled && s.controller.trigger.periodic() && s.imperfections.clocks.ideal();
+  return sampled && s.controller.trigger.periodic() && s.imperfections.clocks.ideal() && !s.imperfections.noise.any() &&
+         s.imperfections.network.compensation == Compensation::none;
 }
 
 }  // namespace
@@ -22,7 +27,7 @@ RunRecording::RunRecording(const Scenario& scenario, std::filesystem::path file,
   const Law law = scenario.controller.law;
   leader_broadcasts_ = law == Law::sampled || law == Law::naive_hold || law == Law::kanayama_sampled;
   // Kanayama's robots hear only the leader and broadcast nothing.
-  robot_broadcasts_ = sends_at_every_sample(scenario) && !is_kanayama(law);
+  robot_broadcasts_ = sends_its_pose_at_every_sample(scenario) && !is_kanayama(law);
   origin_ = mcap_.add_topic<wire::Header>(TopicNames::origin(), QosProfile::origin());
   leader_odom_ = mcap_.add_topic<wire::Odometry>(TopicNames::leader_odom(), QosProfile::publish_default());
   if (leader_broadcasts_)

@@ -22,6 +22,9 @@
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/mcap_recorder.hpp"
 #include "cotrack/runtime/ros2_mcap.hpp"
+#include "cotrack/runtime/run_recording.hpp"
+#include "cotrack/io/scenario_file.hpp"
+#include "cotrack/sim/run.hpp"
 #include "support/loopback_dds.hpp"
 
 namespace cotrack::runtime {
@@ -229,6 +232,46 @@ TEST(McapRecorder, RecordsEverySampleAsItWasSent) {
   // Nobody published cmd_vel or robot 2's broadcasts: no channel for them.
   EXPECT_EQ(r.by_topic.count("/robot1/cmd_vel"), 0u);
   EXPECT_EQ(r.type_of_topic.count("/robot2/cotrack/broadcast"), 0u);
+}
+
+/// The topics and message counts of `cotrack run --mcap` on the paper scenario (1 s) with `sets`.
+ReadBack recorded_run(const std::vector<std::string>& sets, std::size_t* outputs) {
+  std::vector<std::string> all{"simulation.t_final=1"};
+  all.insert(all.end(), sets.begin(), sets.end());
+  const Scenario s =
+      load_scenario_file((fs::path(COTRACK_SOURCE_DIR) / "scenarios" / "paper.yaml").string(), all);
+  const fs::path file = fs::temp_directory_path() / ("cotrack-run-recording-" + std::to_string(::getpid()) + ".mcap");
+  RunRecording rec(s, file);
+  *outputs = 0;
+  stream_run(s, [&](const Sample& x) {
+    rec.add(x);
+    ++*outputs;
+  });
+  rec.close();
+  ReadBack r = read_back(file);
+  fs::remove(file);
+  return r;
+}
+
+// A run records each robot's broadcast only where the simulated robot sent its true pose at
+// every t_k: with an event trigger, sensing noise or the continuous law its topic is absent.
+TEST(RunRecording, BroadcastsAreLeftOutWhereTheRobotsDidNotSendTheirPoseAtEverySample) {
+  std::size_t n = 0;
+  const ReadBack periodic = recorded_run({}, &n);
+  EXPECT_EQ(n, 26u);  // 0, 0.04, …, 1
+  for (const std::string topic : {"/robot1/cotrack/broadcast", "/leader/cotrack/broadcast", "/robot3/odom", "/robot3/cmd_vel"})
+    EXPECT_EQ(periodic.by_topic.count(topic) ? periodic.by_topic.at(topic).size() : 0u, n) << topic;
+  EXPECT_EQ(periodic.by_topic.at("/cotrack/origin").size(), 1u);
+  for (const std::string set : {"controller.trigger={rule: threshold, c0: 0.01}", "sensing.noise=0.01"}) {
+    const ReadBack r = recorded_run({set}, &n);
+    EXPECT_EQ(r.type_of_topic.count("/robot1/cotrack/broadcast"), 0u) << set;
+    EXPECT_EQ(r.by_topic.at("/leader/cotrack/broadcast").size(), n) << set << ": the leader sends every sample";
+    EXPECT_EQ(r.by_topic.at("/robot1/odom").size(), n) << set;
+  }
+  const ReadBack continuous = recorded_run({"controller.law=continuous"}, &n);
+  EXPECT_EQ(continuous.type_of_topic.count("/robot1/cotrack/broadcast"), 0u);
+  EXPECT_EQ(continuous.type_of_topic.count("/leader/cotrack/broadcast"), 0u);
+  EXPECT_EQ(continuous.by_topic.at("/robot1/cmd_vel").size(), n);
 }
 
 TEST(McapRecorder, ARecorderNotClosedLeavesNoFile) {

@@ -19,9 +19,10 @@
 //
 // and once, at t = 0, /cotrack/origin (std_msgs/Header: stamp 0, frame_id "sim"). The
 // broadcasts are written at the output times that are sampling instants t = k·T0 of a
-// sampled law (within 1e-9·T0), as a periodic fleet sends them there; they are left out where
-// the simulated robots do not send at every t_k — the continuous laws, an event trigger, robot
-// clocks of their own — rather than written where no robot sent. QoS metadata: the profiles
+// sampled law (within 1e-9·T0), as a periodic fleet sends them there; the robots' are left out
+// where the simulated robots do not send their pose at every t_k — the continuous laws, an event
+// trigger, robot clocks of their own, sensing noise or compensation (they send a measured or
+// predicted pose) — rather than written with what no robot sent. QoS metadata: the profiles
 // cotrack's processes publish with (runtime/dds.hpp).
 
 #include <cstdint>
