@@ -235,13 +235,13 @@ TEST(McapRecorder, RecordsEverySampleAsItWasSent) {
 }
 
 /// The topics and message counts of `cotrack run --mcap` on the paper scenario (1 s) with `sets`.
-ReadBack recorded_run(const std::vector<std::string>& sets, std::size_t* outputs) {
+ReadBack recorded_run(const std::vector<std::string>& sets, std::size_t* outputs, RunRecordingOptions options = {}) {
   std::vector<std::string> all{"simulation.t_final=1"};
   all.insert(all.end(), sets.begin(), sets.end());
   const Scenario s =
       load_scenario_file((fs::path(COTRACK_SOURCE_DIR) / "scenarios" / "paper.yaml").string(), all);
   const fs::path file = fs::temp_directory_path() / ("cotrack-run-recording-" + std::to_string(::getpid()) + ".mcap");
-  RunRecording rec(s, file);
+  RunRecording rec(s, file, options);
   *outputs = 0;
   stream_run(s, [&](const Sample& x) {
     rec.add(x);
@@ -272,6 +272,22 @@ TEST(RunRecording, BroadcastsAreLeftOutWhereTheRobotsDidNotSendTheirPoseAtEveryS
   EXPECT_EQ(continuous.type_of_topic.count("/robot1/cotrack/broadcast"), 0u);
   EXPECT_EQ(continuous.type_of_topic.count("/leader/cotrack/broadcast"), 0u);
   EXPECT_EQ(continuous.by_topic.at("/robot1/cmd_vel").size(), n);
+}
+
+TEST(RunRecording, CmdVelAsTwistStampedCarriesTheBaseFrameAndTheOutputTime) {
+  std::size_t n = 0;
+  RunRecordingOptions o;
+  o.cmd_vel = CmdVelType::twist_stamped;
+  o.robot_prefix = "tb3_";
+  const ReadBack r = recorded_run({}, &n, o);
+  ASSERT_EQ(r.type_of_topic.at("/tb3_2/cmd_vel"), "geometry_msgs/msg/TwistStamped");
+  const std::vector<Bytes>& cmds = r.by_topic.at("/tb3_2/cmd_vel");
+  ASSERT_EQ(cmds.size(), n);
+  const auto d = wire::decode<wire::TwistStamped>(cmds[5].data(), cmds[5].size());
+  ASSERT_TRUE(d.message);
+  EXPECT_EQ(d.message->header.frame_id, "tb3_2/base_link");
+  EXPECT_EQ(d.message->header.stamp.sec, 0);
+  EXPECT_EQ(d.message->header.stamp.nanosec, 200'000'000u);  // output 5: t = 0.2 s
 }
 
 TEST(McapRecorder, ARecorderNotClosedLeavesNoFile) {
