@@ -157,6 +157,11 @@ TEST(McapRecorder, RecordsEverySampleAsItWasSent) {
   const TopicNames names;
   Writer<wire::Header> origin(p, TopicNames::origin(), QosProfile::origin());
   origin.write({{1700000000, 5}, "system"});
+  Writer<wire::Ready> started(p, names.started(2), QosProfile::started());
+  wire::Ready up;
+  up.robot_id = 2;
+  up.header.frame_id = "robot2";
+  started.write(up);
   const fs::path file = fs::temp_directory_path() / ("cotrack-recorder-" + std::to_string(::getpid()) + ".mcap");
   McapRecorder recorder(domain.id(), {1, 2}, file);
   Writer<wire::Odometry> leader_odom(p, TopicNames::leader_odom(), QosProfile::publish_default());
@@ -186,7 +191,7 @@ TEST(McapRecorder, RecordsEverySampleAsItWasSent) {
   // Best effort on loopback: everything arrives unless a queue overflows (1000 deep here).
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   recorder.close();
-  EXPECT_EQ(recorder.messages(), 81u);
+  EXPECT_EQ(recorder.messages(), 82u);
 
   const ReadBack r = read_back(file);
   fs::remove(file);
@@ -229,6 +234,12 @@ TEST(McapRecorder, RecordsEverySampleAsItWasSent) {
   ASSERT_TRUE(o.message);
   EXPECT_EQ(o.message->stamp.sec, 1700000000);
   EXPECT_EQ(o.message->frame_id, "system");
+  // Robot 2's node said it was up before the recorder existed (transient-local, as the origin).
+  ASSERT_EQ(r.by_topic.count("/robot2/cotrack/started"), 1u);
+  const auto u = wire::decode<wire::Ready>(r.by_topic.at("/robot2/cotrack/started")[0].data(),
+                                           r.by_topic.at("/robot2/cotrack/started")[0].size());
+  ASSERT_TRUE(u.message);
+  EXPECT_EQ(u.message->robot_id, 2);
   // Nobody published cmd_vel or robot 2's broadcasts: no channel for them.
   EXPECT_EQ(r.by_topic.count("/robot1/cmd_vel"), 0u);
   EXPECT_EQ(r.type_of_topic.count("/robot2/cotrack/broadcast"), 0u);
