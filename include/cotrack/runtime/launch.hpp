@@ -12,6 +12,8 @@
 //    naming it, every process stopped, nothing written.
 // 2. The run: the odometry recorded (runtime/odometry_recorder.hpp) until the fleet's clock
 //    passes the duration or stands still for clock_timeout_s; the planned faults injected.
+//    With mcap_path, every topic is recorded too, from before the first process starts
+//    (runtime/mcap_recorder.hpp; the plant is ready once that recorder hears its odometry).
 // 3. The outputs: trajectory.csv and errors.csv at the scenario's output times that the
 //    odometry of every node covers, the in-process simulation of the same scenario at those
 //    times (the deviation), and summary.json with its "launch" object
