@@ -12,7 +12,7 @@ from matplotlib.patches import Polygon
 
 import fixtures
 from cotrack.plot import formation_figure, load_run, robot_color
-from cotrack.plot.fig_formation import instant_indices
+from cotrack.plot.fig_formation import instant_indices, snapshot_indices
 from cotrack.plot.style import OKABE_ITO
 
 
@@ -50,7 +50,7 @@ class FormationFigure(unittest.TestCase):
 
     def test_a_triangle_per_robot_per_instant(self):
         triangles = by_gid(self.ax.patches, "robot-")
-        instants = len(instant_indices(self.data.times, 6))
+        instants = len(snapshot_indices(self.data.times, self.data.poses, 6))
         self.assertEqual(instants, 6)
         self.assertEqual(len(triangles), (self.n + 1) * instants)
         for tri in triangles:
@@ -59,7 +59,7 @@ class FormationFigure(unittest.TestCase):
 
     def test_triangles_sit_on_the_robots_and_point_along_theta(self):
         times = np.unique(self.csv["t"])
-        for k, j in enumerate(instant_indices(self.data.times, 6)):
+        for k, j in enumerate(snapshot_indices(self.data.times, self.data.poses, 6)):
             for robot in range(self.n + 1):
                 (tri,) = by_gid(self.ax.patches, f"robot-{robot}-{k}")
                 corners = tri.get_xy()[:3]
@@ -74,7 +74,7 @@ class FormationFigure(unittest.TestCase):
                                  robot_color(robot).lower())
 
     def test_start_and_end_instants_are_shown(self):
-        idx = instant_indices(self.data.times, 6)
+        idx = snapshot_indices(self.data.times, self.data.poses, 6)
         self.assertEqual(idx[0], 0)
         self.assertEqual(idx[-1], len(self.data.times) - 1)
         (start,) = by_gid(self.ax.lines, "start-poses")
@@ -84,7 +84,7 @@ class FormationFigure(unittest.TestCase):
     def test_formation_polygon_joins_the_followers_at_each_instant(self):
         polygons = by_gid(self.ax.patches, "formation-")
         self.assertEqual(len(polygons), 6)
-        idx = instant_indices(self.data.times, 6)
+        idx = snapshot_indices(self.data.times, self.data.poses, 6)
         for k, poly in enumerate(polygons):
             corners = poly.get_xy()[:-1]
             self.assertEqual(len(corners), self.n)

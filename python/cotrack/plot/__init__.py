@@ -32,6 +32,7 @@ _EXPORTS = {
     "lyapunov": "figures",
     "sampling": "figures",
     "animate": "figures",
+    "overlay": "overlay",
     "run_data": "runio",
     "sampling_data": "runio",
     # figures of a RunData

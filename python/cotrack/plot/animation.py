@@ -1,15 +1,17 @@
 """The fleet animation: robots as triangles with trails, the leader and its path.
 
-Written as an animated GIF with matplotlib's PillowWriter, at most ``max_seconds``
-long and ``max_bytes`` big: frames are subsampled from the output times, and if the
-file comes out too big it is rewritten with fewer frames and a lower dpi.
+Written as an animated GIF with Pillow, at most ``max_seconds`` long and ``max_bytes``
+big, and always ``MIN_WIDTH_PX`` (800) pixels wide or more: frames are subsampled from the
+output times and drawn once; if the file comes out too big it is encoded again with fewer
+colours (down to 16), then fewer frames — never fewer pixels.
 """
 
 import os
 
 import matplotlib as mpl
 import numpy as np
-from matplotlib.animation import FuncAnimation, PillowWriter
+from matplotlib.animation import FuncAnimation
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
@@ -19,6 +21,10 @@ from cotrack.plot.output import atomic_path
 
 MAX_SECONDS = 15.0
 MAX_BYTES = 2_000_000  # "2 MB" read strictly (decimal)
+MIN_WIDTH_PX = 800
+GIF_FIGSIZE = (8.0, 6.6)  # inches; at GIF_DPI 800 x 660 pixels
+GIF_DPI = 100
+COLOURS = (96, 48, 24, 16)  # palette sizes tried in turn before dropping frames
 
 
 def default_trail_seconds(run):
@@ -37,7 +43,7 @@ def frame_indices(count, frames):
 
 
 @style.styled
-def animation_frames(run, frames=200, trail_seconds=None, figsize=(6.0, 5.6), title=None):
+def animation_frames(run, frames=200, trail_seconds=None, figsize=GIF_FIGSIZE, title=None):
     """(fig, update, indices): the fleet Figure, ``update(j)`` drawing output time j on it,
     and the output-time indices of the frames (at most ``frames``)."""
     idx = frame_indices(len(run.times), frames)
@@ -115,41 +121,65 @@ def formation_animation(run, frames=200, fps=20, **kwargs):
                          repeat=False, cache_frame_data=False)
 
 
-def _save_gif(run, path, frames, fps, dpi):
-    fig, update, idx = animation_frames(run, frames=frames)
+def render_frames(run, frames, dpi=GIF_DPI, figsize=GIF_FIGSIZE, colours=COLOURS[0]):
+    """The animation's frames as Pillow palette images (``colours`` each), drawn once."""
+    from PIL import Image
+
+    fig, update, idx = animation_frames(run, frames=frames, figsize=figsize)
+    canvas = FigureCanvasAgg(fig)
+    images = []
     with mpl.rc_context(style.RC):
+        fig.set_dpi(dpi)
         # lay the figure out once: the axes limits are fixed, so the layout is too
         fig.draw_without_rendering()
         fig.set_layout_engine("none")
-        writer = PillowWriter(fps=fps)
-        with writer.saving(fig, path, dpi):
-            for j in idx:
-                update(j)
-                writer.grab_frame()
+        for j in idx:
+            update(j)
+            canvas.draw()
+            rgb = Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(),
+                                   "raw", "RGBA", 0, 1).convert("RGB")
+            images.append(rgb.quantize(colors=colours))
+    return images
+
+
+def _encode(images, path, fps, colours):
+    first, *rest = [im if colours >= COLOURS[0] else im.convert("RGB").quantize(colors=colours)
+                    for im in images]
+    first.save(path, format="GIF", save_all=True, append_images=rest, loop=0,
+               duration=int(round(1000.0 / fps)), optimize=False)
 
 
 def write_formation_gif(run, path, max_seconds=MAX_SECONDS, max_bytes=MAX_BYTES, fps=20,
-                        dpi=72, frames=160, attempts=4):
+                        dpi=GIF_DPI, frames=160, min_width_px=MIN_WIDTH_PX):
     """Write the animation to ``path`` (GIF); return the path.
 
-    ``frames`` is capped at ``fps * max_seconds``.  While the file exceeds ``max_bytes``
-    it is rewritten with fewer frames and a lower dpi, scaled from the size just measured
-    (size ~ frames * dpi^2).
+    ``frames`` is capped at ``fps * max_seconds``.  The width is at least ``min_width_px``
+    (``dpi`` is raised if the figure would be narrower).  While the file exceeds
+    ``max_bytes`` it is encoded again with fewer colours (COLOURS), then with every other
+    frame (the frame rate halved with them, so the animation keeps its length).
     """
     frames = int(min(frames, np.floor(fps * max_seconds)))
+    dpi = max(dpi, int(np.ceil(min_width_px / GIF_FIGSIZE[0])))
+    images = render_frames(run, frames, dpi=dpi)
     size = None
-    for _ in range(attempts):
-        try:
-            with atomic_path(path) as tmp:
-                _save_gif(run, tmp, frames, fps, dpi)
-                size = os.path.getsize(tmp)
-                if size > max_bytes:
-                    raise _TooBig()  # atomic_path drops the temporary file
-            return path
-        except _TooBig:
-            shrink = 0.85 * max_bytes / size  # < 1
-            frames = max(2, int(frames * shrink ** 0.6))
-            dpi = max(30, int(dpi * shrink ** 0.2))
+    colour_steps = COLOURS
+    while True:
+        for colours in colour_steps:
+            try:
+                with atomic_path(path) as tmp:
+                    _encode(images, tmp, fps, colours)
+                    size = os.path.getsize(tmp)
+                    if size > max_bytes:
+                        raise _TooBig()  # atomic_path drops the temporary file
+                return path
+            except _TooBig:
+                pass
+        if len(images) <= 2:
+            break
+        # every other frame, the last kept; half the rate keeps the length
+        images = images[::-2][::-1]
+        fps = fps / 2.0
+        colour_steps = COLOURS[-1:]
     raise RuntimeError(
         f"{path}: could not fit the animation in {max_bytes} bytes (last try: {size})")
 

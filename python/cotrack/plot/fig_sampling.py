@@ -3,11 +3,14 @@ r"""The sampling figure: final error against the sampling period $T_0$, log–lo
 From ``cotrack analyze --sweep-period`` (sampling.csv + sampling.json).  Converged runs
 are filled circles, the others crosses; runs whose final error is not finite are shown
 as triangles along the top edge.  Vertical lines mark the conservative bound $T^*$ of
-Theorem 3, the $\bar\theta$-loop limit and the empirical limit (each only if known).
+Theorem 3, the $\bar\theta$-loop limit and the empirical limit (each only if known); a
+dotted line the settling threshold "converged" refers to (sampling.json's
+``settling_threshold``, or the CSV's ``threshold`` column; else the fixed 1e-3, said so).
+The legend stands beside the axes.
 
 gids: 'final-error', 'final-error-converged', 'final-error-not-converged',
 'final-error-diverged', 'max-error', 'limit-T_star', 'limit-theta_limit',
-'limit-empirical_limit'.
+'limit-empirical_limit', 'settling-threshold'.
 """
 
 import numpy as np
@@ -26,7 +29,7 @@ LIMITS = {
 
 
 @style.styled
-def sampling_figure(sweep, run=None, figsize=(7.5, 4.8), title=None):
+def sampling_figure(sweep, run=None, figsize=(9.5, 4.8), title=None):
     """Sampling figure of a SamplingSweep (``run`` only supplies the title's gains)."""
     fig = Figure(figsize=figsize, layout="constrained")
     ax = fig.add_subplot()
@@ -38,15 +41,19 @@ def sampling_figure(sweep, run=None, figsize=(7.5, 4.8), title=None):
     # the line breaks (NaN) at runs without a finite final error
     ax.plot(period, np.where(finite, shown, np.nan), color="black", linewidth=1.0,
             gid="final-error", zorder=2)
+    threshold = sweep.threshold
+    stated = threshold is not None
+    if not stated:
+        threshold = style.DEFAULT_SETTLING_THRESHOLD
     ok = finite & sweep.converged
     bad = finite & ~sweep.converged
     if np.any(ok):
         ax.plot(period[ok], shown[ok], linestyle="none", marker="o", markersize=5,
-                color="black", label="final error (converged)",
+                color="black", label=f"final error (converged: < {threshold:.3g})",
                 gid="final-error-converged", zorder=3)
     if np.any(bad):
         ax.plot(period[bad], shown[bad], linestyle="none", marker="x", markersize=7,
-                markeredgewidth=1.6, color="black", label="final error (not converged)",
+                markeredgewidth=1.6, color="black", label=f"final error (not converged: ≥ {threshold:.3g})",
                 gid="final-error-not-converged", zorder=3)
     max_err = np.asarray(sweep.max_error, dtype=float)
     keep = np.isfinite(max_err) & (max_err > 0)
@@ -56,6 +63,8 @@ def sampling_figure(sweep, run=None, figsize=(7.5, 4.8), title=None):
                 label="max error over the run", gid="max-error", zorder=1)
     ax.set_xscale("log")
     ax.set_yscale("log")
+    ax.axhline(threshold, color=style.NEUTRAL, linestyle=":", linewidth=1.1, zorder=1,
+               gid="settling-threshold", label=style.threshold_label(threshold, stated))
     if np.any(~finite):
         trans = blended_transform_factory(ax.transData, ax.transAxes)
         ax.plot(period[~finite], np.full((~finite).sum(), 0.97), transform=trans,
@@ -74,7 +83,9 @@ def sampling_figure(sweep, run=None, figsize=(7.5, 4.8), title=None):
     ax.set_xlim(lo / 1.6, hi * 1.6)
     ax.set_xlabel(r"sampling period $T_0$ (s)")
     ax.set_ylabel("final formation error")
-    ax.legend(loc="best")
+    style.legend_outside(ax)
+    style.ensure_log_ticks(ax, "x")
+    style.ensure_log_ticks(ax, "y")
     if title is None:
         if run is not None:
             title = style.run_title(run, with_period=False) + " — period sweep"

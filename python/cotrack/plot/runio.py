@@ -282,6 +282,9 @@ class SamplingSweep:
     theta_limit: Optional[float] = None
     empirical_limit: Optional[float] = None
     name: Optional[str] = None
+    # the settling threshold "converged" refers to: sampling.json's settling_threshold (or
+    # threshold), else the sweep CSV's threshold column; None when neither names one
+    threshold: Optional[float] = None
 
     @property
     def limits(self):
@@ -391,6 +394,7 @@ def load_sampling(csv_path, json_path=None):
     if json_path is None:
         json_path = os.path.splitext(csv_path)[0] + ".json"
     limits = {}
+    threshold = _threshold_column(csv_path)
     if os.path.exists(json_path):
         meta = _read_json(json_path)
         if not isinstance(meta, dict):
@@ -401,6 +405,11 @@ def load_sampling(csv_path, json_path=None):
                 value = None  # a non-positive limit cannot be drawn on a log axis
             limits[key] = value
         name = meta.get("name")
+        for key in ("settling_threshold", "threshold"):
+            value = _number(json_path, meta, key)
+            if value is not None and value > 0:
+                threshold = value
+                break
     else:
         name = None
     order = np.argsort(period, kind="stable")
@@ -411,8 +420,20 @@ def load_sampling(csv_path, json_path=None):
         max_error=table["max_error"][order],
         converged=table["converged"][order] > 0.5,
         name=name if isinstance(name, str) else None,
+        threshold=threshold,
         **limits,
     )
+
+
+def _threshold_column(csv_path):
+    """The sweep CSV's optional ``threshold`` column, if present and one positive value."""
+    with open(csv_path, newline="", encoding="utf-8") as handle:
+        header = [cell.strip() for cell in next(csv.reader(handle), [])]
+    if "threshold" not in header:
+        return None
+    table, _ = read_table(csv_path, ("threshold",))
+    values = np.unique(table["threshold"][np.isfinite(table["threshold"])])
+    return float(values[0]) if len(values) == 1 and values[0] > 0 else None
 
 
 def _in_memory_run(run):
@@ -472,5 +493,8 @@ def sampling_data(source):
             max_error=np.asarray(sweep["max_error"], dtype=float)[order],
             converged=np.asarray(sweep["converged"], dtype=bool)[order],
             T_star=limit("T_star"), theta_limit=limit("theta_limit"),
-            empirical_limit=limit("empirical_limit"), name=source.get("name"))
+            empirical_limit=limit("empirical_limit"), name=source.get("name"),
+            threshold=limit("settling_threshold") or limit("threshold")
+            or (lambda v: float(v) if isinstance(v, (int, float)) and v > 0 else None)(
+                source.get("settling_threshold")))
     raise TypeError("expected a SamplingSweep, a sampling.csv path, or analyze(..., sweep_period=...)'s report")

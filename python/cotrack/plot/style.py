@@ -9,6 +9,8 @@ every figure and in the animation.
 
 import functools
 
+import numpy as np
+
 import matplotlib as mpl
 
 # Okabe & Ito (2008), "Color Universal Design".
@@ -123,3 +125,93 @@ def run_title(run=None, *, name=None, law=None, kv=None, komega=None, period=Non
         parts.append(f"$T_0$={_g(period)} s")
     head = name or "cotrack run"
     return f"{head} — {', '.join(parts)}" if parts else head
+
+
+# ------------------------------------------------------------------ shared helpers
+
+def legend_outside(ax, handles=None, labels=None, where="right", **kwargs):
+    """A legend beside the axes (right) or under them (below), never over the data.
+
+    With constrained layout the figure makes room for it.  Returns the Legend.
+    """
+    if handles is None:
+        handles, labels = ax.get_legend_handles_labels()
+    elif labels is None:
+        labels = [h.get_label() for h in handles]
+    if where == "below":
+        placement = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.18), "ncol": min(len(handles), 3)}
+    else:
+        placement = {"loc": "upper left", "bbox_to_anchor": (1.01, 1.0)}
+    placement.update(kwargs)
+    return ax.legend(handles, labels, borderaxespad=0.0, **placement)
+
+
+def ensure_log_ticks(ax, axis="y"):
+    """Give a log axis at least two labelled ticks, even when its data span less than a decade.
+
+    Matplotlib labels only the decades (10^k) on a log axis, so a range inside one decade
+    (e.g. 2e-3 .. 8e-3) may show one label or none.  There the major ticks become 1, 2, 5
+    times the decades (or every integer multiple for a narrower range), labelled.
+    """
+    from matplotlib.ticker import LogLocator, NullFormatter
+
+    get_lim = ax.get_ylim if axis == "y" else ax.get_xlim
+    target = ax.yaxis if axis == "y" else ax.xaxis
+    lo, hi = sorted(get_lim())
+    if not (lo > 0 and hi > lo):
+        return
+
+    def labelled(subs):
+        ticks = LogLocator(base=10.0, subs=subs).tick_values(lo, hi)
+        return [t for t in ticks if lo * (1 - 1e-9) <= t <= hi * (1 + 1e-9)]
+
+    for subs in ((1.0,), (1.0, 2.0, 5.0), tuple(float(k) for k in range(1, 10))):
+        if len(labelled(subs)) >= 2:
+            break
+    if subs == (1.0,):
+        return  # matplotlib's own decades will do
+    if len(labelled(subs)) < 2:
+        # narrower than one step of 1..9: two ticks at the ends of the range
+        from matplotlib.ticker import FixedLocator, FuncFormatter
+        target.set_major_locator(FixedLocator([lo, hi]))
+        target.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.3g}"))
+        target.set_minor_formatter(NullFormatter())
+        return
+    from matplotlib.ticker import FuncFormatter
+    target.set_major_locator(LogLocator(base=10.0, subs=subs, numticks=30))
+    target.set_major_formatter(FuncFormatter(_log_label))
+    target.set_minor_formatter(NullFormatter())
+
+
+def _log_label(value, _pos=None):
+    """2×10^-3 style labels for every tick (matplotlib's log formatter skips some)."""
+    if not value > 0:
+        return ""
+    exponent = int(np.floor(np.log10(value) + 1e-9))
+    mantissa = value / 10.0 ** exponent
+    if abs(mantissa - round(mantissa)) < 1e-6:
+        mantissa = round(mantissa)
+    if -2 <= exponent <= 2:
+        return f"{value:g}"
+    if mantissa == 1:
+        return rf"$10^{{{exponent}}}$"
+    return rf"${mantissa:g}\times10^{{{exponent}}}$"
+
+
+DEFAULT_SETTLING_THRESHOLD = 1e-3  # the fixed criterion before analysis.threshold
+
+
+def settling_threshold(summary):
+    """(threshold, stated): summary.json's ``settling_threshold`` when it names one, else
+    the fixed 1e-3 of the runs that predate it (stated False: a figure then says so)."""
+    value = (summary or {}).get("settling_threshold")
+    if isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0:
+        return float(value), True
+    return DEFAULT_SETTLING_THRESHOLD, False
+
+
+def threshold_label(threshold, stated):
+    """The legend text of a settling threshold, saying where it came from."""
+    if stated:
+        return f"settling threshold {threshold:.3g}"
+    return f"settling threshold {threshold:.3g} m (assumed: the output names none)"
