@@ -48,5 +48,6 @@ Action add_plant_command(CLI::App& app);
 Action add_leader_command(CLI::App& app);
 Action add_node_command(CLI::App& app);
 Action add_launch_command(CLI::App& app);
+Action add_plot_command(CLI::App& app);
 
 }  // namespace cotrack::cli

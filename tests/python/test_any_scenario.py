@@ -263,16 +263,16 @@ class HexagonFormation(unittest.TestCase):
         cls.folder = os.path.join(fixtures.scratch_dir("hexagon-"), "hex")
         subprocess.run([fixtures.cli_path(), "run", HEXAGON, "--out", cls.folder], check=True,
                        capture_output=True)
-        cls.run = load_run(cls.folder)
-        cls.fig = drawn(formation_figure(cls.run))
+        cls.data = load_run(cls.folder)
+        cls.fig = drawn(formation_figure(cls.data))
         cls.ax = cls.fig.axes[0]
 
     def test_the_scenario(self):
-        self.assertEqual(self.run.num_followers, 6)
-        np.testing.assert_allclose(np.linalg.norm(self.run.offsets, axis=1), 1.5, atol=1e-12)
-        self.assertEqual(self.run.t_final, 150)
-        self.assertEqual(self.run.period, 0.05)
-        np.testing.assert_allclose(self.run.inputs[:, 0], [[1.5, 0.3]] * len(self.run.times))
+        self.assertEqual(self.data.num_followers, 6)
+        np.testing.assert_allclose(np.linalg.norm(self.data.offsets, axis=1), 1.5, atol=1e-12)
+        self.assertEqual(self.data.t_final, 150)
+        self.assertEqual(self.data.period, 0.05)
+        np.testing.assert_allclose(self.data.inputs[:, 0], [[1.5, 0.3]] * len(self.data.times))
 
     def test_trails_coloured_by_time_with_a_colour_bar(self):
         trails = [c for c in self.ax.collections if (c.get_gid() or "").startswith("trail-")]
@@ -290,7 +290,7 @@ class HexagonFormation(unittest.TestCase):
         triangles = [p for p in self.ax.patches if (p.get_gid() or "").startswith("robot-")]
         instants = sorted({int(p.get_gid().split("-")[2]) for p in triangles})
         self.assertGreaterEqual(len(instants), 5)
-        length = marker_length(self.run.poses[:, :, :2])
+        length = marker_length(self.data.poses[:, :, :2])
         centres = {k: np.array([p.get_xy()[:3].mean(axis=0) for p in triangles
                                 if p.get_gid().endswith(f"-{k}")]) for k in instants}
         for a in instants:
@@ -306,11 +306,10 @@ class HexagonFormation(unittest.TestCase):
         lap = 2 * math.pi / 0.3 / 0.05  # output times per lap
         self.assertLess(drawn_points, 1.2 * lap)
         self.assertGreater(drawn_points, 0.9 * lap)
-        (handle,) = [h for h in self.ax.get_legend().legend_handles
-                     if h.get_label() == "leader path"] or [None]
-        if handle is None:  # matplotlib < 3.7 names it legendHandles
-            labels = [t.get_text() for t in self.ax.get_legend().get_texts()]
-            handle = self.ax.get_legend().legendHandles[labels.index("leader path")]
+        legend = self.ax.get_legend()
+        handles = getattr(legend, "legend_handles", None) or legend.legendHandles  # < 3.7
+        labels = [t.get_text() for t in legend.get_texts()]
+        handle = handles[labels.index("leader path")]
         self.assertEqual(handle.get_linestyle(), line.get_linestyle())
         self.assertEqual(handle._dash_pattern, line._dash_pattern)
 

@@ -59,6 +59,18 @@ class PlotFromMemory(unittest.TestCase):
             warnings.simplefilter("ignore")  # deleted without being shown
             del anim
 
+    def test_overlay_of_runs_in_memory_and_a_folder(self):
+        slow = cotrack.simulate(cotrack.paper_scenario({"simulation.t_final": 10, "controller.period": 0.5}))
+        fig = cotrack.plot.overlay([self.record, slow, self.folder], labels=["T0 0.04", "T0 0.5", "folder"])
+        ax = fig.axes[0]
+        lines = [line for line in ax.lines if (line.get_gid() or "").startswith("overlay-")]
+        self.assertEqual([line.get_label() for line in lines], ["T0 0.04", "T0 0.5", "folder"])
+        # the folder is the same run as the first: the same curve
+        np.testing.assert_array_equal(lines[0].get_ydata(), lines[2].get_ydata())
+        e = np.linalg.norm(np.asarray(slow.errors), axis=2).max(axis=1)
+        np.testing.assert_allclose(lines[1].get_ydata(), np.maximum(e, 1e-16))
+        self.assertFalse(np.array_equal(lines[0].get_ydata(), lines[1].get_ydata()))
+
     def test_the_sampling_figure_of_an_analysis(self):
         report = cotrack.analyze(cotrack.paper_scenario({"simulation.t_final": 10}), empirical=False,
                                  sweep_period=(0.05, 1.0, 3))
