@@ -2,8 +2,9 @@
 
 Written as an animated GIF with Pillow, at most ``max_seconds`` long and ``max_bytes``
 big, and always ``MIN_WIDTH_PX`` (800) pixels wide or more: frames are subsampled from the
-output times and drawn once; if the file comes out too big it is encoded again with fewer
-colours (down to 16), then fewer frames — never fewer pixels.
+output times and drawn once onto a fixed palette of the figures' colours (so a robot keeps
+its exact colour); if the file comes out too big it is encoded again with fewer colours
+(down to 16), then fewer frames — never fewer pixels.
 """
 
 import os
@@ -24,7 +25,37 @@ MAX_BYTES = 2_000_000  # "2 MB" read strictly (decimal)
 MIN_WIDTH_PX = 800
 GIF_FIGSIZE = (8.0, 6.6)  # inches; at GIF_DPI 800 x 660 pixels
 GIF_DPI = 100
-COLOURS = (96, 48, 24, 16)  # palette sizes tried in turn before dropping frames
+COLOURS = (64, 32, 16)  # palette sizes tried in turn before dropping frames
+
+
+def fixed_palette(colours):
+    """A Pillow palette image of at most ``colours`` entries holding the figures' exact
+    colours (white, black, the greys, Okabe–Ito) and, room permitting, their blends with
+    white (faint lines, anti-aliased edges): frames mapped onto it without dithering keep
+    every robot's colour exact, and compress far better than an adaptive palette."""
+    from PIL import Image
+    from matplotlib.colors import to_rgb
+
+    base = ["#ffffff", "#000000", style.NEUTRAL, style.FORMATION_EDGE, "#cccccc", "#999999",
+            *style.OKABE_ITO.values()]
+    rgb = [tuple(int(round(255 * c)) for c in to_rgb(h)) for h in dict.fromkeys(base)]
+    tints = []
+    for weight in (0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875):
+        for h in style.OKABE_ITO.values():
+            c = to_rgb(h)
+            tints.append(tuple(int(round(255 * (weight * x + (1 - weight)))) for x in c))
+        tints.extend(tuple(int(round(255 * (1 - weight * (1 - g)))) for _ in range(3))
+                     for g in (0.0, 0.5))
+    entries = list(dict.fromkeys(rgb + tints))[:colours]
+    flat = [v for c in entries for v in c]
+    image = Image.new("P", (1, 1))
+    image.putpalette(flat + flat[:3] * (256 - len(entries)))
+    return image
+
+
+def _on_palette(image, colours):
+    from PIL import Image
+    return image.convert("RGB").quantize(palette=fixed_palette(colours), dither=Image.Dither.NONE)
 
 
 def default_trail_seconds(run):
@@ -138,13 +169,12 @@ def render_frames(run, frames, dpi=GIF_DPI, figsize=GIF_FIGSIZE, colours=COLOURS
             canvas.draw()
             rgb = Image.frombuffer("RGBA", canvas.get_width_height(), canvas.buffer_rgba(),
                                    "raw", "RGBA", 0, 1).convert("RGB")
-            images.append(rgb.quantize(colors=colours))
+            images.append(_on_palette(rgb, colours))
     return images
 
 
 def _encode(images, path, fps, colours):
-    first, *rest = [im if colours >= COLOURS[0] else im.convert("RGB").quantize(colors=colours)
-                    for im in images]
+    first, *rest = [im if colours >= COLOURS[0] else _on_palette(im, colours) for im in images]
     first.save(path, format="GIF", save_all=True, append_images=rest, loop=0,
                duration=int(round(1000.0 / fps)), optimize=False)
 
