@@ -2,6 +2,7 @@
 // The subcommands of `cotrack`. Each registers its options on a CLI11 app and runs.
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -20,6 +21,10 @@ struct ScenarioArgs {
 
 /// Loads the scenario named by the arguments (the embedded paper scenario if none).
 Scenario load_scenario(const ScenarioArgs& args, const LoadOptions& options = {});
+
+/// Writes the scenario of `args` as it ran — its document with the --set overrides applied —
+/// to `path`, a file in a run's staging folder (cotrack::write_scenario_yaml, io/run_writer.hpp).
+void write_scenario_yaml(const std::filesystem::path& path, const ScenarioArgs& args);
 
 // What the commands refuse of a scenario (cotrack/io/requests.hpp).
 using cotrack::refuse_continuous_with_imperfections;
@@ -48,5 +53,6 @@ Action add_plant_command(CLI::App& app);
 Action add_leader_command(CLI::App& app);
 Action add_node_command(CLI::App& app);
 Action add_launch_command(CLI::App& app);
+Action add_view_command(CLI::App& app);
 
 }  // namespace cotrack::cli

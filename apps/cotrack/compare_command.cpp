@@ -54,6 +54,8 @@ int compare(const CompareArgs& args) {
       args.out.empty() ? std::filesystem::path("cotrack-out") / (name + "-compare") : std::filesystem::path(args.out);
 
   StagedDirectory staged(folder);
+  // The scenario before each law's own overrides (compare.csv names the laws).
+  write_scenario_yaml(staged.file("scenario.yaml"), args.scenario);
   TextFile table(staged.file("compare.csv"));
   TextFile curves(staged.file("curves.csv"));
   table.write("law,run,seed,final_error,settling_time_s,final_error_mod2pi,settling_time_mod2pi_s,peak_error,"

@@ -50,6 +50,8 @@ int fleet(const FleetArgs& args) {
   const std::size_t edges = plan.edges;
 
   StagedDirectory out(args.out);
+  // The scenario as loaded; with --robots the fleet is made up (summary.json: seed, edges).
+  write_scenario_yaml(out.file("scenario.yaml"), args.scenario);
   std::optional<TextFile> record_file;
   if (!record.empty()) {
     record_file.emplace(out.file("record.csv"));

@@ -129,6 +129,7 @@ int run(const RunArgs& args) {
 
   StagedDirectory staged(folder);  // fails early (exit 2) if the folder cannot be written
   RunWriter writer(scenario, staged.staging());
+  write_scenario_yaml(staged.file("scenario.yaml"), args.scenario);
   ProgressBar bar("simulating " + scenario.name);
   InterruptScope interrupt;  // Ctrl-C: stop at the next progress report, remove the staging folder
   RunOptions options;

@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include "cotrack/io/network_report.hpp"
+#include "cotrack/io/run_writer.hpp"
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/io/scenario_file.hpp"
 
@@ -10,6 +11,10 @@ Scenario load_scenario(const ScenarioArgs& args, const LoadOptions& options) {
   if (args.path.empty())
     return load_scenario_text(embedded::kPaperScenario, "<embedded paper scenario>", args.sets, options);
   return load_scenario_file(args.path, args.sets, options);
+}
+
+void write_scenario_yaml(const std::filesystem::path& path, const ScenarioArgs& args) {
+  cotrack::write_scenario_yaml(path, args.path, args.sets);
 }
 
 void refuse_off_network_laws(const Scenario& s, const std::string& command) {

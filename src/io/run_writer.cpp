@@ -8,8 +8,10 @@
 #include <cstdio>
 #include <cstring>
 
+#include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/error.hpp"
 #include "cotrack/io/run_report.hpp"
+#include "cotrack/io/scenario_file.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/model/error_coordinates.hpp"
 
@@ -120,6 +122,16 @@ void write_json(const std::filesystem::path& path, const nlohmann::ordered_json&
   TextFile f(path);
   f.write(value.dump(2) + "\n");
   f.close();
+}
+
+void write_scenario_yaml(const std::filesystem::path& path, const std::string& scenario_path,
+                         const std::vector<std::string>& overrides) {
+  const std::string text = scenario_path.empty()
+                               ? scenario_yaml(embedded::kPaperScenario, "<embedded paper scenario>", overrides)
+                               : scenario_yaml(read_scenario_file(scenario_path), scenario_path, overrides);
+  TextFile file(path);
+  file.write(text);
+  file.close();
 }
 
 }  // namespace cotrack

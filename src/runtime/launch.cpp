@@ -312,6 +312,10 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   nlohmann::ordered_json summary = summary_json(rec, metrics.summary(), RunFacts{"network", n, false, "", true});
   summary["launch"] = to_json(report);
   write_json(staged.file("summary.json"), summary);
+  // The scenario as it ran (docs/outputs.md): the fleet's clock ran to `duration`.
+  std::vector<std::string> sets = o.scenario_sets;
+  sets.push_back(fmt::format("simulation.t_final={}", duration));
+  write_scenario_yaml(staged.file("scenario.yaml"), o.scenario_path, sets);
   staged.commit();
   console.info(fmt::format("cotrack launch: {} output times; final max formation error {:.3e} m; deviation from "
                            "`cotrack run` {:.3e} m; odom→cmd_vel p50 {:.3g} ms, p99 {:.3g} ms; sampling jitter p99 "

@@ -65,6 +65,13 @@ struct RunFacts {
 /// `cotrack run` prints as a table).
 nlohmann::ordered_json summary_json(const Scenario& scenario, const RunSummary& summary, const RunFacts& facts);
 
+/// Writes scenario.yaml, the scenario as it ran: the document of `scenario_path` (the embedded
+/// paper scenario if empty) with `overrides` applied (scenario_yaml, io/scenario_file.hpp), to
+/// `path` — a file in a run's staging folder, so it appears with the run's other files or not
+/// at all (docs/outputs.md). `cotrack view` reads it back for the graph and the offsets.
+void write_scenario_yaml(const std::filesystem::path& path, const std::string& scenario_path,
+                         const std::vector<std::string>& overrides);
+
 /// Writes `value` as indented JSON to `path` (atomically, as TextFile).
 void write_json(const std::filesystem::path& path, const nlohmann::ordered_json& value);
 
