@@ -31,8 +31,9 @@ pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
 
 # ---- the library: one folder per layer (see docs/design.md) -----------------
 file(GLOB_RECURSE COTRACK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-# src/runtime is its own library (below): the core does not link DDS.
-list(FILTER COTRACK_SOURCES EXCLUDE REGEX "/src/runtime/")
+# src/runtime and src/view are libraries of their own (below): the core links neither DDS
+# nor an HTTP server.
+list(FILTER COTRACK_SOURCES EXCLUDE REGEX "/src/(runtime|view)/")
 
 # The paper scenario is embedded in the binary so `cotrack run` works with no file.
 file(READ ${PROJECT_SOURCE_DIR}/scenarios/paper.yaml COTRACK_PAPER_YAML)
@@ -58,11 +59,14 @@ target_link_libraries(cotrack PUBLIC
 # ---- the runtime: DDS with ROS 2's wire format (docs/runtime.md) -------------
 include(cmake/runtime.cmake)
 
+# ---- the viewer: HTTP server and web page (docs/viewer.md) --------------------
+include(cmake/view.cmake)
+
 # ---- the command line --------------------------------------------------------
 file(GLOB COTRACK_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cotrack/*.cpp)
 add_executable(cotrack_cli ${COTRACK_APP_SOURCES})
 set_target_properties(cotrack_cli PROPERTIES OUTPUT_NAME cotrack)
-target_link_libraries(cotrack_cli PRIVATE cotrack cotrack_runtime CLI11::CLI11)
+target_link_libraries(cotrack_cli PRIVATE cotrack cotrack_runtime cotrack_view CLI11::CLI11)
 target_compile_definitions(cotrack_cli PRIVATE COTRACK_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
 
 # ---- the Python module cotrack._core (docs/python.md) --------------------------

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Every tests/<layer>/*_test.cpp becomes part of one GoogleTest binary per layer.
-set(COTRACK_TEST_LAYERS random model leader graph control sim analysis study io runtime cli)
+set(COTRACK_TEST_LAYERS random model leader graph control sim analysis study io runtime view cli)
 foreach(layer IN LISTS COTRACK_TEST_LAYERS)
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
   if(layer_sources)
@@ -11,6 +11,9 @@ foreach(layer IN LISTS COTRACK_TEST_LAYERS)
     target_link_libraries(test_${layer} PRIVATE cotrack GTest::gtest_main)
     if(layer STREQUAL "runtime")
       target_link_libraries(test_${layer} PRIVATE cotrack_runtime)
+    endif()
+    if(layer STREQUAL "view")
+      target_link_libraries(test_${layer} PRIVATE cotrack_view)
     endif()
     target_compile_definitions(test_${layer} PRIVATE
       COTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   add(&cotrack::cli::add_leader_command);
   add(&cotrack::cli::add_node_command);
   add(&cotrack::cli::add_launch_command);
+  add(&cotrack::cli::add_view_command);
 
   try {
     app.parse(argc, argv);
