@@ -80,11 +80,18 @@ export class ErrorPlot {
         legend: { show: false }, // the runs' colours are in the header; thin |e_i|, thick E(t)
         cursor: { drag: { x: true, y: false } },
         hooks: {
-          draw: [(u) => self.#cursorLine(u)],
-          ready: [(u) => u.over.addEventListener('click', () => {
-            const t = u.posToVal(u.cursor.left, 'x');
-            if (Number.isFinite(t)) self.onPick?.(t);
-          })],
+          ready: [(u) => {
+            // The time cursor: a line over the plot, moved without redrawing the curves.
+            self.line = document.createElement('div');
+            self.line.className = 'time-cursor';
+            u.over.append(self.line);
+            u.over.addEventListener('click', () => {
+              const t = u.posToVal(u.cursor.left, 'x');
+              if (Number.isFinite(t)) self.onPick?.(t);
+            });
+          }],
+          setScale: [() => self.#cursorLine()],
+          setSize: [() => self.#cursorLine()],
         },
       },
       data,
@@ -92,25 +99,18 @@ export class ErrorPlot {
     );
   }
 
-  #cursorLine(u) {
-    if (!Number.isFinite(this.t)) return;
-    const x = u.valToPos(this.t, 'x', true);
-    const ctx = u.ctx;
-    ctx.save();
-    ctx.strokeStyle = '#e0245e';
-    ctx.lineWidth = 1.5 * (window.devicePixelRatio || 1);
-    ctx.beginPath();
-    ctx.moveTo(x, u.bbox.top);
-    ctx.lineTo(x, u.bbox.top + u.bbox.height);
-    ctx.stroke();
-    ctx.restore();
+  #cursorLine() {
+    const u = this.plot;
+    if (!u || !this.line) return;
+    const x = Number.isFinite(this.t) ? u.valToPos(this.t, 'x') : -10;
+    this.line.style.transform = `translateX(${x}px)`;
   }
 
   /** Moves the cursor line to t (a redraw of the plot's canvas, the data kept). */
   setTime(t) {
     if (t === this.t) return;
     this.t = t;
-    this.plot?.redraw(false, false);
+    this.#cursorLine();
   }
 
   resize() {
