@@ -2,6 +2,7 @@
 // The subcommands of `cotrack`. Each registers its options on a CLI11 app and runs.
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -12,6 +13,10 @@
 #include "scenario_args.hpp"
 
 namespace cotrack::cli {
+
+/// Writes the scenario of `args` as it ran — its document with the --set overrides applied —
+/// to `path`, a file in a run's staging folder (cotrack::write_scenario_yaml, io/run_writer.hpp).
+void write_scenario_yaml(const std::filesystem::path& path, const ScenarioArgs& args);
 
 // What the commands refuse of a scenario (cotrack/io/requests.hpp).
 using cotrack::refuse_continuous_with_imperfections;
@@ -41,5 +46,6 @@ Action add_leader_command(CLI::App& app);
 Action add_node_command(CLI::App& app);
 Action add_launch_command(CLI::App& app);
 Action add_plot_command(CLI::App& app);
+Action add_view_command(CLI::App& app);
 
 }  // namespace cotrack::cli
