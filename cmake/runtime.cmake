@@ -19,10 +19,20 @@ set(COTRACK_IDL_TYPES
   geometry_msgs/msg/Twist
   geometry_msgs/msg/TwistStamped
   geometry_msgs/msg/TwistWithCovariance
+  geometry_msgs/msg/Transform
+  geometry_msgs/msg/TransformStamped
   nav_msgs/msg/Odometry
   rosgraph_msgs/msg/Clock
+  tf2_msgs/msg/TFMessage
+  rmw_dds_common/msg/Gid
+  rmw_dds_common/msg/NodeEntitiesInfo
+  rmw_dds_common/msg/ParticipantEntitiesInfo
+  rmw_dds_common/humble/Gid
+  rmw_dds_common/humble/NodeEntitiesInfo
+  rmw_dds_common/humble/ParticipantEntitiesInfo
   cotrack_msgs/msg/Broadcast
-  cotrack_msgs/msg/Ready)
+  cotrack_msgs/msg/Ready
+  cotrack_msgs/msg/Origin)
 
 # idlc flags:
 #   -x final  every struct final (the IDL says @final too; idlc warns its default may change);

@@ -9,11 +9,16 @@ namespace cotrack::cli {
 struct DdsArgs {
   std::string domain;               ///< --domain (empty: ROS_DOMAIN_ID, else 0)
   std::string robot_prefix = "robot";
+  std::string ros_distro = "jazzy";  ///< --ros-distro (parsed by runtime::parse_ros_distro)
 };
 
 inline void add_dds_options(CLI::App* cmd, DdsArgs& a, bool with_prefix = true) {
   cmd->add_option("--domain", a.domain,
                   "DDS domain id 0..232 (default: the environment's ROS_DOMAIN_ID, else 0)")
+      ->type_name("D");
+  cmd->add_option("--ros-distro", a.ros_distro,
+                  "ROS 2 distribution whose graph to join: jazzy or humble (default jazzy; only the size of "
+                  "ros_discovery_info's GIDs differs: 16 or 24 bytes)")
       ->type_name("D");
   if (with_prefix)
     cmd->add_option("--robot-prefix", a.robot_prefix,

@@ -60,6 +60,7 @@ runtime::LaunchOptions launch_options(const LaunchArgs& a) {
   o.scenario_sets = a.scenario.sets;
   o.domain = runtime::resolve_domain_id(a.dds.domain);
   o.robot_prefix = a.dds.robot_prefix;
+  o.ros_distro = a.dds.ros_distro;
   o.duration_s = a.duration;
   o.sim_time = a.sim_time;
   o.no_plant = a.no_plant;

@@ -12,6 +12,7 @@
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/leader_process.hpp"
 #include "cotrack/runtime/stop.hpp"
 #include "dds_args.hpp"
@@ -68,7 +69,7 @@ int run(const LeaderArgs& a) {
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
 
   runtime::install_stop_handlers();
-  const runtime::Participant participant(domain);
+  const runtime::Participant participant(domain, runtime::parse_ros_distro(a.dds.ros_distro));
   fmt::print("cotrack leader: {} on DDS domain {}, T0 = {} s, {} clock; broadcasts on {}\n", scenario.name, domain,
              scenario.controller.period_s, a.sim_time ? "sim (rt/clock)" : "system",
              runtime::TopicNames::leader_broadcast());

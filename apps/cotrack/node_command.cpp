@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/node_process.hpp"
 #include "cotrack/runtime/node_report.hpp"
 #include "cotrack/runtime/stop.hpp"
@@ -80,7 +81,7 @@ int run(const NodeArgs& a) {
   refuse_off_network_laws(scenario, "node");
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
   runtime::install_stop_handlers();
-  const runtime::Participant participant(domain);
+  const runtime::Participant participant(domain, runtime::parse_ros_distro(a.dds.ros_distro));
   log_line(fmt::format("robot {} of {} on DDS domain {}, T0 = {} s, cmd_vel at {} Hz, {} clock", runtime::robot_list_text(o.robots),
                        scenario.name, domain, scenario.controller.period_s, a.rate,
                        a.sim_time ? "sim (rt/clock)" : "system"));

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/plant.hpp"
 #include "cotrack/runtime/stop.hpp"
 #include "dds_args.hpp"
@@ -56,7 +57,7 @@ int run(const PlantArgs& a) {
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
 
   runtime::install_stop_handlers();
-  const runtime::Participant participant(domain);
+  const runtime::Participant participant(domain, runtime::parse_ros_distro(a.dds.ros_distro));
   fmt::print("cotrack plant: {} robot(s) of {} on DDS domain {}, cmd_vel as {}, odometry at {} Hz, {}\n",
              o.robots.size(), scenario.name, domain, runtime::cmd_vel_type_name(o.cmd_vel), o.odom_rate_hz,
              !a.sim_time  ? std::string("system clock")

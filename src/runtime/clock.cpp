@@ -33,21 +33,18 @@ const char* clock_source_name(ClockSource s) noexcept { return s == ClockSource:
 
 OriginAnnouncer::OriginAnnouncer(const Participant& participant, const TimeOrigin& origin)
     : origin_(origin), writer_(participant, TopicNames::origin(), QosProfile::origin()) {
-  writer_.write(wire::Header{time_from_nanoseconds(origin.ns), clock_source_name(origin.source)});
+  writer_.write(wire::Origin{time_from_nanoseconds(origin.ns),
+                             origin.source == ClockSource::sim ? wire::Origin::kSim : wire::Origin::kSystem});
 }
 
 OriginListener::OriginListener(const Participant& participant)
     : reader_(participant, TopicNames::origin(), QosProfile::origin()) {}
 
 std::optional<TimeOrigin> OriginListener::poll() {
-  for (const Received<wire::Header>& r : reader_.take()) {
-    const std::string& f = r.message.frame_id;
-    if (f == "system" || f == "sim") {
-      origin_ = TimeOrigin{nanoseconds_of(r.message.stamp), f == "sim" ? ClockSource::sim : ClockSource::system};
-    } else {
-      ++ignored_;
-    }
-  }
+  // take() has refused any clock but SYSTEM and SIM (wire::is_valid).
+  for (const Received<wire::Origin>& r : reader_.take())
+    origin_ = TimeOrigin{nanoseconds_of(r.message.stamp),
+                         r.message.clock == wire::Origin::kSim ? ClockSource::sim : ClockSource::system};
   return origin_;
 }
 

@@ -34,6 +34,9 @@ bool is_valid(const Odometry& m) noexcept {
          finite(p.orientation.w) && finite(m.pose.covariance) && is_valid(m.twist.twist) &&
          finite(m.twist.covariance);
 }
+bool is_valid(const Origin& m) noexcept {
+  return is_valid(m.stamp) && (m.clock == Origin::kSystem || m.clock == Origin::kSim);
+}
 bool is_valid(const Clock& m) noexcept { return is_valid(m.clock); }
 bool is_valid(const Broadcast& m) noexcept {
   return is_valid(m.header) && finite(m.x) && finite(m.y) && finite(m.theta);

@@ -106,14 +106,19 @@ Entity& Entity::operator=(Entity&& other) noexcept {
   return *this;
 }
 
-Participant::Participant(std::uint32_t domain_id) : domain_id_(domain_id) {
+Participant::Participant(std::uint32_t domain_id, RosDistro distro) : domain_id_(domain_id), distro_(distro) {
   const char* uri = std::getenv("CYCLONEDDS_URI");
   dds_entity_t e;
   std::string log;
   {
+    // rmw_cyclonedds: USER_DATA "enclave=<enclave>;" (rmw_node.cpp, rmw_create_node's participant).
+    const std::string user_data = std::string("enclave=") + enclave() + ";";
+    dds_qos_t* qos = dds_create_qos();
+    dds_qset_userdata(qos, user_data.data(), user_data.size());
     LogCapture capture;
-    e = dds_create_participant(domain_id, nullptr, nullptr);
+    e = dds_create_participant(domain_id, qos, nullptr);
     log = capture.text();
+    dds_delete_qos(qos);
   }
   if (e < 0) {
     // Cyclone's own words when it logged any (they name the setting), else its return code.
@@ -235,6 +240,7 @@ COTRACK_RUNTIME_INSTANTIATE(wire::Odometry)
 COTRACK_RUNTIME_INSTANTIATE(wire::Clock)
 COTRACK_RUNTIME_INSTANTIATE(wire::Broadcast)
 COTRACK_RUNTIME_INSTANTIATE(wire::Ready)
+COTRACK_RUNTIME_INSTANTIATE(wire::Origin)
 #undef COTRACK_RUNTIME_INSTANTIATE
 
 }  // namespace cotrack::runtime

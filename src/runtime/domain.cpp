@@ -81,6 +81,7 @@ TopicNames::TopicNames(std::string robot_prefix) : prefix_(std::move(robot_prefi
 }
 
 std::string TopicNames::robot_name(int robot) const { return prefix_ + std::to_string(robot); }
+std::string TopicNames::ros_namespace(int robot) const { return "/" + robot_name(robot); }
 std::string TopicNames::cmd_vel(int robot) const { return "rt/" + robot_name(robot) + "/cmd_vel"; }
 std::string TopicNames::odom(int robot) const { return "rt/" + robot_name(robot) + "/odom"; }
 std::string TopicNames::ready(int robot) const { return "rt/" + robot_name(robot) + "/cotrack/ready"; }

@@ -18,6 +18,7 @@
 #include "cotrack/runtime/launch_report.hpp"
 #include "cotrack/runtime/node_report.hpp"
 #include "cotrack/runtime/odometry_recorder.hpp"
+#include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/stop.hpp"
 #include "cotrack/runtime/supervisor.hpp"
 #include "cotrack/sim/closed_loop.hpp"
@@ -91,7 +92,7 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   const int n = s.num_robots();
 
   install_stop_handlers();
-  const Participant participant(o.domain);
+  const Participant participant(o.domain, parse_ros_distro(o.ros_distro));
   const TopicNames topics(o.robot_prefix);
   OdometryRecorder recorder(participant, topics, n);
   OriginListener origin_listener(participant);
@@ -99,6 +100,16 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   // Each robot's node announces itself once up (transient-local: heard however late we look).
   std::vector<Reader<wire::Ready>> started;
   for (int i = 1; i <= n; ++i) started.emplace_back(participant, topics.started(i), QosProfile::started());
+  // /cotrack_launch in ROS 2's graph with its readers (runtime/ros_graph.hpp).
+  RosGraph graph(participant);
+  {
+    const std::size_t node = graph.add_node("/", kLaunchNodeName);
+    for (dds_entity_t r : recorder.handles()) graph.add_reader(node, r);
+    graph.add_reader(node, origin_listener.handle());
+    if (clock.handle()) graph.add_reader(node, clock.handle());
+    for (const auto& r : started) graph.add_reader(node, r.handle());
+    graph.publish();
+  }
 
   Processes procs{{}, plan, logs, {}, {}};
   // 1. The plant and the nodes, then each of them ready (runtime/launch.hpp).

@@ -10,6 +10,7 @@
 #include "cotrack/runtime/cmd_vel.hpp"
 #include "cotrack/runtime/node_process.hpp"
 #include "cotrack/runtime/plant.hpp"
+#include "cotrack/runtime/ros_graph.hpp"
 
 namespace cotrack::runtime {
 namespace {
@@ -98,6 +99,7 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
   LaunchPlan plan;
   plan.duration_s = std::isnan(o.duration_s) ? s.simulation.t_final_s : o.duration_s;
   check(s, o, plan.duration_s);
+  (void)parse_ros_distro(o.ros_distro);  // InputError (--ros-distro) before any process starts
   const int n = s.num_robots();
   std::vector<PlannedFault> faults = parse_faults(o, n);
   if (o.nodes_per_process > 1 && !faults.empty())
@@ -116,7 +118,7 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
   auto args = [&](std::string command, const std::vector<std::string>& own) {
     std::vector<std::string> v{std::move(command)};
     v.insert(v.end(), scenario.begin(), scenario.end());
-    v.insert(v.end(), {"--domain", std::to_string(o.domain)});
+    v.insert(v.end(), {"--domain", std::to_string(o.domain), "--ros-distro", o.ros_distro});
     v.insert(v.end(), own.begin(), own.end());
     if (o.sim_time) v.push_back("--sim-time");
     return v;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -11,7 +12,9 @@
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/quantile.hpp"
+#include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/stop.hpp"
+#include "cotrack/runtime/tf.hpp"
 #include "cotrack/sim/leader_track.hpp"
 
 namespace cotrack::runtime {
@@ -51,6 +54,14 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
   FleetClock clock(participant, options.clock);
   Writer<wire::Broadcast> broadcast(participant, TopicNames::leader_broadcast(), QosProfile::broadcast());
   Writer<wire::Odometry> odom(participant, TopicNames::leader_odom(), QosProfile::publish_default());
+  TfWriter tf(participant, TfWriter::Kind::dynamic);
+  RosGraph graph(participant);  // /cotrack_leader in ROS 2's graph (runtime/ros_graph.hpp)
+  const std::size_t node = graph.add_node("/", kLeaderNodeName);
+  graph.add_writer(node, broadcast.handle());
+  graph.add_writer(node, odom.handle());
+  graph.add_writer(node, tf.handle());
+  if (clock.handle()) graph.add_reader(node, clock.handle());
+  graph.publish();
 
   // The subscribers: the robots pinned to the leader, and the viewers it was told of.
   std::uint32_t pinned = 0;
@@ -73,6 +84,8 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
   }
   report.origin = {round_up_to_second(*now + nanoseconds_from_seconds(options.start_delay_s)), options.clock};
   const OriginAnnouncer announcer(participant, report.origin);
+  graph.add_writer(node, announcer.handle());
+  graph.publish();
   if (on_origin) on_origin(report.origin);
 
   const double T0 = scenario.controller.period_s;
@@ -87,6 +100,23 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
   // they take no core from the nodes' at t_k. Under sim time the clock jumps to t_k: at t_k.
   const std::int64_t lead_ns = options.clock == ClockSource::system ? nanoseconds_from_seconds(T0 / 2) : 0;
   auto due_of = [&](std::size_t k) { return instant_of(k) - lead_ns; };
+  // world → leader/base_link on /tf, stamped t_k but sent only once the clock has reached
+  // t_k: a sample that went out T0/2 early waits for the next turn (a TF from the future is
+  // an error for tf2's listeners). Under sim time t_k has been reached when it goes out.
+  struct PendingTf {
+    Pose pose;
+    std::int64_t t_ns;
+  };
+  std::optional<PendingTf> pending_tf;
+  auto send_tf = [&](const PendingTf& p) {
+    tf.write(wire::TFMessage{{planar_transform(p.pose, time_from_nanoseconds(p.t_ns), kWorldFrame, kLeaderBaseFrame)}});
+  };
+  auto flush_tf = [&](std::int64_t now_ns) {
+    if (pending_tf && pending_tf->t_ns <= now_ns) {
+      send_tf(*pending_tf);
+      pending_tf.reset();
+    }
+  };
   std::int64_t target = due_of(current.k);
   // A simulator that dies or hangs stops the clock: the wait is bounded by clock_wait_s of
   // wall time without the clock moving, so the leader never outlives its clock silently.
@@ -118,6 +148,9 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
     broadcast.write(broadcast_msg(0, static_cast<std::int64_t>(k), current.pose, time_from_nanoseconds(std::max(sent_ns, t_k))));
     odom.write(odometry_of(current.pose, {current.broadcast.v0, current.broadcast.omega0},
                            time_from_nanoseconds(t_k), "world", "leader"));
+    flush_tf(sent_ns);  // sample k − 1's, due since t_{k−1}
+    pending_tf = PendingTf{current.pose, t_k};
+    flush_tf(sent_ns);  // sample k's, when t_k is already here
     ++report.samples;
     const double lateness = 1e-9 * static_cast<double>(sent_ns - target);
     lateness_s.push_back(lateness);
@@ -133,6 +166,12 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
   report.threads = run_control_threads<Until>(threads, options.control, turn, wait, [&](const std::string& line) {
     if (on_refused) on_refused(line);
   });
+  // The last sample's TF at its stamp (at most T0/2 away), unless asked to stop.
+  if (pending_tf && !stop_requested()) {
+    const std::optional<std::int64_t> at =
+        clock.wait_until(pending_tf->t_ns, std::chrono::nanoseconds(nanoseconds_from_seconds(T0)));
+    if (at) flush_tf(*at);
+  }
   report.worst_lateness_s = lateness_s.empty() ? 0.0 : *std::max_element(lateness_s.begin(), lateness_s.end());
   report.lateness_p50_s = quantile(lateness_s, 0.5);
   report.lateness_p99_s = quantile(lateness_s, 0.99);

@@ -15,7 +15,9 @@
 #include "cotrack/error.hpp"
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/stop.hpp"
+#include "cotrack/runtime/tf.hpp"
 #include "cotrack/sim/leader_path.hpp"
 
 namespace cotrack::runtime {
@@ -41,7 +43,7 @@ struct HostedRobot {
         core(s, robot, core_options(o, s)),  // checks the robot id and the law first
         odom(participant, topics.odom(robot), QosProfile::subscribe_best_effort()),
         own(participant, topics.broadcast(robot), QosProfile::broadcast()),
-        cmd(participant, topics.cmd_vel(robot), o.cmd_vel, topics.robot_name(robot) + "/base_link"),
+        cmd(participant, topics.cmd_vel(robot), o.cmd_vel, robot_frames(topics, robot).base),
         name(topics.robot_name(robot)) {
     for (const InNeighbour& nb : s.graph.in_neighbours(robot))
       heard.emplace_back(participant, nb.j == 0 ? TopicNames::leader_broadcast() : topics.broadcast(nb.j),
@@ -153,6 +155,37 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
     up.header.frame_id = h->name;
     up.robot_id = h->i;
     started.back().write(up);
+  }
+
+  // In ROS 2's graph and TF (runtime/ros_graph.hpp, runtime/tf.hpp): a node per hosted robot,
+  // /<namespace>/cotrack_node, with its endpoints; what the process shares (the origin, the
+  // clock, /tf_static) under the first. And world → <ns>/odom per robot, static: the identity
+  // while the plant's odometry is in the world frame. Stamped with the fleet clock's now (0
+  // under sim time before a /clock), so never in the future.
+  RosGraph graph(participant);
+  TfWriter tf_static(participant, TfWriter::Kind::static_);
+  for (std::size_t r = 0; r < robots.size(); ++r) {
+    const HostedRobot& h = *robots[r];
+    const std::size_t node = graph.add_node(topics.ros_namespace(h.i), kNodeName);
+    graph.add_reader(node, h.odom.handle());
+    for (const auto& nb : h.heard) graph.add_reader(node, nb.handle());
+    graph.add_writer(node, h.own.handle());
+    graph.add_writer(node, h.cmd.handle());
+    if (h.ready) graph.add_writer(node, h.ready->handle());
+    graph.add_writer(node, started[r].handle());
+    if (r == 0) {
+      graph.add_reader(node, origin_listener.handle());
+      if (clock.handle()) graph.add_reader(node, clock.handle());
+      graph.add_writer(node, tf_static.handle());
+    }
+  }
+  graph.publish();
+  {
+    const wire::Time stamp = time_from_nanoseconds(clock.now_ns().value_or(0));
+    wire::TFMessage statics;
+    for (const auto& h : robots)
+      statics.transforms.push_back(planar_transform(Pose{}, stamp, kWorldFrame, robot_frames(topics, h->i).odom));
+    tf_static.write(statics);
   }
 
   std::optional<TimeOrigin> origin;

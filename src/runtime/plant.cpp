@@ -12,7 +12,9 @@
 #include "cotrack/model/arc.hpp"
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/stop.hpp"
+#include "cotrack/runtime/tf.hpp"
 
 namespace cotrack::runtime {
 
@@ -76,7 +78,7 @@ struct PlantRobot {
   SimulatedBase base;
   Writer<wire::Odometry> odom;
   CmdVelReader cmd_vel;
-  std::string child_frame;
+  RobotFrames frames;  // odometry's child frame, and the TF odom → base_link
   std::unique_ptr<Reader<wire::Ready>> ready;  // lockstep only
   std::uint64_t taken = 0;                     // commands applied
   NodeAnswer answer;
@@ -85,7 +87,7 @@ struct PlantRobot {
 class Plant {
  public:
   Plant(const Participant& p, const Scenario& s, const PlantOptions& o, void (*log)(const std::string&))
-      : participant_(p), options_(o), log_(log), waitset_(p) {
+      : participant_(p), options_(o), log_(log), waitset_(p), graph_(p), tf_(p, TfWriter::Kind::dynamic) {
     const TopicNames names(o.robot_prefix);
     std::vector<int> ids = o.robots;
     if (ids.empty())
@@ -95,7 +97,7 @@ class Plant {
       const RobotSpec& spec = s.robots[static_cast<std::size_t>(id - 1)];
       PlantRobot r{id, SimulatedBase(spec.initial_pose, 0, spec.drive),
                    Writer<wire::Odometry>(p, names.odom(id), QosProfile::publish_default()),
-                   CmdVelReader(p, names.cmd_vel(id), o.cmd_vel), names.robot_name(id) + "/base_link", nullptr, 0, NodeAnswer{}};
+                   CmdVelReader(p, names.cmd_vel(id), o.cmd_vel), robot_frames(names, id), nullptr, 0, NodeAnswer{}};
       r.cmd_vel.attach_to(waitset_);
       if (o.lockstep) {
         r.ready = std::make_unique<Reader<wire::Ready>>(p, names.ready(id), QosProfile::ready());
@@ -105,6 +107,17 @@ class Plant {
     }
     if (o.clock == ClockSource::sim)
       clock_ = std::make_unique<Writer<wire::Clock>>(p, TopicNames::clock(), QosProfile::publish_default());
+    // One node per plant process in ROS 2's graph (runtime/ros_graph.hpp), as one driver
+    // process with many bases would be.
+    node_ = graph_.add_node("/", kPlantNodeName);
+    for (const PlantRobot& r : robots_) {
+      graph_.add_writer(node_, r.odom.handle());
+      graph_.add_reader(node_, r.cmd_vel.handle());
+      if (r.ready) graph_.add_reader(node_, r.ready->handle());
+    }
+    if (clock_) graph_.add_writer(node_, clock_->handle());
+    graph_.add_writer(node_, tf_.handle());
+    graph_.publish();
   }
 
   PlantReport run() {
@@ -124,12 +137,25 @@ class Plant {
     }
   }
 
+  /// The odometry of t_ns, and each base's <ns>/odom → <ns>/base_link on /tf as a real base's
+  /// driver publishes it, stamped alike (t_ns is never ahead of the clock here). The odometry
+  /// is in the world frame today (so world → <ns>/odom, the nodes' static TF, is the
+  /// identity). A repeat of the same instant (lockstep) repeats the odometry but not the TF:
+  /// tf2 warns of a transform repeated with the same stamp.
   void publish_odometry(std::int64_t t_ns) {
     last_odometry_ns_ = t_ns;
     const wire::Time stamp = time_from_nanoseconds(t_ns);
+    const bool tf_due = t_ns > last_tf_ns_;
+    wire::TFMessage tf;
     for (PlantRobot& r : robots_) {
-      r.odom.write(odometry_of(r.base.pose_at(t_ns), r.base.velocity(), stamp, "world", r.child_frame));
+      const Pose pose = r.base.pose_at(t_ns);
+      r.odom.write(odometry_of(pose, r.base.velocity(), stamp, "world", r.frames.base));
       ++report_.odometry;
+      if (tf_due) tf.transforms.push_back(planar_transform(pose, stamp, r.frames.odom, r.frames.base));
+    }
+    if (tf_due) {
+      tf_.write(tf);
+      last_tf_ns_ = t_ns;
     }
   }
 
@@ -148,6 +174,8 @@ class Plant {
     // fleet's grid origin + m·period, so that with a rate that divides 1/T0 every t_k has
     // odometry stamped t_k (a node then uses it as is, without advancing an older one).
     OriginListener origin(participant_);
+    graph_.add_reader(node_, origin.handle());  // a new endpoint: ROS 2's graph hears of it
+    graph_.publish();
     std::int64_t phase = t0;
     bool aligned = false;
     std::int64_t n = 0;
@@ -330,12 +358,16 @@ class Plant {
   PlantOptions options_;
   void (*log_)(const std::string&);
   std::int64_t last_odometry_ns_ = INT64_MIN;
+  std::int64_t last_tf_ns_ = INT64_MIN;
   std::int64_t next_odom_ns_ = 0;  // sim time: the next odometry instant, odom_index_ periods on
   std::int64_t odom_index_ = 0;
   bool started_ = false;  // lockstep: the clock has left 0
   WaitSet waitset_;
   std::vector<PlantRobot> robots_;
   std::unique_ptr<Writer<wire::Clock>> clock_;
+  RosGraph graph_;
+  std::size_t node_ = 0;
+  TfWriter tf_;
   PlantReport report_;
 };
 

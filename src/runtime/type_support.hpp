@@ -9,6 +9,7 @@
 
 #include "cotrack/runtime/wire.hpp"
 #include "cotrack_msgs/msg/Broadcast.h"
+#include "cotrack_msgs/msg/Origin.h"
 #include "cotrack_msgs/msg/Ready.h"
 #include "geometry_msgs/msg/Twist.h"
 #include "geometry_msgs/msg/TwistStamped.h"
@@ -82,6 +83,9 @@ inline wire::Ready from_c(const cotrack_msgs_msg_dds__Ready_& r) {
   return {from_c(r.header), r.robot_id, from_c(r.until), r.commands};
 }
 
+inline cotrack_msgs_msg_dds__Origin_ to_c(const wire::Origin& o) { return {to_c(o.stamp), o.clock}; }
+inline wire::Origin from_c(const cotrack_msgs_msg_dds__Origin_& o) { return {from_c(o.stamp), o.clock}; }
+
 /// The C type and descriptor of each message.
 template <class M> struct TypeSupport;
 template <> struct TypeSupport<wire::Header> {
@@ -112,6 +116,11 @@ template <> struct TypeSupport<wire::Broadcast> {
 template <> struct TypeSupport<wire::Ready> {
   using C = cotrack_msgs_msg_dds__Ready_;
   static const dds_topic_descriptor_t* descriptor() { return &cotrack_msgs_msg_dds__Ready__desc; }
+};
+
+template <> struct TypeSupport<wire::Origin> {
+  using C = cotrack_msgs_msg_dds__Origin_;
+  static const dds_topic_descriptor_t* descriptor() { return &cotrack_msgs_msg_dds__Origin__desc; }
 };
 
 }  // namespace cotrack::runtime::detail

@@ -38,7 +38,7 @@ TEST(LaunchPlan, ThePlantTheNodesInRobotOrderThenTheLeaderEachWithItsArguments) 
   EXPECT_EQ(plant.name, "plant");
   EXPECT_EQ(plant.role, LaunchRole::plant);
   EXPECT_EQ(plant.log, "plant.log");
-  EXPECT_EQ(plant.args, (Args{"plant", "paper.yaml", "--set", "controller.kv=2", "--domain", "77", "--cmd-vel", "twist",
+  EXPECT_EQ(plant.args, (Args{"plant", "paper.yaml", "--set", "controller.kv=2", "--domain", "77", "--ros-distro", "jazzy", "--cmd-vel", "twist",
                               "--robot-prefix", "robot", "--odom-lead", "0.005"}));
   const Args control{"--rt-priority", "0", "--control-threads", "0", "--sched-slice", "0.0001"};
   for (int i = 1; i <= 4; ++i) {
@@ -48,7 +48,7 @@ TEST(LaunchPlan, ThePlantTheNodesInRobotOrderThenTheLeaderEachWithItsArguments) 
     EXPECT_EQ(node.first_robot, i);
     EXPECT_EQ(node.last_robot, i);
     EXPECT_EQ(node.log, "node-" + std::to_string(i) + ".log");
-    Args expected{"node", "paper.yaml", "--set", "controller.kv=2", "--domain", "77", "--robot", std::to_string(i),
+    Args expected{"node", "paper.yaml", "--set", "controller.kv=2", "--domain", "77", "--ros-distro", "jazzy", "--robot", std::to_string(i),
                   "--rate", "50", "--cmd-vel", "twist", "--robot-prefix", "robot", "--loss", "0", "--seed", "0",
                   "--report", "L/node-{}.json"};
     expected.insert(expected.end(), control.begin(), control.end());
@@ -58,7 +58,7 @@ TEST(LaunchPlan, ThePlantTheNodesInRobotOrderThenTheLeaderEachWithItsArguments) 
   EXPECT_EQ(plan.leader(), 5u);
   const PlannedProcess& leader = plan.processes[5];
   EXPECT_EQ(leader.role, LaunchRole::leader);
-  Args expected{"leader", "paper.yaml", "--set", "controller.kv=2", "--domain", "77", "--subscriber-wait", "30",
+  Args expected{"leader", "paper.yaml", "--set", "controller.kv=2", "--domain", "77", "--ros-distro", "jazzy", "--subscriber-wait", "30",
                 "--odom-readers", "1", "--report", "L/leader.json"};
   expected.insert(expected.end(), control.begin(), control.end());
   EXPECT_EQ(leader.args, expected);
@@ -76,7 +76,7 @@ TEST(LaunchPlan, SimTimeGoesToEveryProcessAndTheLockstepPlantWaitsForTwoOdometry
   EXPECT_EQ(plan.duration_s, 5.0);
   EXPECT_FALSE(plan.odom_lead_s.has_value());
   for (const PlannedProcess& p : plan.processes) EXPECT_EQ(p.args.back(), "--sim-time") << p.name;
-  EXPECT_EQ(plan.processes[0].args, (Args{"plant", "paper.yaml", "--set", "controller.kv=2", "--domain", "77",
+  EXPECT_EQ(plan.processes[0].args, (Args{"plant", "paper.yaml", "--set", "controller.kv=2", "--domain", "77", "--ros-distro", "jazzy",
                                           "--cmd-vel", "twist", "--robot-prefix", "robot", "--real-time-factor", "0",
                                           "--lockstep", "--odom-readers", "2", "--sim-time"}));
   o.paced = true;
@@ -97,10 +97,10 @@ TEST(LaunchPlan, RobotsHostedThreePerProcessLeaveTheRemainderInTheLast) {
   ASSERT_EQ(plan.node_processes, 2u);
   EXPECT_EQ(plan.processes[1].name, "node 1-3");
   EXPECT_EQ(plan.processes[1].log, "node-1-3.log");
-  EXPECT_EQ(plan.processes[1].args[6], "--robots");
-  EXPECT_EQ(plan.processes[1].args[7], "1-3");
+  EXPECT_EQ(plan.processes[1].args[8], "--robots");
+  EXPECT_EQ(plan.processes[1].args[9], "1-3");
   EXPECT_EQ(plan.processes[2].name, "node 4");
-  EXPECT_EQ(plan.processes[2].args[6], "--robot");
+  EXPECT_EQ(plan.processes[2].args[8], "--robot");
   EXPECT_EQ(plan.process_of_robot(2), 1u);
   EXPECT_EQ(plan.process_of_robot(4), 2u);
   EXPECT_THROW(plan.process_of_robot(5), std::out_of_range);

@@ -9,7 +9,8 @@
 // Times are integer nanoseconds on that source: since the epoch, or since the simulator's 0.
 //
 // The leader announces the origin, the clock time at which t = 0, on rt/cotrack/origin as a
-// std_msgs/Header: stamp = the origin, frame_id = "system" or "sim" (the source it is on).
+// cotrack_msgs/Origin (msg/Origin.msg): stamp = the origin, clock = SYSTEM or SIM (the source
+// it is on). Not a std_msgs/Header: ROS tools read a Header's frame_id as a TF frame.
 // It is reliable and transient-local with depth 1, so a process that starts (or restarts)
 // later still receives it; the announcer keeps its writer for as long as it lives.
 
@@ -37,27 +38,30 @@ class OriginAnnouncer {
  public:
   OriginAnnouncer(const Participant& participant, const TimeOrigin& origin);
   const TimeOrigin& origin() const noexcept { return origin_; }
+  /// The writer's DDS handle (for runtime/ros_graph.hpp).
+  dds_entity_t handle() const noexcept { return writer_.handle(); }
 
  private:
   TimeOrigin origin_;
-  Writer<wire::Header> writer_;
+  Writer<wire::Origin> writer_;
 };
 
 /// Receives the origin (also when it was announced before this process started).
 class OriginListener {
  public:
   explicit OriginListener(const Participant& participant);
-  /// The newest origin heard so far, without blocking. Announcements whose frame_id is not a
-  /// clock source are ignored and counted (ignored()).
+  /// The newest origin heard so far, without blocking. Announcements whose clock is neither
+  /// SYSTEM nor SIM (or that are malformed) are dropped and counted (ignored()).
   std::optional<TimeOrigin> poll();
   /// Waits at most `timeout` (returns early on stop_requested()).
   std::optional<TimeOrigin> wait(std::chrono::nanoseconds timeout);
-  std::uint64_t ignored() const noexcept { return ignored_; }
+  std::uint64_t ignored() const noexcept { return reader_.rejected(); }
+  /// The reader's DDS handle (for runtime/ros_graph.hpp).
+  dds_entity_t handle() const noexcept { return reader_.handle(); }
 
  private:
-  Reader<wire::Header> reader_;
+  Reader<wire::Origin> reader_;
   std::optional<TimeOrigin> origin_;
-  std::uint64_t ignored_ = 0;
 };
 
 /// Now on the fleet's clock, and bounded waits for it to reach a time.
@@ -79,6 +83,8 @@ class FleetClock {
   }
   /// /clock messages heard, and dropped as invalid (sim only).
   std::uint64_t clock_messages() const noexcept;
+  /// The /clock reader's DDS handle; 0 on the system clock (for runtime/ros_graph.hpp).
+  dds_entity_t handle() const noexcept { return clock_ ? clock_->handle() : 0; }
   std::uint64_t clock_rejected() const noexcept;
 
  private:

@@ -32,6 +32,8 @@ class CmdVelWriter {
   void write(const Velocity& u, const wire::Time& stamp);
   std::uint32_t matched_readers() const;
   CmdVelType type() const noexcept { return type_; }
+  /// The DDS writer's handle (for runtime/ros_graph.hpp).
+  dds_entity_t handle() const noexcept { return twist_ ? twist_->handle() : stamped_->handle(); }
 
  private:
   CmdVelType type_;
@@ -55,6 +57,8 @@ class CmdVelReader {
   void attach_to(WaitSet& waitset) const;
   std::uint64_t accepted() const noexcept;
   std::uint64_t rejected() const noexcept;
+  /// The DDS reader's handle (for runtime/ros_graph.hpp).
+  dds_entity_t handle() const noexcept { return twist_ ? twist_->handle() : stamped_->handle(); }
 
  private:
   std::unique_ptr<Reader<wire::Twist>> twist_;

@@ -1,7 +1,9 @@
 #pragma once
 // A thin RAII layer over Cyclone DDS's C API: one class per entity, nothing else.
 //
-//   Participant  joins a DDS domain (the id from --domain or ROS_DOMAIN_ID, see domain.hpp);
+//   Participant  joins a DDS domain (the id from --domain or ROS_DOMAIN_ID, see domain.hpp) as
+//                a ROS 2 participant of a given distro: USER_DATA `enclave=/;` as rmw sets it,
+//                and the distro for its ros_discovery_info (runtime/ros_graph.hpp);
 //   Writer<M>    a topic and a data writer of message M (wire.hpp);
 //   Reader<M>    a topic and a data reader of M; take() drops and counts invalid messages;
 //   WaitSet      blocks, for a bounded time, until one of its readers has data.
@@ -56,20 +58,30 @@ class Entity {
   dds_entity_t handle_ = 0;
 };
 
+/// The ROS 2 distribution whose wire a participant speaks where they differ: only the size of
+/// rmw_dds_common's Gid on ros_discovery_info (Jazzy 16 bytes, Humble 24; ros_graph.hpp).
+enum class RosDistro { jazzy, humble };
+
 /// A DDS domain participant.
 class Participant {
  public:
-  /// Joins `domain_id` (0..232) with the configuration of CYCLONEDDS_URI (if set).
+  /// Joins `domain_id` (0..232) with the configuration of CYCLONEDDS_URI (if set), with the
+  /// participant USER_DATA `enclave=/;` that rmw_cyclonedds gives a participant without
+  /// security (ROS 2's graph tools read the enclave from it).
   /// InputError (naming CYCLONEDDS_URI or the domain) when DDS cannot start; Cyclone's own
   /// log lines about it are captured into that one message instead of being printed.
-  explicit Participant(std::uint32_t domain_id);
+  explicit Participant(std::uint32_t domain_id, RosDistro distro = RosDistro::jazzy);
 
   dds_entity_t handle() const noexcept { return entity_.get(); }
   std::uint32_t domain_id() const noexcept { return domain_id_; }
+  RosDistro ros_distro() const noexcept { return distro_; }
+  /// The enclave in USER_DATA ("/": no security).
+  static constexpr const char* enclave() noexcept { return "/"; }
 
  private:
   Entity entity_;
   std::uint32_t domain_id_ = 0;
+  RosDistro distro_ = RosDistro::jazzy;
 };
 
 struct QosProfile {
@@ -99,6 +111,13 @@ struct QosProfile {
   /// A process's start-up announcement to its launch (rt/<prefix>I/cotrack/started):
   /// reliable, transient-local, keep-last 1, so a launch that subscribes late still hears it.
   static QosProfile started() { return {Reliability::reliable, Durability::transient_local, 1}; }
+  /// ros_discovery_info, as rmw_dds_common's context: reliable, transient-local, keep-last 1.
+  static QosProfile discovery() { return {Reliability::reliable, Durability::transient_local, 1}; }
+  /// rt/tf published, as tf2_ros's DynamicBroadcasterQoS: reliable, volatile, keep-last 100.
+  static QosProfile tf() { return {Reliability::reliable, Durability::volatile_, 100}; }
+  /// rt/tf_static published, as tf2_ros's StaticBroadcasterQoS: reliable, transient-local,
+  /// keep-last 1 (so each publisher sends all its static transforms in one message).
+  static QosProfile tf_static() { return {Reliability::reliable, Durability::transient_local, 1}; }
 };
 
 /// A received message with what DDS says about it.

@@ -14,8 +14,11 @@
 //   rt/<prefix>I/cotrack/ready      cotrack_msgs/Ready                    (node → lockstep simulator, sim time)
 //   rt/<prefix>I/cotrack/started    cotrack_msgs/Ready                    (node → launch, once, transient-local)
 //   rt/leader/odom                  nav_msgs/Odometry                     (leader → viewers)
-//   rt/cotrack/origin               std_msgs/Header                       (leader → all, transient-local)
+//   rt/cotrack/origin               cotrack_msgs/Origin                   (leader → all, transient-local)
 //   rt/clock                        rosgraph_msgs/Clock                   (simulator → all, --sim-time)
+//   rt/tf                           tf2_msgs/TFMessage                    (plant: odom → base_link; leader)
+//   rt/tf_static                    tf2_msgs/TFMessage                    (node: world → odom, transient-local)
+//   ros_discovery_info              rmw_dds_common/ParticipantEntitiesInfo (every participant; no rt/)
 
 #include <cstdint>
 #include <string>
@@ -43,6 +46,10 @@ class TopicNames {
   const std::string& robot_prefix() const noexcept { return prefix_; }
   /// `<prefix>I`, the robot's ROS namespace.
   std::string robot_name(int robot) const;
+  /// The robot's ROS namespace as ROS 2's graph shows it, `/<prefix>I`: where its node
+  /// (cotrack_node) appears in `ros2 node list` (runtime/ros_graph.hpp). The one place a
+  /// robot's namespace is made, so that per-robot bindings can change it.
+  std::string ros_namespace(int robot) const;
   std::string cmd_vel(int robot) const;
   std::string odom(int robot) const;
   /// Robot `robot`'s broadcasts; robot 0 is the leader: rt/leader/cotrack/broadcast.
@@ -57,6 +64,10 @@ class TopicNames {
   static std::string leader_odom() { return "rt/leader/odom"; }
   static std::string origin() { return "rt/cotrack/origin"; }
   static std::string clock() { return "rt/clock"; }
+  static std::string tf() { return "rt/tf"; }
+  static std::string tf_static() { return "rt/tf_static"; }
+  /// rmw_dds_common's graph topic: not a ROS topic, so without the rt/ prefix.
+  static std::string discovery() { return "ros_discovery_info"; }
 
  private:
   std::string prefix_;

@@ -32,6 +32,7 @@ struct LaunchOptions {
   std::vector<std::string> scenario_sets;  ///< --set KEY=VALUE, in order
   std::uint32_t domain = 0;
   std::string robot_prefix = "robot";
+  std::string ros_distro = "jazzy";  ///< --ros-distro, given to every process (runtime/ros_graph.hpp)
   double duration_s = std::numeric_limits<double>::quiet_NaN();  ///< NaN: simulation.t_final
   bool sim_time = false;
   bool no_plant = false;

@@ -56,6 +56,12 @@ class OdometryRecorder {
   /// Node r's track (0: the leader).
   const OdometryTrack& track(std::size_t r) const { return tracks_.at(r); }
   const std::vector<OdometryTrack>& tracks() const noexcept { return tracks_; }
+  /// The readers' DDS handles (for runtime/ros_graph.hpp).
+  std::vector<dds_entity_t> handles() const {
+    std::vector<dds_entity_t> out;
+    for (const auto& r : readers_) out.push_back(r.handle());
+    return out;
+  }
 
  private:
   std::vector<Reader<wire::Odometry>> readers_;

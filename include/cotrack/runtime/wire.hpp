@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace cotrack::runtime::wire {
 
@@ -103,6 +104,54 @@ struct Ready {
   std::uint64_t commands = 0;
 };
 
+/// cotrack_msgs::msg::dds_::Origin_ (msg/Origin.msg): the leader's t = 0, `stamp` on the clock
+/// `clock` names (kSystem: the system clock; kSim: the newest /clock).
+struct Origin {
+  static constexpr std::uint8_t kSystem = 0;
+  static constexpr std::uint8_t kSim = 1;
+  Time stamp;
+  std::uint8_t clock = kSystem;
+};
+
+/// geometry_msgs::msg::dds_::Transform_
+struct Transform {
+  Vector3 translation;
+  Quaternion rotation;
+};
+
+/// geometry_msgs::msg::dds_::TransformStamped_ — child_frame_id's pose in header.frame_id.
+struct TransformStamped {
+  Header header;
+  std::string child_frame_id;
+  Transform transform;
+};
+
+/// tf2_msgs::msg::dds_::TFMessage_ (rt/tf, rt/tf_static)
+struct TFMessage {
+  std::vector<TransformStamped> transforms;
+};
+
+/// rmw_dds_common::msg::dds_::Gid_: a DDS GUID (16 bytes, wire order), zero-padded to the
+/// distro's size (Jazzy 16, Humble 24; runtime/ros_graph.hpp).
+struct Gid {
+  std::vector<std::uint8_t> data;
+};
+
+/// rmw_dds_common::msg::dds_::NodeEntitiesInfo_: one ROS node and its endpoints.
+struct NodeEntitiesInfo {
+  std::string node_namespace;
+  std::string node_name;
+  std::vector<Gid> reader_gid_seq;
+  std::vector<Gid> writer_gid_seq;
+};
+
+/// rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_ (ros_discovery_info): a participant's
+/// GID and its nodes.
+struct ParticipantEntitiesInfo {
+  Gid gid;
+  std::vector<NodeEntitiesInfo> node_entities_info_seq;
+};
+
 /// Whether a received message may be used: every floating-point field finite and every
 /// Time's nanosec below 1e9. The readers drop (and count) the messages that are not.
 bool is_valid(const Time& m) noexcept;
@@ -113,5 +162,6 @@ bool is_valid(const Odometry& m) noexcept;
 bool is_valid(const Clock& m) noexcept;
 bool is_valid(const Broadcast& m) noexcept;
 bool is_valid(const Ready& m) noexcept;
+bool is_valid(const Origin& m) noexcept;  ///< also: clock is kSystem or kSim
 
 }  // namespace cotrack::runtime::wire
