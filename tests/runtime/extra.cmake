@@ -25,6 +25,33 @@ target_compile_definitions(test_runtime PRIVATE
   COTRACK_ROS_PEER_TYPEINFO="$<TARGET_FILE:ros_twist_peer_typeinfo>"
   COTRACK_ROS_PEER_NOTYPEINFO="$<TARGET_FILE:ros_twist_peer_notypeinfo>")
 
+# An independent ROS 2 graph and TF observer for tests/runtime/ros_graph_test.cpp: its own IDL
+# of rmw_dds_common's ParticipantEntitiesInfo and tf2_msgs' TFMessage, once per Gid size
+# (Jazzy 16 bytes, Humble 24), never linked with cotrack_runtime.
+foreach(distro jazzy humble)
+  if(distro STREQUAL "jazzy")
+    set(gid_size 16)
+  else()
+    set(gid_size 24)
+  endif()
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/ros_graph_peer_${distro}_idl)
+  add_custom_command(
+    OUTPUT ${out}/RosGraph.c ${out}/RosGraph.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
+    COMMAND ${COTRACK_IDLC} -x final -t -D GID_SIZE=${gid_size} -o ${out} ${peer_dir}/RosGraph.idl
+    DEPENDS ${peer_dir}/RosGraph.idl
+    COMMENT "idlc (graph peer, ${distro}) RosGraph.idl"
+    VERBATIM)
+  add_executable(ros_graph_peer_${distro} ${peer_dir}/ros_graph_peer.c ${out}/RosGraph.c)
+  target_include_directories(ros_graph_peer_${distro} PRIVATE ${out})
+  target_compile_definitions(ros_graph_peer_${distro} PRIVATE GID_SIZE=${gid_size})
+  target_link_libraries(ros_graph_peer_${distro} PRIVATE CycloneDDS::ddsc)
+  add_dependencies(test_runtime ros_graph_peer_${distro})
+endforeach()
+target_compile_definitions(test_runtime PRIVATE
+  COTRACK_ROS_GRAPH_PEER_JAZZY="$<TARGET_FILE:ros_graph_peer_jazzy>"
+  COTRACK_ROS_GRAPH_PEER_HUMBLE="$<TARGET_FILE:ros_graph_peer_humble>")
+
 # `cotrack launch` end to end (tests/launch): six processes paced by the wall clock, so these
 # run alone (RUN_SERIAL) — another test's load on 2 cores would add scheduling lag to the
 # deviation they measure (docs/runtime.md, "The tolerance of a network run").
