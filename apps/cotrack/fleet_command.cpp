@@ -84,6 +84,8 @@ int fleet(const FleetArgs& args) {
              n, edges, j["intervals"].get<std::size_t>(), j["wall_s"].get<double>(),
              j["ns_per_robot_interval"].get<double>(), j["final_max_error"].get<double>(),
              result.diverged ? " (diverged)" : "", args.out);
+  if (result.diverged)
+    fmt::print("  DIVERGED at t = {} s: {}\n", j["diverged_at_s"].get<double>(), j["diverged_reason"].get<std::string>());
   if (!result.note.empty()) fmt::print(stderr, "cotrack: note: {}\n", result.note);
   return result.diverged ? 1 : 0;
 }

@@ -87,7 +87,7 @@ std::string format_optional(const nlohmann::ordered_json& v, const char* unit) {
   return v.is_null() ? std::string("never") : fmt::format("{:.4g}{}", v.get<double>(), unit);
 }
 
-void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path& folder) {
+void print_summary(const Scenario& scenario, const nlohmann::ordered_json& s, const std::filesystem::path& folder) {
   if (s.contains("kanayama"))
     fmt::print("{} — {} law, kx = {}, ky = {}, kθ = {}", s["scenario"].get<std::string>(),
                s["law"].get<std::string>(), s["kanayama"]["kx"].get<double>(), s["kanayama"]["ky"].get<double>(),
@@ -96,10 +96,16 @@ void print_summary(const nlohmann::ordered_json& s, const std::filesystem::path&
     fmt::print("{} — {} law, kv = {}, kω = {}", s["scenario"].get<std::string>(),
                s["law"].get<std::string>(), s["kv"].get<double>(), s["komega"].get<double>());
   if (s["law"] != "continuous" && s["law"] != "kanayama") fmt::print(", T0 = {} s", s["period_s"].get<double>());
-  fmt::print(", {} robots, t_final = {} s\n", s["num_robots"].get<int>(),
-             s["t_final_s"].get<double>());
+  // The header says what ran: the scenario's horizon, and where the outputs end when that is
+  // not t_final (a divergence, or an output grid that does not reach it).
+  const double t_final = scenario.simulation.t_final_s;
+  fmt::print(", {} robots, t_final = {} s\n", s["num_robots"].get<int>(), t_final);
   if (s["diverged"].get<bool>())
-    fmt::print("  DIVERGED: {}\n", s["diverged_reason"].get<std::string>());
+    fmt::print("  DIVERGED at t = {} s (outputs up to {} s kept): {}\n", s["diverged_at_s"].get<double>(),
+               s["t_final_s"].get<double>(), s["diverged_reason"].get<std::string>());
+  else if (const double last = last_output_time(scenario); last != t_final)
+    fmt::print("  outputs end at {} s: t_final = {} s is not a multiple of simulation.output_period = {} s\n", last,
+               t_final, scenario.simulation.output_period_s);
   fmt::print("  {:<6} {:>12} {:>12} {:>12} {:>12}\n", "robot", "ex", "ey", "etheta", "|e|");
   for (const auto& r : s["final_errors"])
     fmt::print("  {:<6} {:>12.3e} {:>12.3e} {:>12.3e} {:>12.3e}\n", r["robot"].get<int>(),
@@ -142,7 +148,6 @@ int run(const RunArgs& args) {
     bar.update(f);
   };
   if (!backstops.note.empty()) fmt::print(stderr, "cotrack: note: {}\n", backstops.note);
-  options.max_abs_state = backstops.max_abs_state;
   options.max_steps = backstops.max_steps;
 
   // --mcap: the same samples as the fleet's topics, renamed into place with the other outputs.
@@ -177,7 +182,7 @@ int run(const RunArgs& args) {
   const BodiesSummary body_summary = report_of_run.bodies();
   write_json(staged.file("summary.json"), summary);
   staged.commit();
-  print_summary(summary, folder);
+  print_summary(scenario, summary, folder);
   if (result.engine.engine == Engine::fleet) {
     fmt::print("  engine: fleet (exact for this scenario; --engine general runs the general simulator)\n");
     if (const std::string note = fleet_turn_note(result.fleet_max_turn_rad); !note.empty())

@@ -80,7 +80,8 @@ Action add_sweep_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "sweep",
       "Run a scenario many times, varying initial states, graphs and scenario keys, and write\n"
-      "one CSV row per run (run,seed,<params>,final_error,settling_time,decay_rate,diverged).\n"
+      "one CSV row per run (run,seed,<params>,final_error,settling_time,decay_rate,diverged,threshold:\n"
+      "the settling threshold of analysis.threshold; diverged by the rule of docs/outputs.md).\n"
       "Rows come in run order whatever --threads; --resume continues an interrupted file.\n\n"
       "Examples:\n"
       "  cotrack sweep --runs 10000 --seed 1 --initial random:2 --out mc.csv\n"

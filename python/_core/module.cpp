@@ -283,7 +283,7 @@ py::dict analyze(const std::shared_ptr<CoreScenario>& ptr, bool empirical, const
         const auto [lo, hi, n] = parse_period_sweep(sweep_period);
         const std::vector<double> periods = analysis::log_spaced(lo, hi, n);
         for (std::size_t k = 0; k < periods.size(); ++k) {
-          const analysis::PeriodTrial trial = analysis::try_period(s, periods[k]);
+          const analysis::PeriodTrial trial = analysis::try_period(s, periods[k], analysis::ConvergenceCriterion::of(s));
           period.push_back(trial.period_s);
           final_error.push_back(trial.final_error);
           max_error.push_back(trial.max_error);
@@ -357,7 +357,7 @@ py::dict sweep(const std::string& text, const std::string& source, const std::ve
   const auto n = static_cast<py::ssize_t>(results.size());
   std::vector<std::uint64_t> run(results.size()), seeds(results.size());
   std::vector<double> values(results.size() * keys.size()), final_error(results.size()),
-      settling(results.size()), decay(results.size());
+      settling(results.size()), decay(results.size()), threshold(results.size());
   py::array_t<bool> diverged(n);
   for (std::size_t k = 0; k < results.size(); ++k) {
     const SweepRunResult& r = results[k];
@@ -368,6 +368,7 @@ py::dict sweep(const std::string& text, const std::string& source, const std::ve
     settling[k] = r.settling_time.value_or(std::nan(""));
     decay[k] = r.decay_rate.value_or(std::nan(""));
     diverged.mutable_at(static_cast<py::ssize_t>(k)) = r.diverged;
+    threshold[k] = r.threshold;
   }
   py::dict out;
   out["header"] = header;
@@ -380,6 +381,7 @@ py::dict sweep(const std::string& text, const std::string& source, const std::ve
   out["settling_time"] = owned(std::move(settling), {n});
   out["decay_rate"] = owned(std::move(decay), {n});
   out["diverged"] = diverged;
+  out["threshold"] = owned(std::move(threshold), {n});
   return out;
 }
 

@@ -7,7 +7,6 @@ RunStream run_scenario(const Scenario& scenario, const RunObserver& observer, co
   RunOptions options;
   options.engine = backstops.engine.engine;
   options.progress = progress;
-  options.max_abs_state = backstops.max_abs_state;
   options.max_steps = backstops.max_steps;
   return stream_run(scenario, observer, options);
 }

@@ -299,7 +299,8 @@ def analyze(scenario, *, sweep_period=None, empirical=True, progress=None):
 class SweepResult(np.ndarray):
     """The rows of ``cotrack sweep``'s CSV as a numpy structured array, one per run, in run
     order: fields run, seed, one per ``param`` key (named by the key), final_error,
-    settling_time, decay_rate (NaN where the CSV cell is empty) and diverged (bool).
+    settling_time, decay_rate (NaN where the CSV cell is empty), diverged (bool) and threshold
+    (the settling threshold of analysis.threshold).
     ``columns`` is the CSV header's list of names."""
 
     def to_frame(self):
@@ -319,12 +320,12 @@ class SweepResult(np.ndarray):
 def _dtype(params):
     return np.dtype([("run", "u8"), ("seed", "u8")] + [(key, "f8") for key in params]
                     + [("final_error", "f8"), ("settling_time", "f8"), ("decay_rate", "f8"),
-                       ("diverged", "?")])
+                       ("diverged", "?"), ("threshold", "f8")])
 
 
 def _rows(raw):
     rows = np.empty(len(raw["run"]), dtype=_dtype(raw["params"]))
-    for name in ("run", "seed", "final_error", "settling_time", "decay_rate", "diverged"):
+    for name in ("run", "seed", "final_error", "settling_time", "decay_rate", "diverged", "threshold"):
         rows[name] = raw[name]
     for p, key in enumerate(raw["params"]):
         rows[key] = raw["values"][:, p]
@@ -435,7 +436,8 @@ class FleetRun:
 
     @property
     def diverged(self):
-        """The run stopped: a pose was no longer finite (summary["diverged_at"] says when)."""
+        """The run broke the divergence rule (a state not finite, or the max formation error
+        above simulation.divergence_bound) and stopped: summary["diverged_at_s"] says when."""
         return bool(self.summary.get("diverged"))
 
     def __repr__(self):

@@ -8,9 +8,7 @@
 namespace cotrack {
 
 namespace {
-double norm3(const FormationError& e) {
-  return std::sqrt(e.ex * e.ex + e.ey * e.ey + e.etheta * e.etheta);
-}
+double norm3(const FormationError& e) { return formation_error_norm(e); }
 /// max(worst, n) where a NaN, once met, stays: a robot whose pose is not a number makes E not a
 /// number (std::max would skip it and read the fleet as close).
 void raise_to(double& worst, double n) {

@@ -69,7 +69,8 @@ Assumption2 assumption2(const Scenario& s) {
   return out;
 }
 
-ScenarioAnalysis analyze_scenario(const Scenario& s, const AnalyzeOptions& options) {
+namespace {
+ScenarioAnalysis certificates(const Scenario& s, const AnalyzeOptions& options) {
   ScenarioAnalysis out;
   const double horizon = s.simulation.t_final_s;
   AssumptionsReport& A = out.assumptions;
@@ -109,7 +110,8 @@ ScenarioAnalysis analyze_scenario(const Scenario& s, const AnalyzeOptions& optio
   in.T0 = s.controller.period_s;
 
   if (!A.spanning_tree) {
-    out.unavailable.push_back("graph, constants, sampling, kexp: Assumption 3 fails (no spanning tree from the leader)");
+    out.unavailable.push_back("graph, constants, sampling, theta-limit, empirical limit, kexp: Assumption 3 fails (no spanning tree "
+        "from the leader)");
     return out;
   }
   out.graph = graph_certificate(in.H);
@@ -117,11 +119,6 @@ ScenarioAnalysis analyze_scenario(const Scenario& s, const AnalyzeOptions& optio
   // T1* = h1/h2 needs only the graph and kω, not the leader (Theorem 3, Step 1).
   out.T1_star = (in.komega * out.graph->lambda_min_Q / out.graph->lambda_max_D) /
                 (2.0 * in.komega * in.komega * out.graph->norm_H * out.graph->norm_DH / out.graph->lambda_min_D);
-  if (options.empirical_limit) {
-    EmpiricalLimitOptions e = options.empirical;
-    if (e.upper_bound_s <= 0) e.upper_bound_s = *out.theta_limit * 1.001;  // θ̄ cannot converge there
-    out.empirical = empirical_sampling_limit(s, e);
-  }
   std::vector<std::string> failed;
   if (!A.M.pass) failed.push_back("Assumption 1 (bounded leader)");
   if (!A.omega_bar.pass) failed.push_back("Assumption 2 (bounded ω0, ω̇0)");
@@ -136,6 +133,22 @@ ScenarioAnalysis analyze_scenario(const Scenario& s, const AnalyzeOptions& optio
   out.sampling = sampling_bounds(in, *out.graph, *out.constants);
   out.kexp = kexp_bound(out.r0, in, *out.graph, *out.constants);
   return out;
+}
+
+}  // namespace
+
+ScenarioAnalysis analyze_scenario(const Scenario& s, const AnalyzeOptions& options) {
+  ScenarioAnalysis out = certificates(s, options);
+  if (options.empirical_limit) add_empirical_limit(s, out, options.empirical);
+  return out;
+}
+
+void add_empirical_limit(const Scenario& s, ScenarioAnalysis& a, const EmpiricalLimitOptions& options) {
+  if (!a.theta_limit) return;  // Assumption 3 fails: `unavailable` says why
+  EmpiricalLimitOptions e = options;
+  e.criterion = ConvergenceCriterion::of(s);  // analysis.threshold (analysis/convergence.hpp)
+  if (e.upper_bound_s <= 0) e.upper_bound_s = *a.theta_limit * 1.001;  // θ̄ cannot converge there
+  a.empirical = empirical_sampling_limit(s, e);
 }
 
 }  // namespace cotrack::analysis

@@ -96,7 +96,20 @@ json analysis_json(const Scenario& s, const analysis::ScenarioAnalysis& a) {
   }
   if (!a.sampling && a.T1_star) sampling["T1_star"] = num(*a.T1_star);  // needs only the graph and kω
   if (a.theta_limit) sampling["theta_limit"] = num(*a.theta_limit);
-  if (a.empirical) {
+  if (a.empirical && !a.empirical->found) {
+    // No limit: said, with why and what it cost (the certificates above stand).
+    sampling["empirical_found"] = false;
+    sampling["empirical_reason"] = a.empirical->reason;
+    sampling["empirical_criterion"] = fmt::format("E(t_final) < {:g} (analysis.threshold)",
+                                                  a.empirical->options.criterion.converged_error);
+    if (!a.empirical->stopped.empty()) sampling["empirical_stopped"] = a.empirical->stopped;
+    sampling["empirical_trials"] = a.empirical->trials.size();
+    sampling["empirical_cpu_s"] = a.empirical->cpu_s;
+  } else if (!a.empirical && a.theta_limit) {
+    sampling["empirical_found"] = false;
+    sampling["empirical_reason"] = a.empirical_absent;
+  }
+  if (a.empirical && a.empirical->found) {
     sampling["empirical_limit"] = num(a.empirical->limit_s);
     sampling["empirical_failing"] = num(a.empirical->failing_s);
     sampling["empirical_criterion"] = fmt::format(
@@ -104,8 +117,9 @@ json analysis_json(const Scenario& s, const analysis::ScenarioAnalysis& a) {
         "with max formation error below {:g}; bisection to {:g}%",
         a.empirical->options.criterion.converged_error, 100 * a.empirical->options.relative_tolerance);
     sampling["empirical_trials"] = a.empirical->trials.size();
+    if (!a.empirical->stopped.empty()) sampling["empirical_stopped"] = a.empirical->stopped;
   }
-  if (a.sampling && a.empirical) sampling["empirical_limit_over_T_star"] = num(a.empirical->limit_s / a.sampling->T_star);
+  if (a.sampling && a.empirical && a.empirical->found) sampling["empirical_limit_over_T_star"] = num(a.empirical->limit_s / a.sampling->T_star);
   if (a.sampling && a.theta_limit) sampling["theta_limit_over_T_star"] = num(*a.theta_limit / a.sampling->T_star);
   if (!sampling.empty()) out["sampling"] = sampling;
   if (a.kexp) {

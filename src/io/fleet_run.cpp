@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cotrack/analysis/convergence.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/error.hpp"
 #include "cotrack/io/requests.hpp"
@@ -156,11 +157,13 @@ FleetResult run_fleet(FleetPlan&& plan, const FleetEngine::Observer& observer,
   options.threads = threads;
   options.imperfections = s.imperfections;  // network delay and loss, sensing noise
   options.seed = s.seed;
+  options.divergence_bound = s.simulation.divergence_bound;  // the one rule (sim/divergence.hpp)
+  const double threshold = convergence_threshold(s.analysis.threshold, plan.offsets);
   FleetEngine engine(s.leader, s.controller.period_s, s.simulation.t_final_s, s.controller.law, s.controller.gains,
                      std::move(plan.graph), std::move(plan.shifted), std::move(plan.offsets), options);
   // The engine reports every sample k = 0..K, the last at t_K = t_final exactly
   // (sim/sampling_grid.hpp): the metrics stream, holding nothing per sample.
-  RunMetrics metrics(RunMetricsOptions{.horizon_s = s.simulation.t_final_s});
+  RunMetrics metrics(RunMetricsOptions{.settle_threshold = threshold, .horizon_s = s.simulation.t_final_s});
   const std::size_t K = engine.num_intervals();
   engine.run([&](const FleetEngine& e, std::size_t k) {
     metrics.add(e.time(), e.shifted_poses());
@@ -171,13 +174,13 @@ FleetResult run_fleet(FleetPlan&& plan, const FleetEngine::Observer& observer,
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const RunSummary sum = metrics.summary();
   // The common schema, then what only the fleet engine reports.
-  const std::string reason =
-      engine.diverged() ? fmt::format("a pose stopped being finite after the sample at t = {} s", engine.diverged_at())
-                        : std::string();
   FleetResult out;
   out.diverged = engine.diverged();
   nlohmann::ordered_json& j = out.summary;
-  j = summary_json(s, sum, {.engine = "fleet", .num_robots = n, .diverged = engine.diverged(), .diverged_reason = reason});
+  j = summary_json(s, sum,
+                   {.engine = "fleet", .num_robots = n, .diverged = engine.diverged(),
+                    .diverged_at_s = engine.diverged_at(),
+                    .diverged_reason = engine.diverged() ? engine.divergence_message() : std::string()});
   j["edges"] = plan.edges;
   j["intervals"] = K;
   j["threads"] = threads;
@@ -185,7 +188,6 @@ FleetResult run_fleet(FleetPlan&& plan, const FleetEngine::Observer& observer,
   j["wall_s"] = wall;
   j["ns_per_robot_interval"] = wall * 1e9 / static_cast<double>(n) / static_cast<double>(K);
   j["engine_bytes"] = engine.memory_bytes();
-  if (engine.diverged()) j["diverged_at"] = engine.diverged_at();
   j["max_turn_per_interval"] = engine.max_turn_per_interval();
   if (!s.imperfections.ideal()) {  // the network's traffic, in total (as cotrack run's)
     const NodeTraffic tr = engine.traffic();

@@ -149,22 +149,20 @@ RunBackstops check_run_request(const Scenario& scenario, bool lyapunov, bool for
   check_leader_turn(scenario, force);
   if (scenario.controller.law != Law::continuous && scenario.num_robots() <= 300) {
     // (Up to 300 robots: the θ-limit is a dense eigen-decomposition, O(N³), 0.1 s at 300.)
-    // Beyond the θ-limit the heading errors grow geometrically (ρ(I − kω T0 H) > 1), every
-    // interval turning the robots faster and costing more steps: the run stops, as diverged,
-    // once a state component passes 1e6 (a heading of 1e6 rad), instead of running on for hours.
+    // Beyond the θ-limit the heading errors grow geometrically (ρ(I − kω T0 H) > 1): said
+    // before the run. It stops, as every run does, by the divergence rule (sim/divergence.hpp).
     double limit = HUGE_VAL;
     try {
       limit = analysis::theta_limit(scenario.graph.H(), scenario.controller.gains.komega);
     } catch (const std::domain_error&) {  // no spanning tree (the loader refuses that already)
     }
-    if (scenario.controller.period_s >= limit) {
-      b.max_abs_state = 1e6;
+    if (scenario.controller.period_s >= limit)
       b.note = fmt::format(
           "controller.period T0 = {} s is beyond the heading limit {:.3g} s "
-          "(rho(I - komega T0 H) >= 1 for komega = {}): the headings diverge; the run stops once a "
-          "state component passes 1e6. Lower controller.period or controller.komega to converge.",
-          scenario.controller.period_s, limit, scenario.controller.gains.komega);
-    }
+          "(rho(I - komega T0 H) >= 1 for komega = {}): the headings diverge; the run stops once the max "
+          "formation error passes simulation.divergence_bound = {}. Lower controller.period or controller.komega "
+          "to converge.",
+          scenario.controller.period_s, limit, scenario.controller.gains.komega, scenario.simulation.divergence_bound);
   }
   if (!force)  // a backstop for what the estimate cannot see (docs/reliability.md)
     b.max_steps = static_cast<std::size_t>(1e6 + 1000 * cost.robot_samples / scenario.num_robots());

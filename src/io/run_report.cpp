@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "cotrack/analysis/convergence.hpp"
 #include "cotrack/io/analysis_json.hpp"
 #include "cotrack/io/body_report.hpp"
 #include "cotrack/io/network_report.hpp"
@@ -33,7 +34,7 @@ analysis::AnalyzeOptions no_empirical() {
 RunReport::RunReport(const Scenario& s, bool lyapunov)
     : scenario_(s),
       lyapunov_(lyapunov),
-      metrics_(RunMetricsOptions{.horizon_s = last_output_time(s)}),
+      metrics_(RunMetricsOptions{.settle_threshold = convergence_threshold(s), .horizon_s = last_output_time(s)}),
       drive_(DriveMetrics::of(s)),
       bodies_(s.bodies, s.num_robots()),
       demand_(leader_demand(s)) {
@@ -58,7 +59,8 @@ nlohmann::ordered_json RunReport::summary(const RunStream& run) const {
   nlohmann::ordered_json summary =
       summary_json(scenario_, metrics_.summary(),
                    {.engine = "simulator", .num_robots = scenario_.num_robots(), .diverged = run.outcome.diverged,
-                    .diverged_reason = run.outcome.message, .per_robot = true});
+                    .diverged_at_s = run.outcome.diverged_at_s, .diverged_reason = run.outcome.message,
+                    .per_robot = true});
   if (lyapunov_) {
     if (!monitor_) {
       summary["lyapunov"] = {{"available", false}, {"reason", reason_}};

@@ -104,7 +104,10 @@ nlohmann::ordered_json summary_json(const Scenario& scenario, const RunSummary& 
     j["kanayama"] = {{"kx", scenario.controller.kanayama.kx},
                      {"ky", scenario.controller.kanayama.ky},
                      {"ktheta", scenario.controller.kanayama.ktheta}};
-  if (facts.diverged) j["diverged_reason"] = facts.diverged_reason;
+  if (facts.diverged) {  // the same two keys for `cotrack run` and `cotrack fleet`
+    j["diverged_at_s"] = facts.diverged_at_s;
+    j["diverged_reason"] = facts.diverged_reason;
+  }
   if (facts.per_robot) {
     json offsets = json::array();
     for (const RobotSpec& r : scenario.robots) offsets.push_back({r.offset.px, r.offset.py});

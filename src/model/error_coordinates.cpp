@@ -34,9 +34,4 @@ PlanarVector world_difference_from_errors(const ErrorCoordinates& e, const Pose&
   return {ci * bx - si * by, si * bx + ci * by};
 }
 
-FormationError formation_error(const Pose& shifted_follower, const Pose& leader) {
-  return {shifted_follower.x - leader.x, shifted_follower.y - leader.y,
-          shifted_follower.theta - leader.theta};
-}
-
 }  // namespace cotrack

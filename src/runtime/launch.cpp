@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "cotrack/analysis/convergence.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/io/mcap_writer.hpp"
 #include "cotrack/io/run_writer.hpp"
@@ -24,6 +25,7 @@
 #include "cotrack/runtime/stop.hpp"
 #include "cotrack/runtime/supervisor.hpp"
 #include "cotrack/sim/closed_loop.hpp"
+#include "cotrack/sim/divergence.hpp"
 #include "cotrack/sim/output_schedule.hpp"
 
 namespace cotrack::runtime {
@@ -265,7 +267,11 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
     console.error("cotrack launch: no output time was covered by the odometry of every robot and the leader");
     return 1;
   }
-  RunMetrics metrics(RunMetricsOptions{.horizon_s = times.back()});
+  RunMetrics metrics(RunMetricsOptions{.settle_threshold = convergence_threshold(s), .horizon_s = times.back()});
+  // The network's run is judged by the one divergence rule (sim/divergence.hpp), as every run is.
+  const DivergenceRule rule{s.simulation.divergence_bound};
+  RunFacts facts{.engine = "network", .num_robots = n, .diverged = false, .diverged_at_s = 0.0, .diverged_reason = "",
+                 .per_robot = true};
   std::vector<Pose> world(static_cast<std::size_t>(n + 1)), shifted(world.size());
   std::vector<Velocity> inputs(world.size());
   std::vector<std::vector<Pose>> recorded;  // for the comparison with the in-process run below
@@ -281,11 +287,14 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
     const Sample sample{t, world, shifted, inputs, inputs};  // no drive: applied = commanded
     writer.add(sample);
     metrics.add(t, shifted);
+    if (!facts.diverged && rule.first_breaking(shifted))
+      facts.diverged = true, facts.diverged_at_s = t, facts.diverged_reason = rule.message(t, shifted);
   }
   writer.close();
 
   // The in-process simulation of the same scenario at the same times.
   double deviation = 0.0;
+  std::optional<double> reference_diverged_at_s;
   {
     Scenario ref = s;
     ref.simulation.t_final_s = times.back();
@@ -297,12 +306,16 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
       ref.seed = o.seed;
     }
     std::size_t m = 0;
-    simulate(ref, [&](const Sample& x) {
-      while (m < times.size() && times[m] < x.t - 1e-9) ++m;
-      if (m < times.size() && std::abs(times[m] - x.t) <= 1e-9)
-        for (std::size_t r = 0; r < x.poses.size(); ++r)
-          deviation = std::max(deviation, std::hypot(x.poses[r].x - recorded[m][r].x, x.poses[r].y - recorded[m][r].y));
-    });
+    try {
+      simulate(ref, [&](const Sample& x) {
+        while (m < times.size() && times[m] < x.t - 1e-9) ++m;
+        if (m < times.size() && std::abs(times[m] - x.t) <= 1e-9)
+          for (std::size_t r = 0; r < x.poses.size(); ++r)
+            deviation = std::max(deviation, std::hypot(x.poses[r].x - recorded[m][r].x, x.poses[r].y - recorded[m][r].y));
+      });
+    } catch (const SimulationDiverged& e) {  // the reference broke the rule: compared up to there
+      reference_diverged_at_s = e.time();
+    }
   }
 
   LaunchReport report;
@@ -333,8 +346,9 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   }
   report.faults = faults;
   const NodeTotals totals = node_totals(report.nodes);
-  nlohmann::ordered_json summary = summary_json(rec, metrics.summary(), RunFacts{"network", n, false, "", true});
+  nlohmann::ordered_json summary = summary_json(rec, metrics.summary(), facts);
   summary["launch"] = to_json(report);
+  if (reference_diverged_at_s) summary["launch"]["reference_diverged_at_s"] = *reference_diverged_at_s;
   write_json(staged.file("summary.json"), summary);
   // The scenario as it ran (docs/outputs.md): the fleet's clock ran to `duration`.
   std::vector<std::string> sets = o.scenario_sets;
@@ -347,6 +361,13 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
                            times.size(), summary["final_max_error"].get<double>(), deviation,
                            1e3 * totals.odom_to_cmd_vel_p50_s, 1e3 * totals.odom_to_cmd_vel_p99_s,
                            1e3 * totals.sample_jitter_p99_s, clock_stalled ? " (the clock stopped)" : ""));
+  if (reference_diverged_at_s)
+    console.info(fmt::format("cotrack launch: the reference run diverged at t = {} s (compared up to there)",
+                             *reference_diverged_at_s));
+  if (facts.diverged) {
+    console.info(fmt::format("cotrack launch: DIVERGED at t = {} s: {}", facts.diverged_at_s, facts.diverged_reason));
+    return 1;  // as `cotrack run`: the outputs are kept
+  }
   return 0;
 }
 

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <fmt/format.h>
 #include <optional>
 #include <string>
 
 #include "cotrack/control/delivery_queue.hpp"
 #include "cotrack/control/robot_controller.hpp"
+#include "cotrack/sim/divergence.hpp"
 #include "cotrack/sim/active_graph.hpp"
 #include "cotrack/sim/channel.hpp"
 #include "cotrack/sim/leader_path.hpp"
@@ -36,7 +38,7 @@ class Simulator {
  public:
   Simulator(const Scenario& s, const std::function<void(const Sample&)>& on_output,
             const SimulationOptions& options)
-      : s_(s), on_output_(on_output), options_(options), n_(static_cast<std::size_t>(s.num_robots())),
+      : s_(s), on_output_(on_output), options_(options), rule_{s.simulation.divergence_bound}, n_(static_cast<std::size_t>(s.num_robots())),
         hold_(s.controller.law), channel_(s.imperfections.network, s.seed),
         graph_(s.graph, s.imperfections.schedule, s.seed, s.simulation.t_final_s),
         inputs_(n_ + 1), commanded_(n_ + 1), drives_(n_ + 1, nullptr), world_(n_ + 1), shifted_(n_ + 1), segment_of_(n_ + 1, 0), traffic_(n_ + 1) {
@@ -269,18 +271,17 @@ class Simulator {
     if (options_.progress) options_.progress(t / s_.simulation.t_final_s);
   }
 
-  /// Called at every output and after every accepted step (`step` true).
+  /// Called at every output and after every accepted step (`step` true): the one
+  /// divergence rule (sim/divergence.hpp) on the shifted poses, then the step budget.
   void check_state(const State& x, double t, bool step = false) {
-    for (double v : x) {
-      if (!std::isfinite(v))
-        throw SimulationDiverged(t, "the state became non-finite at t = " + std::to_string(t) + " s");
-      if (std::abs(v) > options_.max_abs_state)
-        throw SimulationDiverged(t, "the state exceeded " + std::to_string(options_.max_abs_state) +
-                                        " at t = " + std::to_string(t) + " s");
-    }
+    const Pose leader = pose_at(x, 0);
+    for (std::size_t i = 1; i <= n_; ++i)
+      if (rule_.breaks(shifted(x, i), leader)) {
+        for (std::size_t n = 0; n <= n_; ++n) shifted_[n] = shifted(x, n);
+        throw SimulationDiverged(t, rule_.message(t, shifted_));
+      }
     if (step && ++steps_ > options_.max_steps)
-      throw SimulationDiverged(t, "the step budget of " + std::to_string(options_.max_steps) +
-                                      " steps ran out at t = " + std::to_string(t) + " s");
+      throw SimulationDiverged(t, fmt::format("the step budget of {} steps ran out at t = {} s", options_.max_steps, t));
     // Between outputs too, so that a slow (stiff) stretch still reports, and can be stopped.
     if (step && options_.progress && steps_ % 4096 == 0) options_.progress(t / s_.simulation.t_final_s);
   }
@@ -364,8 +365,8 @@ class Simulator {
       } else {
         dt = h;  // the controller proposes a smaller step
         if (!(dt > 1e-14 * std::max(1.0, std::abs(t))))
-          throw SimulationDiverged(t, "the integrator could not meet its tolerance at t = " +
-                                          std::to_string(t) + " s (step size underflow)");
+          throw SimulationDiverged(t, fmt::format("the integrator could not meet its tolerance at t = {} s "
+                                                  "(step size underflow)", t));
       }
     }
   }
@@ -448,6 +449,7 @@ class Simulator {
   const Scenario& s_;
   const std::function<void(const Sample&)>& on_output_;
   const SimulationOptions& options_;
+  DivergenceRule rule_;
   std::size_t n_;
   HoldPolicy hold_;
   Channel channel_;

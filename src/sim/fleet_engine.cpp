@@ -1,6 +1,7 @@
 #include "cotrack/sim/fleet_engine.hpp"
 
 #include "cotrack/error.hpp"
+#include "cotrack/sim/divergence.hpp"
 #include "cotrack/sim/sincos_batch.hpp"
 
 #include <algorithm>
@@ -185,6 +186,7 @@ FleetEngine FleetEngine::from_scenario(const Scenario& s, FleetEngineOptions opt
     throw InputError({s.source, 0, refusal->key}, refusal->reason);
   options.imperfections = s.imperfections;
   options.seed = s.seed;
+  options.divergence_bound = s.simulation.divergence_bound;
   if (track)
     return FleetEngine(std::move(track), s.controller.law, s.controller.gains, InAdjacency::from_digraph(s.graph),
                        std::move(initial), std::move(offsets), options);
@@ -540,6 +542,10 @@ bool FleetEngine::update_range(std::size_t k, int begin, int end, double& max_ha
 
 void FleetEngine::run(const Observer& observer) { run_until(num_intervals_, observer); }
 
+std::string FleetEngine::divergence_message() const {
+  return DivergenceRule{options_.divergence_bound}.message(time(), pose_);
+}
+
 void FleetEngine::run_until(std::size_t k_end, const Observer& observer) {
   if (k_end > num_intervals_) throw std::invalid_argument("FleetEngine: past t_final");
   if (diverged_ || k_end < k_) return;
@@ -576,13 +582,25 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
       ~Report() { out = mine; }
     } report{max_half_turn, half_turns[static_cast<std::size_t>(t)]};
     auto sync = [&] { if (threads > 1) barrier.arrive_and_wait(); };
+    const DivergenceRule rule{options_.divergence_bound};
     for (std::size_t k = k_start;; ++k) {
+      // The divergence rule on this thread's robots at sample k (every pose written).
+      for (int i = begin; i < end; ++i)
+        if (rule.breaks(pose_[static_cast<std::size_t>(i)], pose_[0])) bad = true;
       if (static_cast<std::int64_t>(k) > latched_before) {
         if (channel_) latch_range_network(k, begin, end, scratch, counts[static_cast<std::size_t>(t)]);
         else latch_range(k, begin, end, scratch);
         if (t == 0) latched_last = static_cast<std::int64_t>(k);
       }
-      sync();  // every feedback of sample k is latched
+      sync();  // every feedback of sample k is latched, every robot checked
+      if (bad.load()) {  // sample k broke the rule: the run stops there, unobserved
+        if (t == 0) {
+          diverged_ = true;
+          k_ = k;
+          diverged_at_ = leader_at(k).broadcast.t;
+        }
+        break;
+      }
       if (t == 0) {
         k_ = k;
         if (observer) {
@@ -597,7 +615,7 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
       if (k == k_end) break;
       if (observer) sync();  // the observer has read sample k
       if (stop.load()) break;
-      if (!update_range<L>(k, begin, end, max_half_turn)) bad = true;
+      update_range<L>(k, begin, end, max_half_turn);  // a pose not finite breaks the rule at k + 1
       if (t == 0) {  // node 0 is read in the latch phase only
         if (stepper_ && (k + 1) % kLeaderChunk == 0)  // interval k + 1 opens the next chunk
           stepper_->advance(leader_at(k), &stream_[(k + 1) % (2 * kLeaderChunk)],
@@ -608,14 +626,6 @@ void FleetEngine::run_impl(std::size_t k_end, const Observer& observer) {
         if (!past_.empty()) past_[(k + 1) % static_cast<std::size_t>(lag_ + 1) * (static_cast<std::size_t>(n_) + 1)] = next.sent;
       }
       sync();  // every pose of sample k+1 is written
-      if (bad.load()) {
-        if (t == 0) {
-          diverged_ = true;
-          diverged_at_ = leader_at(k).broadcast.t;
-          k_ = k + 1;
-        }
-        break;
-      }
     }
   };
   if (threads == 1) {

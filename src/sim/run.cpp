@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "cotrack/error.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
@@ -110,7 +112,6 @@ RunStream run_general(const Scenario& s, const RunObserver& observer, const RunO
   RunStream out{std::move(choice), {}, {}};
   SimulationOptions so;
   so.progress = o.progress;
-  so.max_abs_state = o.max_abs_state;
   so.max_steps = o.max_steps;
   so.outputs_at_samples = o.outputs_at_samples;
   try {
@@ -138,13 +139,11 @@ RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOpt
   std::vector<Pose> world(nodes);
   std::vector<Velocity> inputs(nodes);
   std::size_t j = 0;
-  const bool bounded = std::isfinite(o.max_abs_state);
   try {
     engine.run([&](const FleetEngine& e, std::size_t k) {
       const double t = e.time();
       if (k > o.max_steps)
-        throw Diverged{t, "the step budget of " + std::to_string(o.max_steps) + " steps ran out at t = " +
-                              std::to_string(t) + " s"};
+        throw Diverged{t, fmt::format("the step budget of {} steps ran out at t = {} s", o.max_steps, t)};
       const bool output = j < outputs && time_of(j) == t;
       const std::span<const Pose> shifted = e.shifted_poses();
       if (k == 0) {
@@ -153,7 +152,7 @@ RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOpt
         // as -0.33000000000000007), where the general simulator reports p as given.
         world[0] = s.leader.initial_pose();
         for (std::size_t n = 1; n < nodes; ++n) world[n] = s.robots[n - 1].initial_pose;
-      } else if (bounded || output) {
+      } else if (output) {
         // World poses, as FleetEngine::world_pose (unshift_by_offset, Remark 1), inline: a
         // sweep calls this at every sample of every run.
         world[0] = shifted[0];
@@ -162,12 +161,6 @@ RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOpt
           world[n] = {shifted[n].x + p.px, shifted[n].y + p.py, shifted[n].theta};
         }
       }
-      if (bounded)
-        for (const Pose& p : world)
-          if (std::abs(p.x) > o.max_abs_state || std::abs(p.y) > o.max_abs_state ||
-              std::abs(p.theta) > o.max_abs_state)
-            throw Diverged{t, "the state exceeded " + std::to_string(o.max_abs_state) + " at t = " +
-                                  std::to_string(t) + " s"};
       if (output) {
         // FleetEngine::input inline: the law's HoldPolicy at the sample itself (now = t_k).
         const LeaderBroadcast& b = e.leader().broadcast;
@@ -185,8 +178,8 @@ RunStream run_fleet(const Scenario& s, const RunObserver& observer, const RunOpt
   out.fleet_max_turn_rad = engine.max_turn_per_interval();
   if (out.outcome.diverged) return out;
   if (engine.diverged()) {
-    // The engine stops at the first sample with a non-finite pose; it is the current one.
-    out.outcome = {true, engine.time(), "the state became non-finite at t = " + std::to_string(engine.time()) + " s"};
+    // The engine stops at the first sample that breaks the divergence rule (sim/divergence.hpp).
+    out.outcome = {true, engine.diverged_at(), engine.divergence_message()};
     return out;
   }
   const NetworkSpec& net = s.imperfections.network;

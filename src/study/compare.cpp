@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "cotrack/analysis/convergence.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/control/robot_controller.hpp"
 #include "cotrack/error.hpp"
@@ -64,7 +65,8 @@ CompareRun compare_one(const CompareSpec& spec, const std::string& law, std::siz
   out.run = run;
   out.seed = compare_draws(spec) ? derive_seed(spec.seed, run) : 0;
   // The curves E(t) are the figures' (out.t, out.error): held, by request.
-  const RunMetricsOptions keep{.horizon_s = last_output_time(s), .keep_history = true};
+  const RunMetricsOptions keep{.settle_threshold = convergence_threshold(s), .horizon_s = last_output_time(s),
+                               .keep_history = true};
   RunMetrics metrics(keep), wrapped(keep);
   std::vector<Pose> turned;
   const auto n = static_cast<double>(s.num_robots());

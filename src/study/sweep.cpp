@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cotrack/analysis/convergence.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/analysis/spacing.hpp"
 #include "cotrack/random/splitmix.hpp"
@@ -163,7 +164,7 @@ const Sweep::Point& Sweep::point(std::size_t g) const { return *points_[g]; }
 std::string Sweep::header() const {
   std::string h = "run,seed";
   for (const SweepParam& p : spec_.params) h += "," + p.key;
-  return h + ",final_error,settling_time,decay_rate,diverged";
+  return h + ",final_error,settling_time,decay_rate,diverged,threshold";
 }
 
 SweepRunResult Sweep::run_one(std::size_t r) const {
@@ -222,7 +223,9 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
   options.outputs_at_samples = fleet;
   options.leader_track = pt.track;
   options.threads = 1;  // threads go over runs
-  RunMetrics metrics(RunMetricsOptions{.horizon_s = last_output_time(copy, options.outputs_at_samples)});
+  out.threshold = convergence_threshold(copy);
+  RunMetrics metrics(RunMetricsOptions{.settle_threshold = out.threshold,
+                                       .horizon_s = last_output_time(copy, options.outputs_at_samples)});
   const RunStream result = stream_run(copy, [&](const Sample& x) { metrics.add(x.t, x.shifted_poses); }, options);
   out.diverged = result.outcome.diverged;
   const RunSummary sum = metrics.summary();
@@ -237,6 +240,7 @@ std::string Sweep::format_row(const SweepRunResult& x) const {
   auto opt = [](const std::optional<double>& v) { return v ? number(*v) : std::string(); };
   row += "," + (std::isfinite(x.final_error) ? number(x.final_error) : std::string("nan"));
   row += "," + opt(x.settling_time) + "," + opt(x.decay_rate) + "," + (x.diverged ? "1" : "0");
+  row += "," + number(x.threshold);
   return row;
 }
 

@@ -106,7 +106,8 @@ TEST(RunEngineCli, ADivergingRunOnTheFleetEngineKeepsItsOutputsAndExitsOne) {
   const ChildResult r = cli({"run", "--engine", "fleet", "--set", "controller.period=3", "--set",
                              "simulation.output_period=3", "--set", "simulation.t_final=600", "--out", out.string()});
   EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_TRUE(has(r.out, "DIVERGED: the state exceeded")) << r.out;
+  EXPECT_TRUE(has(r.out, "DIVERGED at t = ")) << r.out;
+  EXPECT_TRUE(has(r.out, "exceeded simulation.divergence_bound = 1000000 at t = ")) << r.out;
   const std::string summary = slurp(out / "summary.json");
   EXPECT_TRUE(has(summary, "\"diverged\": true"));
   EXPECT_TRUE(has(summary, "\"run_engine\": \"fleet\""));

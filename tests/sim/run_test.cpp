@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/error.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/closed_loop.hpp"
@@ -151,13 +152,12 @@ TEST(RunContract, OutputsAtSamplesIncludeAShortLastInterval) {
 
 TEST(RunContract, ADivergingRunIsAnOutcomeOfBothEnginesWithItsOutputsKept) {
   // T0 = 3 s, beyond the heading limit 1.84 s of the paper's graph (kω = 0.5): the headings
-  // grow geometrically until one passes max_abs_state.
+  // grow geometrically until the max formation error passes simulation.divergence_bound (1e6).
   Scenario s = paper_scenario(Law::sampled);
   s.controller.period_s = 3.0;
   s.simulation.output_period_s = 3.0;
   s.simulation.t_final_s = 600;
   RunOptions o;
-  o.max_abs_state = 1e6;
   for (Engine e : {Engine::general, Engine::fleet}) {
     o.engine = e;
     const RunRecord r = simulate_run(s, o);
@@ -169,7 +169,13 @@ TEST(RunContract, ADivergingRunIsAnOutcomeOfBothEnginesWithItsOutputsKept) {
     EXPECT_GT(r.outcome.diverged_at_s, r.t.back());  // every output kept came before it
     EXPECT_LT(r.outcome.diverged_at_s, 600.0);
     EXPECT_EQ(r.poses.size(), r.t.size() * 5);
-    for (const Pose& p : r.poses) EXPECT_LE(std::abs(p.theta), 1e6);
+    // Every output kept is within the rule: E <= the bound (sim/divergence.hpp).
+    for (std::size_t j = 0; j < r.t.size(); ++j) {
+      std::vector<Pose> shifted(r.poses.begin() + static_cast<std::ptrdiff_t>(j * 5),
+                                r.poses.begin() + static_cast<std::ptrdiff_t>(j * 5 + 5));
+      for (std::size_t i = 1; i < 5; ++i) shifted[i] = shift_by_offset(shifted[i], s.robots[i - 1].offset);
+      EXPECT_LE(max_formation_error(shifted), s.simulation.divergence_bound);
+    }
     EXPECT_TRUE(r.network.nodes.empty());  // a diverged run reports no traffic (as before)
     std::printf("%s: diverged at t = %g s after %zu outputs: %s\n", engine_name(e), r.outcome.diverged_at_s,
                 r.t.size(), r.outcome.message.c_str());

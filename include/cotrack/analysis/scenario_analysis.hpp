@@ -33,7 +33,7 @@ namespace cotrack::analysis {
 
 struct AnalyzeOptions {
   bool empirical_limit = true;      ///< bisect for the empirical sampling limit (simulations)
-  EmpiricalLimitOptions empirical;  ///< its criterion and tolerance
+  EmpiricalLimitOptions empirical;  ///< its tolerance and budget (the criterion is the scenario's)
   double leader_step_s = 0.01;      ///< grid on which M is measured
 };
 
@@ -56,12 +56,21 @@ struct ScenarioAnalysis {
   std::optional<double> theta_limit;        ///< needs Assumption 3
   std::optional<double> T1_star;            ///< h1/h2 of Theorem 3: needs Assumption 3 only
   std::optional<EmpiricalLimit> empirical;  ///< needs Assumption 3 (simulation)
+  /// Why `empirical` is empty when Assumption 3 holds (reported as sampling.empirical_reason).
+  std::string empirical_absent = "not searched (--no-empirical)";
   std::optional<KExpBound> kexp;            ///< needs all assumptions
   double r0 = 0.0;                          ///< ‖[x̄(0), ȳ(0), θ̄(0)]‖ of the scenario
   std::vector<std::string> unavailable;     ///< "constants: Assumption 2 (PE) fails", …
 };
 
+/// Everything above; with options.empirical_limit also the empirical limit (add_empirical_limit).
 ScenarioAnalysis analyze_scenario(const Scenario& scenario, const AnalyzeOptions& options = {});
+
+/// The empirical sampling limit (analysis/sampling_limit.hpp) of an analysis made without it,
+/// judged by the scenario's analysis.threshold and bounded above by 1.001 × its θ-limit:
+/// nothing without a θ-limit (Assumption 3 fails; `unavailable` says so). The certificates
+/// need no simulation, so `cotrack analyze` reports them before it starts this.
+void add_empirical_limit(const Scenario& scenario, ScenarioAnalysis& analysis, const EmpiricalLimitOptions& options);
 
 /// Assumption 2 alone, measured on [0, t_final] as analyze_scenario does (`cotrack run` uses
 /// it to say when the leader is not persistently exciting).

@@ -97,12 +97,10 @@ struct RunBackstops {
   RunEstimate cost;
   /// The engine that runs it (sim/run.hpp, choose_engine).
   EngineChoice engine;
-  /// Stop as diverged once a state component passes this: set (1e6) when T0 is beyond the
-  /// heading limit, where ρ(I − kω T0 H) ≥ 1 and every interval turns the robots faster.
-  double max_abs_state = HUGE_VAL;
   /// Stop as diverged after this many integrator steps (unless forced).
   std::size_t max_steps = static_cast<std::size_t>(-1);
-  /// Said to the user before the run (empty if nothing): why max_abs_state is set.
+  /// Said to the user before the run (empty if nothing): T0 beyond the heading limit, where
+  /// ρ(I − kω T0 H) ≥ 1 and the run will stop by the divergence rule.
   std::string note;
 };
 

@@ -57,6 +57,7 @@ struct RunFacts {
   std::string engine;            ///< "simulator" (cotrack run) or "fleet" (cotrack fleet)
   int num_robots = 0;            ///< the robots that ran (cotrack fleet --robots N makes its own)
   bool diverged = false;
+  double diverged_at_s = 0.0;    ///< written if diverged: where the run broke the rule (sim/divergence.hpp)
   std::string diverged_reason;   ///< written if diverged
   bool per_robot = false;        ///< add offsets and final_errors, one entry per robot
 };

@@ -19,6 +19,8 @@
 //
 // with R(θ) the rotation by +θ and θ_i = θ̄_i + θ_0, so (x̄, ȳ, θ̄) → 0 implies tracking.
 
+#include <cmath>
+
 #include "cotrack/model/pose.hpp"
 #include "cotrack/model/rotation.hpp"
 
@@ -54,6 +56,12 @@ struct FormationError {
   double ey = 0.0;
   double etheta = 0.0;
 };
-FormationError formation_error(const Pose& shifted_follower, const Pose& leader);
+inline FormationError formation_error(const Pose& shifted_follower, const Pose& leader) noexcept {
+  return {shifted_follower.x - leader.x, shifted_follower.y - leader.y, shifted_follower.theta - leader.theta};
+}
+/// ‖(ex, ey, etheta)‖₂, radians counted with metres: robot i's term of E (docs/outputs.md).
+inline double formation_error_norm(const FormationError& e) noexcept {
+  return std::sqrt(e.ex * e.ex + e.ey * e.ey + e.etheta * e.etheta);
+}
 
 }  // namespace cotrack

@@ -68,10 +68,6 @@ struct SimulationOptions {
   /// Called now and then with the fraction of simulated time done, in [0, 1]: at every
   /// output and every 4096 integrator steps. It may throw to stop the run.
   std::function<void(double)> progress;
-  /// Stop with SimulationDiverged when any |state component| exceeds this (default: never).
-  /// Studies of large sampling periods use it: a diverging loop turns ever faster and would
-  /// otherwise cost ever more steps.
-  double max_abs_state = HUGE_VAL;
   /// Stop with SimulationDiverged after this many integrator steps (default: never).
   std::size_t max_steps = static_cast<std::size_t>(-1);
   /// Outputs at the leader's sampling instants t_k = k·T0 (k < K) and t_final
@@ -80,7 +76,9 @@ struct SimulationOptions {
   bool outputs_at_samples = false;
 };
 
-/// Thrown when the state stops being finite or the integrator cannot meet its tolerance.
+/// Thrown when the run breaks the divergence rule (sim/divergence.hpp: a state not finite, or
+/// E above simulation.divergence_bound, checked at every output and accepted step), runs out
+/// of max_steps, or the integrator cannot meet its tolerance.
 class SimulationDiverged : public std::runtime_error {
  public:
   SimulationDiverged(double t, const std::string& what)

@@ -109,6 +109,9 @@ struct FleetEngineOptions {
   /// fleet_engine_refusal); all off by default: the ideal loop.
   Imperfections imperfections = {};
   std::uint64_t seed = 0;  ///< of the imperfections' draws (the scenario's `seed`)
+  /// The divergence rule's bound (sim/divergence.hpp; the scenario's
+  /// simulation.divergence_bound): the run stops at the first sample that breaks it.
+  double divergence_bound = 1e6;
 };
 
 /// A scenario key the fleet engine cannot run exactly, and why.
@@ -154,8 +157,8 @@ class FleetEngine {
   using Observer = std::function<void(const FleetEngine&, std::size_t k)>;
 
   /// Runs every interval (once per engine). At t_K = t_final the feedback is latched once
-  /// more, as the core does for its last output. Stops early (diverged()) if a pose stops
-  /// being finite.
+  /// more, as the core does for its last output. Stops early (diverged()) at the first
+  /// sample that breaks the divergence rule (sim/divergence.hpp), before the observer sees it.
   void run(const Observer& observer = {});
   /// Runs intervals up to sample k_end only (k_end ≤ K); the observer sees k = 0..k_end.
   void run_until(std::size_t k_end, const Observer& observer = {});
@@ -188,8 +191,10 @@ class FleetEngine {
   /// thread count.
   NodeTraffic traffic() const;
   bool diverged() const noexcept { return diverged_; }
-  /// Time of the last finite sample when diverged.
+  /// When diverged: the time of the sample that broke the rule (the current one).
   double diverged_at() const noexcept { return diverged_at_; }
+  /// When diverged: what broke the rule, one sentence (DivergenceRule::message).
+  std::string divergence_message() const;
   /// The largest angle any robot's heading turned against the leader's within one interval
   /// so far, |Δω_i| h (for the naive hold |ω_i| h). The quadrature (2) is at rounding level
   /// while it stays below about 0.5 rad; its error grows like its 8th power (at 1.5 rad it

@@ -23,12 +23,14 @@
 //   back; the fleet engine unshifts its own, but at t = 0 reports the scenario's initial
 //   poses as given, as the general simulator does), shifted poses, the applied and the commanded
 //   (v, ω), leader first.
-// - ONE outcome. A run finishes, or diverges at t (the state stopped being finite, passed
-//   RunOptions::max_abs_state, ran out of max_steps or the integrator's tolerance failed):
-//   never an exception. The outputs up to the divergence have been delivered (and are kept
-//   by simulate_run). diverged_at_s is where the engine found it: the general simulator at
-//   the integrator step, the fleet engine at the sample (it looks at the state once per
-//   interval), so the two may stop a few steps apart.
+// - ONE outcome. A run finishes, or diverges at t: it broke the one divergence rule
+//   (sim/divergence.hpp: a state not finite, or the max formation error E above the
+//   scenario's simulation.divergence_bound), ran out of max_steps or the integrator's
+//   tolerance failed — never an exception. The outputs before the divergence have been
+//   delivered (and are kept by simulate_run); the state that broke the rule is not one of
+//   them. diverged_at_s is where the engine found it: the general simulator at the integrator
+//   step, the fleet engine at the sample (it looks at the state once per interval), so the
+//   two may stop a few steps apart.
 // - ONE result in memory, RunRecord (simulate_run): the output times and, row-major, the
 //   poses and inputs of every node at each of them. stream_run gives the same samples to an
 //   observer instead, in flat memory, for long runs written as they go (`cotrack run`).
@@ -91,8 +93,6 @@ struct RunOptions {
   /// the run: the exception leaves stream_run / simulate_run as it is (that is how Ctrl-C and
   /// KeyboardInterrupt stop a run).
   std::function<void(double)> progress;
-  /// The run diverges once any |pose component| exceeds this (default: never).
-  double max_abs_state = HUGE_VAL;
   /// The run diverges after this many integrator steps (the fleet engine: intervals).
   std::size_t max_steps = static_cast<std::size_t>(-1);
   int threads = 1;  ///< fleet engine threads (same bits for any count)

@@ -41,11 +41,23 @@ struct SimulationSpec {
   double output_period_s = 0.04;
   double abs_tolerance = 1e-12;  ///< error control of the integrator (per step, absolute)
   double rel_tolerance = 1e-12;  ///< error control of the integrator (per step, relative)
+  /// `simulation.divergence_bound`: a run whose max formation error E exceeds it has diverged
+  /// and stops there (sim/divergence.hpp; a state not finite has too).
+  double divergence_bound = 1e6;
 };
 
-/// Optional settings of `cotrack analyze`.
+/// `analysis.threshold`: the max formation error E below which a run counts as converged
+/// (settling time, "converged" in sweeps and figures, analyze's empirical limit), in E's units,
+/// either absolute or relative to the formation's size (analysis/convergence.hpp).
+struct ThresholdSpec {
+  double absolute = 1e-3;           ///< used unless `relative` is set
+  std::optional<double> relative;  ///< `{relative: f}`: f times the formation's size
+};
+
+/// Optional settings of `cotrack analyze` (and the threshold of every report).
 struct AnalysisSpec {
   std::optional<double> pe_window_s;  ///< T of Assumption 2's PE condition
+  ThresholdSpec threshold;
 };
 
 /// How a node runs on a real network (`runtime:` in the file; docs/runtime.md).

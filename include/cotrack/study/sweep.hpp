@@ -14,7 +14,8 @@
 //   replaced by derive_seed(seed_r, 2)), so the runs of a grid point are a Monte-Carlo study.
 //
 // Metrics per run are those of analysis/run_metrics.hpp (final_error = E(t_final), the
-// settling time below kSettleThreshold, the decay rate over the second half), evaluated at the
+// settling time below the grid point's analysis.threshold (analysis/convergence.hpp; its own
+// `threshold` column, last), the decay rate over the second half), evaluated at the
 // sampling instants t_k (for the paper scenario these are its output times). Sampled and
 // naive-hold runs are carried by the fleet engine, the leader's track shared by all runs of
 // a grid point, with network delay, loss and sensing noise; continuous runs, and runs with
@@ -22,7 +23,7 @@
 // fleet_engine_refusal), by the core's simulate(), at its output times. Every run goes through
 // the run contract (sim/run.hpp, stream_run): the fleet engine asked for explicitly, with
 // RunOptions::outputs_at_samples and the grid point's shared leader track; a divergence is the
-// run's outcome (diverged = 1, no metrics).
+// run's outcome (diverged = 1, no metrics), by the one rule of sim/divergence.hpp.
 //
 // Rows are written in run order whatever the thread count, each as soon as it and every
 // earlier run are done, so an interrupted file is always a prefix of the full one; resuming
@@ -83,6 +84,7 @@ struct SweepRunResult {
   std::optional<double> settling_time;
   std::optional<double> decay_rate;
   bool diverged = false;
+  double threshold = 0;  ///< the settling threshold the run was judged by (analysis/convergence.hpp)
 };
 
 struct SweepReport {

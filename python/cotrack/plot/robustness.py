@@ -29,7 +29,7 @@ from matplotlib.figure import Figure
 from cotrack.plot import style
 from cotrack.plot.output import atomic_path
 
-RESERVED = ("run", "seed", "final_error", "settling_time", "decay_rate", "diverged")
+RESERVED = ("run", "seed", "final_error", "settling_time", "decay_rate", "diverged", "threshold")
 
 
 class RobustnessData:
