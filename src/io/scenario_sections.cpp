@@ -402,13 +402,28 @@ SimulationSpec read_simulation(const Reader& r, const YAML::Node& node,
     if (tol["rel"].IsDefined())
       spec.rel_tolerance = r.positive(tol["rel"], "simulation.tolerances.rel", "a tolerance");
   }
+  if (node["divergence_bound"].IsDefined())  // the one divergence rule's bound (sim/divergence.hpp)
+    spec.divergence_bound = r.positive(node["divergence_bound"], "simulation.divergence_bound",
+                                       "a bound on the max formation error E");
   return spec;
 }
 
 AnalysisSpec read_analysis(const Reader& r, const YAML::Node& node) {
   AnalysisSpec spec;
-  if (r.optional_map(node, "analysis") && node["pe_window"].IsDefined())
+  if (!r.optional_map(node, "analysis")) return spec;
+  if (node["pe_window"].IsDefined())
     spec.pe_window_s = r.positive(node["pe_window"], "analysis.pe_window", "a window T (seconds)");
+  // analysis.threshold: E's units, or {relative: f} of the formation's size (analysis/convergence.hpp).
+  if (const YAML::Node t = node["threshold"]; t.IsDefined()) {
+    if (t.IsMap()) {
+      r.expect_map(t, "analysis.threshold");
+      r.require(t, "analysis.threshold", "relative", "a fraction f > 0 of the formation's size");
+      spec.threshold.relative = r.positive(t["relative"], "analysis.threshold.relative", "a fraction f");
+    } else {
+      spec.threshold.absolute =
+          r.positive(t, "analysis.threshold", "a max formation error (or {relative: f})");
+    }
+  }
   return spec;
 }
 

@@ -129,6 +129,25 @@ class SimulateIsTheCli(unittest.TestCase):
         summary = self.check_run(["--set", "controller.komega=1e6"], run)
         self.assertTrue(summary["diverged"])
 
+    def test_a_run_diverging_below_the_heading_limit_says_so_as_the_cli_does(self):
+        # The hexagon of issue 19 at T0 = 1.6 s, below its heading limit 1.62 s: no note
+        # before the run, but the one divergence rule (E above simulation.divergence_bound)
+        # stops it on both engines, as `cotrack run` does, at the same time.
+        path = ROOT / "tests/cli/data/hexagon.yaml"
+        sets = {"controller.period": 1.6, "simulation.output_period": 1.6,
+                "analysis.threshold": "{relative: 0.01}"}
+        for engine in ("general", "fleet"):
+            with self.subTest(engine):
+                run = cotrack.simulate(cotrack.load_scenario(path, sets), engine=engine)
+                self.assertTrue(run.diverged)
+                self.assertEqual(run.summary["diverged_at_s"], run.diverged_at_s)
+                self.assertGreater(run.diverged_at_s, run.t[-1])
+                self.assertIn("divergence_bound", run.summary["diverged_reason"])
+                self.assertAlmostEqual(run.summary["settling_threshold"], 0.03, places=15)
+                summary = self.check_run([path, "--engine", engine] +
+                                         [a for k, v in sets.items() for a in ("--set", f"{k}={v}")], run)
+                self.assertTrue(summary["diverged"])
+
 
 @unittest.skipUnless(CLI, "COTRACK_CLI is not set")
 class AnalyzeAndSweepAreTheCli(unittest.TestCase):
