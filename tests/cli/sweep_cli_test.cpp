@@ -131,7 +131,7 @@ std::vector<std::string> final_errors(const std::string& csv) {
     std::vector<std::string> cells;
     std::stringstream row(lines[i]);
     for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
-    out.push_back(cells.at(cells.size() - 4));  // final_error,settling_time,decay_rate,diverged
+    out.push_back(cells.at(cells.size() - 5));  // final_error,settling_time,decay_rate,diverged,threshold
   }
   return out;
 }
