@@ -65,6 +65,8 @@ target_link_libraries(cotrack_runtime PUBLIC cotrack CycloneDDS::ddsc)
 # (runtime/ros2_mcap.hpp): a recording carries the definitions as the repository has them.
 file(READ ${PROJECT_SOURCE_DIR}/msg/Broadcast.msg COTRACK_BROADCAST_MSG)
 file(READ ${PROJECT_SOURCE_DIR}/msg/Ready.msg COTRACK_READY_MSG)
+file(READ ${PROJECT_SOURCE_DIR}/msg/Origin.msg COTRACK_ORIGIN_MSG)
 configure_file(cmake/ros2_msg_files.hpp.in ${PROJECT_BINARY_DIR}/generated/cotrack/ros2_msg_files.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-             ${PROJECT_SOURCE_DIR}/msg/Broadcast.msg ${PROJECT_SOURCE_DIR}/msg/Ready.msg)
+             ${PROJECT_SOURCE_DIR}/msg/Broadcast.msg ${PROJECT_SOURCE_DIR}/msg/Ready.msg
+             ${PROJECT_SOURCE_DIR}/msg/Origin.msg)

@@ -76,7 +76,7 @@ McapRecorder::McapRecorder(std::uint32_t domain_id, const std::vector<int>& robo
   add.operator()<wire::Odometry>(TopicNames::leader_odom(), QosProfile::publish_default());
   for (const int id : robot_ids) add.operator()<wire::Odometry>(names.odom(id), QosProfile::publish_default());
   st.robot_odometry_topics = robot_ids.size();
-  add.operator()<wire::Header>(TopicNames::origin(), QosProfile::origin());
+  add.operator()<wire::Origin>(TopicNames::origin(), QosProfile::origin());
   add.operator()<wire::Broadcast>(TopicNames::leader_broadcast(), QosProfile::broadcast());
   for (const int id : robot_ids) {
     if (options.cmd_vel == CmdVelType::twist)

@@ -35,6 +35,7 @@ const std::map<std::string, std::string, std::less<>>& msg_files() {
       {"rosgraph_msgs/Clock", "builtin_interfaces/Time clock\n"},
       {"cotrack_msgs/Broadcast", std::string(embedded::kBroadcastMsg)},
       {"cotrack_msgs/Ready", std::string(embedded::kReadyMsg)},
+      {"cotrack_msgs/Origin", std::string(embedded::kOriginMsg)},
   };
   return files;
 }
@@ -96,6 +97,8 @@ template <>
 const char* ros_type_name<wire::Broadcast>() noexcept { return "cotrack_msgs/msg/Broadcast"; }
 template <>
 const char* ros_type_name<wire::Ready>() noexcept { return "cotrack_msgs/msg/Ready"; }
+template <>
+const char* ros_type_name<wire::Origin>() noexcept { return "cotrack_msgs/msg/Origin"; }
 
 std::string ros2msg_definition(const std::string& ros_type) {
   // The root's text, then each type it uses not written yet, depth first, a type's own

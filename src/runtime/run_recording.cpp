@@ -28,7 +28,7 @@ RunRecording::RunRecording(const Scenario& scenario, std::filesystem::path file,
   leader_broadcasts_ = law == Law::sampled || law == Law::naive_hold || law == Law::kanayama_sampled;
   // Kanayama's robots hear only the leader and broadcast nothing.
   robot_broadcasts_ = sends_its_pose_at_every_sample(scenario) && !is_kanayama(law);
-  origin_ = mcap_.add_topic<wire::Header>(TopicNames::origin(), QosProfile::origin());
+  origin_ = mcap_.add_topic<wire::Origin>(TopicNames::origin(), QosProfile::origin());
   leader_odom_ = mcap_.add_topic<wire::Odometry>(TopicNames::leader_odom(), QosProfile::publish_default());
   if (leader_broadcasts_)
     leader_broadcast_ = mcap_.add_topic<wire::Broadcast>(TopicNames::leader_broadcast(), QosProfile::broadcast());
@@ -48,7 +48,7 @@ void RunRecording::add(const Sample& s) {
   const std::int64_t t_ns = nanoseconds_from_seconds(s.t);
   const wire::Time stamp = time_from_nanoseconds(t_ns);
   if (!origin_written_) {
-    mcap_.write_message(origin_, t_ns, t_ns, wire::Header{time_from_nanoseconds(0), "sim"});
+    mcap_.write_message(origin_, t_ns, t_ns, wire::Origin{time_from_nanoseconds(0), wire::Origin::kSim});
     origin_written_ = true;
   }
   // The sample index of an output time that is a sampling instant t_k = k·T0.

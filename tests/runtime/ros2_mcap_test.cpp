@@ -155,8 +155,8 @@ TEST(McapRecorder, RecordsEverySampleAsItWasSent) {
   cotrack::testing::LoopbackDomain domain;
   const Participant p(domain.id());
   const TopicNames names;
-  Writer<wire::Header> origin(p, TopicNames::origin(), QosProfile::origin());
-  origin.write({{1700000000, 5}, "system"});
+  Writer<wire::Origin> origin(p, TopicNames::origin(), QosProfile::origin());
+  origin.write({{1700000000, 5}, wire::Origin::kSystem});
   Writer<wire::Ready> started(p, names.started(2), QosProfile::started());
   wire::Ready up;
   up.robot_id = 2;
@@ -230,10 +230,10 @@ TEST(McapRecorder, RecordsEverySampleAsItWasSent) {
   }
   // The origin, written before the recorder subscribed: had from the writer's history.
   ASSERT_EQ(r.by_topic.count("/cotrack/origin"), 1u);
-  const auto o = wire::decode<wire::Header>(r.by_topic.at("/cotrack/origin")[0].data(), r.by_topic.at("/cotrack/origin")[0].size());
+  const auto o = wire::decode<wire::Origin>(r.by_topic.at("/cotrack/origin")[0].data(), r.by_topic.at("/cotrack/origin")[0].size());
   ASSERT_TRUE(o.message);
   EXPECT_EQ(o.message->stamp.sec, 1700000000);
-  EXPECT_EQ(o.message->frame_id, "system");
+  EXPECT_EQ(o.message->clock, wire::Origin::kSystem);
   // Robot 2's node said it was up before the recorder existed (transient-local, as the origin).
   ASSERT_EQ(r.by_topic.count("/robot2/cotrack/started"), 1u);
   const auto u = wire::decode<wire::Ready>(r.by_topic.at("/robot2/cotrack/started")[0].data(),
