@@ -56,7 +56,6 @@ void BM_PaperRunReport(benchmark::State& state) {
     RunReport report(s, false);
     RunOptions options;
     options.engine = backstops.engine.engine;
-    options.max_abs_state = backstops.max_abs_state;
     options.max_steps = backstops.max_steps;
     double sum = 0;
     const RunStream run = stream_run(s, [&](const Sample& x) {
