@@ -133,6 +133,9 @@ TEST(SamplingLimits, ThetaSubsystemOfTheSimulatorSwitchesAtTheThetaLimit) {
     s.controller.period_s = factor * limit;
     s.simulation.t_final_s = 200 * s.controller.period_s;
     s.simulation.output_period_s = s.simulation.t_final_s;
+    // The heading subsystem is what is measured here: at 1.01x the positions pass the default
+    // divergence bound (E > 1e6) before the 200th sample, so the run is let go on.
+    s.simulation.divergence_bound = HUGE_VAL;
     std::vector<double> norms;
     simulate(s, [&](const Sample& x) {
       double n = 0;

@@ -40,7 +40,10 @@ TEST(ComfortZoneCli, AStraightLineLeaderIsReportedNotFatal) {
   EXPECT_TRUE(has(r.out, "λmin(Q) = 0.481451")) << r.out;
   EXPECT_TRUE(has(r.out, "T1* = 0.0297381 s")) << r.out;
   EXPECT_TRUE(has(r.out, "θ-limit  = 1.84081 s")) << r.out;
-  EXPECT_TRUE(has(r.out, "unavailable: constants, sampling bounds, kexp: Assumption 2")) << r.out;
+  // Each section that Assumption 2 empties says so under its heading (issue 19: analyze says why).
+  EXPECT_TRUE(has(r.out, "Constants (Claim 1, Theorems 1–3):\n  (empty: ")) << r.out;
+  EXPECT_TRUE(has(r.out, "T2*, T*: ")) << r.out;
+  EXPECT_TRUE(has(r.out, "Assumption 2 (persistent excitation) fails")) << r.out;
 }
 
 TEST(ComfortZoneCli, AStraightLineRunSaysLateralErrorNeedNotConverge) {

@@ -215,7 +215,7 @@ if (launch) {
   const times = [...new Set(rows.map((x) => x.t))];
   const robots = [...new Set(rows.map((x) => x.robot))].filter((r) => r !== 0);
   const rowAt = new Map(rows.map((x) => [`${x.robot}@${ns(x.t)}`, x]));
-  check(origins.length === 1 && origin === 0n && origins[0].value.frame_id === "sim", "/cotrack/origin: one message, stamp 0, frame sim");
+  check(origins.length === 1 && origin === 0n && origins[0].value.clock === 1, "/cotrack/origin: one message, stamp 0, clock SIM (1)");
   for (const r of [0, ...robots]) {
     const odom = byTopic.get(odomOf(r)) ?? [];
     check(odom.length === times.length, `${odomOf(r)}: ${odom.length} messages for ${times.length} output times`);

@@ -323,9 +323,18 @@ TEST(RunContract, TheFleetPathIsTheFleetEngineBitForBit) {
     for (int n = 0; n <= 4; ++n) world.push_back(e.world_pose(n)), inputs.push_back(e.input(n));
   });
   ASSERT_EQ(r.poses.size(), world.size());
+  // At t = 0 the contract reports the scenario's poses as given (the engine's world_pose
+  // unshifts its shifted state there, one rounding: -0.33 + 1 - 1); from the first interval on,
+  // the engine's own numbers.
+  for (int n = 1; n <= 4; ++n) {
+    EXPECT_EQ(r.poses[static_cast<std::size_t>(n)].x, s.robots[static_cast<std::size_t>(n - 1)].initial_pose.x);
+    EXPECT_EQ(r.poses[static_cast<std::size_t>(n)].y, s.robots[static_cast<std::size_t>(n - 1)].initial_pose.y);
+  }
   for (std::size_t i = 0; i < world.size(); ++i) {
-    EXPECT_EQ(r.poses[i].x, world[i].x);
-    EXPECT_EQ(r.poses[i].y, world[i].y);
+    if (i >= 5 || i == 0) {
+      EXPECT_EQ(r.poses[i].x, world[i].x);
+      EXPECT_EQ(r.poses[i].y, world[i].y);
+    }
     EXPECT_EQ(r.poses[i].theta, world[i].theta);
     EXPECT_EQ(r.inputs[i].v, inputs[i].v);
     EXPECT_EQ(r.inputs[i].omega, inputs[i].omega);
