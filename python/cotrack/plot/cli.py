@@ -70,6 +70,19 @@ def build_parser():
     return parser
 
 
+def use_file_backend(prog):
+    """Checks the figure packages and selects matplotlib's file backend (Agg): None when
+    ready, else EXIT_DEPENDENCIES after one line naming what is missing, headed by `prog`."""
+    try:
+        check_dependencies()
+    except MissingDependencies as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return EXIT_DEPENDENCIES
+    import matplotlib
+    matplotlib.use("Agg")
+    return None
+
+
 def _note(message):
     print(f"cotrack.plot: {message}", file=sys.stderr)
 
@@ -77,14 +90,9 @@ def _note(message):
 def main(argv=None):
     parser = build_parser()
     args = parser.parse_args(argv)
-    try:
-        check_dependencies()
-    except MissingDependencies as exc:
-        print(f"cotrack.plot: error: {exc}", file=sys.stderr)
-        return EXIT_DEPENDENCIES
-
-    import matplotlib
-    matplotlib.use("Agg")
+    status = use_file_backend("cotrack.plot")
+    if status is not None:
+        return status
     from cotrack.plot.runio import RunDataError
 
     try:

@@ -97,7 +97,7 @@ def build_parser():
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
-    from cotrack.plot.deps import MissingDependencies, check_dependencies
+    from cotrack.plot.cli import use_file_backend
     if args.label is not None and len(args.label) != len(args.dirs):
         print(f"cotrack.plot.overlay: error: {len(args.label)} --label for {len(args.dirs)} "
               "folders: give one --label per DIR, in order", file=sys.stderr)
@@ -112,13 +112,9 @@ def main(argv=None):
         if not os.path.isdir(d):
             print(f"cotrack.plot.overlay: error: {d}: run folder not found", file=sys.stderr)
             return EXIT_INPUT
-    try:
-        check_dependencies()
-    except MissingDependencies as exc:
-        print(f"cotrack.plot.overlay: error: {exc}", file=sys.stderr)
-        return EXIT_DEPENDENCIES
-    import matplotlib
-    matplotlib.use("Agg")
+    status = use_file_backend("cotrack.plot.overlay")
+    if status is not None:
+        return status
     from cotrack.plot.output import save_figure
     from cotrack.plot.runio import RunDataError, load_run
     try:

@@ -9,8 +9,7 @@ packages.
 import os
 import sys
 
-from cotrack.plot.cli import EXIT_DEPENDENCIES, EXIT_INPUT, EXIT_OK
-from cotrack.plot.deps import MissingDependencies, check_dependencies
+from cotrack.plot.cli import EXIT_INPUT, EXIT_OK, use_file_backend
 
 
 def main(argv=None):
@@ -18,13 +17,9 @@ def main(argv=None):
     if len(argv) != 1:
         print("usage: python -m cotrack.plot.sampling_cli DIR", file=sys.stderr)
         return EXIT_INPUT
-    try:
-        check_dependencies()
-    except MissingDependencies as exc:
-        print(f"cotrack.plot: error: {exc}", file=sys.stderr)
-        return EXIT_DEPENDENCIES
-    import matplotlib
-    matplotlib.use("Agg")
+    status = use_file_backend("cotrack.plot")
+    if status is not None:
+        return status
     from cotrack.plot.fig_sampling import sampling_figure
     from cotrack.plot.output import save_figure
     from cotrack.plot.runio import RunDataError, load_sampling
