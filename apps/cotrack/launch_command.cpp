@@ -16,6 +16,7 @@
 
 #include "commands.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/cpu_latency.hpp"
 #include "cotrack/runtime/launch.hpp"
 #include "control_thread_args.hpp"
 #include "dds_args.hpp"
@@ -45,6 +46,7 @@ struct LaunchArgs {
   std::optional<double> odom_lead;  // the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  // ROBOT@T
   std::string mcap;                 // --mcap FILE: every topic as it went over DDS
+  std::string cpu_latency = "0";    // --cpu-latency US|off: the PM QoS request on the system clock
 };
 
 std::string self_exe() {
@@ -79,6 +81,7 @@ runtime::LaunchOptions launch_options(const LaunchArgs& a) {
   o.kill_nodes = a.kill_nodes;
   o.restart_nodes = a.restart_nodes;
   o.mcap_path = a.mcap;
+  o.cpu_latency_us = runtime::parse_cpu_latency(a.cpu_latency);
   return o;
 }
 
@@ -142,6 +145,13 @@ Action add_launch_command(CLI::App& app) {
                   "The longest wall time each process may take to be ready before the launch gives up\n"
                   "naming it (default 30)")
       ->type_name("S");
+  cmd->add_option("--cpu-latency", args->cpu_latency,
+                  "On the system clock, hold a PM QoS request (/dev/cpu_dma_latency) for CPU wake-ups\n"
+                  "within US µs while the fleet runs (default 0: idle CPUs poll instead of sleeping,\n"
+                  "which costs power and buys wake-ups on time; docs/runtime.md, \"A machine that\n"
+                  "sleeps\"); off: the machine's own idle states. Needs write access to the device\n"
+                  "(root); without it the run goes on and says so")
+      ->type_name("US|off");
   cmd->add_option("--real-time-factor", args->real_time_factor,
                   "Sim time: at most this many sim seconds per wall second (default 1; 0: as fast as\n"
                   "the nodes answer the clock, lockstep only)")

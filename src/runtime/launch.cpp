@@ -17,6 +17,7 @@
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/runtime/clock.hpp"
+#include "cotrack/runtime/cpu_latency.hpp"
 #include "cotrack/runtime/launch_report.hpp"
 #include "cotrack/runtime/mcap_recorder.hpp"
 #include "cotrack/runtime/node_report.hpp"
@@ -123,6 +124,12 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
     graph.publish();
   }
 
+  // On the system clock the CPUs are kept from deep idle while the fleet runs
+  // (runtime/cpu_latency.hpp): a wake-up from a halted virtual CPU waits for its host.
+  const CpuLatencyRequest cpu_latency(o.sim_time ? std::nullopt : o.cpu_latency_us);
+  if (!cpu_latency.why_not().empty())
+    console.info("cotrack launch: no CPU wake-up latency request (" + cpu_latency.why_not() +
+                 "); the CPUs keep their idle states");
   Processes procs{{}, plan, logs, {}, {}};
   // 1. The plant and the nodes, then each of them ready (runtime/launch.hpp).
   for (std::size_t p = 0; p < plan.leader(); ++p) procs.start(p, exe);
@@ -330,6 +337,7 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   report.rt_priority = o.control.rt_priority;
   report.nodes_per_process = o.nodes_per_process;
   report.sched_slice_s = o.control.sched_slice_s;
+  report.cpu_latency_us = cpu_latency.held_us();
   for (int i = 1; i <= n; ++i)
     if (auto r = read_node_report(logs / fmt::format("node-{}.json", i))) report.nodes.push_back(std::move(*r));
   // The leader's send delays (send time − t_k): robot 1 latches without the leader's sample

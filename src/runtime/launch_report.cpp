@@ -65,6 +65,7 @@ Json to_json(const LaunchReport& r) {
           {"control_threads", t.control_threads},
           {"sched_slice_s", r.sched_slice_s},
           {"nodes_with_sched_slice", t.nodes_with_sched_slice},
+          {"cpu_latency_us", r.cpu_latency_us ? Json(*r.cpu_latency_us) : Json(nullptr)},
           {"leader", r.leader},
           {"odometry_heard", heard},
           {"faults", faults},

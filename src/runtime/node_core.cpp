@@ -89,7 +89,7 @@ void NodeCore::on_odometry(double stamp_s, const Pose& world, double now_s) {
   last_odom_arrival_s_ = arrived_s;
 }
 
-void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s) {
+void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s, double written_s) {
   // Not an in-edge (there is no channel to draw for), or numbers no robot has.
   if (!controller_.hears(m.sender) || !plausible(m.pose) || !std::isfinite(m.sent_at_s)) {
     ++stats_.ignored;
@@ -97,6 +97,11 @@ void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s) {
   }
   for (auto& [j, k] : seen_k_)
     if (j == m.sender) k = std::max(k, m.k);
+  // Of the sample latched last: it came after the gather gave up on it.
+  if (latched_once_ && next_k_ && m.k == *next_k_ - 1) {
+    ++stats_.late_arrivals;
+    if (std::isfinite(written_s)) stats_.late_written_s.push_back(written_s - sample_time(m.k));
+  }
   // The receive step of the channel: the same seeded draws as the simulator's, on the same
   // key (sender, receiver, k), so a network run loses exactly the simulator's messages.
   if (options_.receive_channel.has_loss() || options_.receive_channel.has_delay()) {
@@ -236,9 +241,19 @@ NodeStep NodeCore::poll(double now_s) {
       step.broadcast = controller_.broadcast_at(*next_k_, t_k, shift_by_offset(own_pose_at(t_k), offset_));
     gathering_ = true;
     gather_until_ = t_k + gather_;
+    gather_extended_ = false;
   }
   if (gathering_) {
-    if (missing_of_current_sample(/*expected_only=*/true) == 0 || now_s >= gather_until_) {
+    const bool all_in = missing_of_current_sample(/*expected_only=*/true) == 0;
+    // Woken late to the gather's deadline: the network is given back the time the node (and
+    // the machine with it) did not run, once.
+    const double late_s = now_s - gather_until_;
+    if (!all_in && options_.late_wake_s > 0 && !gather_extended_ && late_s > options_.late_wake_s) {
+      gather_until_ = now_s + std::min(late_s, gather_);
+      gather_extended_ = true;
+      ++stats_.gathers_extended;
+    }
+    if (all_in || now_s >= gather_until_) {
       latch(now_s);
       step.latched = true;
     }

@@ -29,9 +29,15 @@ namespace {
 /// took up to 4 ms under ASan where a later one takes 1 ms, and well inside the second the
 /// leader leaves before t_0. Under sim time the clock jumps to t_0 and a lockstep latch has no
 /// lag to save.
+/// On the system clock a gather whose deadline the node sees this late is given the lateness
+/// back (NodeOptions::late_wake_s): twice the largest sampling jitter p99 measured on a quiet
+/// machine (0.5 ms, docs/runtime.md), so a normal wake-up never extends one.
+constexpr double kLateWakeS = 1e-3;
+
 NodeOptions core_options(const NodeProcessOptions& o, const Scenario& s) {
   NodeOptions c = o.core;
   if (o.clock == ClockSource::system && c.start_lead_s == 0) c.start_lead_s = s.controller.period_s / 2;
+  if (o.clock == ClockSource::system && c.late_wake_s == 0) c.late_wake_s = kLateWakeS;
   return c;
 }
 
@@ -276,7 +282,8 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
         const double sent = seconds(nanoseconds_of(m.message.header.stamp));
         h.offset_sum += t - sent;
         ++h.report.offset_samples;
-        h.core.on_broadcast(message_of(m.message.robot_id, m.message.k, sent, pose_of(m.message)), t);
+        const double written = o.clock == ClockSource::system ? seconds(m.source_timestamp_ns) : NAN;
+        h.core.on_broadcast(message_of(m.message.robot_id, m.message.k, sent, pose_of(m.message)), t, written);
       }
     return h.core.poll(t);
   };

@@ -66,6 +66,10 @@ NodeReport node_report_of(const NodeProcessReport& r, std::size_t hosted, double
   o.sample_jitter_p99_s = value_of(quantile(s.sample_jitter_s, 0.99));
   o.odom_to_cmd_vel_p50_s = value_of(quantile(s.odom_to_command_s, 0.5));
   o.odom_to_cmd_vel_p99_s = value_of(quantile(s.odom_to_command_s, 0.99));
+  o.late_arrivals = s.late_arrivals;
+  o.late_written_p50_s = value_of(quantile(s.late_written_s, 0.5));
+  o.late_written_max_s = value_of(quantile(s.late_written_s, 1.0));
+  o.gathers_extended = s.gathers_extended;
   o.stamp_offset_mean_s = r.clock_offset_s;
   o.ready_sent = r.ready_sent;
   o.holds_expired = r.holds_expired;
@@ -108,6 +112,10 @@ Json to_json(const NodeReport& r) {
           {"sample_jitter_p99_s", json_of(r.sample_jitter_p99_s)},
           {"odom_to_cmd_vel_p50_s", json_of(r.odom_to_cmd_vel_p50_s)},
           {"odom_to_cmd_vel_p99_s", json_of(r.odom_to_cmd_vel_p99_s)},
+          {"late_arrivals", r.late_arrivals},
+          {"late_written_p50_s", json_of(r.late_written_p50_s)},
+          {"late_written_max_s", json_of(r.late_written_max_s)},
+          {"gathers_extended", r.gathers_extended},
           {"stamp_offset_mean_s", r.stamp_offset_mean_s},
           {"ready_sent", r.ready_sent},
           {"holds_expired", r.holds_expired},
@@ -159,6 +167,10 @@ NodeReport node_report_from_json(const Json& j, const std::string& source) {
   read(j, "sample_jitter_p99_s", r.sample_jitter_p99_s, source);
   read(j, "odom_to_cmd_vel_p50_s", r.odom_to_cmd_vel_p50_s, source);
   read(j, "odom_to_cmd_vel_p99_s", r.odom_to_cmd_vel_p99_s, source);
+  read(j, "late_arrivals", r.late_arrivals, source);
+  read(j, "late_written_p50_s", r.late_written_p50_s, source);
+  read(j, "late_written_max_s", r.late_written_max_s, source);
+  read(j, "gathers_extended", r.gathers_extended, source);
   read(j, "stamp_offset_mean_s", r.stamp_offset_mean_s, source);
   read(j, "ready_sent", r.ready_sent, source);
   read(j, "holds_expired", r.holds_expired, source);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <iostream>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -108,6 +109,42 @@ fs::path run_in_process(const std::string& name, double t_final, const std::stri
                           sets + " --out " + out.string() + " > /dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   return out;
+}
+
+/// The real-time claim is conditional on a machine that wakes the nodes on time. A node's
+/// sampling jitter p99 was 0.2–0.72 ms in every launch on a machine that did (docs/runtime.md,
+/// "CI that does not flake": 100 launches, optimised and under ASan); in the launches that lost
+/// that (a virtual machine whose host stalled it) it was 3–6 ms. So a launch whose worst node had
+/// a jitter p99 above 2 ms (almost 3 times the largest on time) is no evidence either way.
+constexpr double kMachineKeptTimeJitterS = 2e-3;
+
+struct RealTimeLaunch {
+  Launched r;
+  std::string history;  ///< one line per launch taken
+};
+
+/// Launches until one is within `bound` or was made on a machine that kept time — at most three
+/// launches; the last is returned either way, for the caller's assertions.
+RealTimeLaunch launch_on_a_machine_keeping_time(const testing::LoopbackDomain& d, const fs::path& out,
+                                               const std::vector<std::string>& extra, double bound) {
+  RealTimeLaunch got;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    fs::remove_all(out);
+    got.r = launch(d, out, extra, std::chrono::seconds(120));
+    if (got.r.status != 0) return got;
+    const auto& l = got.r.summary["launch"];
+    double jitter = 0.0;
+    for (const auto& node : l["nodes"])
+      if (node["sample_jitter_p99_s"].is_number()) jitter = std::max(jitter, node["sample_jitter_p99_s"].get<double>());
+    const double deviation = l["deviation_from_simulation_m"].get<double>();
+    got.history += "launch " + std::to_string(attempt) + ": deviation " + std::to_string(deviation) +
+                   " m, worst sampling jitter p99 " + std::to_string(1e3 * jitter) + " ms\n";
+    if (deviation < bound || jitter <= kMachineKeptTimeJitterS) return got;
+    std::cerr << "the machine did not keep time (jitter p99 " << 1e3 * jitter << " ms > "
+              << 1e3 * kMachineKeptTimeJitterS << " ms): launch " << attempt << " is no evidence\n";
+  }
+  ADD_FAILURE() << "the machine did not keep time in three launches:\n" << got.history;
+  return got;
 }
 
 /// Every node's report says its gathers never held the lockstep clock to the wall-time limit.
@@ -300,14 +337,17 @@ TEST(Launch, AKilledNodeIsReportedStaleByItsNeighbourAndTheFormationRecoversAfte
 TEST(Launch, RealTimeFleetOfFourStaysCloseToTheInProcessRunFor20Seconds) {
   testing::LoopbackDomain d;
   const fs::path out = scratch("realtime");
-  const Launched r = launch(d, out, {"--duration", "20"}, std::chrono::seconds(120));
-  ASSERT_EQ(r.status, 0) << r.log;
-  const auto& l = r.summary["launch"];
   const fs::path ideal = run_in_process("rt-ideal", 20, ""), stale = run_in_process("rt-stale", 20, "--set network.delay=0.04");
   const double one_sample_old = distance_at_end(ideal, stale);
-  const double deviation = l["deviation_from_simulation_m"].get<double>();
   EXPECT_GT(one_sample_old, 0.1);
-  EXPECT_LT(deviation, one_sample_old / 10) << deviation << " vs " << one_sample_old << "\n" << r.log;
+  const RealTimeLaunch got = launch_on_a_machine_keeping_time(d, out, {"--duration", "20"}, one_sample_old / 10);
+  const Launched& r = got.r;
+  ASSERT_EQ(r.status, 0) << r.log;
+  const auto& l = r.summary["launch"];
+  const double deviation = l["deviation_from_simulation_m"].get<double>();
+  EXPECT_LT(deviation, one_sample_old / 10) << deviation << " vs " << one_sample_old << "\n" << got.history << r.log;
+  // The CPUs were kept from deep idle (runtime/cpu_latency.hpp) where the test may ask it.
+  if (::access("/dev/cpu_dma_latency", W_OK) == 0) EXPECT_EQ(l["cpu_latency_us"], 0) << l.dump();
   EXPECT_GE(l["outputs"].get<int>(), 500);  // t = 0, 0.04, …, 20 (the very last may come after the stop)
   EXPECT_DOUBLE_EQ(l["odom_lead_s"].get<double>(), 0.005);  // runtime/plant.hpp: 100 Hz odometry, 50 Hz cmd_vel
   // Every node took every sample of [0, 20 s] (501) — a restarted or stalled one would skip.
@@ -332,15 +372,17 @@ TEST(Launch, RealTimeFleetOfFourStaysCloseToTheInProcessRunFor20Seconds) {
 TEST(Launch, RealTimeFleetHostedTwoPerProcessStaysCloseToTheInProcessRun) {
   testing::LoopbackDomain d;
   const fs::path out = scratch("realtime-hosted");
-  const Launched r = launch(d, out, {"--duration", "10", "--nodes-per-process", "2"}, std::chrono::seconds(120));
-  ASSERT_EQ(r.status, 0) << r.log;
-  const auto& l = r.summary["launch"];
   const fs::path ideal = run_in_process("rth-ideal", 10, ""),
                  stale = run_in_process("rth-stale", 10, "--set network.delay=0.04");
   const double one_sample_old = distance_at_end(ideal, stale);
-  const double deviation = l["deviation_from_simulation_m"].get<double>();
   EXPECT_GT(one_sample_old, 0.1);
-  EXPECT_LT(deviation, one_sample_old / 10) << deviation << " vs " << one_sample_old << "\n" << r.log;
+  const RealTimeLaunch got =
+      launch_on_a_machine_keeping_time(d, out, {"--duration", "10", "--nodes-per-process", "2"}, one_sample_old / 10);
+  const Launched& r = got.r;
+  ASSERT_EQ(r.status, 0) << r.log;
+  const auto& l = r.summary["launch"];
+  const double deviation = l["deviation_from_simulation_m"].get<double>();
+  EXPECT_LT(deviation, one_sample_old / 10) << deviation << " vs " << one_sample_old << "\n" << got.history << r.log;
   // Each host runs a control thread per core (two at most by default), all woken at each due
   // instant: the first takes the sample, and the others find it done — no sample, broadcast or
   // command twice. The paper's graph has 6 edges: one broadcast each per sample.

@@ -327,6 +327,50 @@ TEST(NodeCore, MissesAreCountedPerInNeighbour) {
   EXPECT_EQ(node.stats().missed, 1u);
 }
 
+// A gather gives the network `runtime.gather` (T0/10 = 4 ms) of the node's own time: a node
+// that sees the deadline late (its process, or the machine, stood still, and so did the threads
+// that deliver its messages) waits once more, as long as it was late and at most one gather.
+TEST(NodeCore, AGatherWhoseDeadlineTheNodeSawLateIsGivenTheLatenessBackOnce) {
+  const Scenario s = paper(1.0);
+  NodeOptions late;
+  late.late_wake_s = 1e-3;
+  NodeCore node(s, 2, late), plain(s, 2);  // robot 2 hears robot 1 only
+  const Pose p1 = shift_by_offset(s.robots[0].initial_pose, s.robots[0].offset);
+  for (NodeCore* n : {&node, &plain}) {
+    n->on_odometry(0.0, s.robots[1].initial_pose, 0.0);
+    ASSERT_TRUE(n->poll(0.0).broadcast);
+  }
+  // Woken at 7 ms, 3 ms after the deadline (4 ms), robot 1's sample 0 not in: the plain node
+  // latches with a miss; the other waits until 7 + 3 = 10 ms.
+  EXPECT_TRUE(plain.poll(0.007).latched);
+  EXPECT_EQ(plain.stats().missed, 1u);
+  EXPECT_FALSE(node.poll(0.007).latched);
+  EXPECT_EQ(node.stats().gathers_extended, 1u);
+  EXPECT_DOUBLE_EQ(node.next_wakeup_s(), 0.010);
+  node.on_broadcast(message_of(1, 0, 0.0, p1), 0.0075, 0.0002);
+  ASSERT_TRUE(node.poll(0.0075).latched);
+  EXPECT_EQ(node.stats().missed, 0u);
+  // The late one reaches the plain node after its latch: counted, with its write time.
+  plain.on_broadcast(message_of(1, 0, 0.0, p1), 0.0075, 0.0002);
+  EXPECT_EQ(plain.stats().late_arrivals, 1u);
+  ASSERT_EQ(plain.stats().late_written_s.size(), 1u);
+  EXPECT_DOUBLE_EQ(plain.stats().late_written_s[0], 0.0002);
+  // Sample 1: woken 30 ms after its deadline (44 ms): given one gather (4 ms) back, not 30,
+  // and only once — the deadline seen late again at 50 ms latches.
+  node.on_odometry(0.04, s.robots[1].initial_pose, 0.04);
+  ASSERT_TRUE(node.poll(0.04).broadcast);
+  EXPECT_FALSE(node.poll(0.074).latched);
+  EXPECT_DOUBLE_EQ(node.next_wakeup_s(), 0.078);
+  EXPECT_TRUE(node.poll(0.080).latched);
+  EXPECT_EQ(node.stats().gathers_extended, 2u);
+  EXPECT_EQ(node.stats().missed, 1u);
+  // A wake-up within late_wake_s of the deadline is on time: no extension.
+  node.on_odometry(0.08, s.robots[1].initial_pose, 0.08);
+  ASSERT_TRUE(node.poll(0.081).broadcast);
+  EXPECT_TRUE(node.poll(0.0845).latched);
+  EXPECT_EQ(node.stats().gathers_extended, 2u);
+}
+
 TEST(NodeCore, OnlyARobotAtRestBeforeTheStartSendsAhead) {
   const Scenario s = paper(2.0);
   NodeOptions ahead;

@@ -39,6 +39,8 @@ NodeReport a_report() {
   s.latch_lag_s = {0.001, 0.003, 0.002};     // p50 0.002
   s.sample_jitter_s = {};                    // no value
   s.odom_to_command_s = {0.004, 0.002};      // p50 0.003
+  s.late_arrivals = 4;                          // one under sim time: no write time
+  s.late_written_s = {0.0051, 0.0043, 0.012};  // p50 0.0051, max 0.012
   return node_report_of(p, 2, 1.5);
 }
 
@@ -50,6 +52,9 @@ TEST(NodeReport, IsBuiltFromTheProcessReportWithItsQuantilesAndCpuShare) {
   EXPECT_DOUBLE_EQ(*r.latch_lag_p50_s, 0.002);
   EXPECT_DOUBLE_EQ(*r.odom_to_cmd_vel_p50_s, 0.003);     // halfway between the two
   EXPECT_DOUBLE_EQ(*r.odom_to_cmd_vel_p99_s, 0.00398);   // 0.002 + 0.99·0.002
+  EXPECT_EQ(r.late_arrivals, 4u);
+  EXPECT_DOUBLE_EQ(*r.late_written_p50_s, 0.0051);
+  EXPECT_DOUBLE_EQ(*r.late_written_max_s, 0.012);
   EXPECT_EQ(r.cpu_s, 0.75);                              // half of 1.5 s: two robots in the process
   EXPECT_EQ(r.robots_in_process, 2u);
   EXPECT_EQ(r.process_cpu_s, 1.5);
@@ -64,7 +69,8 @@ TEST(NodeReport, RoundTripsThroughItsJsonKeyForKey) {
                       "robot", "samples", "gathered_all", "missed", "missed_by_neighbour", "received", "dropped",
                       "ignored", "commands", "safe_stops", "own_pose_advanced", "sample_0_sent_ahead",
                       "first_latch_wait_s", "latch_lag_p50_s", "latch_lag_p99_s", "sample_jitter_p50_s",
-                      "sample_jitter_p99_s", "odom_to_cmd_vel_p50_s", "odom_to_cmd_vel_p99_s", "stamp_offset_mean_s",
+                      "sample_jitter_p99_s", "odom_to_cmd_vel_p50_s", "odom_to_cmd_vel_p99_s", "late_arrivals",
+                      "late_written_p50_s", "late_written_max_s", "gathers_extended", "stamp_offset_mean_s",
                       "ready_sent", "holds_expired", "realtime", "control_threads", "sched_slice_s", "events", "cpu_s",
                       "robots_in_process", "process_cpu_s"}));
   EXPECT_EQ(j["missed_by_neighbour"].dump(), R"({"2":1,"leader":1})");
@@ -155,7 +161,7 @@ TEST(LaunchReport, WritesTheLaunchObjectsKeysInOrderWithNullsForNoValue) {
                                             "odom_to_cmd_vel_p50_s", "odom_to_cmd_vel_p99_s", "sample_jitter_p99_s",
                                             "latch_lag_p99_s", "rt_priority", "nodes_per_process",
                                             "nodes_under_sched_fifo", "control_threads", "sched_slice_s",
-                                            "nodes_with_sched_slice", "leader", "odometry_heard", "faults", "nodes"}));
+                                            "nodes_with_sched_slice", "cpu_latency_us", "leader", "odometry_heard", "faults", "nodes"}));
   EXPECT_TRUE(j["odom_lead_s"].is_null());
   EXPECT_EQ(j["odometry_heard"].dump(),
             R"([{"node":0,"messages":3,"first_t_s":0.0,"last_t_s":0.08},{"node":1,"messages":0,"first_t_s":null,"last_t_s":null}])");

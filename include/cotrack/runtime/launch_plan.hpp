@@ -49,6 +49,9 @@ struct LaunchOptions {
   std::optional<double> odom_lead_s;  ///< the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  ///< ROBOT@T
   std::string mcap_path;  ///< --mcap FILE: every topic recorded (runtime/mcap_recorder.hpp); empty: none
+  /// On the system clock, the CPU wake-up latency the launch asks for while the fleet runs
+  /// (runtime/cpu_latency.hpp); nullopt: none asked. Never asked under sim time.
+  std::optional<int> cpu_latency_us = 0;
 };
 
 enum class LaunchRole { plant, node, leader };

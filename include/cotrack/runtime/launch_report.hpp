@@ -49,6 +49,7 @@ struct LaunchReport {
   int rt_priority = 0;
   int nodes_per_process = 1;
   double sched_slice_s = 0.0;
+  std::optional<int> cpu_latency_us;  ///< the PM QoS request held while the fleet ran (none: null)
   nlohmann::ordered_json leader;  ///< the leader's report as it wrote it (null: none)
   std::vector<OdometryHeardSummary> odometry_heard;
   struct Fault {

@@ -80,6 +80,12 @@ struct NodeOptions {
   /// t_0, stamped t_0, so that at t_0 its out-neighbours hold it and latch at once. 0: at t_0,
   /// as every later sample (the default; a lockstep clock has no lag to save).
   double start_lead_s = 0.0;
+  /// A gather gives the network `runtime.gather` of the node's own running time: a node that
+  /// sees its gather's deadline more than this late (its process, or the whole machine, was not
+  /// running — and neither were the threads that deliver its messages) waits once more, for as
+  /// long as it was late, at most one gather, for the messages still missing. 0: off (the
+  /// default; under a lockstep clock no wake-up is late).
+  double late_wake_s = 0.0;
 };
 
 /// Something a node says once per change.
@@ -114,6 +120,12 @@ struct NodeStats {
   std::vector<double> latch_lag_s;    ///< latch time − t_k
   std::vector<double> sample_jitter_s;  ///< time the node first saw its clock past t_k, − t_k
   std::vector<double> odom_to_command_s;  ///< arrival of the odometry a sample used → the cmd_vel of that latch
+  /// A broadcast of sample k that reached the node after it had latched k (so it was counted
+  /// missed): when its sender wrote it, − t_k (on the system clock; not known under sim time).
+  std::vector<double> late_written_s;
+  std::uint64_t late_arrivals = 0;  ///< how many such broadcasts came
+  /// Gathers given back the time the node was late to their deadline (NodeOptions::late_wake_s).
+  std::uint64_t gathers_extended = 0;
   bool sample_0_sent_ahead = false;   ///< its broadcast of sample 0 went out before t_0 (start_lead_s)
   /// How long its first latch waited for messages after the node saw its clock past that t_k
   /// (latch lag − sampling jitter of that sample); negative before the first latch.
@@ -127,8 +139,9 @@ class NodeCore {
   int robot() const noexcept { return robot_; }
   /// Odometry: world pose with the heading already unwrapped, stamped on the fleet's clock.
   void on_odometry(double stamp_s, const Pose& world, double now_s);
-  /// A broadcast as it arrives (the leader's is sender 0).
-  void on_broadcast(const BroadcastMessage& message, double now_s);
+  /// A broadcast as it arrives (the leader's is sender 0); `written_s`, when known, is when its
+  /// sender wrote it on the fleet's clock (the DDS source timestamp).
+  void on_broadcast(const BroadcastMessage& message, double now_s, double written_s = NAN);
   /// Does what is due at `now` (the fleet's clock).
   NodeStep poll(double now_s);
   /// When poll() should next be called at the latest.
@@ -197,6 +210,7 @@ class NodeCore {
   std::vector<std::pair<int, std::int64_t>> seen_k_;  // per in-neighbour: newest k at the receive step
   bool gathering_ = false;
   double gather_until_ = 0.0;
+  bool gather_extended_ = false;  // this sample's gather was given back a late wake-up
   bool latched_once_ = false;
   bool sent_sample_0_ahead_ = false;  // the broadcast of sample 0 went out before t_0
   double first_sample_s_ = HUGE_VAL;  // t_k of the first sample this node took

@@ -37,6 +37,11 @@ struct NodeReport {
   std::optional<double> latch_lag_p50_s, latch_lag_p99_s;
   std::optional<double> sample_jitter_p50_s, sample_jitter_p99_s;
   std::optional<double> odom_to_cmd_vel_p50_s, odom_to_cmd_vel_p99_s;
+  /// Broadcasts that came after their sample's latch (NodeStats::late_written_s): how many, and
+  /// how long after t_k their senders wrote them (median, largest).
+  std::uint64_t late_arrivals = 0;
+  std::optional<double> late_written_p50_s, late_written_max_s;
+  std::uint64_t gathers_extended = 0;  ///< gathers given back a late wake-up (NodeOptions::late_wake_s)
   double stamp_offset_mean_s = 0.0;
   std::uint64_t ready_sent = 0;
   std::uint64_t holds_expired = 0;
