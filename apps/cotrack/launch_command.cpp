@@ -16,6 +16,8 @@
 
 #include "commands.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/error.hpp"
+#include "cotrack/runtime/control_threads.hpp"
 #include "cotrack/runtime/cpu_latency.hpp"
 #include "cotrack/runtime/launch.hpp"
 #include "control_thread_args.hpp"
@@ -42,7 +44,7 @@ struct LaunchArgs {
   bool paced = false;
   double ready_wait = 30.0;  // the longest wall time a process may take to be ready
   ControlThreadArgs control;        // each node's and the leader's control threads
-  int nodes_per_process = 1;        // robots' controllers hosted by one node process
+  std::string nodes_per_process = "auto";  // robots' controllers hosted by one node process
   std::optional<double> odom_lead;  // the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  // ROBOT@T
   std::string mcap;                 // --mcap FILE: every topic as it went over DDS
@@ -54,6 +56,21 @@ std::string self_exe() {
   const fs::path p = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw std::runtime_error("cannot find the cotrack executable (/proc/self/exe)");
   return p.string();
+}
+
+/// --nodes-per-process: "auto" → 0, else a whole number ≥ 1.
+int parse_nodes_per_process(const std::string& text) {
+  if (text == "auto") return 0;
+  std::size_t used = 0;
+  int m = 0;
+  try {
+    m = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || m < 1)
+    throw InputError({"--nodes-per-process", 0, ""}, "expected auto or a number of robots per node process, 1 or more, got '" + text + "'");
+  return m;
 }
 
 /// The options as the runtime's launch takes them (runtime/launch_plan.hpp), which checks them.
@@ -76,7 +93,8 @@ runtime::LaunchOptions launch_options(const LaunchArgs& a) {
   o.paced = a.paced;
   o.ready_wait_s = a.ready_wait;
   o.control = a.control.options();
-  o.nodes_per_process = a.nodes_per_process;
+  o.nodes_per_process = parse_nodes_per_process(a.nodes_per_process);
+  o.usable_cores = runtime::allowed_cores().size();
   o.odom_lead_s = a.odom_lead;
   o.kill_nodes = a.kill_nodes;
   o.restart_nodes = a.restart_nodes;
@@ -125,10 +143,13 @@ Action add_launch_command(CLI::App& app) {
   cmd->add_option("--cmd-vel", args->cmd_vel, "twist (default) or twist-stamped")->type_name("TYPE");
   cmd->add_option("--rate", args->rate, "Each node's cmd_vel rate in Hz (default 50)")->type_name("HZ");
   cmd->add_option("--nodes-per-process", args->nodes_per_process,
-                  "Host M consecutive robots' controllers in each node process (default 1: one process\n"
-                  "per robot). Fewer processes wake at each t_k on a machine shared by many robots\n"
-                  "(docs/runtime.md, \"Jitter\"); each robot keeps its own controller, topics and report")
-      ->type_name("M");
+                  "Host M consecutive robots' controllers in each node process. auto (default): one\n"
+                  "process per usable core, the robots spread evenly (one per robot with --kill-node or\n"
+                  "--restart-node); the launch prints the layout and why. 1: one process per robot, as\n"
+                  "on a real fleet. Fewer processes wake at each t_k on a machine shared by many robots\n"
+                  "(docs/runtime.md, \"One machine, many robots\"); each robot keeps its own controller,\n"
+                  "topics and report")
+      ->type_name("auto|M");
   cmd->add_option("--odom-lead", args->odom_lead,
                   "System clock: the plant's odometry this many seconds before each t_k (default\n"
                   "min(half an odometry period, a quarter of a command period): 5 ms at 50 Hz, midway\n"

@@ -130,6 +130,8 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   if (!cpu_latency.why_not().empty())
     console.info("cotrack launch: no CPU wake-up latency request (" + cpu_latency.why_not() +
                  "); the CPUs keep their idle states");
+  console.info("cotrack launch: layout " + plan.layout.why);
+  if (!plan.layout.warning.empty()) console.error("cotrack launch: warning: " + plan.layout.warning);
   Processes procs{{}, plan, logs, {}, {}};
   // 1. The plant and the nodes, then each of them ready (runtime/launch.hpp).
   for (std::size_t p = 0; p < plan.leader(); ++p) procs.start(p, exe);
@@ -335,7 +337,8 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   report.deviation_from_simulation_m = deviation;
   report.reference = o.loss > 0 ? "cotrack run with network.loss = --loss, seed = --seed" : "cotrack run";
   report.rt_priority = o.control.rt_priority;
-  report.nodes_per_process = o.nodes_per_process;
+  report.nodes_per_process = plan.layout.robots_per_process;
+  report.layout = plan.layout.automatic ? "auto" : "given";
   report.sched_slice_s = o.control.sched_slice_s;
   report.cpu_latency_us = cpu_latency.held_us();
   for (int i = 1; i <= n; ++i)

@@ -74,8 +74,8 @@ void check(const Scenario& s, const LaunchOptions& o, double duration) {
       throw InputError({"--odom-lead", 0, ""}, o.sim_time ? "under --sim-time odometry falls on the clock's instants"
                                                           : "with --no-plant there is no plant to lead");
   }
-  if (o.nodes_per_process < 1)
-    throw InputError({"--nodes-per-process", 0, ""}, "expected a number of robots per node process, 1 or more");
+  if (o.nodes_per_process < 0)
+    throw InputError({"--nodes-per-process", 0, ""}, "expected a number of robots per node process, 1 or more, or auto");
   if (!(o.ready_wait_s > 0) || !std::isfinite(o.ready_wait_s))
     throw InputError({"--ready-wait", 0, ""}, "expected positive seconds");
   (void)s;
@@ -95,6 +95,40 @@ std::size_t LaunchPlan::process_of_robot(int robot) const {
   throw std::out_of_range(fmt::format("no node process hosts robot {}", robot));
 }
 
+NodeLayout choose_layout(int robots, const LaunchOptions& o, bool faults) {
+  NodeLayout l;
+  const int cores = static_cast<int>(std::max<std::size_t>(1, o.usable_cores));
+  if (o.nodes_per_process > 0) {
+    l.robots_per_process = std::min(o.nodes_per_process, std::max(1, robots));
+    l.processes = (robots + l.robots_per_process - 1) / l.robots_per_process;
+    l.why = fmt::format("{} node process(es) of at most {} robot(s) (--nodes-per-process {})", l.processes,
+                        l.robots_per_process, o.nodes_per_process);
+    if (l.processes > cores)
+      l.warning = fmt::format("{} node processes on {} usable core(s): on the system clock they wake together at "
+                              "each t_k and fight over the cores (docs/runtime.md, \"One machine, many robots\"); "
+                              "--nodes-per-process auto hosts them one process per core",
+                              l.processes, cores);
+    return l;
+  }
+  l.automatic = true;
+  if (faults) {
+    l.robots_per_process = 1;
+    l.processes = robots;
+    l.why = fmt::format("auto: one node process per robot ({}), as faults on purpose need", robots);
+    if (l.processes > cores)
+      l.warning = fmt::format("{} node processes on {} usable core(s): they wake together at each t_k", l.processes,
+                              cores);
+    return l;
+  }
+  const int hosts = std::max(1, std::min(robots, cores));
+  l.robots_per_process = (robots + hosts - 1) / hosts;
+  l.processes = (robots + l.robots_per_process - 1) / l.robots_per_process;
+  l.why = fmt::format("auto: {} robot(s) on {} usable core(s): {} node process(es) of at most {} robot(s), one per core "
+                      "(--nodes-per-process 1 for one process per robot)",
+                      robots, cores, l.processes, l.robots_per_process);
+  return l;
+}
+
 LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::filesystem::path& logs) {
   LaunchPlan plan;
   plan.duration_s = std::isnan(o.duration_s) ? s.simulation.t_final_s : o.duration_s;
@@ -102,7 +136,8 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
   (void)parse_ros_distro(o.ros_distro);  // InputError (--ros-distro) before any process starts
   const int n = s.num_robots();
   std::vector<PlannedFault> faults = parse_faults(o, n);
-  if (o.nodes_per_process > 1 && !faults.empty())
+  plan.layout = choose_layout(n, o, !faults.empty());
+  if (plan.layout.robots_per_process > 1 && !faults.empty())
     throw InputError({o.kill_nodes.empty() ? "--restart-node" : "--kill-node", 0, ""},
                      "a killed node would take the other robots of its process with it: faults need "
                      "--nodes-per-process 1");
@@ -133,8 +168,8 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
     plan.processes.push_back({"plant", LaunchRole::plant, args("plant", v), {}, "plant.log", 0, 0});
   }
   // One node process per robot, or per nodes_per_process consecutive robots (a container).
-  for (int first = 1; first <= n; first += o.nodes_per_process) {
-    const int last = std::min(n, first + o.nodes_per_process - 1);
+  for (int first = 1; first <= n; first += plan.layout.robots_per_process) {
+    const int last = std::min(n, first + plan.layout.robots_per_process - 1);
     const bool alone = first == last;
     const std::string ids = alone ? std::to_string(first) : fmt::format("{}-{}", first, last);
     std::vector<std::string> v{alone ? "--robot" : "--robots", ids, "--rate", fmt::format("{}", o.rate_hz),

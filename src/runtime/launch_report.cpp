@@ -61,6 +61,7 @@ Json to_json(const LaunchReport& r) {
           {"latch_lag_p99_s", t.latch_lag_p99_s},
           {"rt_priority", r.rt_priority},
           {"nodes_per_process", r.nodes_per_process},
+          {"layout", r.layout},
           {"nodes_under_sched_fifo", t.nodes_under_sched_fifo},
           {"control_threads", t.control_threads},
           {"sched_slice_s", r.sched_slice_s},

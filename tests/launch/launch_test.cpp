@@ -40,9 +40,21 @@ std::vector<pid_t> child_pids(const std::string& log) {
   return pids;
 }
 
+/// The processes a launch of the paper's four robots starts by default: the plant, the leader
+/// and one node process per usable core, at most one per robot (--nodes-per-process auto; with
+/// 2 cores, hosts of robots 1-2 and 3-4).
+std::size_t default_processes() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) != 0) return 0;
+  const int hosts = std::clamp(CPU_COUNT(&set), 1, 4);
+  const int per_host = (4 + hosts - 1) / hosts;
+  return 2 + static_cast<std::size_t>((4 + per_host - 1) / per_host);
+}
+
 /// No process with these pids is left (the launch reaped them; the pids are not reused this fast).
-void expect_no_orphans(const std::vector<pid_t>& pids, std::size_t started = 6) {
-  ASSERT_EQ(pids.size(), started);  // plant, leader and the node processes (four, one per robot, by default)
+void expect_no_orphans(const std::vector<pid_t>& pids, std::size_t started = default_processes()) {
+  ASSERT_EQ(pids.size(), started);  // plant, leader and the node processes
   for (pid_t p : pids) {
     errno = 0;
     EXPECT_EQ(::kill(p, 0), -1) << "process " << p << " outlived the launch";
@@ -319,7 +331,7 @@ TEST(Launch, AKilledNodeIsReportedStaleByItsNeighbourAndTheFormationRecoversAfte
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.log, m, std::regex("restarted node 3 \\(pid ([0-9]+)\\)"))) << r.log;
   std::vector<pid_t> pids = child_pids(r.log);
-  expect_no_orphans(pids);
+  expect_no_orphans(pids, 6);  // faults on purpose: one node process per robot
   errno = 0;
   EXPECT_EQ(::kill(static_cast<pid_t>(std::stol(m[1].str())), 0), -1);
   fs::remove_all(out);
@@ -446,7 +458,7 @@ TEST(Launch, CtrlCStopsEveryProcessAndWritesNothingHalfDone) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     pids = child_pids(p.log());
   }
-  ASSERT_EQ(pids.size(), 6u) << p.log();
+  ASSERT_EQ(pids.size(), default_processes()) << p.log();
   std::this_thread::sleep_for(std::chrono::seconds(3));
   ::kill(p.pid(), SIGINT);
   const std::optional<int> st = p.wait_exit(std::chrono::seconds(20));

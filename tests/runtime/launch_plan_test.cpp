@@ -21,6 +21,7 @@ LaunchOptions options() {
   o.scenario_path = "paper.yaml";
   o.scenario_sets = {"controller.kv=2"};
   o.domain = 77;
+  o.nodes_per_process = 1;  // one process per robot (the automatic layout: below)
   return o;
 }
 
@@ -89,6 +90,49 @@ TEST(LaunchPlan, SimTimeGoesToEveryProcessAndTheLockstepPlantWaitsForTwoOdometry
   EXPECT_EQ(without.processes.front().name, "node 1");
 }
 
+// auto: one host per usable core, the robots spread evenly in consecutive blocks; never more
+// hosts than robots; one process per robot when faults are planned; a given number is kept,
+// with a warning when it makes more node processes than there are cores.
+TEST(LaunchPlan, TheAutomaticLayoutHostsTheRobotsOneProcessPerUsableCore) {
+  const Scenario s = testing::paper_scenario(Law::sampled);  // 4 robots
+  auto layout = [&](int m, std::size_t cores, bool faults = false) {
+    LaunchOptions o = options();
+    o.nodes_per_process = m;
+    o.usable_cores = cores;
+    return choose_layout(s.num_robots(), o, faults);
+  };
+  const NodeLayout two = layout(0, 2);
+  EXPECT_TRUE(two.automatic);
+  EXPECT_EQ(two.processes, 2);
+  EXPECT_EQ(two.robots_per_process, 2);
+  EXPECT_TRUE(two.warning.empty());
+  EXPECT_NE(two.why.find("2 usable core(s)"), std::string::npos) << two.why;
+  EXPECT_EQ(layout(0, 3).robots_per_process, 2);  // ceil(4/3): hosts of 2 and 2, not 2, 1, 1
+  EXPECT_EQ(layout(0, 3).processes, 2);
+  EXPECT_EQ(layout(0, 16).processes, 4);  // never more hosts than robots
+  EXPECT_EQ(layout(0, 0).processes, 1);   // cores unknown: one
+  const NodeLayout faults = layout(0, 2, true);
+  EXPECT_EQ(faults.robots_per_process, 1);
+  EXPECT_EQ(faults.processes, 4);
+  EXPECT_FALSE(faults.warning.empty());
+  const NodeLayout given = layout(1, 2);
+  EXPECT_FALSE(given.automatic);
+  EXPECT_EQ(given.processes, 4);
+  EXPECT_NE(given.warning.find("4 node processes on 2 usable core(s)"), std::string::npos) << given.warning;
+  EXPECT_TRUE(layout(2, 2).warning.empty());
+  // The plan follows it: two node processes of two robots on two cores.
+  LaunchOptions o = options();
+  o.nodes_per_process = 0;
+  o.usable_cores = 2;
+  const LaunchPlan plan = plan_launch(s, o, "L");
+  ASSERT_EQ(plan.node_processes, 2u);
+  EXPECT_EQ(plan.processes[1].name, "node 1-2");
+  EXPECT_EQ(plan.processes[2].name, "node 3-4");
+  // With a fault on purpose: one per robot.
+  o.kill_nodes = {"2@3"};
+  EXPECT_EQ(plan_launch(s, o, "L").node_processes, 4u);
+}
+
 TEST(LaunchPlan, RobotsHostedThreePerProcessLeaveTheRemainderInTheLast) {
   Scenario s = testing::paper_scenario(Law::sampled);
   LaunchOptions o = options();
@@ -148,7 +192,7 @@ TEST(LaunchPlan, OptionsThatCannotWorkAreRefusedNamingTheOption) {
   EXPECT_EQ(with([](LaunchOptions& o) { o.real_time_factor = 101; }), "--real-time-factor");
   EXPECT_EQ(with([](LaunchOptions& o) { o.cmd_vel = "Twist"; }), "--cmd-vel");
   EXPECT_EQ(with([](LaunchOptions& o) { o.rate_hz = 0; }), "--rate");
-  EXPECT_EQ(with([](LaunchOptions& o) { o.nodes_per_process = 0; }), "--nodes-per-process");
+  EXPECT_EQ(with([](LaunchOptions& o) { o.nodes_per_process = -1; }), "--nodes-per-process");
   EXPECT_EQ(with([](LaunchOptions& o) { o.ready_wait_s = 0; }), "--ready-wait");
   EXPECT_EQ(with([](LaunchOptions& o) { o.sim_time = true, o.odom_lead_s = 0.002; }), "--odom-lead");
   EXPECT_EQ(with([](LaunchOptions& o) { o.kill_nodes = {"5@1"}; }), "--kill-node");  // robots 1..4

@@ -159,7 +159,7 @@ TEST(LaunchReport, WritesTheLaunchObjectsKeysInOrderWithNullsForNoValue) {
   EXPECT_EQ(keys, (std::vector<std::string>{"clock", "command_rate_hz", "odom_lead_s", "duration_s", "ended", "outputs",
                                             "deviation_from_simulation_m", "reference", "messages",
                                             "odom_to_cmd_vel_p50_s", "odom_to_cmd_vel_p99_s", "sample_jitter_p99_s",
-                                            "latch_lag_p99_s", "rt_priority", "nodes_per_process",
+                                            "latch_lag_p99_s", "rt_priority", "nodes_per_process", "layout",
                                             "nodes_under_sched_fifo", "control_threads", "sched_slice_s",
                                             "nodes_with_sched_slice", "cpu_latency_us", "leader", "odometry_heard", "faults", "nodes"}));
   EXPECT_TRUE(j["odom_lead_s"].is_null());

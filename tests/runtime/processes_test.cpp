@@ -312,7 +312,7 @@ TEST(Processes, BadInputExitsTwoWithOneLine) {
       {uri, "launch --out never-written --odom-lead 0.01" + d, "--odom-lead: expected seconds in [0, 0.01)"},
       {uri, "launch --out never-written --sim-time --odom-lead 0.002" + d, "--odom-lead: under --sim-time"},
       {uri, "launch --out never-written --rate -5" + d, "--rate: expected a cmd_vel rate"},
-      {uri, "launch --out never-written --nodes-per-process 0" + d, "--nodes-per-process: expected a number"},
+      {uri, "launch --out never-written --nodes-per-process 0" + d, "--nodes-per-process: expected auto or a number"},
       {uri, "launch --out never-written --nodes-per-process 2 --kill-node 3@1" + d,
        "--kill-node: a killed node would take the other robots of its process with it"},
       {uri, "node --robots 1-2 --report node.json" + d, "--report: with several --robots the report's name needs {}"},

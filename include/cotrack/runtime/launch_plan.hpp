@@ -45,7 +45,12 @@ struct LaunchOptions {
   bool paced = false;
   double ready_wait_s = 30.0;  ///< the longest wall time a process may take to become ready
   ControlThreadOptions control;  ///< each node's and the leader's control threads
-  int nodes_per_process = 1;
+  /// Robots hosted by one node process; 0 (the default): chosen from usable_cores
+  /// (choose_layout below).
+  int nodes_per_process = 0;
+  /// The cores the launch may use (its affinity mask; the app fills it in): what the automatic
+  /// layout is chosen from. 0: unknown, taken as 1.
+  std::size_t usable_cores = 0;
   std::optional<double> odom_lead_s;  ///< the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  ///< ROBOT@T
   std::string mcap_path;  ///< --mcap FILE: every topic recorded (runtime/mcap_recorder.hpp); empty: none
@@ -74,6 +79,23 @@ struct PlannedFault {
   std::size_t process = 0;  ///< the index of its node process in LaunchPlan::processes
 };
 
+/// How the robots are spread over node processes, and why.
+struct NodeLayout {
+  int robots_per_process = 1;
+  int processes = 0;
+  bool automatic = false;
+  std::string why;      ///< one sentence, printed by the launch
+  std::string warning;  ///< "" or why this layout may fight over the cores
+};
+
+/// The layout for `robots` robots. Automatic (nodes_per_process 0): one host per usable core,
+/// the robots spread evenly in consecutive blocks, as a ROS 2 component container hosts several
+/// nodes — on one machine, twenty processes waking at each t_k on two cores fight over them
+/// (docs/runtime.md, "One machine, many robots") — except with faults on purpose, which need one
+/// robot per process (a killed node takes its process's other robots with it). A given number
+/// is kept, with a warning when it makes more node processes than there are cores.
+NodeLayout choose_layout(int robots, const LaunchOptions& options, bool faults);
+
 struct LaunchPlan {
   double duration_s = 0.0;                ///< seconds of the fleet's clock
   std::string clock;                      ///< "system", "sim", "sim, paced", "sim, lockstep"
@@ -81,6 +103,7 @@ struct LaunchPlan {
   std::vector<PlannedProcess> processes;  ///< in start order, the leader last
   std::vector<PlannedFault> faults;       ///< by time
   std::size_t node_processes = 0;
+  NodeLayout layout;
 
   /// The index of the node process hosting `robot` (1..N).
   std::size_t process_of_robot(int robot) const;

@@ -47,7 +47,8 @@ struct LaunchReport {
   double deviation_from_simulation_m = 0.0;
   std::string reference;
   int rt_priority = 0;
-  int nodes_per_process = 1;
+  int nodes_per_process = 1;  ///< robots per node process, as chosen (runtime/launch_plan.hpp)
+  std::string layout = "given";  ///< "auto" when the launch chose it
   double sched_slice_s = 0.0;
   std::optional<int> cpu_latency_us;  ///< the PM QoS request held while the fleet ran (none: null)
   nlohmann::ordered_json leader;  ///< the leader's report as it wrote it (null: none)
