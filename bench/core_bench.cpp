@@ -12,14 +12,14 @@
 
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/graph/generators.hpp"
-#include "cotrack/io/requests.hpp"
-#include "cotrack/io/run_report.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
-#include "cotrack/sim/run.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
+#include "cotrack/sim/run.hpp"
 #include "cotrack/study/sweep.hpp"
+#include "cotrack/use/requests.hpp"
+#include "cotrack/use/run_report.hpp"
 
 using namespace cotrack;
 

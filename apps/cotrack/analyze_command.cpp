@@ -220,7 +220,7 @@ int analyze(const AnalyzeArgs& args) {
   LoadOptions load;
   load.require_spanning_tree = false;  // a failed Assumption 3 is reported, not refused
   const Scenario s = load_scenario(args.scenario, load);
-  check_analyze_request(s, args.force);  // what analyze refuses (cotrack/io/requests.hpp)
+  check_analyze_request(s, args.force);  // what analyze refuses (cotrack/use/requests.hpp)
   if (!args.sweep.empty()) {  // bad input fails before the long work
     check_period_sweep(args.sweep, args.force);
   }

@@ -1,16 +1,16 @@
 #pragma once
 // What a request would cost and the limits above which the command line refuses it (exit 2)
-// unless --force (cotrack/io/requests.hpp), and Ctrl-C.
+// unless --force (cotrack/use/requests.hpp), and Ctrl-C.
 
 #include <cstdint>
 #include <string>
 
-#include "cotrack/io/requests.hpp"
 #include "cotrack/sim/scenario.hpp"
+#include "cotrack/use/requests.hpp"
 
 namespace cotrack::cli {
 
-// The limits, the refusals and the estimates live in the library (cotrack/io/requests.hpp),
+// The limits, the refusals and the estimates live in the library (cotrack/use/requests.hpp),
 // so that the Python module refuses what the command line refuses, with the same message.
 using Limits = cotrack::RequestLimits;
 using cotrack::check_leader_turn;

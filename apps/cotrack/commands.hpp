@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "cotrack/io/requests.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/scenario.hpp"
+#include "cotrack/use/requests.hpp"
 #include "scenario_args.hpp"
 
 namespace cotrack::cli {
@@ -18,7 +18,7 @@ namespace cotrack::cli {
 /// to `path`, a file in a run's staging folder (cotrack::write_scenario_yaml, io/run_writer.hpp).
 void write_scenario_yaml(const std::filesystem::path& path, const ScenarioArgs& args);
 
-// What the commands refuse of a scenario (cotrack/io/requests.hpp).
+// What the commands refuse of a scenario (cotrack/use/requests.hpp).
 using cotrack::refuse_continuous_with_imperfections;
 using cotrack::refuse_drive;
 using cotrack::refuse_imperfections;

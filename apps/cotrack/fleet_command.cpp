@@ -12,13 +12,13 @@
 #include "budget.hpp"
 #include "commands.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
-#include "cotrack/io/fleet_run.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
 #include "cotrack/sim/generated_fleet.hpp"
 #include "cotrack/study/sweep.hpp"
+#include "cotrack/use/fleet_run.hpp"
 #include "terminal.hpp"
 
 namespace cotrack::cli {
@@ -42,7 +42,7 @@ int fleet(const FleetArgs& args) {
                        .threads = args.threads > 0 ? args.threads
                                                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())),
                        .record = args.record, .force = args.force};
-  // Every check and the cost before anything is made (cotrack/io/fleet_run.hpp).
+  // Every check and the cost before anything is made (cotrack/use/fleet_run.hpp).
   FleetPlan plan = plan_fleet(s, request);
   if (!plan.note.empty()) fmt::print(stderr, "cotrack: {}\n", plan.note);
   const std::vector<int> record = plan.record;

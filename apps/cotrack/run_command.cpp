@@ -21,13 +21,13 @@
 #include "cotrack/io/body_report.hpp"
 #include "cotrack/io/mcap_writer.hpp"
 #include "cotrack/io/network_report.hpp"
-#include "cotrack/io/requests.hpp"
-#include "cotrack/io/run_report.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/runtime/run_recording.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/run.hpp"
+#include "cotrack/use/requests.hpp"
+#include "cotrack/use/run_report.hpp"
 #include "plotting.hpp"
 #include "terminal.hpp"
 
@@ -124,7 +124,7 @@ int run(const RunArgs& args) {
     throw InputError({"--engine", 0, "--engine"}, "expected auto, general or fleet, got \"" + args.engine + "\"");
   Scenario scenario = load_scenario(args.scenario);
   // What the run refuses and costs, and its engine, before anything is started or written
-  // (cotrack/io/requests.hpp; --engine fleet on a scenario it cannot run exactly is refused,
+  // (cotrack/use/requests.hpp; --engine fleet on a scenario it cannot run exactly is refused,
   // naming the key).
   const RunBackstops backstops = check_run_request(scenario, args.lyapunov, args.force, *requested);
   const RunEstimate& cost = backstops.cost;

@@ -39,7 +39,7 @@ int sweep(const SweepArgs& args) {
                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!args.shard.empty()) std::tie(spec.shard, spec.shards) = parse_shard(args.shard);
 
-  // What the study refuses and costs, before any grid point is built (cotrack/io/requests.hpp).
+  // What the study refuses and costs, before any grid point is built (cotrack/use/requests.hpp).
   const SweepCost cost = check_sweep_request(spec, args.out, args.force);
   if (!cost.note.empty()) fmt::print(stderr, "cotrack: note: {}\n", cost.note);
   const double mine = cost.runs, bytes = cost.bytes;

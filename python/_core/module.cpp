@@ -2,8 +2,8 @@
 // (python/cotrack/api.py) gives it its documented shape; this file only converts.
 //
 // Every run, analysis and sweep goes through the library functions the command line calls
-// (cotrack/io/requests.hpp for what a request refuses and its backstops, run_adapter.hpp for
-// the run itself, cotrack/io/run_report.hpp for errors and summary.json,
+// (cotrack/use/requests.hpp for what a request refuses and its backstops, run_adapter.hpp for
+// the run itself, cotrack/use/run_report.hpp for errors and summary.json,
 // cotrack/io/analysis_json.hpp, cotrack/study/sweep.hpp), so its numbers are the CLI's bits.
 //
 // The GIL is released while C++ works. Long work reports progress through
@@ -33,11 +33,11 @@
 #include "cotrack/error.hpp"
 #include "cotrack/io/analysis_json.hpp"
 #include "cotrack/io/body_report.hpp"
-#include "cotrack/io/fleet_run.hpp"
-#include "cotrack/io/requests.hpp"
-#include "cotrack/io/run_report.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/study/sweep.hpp"
+#include "cotrack/use/fleet_run.hpp"
+#include "cotrack/use/requests.hpp"
+#include "cotrack/use/run_report.hpp"
 #include "run_adapter.hpp"
 
 namespace py = pybind11;
@@ -341,7 +341,7 @@ py::dict sweep(const std::string& text, const std::string& source, const std::ve
     spec.threads = std::max(threads, 1);
     // shard=(I, M) as `--shard I/M`, with its checks and message
     std::tie(spec.shard, spec.shards) = parse_shard(std::to_string(shard) + "/" + std::to_string(shards));
-    // What `cotrack sweep` refuses and costs (cotrack/io/requests.hpp); its note is the CLI's.
+    // What `cotrack sweep` refuses and costs (cotrack/use/requests.hpp); its note is the CLI's.
     sweep_note = check_sweep_request(spec, "", /*force=*/false).note;
     const Sweep study(std::move(spec));
     header = study.header();

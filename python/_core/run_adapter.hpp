@@ -10,9 +10,9 @@
 #include <functional>
 #include <string>
 
-#include "cotrack/io/requests.hpp"
 #include "cotrack/sim/run.hpp"
 #include "cotrack/sim/scenario.hpp"
+#include "cotrack/use/requests.hpp"
 
 namespace cotrack::python {
 

@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <cstring>
 
+#include "cotrack/analysis/follower_errors.hpp"
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/error.hpp"
-#include "cotrack/io/run_report.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/model/error_coordinates.hpp"

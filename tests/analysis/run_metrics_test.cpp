@@ -110,7 +110,7 @@ TEST(RunMetricsStreaming, AnOutputPeriodThatDoesNotDivideTFinalEndsBeforeIt) {
 }
 
 TEST(RunMetricsStreaming, TheFleetCommandsHorizonIsTheEnginesLastSampleTime) {
-  // run_fleet (io/fleet_run.cpp) gives the metrics t_final: the engine's last sample is there.
+  // run_fleet (use/fleet_run.cpp) gives the metrics t_final: the engine's last sample is there.
   const Scenario s = paper();
   FleetEngine engine = FleetEngine::from_scenario(s, {});
   RunMetrics history, streamed(RunMetricsOptions{.horizon_s = s.simulation.t_final_s});

@@ -1,7 +1,7 @@
 #pragma once
 // The times a run reports at: the one output schedule of every engine and of every reader of
 // a run's outputs (sim/run.hpp, sim/closed_loop.hpp, analysis/drive_metrics.hpp,
-// io/requests.hpp, `cotrack launch`).
+// use/requests.hpp, `cotrack launch`).
 //
 // - The scenario's output times (simulation.output_period Δ_out): t_j = min(j·Δ_out, t_final),
 //   j = 0 … ⌊t_final/Δ_out + 1e-9⌋. The 1e-9 (relative to Δ_out) keeps an output at t_final
@@ -37,7 +37,7 @@ class OutputSchedule {
   /// unless both are positive and finite.
   static OutputSchedule unclamped(double output_period_s, double t_end_s);
   /// every(Δ, t_end).size(), as a double: what a request's cost is estimated from before
-  /// anything runs (io/requests.hpp), where an output period typed wrong (1e-15 s) must be
+  /// anything runs (use/requests.hpp), where an output period typed wrong (1e-15 s) must be
   /// refused with its count, not overflow a std::size_t.
   static double count(double output_period_s, double t_end_s) noexcept {
     return std::floor(t_end_s / output_period_s + 1e-9) + 1;

@@ -3,9 +3,7 @@
 // command line (which writes them to a run folder) and the Python module (which returns
 // them as arrays) report the same numbers:
 //
-// - errors_at(sample, i): robot i's row of errors.csv, the formation error
-//   (ex, ey, eθ) = (x_i − x_0 − p^x_i0, y_i − y_0 − p^y_i0, θ_i − θ_0) and the (error-sys)
-//   coordinates (x̄, ȳ, θ̄) of its shifted pose against the leader's;
+// - errors_at(sample, i) (analysis/follower_errors.hpp): robot i's row of errors.csv;
 // - RunReport: the run metrics (analysis/run_metrics.hpp), the drive and body reports, and
 //   with `lyapunov` the Lyapunov functions and the checks of Theorems 1–3 along the run
 //   (analysis/lyapunov_monitor.hpp), then summary.json in the schema of docs/outputs.md.
@@ -17,24 +15,15 @@
 
 #include "cotrack/analysis/bodies.hpp"
 #include "cotrack/analysis/drive_metrics.hpp"
+#include "cotrack/analysis/follower_errors.hpp"
 #include "cotrack/analysis/lyapunov_monitor.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/analysis/scenario_analysis.hpp"
 #include "cotrack/io/run_writer.hpp"
-#include "cotrack/model/error_coordinates.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/run.hpp"
 
 namespace cotrack {
-
-/// One follower's row of errors.csv at an output.
-struct FollowerErrors {
-  FormationError error;     ///< (ex, ey, eθ)
-  ErrorCoordinates bar;     ///< (x̄, ȳ, θ̄), (error-sys)
-};
-
-/// Follower i's (1..N, the sample's index) errors at `sample`.
-FollowerErrors errors_at(const Sample& sample, std::size_t i);
 
 /// What `cotrack run` notes after a fleet-engine run whose largest turn per interval was
 /// `max_turn_rad` (empty below 0.5 rad, where its quadrature is at rounding level).

@@ -1,4 +1,4 @@
-#include "cotrack/io/fleet_run.hpp"
+#include "cotrack/use/fleet_run.hpp"
 
 #include <fmt/format.h>
 
@@ -10,11 +10,11 @@
 #include "cotrack/analysis/convergence.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/error.hpp"
-#include "cotrack/io/requests.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/generated_fleet.hpp"
 #include "cotrack/study/sweep.hpp"
+#include "cotrack/use/requests.hpp"
 
 namespace cotrack {
 

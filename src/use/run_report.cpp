@@ -1,4 +1,4 @@
-#include "cotrack/io/run_report.hpp"
+#include "cotrack/use/run_report.hpp"
 
 #include <fmt/format.h>
 
@@ -8,11 +8,6 @@
 #include "cotrack/io/network_report.hpp"
 
 namespace cotrack {
-
-FollowerErrors errors_at(const Sample& s, std::size_t i) {
-  const Pose& leader = s.shifted_poses[0];
-  return {formation_error(s.shifted_poses[i], leader), error_coordinates(s.shifted_poses[i], leader)};
-}
 
 std::string fleet_turn_note(double max_turn_rad) {
   if (!(max_turn_rad > 0.5)) return {};

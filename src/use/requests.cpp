@@ -1,4 +1,4 @@
-#include "cotrack/io/requests.hpp"
+#include "cotrack/use/requests.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
