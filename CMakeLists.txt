@@ -29,11 +29,30 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
 
-# ---- the library: one folder per layer (see docs/design.md) -----------------
-file(GLOB_RECURSE COTRACK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-# src/runtime and src/view are libraries of their own (below): the core links neither DDS
-# nor an HTTP server.
-list(FILTER COTRACK_SOURCES EXCLUDE REGEX "/src/(runtime|view)/")
+# ---- the library: one static library per layer (see docs/design.md) ----------
+# Each layer links the layer below it, so it may use every layer below and none above
+# (cmake/check_layers.cmake fails the build on an #include that runs upward; a test binary
+# links only its layer). Explicit source lists: a new file is added here.
+set(COTRACK_CORE_LAYERS random model leader graph control sim analysis study io use)
+set(COTRACK_random_SOURCES splitmix.cpp ziggurat.cpp)
+set(COTRACK_model_SOURCES arc.cpp drive.cpp error_coordinates.cpp pose.cpp rotation.cpp)
+set(COTRACK_leader_SOURCES expression.cpp)
+set(COTRACK_graph_SOURCES digraph.cpp generators.cpp)
+set(COTRACK_control_SOURCES latch_table.cpp robot_controller.cpp)
+set(COTRACK_sim_SOURCES
+  active_graph.cpp channel.cpp clock_draws.cpp closed_loop.cpp divergence.cpp fleet_engine.cpp
+  generated_fleet.cpp leader_path.cpp leader_track.cpp output_schedule.cpp run.cpp sample_clock.cpp
+  sampling_grid.cpp scenario.cpp sincos_batch.cpp sincos_batch_avx.cpp)
+set(COTRACK_analysis_SOURCES
+  assumptions.cpp bodies.cpp certificates.cpp convergence.cpp drive_metrics.cpp follower_errors.cpp
+  lyapunov.cpp lyapunov_monitor.cpp quantile.cpp run_metrics.cpp sampling_limit.cpp
+  scenario_analysis.cpp spacing.cpp)
+set(COTRACK_study_SOURCES compare.cpp resume.cpp sweep.cpp)
+set(COTRACK_io_SOURCES
+  analysis_json.cpp body_report.cpp mcap_writer.cpp message_text.cpp network_report.cpp run_writer.cpp
+  scenario_file.cpp scenario_overrides.cpp scenario_schema.cpp scenario_sections.cpp
+  staged_directory.cpp yaml_guard.cpp yaml_reader.cpp)
+set(COTRACK_use_SOURCES fleet_run.cpp requests.cpp run_report.cpp)
 
 # The paper scenario is embedded in the binary so `cotrack run` works with no file.
 file(READ ${PROJECT_SOURCE_DIR}/scenarios/paper.yaml COTRACK_PAPER_YAML)
@@ -42,19 +61,46 @@ configure_file(cmake/embedded_scenarios.hpp.in
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/scenarios/paper.yaml)
 
-add_library(cotrack STATIC ${COTRACK_SOURCES})
+# Every #include "cotrack/<layer>/..." in src/, include/ and tests/ points down (docs/design.md).
+add_custom_target(cotrack_layer_check
+  COMMAND ${CMAKE_COMMAND} -DCOTRACK_ROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+  COMMENT "cotrack: includes point down the layers"
+  VERBATIM)
+
+# Position-independent, so the Python extension (python/CMakeLists.txt) can link the layers too;
+# without semantic interposition the compiler still inlines and calls directly inside them.
+function(cotrack_layer_properties target)
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+  add_dependencies(${target} cotrack_layer_check)
+endfunction()
+
+# The bottom: the one error family (include/cotrack/error.hpp), the include directories and the
+# external libraries, which every layer gets through it.
+add_library(cotrack_base STATIC ${PROJECT_SOURCE_DIR}/src/error.cpp)
+cotrack_layer_properties(cotrack_base)
+target_include_directories(cotrack_base PUBLIC
+  ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(cotrack_base PUBLIC
+  Eigen3::Eigen Boost::headers yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
+  PkgConfig::MUPARSER PkgConfig::SLEEF Threads::Threads)
+
+set(_below cotrack_base)
+foreach(layer IN LISTS COTRACK_CORE_LAYERS)
+  list(TRANSFORM COTRACK_${layer}_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/src/${layer}/)
+  add_library(cotrack_${layer} STATIC ${COTRACK_${layer}_SOURCES})
+  cotrack_layer_properties(cotrack_${layer})
+  target_link_libraries(cotrack_${layer} PUBLIC ${_below})
+  set(_below cotrack_${layer})
+endforeach()
 # The one file that calls SLEEF's AVX functions; it runs only on CPUs with AVX
 # (src/sim/sincos_batch.cpp checks), so the rest of the library stays baseline x86-64.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sim/sincos_batch_avx.cpp PROPERTIES COMPILE_OPTIONS "-mavx")
-target_include_directories(cotrack PUBLIC
-  ${PROJECT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated)
-# Position-independent, so the Python extension (python/CMakeLists.txt) can link it too;
-# without semantic interposition the compiler still inlines and calls directly inside it.
-set_target_properties(cotrack PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(cotrack PRIVATE -fno-semantic-interposition)
-target_link_libraries(cotrack PUBLIC
-  Eigen3::Eigen Boost::headers yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
-  PkgConfig::MUPARSER PkgConfig::SLEEF Threads::Threads)
+
+# `cotrack`: every core layer under one name, for the command line, the Python module and
+# the benchmarks (use is the top of the chain and links the rest).
+add_library(cotrack INTERFACE)
+target_link_libraries(cotrack INTERFACE cotrack_use)
 
 # ---- the runtime: DDS with ROS 2's wire format (docs/runtime.md) -------------
 include(cmake/runtime.cmake)
@@ -63,7 +109,11 @@ include(cmake/runtime.cmake)
 include(cmake/view.cmake)
 
 # ---- the command line --------------------------------------------------------
-file(GLOB COTRACK_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/cotrack/*.cpp)
+set(COTRACK_APP_SOURCES
+  analyze_command.cpp budget.cpp compare_command.cpp fleet_command.cpp launch_command.cpp
+  leader_command.cpp main.cpp node_command.cpp plant_command.cpp plot_command.cpp plotting.cpp
+  run_command.cpp scenario_args.cpp sweep_command.cpp terminal.cpp validate_command.cpp view_command.cpp)
+list(TRANSFORM COTRACK_APP_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/apps/cotrack/)
 add_executable(cotrack_cli ${COTRACK_APP_SOURCES})
 set_target_properties(cotrack_cli PROPERTIES OUTPUT_NAME cotrack)
 target_link_libraries(cotrack_cli PRIVATE cotrack cotrack_runtime cotrack_view CLI11::CLI11)

@@ -1,6 +1,6 @@
 # The runtime layer (include/cotrack/runtime, src/runtime): Cyclone DDS's C API and the C
 # types idlc generates from idl/ at build time. A static library of its own, above io and
-# below apps, so that the core library never links DDS.
+# below apps, so that the core layers never link DDS.
 
 enable_language(C)
 find_package(CycloneDDS 0.10 REQUIRED)
@@ -56,10 +56,17 @@ foreach(type IN LISTS COTRACK_IDL_TYPES)
   list(APPEND COTRACK_IDL_SOURCES ${COTRACK_IDL_OUT}/${type}.c)
 endforeach()
 
-file(GLOB COTRACK_RUNTIME_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/runtime/*.cpp)
+set(COTRACK_RUNTIME_SOURCES
+  cdr.cpp clock.cpp cmd_vel.cpp control_threads.cpp conversions.cpp dds.cpp domain.cpp launch.cpp
+  launch_plan.cpp launch_report.cpp leader_process.cpp mcap_recorder.cpp node_core.cpp node_process.cpp
+  node_report.cpp odometry_recorder.cpp plant.cpp ros2_mcap.cpp ros_graph.cpp run_recording.cpp stop.cpp
+  supervisor.cpp tf.cpp)
+list(TRANSFORM COTRACK_RUNTIME_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/src/runtime/)
 add_library(cotrack_runtime STATIC ${COTRACK_RUNTIME_SOURCES} ${COTRACK_IDL_SOURCES})
 target_include_directories(cotrack_runtime PRIVATE ${COTRACK_IDL_OUT})
-target_link_libraries(cotrack_runtime PUBLIC cotrack CycloneDDS::ddsc)
+# Above io, beside view; it uses no use case (use/) and no view.
+target_link_libraries(cotrack_runtime PUBLIC cotrack_io CycloneDDS::ddsc)
+add_dependencies(cotrack_runtime cotrack_layer_check)
 
 # cotrack_msgs' .msg files, embedded for the ros2msg schemas of MCAP recordings
 # (runtime/ros2_mcap.hpp): a recording carries the definitions as the repository has them.

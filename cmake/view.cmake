@@ -2,9 +2,11 @@
 # header-only, from the Boost already required) as a library of its own above io, so the core
 # library holds no server; and the page it serves, built from web/ with Node and npm.
 
-file(GLOB COTRACK_VIEW_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/view/*.cpp)
-add_library(cotrack_view STATIC ${COTRACK_VIEW_SOURCES})
-target_link_libraries(cotrack_view PUBLIC cotrack Threads::Threads)
+add_library(cotrack_view STATIC ${PROJECT_SOURCE_DIR}/src/view/http_server.cpp
+                                ${PROJECT_SOURCE_DIR}/src/view/run_catalog.cpp)
+# Above io, beside runtime; it uses no use case (use/) and no runtime.
+target_link_libraries(cotrack_view PUBLIC cotrack_io Threads::Threads)
+add_dependencies(cotrack_view cotrack_layer_check)
 
 # ---- the web page ------------------------------------------------------------------------
 # npm ci installs web/package-lock.json's packages (esbuild, uPlot, playwright-core) into

@@ -1,19 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Every tests/<layer>/*_test.cpp becomes part of one GoogleTest binary per layer.
-set(COTRACK_TEST_LAYERS random model leader graph control sim analysis study io runtime view cli)
+# Every tests/<layer>/*_test.cpp becomes part of one GoogleTest binary per layer, which links
+# only that layer's library (and through it the layers below): a test of a layer uses nothing
+# above it (cmake/check_layers.cmake checks its includes too). tests/cli runs the command line
+# and links no layer.
+set(COTRACK_TEST_LAYERS random model leader graph control sim analysis study io use runtime view cli)
 foreach(layer IN LISTS COTRACK_TEST_LAYERS)
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
   if(layer_sources)
     add_executable(test_${layer} ${layer_sources})
     target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(test_${layer} PRIVATE cotrack GTest::gtest_main)
-    if(layer STREQUAL "runtime")
-      target_link_libraries(test_${layer} PRIVATE cotrack_runtime)
-    endif()
-    if(layer STREQUAL "view")
-      target_link_libraries(test_${layer} PRIVATE cotrack_view)
+    if(layer STREQUAL "cli")
+      target_link_libraries(test_${layer} PRIVATE cotrack_base GTest::gtest_main)
+    else()
+      target_link_libraries(test_${layer} PRIVATE cotrack_${layer} GTest::gtest_main)
     endif()
     target_compile_definitions(test_${layer} PRIVATE
       COTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

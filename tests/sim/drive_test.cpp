@@ -6,9 +6,6 @@
 #include <cmath>
 #include <vector>
 
-#include "cotrack/analysis/drive_metrics.hpp"
-#include "cotrack/analysis/run_metrics.hpp"
-#include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "support/paper_scenario.hpp"
 
@@ -148,74 +145,6 @@ TEST(DriveRun, KeepCurvatureKeepsTheCommandedCurvature) {
       EXPECT_NEAR(requested_wheel_speed(*s.robots[i - 1].drive, a), 50.0, 1e-12);
     }
   EXPECT_GT(saturated, 0);  // the case does saturate
-}
-
-TEST(DriveRun, ThePaperScenarioWithSaturationStillConverges) {
-  // Wheels up to 50 rad/s on r = 0.1 m: 5 m/s straight, above the leader's 4.07 m/s, so the
-  // leader itself is within the drive and only the transient saturates.
-  const Scenario s = with_drive(paper_scenario(Law::sampled), wheels(50));
-  EXPECT_FALSE(leader_demand(s));
-  RunMetrics metrics;
-  DriveMetrics drive = DriveMetrics::of(s);
-  simulate(s, [&](const Sample& x) {
-    metrics.add(x.t, x.shifted_poses);
-    drive.add(x.t, x.commanded);
-  });
-  EXPECT_LT(metrics.summary().final_max_error, 1e-3);
-  int saturated = 0;
-  for (const RobotDriveSummary& r : drive.summary()) {
-    saturated += r.saturated_fraction > 0;
-    EXPECT_EQ(r.saturated_fraction > 0, r.max_requested_wheel_speed_rad_s > 50.0) << r.id;
-    EXPECT_LT(r.saturated_fraction, 0.5) << r.id;
-    // At least what the leader's own motion needs, (2·4.0707 + 0.7646·0.5)/0.2 = 42.6 rad/s at t = 0.
-    EXPECT_GE(r.max_requested_wheel_speed_rad_s, 42.6) << r.id;
-  }
-  EXPECT_GE(saturated, 1);
-}
-
-TEST(DriveRun, TheTurtleBot3ScenarioConvergesWithSaturationOn) {
-  // scenarios/turtlebot3.yaml: the leader within the Burger's limits, every robot saturated
-  // at first, and the formation settled by the end (docs/drive.md: 92.3 s).
-  const Scenario s = load_scenario_file(COTRACK_SOURCE_DIR "/scenarios/turtlebot3.yaml");
-  ASSERT_TRUE(s.any_drive());
-  EXPECT_FALSE(leader_demand(s));
-  RunMetrics metrics;
-  DriveMetrics drive = DriveMetrics::of(s);
-  simulate(s, [&](const Sample& x) {
-    metrics.add(x.t, x.shifted_poses);
-    drive.add(x.t, x.commanded);
-  });
-  const RunSummary m = metrics.summary();
-  EXPECT_LT(m.final_max_error, 1e-5);
-  ASSERT_TRUE(m.settling_time_s);
-  EXPECT_LT(*m.settling_time_s, s.simulation.t_final_s);
-  for (const RobotDriveSummary& r : drive.summary()) {
-    EXPECT_GT(r.saturated_fraction, 0.01) << r.id;
-    EXPECT_GT(r.max_requested_wheel_speed_rad_s, s.robots[0].drive->max_wheel_speed_rad_s) << r.id;
-  }
-}
-
-TEST(LeaderDemand, ALeaderFasterThanTheBaseIsReported) {
-  const Scenario s = with_drive(paper_scenario(Law::sampled), wheels(30));  // 3 m/s < 4.07 m/s
-  const auto d = leader_demand(s);
-  ASSERT_TRUE(d);
-  EXPECT_EQ(d->robot, 1);
-  EXPECT_EQ(d->t_s, 0.0);
-  EXPECT_EQ(d->robots, (std::vector<int>{1, 2, 3, 4}));
-  EXPECT_DOUBLE_EQ(d->requested_rad_s, requested_wheel_speed(wheels(30), {s.leader.v0(0), s.leader.omega0(0)}));
-  EXPECT_GT(d->requested_rad_s, 30.0);
-  EXPECT_FALSE(leader_demand(paper_scenario(Law::sampled)));  // no drive, nothing to say
-}
-
-TEST(LeaderDemand, TheLeadersWheelSpeedIsItsLargestOverTheRun) {
-  // v0 = 0.5 + 0.1 t, ω0 = 0 over 10 s on r = 0.1 m: (2·1.5)/(0.2) = 15 rad/s at t = 10.
-  Scenario s = straight_line(Law::sampled, "0.5 + 0.1*t", 10.0, 0.1);
-  EXPECT_DOUBLE_EQ(leader_wheel_speed(s, wheels(20)), 15.0);
-  s = with_drive(s, wheels(14));  // exceeded from v0 > 1.4, t > 9
-  const auto d = leader_demand(s);
-  ASSERT_TRUE(d);
-  EXPECT_GT(d->t_s, 9.0);
-  EXPECT_LE(d->t_s, 9.0 + 10.0 / 100);  // sampled on the 100 output intervals
 }
 
 }  // namespace

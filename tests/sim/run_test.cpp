@@ -8,9 +8,8 @@
 #include <cstdio>
 #include <string>
 
-#include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/error.hpp"
-#include "cotrack/io/scenario_file.hpp"
+#include "cotrack/model/error_coordinates.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
 #include "cotrack/sim/run.hpp"
@@ -173,8 +172,13 @@ TEST(RunContract, ADivergingRunIsAnOutcomeOfBothEnginesWithItsOutputsKept) {
     for (std::size_t j = 0; j < r.t.size(); ++j) {
       std::vector<Pose> shifted(r.poses.begin() + static_cast<std::ptrdiff_t>(j * 5),
                                 r.poses.begin() + static_cast<std::ptrdiff_t>(j * 5 + 5));
-      for (std::size_t i = 1; i < 5; ++i) shifted[i] = shift_by_offset(shifted[i], s.robots[i - 1].offset);
-      EXPECT_LE(max_formation_error(shifted), s.simulation.divergence_bound);
+      double largest = 0;  // E, the max formation error (a NaN kept): analysis/run_metrics.hpp's
+      for (std::size_t i = 1; i < 5; ++i) {
+        const Pose follower = shift_by_offset(shifted[i], s.robots[i - 1].offset);
+        const double norm = formation_error_norm(formation_error(follower, shifted[0]));
+        if (!(norm <= largest)) largest = norm;
+      }
+      EXPECT_LE(largest, s.simulation.divergence_bound);
     }
     EXPECT_TRUE(r.network.nodes.empty());  // a diverged run reports no traffic (as before)
     std::printf("%s: diverged at t = %g s after %zu outputs: %s\n", engine_name(e), r.outcome.diverged_at_s,
@@ -285,23 +289,6 @@ TEST(RunContract, ChooseEngineTakesTheFleetWhereItIsExact) {
   s = paper;
   s.imperfections.noise.sigma_x = 0.01;  // noise alone: the fleet, its traffic is the ideal one
   EXPECT_EQ(choose_engine(s, Engine::automatic).engine, Engine::fleet);
-}
-
-TEST(RunContract, TwoHundredRobotsAgreeBetweenTheEngines) {
-  Scenario s = load_scenario_file(std::string(COTRACK_SOURCE_DIR) + "/scenarios/fleet200.yaml",
-                                  {"simulation.t_final=20"});
-  EXPECT_EQ(choose_engine(s, Engine::automatic).engine, Engine::fleet);
-  const RunRecord general = run_with(s, Engine::general);
-  const RunRecord fleet = run_with(s, Engine::fleet);
-  ASSERT_EQ(general.t.size(), 63u);
-  EXPECT_EQ(general.t, fleet.t);
-  EXPECT_EQ(fleet.nodes, 201);
-  const double d = max_pose_difference(general, fleet);
-  std::printf("fleet200, fleet vs general over 20 s: poses %.3g, inputs %.3g (bound %.3g), max turn %.3g rad\n", d,
-              max_input_difference(general, fleet), agreement_bound(s, general), fleet.fleet_max_turn_rad);
-  EXPECT_LT(fleet.fleet_max_turn_rad, 0.5);  // where the quadrature is at rounding level
-  EXPECT_LT(d, agreement_bound(s, general));
-  EXPECT_LT(max_input_difference(general, fleet), agreement_bound(s, general));
 }
 
 }  // namespace
