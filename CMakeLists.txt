@@ -47,7 +47,7 @@ set(COTRACK_analysis_SOURCES
   assumptions.cpp bodies.cpp certificates.cpp convergence.cpp drive_metrics.cpp follower_errors.cpp
   lyapunov.cpp lyapunov_monitor.cpp quantile.cpp run_metrics.cpp sampling_limit.cpp
   scenario_analysis.cpp spacing.cpp)
-set(COTRACK_study_SOURCES compare.cpp resume.cpp sweep.cpp)
+set(COTRACK_study_SOURCES compare.cpp period_sweep.cpp resume.cpp sweep.cpp)
 set(COTRACK_io_SOURCES
   analysis_json.cpp body_report.cpp mcap_writer.cpp message_text.cpp network_report.cpp run_writer.cpp
   scenario_file.cpp scenario_overrides.cpp scenario_schema.cpp scenario_sections.cpp

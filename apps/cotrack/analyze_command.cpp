@@ -14,11 +14,11 @@
 #include "commands.hpp"
 #include "cotrack/analysis/sampling_limit.hpp"
 #include "cotrack/analysis/scenario_analysis.hpp"
-#include "cotrack/analysis/spacing.hpp"
 #include "cotrack/error.hpp"
 #include "cotrack/io/analysis_json.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/scenario_file.hpp"
+#include "cotrack/study/period_sweep.hpp"
 #include "plotting.hpp"
 #include "terminal.hpp"
 
@@ -173,13 +173,9 @@ void write_sweep(const Scenario& s, const analysis::ScenarioAnalysis& a, const s
   const auto [lo, hi, n] = parse_period_sweep(spec);
   make_folder(folder);
   ProgressBar bar("sweeping T0");
-  const std::vector<double> periods = analysis::log_spaced(lo, hi, n);
-  const analysis::ConvergenceCriterion criterion = analysis::ConvergenceCriterion::of(s);
-  std::vector<analysis::PeriodTrial> trials;
-  for (std::size_t k = 0; k < periods.size(); ++k) {
-    trials.push_back(analysis::try_period(s, periods[k], criterion));
-    bar.update(static_cast<double>(k + 1) / static_cast<double>(periods.size()));
-  }
+  std::vector<analysis::PeriodTrial> trials = sweep_periods(s, lo, hi, n, [&](std::size_t done, std::size_t total) {
+    bar.update(static_cast<double>(done) / static_cast<double>(total));
+  });
   bar.finish();
   write_trials(folder, std::move(trials));
   write_sampling_json(s, a, folder);

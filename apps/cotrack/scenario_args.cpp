@@ -32,13 +32,9 @@ void refuse_off_network_laws(const Scenario& s, const std::string& command) {
 }
 
 std::function<Scenario(const std::vector<std::string>& overrides)> study_loader(const ScenarioArgs& args) {
-  return [args](const std::vector<std::string>& overrides) {
-    ScenarioArgs a = args;
-    a.sets.insert(a.sets.end(), overrides.begin(), overrides.end());
-    Scenario s = load_scenario(a);
-    refuse_continuous_with_imperfections(s);
-    return s;
-  };
+  return cotrack::study_loader(
+      [path = args.path](const std::vector<std::string>& sets) { return load_scenario(ScenarioArgs{path, sets}); },
+      args.sets);
 }
 
 }  // namespace cotrack::cli

@@ -2,9 +2,10 @@
 // (python/cotrack/api.py) gives it its documented shape; this file only converts.
 //
 // Every run, analysis and sweep goes through the library functions the command line calls
-// (cotrack/use/requests.hpp for what a request refuses and its backstops, run_adapter.hpp for
-// the run itself, cotrack/use/run_report.hpp for errors and summary.json,
-// cotrack/io/analysis_json.hpp, cotrack/study/sweep.hpp), so its numbers are the CLI's bits.
+// (cotrack/use/requests.hpp for what a request refuses and its backstops and what a study
+// loads, run_adapter.hpp for the run itself, cotrack/use/run_report.hpp for errors and
+// summary.json, cotrack/io/analysis_json.hpp, cotrack/study/period_sweep.hpp,
+// cotrack/study/sweep.hpp), so its numbers are the CLI's bits.
 //
 // The GIL is released while C++ works. Long work reports progress through
 // PythonProgress, which at most every 20 ms takes the GIL back, lets Python handle a pending
@@ -28,12 +29,12 @@
 
 #include "cotrack/analysis/sampling_limit.hpp"
 #include "cotrack/analysis/scenario_analysis.hpp"
-#include "cotrack/analysis/spacing.hpp"
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/error.hpp"
 #include "cotrack/io/analysis_json.hpp"
 #include "cotrack/io/body_report.hpp"
 #include "cotrack/io/scenario_file.hpp"
+#include "cotrack/study/period_sweep.hpp"
 #include "cotrack/study/sweep.hpp"
 #include "cotrack/use/fleet_run.hpp"
 #include "cotrack/use/requests.hpp"
@@ -280,15 +281,16 @@ py::dict analyze(const std::shared_ptr<CoreScenario>& ptr, bool empirical, const
       tick(0.0);
       report = analysis_json(s, analysis::analyze_scenario(s, options)).dump();
       if (!sweep_period.empty()) {
+        // What `cotrack analyze --sweep-period` runs (cotrack/study/period_sweep.hpp).
         const auto [lo, hi, n] = parse_period_sweep(sweep_period);
-        const std::vector<double> periods = analysis::log_spaced(lo, hi, n);
-        for (std::size_t k = 0; k < periods.size(); ++k) {
-          const analysis::PeriodTrial trial = analysis::try_period(s, periods[k], analysis::ConvergenceCriterion::of(s));
+        for (const analysis::PeriodTrial& trial :
+             sweep_periods(s, lo, hi, n, [&](std::size_t done, std::size_t total) {
+               tick(static_cast<double>(done) / static_cast<double>(total));
+             })) {
           period.push_back(trial.period_s);
           final_error.push_back(trial.final_error);
           max_error.push_back(trial.max_error);
           converged.push_back(trial.converged);
-          tick(static_cast<double>(k + 1) / static_cast<double>(periods.size()));
         }
       }
     } catch (const PythonRaised&) {
@@ -324,14 +326,10 @@ py::dict sweep(const std::string& text, const std::string& source, const std::ve
   {
     py::gil_scoped_release nogil;
     SweepSpec spec;
-    // What `cotrack sweep` loads for each grid point (apps/cotrack: study_loader).
-    spec.load = [text, source, overrides](const std::vector<std::string>& extra) {
-      std::vector<std::string> all = overrides;
-      all.insert(all.end(), extra.begin(), extra.end());
-      Scenario s = load_scenario_text(text, source, all);
-      refuse_continuous_with_imperfections(s);
-      return s;
-    };
+    // What `cotrack sweep` loads for each grid point (cotrack/use/requests.hpp: study_loader).
+    spec.load = study_loader(
+        [text, source](const std::vector<std::string>& all) { return load_scenario_text(text, source, all); },
+        overrides);
     spec.runs = runs;
     spec.seed = seed;
     if (!initial.empty()) spec.initial_radius = parse_initial_spec(initial);

@@ -95,6 +95,16 @@ void refuse_continuous_with_imperfections(const Scenario& s) {
                        (s.controller.law == Law::kanayama ? ", or give controller.period" : ""));
 }
 
+ScenarioLoader study_loader(ScenarioLoader load, std::vector<std::string> overrides) {
+  return [load = std::move(load), overrides = std::move(overrides)](const std::vector<std::string>& extra) {
+    std::vector<std::string> all = overrides;
+    all.insert(all.end(), extra.begin(), extra.end());
+    Scenario s = load(all);
+    refuse_continuous_with_imperfections(s);
+    return s;
+  };
+}
+
 RunEstimate estimate_run(const Scenario& s) {
   RunEstimate e;
   const double n = s.num_robots();

@@ -16,8 +16,10 @@
 
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "cotrack/sim/run.hpp"
 #include "cotrack/sim/scenario.hpp"
@@ -77,6 +79,15 @@ void refuse_imperfections(const Scenario& s, const std::string& command);
 /// Throws InputError naming controller.law when the continuous law is asked to run with an
 /// imperfection: it has no sampling instants to delay, lose, skew or switch.
 void refuse_continuous_with_imperfections(const Scenario& s);
+
+/// Loads a scenario with the "key=value" overrides given (load_scenario_file or
+/// load_scenario_text bound to its file or text, io/scenario_file.hpp).
+using ScenarioLoader = std::function<Scenario(const std::vector<std::string>& overrides)>;
+
+/// What a study (`cotrack sweep`, `cotrack compare`, the Python module's sweep) loads for each
+/// run, its SweepSpec::load: `load` with the command's `overrides` then the run's own, refused
+/// by refuse_continuous_with_imperfections.
+ScenarioLoader study_loader(ScenarioLoader load, std::vector<std::string> overrides);
 
 /// Throws InputError naming `drive` when a robot has a differential-drive base that
 /// `command` would not saturate (`why` says what it does instead).
