@@ -4,7 +4,7 @@ include(GoogleTest)
 # Every tests/<layer>/*_test.cpp becomes part of one GoogleTest binary per layer, which links
 # only that layer's library (and through it the layers below): a test of a layer uses nothing
 # above it (cmake/check_layers.cmake checks its includes too). tests/cli runs the command line
-# and links no layer.
+# and links no layer, only cotrack_base for the external headers (JSON, YAML).
 set(COTRACK_TEST_LAYERS random model leader graph control sim analysis study io use runtime view cli)
 foreach(layer IN LISTS COTRACK_TEST_LAYERS)
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
