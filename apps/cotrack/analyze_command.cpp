@@ -17,6 +17,7 @@
 #include "cotrack/analysis/spacing.hpp"
 #include "cotrack/error.hpp"
 #include "cotrack/io/analysis_json.hpp"
+#include "cotrack/io/csv.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "plotting.hpp"
@@ -145,9 +146,7 @@ void write_trials(const std::filesystem::path& folder, std::vector<analysis::Per
   TextFile csv(folder / "sampling.csv");
   csv.write("period,final_error,max_error,converged\n");
   for (const analysis::PeriodTrial& t : trials)
-    csv.write(fmt::format("{},{},{},{}\n", t.period_s, t.final_error,
-                          std::isfinite(t.max_error) ? fmt::format("{}", t.max_error) : std::string("inf"),
-                          t.converged ? 1 : 0));
+    csv.write(csv_row(t.period_s, t.final_error, std::isfinite(t.max_error) ? t.max_error : HUGE_VAL, t.converged));
   csv.close();
 }
 

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "cotrack/analysis/quantile.hpp"
+#include "cotrack/io/csv.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/study/compare.hpp"
@@ -27,12 +28,6 @@ struct CompareArgs {
   std::string out;
   bool plot = false;
 };
-
-std::string number(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  if (std::isnan(v)) return "nan";
-  return fmt::format("{:.17g}", v);
-}
 
 std::string shown(double v, const char* unit = "") {
   if (std::isinf(v)) return "continuous";
@@ -70,15 +65,13 @@ int compare(const CompareArgs& args) {
       CompareRun x = compare_one(spec, spec.laws[l], r, [&](double f) {
         bar.update((static_cast<double>(done) + f) / static_cast<double>(total));
       });
-      auto opt = [](const std::optional<double>& v) { return v ? number(*v) : std::string(); };
-      table.write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", x.law, x.run, x.seed, number(x.final_error),
-                              opt(x.settling_time_s), number(x.final_error_mod2pi), opt(x.settling_time_mod2pi_s),
-                              number(x.peak_error), number(x.effort), number(x.excess_effort),
-                              number(x.messages_per_robot_s), number(x.leader_messages_per_robot_s),
-                              x.diverged ? 1 : 0));
+      table.write(csv_row(x.law, x.run, x.seed, x.final_error, x.settling_time_s, x.final_error_mod2pi,
+                          x.settling_time_mod2pi_s, x.peak_error, x.effort, x.excess_effort, x.messages_per_robot_s,
+                          x.leader_messages_per_robot_s, x.diverged));
+      std::string rows;
       for (std::size_t j = 0; j < x.t.size(); ++j)
-        curves.write(fmt::format("{},{},{},{},{}\n", x.law, x.run, number(x.t[j]), number(x.error[j]),
-                                 number(x.error_mod2pi[j])));
+        append_csv_row(rows, x.law, x.run, x.t[j], x.error[j], x.error_mod2pi[j]);
+      curves.write(rows);
       x.t.clear(), x.error.clear(), x.error_mod2pi.clear();
       by_law[l].push_back(std::move(x));
     }

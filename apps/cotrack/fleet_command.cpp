@@ -12,6 +12,7 @@
 #include "budget.hpp"
 #include "commands.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
+#include "cotrack/io/csv.hpp"
 #include "cotrack/io/fleet_run.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
@@ -66,7 +67,7 @@ int fleet(const FleetArgs& args) {
         InterruptScope::throw_if_interrupted();
         for (int i : record) {
           const Pose p = e.world_pose(i);
-          buffer += fmt::format("{},{},{},{},{}\n", e.time(), i, p.x, p.y, p.theta);
+          append_csv_row(buffer, e.time(), i, p.x, p.y, p.theta);
         }
         if (record_file && buffer.size() > (1 << 16)) record_file->write(buffer), buffer.clear();
       },

@@ -18,6 +18,7 @@
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/analysis/scenario_analysis.hpp"
 #include "cotrack/io/analysis_json.hpp"
+#include "cotrack/io/csv.hpp"
 #include "cotrack/io/body_report.hpp"
 #include "cotrack/io/mcap_writer.hpp"
 #include "cotrack/io/network_report.hpp"
@@ -53,8 +54,7 @@ class LyapunovCsv {
     csv_->write("t,V0,V1,W1,W3,Omega,norm,kexp_bound\n");
   }
   void add(const analysis::LyapunovRow& r) {
-    csv_->write(fmt::format("{},{},{},{},{},{},{},{}\n", r.t, r.V0, r.V1, r.W1, r.W3, r.Omega, r.norm,
-                            r.kexp_bound));
+    csv_->write(csv_row(r.t, r.V0, r.V1, r.W1, r.W3, r.Omega, r.norm, r.kexp_bound));
   }
   void close() {
     if (csv_) csv_->close();

@@ -10,6 +10,7 @@
 
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/error.hpp"
+#include "cotrack/io/csv.hpp"
 #include "cotrack/io/run_report.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/io/staged_directory.hpp"
@@ -59,18 +60,16 @@ RunWriter::RunWriter(const Scenario& scenario, const std::filesystem::path& fold
 
 void RunWriter::add(const Sample& s) {
   buffer_.clear();
-  auto out = std::back_inserter(buffer_);
   for (std::size_t i = 0; i < s.poses.size(); ++i) {
     const int id = i == 0 ? 0 : scenario_.robots[i - 1].id;
-    fmt::format_to(out, "{},{},{},{},{},{},{}\n", s.t, id, s.poses[i].x, s.poses[i].y,
-                   s.poses[i].theta, s.inputs[i].v, s.inputs[i].omega);
+    append_csv_row(buffer_, s.t, id, s.poses[i].x, s.poses[i].y, s.poses[i].theta, s.inputs[i].v,
+                   s.inputs[i].omega);
   }
   trajectory_.write(buffer_);
   buffer_.clear();
   for (std::size_t i = 1; i < s.poses.size(); ++i) {
     const auto [e, c] = errors_at(s, i);
-    fmt::format_to(out, "{},{},{},{},{},{},{},{}\n", s.t, scenario_.robots[i - 1].id, e.ex, e.ey,
-                   e.etheta, c.xbar, c.ybar, c.thetabar);
+    append_csv_row(buffer_, s.t, scenario_.robots[i - 1].id, e.ex, e.ey, e.etheta, c.xbar, c.ybar, c.thetabar);
   }
   errors_.write(buffer_);
 }

@@ -20,6 +20,7 @@
 #include "cotrack/analysis/convergence.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/analysis/spacing.hpp"
+#include "cotrack/io/csv.hpp"
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/generated_fleet.hpp"
@@ -47,7 +48,9 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-std::string number(double v) { return fmt::format("{:.17g}", v); }
+
+/// A swept value as the text of its --set (17 digits: it reads back as the same double).
+std::string set_value(double v) { return fmt::format("{:.17g}", v); }
 
 }  // namespace
 
@@ -138,7 +141,7 @@ Sweep::Sweep(SweepSpec spec) : spec_(std::move(spec)), id_(next_sweep_id.fetch_a
       rest /= c;
     }
     for (std::size_t q = 0; q < values.size(); ++q)
-      overrides.push_back(spec_.params[q].key + "=" + number(values[q]));
+      overrides.push_back(spec_.params[q].key + "=" + set_value(values[q]));
     auto pt = std::make_shared<Point>(Point{[&] {
       try {
         return spec_.load(overrides);
@@ -235,12 +238,15 @@ SweepRunResult Sweep::run_one(std::size_t r) const {
 }
 
 std::string Sweep::format_row(const SweepRunResult& x) const {
-  std::string row = fmt::format("{},{}", x.run, x.seed);
-  for (double v : x.values) row += "," + number(v);
-  auto opt = [](const std::optional<double>& v) { return v ? number(*v) : std::string(); };
-  row += "," + (std::isfinite(x.final_error) ? number(x.final_error) : std::string("nan"));
-  row += "," + opt(x.settling_time) + "," + opt(x.decay_rate) + "," + (x.diverged ? "1" : "0");
-  row += "," + number(x.threshold);
+  // The numbers as every CSV writes them (io/csv.hpp); a diverged run's final error is nan.
+  std::string row;
+  append_csv_field(row, x.run), row += ',', append_csv_field(row, x.seed);
+  for (double v : x.values) row += ',', append_csv_field(row, v);
+  row += ',', append_csv_field(row, std::isfinite(x.final_error) ? x.final_error : std::nan(""));
+  row += ',', append_csv_field(row, x.settling_time);
+  row += ',', append_csv_field(row, x.decay_rate);
+  row += ',', append_csv_field(row, x.diverged);
+  row += ',', append_csv_field(row, x.threshold);
   return row;
 }
 

@@ -1,5 +1,6 @@
 # The output digest test (issue 18): `cotrack run` on the paper, fleet200 and a lossy run for
-# both engines, and a triggered run for the general simulator, each output file compared by
+# both engines, and a triggered run for the general simulator, and two studies (a sweep, a
+# comparison; issue 19 §4), each output file compared by
 # SHA-256 with tests/cli/data/output_digests.json. A refactoring that claims "no output
 # changes" is held to it bit for bit; a change that means to change outputs updates the file
 # (run this script with -DWRITE=<file> to print the digests there) and says why in its commit.
@@ -44,6 +45,23 @@ foreach(run IN LISTS RUNS)
     message(FATAL_ERROR "cotrack run ${ARGS_${run}}: exit ${status}\n${out}${err}")
   endif()
   file(GLOB files RELATIVE ${WORK_DIR} ${WORK_DIR}/${run}/*)
+  list(APPEND found ${files})
+endforeach()
+
+# The studies' CSVs, whose numbers come from the same formatter as the runs' (io/csv.hpp):
+# a sweep over T0 and a comparison of the four laws on the paper's example, 20 s.
+set(STUDIES sweep compare)
+set(ARGS_sweep sweep --param controller.period=0.02:0.5:3 --set simulation.t_final=20 --out ${WORK_DIR}/sweep/sweep.csv)
+set(ARGS_compare compare --set simulation.t_final=20 --out ${WORK_DIR}/compare)
+file(MAKE_DIRECTORY ${WORK_DIR}/sweep)
+foreach(study IN LISTS STUDIES)
+  execute_process(COMMAND ${CLI} ${ARGS_${study}}
+                  WORKING_DIRECTORY ${SOURCE_DIR}
+                  RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "cotrack ${ARGS_${study}}: exit ${status}\n${out}${err}")
+  endif()
+  file(GLOB files RELATIVE ${WORK_DIR} ${WORK_DIR}/${study}/*)
   list(APPEND found ${files})
 endforeach()
 list(SORT found)

@@ -117,9 +117,11 @@ TEST_F(SweepTest, ParametersSpanTheirGridFirstKeySlowest) {
   ASSERT_EQ(rows.size(), 13u);
   EXPECT_EQ(rows[0], "run,seed,controller.kv,controller.period,final_error,settling_time,decay_rate,diverged,threshold");
   EXPECT_EQ(rows[1].substr(rows[1].find(',', rows[1].find(',') + 1) + 1, 9), "0.5,0.01,");
-  EXPECT_NE(rows[3].find(",0.5,0.10000000000000001,"), std::string::npos);
+  // The shortest text that reads back (io/csv.hpp), as run's CSVs write numbers: 0.1, not
+  // 0.10000000000000001.
+  EXPECT_NE(rows[3].find(",0.5,0.1,"), std::string::npos) << rows[3];
   EXPECT_NE(rows[5].find(",1.25,0.01,"), std::string::npos);
-  EXPECT_NE(rows[12].find(",2,0.10000000000000001,"), std::string::npos);
+  EXPECT_NE(rows[12].find(",2,0.1,"), std::string::npos) << rows[12];
   // Without --initial the two replicates of a point are the same run.
   EXPECT_EQ(rows[1].substr(rows[1].find(',', rows[1].find(',') + 1)), rows[2].substr(rows[2].find(',', rows[2].find(',') + 1)));
 }

@@ -116,7 +116,8 @@ class Sweep {
   std::string header() const;
   /// Runs one run of the study (any r < total_runs()); thread-safe.
   SweepRunResult run_one(std::size_t r) const;
-  /// A result as one CSV line (no newline), numbers with 17 significant digits.
+  /// A result as one CSV line (no newline), numbers as every CSV writes them (io/csv.hpp: the
+  /// shortest text that reads back).
   std::string format_row(const SweepRunResult& result) const;
 
   /// The runs of this shard (r ≡ shard mod shards).
