@@ -9,8 +9,6 @@
 
 namespace cotrack::io_internal {
 
-namespace {
-
 /// Levenshtein distance, letters compared without case.
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -28,8 +26,6 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   }
   return row[b.size()];
 }
-
-}  // namespace
 
 std::string join(const std::vector<std::string>& parts, const std::string& sep) {
   std::string out;
@@ -85,14 +81,19 @@ std::string format_number(double value) {
   return std::string(buffer, result.ptr);
 }
 
-std::string suggestion(std::string_view name, const std::vector<std::string>& candidates) {
+const std::string* closest(std::string_view name, const std::vector<std::string>& candidates) {
   const std::string* best = nullptr;
   std::size_t best_distance = 3;  // a typo is at most two edits away
-  if (name.size() > 64) return "";  // no key of the format is within two edits (and it costs O(size))
+  if (name.size() > 64) return nullptr;  // no key of the format is within two edits (and it costs O(size))
   for (const std::string& c : candidates) {
     const std::size_t d = edit_distance(name, c);
     if (d < best_distance && d < name.size()) best = &c, best_distance = d;
   }
+  return best;
+}
+
+std::string suggestion(std::string_view name, const std::vector<std::string>& candidates) {
+  const std::string* best = closest(name, candidates);
   return best ? " (did you mean '" + *best + "'?)" : "";
 }
 

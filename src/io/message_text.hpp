@@ -31,6 +31,13 @@ bool has_control_characters(std::string_view text);
 /// The shortest text that reads back as `value` ("0.04", "1e-12").
 std::string format_number(double value);
 
+/// Levenshtein distance (insertions, deletions, substitutions), letters compared without case.
+std::size_t edit_distance(std::string_view a, std::string_view b);
+
+/// The candidate that is a plausible typo of `name` (at most two edits, the nearest first
+/// in order), or nullptr.
+const std::string* closest(std::string_view name, const std::vector<std::string>& candidates);
+
 /// " (did you mean 'period'?)" if one candidate is a plausible typo of `name`, else "".
 std::string suggestion(std::string_view name, const std::vector<std::string>& candidates);
 

@@ -50,7 +50,7 @@ YAML::Node parse_document(std::string_view yaml, const std::string& source) {
   } catch (const YAML::DeepRecursion& e) {  // a net: DocumentScan stops far earlier
     fail_malformed(source, e.mark, "nested too deeply");
   } catch (const YAML::Exception& e) {
-    fail_malformed(source, e.mark, e.msg);
+    fail_malformed(source, e.mark, e.msg, text);
   }
   if (!root.IsDefined() || root.IsNull())
     throw InputError({source, 0, ""}, "the scenario is empty; expected a scenario: a map with keys " +

@@ -81,7 +81,8 @@ void check_override_key(const std::vector<Step>& steps, const std::string& key) 
                              " holds a value, not keys");
     const std::string where = parent.empty() ? "at the top level" : "in " + parent;
     fail_override(key, "unknown key " + in_quotes(step.name) + " " + where +
-                           suggestion(step.name, names) + "; expected one of " + join(names, ", "));
+                           unknown_key_hint(step.name, pattern_of(parent), names) + "; expected one of " +
+                           join(names, ", "));
   }
 }
 

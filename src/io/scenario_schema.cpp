@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "cotrack/io/scenario_file.hpp"
+#include "message_text.hpp"
 
 namespace cotrack {
 namespace io_internal {
@@ -73,6 +74,74 @@ std::vector<std::string> children_of(const std::string& pattern) {
     if (rest.find_first_of(".[") == std::string::npos) names.push_back(rest);
   }
   return names;
+}
+
+namespace {
+
+/// "robots[].offset" → "robots[k].offset".
+std::string shown_pattern(const std::string& key) {
+  std::string out;
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    if (key.compare(i, 2, "[]") == 0) out += "[k]", ++i;
+    else out += key[i];
+  }
+  return out;
+}
+
+/// The last name of a schema key ("controller.period" → "period"); "" for a list position.
+std::string last_name(const std::string& key) {
+  if (!key.empty() && key.back() == ']') return "";
+  const std::size_t dot = key.rfind('.');
+  return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+std::string parent_of(const std::string& key) {
+  const std::size_t dot = key.rfind('.');
+  return dot == std::string::npos ? "" : key.substr(0, dot);
+}
+
+std::string did_you_mean(const std::vector<std::string>& keys) {
+  std::string out = " (did you mean ";
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == keys.size() ? " or " : ", ") + shown_pattern(keys[i]);
+  return out + "?)";
+}
+
+std::vector<std::string> keys_named(const std::string& name, const std::string& pattern) {
+  std::vector<std::string> out;
+  for (const std::string& key : kSchema)
+    if (last_name(key) == name && parent_of(key) != pattern && out.size() < 3) out.push_back(key);
+  return out;
+}
+
+}  // namespace
+
+std::string elsewhere_hint(const std::string& name, const std::string& pattern) {
+  if (name.empty() || name.size() > 64) return "";
+  if (const std::vector<std::string> keys = keys_named(name, pattern); !keys.empty()) return did_you_mean(keys);
+  // A typo of a key elsewhere: one edit only, and not a key inside this map's own subtree
+  // (there a near name is more often another word: graph.nodes is not graph.schedule.modes).
+  if (name.size() < 4) return "";
+  const std::string inside = pattern.empty() ? std::string("\x01") : pattern + ".";
+  std::vector<std::string> keys;
+  for (const std::string& key : kSchema) {
+    const std::string n = last_name(key);
+    if (n.empty() || key.rfind(inside, 0) == 0 || edit_distance(name, n) != 1) continue;
+    if (keys.size() < 3) keys.push_back(key);
+  }
+  return keys.empty() ? "" : did_you_mean(keys);
+}
+
+std::string unknown_key_hint(const std::string& name, const std::string& pattern,
+                             const std::vector<std::string>& names) {
+  std::string same_level = suggestion(name, names);
+  if (same_level.empty() && name.size() >= 3)  // a key of this map that the name begins: drift → drift_ppm
+    for (const std::string& n : names)
+      if (n.size() > name.size() && n.compare(0, name.size(), name) == 0) {
+        same_level = " (did you mean '" + n + "'?)";
+        break;
+      }
+  return same_level.empty() ? elsewhere_hint(name, pattern) : same_level;
 }
 
 }  // namespace io_internal

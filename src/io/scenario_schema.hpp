@@ -19,4 +19,15 @@ bool in_schema(const std::string& pattern);
 /// schema order.
 std::vector<std::string> children_of(const std::string& pattern);
 
+/// For a key `name` unknown in the map at `pattern`: " (did you mean controller.period?)"
+/// naming the keys of that name elsewhere in the schema (at most three, in schema order, list
+/// positions shown as [k]), or, when there is none, the keys outside this map whose name is
+/// one edit from it (at least 4 letters); "" when neither exists.
+std::string elsewhere_hint(const std::string& name, const std::string& pattern);
+
+/// The hint of an unknown key: a typo of a key of the same map (" (did you mean 'period'?)"),
+/// or a key of the same map that it begins (drift → 'drift_ppm'), else elsewhere_hint.
+std::string unknown_key_hint(const std::string& name, const std::string& pattern,
+                             const std::vector<std::string>& names);
+
 }  // namespace cotrack::io_internal

@@ -6,7 +6,9 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
 
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -107,11 +109,70 @@ class DocumentScan : public YAML::EventHandler {
 
 }  // namespace
 
+namespace {
+
+bool starts_with(const std::string& text, std::string_view prefix) { return text.rfind(prefix, 0) == 0; }
+
+/// The text of line `line` (0-based) of `text`, or nothing.
+std::optional<std::string_view> line_of(std::string_view text, int line) {
+  std::size_t begin = 0;
+  for (int k = 0; k < line; ++k) {
+    begin = text.find('\n', begin);
+    if (begin == std::string_view::npos) return std::nullopt;
+    ++begin;
+  }
+  if (begin > text.size()) return std::nullopt;
+  const std::size_t end = text.find('\n', begin);
+  return text.substr(begin, end == std::string_view::npos ? std::string_view::npos : end - begin);
+}
+
+bool tab_in_indentation(std::string_view line) {
+  for (char c : line) {
+    if (c == '\t') return true;
+    if (c != ' ') return false;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::string malformed_hint(const std::string& what, const YAML::Mark& mark, std::string_view text) {
+  if (!mark.is_null() && !text.empty()) {
+    for (int l = mark.line; l >= std::max(0, mark.line - 1); --l) {
+      const auto line = line_of(text, l);
+      if (line && tab_in_indentation(*line))
+        return "line " + std::to_string(l + 1) + " is indented with a tab; YAML indents with spaces only";
+    }
+  }
+  if (starts_with(what, "nested too deeply"))
+    return "maps and lists nest at most " + std::to_string(ScenarioLimits::max_depth) + " levels";
+  if (starts_with(what, "illegal map value"))
+    return "check for a key without its colon on this line or the one above (write 'key: value', a space after "
+           "the colon), and quote a value that holds ': '";
+  if (starts_with(what, "end of map flow not found") || starts_with(what, "illegal flow end"))
+    return "check that every '{' has its '}' and that the items are separated by commas";
+  if (starts_with(what, "end of sequence flow not found"))
+    return "check that every '[' has its ']' and that the items are separated by commas";
+  if (starts_with(what, "end of map not found") || starts_with(what, "end of sequence not found"))
+    return "check the indentation: the keys of one map (and the '- ' items of one list) start in the same "
+           "column, and a key that holds a map ends with a colon";
+  if (starts_with(what, "illegal block entry"))
+    return "check the indentation of the '- ' items, and that the key above them ends with a colon";
+  if (starts_with(what, "end of quoted scalar not found") || starts_with(what, "illegal EOF in scalar") ||
+      starts_with(what, "unknown escape character"))
+    return "check the quotes: every opening \" or ' needs its closing one (in \"...\", a backslash starts an escape)";
+  if (starts_with(what, "illegal map key"))
+    return "check for a key where a value was expected (a missing comma or a colon too many)";
+  return "check the indentation (spaces, keys of one map in one column) and that every key is followed by a "
+         "colon and a space";
+}
+
 [[noreturn]] void fail_malformed(const std::string& source, const YAML::Mark& mark,
-                                 const std::string& what) {
+                                 const std::string& what, std::string_view text) {
   const int line = mark.is_null() ? 0 : mark.line + 1;
   const std::string column = mark.is_null() ? "" : " (column " + std::to_string(mark.column + 1) + ")";
-  throw InputError({source, line, ""}, "malformed YAML: " + one_line(what) + column);
+  throw InputError({source, line, ""},
+                   "malformed YAML: " + one_line(what) + column + "; " + malformed_hint(what, mark, text));
 }
 
 /// Throws unless `text` holds exactly one YAML document. Counting with the event parser,
@@ -128,7 +189,7 @@ void expect_one_document(const std::string& text, const std::string& source) {
   if (second.pos == counter.starts[0].pos) {
     const auto pos = static_cast<std::size_t>(second.pos);
     const std::string found = pos < text.size() ? " " + in_quotes(text.substr(pos, 1)) : "";
-    fail_malformed(source, second, "unexpected character" + found);
+    fail_malformed(source, second, "unexpected character" + found, text);
   }
   throw InputError({source, second.line + 1, ""},
                    "expected one YAML document, found a second one (a '---' line?)");

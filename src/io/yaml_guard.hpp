@@ -8,12 +8,19 @@
 #include <yaml-cpp/mark.h>
 
 #include <string>
+#include <string_view>
 
 namespace cotrack::io_internal {
 
-/// InputError "malformed YAML: <what> (column C)" at `mark`'s line of `source`.
+/// InputError "malformed YAML: <what> (column C); <what to check>" at `mark`'s line of
+/// `source`. What to check follows from yaml-cpp's message (a missing colon, the indentation,
+/// an unclosed bracket or quote) and from `text`, the document, when given: a tab in the
+/// indentation of that line or the one before is named.
 [[noreturn]] void fail_malformed(const std::string& source, const YAML::Mark& mark,
-                                 const std::string& what);
+                                 const std::string& what, std::string_view text = {});
+
+/// What to check for yaml-cpp's message `what` at `mark` of `text` (see fail_malformed).
+std::string malformed_hint(const std::string& what, const YAML::Mark& mark, std::string_view text);
 
 /// Throws unless `text` holds exactly one YAML document within the limits (InputError at
 /// `source` and the line where it goes wrong). A YAML::Exception of the parser passes.

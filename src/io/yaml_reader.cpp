@@ -72,7 +72,8 @@ void Reader::expect_map(const YAML::Node& node, const std::string& key) const {
       std::string shown_name;
       if (append_printable(shown_name, name, 60, true)) shown_name += "...";
       fail(child_key(key, shown_name), k,
-           "unknown key " + in_quotes(name) + suggestion(name, names) + "; expected one of " +
+           "unknown key " + in_quotes(name) + unknown_key_hint(name, pattern_of(key), names) +
+               "; expected one of " +
                join(names, ", "));
     }
     const int line = at(child_key(key, name), k).line;

@@ -177,7 +177,7 @@ TEST(ClockErrors, UnknownKeyInAnEntry) {
 
 TEST(ClockErrors, UnknownKey) {
   EXPECT_TRUE(fails_at(kValid + "clocks:\n  drift: 10\n", 21, "clocks.drift",
-                       "unknown key 'drift'; expected one of phase, drift_ppm, jitter, robots"));
+                       "unknown key 'drift' (did you mean 'drift_ppm'?); expected one of phase, drift_ppm, jitter, robots"));
 }
 
 TEST(ClockErrors, NegativePhase) {
