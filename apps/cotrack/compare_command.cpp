@@ -86,8 +86,12 @@ int compare(const CompareArgs& args) {
              many ? fmt::format(", {} runs", spec.runs) : std::string(),
              spec.initial_radius ? fmt::format(", initial states random:{}", *spec.initial_radius) : std::string());
   if (many) fmt::print("  medians over the runs (settling: 'never' if the median run does not settle)\n");
-  fmt::print("  {:<11} {:>10} {:>9} {:>10} {:>9} {:>9} {:>9} {:>9} {:>12} {:>8}\n", "law", "final err",
-             "settling", "err mod2π", "settling", "peak err", "effort", "excess", "msgs/robot/s", "diverged");
+  // One comparison for every law: E_2π, each heading error mod 2π (Kanayama's law tracks
+  // headings mod 2π only); E on R, the paper's, is compare.csv's final_error, and a note below
+  // says where the two differ.
+  fmt::print("  errors with every heading error taken mod 2π, the same for every law (on R: compare.csv)\n");
+  fmt::print("  {:<11} {:>10} {:>9} {:>9} {:>9} {:>9} {:>12} {:>8}\n", "law", "final err", "settling",
+             "peak err", "effort", "excess", "msgs/robot/s", "diverged");
   for (std::size_t l = 0; l < spec.laws.size(); ++l) {
     auto col = [&](auto get) {
       std::vector<double> v;
@@ -96,17 +100,17 @@ int compare(const CompareArgs& args) {
     };
     std::size_t diverged = 0;
     for (const CompareRun& x : by_law[l]) diverged += x.diverged;
-    fmt::print("  {:<11} {:>10} {:>9} {:>10} {:>9} {:>9} {:>9} {:>9} {:>12} {:>8}\n", spec.laws[l],
-               fmt::format("{:.3e}", col([](const CompareRun& x) { return x.final_error; })),
-               shown(col([](const CompareRun& x) { return x.settling_time_s.value_or(std::nan("")); }), " s"),
+    fmt::print("  {:<11} {:>10} {:>9} {:>9} {:>9} {:>9} {:>12} {:>8}\n", spec.laws[l],
                fmt::format("{:.3e}", col([](const CompareRun& x) { return x.final_error_mod2pi; })),
                shown(col([](const CompareRun& x) { return x.settling_time_mod2pi_s.value_or(std::nan("")); }), " s"),
-               fmt::format("{:.3g}", col([](const CompareRun& x) { return x.peak_error; })),
+               fmt::format("{:.3g}", col([](const CompareRun& x) { return x.peak_error_mod2pi; })),
                shown(col([](const CompareRun& x) { return x.effort; })),
                shown(col([](const CompareRun& x) { return x.excess_effort; })),
                shown(col([](const CompareRun& x) { return x.messages_per_robot_s; })),
                fmt::format("{}/{}", diverged, by_law[l].size()));
   }
+  for (const std::string& note : compare_notes(compare_scenario(spec, spec.laws[0], 0), spec.laws, by_law))
+    fmt::print("  note: {}\n", note);
   fmt::print("  outputs in {} (compare.csv, curves.csv)\n", folder.string());
   std::size_t diverged = 0;
   for (const auto& runs : by_law)

@@ -6,10 +6,14 @@
 #include <cmath>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "cotrack/analysis/convergence.hpp"
+#include "cotrack/analysis/quantile.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/control/robot_controller.hpp"
 #include "cotrack/error.hpp"
+#include "cotrack/leader/expression.hpp"
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/generated_fleet.hpp"
@@ -107,6 +111,7 @@ CompareRun compare_one(const CompareSpec& spec, const std::string& law, std::siz
   const RunSummary sum2 = wrapped.summary();
   out.final_error_mod2pi = sum2.final_max_error;
   out.settling_time_mod2pi_s = out.diverged ? std::nullopt : sum2.settling_time_s;
+  out.peak_error_mod2pi = sum2.peak_max_error;
   out.t = metrics.times();
   out.error = metrics.max_errors();
   out.error_mod2pi = wrapped.max_errors();
@@ -118,6 +123,47 @@ CompareRun compare_one(const CompareSpec& spec, const std::string& law, std::siz
     out.leader_messages_per_robot_s = static_cast<double>(report.nodes[0].sent) / (n * t_end);
   }
   return out;
+}
+
+bool leader_is_constant(const Scenario& scenario) {
+  auto constant = [](const Expression& e) {
+    try {  // a constant expression has no variable: evaluate_constant refuses one that uses t
+      evaluate_constant(e.text(), e.where());
+      return true;
+    } catch (const InputError&) {
+      return false;
+    }
+  };
+  return constant(scenario.leader.v0_expression()) && constant(scenario.leader.omega0_expression());
+}
+
+std::vector<std::string> compare_notes(const Scenario& scenario, const std::vector<std::string>& laws,
+                                       const std::vector<std::vector<CompareRun>>& by_law) {
+  std::vector<std::string> notes;
+  const double threshold = convergence_threshold(scenario);
+  const bool many = !by_law.empty() && by_law[0].size() > 1;
+  for (std::size_t l = 0; l < laws.size() && l < by_law.size(); ++l) {
+    std::vector<double> on_r, wrapped;
+    for (const CompareRun& x : by_law[l]) on_r.push_back(x.final_error), wrapped.push_back(x.final_error_mod2pi);
+    const double r = quantile(on_r, 0.5), w = quantile(wrapped, 0.5);
+    if (!(std::abs(r - w) > threshold)) continue;
+    const double turns = r / (2 * std::numbers::pi);
+    notes.push_back(fmt::format(
+        "{}: {}final error {:.4g} with headings on R (the paper's E, compare.csv final_error) against {:.3g} "
+        "mod 2π{}", laws[l], many ? "median " : "", r, w,
+        std::abs(turns - std::round(turns)) < 0.01 && std::round(turns) >= 1
+            ? fmt::format(": {:.0f} whole turn{} (2π each) from θ0, in formation in the plane", std::round(turns),
+                          std::round(turns) == 1 ? "" : "s")
+            : std::string()));
+  }
+  const bool both = std::find(laws.begin(), laws.end(), "sampled") != laws.end() &&
+                    std::find(laws.begin(), laws.end(), "naive-hold") != laws.end();
+  if (both && leader_is_constant(scenario))
+    notes.push_back(fmt::format(
+        "naive-hold and sampled coincide here: the leader's v0 = {} and ω0 = {} are constant, so holding them at "
+        "t_k (the naive hold) changes nothing", scenario.leader.v0_expression().text(),
+        scenario.leader.omega0_expression().text()));
+  return notes;
 }
 
 }  // namespace cotrack

@@ -67,6 +67,7 @@ struct CompareRun {
   double peak_error = 0.0;
   double final_error_mod2pi = 0.0;                 ///< E_2π(t_final)
   std::optional<double> settling_time_mod2pi_s;    ///< of E_2π
+  double peak_error_mod2pi = 0.0;                  ///< max_j E_2π(t_j) (the table's; not in compare.csv)
   double effort = 0.0;             ///< (C1), per robot
   double excess_effort = 0.0;      ///< (C1), per robot
   double messages_per_robot_s = 0.0;         ///< (C2), +inf for a continuous law
@@ -76,6 +77,19 @@ struct CompareRun {
   std::vector<double> error;       ///< E(t_j)
   std::vector<double> error_mod2pi;  ///< E_2π(t_j)
 };
+
+/// The lines `cotrack compare` prints under its table, which compares every law by E_2π (each
+/// heading error mod 2π, the same way for every law): for each law whose median E(t_final) on
+/// R (the paper's E, compare.csv's final_error) differs from its median E_2π(t_final) by more
+/// than the convergence threshold, what the unwrapped error is and how many whole turns it
+/// holds; and, when both `sampled` and `naive-hold` ran on a leader whose v0 and ω0 are
+/// constant (neither expression uses t), that holding them at t_k changes nothing, so the two
+/// laws coincide. `by_law` is in the order of `laws`.
+std::vector<std::string> compare_notes(const Scenario& scenario, const std::vector<std::string>& laws,
+                                       const std::vector<std::vector<CompareRun>>& by_law);
+
+/// Whether neither leader.v nor leader.omega depends on t.
+bool leader_is_constant(const Scenario& scenario);
 
 /// Whether the spec draws initial states (runs > 1 or an initial radius).
 inline bool compare_draws(const CompareSpec& spec) { return spec.runs > 1 || spec.initial_radius.has_value(); }
