@@ -173,7 +173,8 @@ class Run:
     summary     dict          summary.json
     lyapunov    dict of (m,) arrays t, V0, V1, W1, W3, Omega, norm, kexp_bound
                 (lyapunov.csv), with ``lyapunov=True`` when the constants exist; else None
-    engine      "general" or "fleet": the engine that ran it, and ``engine_why``
+    engine      "general" or "fleet": the engine that ran it, and ``engine_why``, never
+                empty: why (asked for with ``engine=``, or what ``auto`` found)
     diverged    bool, and ``diverged_at_s``
     notes       what ``cotrack run`` would print as notes and warnings
     """

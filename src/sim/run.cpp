@@ -63,11 +63,11 @@ std::optional<EngineRefusal> fleet_obstacle(const Scenario& s, bool outputs_at_s
 }
 
 EngineChoice choose(const Scenario& s, Engine requested, bool outputs_at_samples) {
-  if (requested == Engine::general) return {Engine::general, ""};
+  if (requested == Engine::general) return {Engine::general, "--engine general: asked for"};
   std::optional<EngineRefusal> why = fleet_obstacle(s, outputs_at_samples);
   if (requested == Engine::fleet) {
     if (why) throw InputError({s.source, 0, why->key}, "--engine fleet: " + why->reason);
-    return {Engine::fleet, ""};
+    return {Engine::fleet, "--engine fleet: asked for"};
   }
   const NetworkSpec& net = s.imperfections.network;
   if (!why && (net.has_delay() || net.has_loss()))
@@ -75,7 +75,7 @@ EngineChoice choose(const Scenario& s, Engine requested, bool outputs_at_samples
                         "the fleet engine counts the network's traffic in total only; the general simulator "
                         "counts it per node, as summary.json reports it"};
   if (why) return {Engine::general, why->key + ": " + why->reason};
-  return {Engine::fleet, ""};
+  return {Engine::fleet, std::string(kFleetTakenWhy)};
 }
 
 /// Thrown by the fleet observer to stop a run as diverged.

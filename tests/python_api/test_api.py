@@ -94,8 +94,13 @@ class SimulateIsTheCli(unittest.TestCase):
             with self.subTest(engine):
                 run = cotrack.simulate(cotrack.paper_scenario({"simulation.t_final": 10}), engine=engine)
                 self.assertEqual(run.engine, engine)
+                self.assertEqual(run.engine_why, f"--engine {engine}: asked for")
                 summary = self.check_run(["--set", "simulation.t_final=10", "--engine", engine], run)
                 self.assertEqual(summary.get("run_engine", "general"), engine)
+        # auto says why too, whichever engine it takes (never an empty string)
+        self.assertTrue(cotrack.simulate(cotrack.paper_scenario({"simulation.t_final": 1})).engine_why.startswith("auto: "))
+        lossy = cotrack.paper_scenario({"simulation.t_final": 1, "network.loss": 0.1})
+        self.assertTrue(cotrack.simulate(lossy).engine_why.startswith("network.loss: "))
 
     def test_a_file_with_the_continuous_law_and_an_override(self):
         with tempfile.TemporaryDirectory() as tmp:

@@ -227,7 +227,8 @@ std::string refused_key(const Scenario& s) {
   try {
     const EngineChoice c = choose_engine(s, Engine::fleet);
     EXPECT_EQ(c.engine, Engine::fleet);
-    EXPECT_TRUE(c.why.empty());
+    EXPECT_EQ(c.why, "--engine fleet: asked for");
+    EXPECT_EQ(choose_engine(s, Engine::automatic).why, kFleetTakenWhy);
     return "(fleet)";
   } catch (const InputError& e) {
     EXPECT_EQ(e.where().file, s.source);

@@ -78,8 +78,15 @@ std::optional<Engine> parse_engine(std::string_view text);
 
 struct EngineChoice {
   Engine engine = Engine::general;  ///< general or fleet, never automatic
-  std::string why;                  ///< empty, or "key: reason" the fleet engine was not taken
+  /// Never empty: "--engine general: asked for", "--engine fleet: asked for", kFleetTakenWhy
+  /// (auto took the fleet engine), or "key: reason" auto did not take it.
+  std::string why;
 };
+
+/// EngineChoice::why when `auto` takes the fleet engine.
+inline constexpr std::string_view kFleetTakenWhy =
+    "auto: the fleet engine runs this scenario exactly (a sampled law on a static graph, no trigger, drive, "
+    "compensation, clocks, delay or loss, every output time a sampling instant)";
 
 /// The engine a run of `scenario` takes when `requested` is asked for (rule above). Requested
 /// `fleet` on a scenario the fleet engine cannot run exactly: InputError naming the
