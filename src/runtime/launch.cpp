@@ -355,12 +355,15 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   sets.push_back(fmt::format("simulation.t_final={}", duration));
   write_scenario_yaml(staged.file("scenario.yaml"), o.scenario_path, sets);
   staged.commit();
+  const bool sim_latencies = latencies_clock(report.clock) == "sim";
   console.info(fmt::format("cotrack launch: {} output times; final max formation error {:.3e} m; deviation from "
                            "`cotrack run` {:.3e} m; odom→cmd_vel p50 {:.3g} ms, p99 {:.3g} ms; sampling jitter p99 "
-                           "{:.3g} ms{}",
+                           "{:.3g} ms{}; broadcasts missed at a latch {}{}",
                            times.size(), summary["final_max_error"].get<double>(), deviation,
                            1e3 * totals.odom_to_cmd_vel_p50_s, 1e3 * totals.odom_to_cmd_vel_p99_s,
-                           1e3 * totals.sample_jitter_p99_s, clock_stalled ? " (the clock stopped)" : ""));
+                           1e3 * totals.sample_jitter_p99_s,
+                           sim_latencies ? " (latencies and jitter in sim time)" : "", totals.missed_at_latch,
+                           clock_stalled ? " (the clock stopped)" : ""));
   if (reference_diverged_at_s)
     console.info(fmt::format("cotrack launch: the reference run diverged at t = {} s (compared up to there)",
                              *reference_diverged_at_s));

@@ -15,6 +15,8 @@ void worst(double& into, const std::optional<double>& v) {
 
 }  // namespace
 
+std::string latencies_clock(const std::string& clock) { return clock.rfind("sim", 0) == 0 ? "sim" : "system"; }
+
 NodeTotals node_totals(const std::vector<NodeReport>& nodes) {
   NodeTotals t;
   for (const NodeReport& r : nodes) {
@@ -55,6 +57,9 @@ Json to_json(const LaunchReport& r) {
           {"reference", r.reference},
           {"messages", {{"received", t.received}, {"dropped", t.dropped}, {"missed_at_latch", t.missed_at_latch},
                         {"samples", t.samples}}},
+          // The clock the latencies and jitter below are measured on: "sim" (the fleet's
+          // /clock, so a lockstep run reads 0) or "system" (wall time).
+          {"latencies_clock", latencies_clock(r.clock)},
           {"odom_to_cmd_vel_p50_s", t.odom_to_cmd_vel_p50_s},
           {"odom_to_cmd_vel_p99_s", t.odom_to_cmd_vel_p99_s},
           {"sample_jitter_p99_s", t.sample_jitter_p99_s},

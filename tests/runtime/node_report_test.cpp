@@ -152,7 +152,7 @@ TEST(LaunchReport, WritesTheLaunchObjectsKeysInOrderWithNullsForNoValue) {
   for (const auto& [k, v] : j.items()) keys.push_back(k);
   EXPECT_EQ(keys, (std::vector<std::string>{"clock", "command_rate_hz", "odom_lead_s", "duration_s", "ended", "outputs",
                                             "deviation_from_simulation_m", "reference", "messages",
-                                            "odom_to_cmd_vel_p50_s", "odom_to_cmd_vel_p99_s", "sample_jitter_p99_s",
+                                            "latencies_clock", "odom_to_cmd_vel_p50_s", "odom_to_cmd_vel_p99_s", "sample_jitter_p99_s",
                                             "latch_lag_p99_s", "rt_priority", "nodes_per_process",
                                             "nodes_under_sched_fifo", "control_threads", "sched_slice_s",
                                             "nodes_with_sched_slice", "leader", "odometry_heard", "faults", "nodes"}));
@@ -162,6 +162,28 @@ TEST(LaunchReport, WritesTheLaunchObjectsKeysInOrderWithNullsForNoValue) {
   EXPECT_EQ(j["faults"].dump(), R"([{"robot":2,"t_s":4.5,"action":"kill","done":true}])");
   EXPECT_EQ(j["messages"].dump(), R"({"received":250,"dropped":3,"missed_at_latch":2,"samples":100})");
   EXPECT_EQ(j["nodes"][0].dump(), to_json(a_report()).dump());
+  EXPECT_EQ(j["latencies_clock"], "sim");
+}
+
+TEST(LaunchReport, LatenciesAreLabelledWithTheirClock) {
+  for (const char* sim : {"sim", "sim (lockstep)", "sim (paced)", "sim, lockstep"}) EXPECT_EQ(latencies_clock(sim), "sim");
+  EXPECT_EQ(latencies_clock("system"), "system");
+  LaunchReport r;
+  r.clock = "system";
+  EXPECT_EQ(to_json(r)["latencies_clock"], "system");
+}
+
+TEST(LaunchReport, TheMissedTotalIsTheSumOverTheNodesWrittenBesideIt) {
+  NodeReport a = a_report(), b = a_report(), c = a_report();
+  a.missed = 1, b.missed = 0, c.missed = 0;
+  LaunchReport r;
+  r.clock = "sim (lockstep)";
+  r.nodes = {a, b, c};
+  const Json j = to_json(r);
+  std::uint64_t sum = 0;
+  for (const Json& n : j["nodes"]) sum += n["missed"].get<std::uint64_t>();
+  EXPECT_EQ(sum, 1u);
+  EXPECT_EQ(j["messages"]["missed_at_latch"].get<std::uint64_t>(), sum);
 }
 
 }  // namespace

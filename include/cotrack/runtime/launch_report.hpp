@@ -19,7 +19,8 @@
 
 namespace cotrack::runtime {
 
-/// What the nodes' reports add up to.
+/// What the nodes' reports add up to: counts summed over the nodes (missed_at_latch is the sum
+/// of their `missed`), quantiles the worst node's.
 struct NodeTotals {
   std::uint64_t received = 0, dropped = 0, missed_at_latch = 0, samples = 0;
   double odom_to_cmd_vel_p50_s = 0.0, odom_to_cmd_vel_p99_s = 0.0;  ///< the worst node's (0: none)
@@ -58,6 +59,10 @@ struct LaunchReport {
   std::vector<Fault> faults;
   std::vector<NodeReport> nodes;  ///< in robot order, the robots whose report was read
 };
+
+/// The clock a launch's latencies are measured on, from LaunchReport::clock: "sim" for a
+/// launch on the sim clock ("sim (lockstep)", "sim (paced)", "sim"), else "system".
+std::string latencies_clock(const std::string& clock);
 
 nlohmann::ordered_json to_json(const LaunchReport& report);
 
