@@ -156,6 +156,10 @@ TEST(Launch, LockstepFleetIsTheNaiveHoldAtOneCommandPerSampleAndItsDeviationShri
   for (const Launched* r : {&r25, &r100}) {
     const auto& l = r->summary["launch"];
     EXPECT_EQ(l["messages"]["missed_at_latch"].get<int>(), 0);
+    int missed = 0;  // the total is the nodes' sum
+    for (const auto& node : l["nodes"]) missed += node["missed"].get<int>();
+    EXPECT_EQ(missed, l["messages"]["missed_at_latch"].get<int>());
+    EXPECT_EQ(l["latencies_clock"].get<std::string>(), "sim");  // the lockstep sim clock
     EXPECT_LE(l["latch_lag_p99_s"].get<double>(), 1e-9);  // each latch at t_k itself
     EXPECT_LE(l["sample_jitter_p99_s"].get<double>(), 1e-9);
     expect_no_expired_holds(l);
