@@ -1,4 +1,5 @@
-// The scenarios of scenarios/ beyond the paper's (issue 19 §6), end to end through the
+// The scenarios of scenarios/ beyond the paper's (issue 19 §6: the hexagon, the line on a figure
+// eight, the tree with a long chain, the wide offsets), end to end through the
 // command line: run, analyze, sweep, compare and plot each terminate with the exit status
 // their --help documents (0 ok, 1 diverged, 2 bad input; never an internal error or a
 // signal), and their outputs agree with each other:
@@ -154,13 +155,15 @@ struct Case {
   const char* file;
   double t_final;   ///< the scenario's
   double period;    ///< the scenario's T0
+  const char* sets = "";  ///< --set options for every command
 };
 
 class ScenarioEndToEnd : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ScenarioEndToEnd, EveryCommandTerminatesAndTheOutputsAgree) {
   const Case c = GetParam();
-  const std::string scenario = std::string(COTRACK_SOURCE_DIR) + "/scenarios/" + c.file;
+  // The file and its --sets, as every command below reads it.
+  const std::string scenario = std::string(COTRACK_SOURCE_DIR) + "/scenarios/" + c.file + c.sets;
   TempDir tmp;
   const fs::path& d = tmp.path();
   auto at_period = [](double p) {
@@ -298,7 +301,10 @@ TEST_P(ScenarioEndToEnd, EveryCommandTerminatesAndTheOutputsAgree) {
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, ScenarioEndToEnd,
                          ::testing::Values(Case{"line-figure-eight.yaml", 60, 0.05}, Case{"tree-long-chain.yaml", 80, 0.04},
-                                           Case{"wide-offsets.yaml", 60, 0.05}),
+                                           Case{"wide-offsets.yaml", 60, 0.05},
+                                           // Its error levels off near 3e-3 m, above the default 1e-3
+                                           // (tests/cli/divergence_cli_test.cpp): 1 % of its 3 m.
+                                           Case{"hexagon.yaml", 150, 0.05, " --set 'analysis.threshold={relative: 0.01}'"}),
                          [](const auto& info) {
                            std::string name = info.param.file;
                            name = name.substr(0, name.find('.'));
