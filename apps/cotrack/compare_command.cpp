@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "cotrack/analysis/quantile.hpp"
+#include "cotrack/io/csv.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/study/compare.hpp"
@@ -27,12 +28,6 @@ struct CompareArgs {
   std::string out;
   bool plot = false;
 };
-
-std::string number(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  if (std::isnan(v)) return "nan";
-  return fmt::format("{:.17g}", v);
-}
 
 std::string shown(double v, const char* unit = "") {
   if (std::isinf(v)) return "continuous";
@@ -70,15 +65,13 @@ int compare(const CompareArgs& args) {
       CompareRun x = compare_one(spec, spec.laws[l], r, [&](double f) {
         bar.update((static_cast<double>(done) + f) / static_cast<double>(total));
       });
-      auto opt = [](const std::optional<double>& v) { return v ? number(*v) : std::string(); };
-      table.write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", x.law, x.run, x.seed, number(x.final_error),
-                              opt(x.settling_time_s), number(x.final_error_mod2pi), opt(x.settling_time_mod2pi_s),
-                              number(x.peak_error), number(x.effort), number(x.excess_effort),
-                              number(x.messages_per_robot_s), number(x.leader_messages_per_robot_s),
-                              x.diverged ? 1 : 0));
+      table.write(csv_row(x.law, x.run, x.seed, x.final_error, x.settling_time_s, x.final_error_mod2pi,
+                          x.settling_time_mod2pi_s, x.peak_error, x.effort, x.excess_effort, x.messages_per_robot_s,
+                          x.leader_messages_per_robot_s, x.diverged));
+      std::string rows;
       for (std::size_t j = 0; j < x.t.size(); ++j)
-        curves.write(fmt::format("{},{},{},{},{}\n", x.law, x.run, number(x.t[j]), number(x.error[j]),
-                                 number(x.error_mod2pi[j])));
+        append_csv_row(rows, x.law, x.run, x.t[j], x.error[j], x.error_mod2pi[j]);
+      curves.write(rows);
       x.t.clear(), x.error.clear(), x.error_mod2pi.clear();
       by_law[l].push_back(std::move(x));
     }
@@ -93,8 +86,12 @@ int compare(const CompareArgs& args) {
              many ? fmt::format(", {} runs", spec.runs) : std::string(),
              spec.initial_radius ? fmt::format(", initial states random:{}", *spec.initial_radius) : std::string());
   if (many) fmt::print("  medians over the runs (settling: 'never' if the median run does not settle)\n");
-  fmt::print("  {:<11} {:>10} {:>9} {:>10} {:>9} {:>9} {:>9} {:>9} {:>12} {:>8}\n", "law", "final err",
-             "settling", "err mod2π", "settling", "peak err", "effort", "excess", "msgs/robot/s", "diverged");
+  // One comparison for every law: E_2π, each heading error mod 2π (Kanayama's law tracks
+  // headings mod 2π only); E on R, the paper's, is compare.csv's final_error, and a note below
+  // says where the two differ.
+  fmt::print("  errors with every heading error taken mod 2π, the same for every law (on R: compare.csv)\n");
+  fmt::print("  {:<11} {:>10} {:>9} {:>9} {:>9} {:>9} {:>12} {:>8}\n", "law", "final err", "settling",
+             "peak err", "effort", "excess", "msgs/robot/s", "diverged");
   for (std::size_t l = 0; l < spec.laws.size(); ++l) {
     auto col = [&](auto get) {
       std::vector<double> v;
@@ -103,17 +100,17 @@ int compare(const CompareArgs& args) {
     };
     std::size_t diverged = 0;
     for (const CompareRun& x : by_law[l]) diverged += x.diverged;
-    fmt::print("  {:<11} {:>10} {:>9} {:>10} {:>9} {:>9} {:>9} {:>9} {:>12} {:>8}\n", spec.laws[l],
-               fmt::format("{:.3e}", col([](const CompareRun& x) { return x.final_error; })),
-               shown(col([](const CompareRun& x) { return x.settling_time_s.value_or(std::nan("")); }), " s"),
+    fmt::print("  {:<11} {:>10} {:>9} {:>9} {:>9} {:>9} {:>12} {:>8}\n", spec.laws[l],
                fmt::format("{:.3e}", col([](const CompareRun& x) { return x.final_error_mod2pi; })),
                shown(col([](const CompareRun& x) { return x.settling_time_mod2pi_s.value_or(std::nan("")); }), " s"),
-               fmt::format("{:.3g}", col([](const CompareRun& x) { return x.peak_error; })),
+               fmt::format("{:.3g}", col([](const CompareRun& x) { return x.peak_error_mod2pi; })),
                shown(col([](const CompareRun& x) { return x.effort; })),
                shown(col([](const CompareRun& x) { return x.excess_effort; })),
                shown(col([](const CompareRun& x) { return x.messages_per_robot_s; })),
                fmt::format("{}/{}", diverged, by_law[l].size()));
   }
+  for (const std::string& note : compare_notes(compare_scenario(spec, spec.laws[0], 0), spec.laws, by_law))
+    fmt::print("  note: {}\n", note);
   fmt::print("  outputs in {} (compare.csv, curves.csv)\n", folder.string());
   std::size_t diverged = 0;
   for (const auto& runs : by_law)
