@@ -56,7 +56,8 @@ foreach(type IN LISTS COTRACK_IDL_TYPES)
   list(APPEND COTRACK_IDL_SOURCES ${COTRACK_IDL_OUT}/${type}.c)
 endforeach()
 
-file(GLOB COTRACK_RUNTIME_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/runtime/*.cpp)
+file(GLOB COTRACK_RUNTIME_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/runtime/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/runtime/security/*.cpp)
 add_library(cotrack_runtime STATIC ${COTRACK_RUNTIME_SOURCES} ${COTRACK_IDL_SOURCES})
 target_include_directories(cotrack_runtime PRIVATE ${COTRACK_IDL_OUT})
 target_link_libraries(cotrack_runtime PUBLIC cotrack CycloneDDS::ddsc)
