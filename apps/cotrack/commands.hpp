@@ -47,5 +47,6 @@ Action add_node_command(CLI::App& app);
 Action add_launch_command(CLI::App& app);
 Action add_plot_command(CLI::App& app);
 Action add_view_command(CLI::App& app);
+Action add_security_command(CLI::App& app);
 
 }  // namespace cotrack::cli

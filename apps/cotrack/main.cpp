@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   add(&cotrack::cli::add_launch_command);
   add(&cotrack::cli::add_plot_command);
   add(&cotrack::cli::add_view_command);
+  add(&cotrack::cli::add_security_command);
 
   try {
     app.parse(argc, argv);
