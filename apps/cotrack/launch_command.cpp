@@ -17,6 +17,8 @@
 #include "commands.hpp"
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/launch.hpp"
+#include "cotrack/runtime/security/environment.hpp"
+#include "cotrack/runtime/security/policy.hpp"
 #include "control_thread_args.hpp"
 #include "dds_args.hpp"
 
@@ -79,7 +81,26 @@ runtime::LaunchOptions launch_options(const LaunchArgs& a) {
   o.kill_nodes = a.kill_nodes;
   o.restart_nodes = a.restart_nodes;
   o.mcap_path = a.mcap;
+  // DDS Security (docs/security.md): the launch's own enclave, the recorder's, and each
+  // process told its own; under Enforce every enclave is checked before anything starts.
+  o.security = participant_security(a.dds, runtime::security::kLaunchEnclave, "cotrack launch");
+  if (runtime::security::security_enabled()) {
+    o.pass_enclaves = true;
+    // --mcap's recorder is a second participant of this process: Cyclone 0.10.2 holds it to
+    // the first one's identity (tests/runtime/security_test.cpp), so it has the launch's.
+    o.recorder_security = o.security;
+  }
   return o;
+}
+
+/// Under ROS_SECURITY_STRATEGY=Enforce, InputError naming the first missing file of any
+/// process's enclave (before anything starts); Permissive processes say so themselves.
+void check_enclaves(const Scenario& s, const runtime::LaunchOptions& o) {
+  if (!o.pass_enclaves) return;
+  const runtime::LaunchPlan plan = runtime::plan_launch(s, o, "logs");
+  for (const runtime::PlannedProcess& p : plan.processes)
+    for (std::size_t i = 0; i + 1 < p.args.size(); ++i)
+      if (p.args[i] == "--enclave") (void)runtime::security::resolve_security(p.args[i + 1], p.args[i + 1]);
 }
 
 int run(const LaunchArgs& a) {
@@ -92,7 +113,9 @@ int run(const LaunchArgs& a) {
                                          std::fflush(stdout);
                                        },
                                        [](const std::string& line) { fmt::print(stderr, "{}\n", line); }};
-  return runtime::run_launch(s, launch_options(a), a.out, self_exe(), console);
+  const runtime::LaunchOptions o = launch_options(a);
+  check_enclaves(s, o);
+  return runtime::run_launch(s, o, a.out, self_exe(), console);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/leader_process.hpp"
 #include "cotrack/runtime/stop.hpp"
+#include "cotrack/runtime/security/policy.hpp"
 #include "dds_args.hpp"
 
 namespace cotrack::cli {
@@ -69,7 +70,9 @@ int run(const LeaderArgs& a) {
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
 
   runtime::install_stop_handlers();
-  const runtime::Participant participant(domain, runtime::parse_ros_distro(a.dds.ros_distro));
+  const runtime::Participant participant(domain, runtime::parse_ros_distro(a.dds.ros_distro),
+                                         participant_security(a.dds, runtime::security::kLeaderEnclave, "cotrack leader"));
+  if (participant.secured()) fmt::print("cotrack leader: secured as {}\n", participant.enclave());
   fmt::print("cotrack leader: {} on DDS domain {}, T0 = {} s, {} clock; broadcasts on {}\n", scenario.name, domain,
              scenario.controller.period_s, a.sim_time ? "sim (rt/clock)" : "system",
              runtime::TopicNames::leader_broadcast());

@@ -12,6 +12,7 @@
 #include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/node_process.hpp"
 #include "cotrack/runtime/node_report.hpp"
+#include "cotrack/runtime/security/policy.hpp"
 #include "cotrack/runtime/stop.hpp"
 #include "control_thread_args.hpp"
 #include "dds_args.hpp"
@@ -81,10 +82,21 @@ int run(const NodeArgs& a) {
   refuse_off_network_laws(scenario, "node");
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
   runtime::install_stop_handlers();
-  const runtime::Participant participant(domain, runtime::parse_ros_distro(a.dds.ros_distro));
-  log_line(fmt::format("robot {} of {} on DDS domain {}, T0 = {} s, cmd_vel at {} Hz, {} clock", runtime::robot_list_text(o.robots),
+  // The enclave by default: the robot's, or its host's for consecutive robots (what
+  // `cotrack security init --nodes-per-process` makes); other lists need --enclave.
+  const runtime::TopicNames topics(a.dds.robot_prefix);
+  const bool consecutive = o.robots.back() - o.robots.front() + 1 == static_cast<int>(o.robots.size());
+  if (!consecutive && a.dds.enclave.empty() && runtime::security::security_enabled())
+    throw InputError({"--enclave", 0, ""}, "robots " + runtime::robot_list_text(o.robots) +
+                                               " are not consecutive: name the enclave of this process");
+  const std::string default_enclave =
+      consecutive ? runtime::security::host_enclave(topics, o.robots.front(), o.robots.back()) : "/";
+  const runtime::Participant participant(domain, runtime::parse_ros_distro(a.dds.ros_distro),
+                                         participant_security(a.dds, default_enclave, "cotrack node"));
+  log_line(fmt::format("robot {} of {} on DDS domain {}, T0 = {} s, cmd_vel at {} Hz, {} clock{}", runtime::robot_list_text(o.robots),
                        scenario.name, domain, scenario.controller.period_s, a.rate,
-                       a.sim_time ? "sim (rt/clock)" : "system"));
+                       a.sim_time ? "sim (rt/clock)" : "system",
+                       participant.secured() ? ", secured as " + participant.enclave() : ""));
   const std::vector<runtime::NodeProcessReport> reports = runtime::run_nodes(participant, scenario, o, &log_line);
   if (!reports.empty() && reports.front().origin_missing) {
     log_line("no time origin on rt/cotrack/origin (is `cotrack leader` running on this domain?)");

@@ -10,6 +10,7 @@
 #include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/plant.hpp"
 #include "cotrack/runtime/stop.hpp"
+#include "cotrack/runtime/security/policy.hpp"
 #include "dds_args.hpp"
 
 namespace cotrack::cli {
@@ -57,7 +58,9 @@ int run(const PlantArgs& a) {
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
 
   runtime::install_stop_handlers();
-  const runtime::Participant participant(domain, runtime::parse_ros_distro(a.dds.ros_distro));
+  const runtime::Participant participant(domain, runtime::parse_ros_distro(a.dds.ros_distro),
+                                         participant_security(a.dds, runtime::security::kPlantEnclave, "cotrack plant"));
+  if (participant.secured()) fmt::print("cotrack plant: secured as {}\n", participant.enclave());
   fmt::print("cotrack plant: {} robot(s) of {} on DDS domain {}, cmd_vel as {}, odometry at {} Hz, {}\n",
              o.robots.size(), scenario.name, domain, runtime::cmd_vel_type_name(o.cmd_vel), o.odom_rate_hz,
              !a.sim_time  ? std::string("system clock")

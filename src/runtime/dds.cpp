@@ -106,19 +106,27 @@ Entity& Entity::operator=(Entity&& other) noexcept {
   return *this;
 }
 
-Participant::Participant(std::uint32_t domain_id, RosDistro distro) : domain_id_(domain_id), distro_(distro) {
+Participant::Participant(std::uint32_t domain_id, RosDistro distro, ParticipantSecurity security)
+    : domain_id_(domain_id), distro_(distro), security_(std::move(security)) {
   const char* uri = std::getenv("CYCLONEDDS_URI");
   dds_entity_t e;
   std::string log;
   {
     // rmw_cyclonedds: USER_DATA "enclave=<enclave>;" (rmw_node.cpp, rmw_create_node's participant).
-    const std::string user_data = std::string("enclave=") + enclave() + ";";
+    const std::string user_data = "enclave=" + security_.enclave + ";";
     dds_qos_t* qos = dds_create_qos();
     dds_qset_userdata(qos, user_data.data(), user_data.size());
+    for (const auto& [name, value] : security_.properties) dds_qset_prop(qos, name.c_str(), value.c_str());
     LogCapture capture;
     e = dds_create_participant(domain_id, qos, nullptr);
     log = capture.text();
     dds_delete_qos(qos);
+  }
+  if (e < 0 && security_.secured()) {
+    // Its files were all there (security/environment.cpp checks): DDS Security refused them.
+    throw InputError({security_.secure_root, 0, ""},
+                     "DDS Security refused enclave " + security_.enclave + " on domain " + std::to_string(domain_id) +
+                         ": " + (log.empty() ? reason(e) : log));
   }
   if (e < 0) {
     // Cyclone's own words when it logged any (they name the setting), else its return code.

@@ -96,7 +96,7 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   const int n = s.num_robots();
 
   install_stop_handlers();
-  const Participant participant(o.domain, parse_ros_distro(o.ros_distro));
+  const Participant participant(o.domain, parse_ros_distro(o.ros_distro), o.security);
   const TopicNames topics(o.robot_prefix);
   OdometryRecorder recorder(participant, topics, n);
   OriginListener origin_listener(participant);
@@ -110,7 +110,7 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
     std::vector<int> ids;
     for (const RobotSpec& r : s.robots) ids.push_back(r.id);
     mcap.emplace(o.domain, ids, staged_output_path(o.mcap_path, staged),
-                 McapRecorderOptions{o.robot_prefix, parse_cmd_vel_type(o.cmd_vel), o.sim_time});
+                 McapRecorderOptions{o.robot_prefix, parse_cmd_vel_type(o.cmd_vel), o.sim_time, true, o.recorder_security});
   }
   // /cotrack_launch in ROS 2's graph with its readers (runtime/ros_graph.hpp).
   RosGraph graph(participant);

@@ -11,6 +11,7 @@
 #include "cotrack/runtime/node_process.hpp"
 #include "cotrack/runtime/plant.hpp"
 #include "cotrack/runtime/ros_graph.hpp"
+#include "cotrack/runtime/security/policy.hpp"
 
 namespace cotrack::runtime {
 namespace {
@@ -130,6 +131,7 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
     if (o.sim_time) v.insert(v.end(), {"--real-time-factor", fmt::format("{}", o.real_time_factor)});
     if (!o.sim_time) v.insert(v.end(), {"--odom-lead", fmt::format("{}", odom_lead_s)});
     if (o.sim_time && !o.paced) v.insert(v.end(), {"--lockstep", "--odom-readers", "2"});
+    if (o.pass_enclaves) v.insert(v.end(), {"--enclave", security::kPlantEnclave});
     plan.processes.push_back({"plant", LaunchRole::plant, args("plant", v), {}, "plant.log", 0, 0});
   }
   // One node process per robot, or per nodes_per_process consecutive robots (a container).
@@ -142,6 +144,7 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
                                fmt::format("{}", o.loss), "--seed", std::to_string(o.seed), "--report",
                                (logs / "node-{}.json").string()};
     v.insert(v.end(), control.begin(), control.end());
+    if (o.pass_enclaves) v.insert(v.end(), {"--enclave", security::host_enclave(TopicNames(o.robot_prefix), first, last)});
     plan.processes.push_back(
         {fmt::format("node {}", ids), LaunchRole::node, args("node", v), {}, fmt::format("node-{}.log", ids), first, last});
     ++plan.node_processes;
@@ -150,6 +153,7 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
   {
     std::vector<std::string> v{"--subscriber-wait", "30", "--odom-readers", "1", "--report", (logs / "leader.json").string()};
     v.insert(v.end(), control.begin(), control.end());
+    if (o.pass_enclaves) v.insert(v.end(), {"--enclave", security::kLeaderEnclave});
     plan.processes.push_back({"leader", LaunchRole::leader, args("leader", v), {}, "leader.log", 0, 0});
   }
   for (PlannedFault& f : faults) f.process = plan.process_of_robot(f.robot);

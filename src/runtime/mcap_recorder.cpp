@@ -47,7 +47,7 @@ struct McapRecorder::State {
 
 McapRecorder::McapRecorder(std::uint32_t domain_id, const std::vector<int>& robot_ids, std::filesystem::path file,
                            McapRecorderOptions options, std::string key)
-    : participant_(domain_id), state_(std::make_unique<State>(std::move(file), options.chunked, std::move(key))) {
+    : participant_(domain_id, RosDistro::jazzy, options.security), state_(std::make_unique<State>(std::move(file), options.chunked, std::move(key))) {
   State& st = *state_;
   st.sim_time = options.sim_time;
   const TopicNames names(options.robot_prefix);

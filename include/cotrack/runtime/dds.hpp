@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cotrack::runtime {
@@ -62,6 +63,17 @@ class Entity {
 /// rmw_dds_common's Gid on ros_discovery_info (Jazzy 16 bytes, Humble 24; ros_graph.hpp).
 enum class RosDistro { jazzy, humble };
 
+/// A participant's DDS Security (runtime/security/environment.hpp resolves it from ROS 2's
+/// ROS_SECURITY_* variables and --enclave): the enclave it announces in USER_DATA and, when
+/// secured, the dds.sec.* properties set on its QoS (Cyclone's three plugins, the enclave's
+/// files). No properties: an unsecured participant.
+struct ParticipantSecurity {
+  std::string enclave = "/";
+  std::vector<std::pair<std::string, std::string>> properties;
+  std::string secure_root;  ///< the enclave's folder (for messages), when secured
+  bool secured() const noexcept { return !properties.empty(); }
+};
+
 /// A DDS domain participant.
 class Participant {
  public:
@@ -70,18 +82,25 @@ class Participant {
   /// security (ROS 2's graph tools read the enclave from it).
   /// InputError (naming CYCLONEDDS_URI or the domain) when DDS cannot start; Cyclone's own
   /// log lines about it are captured into that one message instead of being printed.
-  explicit Participant(std::uint32_t domain_id, RosDistro distro = RosDistro::jazzy);
+  ///
+  /// Secured (`security.secured()`): the dds.sec.* properties on its QoS and USER_DATA
+  /// `enclave=<enclave>;`; a refusal by DDS Security is an InputError naming the enclave's
+  /// folder, with Cyclone's words.
+  explicit Participant(std::uint32_t domain_id, RosDistro distro = RosDistro::jazzy,
+                       ParticipantSecurity security = {});
 
   dds_entity_t handle() const noexcept { return entity_.get(); }
   std::uint32_t domain_id() const noexcept { return domain_id_; }
   RosDistro ros_distro() const noexcept { return distro_; }
-  /// The enclave in USER_DATA ("/": no security).
-  static constexpr const char* enclave() noexcept { return "/"; }
+  /// The enclave in USER_DATA ("/" unless given, as rmw).
+  const std::string& enclave() const noexcept { return security_.enclave; }
+  bool secured() const noexcept { return security_.secured(); }
 
  private:
   Entity entity_;
   std::uint32_t domain_id_ = 0;
   RosDistro distro_ = RosDistro::jazzy;
+  ParticipantSecurity security_;
 };
 
 struct QosProfile {

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "cotrack/runtime/control_threads.hpp"
+#include "cotrack/runtime/dds.hpp"
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack::runtime {
@@ -49,6 +50,12 @@ struct LaunchOptions {
   std::optional<double> odom_lead_s;  ///< the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  ///< ROBOT@T
   std::string mcap_path;  ///< --mcap FILE: every topic recorded (runtime/mcap_recorder.hpp); empty: none
+  /// DDS Security (docs/security.md): each process is given `--enclave` with its enclave
+  /// (runtime/security/policy.hpp: /cotrack/plant, /cotrack/<ns> or its host's, /cotrack/leader);
+  /// the ROS_SECURITY_* variables reach it with the launch's environment.
+  bool pass_enclaves = false;
+  ParticipantSecurity security;           ///< the launch's own participant (/cotrack/launch)
+  ParticipantSecurity recorder_security;  ///< --mcap's recorder (/cotrack/recorder)
 };
 
 enum class LaunchRole { plant, node, leader };

@@ -44,6 +44,7 @@ struct McapRecorderOptions {
   CmdVelType cmd_vel = CmdVelType::twist;
   bool sim_time = false;  ///< log times on rt/clock; also records rt/clock and the nodes' Ready
   bool chunked = true;
+  ParticipantSecurity security;  ///< its participant's (enclave /cotrack/recorder when secured)
 };
 
 class McapRecorder {
