@@ -81,10 +81,16 @@ dds_duration_t relative_timeout(std::chrono::nanoseconds timeout) noexcept {
   return std::max<dds_duration_t>(timeout.count(), 0);
 }
 
+dds_entity_t endpoint(dds_entity_t e, const Participant& p, const char* what, const std::string& topic) {
+  refuse_if_not_allowed(e, p, what, topic);
+  return e;
+}
+
 template <class M>
 Entity make_topic(const Participant& p, const std::string& name) {
-  return Entity(checked(dds_create_topic(p.handle(), detail::TypeSupport<M>::descriptor(), name.c_str(),
-                                         nullptr, nullptr),
+  return Entity(checked(endpoint(dds_create_topic(p.handle(), detail::TypeSupport<M>::descriptor(), name.c_str(),
+                                                  nullptr, nullptr),
+                                 p, "publish or subscribe", name),
                         "cannot create DDS topic " + name));
 }
 
@@ -92,6 +98,16 @@ Entity make_topic(const Participant& p, const std::string& name) {
 
 DdsError::DdsError(const std::string& what, dds_return_t code)
     : std::runtime_error(what + ": " + reason(code)), code_(code) {}
+
+void refuse_if_not_allowed(dds_return_t rc, const Participant& p, const char* what, const std::string& topic) {
+  if (rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY && p.secured())
+    throw InputError({p.permissions_file(), 0, ""}, "enclave " + p.enclave() + " may not " + what + " " + topic +
+                                                        " (Not Allowed By Security)");
+}
+
+std::string Participant::permissions_file() const {
+  return security_.secure_root.empty() ? std::string("permissions.p7s") : security_.secure_root + "/permissions.p7s";
+}
 
 Entity::~Entity() {
   if (handle_ > 0) dds_delete(handle_);
@@ -141,7 +157,8 @@ template <class M>
 Writer<M>::Writer(const Participant& participant, const std::string& topic, const QosProfile& qos)
     : topic_name_(topic), topic_(make_topic<M>(participant, topic)) {
   const Qos q(qos);
-  writer_ = Entity(checked(dds_create_writer(participant.handle(), topic_.get(), q.get(), nullptr),
+  writer_ = Entity(checked(endpoint(dds_create_writer(participant.handle(), topic_.get(), q.get(), nullptr),
+                                    participant, "publish", topic),
                            "cannot create a DDS writer on " + topic));
 }
 
@@ -163,7 +180,8 @@ template <class M>
 Reader<M>::Reader(const Participant& participant, const std::string& topic, const QosProfile& qos)
     : topic_name_(topic), topic_(make_topic<M>(participant, topic)) {
   const Qos q(qos);
-  reader_ = Entity(checked(dds_create_reader(participant.handle(), topic_.get(), q.get(), nullptr),
+  reader_ = Entity(checked(endpoint(dds_create_reader(participant.handle(), topic_.get(), q.get(), nullptr),
+                                    participant, "subscribe", topic),
                            "cannot create a DDS reader on " + topic));
   condition_ = Entity(checked(dds_create_readcondition(reader_.get(), DDS_ANY_STATE),
                               "cannot create a read condition on " + topic));

@@ -53,9 +53,10 @@ McapRecorder::McapRecorder(std::uint32_t domain_id, const std::vector<int>& robo
   const TopicNames names(options.robot_prefix);
   auto add = [&]<class M>(const std::string& dds_topic, const QosProfile& offered, bool is_clock = false) {
     Topic t{dds_topic, ros_type_name<M>(), offered, is_clock, {}, {}, {}, 0};
-    t.topic = Entity(checked(dds_create_topic(participant_.handle(), detail::TypeSupport<M>::descriptor(),
-                                              dds_topic.c_str(), nullptr, nullptr),
-                             "cannot create DDS topic " + dds_topic));
+    const dds_entity_t topic =
+        dds_create_topic(participant_.handle(), detail::TypeSupport<M>::descriptor(), dds_topic.c_str(), nullptr, nullptr);
+    refuse_if_not_allowed(topic, participant_, "publish or subscribe", dds_topic);
+    t.topic = Entity(checked(topic, "cannot create DDS topic " + dds_topic));
     dds_qos_t* q = dds_create_qos();
     dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
     dds_qset_durability(q, offered.durability == QosProfile::Durability::transient_local
@@ -67,6 +68,7 @@ McapRecorder::McapRecorder(std::uint32_t domain_id, const std::vector<int>& robo
     dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kDepth);
     const dds_entity_t r = dds_create_reader(participant_.handle(), t.topic.get(), q, nullptr);
     dds_delete_qos(q);
+    refuse_if_not_allowed(r, participant_, "subscribe", dds_topic);
     t.reader = Entity(checked(r, "cannot create a DDS reader on " + dds_topic));
     t.condition = Entity(checked(dds_create_readcondition(t.reader.get(), DDS_ANY_STATE),
                                  "cannot create a read condition on " + dds_topic));

@@ -116,6 +116,7 @@ RosGraph::RosGraph(const Participant& participant) : distro_(participant.ros_dis
                                            : &rmw_dds_common_msg_dds__ParticipantEntitiesInfo__desc;
   const std::string name = TopicNames::discovery();
   const dds_entity_t t = dds_create_topic(participant.handle(), desc, name.c_str(), nullptr, nullptr);
+  refuse_if_not_allowed(t, participant, "publish or subscribe", name);
   if (t < 0) throw DdsError("cannot create DDS topic " + name, t);
   topic_ = Entity(t);
   const QosProfile p = QosProfile::discovery();
@@ -125,6 +126,7 @@ RosGraph::RosGraph(const Participant& participant) : distro_(participant.ros_dis
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, p.depth);
   const dds_entity_t w = dds_create_writer(participant.handle(), topic_.get(), q, nullptr);
   dds_delete_qos(q);
+  refuse_if_not_allowed(w, participant, "publish", name);
   if (w < 0) throw DdsError("cannot create a DDS writer on " + name, w);
   writer_ = Entity(w);
   info_.gid = gid_of(guid_of(participant.handle()), distro_);

@@ -28,6 +28,7 @@ TfWriter::TfWriter(const Participant& participant, Kind kind)
     : topic_name_(kind == Kind::static_ ? TopicNames::tf_static() : TopicNames::tf()) {
   const dds_entity_t t =
       dds_create_topic(participant.handle(), &tf2_msgs_msg_dds__TFMessage__desc, topic_name_.c_str(), nullptr, nullptr);
+  refuse_if_not_allowed(t, participant, "publish or subscribe", topic_name_);
   if (t < 0) throw DdsError("cannot create DDS topic " + topic_name_, t);
   topic_ = Entity(t);
   const QosProfile p = kind == Kind::static_ ? QosProfile::tf_static() : QosProfile::tf();
@@ -38,6 +39,7 @@ TfWriter::TfWriter(const Participant& participant, Kind kind)
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, p.depth);
   const dds_entity_t w = dds_create_writer(participant.handle(), topic_.get(), q, nullptr);
   dds_delete_qos(q);
+  refuse_if_not_allowed(w, participant, "publish", topic_name_);
   if (w < 0) throw DdsError("cannot create a DDS writer on " + topic_name_, w);
   writer_ = Entity(w);
 }

@@ -267,6 +267,30 @@ TEST(SecuredProcesses, EnforceWithAMissingOrWrongKeystoreExitsTwoNamingTheFile) 
     EXPECT_NE(r.err.find("DDS Security refused enclave /cotrack/plant"), std::string::npos) << r.err;
   }
   {
+    // ROS_SECURITY_ENCLAVE_OVERRIDE wins over --enclave, as in ROS 2: the files are the
+    // override's (here missing), the process's own enclave name is not looked up.
+    const Env override_enclave("ROS_SECURITY_ENCLAVE_OVERRIDE", "/cotrack/elsewhere");
+    const auto r = cli(plant);
+    EXPECT_EQ(r.status, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find((k / "enclaves/cotrack/elsewhere").string()), std::string::npos) << r.err;
+    const Env bad("ROS_SECURITY_ENCLAVE_OVERRIDE", "not/an/enclave");
+    const auto b = cli(plant);
+    EXPECT_EQ(b.status, 2);
+    EXPECT_NE(b.err.find("ROS_SECURITY_ENCLAVE_OVERRIDE"), std::string::npos) << b.err;
+  }
+  {
+    const Env override_enclave("ROS_SECURITY_ENCLAVE_OVERRIDE", "/cotrack/monitor");
+    auto args = plant;
+    args.insert(args.end(), {"--enclave", "/cotrack/nobody"});
+    const auto r = cli(args);
+    // The monitor's files, not /cotrack/nobody's: secured, and refused the plant's odometry.
+    EXPECT_EQ(r.status, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find((k / "enclaves/cotrack/monitor/permissions.p7s").string() +
+                         ": enclave /cotrack/nobody may not publish rt/tf (Not Allowed By Security)"),
+              std::string::npos)
+        << r.err;
+  }
+  {
     // Permissive: a missing enclave runs unsecured, and says so.
     const Env permissive("ROS_SECURITY_STRATEGY", "Permissive");
     auto args = plant;
@@ -289,18 +313,24 @@ TEST(SecuredProcesses, RobotTwoMayNotWriteRobotThreesTopics) {
     try {
       rt::Writer<rt::wire::Twist> w(robot2, topic, rt::QosProfile::publish_default());
       ADD_FAILURE() << "robot 2 created a writer on " << topic;
-    } catch (const rt::DdsError& e) {
-      EXPECT_NE(std::string(e.what()).find("Not Allowed By Security"), std::string::npos) << e.what();
+    } catch (const cotrack::InputError& e) {
+      // Cyclone's DDS_RETCODE_NOT_ALLOWED_BY_SECURITY, named as the user's configuration.
+      // (Refused at the topic already: it is in none of robot 2's rules.)
+      EXPECT_NE(std::string(e.what()).find("enclave /cotrack/robot2 may not publish or subscribe " + std::string(topic) +
+                                           " (Not Allowed By Security)"),
+                std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find((k / "enclaves/cotrack/robot2/permissions.p7s").string()), std::string::npos);
     }
   }
   EXPECT_THROW(rt::Writer<rt::wire::Broadcast>(robot2, "rt/robot3/cotrack/broadcast", rt::QosProfile::broadcast()),
-               rt::DdsError);
+               cotrack::InputError);
   EXPECT_THROW(rt::Writer<rt::wire::Broadcast>(robot2, "rt/leader/cotrack/broadcast", rt::QosProfile::broadcast()),
-               rt::DdsError);
+               cotrack::InputError);
   // It reads its in-neighbour's broadcast (robot 1's), not robot 3's.
   EXPECT_NO_THROW(rt::Reader<rt::wire::Broadcast>(robot2, "rt/robot1/cotrack/broadcast", rt::QosProfile::broadcast()));
   EXPECT_THROW(rt::Reader<rt::wire::Broadcast>(robot2, "rt/robot3/cotrack/broadcast", rt::QosProfile::broadcast()),
-               rt::DdsError);
+               cotrack::InputError);
 }
 
 TEST(SecuredProcesses, ASecuredPlantNeverHearsAnUnauthenticatedWriter) {
@@ -405,7 +435,8 @@ TEST(SecuredProcesses, CycloneGivesAProcessOneIdentityPerDomain) {
   const fs::path k = make_keystore(d.path());
   const rt::Participant monitor(domain.id(), rt::RosDistro::jazzy, enclave_security(k, "/cotrack/monitor"));
   const rt::Participant robot3(domain.id(), rt::RosDistro::jazzy, enclave_security(k, "/cotrack/robot3"));
-  EXPECT_THROW(rt::Writer<rt::wire::Twist>(robot3, "rt/robot3/cmd_vel", rt::QosProfile::publish_default()), rt::DdsError);
+  EXPECT_THROW(rt::Writer<rt::wire::Twist>(robot3, "rt/robot3/cmd_vel", rt::QosProfile::publish_default()),
+               cotrack::InputError);
   EXPECT_NO_THROW(rt::Reader<rt::wire::Twist>(robot3, "rt/robot3/cmd_vel", rt::QosProfile::subscribe_best_effort()));
   EXPECT_THROW(rt::Participant(domain.id()), cotrack::InputError);
 }

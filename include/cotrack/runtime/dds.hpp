@@ -17,7 +17,9 @@
 // depth plays no part. So cotrack publishes cmd_vel and odom reliable (ROS 2's default) and
 // subscribes best effort, and matches any ROS 2 publisher and subscriber.
 //
-// Failures to create an entity throw DdsError, a std::runtime_error with Cyclone's reason.
+// Failures to create an entity throw DdsError, a std::runtime_error with Cyclone's reason —
+// but an endpoint a secured participant's permissions refuse throws InputError naming the
+// enclave's permissions.p7s (the wrong enclave, or a keystore of another graph).
 // A participant that cannot start (bad CYCLONEDDS_URI, bad domain, no usable interface)
 // throws InputError instead: it is the user's configuration, and the CLI exits 2.
 
@@ -95,6 +97,9 @@ class Participant {
   /// The enclave in USER_DATA ("/" unless given, as rmw).
   const std::string& enclave() const noexcept { return security_.enclave; }
   bool secured() const noexcept { return security_.secured(); }
+  /// The enclave's permissions.p7s (for messages): a Writer or Reader its permissions refuse
+  /// is an InputError naming it.
+  std::string permissions_file() const;
 
  private:
   Entity entity_;
@@ -102,6 +107,12 @@ class Participant {
   RosDistro distro_ = RosDistro::jazzy;
   ParticipantSecurity security_;
 };
+
+/// An entity a secured participant's permissions refuse (`rc` DDS_RETCODE_NOT_ALLOWED_BY_SECURITY)
+/// is the user's configuration — the wrong enclave, or a keystore made for another graph:
+/// InputError naming its permissions.p7s, e.g. "enclave /cotrack/robot2 may not publish
+/// rt/robot3/cmd_vel". Any other rc: nothing.
+void refuse_if_not_allowed(dds_return_t rc, const Participant& p, const char* what, const std::string& topic);
 
 struct QosProfile {
   enum class Reliability { best_effort, reliable };
