@@ -112,7 +112,8 @@ include(cmake/view.cmake)
 set(COTRACK_APP_SOURCES
   analyze_command.cpp budget.cpp compare_command.cpp fleet_command.cpp launch_command.cpp
   leader_command.cpp main.cpp node_command.cpp plant_command.cpp plot_command.cpp plotting.cpp
-  run_command.cpp scenario_args.cpp sweep_command.cpp terminal.cpp validate_command.cpp view_command.cpp)
+  run_command.cpp scenario_args.cpp security_command.cpp sweep_command.cpp terminal.cpp validate_command.cpp
+  view_command.cpp)
 list(TRANSFORM COTRACK_APP_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/apps/cotrack/)
 add_executable(cotrack_cli ${COTRACK_APP_SOURCES})
 set_target_properties(cotrack_cli PROPERTIES OUTPUT_NAME cotrack)

@@ -81,10 +81,16 @@ dds_duration_t relative_timeout(std::chrono::nanoseconds timeout) noexcept {
   return std::max<dds_duration_t>(timeout.count(), 0);
 }
 
+dds_entity_t endpoint(dds_entity_t e, const Participant& p, const char* what, const std::string& topic) {
+  refuse_if_not_allowed(e, p, what, topic);
+  return e;
+}
+
 template <class M>
 Entity make_topic(const Participant& p, const std::string& name) {
-  return Entity(checked(dds_create_topic(p.handle(), detail::TypeSupport<M>::descriptor(), name.c_str(),
-                                         nullptr, nullptr),
+  return Entity(checked(endpoint(dds_create_topic(p.handle(), detail::TypeSupport<M>::descriptor(), name.c_str(),
+                                                  nullptr, nullptr),
+                                 p, "publish or subscribe", name),
                         "cannot create DDS topic " + name));
 }
 
@@ -92,6 +98,16 @@ Entity make_topic(const Participant& p, const std::string& name) {
 
 DdsError::DdsError(const std::string& what, dds_return_t code)
     : std::runtime_error(what + ": " + reason(code)), code_(code) {}
+
+void refuse_if_not_allowed(dds_return_t rc, const Participant& p, const char* what, const std::string& topic) {
+  if (rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY && p.secured())
+    throw InputError({p.permissions_file(), 0, ""}, "enclave " + p.enclave() + " may not " + what + " " + topic +
+                                                        " (Not Allowed By Security)");
+}
+
+std::string Participant::permissions_file() const {
+  return security_.secure_root.empty() ? std::string("permissions.p7s") : security_.secure_root + "/permissions.p7s";
+}
 
 Entity::~Entity() {
   if (handle_ > 0) dds_delete(handle_);
@@ -106,19 +122,27 @@ Entity& Entity::operator=(Entity&& other) noexcept {
   return *this;
 }
 
-Participant::Participant(std::uint32_t domain_id, RosDistro distro) : domain_id_(domain_id), distro_(distro) {
+Participant::Participant(std::uint32_t domain_id, RosDistro distro, ParticipantSecurity security)
+    : domain_id_(domain_id), distro_(distro), security_(std::move(security)) {
   const char* uri = std::getenv("CYCLONEDDS_URI");
   dds_entity_t e;
   std::string log;
   {
     // rmw_cyclonedds: USER_DATA "enclave=<enclave>;" (rmw_node.cpp, rmw_create_node's participant).
-    const std::string user_data = std::string("enclave=") + enclave() + ";";
+    const std::string user_data = "enclave=" + security_.enclave + ";";
     dds_qos_t* qos = dds_create_qos();
     dds_qset_userdata(qos, user_data.data(), user_data.size());
+    for (const auto& [name, value] : security_.properties) dds_qset_prop(qos, name.c_str(), value.c_str());
     LogCapture capture;
     e = dds_create_participant(domain_id, qos, nullptr);
     log = capture.text();
     dds_delete_qos(qos);
+  }
+  if (e < 0 && security_.secured()) {
+    // Its files were all there (security/environment.cpp checks): DDS Security refused them.
+    throw InputError({security_.secure_root, 0, ""},
+                     "DDS Security refused enclave " + security_.enclave + " on domain " + std::to_string(domain_id) +
+                         ": " + (log.empty() ? reason(e) : log));
   }
   if (e < 0) {
     // Cyclone's own words when it logged any (they name the setting), else its return code.
@@ -133,7 +157,8 @@ template <class M>
 Writer<M>::Writer(const Participant& participant, const std::string& topic, const QosProfile& qos)
     : topic_name_(topic), topic_(make_topic<M>(participant, topic)) {
   const Qos q(qos);
-  writer_ = Entity(checked(dds_create_writer(participant.handle(), topic_.get(), q.get(), nullptr),
+  writer_ = Entity(checked(endpoint(dds_create_writer(participant.handle(), topic_.get(), q.get(), nullptr),
+                                    participant, "publish", topic),
                            "cannot create a DDS writer on " + topic));
 }
 
@@ -155,7 +180,8 @@ template <class M>
 Reader<M>::Reader(const Participant& participant, const std::string& topic, const QosProfile& qos)
     : topic_name_(topic), topic_(make_topic<M>(participant, topic)) {
   const Qos q(qos);
-  reader_ = Entity(checked(dds_create_reader(participant.handle(), topic_.get(), q.get(), nullptr),
+  reader_ = Entity(checked(endpoint(dds_create_reader(participant.handle(), topic_.get(), q.get(), nullptr),
+                                    participant, "subscribe", topic),
                            "cannot create a DDS reader on " + topic));
   condition_ = Entity(checked(dds_create_readcondition(reader_.get(), DDS_ANY_STATE),
                               "cannot create a read condition on " + topic));

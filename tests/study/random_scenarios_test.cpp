@@ -34,7 +34,7 @@
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/analysis/scenario_analysis.hpp"
 #include "cotrack/error.hpp"
-#include "cotrack/io/requests.hpp"
+#include "cotrack/use/requests.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/divergence.hpp"
 #include "cotrack/sim/run.hpp"

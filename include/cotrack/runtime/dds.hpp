@@ -17,7 +17,9 @@
 // depth plays no part. So cotrack publishes cmd_vel and odom reliable (ROS 2's default) and
 // subscribes best effort, and matches any ROS 2 publisher and subscriber.
 //
-// Failures to create an entity throw DdsError, a std::runtime_error with Cyclone's reason.
+// Failures to create an entity throw DdsError, a std::runtime_error with Cyclone's reason —
+// but an endpoint a secured participant's permissions refuse throws InputError naming the
+// enclave's permissions.p7s (the wrong enclave, or a keystore of another graph).
 // A participant that cannot start (bad CYCLONEDDS_URI, bad domain, no usable interface)
 // throws InputError instead: it is the user's configuration, and the CLI exits 2.
 
@@ -27,6 +29,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cotrack::runtime {
@@ -62,6 +65,17 @@ class Entity {
 /// rmw_dds_common's Gid on ros_discovery_info (Jazzy 16 bytes, Humble 24; ros_graph.hpp).
 enum class RosDistro { jazzy, humble };
 
+/// A participant's DDS Security (runtime/security/environment.hpp resolves it from ROS 2's
+/// ROS_SECURITY_* variables and --enclave): the enclave it announces in USER_DATA and, when
+/// secured, the dds.sec.* properties set on its QoS (Cyclone's three plugins, the enclave's
+/// files). No properties: an unsecured participant.
+struct ParticipantSecurity {
+  std::string enclave = "/";
+  std::vector<std::pair<std::string, std::string>> properties;
+  std::string secure_root;  ///< the enclave's folder (for messages), when secured
+  bool secured() const noexcept { return !properties.empty(); }
+};
+
 /// A DDS domain participant.
 class Participant {
  public:
@@ -70,19 +84,35 @@ class Participant {
   /// security (ROS 2's graph tools read the enclave from it).
   /// InputError (naming CYCLONEDDS_URI or the domain) when DDS cannot start; Cyclone's own
   /// log lines about it are captured into that one message instead of being printed.
-  explicit Participant(std::uint32_t domain_id, RosDistro distro = RosDistro::jazzy);
+  ///
+  /// Secured (`security.secured()`): the dds.sec.* properties on its QoS and USER_DATA
+  /// `enclave=<enclave>;`; a refusal by DDS Security is an InputError naming the enclave's
+  /// folder, with Cyclone's words.
+  explicit Participant(std::uint32_t domain_id, RosDistro distro = RosDistro::jazzy,
+                       ParticipantSecurity security = {});
 
   dds_entity_t handle() const noexcept { return entity_.get(); }
   std::uint32_t domain_id() const noexcept { return domain_id_; }
   RosDistro ros_distro() const noexcept { return distro_; }
-  /// The enclave in USER_DATA ("/": no security).
-  static constexpr const char* enclave() noexcept { return "/"; }
+  /// The enclave in USER_DATA ("/" unless given, as rmw).
+  const std::string& enclave() const noexcept { return security_.enclave; }
+  bool secured() const noexcept { return security_.secured(); }
+  /// The enclave's permissions.p7s (for messages): a Writer or Reader its permissions refuse
+  /// is an InputError naming it.
+  std::string permissions_file() const;
 
  private:
   Entity entity_;
   std::uint32_t domain_id_ = 0;
   RosDistro distro_ = RosDistro::jazzy;
+  ParticipantSecurity security_;
 };
+
+/// An entity a secured participant's permissions refuse (`rc` DDS_RETCODE_NOT_ALLOWED_BY_SECURITY)
+/// is the user's configuration — the wrong enclave, or a keystore made for another graph:
+/// InputError naming its permissions.p7s, e.g. "enclave /cotrack/robot2 may not publish
+/// rt/robot3/cmd_vel". Any other rc: nothing.
+void refuse_if_not_allowed(dds_return_t rc, const Participant& p, const char* what, const std::string& topic);
 
 struct QosProfile {
   enum class Reliability { best_effort, reliable };

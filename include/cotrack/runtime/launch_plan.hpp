@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "cotrack/runtime/control_threads.hpp"
+#include "cotrack/runtime/dds.hpp"
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack::runtime {
@@ -57,6 +58,12 @@ struct LaunchOptions {
   /// On the system clock, the CPU wake-up latency the launch asks for while the fleet runs
   /// (runtime/cpu_latency.hpp); nullopt: none asked. Never asked under sim time.
   std::optional<int> cpu_latency_us = 0;
+  /// DDS Security (docs/security.md): each process is given `--enclave` with its enclave
+  /// (runtime/security/policy.hpp: /cotrack/plant, /cotrack/<ns> or its host's, /cotrack/leader);
+  /// the ROS_SECURITY_* variables reach it with the launch's environment.
+  bool pass_enclaves = false;
+  ParticipantSecurity security;           ///< the launch's own participant (/cotrack/launch)
+  ParticipantSecurity recorder_security;  ///< --mcap's recorder (/cotrack/recorder)
 };
 
 enum class LaunchRole { plant, node, leader };
