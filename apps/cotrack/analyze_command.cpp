@@ -16,7 +16,7 @@
 #include "cotrack/analysis/scenario_analysis.hpp"
 #include "cotrack/error.hpp"
 #include "cotrack/io/analysis_json.hpp"
-#include "cotrack/io/csv.hpp"
+#include "cotrack/csv.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/study/period_sweep.hpp"

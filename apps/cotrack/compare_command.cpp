@@ -8,7 +8,7 @@
 
 #include "commands.hpp"
 #include "cotrack/analysis/quantile.hpp"
-#include "cotrack/io/csv.hpp"
+#include "cotrack/csv.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/study/compare.hpp"

@@ -12,7 +12,7 @@
 #include "budget.hpp"
 #include "commands.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
-#include "cotrack/io/csv.hpp"
+#include "cotrack/csv.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/random/splitmix.hpp"

@@ -18,7 +18,7 @@
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/analysis/scenario_analysis.hpp"
 #include "cotrack/io/analysis_json.hpp"
-#include "cotrack/io/csv.hpp"
+#include "cotrack/csv.hpp"
 #include "cotrack/io/body_report.hpp"
 #include "cotrack/io/mcap_writer.hpp"
 #include "cotrack/io/network_report.hpp"

@@ -11,7 +11,7 @@
 #include "cotrack/analysis/follower_errors.hpp"
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/error.hpp"
-#include "cotrack/io/csv.hpp"
+#include "cotrack/csv.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/io/staged_directory.hpp"
 #include "cotrack/model/error_coordinates.hpp"

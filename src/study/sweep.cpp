@@ -20,7 +20,7 @@
 #include "cotrack/analysis/convergence.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/analysis/spacing.hpp"
-#include "cotrack/io/csv.hpp"
+#include "cotrack/csv.hpp"
 #include "cotrack/random/splitmix.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/generated_fleet.hpp"

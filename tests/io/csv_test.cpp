@@ -1,6 +1,6 @@
 // The one number format of every CSV (io/csv.hpp): the shortest text that reads back.
 
-#include "cotrack/io/csv.hpp"
+#include "cotrack/csv.hpp"
 
 #include <gtest/gtest.h>
 

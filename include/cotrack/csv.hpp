@@ -1,4 +1,5 @@
 #pragma once
+// (The lowest layer, cotrack_base: the study layer writes CSV too.)
 // The one number format of every CSV cotrack writes (trajectory.csv, errors.csv, record.csv,
 // lyapunov.csv, sampling.csv, the sweep's CSV, compare.csv, curves.csv): fmt's "{}", the
 // shortest text that reads back as the same double (0.05, not 0.050000000000000003; 1e-12;
