@@ -401,28 +401,31 @@ nlohmann::json lockstep_launch(const fs::path& out, const LoopbackDomain& domain
   return nlohmann::json::parse(in, nullptr, false);
 }
 
-TEST(Secured, FleetInLockstepEqualsTheUnsecuredOne) {
+TEST(Secured, FleetInLockstepEqualsTheUnsecuredOneEncryptedOrSigned) {
   LoopbackDomain domain;
   Scratch d;
-  const fs::path k = make_keystore(d.path());
+  const fs::path encrypted = make_keystore(d.path() / "e"), signed_only = make_keystore(d.path() / "s", {"--sign-only"});
   const nlohmann::json open = lockstep_launch(d.path() / "open", domain);
-  nlohmann::json secured;
-  {
-    const Env enable("ROS_SECURITY_ENABLE", "true"), enforce("ROS_SECURITY_STRATEGY", "Enforce"),
-        keystore("ROS_SECURITY_KEYSTORE", k.c_str());
-    secured = lockstep_launch(d.path() / "secured", domain);
-  }
   ASSERT_FALSE(open.is_discarded());
-  ASSERT_FALSE(secured.is_discarded());
-  const double a = open["launch"]["deviation_from_simulation_m"].get<double>(),
-               b = secured["launch"]["deviation_from_simulation_m"].get<double>();
-  EXPECT_NEAR(a, b, 1e-9);
-  EXPECT_NEAR(open["final_max_error"].get<double>(), secured["final_max_error"].get<double>(), 1e-9);
-  EXPECT_EQ(slurp(d.path() / "open" / "trajectory.csv"), slurp(d.path() / "secured" / "trajectory.csv"));
-  // Each process ran secured under its own enclave.
-  EXPECT_NE(slurp(d.path() / "secured" / "logs" / "plant.log").find("secured as /cotrack/plant"), std::string::npos);
-  EXPECT_NE(slurp(d.path() / "secured" / "logs" / "node-3.log").find("secured as /cotrack/robot3"), std::string::npos);
-  EXPECT_NE(slurp(d.path() / "secured" / "logs" / "leader.log").find("secured as /cotrack/leader"), std::string::npos);
+  for (const fs::path& k : {encrypted, signed_only}) {
+    SCOPED_TRACE(k.string());
+    const fs::path out = k.parent_path() / "run";
+    nlohmann::json secured;
+    {
+      const Env enable("ROS_SECURITY_ENABLE", "true"), enforce("ROS_SECURITY_STRATEGY", "Enforce"),
+          keystore("ROS_SECURITY_KEYSTORE", k.c_str());
+      secured = lockstep_launch(out, domain);
+    }
+    ASSERT_FALSE(secured.is_discarded());
+    EXPECT_NEAR(open["launch"]["deviation_from_simulation_m"].get<double>(),
+                secured["launch"]["deviation_from_simulation_m"].get<double>(), 1e-9);
+    EXPECT_NEAR(open["final_max_error"].get<double>(), secured["final_max_error"].get<double>(), 1e-9);
+    EXPECT_EQ(slurp(d.path() / "open" / "trajectory.csv"), slurp(out / "trajectory.csv"));
+    // Each process ran secured under its own enclave.
+    EXPECT_NE(slurp(out / "logs" / "plant.log").find("secured as /cotrack/plant"), std::string::npos);
+    EXPECT_NE(slurp(out / "logs" / "node-3.log").find("secured as /cotrack/robot3"), std::string::npos);
+    EXPECT_NE(slurp(out / "logs" / "leader.log").find("secured as /cotrack/leader"), std::string::npos);
+  }
 }
 
 TEST(SecuredProcesses, CycloneGivesAProcessOneIdentityPerDomain) {
