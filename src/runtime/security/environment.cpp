@@ -74,7 +74,9 @@ ParticipantSecurity resolve_security(std::string_view enclave_option, const std:
   if (!fs::is_directory(keystore, ec)) return refuse(keystore, "no keystore folder (ROS_SECURITY_KEYSTORE)");
   const fs::path dir = enclave_dir(keystore, lookup);
   if (!fs::is_directory(dir, ec))
-    return refuse(dir.string(), "no enclave " + lookup + " in the keystore (make it with `cotrack security init`)");
+    return refuse(dir.string(), "no enclave " + lookup +
+                                    " in the keystore (make it with `cotrack security init`; a host of several robots' "
+                                    "with `cotrack security add-robot KEYSTORE SCENARIO --nodes-per-process M`)");
   for (const auto& [property, file] : kFiles)
     if (!fs::is_regular_file(dir / file, ec)) return refuse((dir / file).string(), "missing, enclave " + lookup);
   s.secure_root = fs::absolute(dir).string();
