@@ -10,7 +10,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -442,4 +444,55 @@ TEST(SecuredProcesses, CycloneGivesAProcessOneIdentityPerDomain) {
                cotrack::InputError);
   EXPECT_NO_THROW(rt::Reader<rt::wire::Twist>(robot3, "rt/robot3/cmd_vel", rt::QosProfile::subscribe_best_effort()));
   EXPECT_THROW(rt::Participant(domain.id()), cotrack::InputError);
+}
+
+namespace {
+
+/// The positions of every node at the last output time of a run folder's trajectory.csv.
+std::map<int, std::pair<double, double>> last_positions(const fs::path& dir) {
+  std::map<int, std::pair<double, double>> out;
+  double last = -1;
+  for (const std::string& row : cotrack::testing::lines_of(slurp(dir / "trajectory.csv"))) {
+    double t, x, y;
+    int node;
+    if (std::sscanf(row.c_str(), "%lf,%d,%lf,%lf", &t, &node, &x, &y) != 4) continue;
+    if (t > last + 1e-9) out.clear(), last = t;
+    out[node] = {x, y};
+  }
+  return out;
+}
+
+}  // namespace
+
+// In real time, as tests/launch's RealTimeFleetOfFour…: the secured fleet stays ten times closer
+// to the paper's loop than a loop latching data one sample old (the gather's claim,
+// docs/runtime.md). Real time on a shared machine: this runs two processes' worth of wall time.
+TEST(Secured, RealTimeFleetOfFourStaysWithinTheLaunchTestsBound) {
+  LoopbackDomain domain;
+  Scratch d;
+  const fs::path k = make_keystore(d.path());
+  for (const auto& [name, sets] : std::vector<std::pair<std::string, std::string>>{{"ideal", ""}, {"stale", "network.delay=0.04"}}) {
+    std::vector<std::string> args{"run", kPaper, "--set", "simulation.t_final=5", "--out", (d.path() / name).string()};
+    if (!sets.empty()) args.insert(args.end(), {"--set", sets});
+    ASSERT_EQ(cli(args).status, 0);
+  }
+  const auto ideal = last_positions(d.path() / "ideal"), stale = last_positions(d.path() / "stale");
+  double one_sample_old = 0;
+  for (const auto& [node, p] : ideal)
+    one_sample_old = std::max(one_sample_old, std::hypot(p.first - stale.at(node).first, p.second - stale.at(node).second));
+  ASSERT_GT(one_sample_old, 0.01);
+  cotrack::testing::ChildResult r;
+  {
+    const Env enable("ROS_SECURITY_ENABLE", "true"), enforce("ROS_SECURITY_STRATEGY", "Enforce"),
+        keystore("ROS_SECURITY_KEYSTORE", k.c_str());
+    r = cli({"launch", kPaper, "--out", (d.path() / "secured").string(), "--domain", domain.arg(), "--duration", "5"}, 120);
+  }
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  std::ifstream in(d.path() / "secured" / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
+  ASSERT_FALSE(summary.is_discarded());
+  const double deviation = summary["launch"]["deviation_from_simulation_m"].get<double>();
+  EXPECT_LT(deviation, one_sample_old / 10) << deviation << " vs " << one_sample_old << "\n" << r.out;
+  EXPECT_GE(summary["launch"]["outputs"].get<int>(), 120);
+  EXPECT_NE(slurp(d.path() / "secured" / "logs" / "node-1.log").find("secured as /cotrack/robot1"), std::string::npos);
 }
