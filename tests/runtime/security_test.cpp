@@ -10,7 +10,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -401,28 +403,31 @@ nlohmann::json lockstep_launch(const fs::path& out, const LoopbackDomain& domain
   return nlohmann::json::parse(in, nullptr, false);
 }
 
-TEST(Secured, FleetInLockstepEqualsTheUnsecuredOne) {
+TEST(Secured, FleetInLockstepEqualsTheUnsecuredOneEncryptedOrSigned) {
   LoopbackDomain domain;
   Scratch d;
-  const fs::path k = make_keystore(d.path());
+  const fs::path encrypted = make_keystore(d.path() / "e"), signed_only = make_keystore(d.path() / "s", {"--sign-only"});
   const nlohmann::json open = lockstep_launch(d.path() / "open", domain);
-  nlohmann::json secured;
-  {
-    const Env enable("ROS_SECURITY_ENABLE", "true"), enforce("ROS_SECURITY_STRATEGY", "Enforce"),
-        keystore("ROS_SECURITY_KEYSTORE", k.c_str());
-    secured = lockstep_launch(d.path() / "secured", domain);
-  }
   ASSERT_FALSE(open.is_discarded());
-  ASSERT_FALSE(secured.is_discarded());
-  const double a = open["launch"]["deviation_from_simulation_m"].get<double>(),
-               b = secured["launch"]["deviation_from_simulation_m"].get<double>();
-  EXPECT_NEAR(a, b, 1e-9);
-  EXPECT_NEAR(open["final_max_error"].get<double>(), secured["final_max_error"].get<double>(), 1e-9);
-  EXPECT_EQ(slurp(d.path() / "open" / "trajectory.csv"), slurp(d.path() / "secured" / "trajectory.csv"));
-  // Each process ran secured under its own enclave.
-  EXPECT_NE(slurp(d.path() / "secured" / "logs" / "plant.log").find("secured as /cotrack/plant"), std::string::npos);
-  EXPECT_NE(slurp(d.path() / "secured" / "logs" / "node-3.log").find("secured as /cotrack/robot3"), std::string::npos);
-  EXPECT_NE(slurp(d.path() / "secured" / "logs" / "leader.log").find("secured as /cotrack/leader"), std::string::npos);
+  for (const fs::path& k : {encrypted, signed_only}) {
+    SCOPED_TRACE(k.string());
+    const fs::path out = k.parent_path() / "run";
+    nlohmann::json secured;
+    {
+      const Env enable("ROS_SECURITY_ENABLE", "true"), enforce("ROS_SECURITY_STRATEGY", "Enforce"),
+          keystore("ROS_SECURITY_KEYSTORE", k.c_str());
+      secured = lockstep_launch(out, domain);
+    }
+    ASSERT_FALSE(secured.is_discarded());
+    EXPECT_NEAR(open["launch"]["deviation_from_simulation_m"].get<double>(),
+                secured["launch"]["deviation_from_simulation_m"].get<double>(), 1e-9);
+    EXPECT_NEAR(open["final_max_error"].get<double>(), secured["final_max_error"].get<double>(), 1e-9);
+    EXPECT_EQ(slurp(d.path() / "open" / "trajectory.csv"), slurp(out / "trajectory.csv"));
+    // Each process ran secured under its own enclave.
+    EXPECT_NE(slurp(out / "logs" / "plant.log").find("secured as /cotrack/plant"), std::string::npos);
+    EXPECT_NE(slurp(out / "logs" / "node-3.log").find("secured as /cotrack/robot3"), std::string::npos);
+    EXPECT_NE(slurp(out / "logs" / "leader.log").find("secured as /cotrack/leader"), std::string::npos);
+  }
 }
 
 TEST(SecuredProcesses, CycloneGivesAProcessOneIdentityPerDomain) {
@@ -439,4 +444,55 @@ TEST(SecuredProcesses, CycloneGivesAProcessOneIdentityPerDomain) {
                cotrack::InputError);
   EXPECT_NO_THROW(rt::Reader<rt::wire::Twist>(robot3, "rt/robot3/cmd_vel", rt::QosProfile::subscribe_best_effort()));
   EXPECT_THROW(rt::Participant(domain.id()), cotrack::InputError);
+}
+
+namespace {
+
+/// The positions of every node at the last output time of a run folder's trajectory.csv.
+std::map<int, std::pair<double, double>> last_positions(const fs::path& dir) {
+  std::map<int, std::pair<double, double>> out;
+  double last = -1;
+  for (const std::string& row : cotrack::testing::lines_of(slurp(dir / "trajectory.csv"))) {
+    double t, x, y;
+    int node;
+    if (std::sscanf(row.c_str(), "%lf,%d,%lf,%lf", &t, &node, &x, &y) != 4) continue;
+    if (t > last + 1e-9) out.clear(), last = t;
+    out[node] = {x, y};
+  }
+  return out;
+}
+
+}  // namespace
+
+// In real time, as tests/launch's RealTimeFleetOfFour…: the secured fleet stays ten times closer
+// to the paper's loop than a loop latching data one sample old (the gather's claim,
+// docs/runtime.md). Real time on a shared machine: this runs two processes' worth of wall time.
+TEST(Secured, RealTimeFleetOfFourStaysWithinTheLaunchTestsBound) {
+  LoopbackDomain domain;
+  Scratch d;
+  const fs::path k = make_keystore(d.path());
+  for (const auto& [name, sets] : std::vector<std::pair<std::string, std::string>>{{"ideal", ""}, {"stale", "network.delay=0.04"}}) {
+    std::vector<std::string> args{"run", kPaper, "--set", "simulation.t_final=5", "--out", (d.path() / name).string()};
+    if (!sets.empty()) args.insert(args.end(), {"--set", sets});
+    ASSERT_EQ(cli(args).status, 0);
+  }
+  const auto ideal = last_positions(d.path() / "ideal"), stale = last_positions(d.path() / "stale");
+  double one_sample_old = 0;
+  for (const auto& [node, p] : ideal)
+    one_sample_old = std::max(one_sample_old, std::hypot(p.first - stale.at(node).first, p.second - stale.at(node).second));
+  ASSERT_GT(one_sample_old, 0.01);
+  cotrack::testing::ChildResult r;
+  {
+    const Env enable("ROS_SECURITY_ENABLE", "true"), enforce("ROS_SECURITY_STRATEGY", "Enforce"),
+        keystore("ROS_SECURITY_KEYSTORE", k.c_str());
+    r = cli({"launch", kPaper, "--out", (d.path() / "secured").string(), "--domain", domain.arg(), "--duration", "5"}, 120);
+  }
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  std::ifstream in(d.path() / "secured" / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
+  ASSERT_FALSE(summary.is_discarded());
+  const double deviation = summary["launch"]["deviation_from_simulation_m"].get<double>();
+  EXPECT_LT(deviation, one_sample_old / 10) << deviation << " vs " << one_sample_old << "\n" << r.out;
+  EXPECT_GE(summary["launch"]["outputs"].get<int>(), 120);
+  EXPECT_NE(slurp(d.path() / "secured" / "logs" / "node-1.log").find("secured as /cotrack/robot1"), std::string::npos);
 }
