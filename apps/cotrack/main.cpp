@@ -13,6 +13,12 @@
 #include "commands.hpp"
 #include "cotrack/error.hpp"
 
+namespace cotrack::cli {
+// `cotrack monitor` (monitor_command.cpp); declared here rather than in commands.hpp, whose every
+// includer would otherwise be rebuilt: move it there with the next change to that header.
+Action add_monitor_command(CLI::App& app);
+}  // namespace cotrack::cli
+
 int main(int argc, char** argv) {
   // Past a file size limit (ulimit -f) a write then fails with EFBIG, which the writers
   // report and clean up after, instead of the process dying with its staging folder left.
@@ -42,6 +48,7 @@ int main(int argc, char** argv) {
   add(&cotrack::cli::add_leader_command);
   add(&cotrack::cli::add_node_command);
   add(&cotrack::cli::add_launch_command);
+  add(&cotrack::cli::add_monitor_command);
   add(&cotrack::cli::add_plot_command);
   add(&cotrack::cli::add_view_command);
 

@@ -1,0 +1,263 @@
+// `cotrack monitor`: a running fleet's formation errors, sampling and message ages, with alarms
+// (runtime/fleet_monitor.hpp computes, runtime/monitor_process.hpp listens; docs/runtime.md).
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "cotrack/analysis/quantile.hpp"
+#include "cotrack/error.hpp"
+#include "cotrack/io/run_writer.hpp"
+#include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/fleet_monitor.hpp"
+#include "cotrack/runtime/monitor_process.hpp"
+#include "cotrack/runtime/ros_graph.hpp"
+#include "dds_args.hpp"
+
+namespace cotrack::cli {
+namespace {
+
+struct MonitorArgs {
+  ScenarioArgs scenario;
+  DdsArgs dds;
+  bool sim_time = false;
+  double duration = std::numeric_limits<double>::quiet_NaN();
+  double wait = 30.0;
+  double quiet_after = 5.0;
+  double sampling_tolerance = std::numeric_limits<double>::quiet_NaN();
+  double error_limit = std::numeric_limits<double>::quiet_NaN();
+  std::string report, events, fail_on;
+};
+
+std::vector<std::string> parse_fail_on(const std::string& text) {
+  std::vector<std::string> rules;
+  if (text.empty()) return rules;
+  std::stringstream in(text);
+  for (std::string r; std::getline(in, r, ',');) {
+    if (!runtime::is_monitor_rule(r)) {
+      std::string names;
+      for (const char* k : runtime::kMonitorRules) names += (names.empty() ? "" : ", ") + std::string(k);
+      throw InputError({"--fail-on", 0, ""}, fmt::format("unknown rule '{}'; expected a list of {}", r, names));
+    }
+    rules.push_back(r);
+  }
+  return rules;
+}
+
+void positive(double v, const char* option, bool zero_ok = false) {
+  if (std::isnan(v)) return;
+  if (!std::isfinite(v) || v < 0 || (!zero_ok && v == 0))
+    throw InputError({option, 0, ""}, zero_ok ? "expected a number >= 0" : "expected a number > 0");
+}
+
+nlohmann::ordered_json event_json(const runtime::MonitorEvent& e) {
+  return {{"t_s", e.t_s}, {"robot", e.robot}, {"rule", e.rule}, {"value", e.value}, {"limit", e.limit}};
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::abs(x));
+  return v.empty() ? std::numeric_limits<double>::quiet_NaN() : m;
+}
+
+std::vector<double> abs_of(std::vector<double> v) {
+  for (double& x : v) x = std::abs(x);
+  return v;
+}
+
+nlohmann::ordered_json report_json(const Scenario& s, const MonitorArgs& a, const runtime::FleetMonitor& m,
+                                   const runtime::MonitorOutcome& outcome, const std::vector<std::string>& fail_on,
+                                   bool failed) {
+  nlohmann::ordered_json j;
+  j["scenario"] = s.name;
+  j["clock"] = a.sim_time ? "sim" : "system";
+  j["ended"] = runtime::end_name(outcome.end);
+  j["last_clock_s"] = outcome.last_clock_s;
+  j["samples"] = m.samples();
+  j["samples_skipped"] = m.skipped();
+  const runtime::MonitorLimits& l = m.limits();
+  j["limits"] = {{"period_s", l.period_s},
+                 {"stale_after_s", l.stale_after_s},
+                 {"sampling_tolerance_s", l.sampling_tolerance_s},
+                 {"error_limit", l.error_limit}};
+  if (m.last()) {
+    const runtime::MonitorSample& last = *m.last();
+    nlohmann::ordered_json robots = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < last.errors.size(); ++i) {
+      const FormationError& e = last.errors[i];
+      robots.push_back({{"robot", s.robots[i].id}, {"ex", e.ex}, {"ey", e.ey}, {"etheta", e.etheta},
+                        {"norm", formation_error_norm(e)}});
+    }
+    j["final"] = {{"t_s", last.t}, {"max_error", last.max_error}, {"errors", robots}};
+  } else {
+    j["final"] = nullptr;
+  }
+  j["peak_max_error"] = m.peak_error();
+  nlohmann::ordered_json odom = nlohmann::ordered_json::array();
+  for (std::size_t r = 0; r < m.tracks().size(); ++r) odom.push_back({{"node", r}, {"messages", m.tracks()[r].heard().size()}});
+  j["odometry"] = odom;
+  nlohmann::ordered_json senders = nlohmann::ordered_json::array();
+  for (const runtime::SenderStats& st : m.sender_stats()) {
+    const std::vector<double> off = abs_of(st.offsets_s);
+    std::vector<double> dev;
+    for (double iv : st.intervals_s) dev.push_back(std::abs(iv - l.period_s));
+    senders.push_back({{"robot", st.robot},
+                       {"broadcasts", st.broadcasts},
+                       {"samples_skipped", st.gaps},
+                       {"last_stamp_s", st.last_stamp_s ? nlohmann::ordered_json(*st.last_stamp_s) : nullptr},
+                       {"jitter_p50_s", quantile(off, 0.5)},
+                       {"jitter_p99_s", quantile(off, 0.99)},
+                       {"jitter_max_s", max_abs(st.offsets_s)},
+                       {"interval_deviation_p99_s", quantile(dev, 0.99)},
+                       {"interval_deviation_max_s", max_abs(dev)},
+                       {"latency_p50_s", quantile(st.latencies_s, 0.5)},
+                       {"latency_max_s", st.latencies_s.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                                                : quantile(st.latencies_s, 1.0)},
+                       {"max_age_s", st.max_age_s}});
+  }
+  j["senders"] = senders;
+  // Per edge j → i: what the monitor heard of j's broadcasts, the same for every receiver of j
+  // (the monitor sees the senders, not the receivers' deliveries).
+  nlohmann::ordered_json edges = nlohmann::ordered_json::array();
+  for (const Edge& e : s.graph.edges())
+    for (const runtime::SenderStats& st : m.sender_stats())
+      if (st.robot == e.from)
+        edges.push_back({{"from", e.from},
+                         {"to", e.to},
+                         {"max_age_s", st.max_age_s},
+                         {"latency_p50_s", quantile(st.latencies_s, 0.5)}});
+  j["edges"] = edges;
+  nlohmann::ordered_json alarms;
+  for (const char* rule : runtime::kMonitorRules) {
+    std::size_t fired = 0;
+    for (const auto& e : m.events()) fired += e.rule == rule;
+    alarms[rule] = {{"fired", fired}, {"violations", m.violations(rule)}};
+  }
+  j["alarms"] = alarms;
+  j["fail_on"] = fail_on;
+  j["failed"] = failed;
+  j["rejected_messages"] = outcome.rejected;
+  return j;
+}
+
+int run(const MonitorArgs& a) {
+  const Scenario scenario = load_scenario(a.scenario);
+  const std::vector<std::string> fail_on = parse_fail_on(a.fail_on);
+  positive(a.duration, "--duration");
+  positive(a.wait, "--wait");
+  positive(a.quiet_after, "--quiet-after");
+  positive(a.sampling_tolerance, "--sampling-tolerance", true);
+  positive(a.error_limit, "--error-limit");
+  runtime::MonitorLimits limits = runtime::MonitorLimits::of(scenario);
+  if (!std::isnan(a.sampling_tolerance)) limits.sampling_tolerance_s = a.sampling_tolerance;
+  if (!std::isnan(a.error_limit)) limits.error_limit = a.error_limit;
+  runtime::MonitorOptions o;
+  o.domain = runtime::resolve_domain_id(a.dds.domain);
+  o.ros_distro = a.dds.ros_distro;
+  (void)runtime::parse_ros_distro(a.dds.ros_distro);
+  o.robot_prefix = a.dds.robot_prefix;
+  (void)runtime::TopicNames(a.dds.robot_prefix);
+  o.sim_time = a.sim_time;
+  if (!std::isnan(a.duration)) o.duration_s = a.duration;
+  o.wait_s = a.wait;
+  o.clock_timeout_s = a.quiet_after;
+
+  // Written under a temporary name, renamed at the end: a failed run leaves neither file.
+  std::optional<TextFile> events;
+  if (!a.events.empty()) events.emplace(a.events);
+  runtime::FleetMonitor monitor(scenario, limits);
+  std::set<std::string> fired;
+  auto on_event = [&](const runtime::MonitorEvent& e) {
+    fired.insert(e.rule);
+    fmt::print(stderr, "cotrack monitor: t = {:.3f} s: {} {}{}: {:.6g} > {:.6g}\n", e.t_s, e.rule,
+               e.robot == 0 ? "leader" : "robot ", e.robot == 0 ? std::string() : std::to_string(e.robot), e.value,
+               e.limit);
+    std::fflush(stderr);
+    if (events) events->write(event_json(e).dump() + "\n");
+  };
+  auto info = [](const std::string& line) {
+    fmt::print("{}\n", line);
+    std::fflush(stdout);
+  };
+  fmt::print("cotrack monitor: {} on DDS domain {}, {} clock; T0 = {} s, stale after {} s, sampling tolerance {} s, "
+             "error limit {}\n",
+             scenario.name, o.domain, a.sim_time ? "sim (rt/clock)" : "system", limits.period_s, limits.stale_after_s,
+             limits.sampling_tolerance_s, limits.error_limit);
+  std::fflush(stdout);
+  const runtime::MonitorOutcome outcome = runtime::run_monitor(scenario, o, monitor, on_event, info);
+  if (outcome.end == runtime::MonitorOutcome::End::never_came) {
+    fmt::print(stderr, "cotrack monitor: no fleet after {} s on domain {}: {}; nothing written\n", a.wait, o.domain,
+               outcome.missing);
+    return 1;
+  }
+  bool failed = false;
+  for (const std::string& r : fail_on) failed = failed || fired.count(r) > 0;
+  if (events) events->close();
+  if (!a.report.empty()) write_json(a.report, report_json(scenario, a, monitor, outcome, fail_on, failed));
+  const auto& last = monitor.last();
+  fmt::print("cotrack monitor: {} samples ({}); {} alarm(s); E = {} at t = {} s\n", monitor.samples(),
+             runtime::end_name(outcome.end), monitor.events().size(),
+             last ? fmt::format("{:.4g}", last->max_error) : std::string("-"),
+             last ? fmt::format("{:.3f}", last->t) : std::string("-"));
+  return failed ? 1 : 0;
+}
+
+}  // namespace
+
+Action add_monitor_command(CLI::App& app) {
+  auto args = std::make_shared<MonitorArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "monitor",
+      "Watches a running fleet (cotrack launch, or any fleet on the scenario's topics): at every\n"
+      "t_k = k·T0 the formation errors and E(t) as `cotrack run` computes them, each sender's\n"
+      "sampling instants from its broadcasts' stamps against T0, and the age of its messages;\n"
+      "alarms (rules stale, sampling, error; docs/runtime.md) as events. Waits for a fleet that\n"
+      "has not started yet; runs until --duration, SIGINT/SIGTERM or the fleet goes quiet.\n\n"
+      "Examples:\n"
+      "  cotrack monitor scenarios/paper.yaml --domain 7 --events events.jsonl --report monitor.json\n"
+      "  cotrack monitor --sim-time --duration 10 --fail-on stale,error");
+  add_scenario_options(cmd, args->scenario);
+  cmd->add_flag("--sim-time", args->sim_time, "Follow rt/clock (as ROS 2's use_sim_time) instead of the system clock");
+  cmd->add_option("--duration", args->duration,
+                  "Stop once the fleet's clock passes S seconds since its origin (default: until stopped)")
+      ->type_name("S");
+  cmd->add_option("--wait", args->wait,
+                  "Wait at most S wall seconds for the fleet (the leader's origin, /clock under --sim-time, every\n"
+                  "node's odometry); exit 1 naming what never came (default 30)")
+      ->type_name("S");
+  cmd->add_option("--quiet-after", args->quiet_after,
+                  "End once no odometry arrived for S wall seconds after the fleet was heard (default 5)")
+      ->type_name("S");
+  cmd->add_option("--sampling-tolerance", args->sampling_tolerance,
+                  "Rule sampling: |interval between consecutive broadcasts - T0| allowed (default runtime.gather,\n"
+                  "T0/10)")
+      ->type_name("S");
+  cmd->add_option("--error-limit", args->error_limit,
+                  "Rule error: E(t) allowed (default simulation.divergence_bound)")
+      ->type_name("E");
+  cmd->add_option("--events", args->events, "Write each alarm as a JSON line (t_s, robot, rule, value, limit)")
+      ->type_name("FILE");
+  cmd->add_option("--report", args->report,
+                  "Write a summary (samples, per-robot counts and jitter, per-edge ages, alarms per rule, E at\n"
+                  "the end) to this JSON file")
+      ->type_name("FILE");
+  cmd->add_option("--fail-on", args->fail_on,
+                  "Exit 1 if an alarm of one of these rules fired (comma-separated: stale, sampling, error)")
+      ->type_name("RULE,...");
+  add_dds_options(cmd, args->dds);
+  cmd->footer(std::string(kDdsFooter) +
+              "\nmonitor: 1 also when a --fail-on rule fired or the fleet never came (nothing written then).");
+  return [args] { return run(*args); };
+}
+
+}  // namespace cotrack::cli

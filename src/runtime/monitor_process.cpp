@@ -1,0 +1,181 @@
+#include "cotrack/runtime/monitor_process.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <thread>
+#include <vector>
+
+#include "cotrack/runtime/clock.hpp"
+#include "cotrack/runtime/conversions.hpp"
+#include "cotrack/runtime/dds.hpp"
+#include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/ros_graph.hpp"
+#include "cotrack/runtime/stop.hpp"
+
+namespace cotrack::runtime {
+namespace {
+
+using Wall = std::chrono::steady_clock;
+constexpr const char* kMonitorNodeName = "cotrack_monitor";
+/// Deep enough for every message between two looks, even when an unpaced lockstep fleet runs
+/// far faster than the wall (best effort: a reader that overflows loses the oldest).
+constexpr int kDepth = 4000;
+
+std::string joined(const std::vector<std::string>& parts) {
+  std::string out;
+  for (const std::string& p : parts) out += (out.empty() ? "" : ", ") + p;
+  return out;
+}
+
+}  // namespace
+
+const char* end_name(MonitorOutcome::End e) noexcept {
+  switch (e) {
+    case MonitorOutcome::End::duration: return "duration reached";
+    case MonitorOutcome::End::interrupted: return "interrupted";
+    case MonitorOutcome::End::clock_stopped: return "the fleet went quiet";
+    case MonitorOutcome::End::never_came: return "the fleet never came";
+  }
+  return "?";
+}
+
+MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMonitor& monitor,
+                           const std::function<void(const MonitorEvent&)>& on_event,
+                           const std::function<void(const std::string&)>& info) {
+  install_stop_handlers();
+  const Participant participant(o.domain, parse_ros_distro(o.ros_distro));
+  const TopicNames topics(o.robot_prefix);
+  const int n = s.num_robots();
+  OriginListener origin_listener(participant);
+  FleetClock clock(participant, o.sim_time ? ClockSource::sim : ClockSource::system);
+  std::vector<Reader<wire::Odometry>> odom;
+  odom.emplace_back(participant, TopicNames::leader_odom(), QosProfile::subscribe_best_effort(kDepth));
+  for (int i = 1; i <= n; ++i) odom.emplace_back(participant, topics.odom(i), QosProfile::subscribe_best_effort(kDepth));
+  // Broadcasts are published best effort, keep-last 1; a reader may keep more (history depth
+  // plays no part in matching), so none is overwritten between two looks.
+  std::vector<Reader<wire::Broadcast>> casts;
+  for (const int j : monitor.senders())
+    casts.emplace_back(participant, j == 0 ? TopicNames::leader_broadcast() : topics.broadcast(j),
+                       QosProfile::subscribe_best_effort(kDepth));
+  WaitSet waitset(participant);
+  for (const auto& r : odom) waitset.attach(r);
+  for (const auto& r : casts) waitset.attach(r);
+  clock.attach_to(waitset);
+  RosGraph graph(participant);
+  {
+    const std::size_t node = graph.add_node("/", kMonitorNodeName);
+    for (const auto& r : odom) graph.add_reader(node, r.handle());
+    for (const auto& r : casts) graph.add_reader(node, r.handle());
+    graph.add_reader(node, origin_listener.handle());
+    if (clock.handle()) graph.add_reader(node, clock.handle());
+    graph.publish();
+  }
+
+  MonitorOutcome out;
+  const auto deadline = Wall::now() + std::chrono::duration_cast<Wall::duration>(std::chrono::duration<double>(o.wait_s));
+  const auto quiet_limit = std::chrono::duration<double>(o.clock_timeout_s);
+  std::optional<TimeOrigin> origin;
+  std::vector<bool> odom_heard(odom.size(), false);
+  bool came = false;
+  auto last_odom = Wall::now();
+  const double horizon = o.duration_s.value_or(std::numeric_limits<double>::infinity());
+
+  auto missing = [&] {
+    std::vector<std::string> what;
+    if (!origin) what.push_back(fmt::format("no time origin on {} (is the leader running?)", TopicNames::origin()));
+    if (o.sim_time && !clock.now_ns()) what.push_back(fmt::format("no {} message", TopicNames::clock()));
+    std::vector<std::string> unheard;
+    for (std::size_t r = 0; r < odom.size(); ++r)
+      if (!odom_heard[r]) unheard.push_back(odom[r].topic());
+    if (!unheard.empty()) what.push_back("no odometry on " + joined(unheard));
+    return joined(what);
+  };
+  // Everything waiting, into the monitor; returns the fleet's clock now (seconds since the
+  // origin; -inf before the first /clock).
+  auto take = [&]() -> double {
+    const std::optional<std::int64_t> now = clock.now_ns();
+    const double now_s = now ? 1e-9 * static_cast<double>(*now - origin->ns) : -std::numeric_limits<double>::infinity();
+    for (std::size_t r = 0; r < odom.size(); ++r)
+      for (const auto& m : odom[r].take())
+        if (const auto p = planar_of(m.message)) {
+          monitor.on_odometry(static_cast<int>(r), 1e-9 * static_cast<double>(p->stamp_ns - origin->ns), p->x, p->y,
+                              p->yaw, p->velocity);
+          odom_heard[r] = true;
+          last_odom = Wall::now();
+        }
+    for (std::size_t c = 0; c < casts.size(); ++c)
+      for (const auto& m : casts[c].take()) {
+        const double stamp_s = 1e-9 * static_cast<double>(nanoseconds_of(m.message.header.stamp) - origin->ns);
+        if (stamp_s > horizon + 1e-9) continue;  // after --duration: not part of what is monitored
+        // When the monitor heard it, on the fleet's clock: sim time has no finer clock than
+        // the newest /clock; the system clock's is DDS's take time.
+        const double taken_s = o.sim_time ? now_s : 1e-9 * static_cast<double>(m.taken_at_ns - origin->ns);
+        monitor.on_broadcast(m.message.robot_id, m.message.k, stamp_s, taken_s);
+      }
+    return now_s;
+  };
+  auto hand_out = [&](double until_s) {
+    for (const MonitorEvent& e : monitor.advance(until_s)) on_event(e);
+  };
+
+  while (true) {
+    if (stop_requested()) {
+      out.end = MonitorOutcome::End::interrupted;
+      break;
+    }
+    if (!origin) {
+      origin = origin_listener.wait(std::chrono::milliseconds(100));
+      if (origin)
+        info(fmt::format("cotrack monitor: t = 0 at {}.{:09d} s on the {} clock", origin->ns / 1'000'000'000,
+                         origin->ns % 1'000'000'000, clock_source_name(origin->source)));
+      if (origin && origin->source != clock.source())
+        info(fmt::format("cotrack monitor: warning: the leader's origin is on the {} clock, the monitor follows the {} "
+                         "clock ({}--sim-time)",
+                         clock_source_name(origin->source), clock_source_name(clock.source()),
+                         o.sim_time ? "drop " : "add "));
+      else if (Wall::now() > deadline) {
+        out.end = MonitorOutcome::End::never_came;
+        out.missing = missing();
+        break;
+      }
+      continue;
+    }
+    waitset.wait(std::chrono::milliseconds(50));
+    const double now_s = take();
+    out.last_clock_s = std::max(out.last_clock_s, now_s);
+    if (!came) {
+      came = std::all_of(odom_heard.begin(), odom_heard.end(), [](bool b) { return b; }) &&
+             (!o.sim_time || clock.now_ns().has_value());
+      if (came)
+        info(fmt::format("cotrack monitor: hearing the fleet: the leader and {} robots, broadcasts of {} senders",
+                         n, monitor.senders().size()));
+      else if (Wall::now() > deadline) {
+        out.end = MonitorOutcome::End::never_came;
+        out.missing = missing();
+        break;
+      }
+    }
+    hand_out(std::min(now_s, horizon));
+    if (now_s > horizon) {
+      // The odometry of the last instants may still be on its way: a short, bounded last look.
+      std::this_thread::sleep_for(std::chrono::milliseconds(150));
+      take();
+      hand_out(horizon);
+      out.end = MonitorOutcome::End::duration;
+      break;
+    }
+    if (came && Wall::now() - last_odom > quiet_limit) {
+      out.end = MonitorOutcome::End::clock_stopped;
+      break;
+    }
+  }
+  for (const auto& r : odom) out.rejected += r.rejected();
+  for (const auto& r : casts) out.rejected += r.rejected();
+  return out;
+}
+
+}  // namespace cotrack::runtime

@@ -1,0 +1,152 @@
+// `cotrack monitor` end to end on a loopback DDS domain: started before a sim-time launch of
+// the paper's fleet, it hears it, reports a killed node stale within runtime.stale_after of the
+// kill, and says nothing of a clean run; without a fleet it names what never came.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "support/child_process.hpp"
+#include "support/loopback_dds.hpp"
+#include "support/text_files.hpp"
+
+namespace cotrack {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("cotrack-monitor-" + std::to_string(::getpid()) + "-" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+struct Watched {
+  int monitor_status = -1, launch_status = -1;
+  std::string monitor_log, launch_log;
+  nlohmann::json report, summary;  // the monitor's, and the launch's summary.json
+  std::vector<nlohmann::json> events;
+};
+
+/// `cotrack monitor --sim-time --duration 10` started first, then `cotrack launch --sim-time
+/// --real-time-factor 0 --duration 10` plus `launch_extra` on the same domain. Both bounded.
+Watched watch(const std::string& name, const std::vector<std::string>& launch_extra,
+              const std::vector<std::string>& monitor_extra) {
+  testing::LoopbackDomain d;
+  const fs::path dir = scratch(name);
+  std::vector<std::string> mon{COTRACK_CLI, "monitor", "--domain", d.arg(), "--sim-time", "--duration", "10",
+                               "--report", (dir / "monitor.json").string(), "--events",
+                               (dir / "events.jsonl").string(), "--wait", "20"};
+  mon.insert(mon.end(), monitor_extra.begin(), monitor_extra.end());
+  testing::ChildProcess monitor(mon, dir / "monitor.log");
+  std::vector<std::string> launch{COTRACK_CLI, "launch", "--out", (dir / "run").string(), "--domain", d.arg(),
+                                  "--sim-time", "--real-time-factor", "0", "--duration", "10"};
+  launch.insert(launch.end(), launch_extra.begin(), launch_extra.end());
+  testing::ChildProcess fleet(launch, dir / "launch.log");
+  Watched w;
+  const std::optional<int> ls = fleet.wait_exit(std::chrono::seconds(60));
+  w.launch_status = ls ? *ls : fleet.stop();
+  const std::optional<int> ms = monitor.wait_exit(std::chrono::seconds(10));
+  w.monitor_status = ms ? *ms : monitor.stop();
+  w.monitor_log = monitor.log();
+  w.launch_log = fleet.log();
+  if (fs::exists(dir / "monitor.json")) w.report = nlohmann::json::parse(testing::slurp(dir / "monitor.json"));
+  if (fs::exists(dir / "run" / "summary.json"))
+    w.summary = nlohmann::json::parse(testing::slurp(dir / "run" / "summary.json"));
+  if (fs::exists(dir / "events.jsonl"))
+    for (const std::string& line : testing::lines_of(testing::slurp(dir / "events.jsonl")))
+      if (!line.empty()) w.events.push_back(nlohmann::json::parse(line));
+  fs::remove_all(dir);
+  return w;
+}
+
+TEST(Monitor, ReportsAKilledNodeStaleWithinStaleAfterOfTheKill) {
+  const Watched w = watch("kill", {"--kill-node", "3@4"}, {"--fail-on", "stale"});
+  ASSERT_EQ(w.launch_status, 0) << w.launch_log;
+  EXPECT_EQ(w.monitor_status, 1) << w.monitor_log;  // --fail-on stale, and stale fired
+  std::smatch killed_at;
+  ASSERT_TRUE(std::regex_search(w.launch_log, killed_at, std::regex("t = ([0-9.]+) s: killed node 3"))) << w.launch_log;
+  const double kill_s = std::stod(killed_at[1].str());
+  std::vector<nlohmann::json> stale;
+  for (const auto& e : w.events)
+    if (e["rule"] == "stale") stale.push_back(e);
+  ASSERT_EQ(stale.size(), 1u) << w.monitor_log;  // robot 3 only, once: it never spoke again
+  EXPECT_EQ(stale[0]["robot"].get<int>(), 3);
+  EXPECT_DOUBLE_EQ(stale[0]["limit"].get<double>(), 0.12);
+  // Robot 3's last broadcast went out at most one sample after the kill was decided (0.2 s
+  // allowed for the signal's delivery while the unpaced clock runs on, as in launch_test.cpp);
+  // stale at the first t_k more than stale_after (3·T0) after it.
+  const double t = stale[0]["t_s"].get<double>();
+  EXPECT_GE(t, kill_s);
+  EXPECT_LE(t, kill_s + 0.12 + 0.04 + 0.2) << w.monitor_log;
+  EXPECT_NE(w.monitor_log.find("stale robot 3"), std::string::npos) << w.monitor_log;  // one line on stderr
+  // The report: the whole run sampled, robot 3 silent from the kill on, the error risen.
+  const auto& r = w.report;
+  ASSERT_TRUE(r.is_object()) << w.monitor_log;
+  EXPECT_EQ(r["ended"], "duration reached");
+  EXPECT_EQ(r["samples"].get<int>(), 251) << r.dump();  // t = 0, 0.04, …, 10
+  EXPECT_EQ(r["alarms"]["stale"]["fired"].get<int>(), 1);
+  EXPECT_TRUE(r["failed"].get<bool>());
+  for (const auto& s : r["senders"])
+    if (s["robot"].get<int>() == 3) {
+      EXPECT_LE(s["last_stamp_s"].get<double>(), kill_s + 0.2);
+    }
+  // E(10) as `cotrack launch` computes it from the same odometry (errors.csv's definition), and
+  // risen: robot 3's base ran on alone on its last command (a clean run ends at 3.52 m).
+  EXPECT_NEAR(r["final"]["max_error"].get<double>(), w.summary["final_max_error"].get<double>(), 1e-9);
+  EXPECT_GT(r["final"]["max_error"].get<double>(), 5.0) << r.dump();
+}
+
+TEST(Monitor, ACleanLockstepRunRaisesNoAlarm) {
+  const Watched w = watch("clean", {}, {"--fail-on", "stale,error"});
+  ASSERT_EQ(w.launch_status, 0) << w.launch_log;
+  EXPECT_EQ(w.monitor_status, 0) << w.monitor_log;
+  EXPECT_TRUE(w.events.empty()) << w.monitor_log;
+  const auto& r = w.report;
+  ASSERT_TRUE(r.is_object()) << w.monitor_log;
+  EXPECT_EQ(r["samples"].get<int>(), 251) << r.dump();
+  for (const auto& [rule, a] : r["alarms"].items()) EXPECT_EQ(a["fired"].get<int>(), 0) << rule;
+  EXPECT_FALSE(r["failed"].get<bool>());
+  // Lockstep: every broadcast stamped t_k itself, none missing.
+  for (const auto& s : r["senders"]) {
+    EXPECT_EQ(s["broadcasts"].get<int>(), 251) << s.dump();
+    EXPECT_LE(s["jitter_max_s"].get<double>(), 1e-9) << s.dump();
+    EXPECT_EQ(s["samples_skipped"].get<int>(), 0) << s.dump();
+  }
+  // E(10) is the launch's, from the same odometry: 3.52 m (the paper's example is still converging).
+  EXPECT_NEAR(r["final"]["max_error"].get<double>(), w.summary["final_max_error"].get<double>(), 1e-9);
+  EXPECT_LT(r["final"]["max_error"].get<double>(), 4.0) << r.dump();
+}
+
+TEST(Monitor, WithoutAFleetItNamesWhatNeverCameAndWritesNothing) {
+  testing::LoopbackDomain d;
+  const fs::path dir = scratch("none");
+  testing::ChildProcess monitor({COTRACK_CLI, "monitor", "--domain", d.arg(), "--sim-time", "--wait", "1", "--report",
+                                 (dir / "monitor.json").string(), "--events", (dir / "events.jsonl").string()},
+                                dir / "monitor.log");
+  const std::optional<int> st = monitor.wait_exit(std::chrono::seconds(15));
+  ASSERT_TRUE(st) << monitor.log();
+  EXPECT_EQ(*st, 1) << monitor.log();
+  EXPECT_NE(monitor.log().find("no time origin on rt/cotrack/origin"), std::string::npos) << monitor.log();
+  EXPECT_FALSE(fs::exists(dir / "monitor.json"));
+  EXPECT_FALSE(fs::exists(dir / "events.jsonl"));
+  for (const auto& f : fs::directory_iterator(dir)) EXPECT_EQ(f.path().filename(), "monitor.log");  // no temporaries
+  fs::remove_all(dir);
+}
+
+TEST(Monitor, AnUnknownRuleIsBadInputNamingTheOption) {
+  const testing::ChildResult r = testing::run_child({COTRACK_CLI, "monitor", "--fail-on", "stale,bogus"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--fail-on"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bogus"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace cotrack
