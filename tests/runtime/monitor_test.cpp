@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "support/child_process.hpp"
@@ -123,6 +124,31 @@ TEST(Monitor, ACleanLockstepRunRaisesNoAlarm) {
   // E(10) is the launch's, from the same odometry: 3.52 m (the paper's example is still converging).
   EXPECT_NEAR(r["final"]["max_error"].get<double>(), w.summary["final_max_error"].get<double>(), 1e-9);
   EXPECT_LT(r["final"]["max_error"].get<double>(), 4.0) << r.dump();
+}
+
+TEST(Monitor, SigtermWhileItWatchesWritesItsFiles) {
+  testing::LoopbackDomain d;
+  const fs::path dir = scratch("term");
+  testing::ChildProcess monitor({COTRACK_CLI, "monitor", "--domain", d.arg(), "--sim-time", "--wait", "20", "--report",
+                                 (dir / "monitor.json").string(), "--events", (dir / "events.jsonl").string()},
+                                dir / "monitor.log");
+  testing::ChildProcess fleet({COTRACK_CLI, "launch", "--out", (dir / "run").string(), "--domain", d.arg(),
+                               "--sim-time", "--duration", "60"},  // paced: runs far longer than this test
+                              dir / "launch.log");
+  ASSERT_TRUE(testing::wait_for([&] { return monitor.log().find("hearing the fleet") != std::string::npos; },
+                                std::chrono::seconds(20)))
+      << monitor.log() << fleet.log();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const int status = monitor.stop();  // SIGTERM to the monitor's pid
+  EXPECT_FALSE(monitor.was_killed());
+  EXPECT_EQ(status, 0) << monitor.log();
+  fleet.stop();
+  ASSERT_TRUE(fs::exists(dir / "monitor.json")) << monitor.log();
+  ASSERT_TRUE(fs::exists(dir / "events.jsonl")) << monitor.log();  // no alarm: empty, but there
+  const nlohmann::json r = nlohmann::json::parse(testing::slurp(dir / "monitor.json"));
+  EXPECT_EQ(r["ended"], "interrupted");
+  EXPECT_GT(r["samples"].get<int>(), 0) << r.dump();
+  fs::remove_all(dir);
 }
 
 TEST(Monitor, WithoutAFleetItNamesWhatNeverCameAndWritesNothing) {
