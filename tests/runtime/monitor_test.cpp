@@ -44,7 +44,7 @@ Watched watch(const std::string& name, const std::vector<std::string>& launch_ex
   const fs::path dir = scratch(name);
   std::vector<std::string> mon{COTRACK_CLI, "monitor", "--domain", d.arg(), "--sim-time", "--duration", "10",
                                "--report", (dir / "monitor.json").string(), "--events",
-                               (dir / "events.jsonl").string(), "--wait", "20"};
+                               (dir / "events.jsonl").string(), "--wait", "60"};  // bounded, and room for a sanitizer build
   mon.insert(mon.end(), monitor_extra.begin(), monitor_extra.end());
   testing::ChildProcess monitor(mon, dir / "monitor.log");
   std::vector<std::string> launch{COTRACK_CLI, "launch", "--out", (dir / "run").string(), "--domain", d.arg(),
@@ -52,7 +52,7 @@ Watched watch(const std::string& name, const std::vector<std::string>& launch_ex
   launch.insert(launch.end(), launch_extra.begin(), launch_extra.end());
   testing::ChildProcess fleet(launch, dir / "launch.log");
   Watched w;
-  const std::optional<int> ls = fleet.wait_exit(std::chrono::seconds(60));
+  const std::optional<int> ls = fleet.wait_exit(std::chrono::seconds(120));
   w.launch_status = ls ? *ls : fleet.stop();
   const std::optional<int> ms = monitor.wait_exit(std::chrono::seconds(10));
   w.monitor_status = ms ? *ms : monitor.stop();
