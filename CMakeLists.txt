@@ -111,7 +111,7 @@ include(cmake/view.cmake)
 # ---- the command line --------------------------------------------------------
 set(COTRACK_APP_SOURCES
   analyze_command.cpp budget.cpp compare_command.cpp fleet_command.cpp launch_command.cpp
-  leader_command.cpp main.cpp node_command.cpp plant_command.cpp plot_command.cpp plotting.cpp
+  leader_command.cpp main.cpp monitor_command.cpp node_command.cpp plant_command.cpp plot_command.cpp plotting.cpp
   run_command.cpp scenario_args.cpp security_command.cpp sweep_command.cpp terminal.cpp validate_command.cpp
   view_command.cpp)
 list(TRANSFORM COTRACK_APP_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/apps/cotrack/)

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "cotrack/analysis/run_metrics.hpp"
-#include "cotrack/io/run_report.hpp"
+#include "cotrack/analysis/follower_errors.hpp"
 #include "cotrack/model/pose.hpp"
 #include "cotrack/sim/run_contract.hpp"
 
