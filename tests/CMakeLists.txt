@@ -4,7 +4,8 @@ include(GoogleTest)
 # Every tests/<layer>/*_test.cpp becomes part of one GoogleTest binary per layer, which links
 # only that layer's library (and through it the layers below): a test of a layer uses nothing
 # above it (cmake/check_layers.cmake checks its includes too). tests/cli runs the command line
-# and links no layer, only cotrack_base for the external headers (JSON, YAML).
+# and links only cotrack_model (and below: the random generator of its random scenarios, the
+# formation error it recomputes from errors.csv) besides the external headers (JSON, YAML).
 set(COTRACK_TEST_LAYERS random model leader graph control sim analysis study io use runtime view cli)
 foreach(layer IN LISTS COTRACK_TEST_LAYERS)
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
@@ -12,7 +13,7 @@ foreach(layer IN LISTS COTRACK_TEST_LAYERS)
     add_executable(test_${layer} ${layer_sources})
     target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     if(layer STREQUAL "cli")
-      target_link_libraries(test_${layer} PRIVATE cotrack_base GTest::gtest_main)
+      target_link_libraries(test_${layer} PRIVATE cotrack_model GTest::gtest_main)
     else()
       target_link_libraries(test_${layer} PRIVATE cotrack_${layer} GTest::gtest_main)
     endif()

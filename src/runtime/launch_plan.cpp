@@ -112,10 +112,13 @@ NodeLayout choose_layout(int robots, const LaunchOptions& o, bool faults) {
     return l;
   }
   l.automatic = true;
-  if (faults) {
+  if (faults || o.pass_enclaves) {
     l.robots_per_process = 1;
     l.processes = robots;
-    l.why = fmt::format("auto: one node process per robot ({}), as faults on purpose need", robots);
+    l.why = faults ? fmt::format("auto: one node process per robot ({}), as faults on purpose need", robots)
+                   : fmt::format("auto: one node process per robot ({}), each under its own enclave (DDS Security: "
+                                 "a host of several robots would hold the union of their permissions)",
+                                 robots);
     if (l.processes > cores)
       l.warning = fmt::format("{} node processes on {} usable core(s): they wake together at each t_k", l.processes,
                               cores);

@@ -363,7 +363,9 @@ TEST(Launch, RealTimeFleetOfFourStaysCloseToTheInProcessRunFor20Seconds) {
   const double deviation = l["deviation_from_simulation_m"].get<double>();
   EXPECT_LT(deviation, one_sample_old / 10) << deviation << " vs " << one_sample_old << "\n" << got.history << r.log;
   // The CPUs were kept from deep idle (runtime/cpu_latency.hpp) where the test may ask it.
-  if (::access("/dev/cpu_dma_latency", W_OK) == 0) EXPECT_EQ(l["cpu_latency_us"], 0) << l.dump();
+  if (::access("/dev/cpu_dma_latency", W_OK) == 0) {
+    EXPECT_EQ(l["cpu_latency_us"], 0) << l.dump();
+  }
   EXPECT_GE(l["outputs"].get<int>(), 500);  // t = 0, 0.04, …, 20 (the very last may come after the stop)
   EXPECT_DOUBLE_EQ(l["odom_lead_s"].get<double>(), 0.005);  // runtime/plant.hpp: 100 Hz odometry, 50 Hz cmd_vel
   // Every node took every sample of [0, 20 s] (501) — a restarted or stalled one would skip.

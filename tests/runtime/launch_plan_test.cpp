@@ -115,6 +115,11 @@ TEST(LaunchPlan, TheAutomaticLayoutHostsTheRobotsOneProcessPerUsableCore) {
   EXPECT_EQ(faults.robots_per_process, 1);
   EXPECT_EQ(faults.processes, 4);
   EXPECT_FALSE(faults.warning.empty());
+  LaunchOptions secured = options();
+  secured.nodes_per_process = 0;
+  secured.usable_cores = 2;
+  secured.pass_enclaves = true;  // DDS Security: one enclave per robot
+  EXPECT_EQ(choose_layout(4, secured, false).processes, 4);
   const NodeLayout given = layout(1, 2);
   EXPECT_FALSE(given.automatic);
   EXPECT_EQ(given.processes, 4);

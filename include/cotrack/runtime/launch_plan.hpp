@@ -99,8 +99,9 @@ struct NodeLayout {
 /// the robots spread evenly in consecutive blocks, as a ROS 2 component container hosts several
 /// nodes — on one machine, twenty processes waking at each t_k on two cores fight over them
 /// (docs/runtime.md, "One machine, many robots") — except with faults on purpose, which need one
-/// robot per process (a killed node takes its process's other robots with it). A given number
-/// is kept, with a warning when it makes more node processes than there are cores.
+/// robot per process (a killed node takes its process's other robots with it), and under DDS
+/// Security (pass_enclaves), where each robot's node keeps its own enclave and least privilege.
+/// A given number is kept, with a warning when it makes more node processes than there are cores.
 NodeLayout choose_layout(int robots, const LaunchOptions& options, bool faults);
 
 struct LaunchPlan {
