@@ -123,11 +123,12 @@ fs::path run_in_process(const std::string& name, double t_final, const std::stri
   return out;
 }
 
-/// The real-time claim is conditional on a machine that wakes the nodes on time. A node's
-/// sampling jitter p99 was 0.2–0.72 ms in every launch on a machine that did (docs/runtime.md,
-/// "CI that does not flake": 100 launches, optimised and under ASan); in the launches that lost
-/// that (a virtual machine whose host stalled it) it was 3–6 ms. So a launch whose worst node had
-/// a jitter p99 above 2 ms (almost 3 times the largest on time) is no evidence either way.
+/// The real-time claim is conditional on a machine that wakes the nodes on time. In 100 launches
+/// (docs/runtime.md, "CI that does not flake") the worst node's sampling jitter p99 had a median
+/// of 0.35 ms optimised and 0.78 ms under ASan, and all 100 were within the bound (the worst
+/// 18.0 mm); the launches a stalled host spoiled had 3.1–5.9 ms (CI's failure: 5.92 ms). So a
+/// launch over the bound whose worst node had a jitter p99 above 2 ms (2.5 times the ASan
+/// median) is no evidence either way, and is launched again.
 constexpr double kMachineKeptTimeJitterS = 2e-3;
 
 struct RealTimeLaunch {
