@@ -15,12 +15,12 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "cotrack/analysis/quantile.hpp"
 #include "cotrack/error.hpp"
 #include "cotrack/io/run_writer.hpp"
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/fleet_monitor.hpp"
 #include "cotrack/runtime/monitor_process.hpp"
+#include "cotrack/runtime/monitor_report.hpp"
 #include "cotrack/runtime/ros_graph.hpp"
 #include "dds_args.hpp"
 
@@ -60,96 +60,6 @@ void positive(double v, const char* option, bool zero_ok = false) {
     throw InputError({option, 0, ""}, zero_ok ? "expected a number >= 0" : "expected a number > 0");
 }
 
-nlohmann::ordered_json event_json(const runtime::MonitorEvent& e) {
-  return {{"t_s", e.t_s}, {"robot", e.robot}, {"rule", e.rule}, {"value", e.value}, {"limit", e.limit}};
-}
-
-double max_abs(const std::vector<double>& v) {
-  double m = 0;
-  for (double x : v) m = std::max(m, std::abs(x));
-  return v.empty() ? std::numeric_limits<double>::quiet_NaN() : m;
-}
-
-std::vector<double> abs_of(std::vector<double> v) {
-  for (double& x : v) x = std::abs(x);
-  return v;
-}
-
-nlohmann::ordered_json report_json(const Scenario& s, const MonitorArgs& a, const runtime::FleetMonitor& m,
-                                   const runtime::MonitorOutcome& outcome, const std::vector<std::string>& fail_on,
-                                   bool failed) {
-  nlohmann::ordered_json j;
-  j["scenario"] = s.name;
-  j["clock"] = a.sim_time ? "sim" : "system";
-  j["ended"] = runtime::end_name(outcome.end);
-  j["last_clock_s"] = outcome.last_clock_s;
-  j["samples"] = m.samples();
-  j["samples_skipped"] = m.skipped();
-  const runtime::MonitorLimits& l = m.limits();
-  j["limits"] = {{"period_s", l.period_s},
-                 {"stale_after_s", l.stale_after_s},
-                 {"sampling_tolerance_s", l.sampling_tolerance_s},
-                 {"error_limit", l.error_limit}};
-  if (m.last()) {
-    const runtime::MonitorSample& last = *m.last();
-    nlohmann::ordered_json robots = nlohmann::ordered_json::array();
-    for (std::size_t i = 0; i < last.errors.size(); ++i) {
-      const FormationError& e = last.errors[i];
-      robots.push_back({{"robot", s.robots[i].id}, {"ex", e.ex}, {"ey", e.ey}, {"etheta", e.etheta},
-                        {"norm", formation_error_norm(e)}});
-    }
-    j["final"] = {{"t_s", last.t}, {"max_error", last.max_error}, {"errors", robots}};
-  } else {
-    j["final"] = nullptr;
-  }
-  j["peak_max_error"] = m.peak_error();
-  nlohmann::ordered_json odom = nlohmann::ordered_json::array();
-  for (std::size_t r = 0; r < m.tracks().size(); ++r) odom.push_back({{"node", r}, {"messages", m.tracks()[r].heard().size()}});
-  j["odometry"] = odom;
-  nlohmann::ordered_json senders = nlohmann::ordered_json::array();
-  for (const runtime::SenderStats& st : m.sender_stats()) {
-    const std::vector<double> off = abs_of(st.offsets_s);
-    std::vector<double> dev;
-    for (double iv : st.intervals_s) dev.push_back(std::abs(iv - l.period_s));
-    senders.push_back({{"robot", st.robot},
-                       {"broadcasts", st.broadcasts},
-                       {"samples_skipped", st.gaps},
-                       {"last_stamp_s", st.last_stamp_s ? nlohmann::ordered_json(*st.last_stamp_s) : nullptr},
-                       {"jitter_p50_s", quantile(off, 0.5)},
-                       {"jitter_p99_s", quantile(off, 0.99)},
-                       {"jitter_max_s", max_abs(st.offsets_s)},
-                       {"interval_deviation_p99_s", quantile(dev, 0.99)},
-                       {"interval_deviation_max_s", max_abs(dev)},
-                       {"latency_p50_s", quantile(st.latencies_s, 0.5)},
-                       {"latency_max_s", st.latencies_s.empty() ? std::numeric_limits<double>::quiet_NaN()
-                                                                : quantile(st.latencies_s, 1.0)},
-                       {"max_age_s", st.max_age_s}});
-  }
-  j["senders"] = senders;
-  // Per edge j → i: what the monitor heard of j's broadcasts, the same for every receiver of j
-  // (the monitor sees the senders, not the receivers' deliveries).
-  nlohmann::ordered_json edges = nlohmann::ordered_json::array();
-  for (const Edge& e : s.graph.edges())
-    for (const runtime::SenderStats& st : m.sender_stats())
-      if (st.robot == e.from)
-        edges.push_back({{"from", e.from},
-                         {"to", e.to},
-                         {"max_age_s", st.max_age_s},
-                         {"latency_p50_s", quantile(st.latencies_s, 0.5)}});
-  j["edges"] = edges;
-  nlohmann::ordered_json alarms;
-  for (const char* rule : runtime::kMonitorRules) {
-    std::size_t fired = 0;
-    for (const auto& e : m.events()) fired += e.rule == rule;
-    alarms[rule] = {{"fired", fired}, {"violations", m.violations(rule)}};
-  }
-  j["alarms"] = alarms;
-  j["fail_on"] = fail_on;
-  j["failed"] = failed;
-  j["rejected_messages"] = outcome.rejected;
-  return j;
-}
-
 int run(const MonitorArgs& a) {
   const Scenario scenario = load_scenario(a.scenario);
   const std::vector<std::string> fail_on = parse_fail_on(a.fail_on);
@@ -183,7 +93,7 @@ int run(const MonitorArgs& a) {
                e.robot == 0 ? "leader" : "robot ", e.robot == 0 ? std::string() : std::to_string(e.robot), e.value,
                e.limit);
     std::fflush(stderr);
-    if (events) events->write(event_json(e).dump() + "\n");
+    if (events) events->write(runtime::to_json(e).dump() + "\n");
   };
   auto info = [](const std::string& line) {
     fmt::print("{}\n", line);
@@ -203,7 +113,7 @@ int run(const MonitorArgs& a) {
   bool failed = false;
   for (const std::string& r : fail_on) failed = failed || fired.count(r) > 0;
   if (events) events->close();
-  if (!a.report.empty()) write_json(a.report, report_json(scenario, a, monitor, outcome, fail_on, failed));
+  if (!a.report.empty()) write_json(a.report, runtime::monitor_report_json(scenario, a.sim_time, monitor, outcome, fail_on, failed));
   const auto& last = monitor.last();
   fmt::print("cotrack monitor: {} samples ({}); {} alarm(s); E = {} at t = {} s\n", monitor.samples(),
              runtime::end_name(outcome.end), monitor.events().size(),

@@ -10,6 +10,7 @@
 #include "cotrack/analysis/drive_metrics.hpp"
 #include "cotrack/analysis/run_metrics.hpp"
 #include "cotrack/sim/closed_loop.hpp"
+#include "support/drive_scenarios.hpp"
 #include "support/paper_scenario.hpp"
 
 namespace cotrack {
@@ -17,30 +18,9 @@ namespace {
 
 using testing::paper_scenario;
 
-Scenario with_drive(Scenario s, const DriveSpec& d) {
-  for (RobotSpec& r : s.robots) r.drive = d;
-  return s;
-}
-
-/// One robot on the leader's pose, the leader on the x axis with v0 = `v0`, ω0 = 0.
-Scenario straight_line(Law law, const char* v0, double t_final, double period) {
-  return Scenario{"line",
-                  LeaderReference({0, 0, 0}, Expression::of_time(v0, {"test", 0, "leader.v"}),
-                                  Expression::of_time("0", {"test", 0, "leader.omega"})),
-                  {{1, {0, 0, 0}, {0, 0}, std::nullopt}},
-                  Digraph(1, {{0, 1, 1.0}}),
-                  ControllerSpec{law, Gains{1.0, 0.5}, period},
-                  SimulationSpec{t_final, period, 1e-12, 1e-12},
-                  AnalysisSpec{},
-                  Imperfections{},
-                  0,
-                  "test",
-                  RuntimeSpec{},
-                  BodiesSpec{}};
-}
-
-// r = 0.1 m, L = 0.5 m: the wheels' limit m gives v_max = 0.1·m.
-DriveSpec wheels(double max_wheel_speed, Saturation s = Saturation::clip) { return {0.1, 0.5, max_wheel_speed, s, ""}; }
+using testing::straight_line;
+using testing::wheels;
+using testing::with_drive;
 
 TEST(DriveRun, ThePaperScenarioWithSaturationStillConverges) {
   // Wheels up to 50 rad/s on r = 0.1 m: 5 m/s straight, above the leader's 4.07 m/s, so the

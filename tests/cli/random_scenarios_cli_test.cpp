@@ -1,5 +1,5 @@
 // A handful of the property test's random scenarios (tests/support/random_scenario.hpp;
-// the few hundred run in process: tests/study/random_scenarios_test.cpp) through the command
+// the few hundred run in process: tests/use/random_scenarios_test.cpp) through the command
 // line: run, analyze, sweep and compare each end within a wall-time bound with a documented
 // exit status (0 ok, 1 diverged, 2 bad input; never an internal error or a signal), and
 // exit 1 ⇔ summary.json's diverged (the divergence rule: kept outputs within the bound),
@@ -25,7 +25,12 @@ using cotrack::testing::CommandResult;
 using cotrack::testing::TempDir;
 using json = nlohmann::json;
 
-constexpr double kWallBoundS = 30.0;  // per command, on a loaded 2-core machine
+// Not a speed claim but "it ends": a command that hangs (a search without its budget, a loop
+// that never reaches t_final) fails here instead of at ctest's 600 s timeout. Measured on these
+// eight scenarios (2026-12-21, 2 cores): the slowest command, analyze with its 0.5 s empirical
+// budget, took 0.50 s optimised and 0.63 s under ASan; 30 s leaves 48 times that for a loaded
+// CI machine.
+constexpr double kWallBoundS = 30.0;
 
 CommandResult timed(const std::string& args) {
   const auto start = std::chrono::steady_clock::now();

@@ -12,47 +12,18 @@
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/fleet_engine.hpp"
 #include "cotrack/study/sweep.hpp"
+#include "support/engine_runs.hpp"
 #include "support/paper_scenario.hpp"
 
 namespace cotrack {
 namespace {
 
+using testing::core_run;
+using testing::CoreRun;
+using testing::EngineRun;
+using testing::engine_run;
+using testing::max_deviation;
 using testing::paper_scenario;
-
-struct EngineRun {
-  std::vector<Pose> final;  // world poses at t_final, leader first
-  NodeTraffic traffic;
-};
-
-EngineRun engine_run(const Scenario& s, int threads = 1) {
-  FleetEngineOptions o;
-  o.threads = threads;
-  FleetEngine e = FleetEngine::from_scenario(s, o);
-  e.run();
-  EngineRun r;
-  for (int i = 0; i <= e.num_robots(); ++i) r.final.push_back(e.world_pose(i));
-  r.traffic = e.traffic();
-  return r;
-}
-
-struct CoreRun {
-  std::vector<Pose> final;
-  SimulationReport report;
-};
-
-CoreRun core_run(const Scenario& s) {
-  CoreRun r;
-  r.report = simulate(s, [&](const Sample& x) { r.final.assign(x.poses.begin(), x.poses.end()); });
-  return r;
-}
-
-double max_deviation(const std::vector<Pose>& a, const std::vector<Pose>& b) {
-  EXPECT_EQ(a.size(), b.size());
-  double d = 0;
-  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
-    d = std::max({d, std::abs(a[i].x - b[i].x), std::abs(a[i].y - b[i].y), std::abs(a[i].theta - b[i].theta)});
-  return d;
-}
 
 TEST(FleetEngineNetwork, SweepRunsDrawTheirOwnImperfectionsAndRefusedKeysGoToTheGeneralSimulator) {
   auto sweep_of = [](const Imperfections& imp) {

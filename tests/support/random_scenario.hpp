@@ -1,5 +1,5 @@
 #pragma once
-// Random scenarios for the property tests (tests/study/random_scenarios_test.cpp in process,
+// Random scenarios for the property tests (tests/use/random_scenarios_test.cpp in process,
 // tests/cli/random_scenarios_cli_test.cpp through the command line): a seeded generator of
 // small scenario files — 1 to 4 robots, horizons of 1 to 12 s — that roam the format's main
 // axes: the four laws, constant and time-varying leaders, random digraphs (most with a
