@@ -33,7 +33,7 @@ struct PlantArgs {
   double duration = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
 };
 
-void log_line(const std::string& line) {
+void print_line(const std::string& line) {
   fmt::print("{}\n", line);
   std::fflush(stdout);
 }
@@ -71,7 +71,7 @@ int run(const PlantArgs& a) {
                           : fmt::format("publishing rt/clock in steps of {} s at {}× real time", o.clock_step_s,
                                         o.real_time_factor));
   std::fflush(stdout);
-  const runtime::PlantReport r = runtime::run_plant(participant, scenario, o, log_line);
+  const runtime::PlantReport r = runtime::run_plant(participant, scenario, o, print_line);
   fmt::print("cotrack plant: stopped after {:.3f} s: {} commands applied ({} saturated by a drive), {} rejected, {} odometry, "
              "{} clock messages{}\n",
              r.ran_s, r.commands, r.saturated, r.rejected, r.odometry, r.clock,

@@ -1,6 +1,7 @@
 #include "cotrack/runtime/monitor_process.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -23,13 +24,7 @@ using Wall = std::chrono::steady_clock;
 constexpr const char* kMonitorNodeName = "cotrack_monitor";
 /// Deep enough for every message between two looks, even when an unpaced lockstep fleet runs
 /// far faster than the wall (best effort: a reader that overflows loses the oldest).
-constexpr int kDepth = 4000;
-
-std::string joined(const std::vector<std::string>& parts) {
-  std::string out;
-  for (const std::string& p : parts) out += (out.empty() ? "" : ", ") + p;
-  return out;
-}
+constexpr int kMonitorDepth = 4000;
 
 }  // namespace
 
@@ -53,14 +48,14 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
   OriginListener origin_listener(participant);
   FleetClock clock(participant, o.sim_time ? ClockSource::sim : ClockSource::system);
   std::vector<Reader<wire::Odometry>> odom;
-  odom.emplace_back(participant, TopicNames::leader_odom(), QosProfile::subscribe_best_effort(kDepth));
-  for (int i = 1; i <= n; ++i) odom.emplace_back(participant, topics.odom(i), QosProfile::subscribe_best_effort(kDepth));
+  odom.emplace_back(participant, TopicNames::leader_odom(), QosProfile::subscribe_best_effort(kMonitorDepth));
+  for (int i = 1; i <= n; ++i) odom.emplace_back(participant, topics.odom(i), QosProfile::subscribe_best_effort(kMonitorDepth));
   // Broadcasts are published best effort, keep-last 1; a reader may keep more (history depth
   // plays no part in matching), so none is overwritten between two looks.
   std::vector<Reader<wire::Broadcast>> casts;
   for (const int j : monitor.senders())
     casts.emplace_back(participant, j == 0 ? TopicNames::leader_broadcast() : topics.broadcast(j),
-                       QosProfile::subscribe_best_effort(kDepth));
+                       QosProfile::subscribe_best_effort(kMonitorDepth));
   WaitSet waitset(participant);
   for (const auto& r : odom) waitset.attach(r);
   for (const auto& r : casts) waitset.attach(r);
@@ -91,8 +86,8 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
     std::vector<std::string> unheard;
     for (std::size_t r = 0; r < odom.size(); ++r)
       if (!odom_heard[r]) unheard.push_back(odom[r].topic());
-    if (!unheard.empty()) what.push_back("no odometry on " + joined(unheard));
-    return joined(what);
+    if (!unheard.empty()) what.push_back("no odometry on " + fmt::format("{}", fmt::join(unheard, ", ")));
+    return fmt::format("{}", fmt::join(what, ", "));
   };
   // Everything waiting, into the monitor; returns the fleet's clock now (seconds since the
   // origin; -inf before the first /clock).

@@ -1,5 +1,6 @@
 // Tests of the measurements of Assumptions 1–2 (include/cotrack/analysis/assumptions.hpp).
 #include "cotrack/analysis/assumptions.hpp"
+#include "support/paper_scenario.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +14,8 @@
 namespace cotrack::analysis {
 namespace {
 
-double paper_omega0(double t) { return 0.8 - 1.0 / std::sqrt(400.0 * t + 800.0); }
-double paper_omega0_dot(double t) { return 200.0 * std::pow(400.0 * t + 800.0, -1.5); }
+using cotrack::testing::paper_omega0;
+using cotrack::testing::paper_omega0_dot;
 
 // ∫ ω0² for the paper's leader: ω0² = 0.64 − 1.6 u^{−1/2} + u^{−1}, u = 400τ + 800.
 double paper_window(double t, double T) {

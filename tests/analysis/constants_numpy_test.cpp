@@ -21,14 +21,15 @@
 #include "cotrack/analysis/assumptions.hpp"
 #include "cotrack/analysis/certificates.hpp"
 #include "cotrack/graph/digraph.hpp"
+#include "support/paper_scenario.hpp"
 
 namespace cotrack::analysis {
 namespace {
 
 using nlohmann::json;
 
-double paper_omega0(double t) { return 0.8 - 1.0 / std::sqrt(400.0 * t + 800.0); }
-double paper_omega0_dot(double t) { return 200.0 * std::pow(400.0 * t + 800.0, -1.5); }
+using cotrack::testing::paper_omega0;
+using cotrack::testing::paper_omega0_dot;
 
 json num(double x) {
   if (std::isfinite(x)) return x;

@@ -1,5 +1,6 @@
 // Tests of the Lyapunov functions (include/cotrack/analysis/lyapunov.hpp).
 #include "cotrack/analysis/lyapunov.hpp"
+#include "support/paper_scenario.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +12,7 @@
 namespace cotrack::analysis {
 namespace {
 
-double paper_omega0(double t) { return 0.8 - 1.0 / std::sqrt(400.0 * t + 800.0); }
+using cotrack::testing::paper_omega0;
 
 TEST(Lyapunov, W3ClosedFormEqualsQuadrature) {
   for (double W2v : {1e-9, 1e-6, 1e-3, 0.1, 0.3, 0.4999, 0.5, 0.5001, 1.0, 2.5, 7.0, 30.0, 200.0}) {

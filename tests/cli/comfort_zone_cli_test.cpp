@@ -17,20 +17,14 @@ namespace {
 namespace fs = std::filesystem;
 using cotrack::testing::ChildLimits;
 using cotrack::testing::ChildResult;
-using cotrack::testing::run_child;
+using cotrack::testing::run_cotrack;
 using cotrack::testing::TempDir;
 
-ChildResult cli(std::vector<std::string> args, double timeout_s = 60) {
-  args.insert(args.begin(), COTRACK_CLI);
-  ChildLimits limits;
-  limits.timeout_s = timeout_s;
-  return run_child(args, limits);
-}
 
 bool has(const std::string& text, const std::string& fragment) { return text.find(fragment) != std::string::npos; }
 
 TEST(ComfortZoneCli, AStraightLineLeaderIsReportedNotFatal) {
-  const ChildResult r = cli({"analyze", "--no-empirical", "--set", "leader.omega=0"});
+  const ChildResult r = run_cotrack({"analyze", "--no-empirical", "--set", "leader.omega=0"});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(has(r.err, "internal error")) << r.err;
   EXPECT_TRUE(has(r.out, "not persistently exciting")) << r.out;
@@ -48,17 +42,17 @@ TEST(ComfortZoneCli, AStraightLineLeaderIsReportedNotFatal) {
 
 TEST(ComfortZoneCli, AStraightLineRunSaysLateralErrorNeedNotConverge) {
   TempDir tmp;
-  const ChildResult r = cli({"run", "--set", "leader.omega=0", "--out", (tmp.path() / "out").string()});
+  const ChildResult r = run_cotrack({"run", "--set", "leader.omega=0", "--out", (tmp.path() / "out").string()});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(has(r.out, "lateral error need not converge")) << r.out;
   // The paper's own leader gets no such note.
-  const ChildResult paper = cli({"run", "--out", (tmp.path() / "paper").string()});
+  const ChildResult paper = run_cotrack({"run", "--out", (tmp.path() / "paper").string()});
   EXPECT_EQ(paper.status, 0) << paper.err;
   EXPECT_FALSE(has(paper.out, "need not converge")) << paper.out;
 }
 
 TEST(ComfortZoneCli, SineLeaderIsPersistentlyExciting) {
-  const ChildResult r = cli({"analyze", "--no-empirical", "--set", "leader.omega=sin(t)"});
+  const ChildResult r = run_cotrack({"analyze", "--no-empirical", "--set", "leader.omega=sin(t)"});
   EXPECT_EQ(r.status, 0) << r.err;
   // T = 2π/ω̄ = 2π, μ = π (the paper's windows start at t >= 0).
   EXPECT_TRUE(has(r.out, "T  = 6.28319 s (default 2π/ω̄),  μ = inf_(t≥0) ∫_t^(t+T) ω0² = 3.14159   pass")) << r.out;
@@ -66,14 +60,14 @@ TEST(ComfortZoneCli, SineLeaderIsPersistentlyExciting) {
 }
 
 TEST(ComfortZoneCli, AFastTurningLeaderIsRefusedUpFront) {
-  const ChildResult r = cli({"analyze", "--no-empirical", "--set", "leader.omega=1e6"}, 30);
+  const ChildResult r = run_cotrack({"analyze", "--no-empirical", "--set", "leader.omega=1e6"}, 30);
   EXPECT_FALSE(r.timed_out);
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(has(r.err, "<embedded paper scenario>: leader.omega: the leader would turn about 1e+08 rad")) << r.err;
   EXPECT_TRUE(has(r.err, "--force")) << r.err;
   EXPECT_LT(r.elapsed_s, 5.0);
   TempDir tmp;
-  const ChildResult run = cli({"run", "--set", "leader.omega=1e6", "--out", (tmp.path() / "out").string()}, 30);
+  const ChildResult run = run_cotrack({"run", "--set", "leader.omega=1e6", "--out", (tmp.path() / "out").string()}, 30);
   EXPECT_EQ(run.status, 2);
   EXPECT_TRUE(has(run.err, "leader.omega: ")) << run.err;
   EXPECT_FALSE(fs::exists(tmp.path() / "out"));
@@ -82,7 +76,7 @@ TEST(ComfortZoneCli, AFastTurningLeaderIsRefusedUpFront) {
 TEST(ComfortZoneCli, AStiffHeadingGainStopsAsDivergedAndSaysWhy) {
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
-  const ChildResult r = cli({"run", "--set", "controller.komega=1e6", "--out", out.string()}, 60);
+  const ChildResult r = run_cotrack({"run", "--set", "controller.komega=1e6", "--out", out.string()}, 60);
   EXPECT_FALSE(r.timed_out);
   EXPECT_EQ(r.status, 1) << r.err;  // diverged: the outputs up to there are kept
   EXPECT_TRUE(has(r.err, "beyond the heading limit")) << r.err;
@@ -95,7 +89,7 @@ TEST(ComfortZoneCli, AStiffHeadingGainStopsAsDivergedAndSaysWhy) {
 TEST(ComfortZoneCli, AStiffContinuousLawIsRefusedNamingTheGain) {
   // Dormand–Prince needs h·|λ| < 3.3: kω = 1e6 on this graph is about 5e8 robot-steps.
   TempDir tmp;
-  const ChildResult r = cli({"run", "--set", "controller.law=continuous", "--set", "controller.komega=1e6", "--out",
+  const ChildResult r = run_cotrack({"run", "--set", "controller.law=continuous", "--set", "controller.komega=1e6", "--out",
                              (tmp.path() / "out").string()});
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(has(r.err, "<embedded paper scenario>: controller.komega: cotrack run would simulate 4.85e+08 robot-samples"))
@@ -115,11 +109,11 @@ TEST(ComfortZoneCli, ManyRobotsSkipOrRefuseTheCubicDecompositions) {
   text += edges + "controller: {law: sampled, kv: 1, komega: 0.5, period: 0.1}\nsimulation: {t_final: 1}\n";
   const fs::path file = tmp.path() / "chain.yaml";
   std::ofstream(file) << text;
-  const ChildResult v = cli({"validate", file.string()}, 30);
+  const ChildResult v = run_cotrack({"validate", file.string()}, 30);
   EXPECT_EQ(v.status, 0) << v.err;
   EXPECT_TRUE(has(v.out, "not computed for 1001 robots")) << v.out;
   EXPECT_LT(v.elapsed_s, 5.0);
-  const ChildResult a = cli({"analyze", "--no-empirical", file.string()}, 30);
+  const ChildResult a = run_cotrack({"analyze", "--no-empirical", file.string()}, 30);
   EXPECT_EQ(a.status, 2);
   EXPECT_TRUE(has(a.err, file.string() + ": robots: cotrack analyze would decompose dense 1001x1001 matrices")) << a.err;
 }

@@ -18,47 +18,24 @@
 #include <vector>
 
 #include "cli/cli_support.hpp"
+#include "support/csv_files.hpp"
+#include "support/text_files.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using cotrack::testing::run_command;
+using cotrack::testing::csv_column;
+using cotrack::testing::csv_rows;
+using cotrack::testing::read_json;
+using cotrack::testing::slurp;
 using cotrack::testing::TempDir;
 using json = nlohmann::json;
 
 const std::string kHexagon = std::string(COTRACK_SOURCE_DIR) + "/tests/cli/data/hexagon.yaml";
 const std::string kAt16 = " --set controller.period=1.6 --set simulation.output_period=1.6";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
-json read_json(const fs::path& p) { return json::parse(slurp(p)); }
-
-/// The rows of a CSV, split at commas (no quoting in cotrack's CSVs).
-std::vector<std::vector<std::string>> csv(const fs::path& p) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(slurp(p));
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::string cell;
-    std::istringstream l(line);
-    while (std::getline(l, cell, ',')) cells.push_back(cell);
-    if (!line.empty() && line.back() == ',') cells.push_back("");
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
-std::size_t column(const std::vector<std::string>& header, const std::string& name) {
-  for (std::size_t c = 0; c < header.size(); ++c)
-    if (header[c] == name) return c;
-  ADD_FAILURE() << "no column " << name;
-  return 0;
-}
 
 TEST(DivergenceCli, EveryConsumerReportsTheHexagonDivergingBelowItsThetaLimit) {
   TempDir tmp;
@@ -99,29 +76,29 @@ TEST(DivergenceCli, EveryConsumerReportsTheHexagonDivergingBelowItsThetaLimit) {
   {
     const auto r = run_command("sweep " + kHexagon + kAt16 + " --runs 1 --threads 1 --out " + (d / "sweep.csv").string());
     EXPECT_EQ(r.status, 0) << r.output;
-    const auto rows = csv(d / "sweep.csv");
+    const auto rows = csv_rows(d / "sweep.csv");
     ASSERT_EQ(rows.size(), 2u);
-    EXPECT_EQ(rows[1][column(rows[0], "diverged")], "1");
-    EXPECT_EQ(rows[1][column(rows[0], "threshold")], "0.001");
+    EXPECT_EQ(rows[1][csv_column(rows[0], "diverged")], "1");
+    EXPECT_EQ(rows[1][csv_column(rows[0], "threshold")], "0.001");
   }
   // cotrack compare: the diverged column and exit 1.
   {
     const auto r = run_command("compare " + kHexagon + kAt16 + " --laws sampled --out " + (d / "compare").string());
     EXPECT_EQ(r.status, 1) << r.output;
-    const auto rows = csv(d / "compare" / "compare.csv");
+    const auto rows = csv_rows(d / "compare" / "compare.csv");
     ASSERT_EQ(rows.size(), 2u);
-    EXPECT_EQ(rows[1][column(rows[0], "diverged")], "1");
+    EXPECT_EQ(rows[1][csv_column(rows[0], "diverged")], "1");
   }
   // analyze's period sweep (the empirical search's trials): not converged, max error inf.
   {
     const auto r = run_command("analyze " + kHexagon + " --no-empirical --sweep-period 1.5:1.6:2 --out " +
                                (d / "analyze").string());
     EXPECT_EQ(r.status, 0) << r.output;
-    const auto rows = csv(d / "analyze" / "sampling.csv");
+    const auto rows = csv_rows(d / "analyze" / "sampling.csv");
     ASSERT_EQ(rows.size(), 3u);
     EXPECT_EQ(rows[2][0], "1.6");
-    EXPECT_EQ(rows[2][column(rows[0], "max_error")], "inf");
-    EXPECT_EQ(rows[2][column(rows[0], "converged")], "0");
+    EXPECT_EQ(rows[2][csv_column(rows[0], "max_error")], "inf");
+    EXPECT_EQ(rows[2][csv_column(rows[0], "converged")], "0");
   }
 }
 
@@ -149,10 +126,10 @@ TEST(DivergenceCli, TheThresholdScalesWithTheFormationAndEveryReportNamesIt) {
   r = run_command("sweep " + kHexagon + " --set analysis.threshold=0.02 --runs 1 --threads 1 --out " +
                   (d / "sweep.csv").string());
   ASSERT_EQ(r.status, 0) << r.output;
-  const auto rows = csv(d / "sweep.csv");
+  const auto rows = csv_rows(d / "sweep.csv");
   ASSERT_EQ(rows.size(), 2u);
-  EXPECT_EQ(rows[1][column(rows[0], "threshold")], "0.02");
-  EXPECT_FALSE(rows[1][column(rows[0], "settling_time")].empty());
+  EXPECT_EQ(rows[1][csv_column(rows[0], "threshold")], "0.02");
+  EXPECT_FALSE(rows[1][csv_column(rows[0], "settling_time")].empty());
   // Bad values are bad input, naming the key.
   r = run_command("run " + kHexagon + " --set analysis.threshold=-1 --out " + (d / "bad").string());
   EXPECT_EQ(r.status, 2) << r.output;

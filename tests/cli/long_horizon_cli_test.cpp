@@ -27,7 +27,7 @@ double json_number(const std::string& json, const std::string& key) {
   return std::stod(json.substr(at + key.size() + 4));
 }
 
-std::vector<double> fields(const std::string& line) {
+std::vector<double> csv_numbers(const std::string& line) {
   std::vector<double> f;
   for (std::size_t a = 0; a <= line.size();) {
     const std::size_t b = std::min(line.find(',', a), line.size());
@@ -59,7 +59,7 @@ TEST(LongHorizonCli, RunToTenThousandSeconds) {
   int rows = 0;
   for (const std::string& l : cotrack::testing::lines_of(trajectory)) {
     if (l.rfind("10000,", 0) != 0) continue;
-    const std::vector<double> f = fields(l);  // t,robot,x,y,theta,v,omega
+    const std::vector<double> f = csv_numbers(l);  // t,robot,x,y,theta,v,omega
     ASSERT_EQ(f.size(), 7u) << l;
     EXPECT_NEAR(f[4], theta, (f[1] == 0 ? 1e-12 : 1e-11) * theta) << l;
     ++rows;

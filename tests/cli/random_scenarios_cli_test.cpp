@@ -17,11 +17,13 @@
 
 #include "cli/cli_support.hpp"
 #include "support/random_scenario.hpp"
+#include "support/text_files.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using cotrack::testing::CommandResult;
+using cotrack::testing::slurp;
 using cotrack::testing::TempDir;
 using json = nlohmann::json;
 
@@ -43,12 +45,6 @@ CommandResult timed(const std::string& args) {
   return r;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 TEST(RandomScenariosCli, EveryCommandEndsWithADocumentedStatus) {
   TempDir tmp;

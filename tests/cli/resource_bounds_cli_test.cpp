@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using cotrack::testing::ChildLimits;
 using cotrack::testing::ChildResult;
-using cotrack::testing::run_child;
+using cotrack::testing::run_cotrack;
 using cotrack::testing::TempDir;
 
 std::vector<std::string> entries(const fs::path& dir) {
@@ -39,16 +39,11 @@ std::vector<std::string> entries(const fs::path& dir) {
   return ::testing::AssertionSuccess();
 }
 
-ChildResult cli(std::vector<std::string> args, ChildLimits limits = {}) {
-  args.insert(args.begin(), COTRACK_CLI);
-  if (limits.timeout_s == ChildLimits{}.timeout_s) limits.timeout_s = 60;
-  return run_child(args, limits);
-}
 
 TEST(ResourceBoundsCli, OutputPeriodOfANanosecondOverAMillionSeconds) {
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
-  const ChildResult r = cli({"run", "--set", "simulation.t_final=1e6", "--set", "simulation.output_period=1e-9",
+  const ChildResult r = run_cotrack({"run", "--set", "simulation.t_final=1e6", "--set", "simulation.output_period=1e-9",
                              "--out", out.string()});
   EXPECT_EQ(r.status, 2);
   // 10^15 output times x 9 rows: about 9e15 rows and 1e18 bytes.
@@ -60,13 +55,13 @@ TEST(ResourceBoundsCli, OutputPeriodOfANanosecondOverAMillionSeconds) {
 TEST(ResourceBoundsCli, TenBillionRobots) {
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
-  const ChildResult r = cli({"fleet", "--robots", "10000000000", "--out", out.string()});
+  const ChildResult r = run_cotrack({"fleet", "--robots", "10000000000", "--out", out.string()});
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(one_line_with(r.err, {"--robots: ", "would allocate about", "TB", "1e+10 robots", "--force"}));
   EXPECT_LT(r.elapsed_s, 5.0);
   EXPECT_TRUE(entries(tmp.path()).empty());
   // Even with --force, more robots than 32-bit ids can number are refused, not wrapped.
-  const ChildResult forced = cli({"fleet", "--robots", "10000000000", "--force", "--out", out.string()});
+  const ChildResult forced = run_cotrack({"fleet", "--robots", "10000000000", "--force", "--out", out.string()});
   EXPECT_EQ(forced.status, 2);
   EXPECT_TRUE(one_line_with(forced.err, {"--robots: ", "at most 2147483647"}));
 }
@@ -75,7 +70,7 @@ TEST(ResourceBoundsCli, TheMemoryEstimateIsTheEngines) {
   // The up-front estimate against what the engine reports having allocated.
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
-  const ChildResult r = cli({"fleet", "--robots", "2000000", "--set", "simulation.t_final=0.04", "--threads", "1",
+  const ChildResult r = run_cotrack({"fleet", "--robots", "2000000", "--set", "simulation.t_final=0.04", "--threads", "1",
                              "--out", out.string()});
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string line = r.err.substr(0, r.err.find('\n'));
@@ -94,13 +89,13 @@ TEST(ResourceBoundsCli, TheMemoryEstimateIsTheEngines) {
 TEST(ResourceBoundsCli, ATrillionSweepRuns) {
   TempDir tmp;
   const fs::path out = tmp.path() / "mc.csv";
-  const ChildResult r = cli({"sweep", "--runs", "1000000000000", "--out", out.string()});
+  const ChildResult r = run_cotrack({"sweep", "--runs", "1000000000000", "--out", out.string()});
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(one_line_with(r.err, {"--runs: ", "would do 1e+12 runs", "--shard", "--force"}));
   EXPECT_LT(r.elapsed_s, 5.0);
   EXPECT_FALSE(fs::exists(out));
   // The grid counts too: 10^4 x 10^4 points.
-  const ChildResult grid = cli({"sweep", "--param", "controller.kv=1:2:10000", "--param", "controller.komega=1:2:10000",
+  const ChildResult grid = run_cotrack({"sweep", "--param", "controller.kv=1:2:10000", "--param", "controller.komega=1:2:10000",
                                 "--out", out.string()});
   EXPECT_EQ(grid.status, 2);
   EXPECT_TRUE(one_line_with(grid.err, {"would do 1e+08 runs"}));
@@ -110,14 +105,14 @@ TEST(ResourceBoundsCli, ATrillionSweepRuns) {
 TEST(ResourceBoundsCli, AMillionRunsPerShardIsTheLimit) {
   TempDir tmp;
   const fs::path out = tmp.path() / "mc.csv";
-  const ChildResult r = cli({"sweep", "--runs", "8000000", "--shard", "0/4", "--out", out.string()});
+  const ChildResult r = run_cotrack({"sweep", "--runs", "8000000", "--shard", "0/4", "--out", out.string()});
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(one_line_with(r.err, {"would do 2000000 runs (its shard)"}));
 }
 
 TEST(ResourceBoundsCli, APeriodSweepOfABillionPoints) {
   TempDir tmp;
-  const ChildResult r = cli({"analyze", "--no-empirical", "--sweep-period", "0.01:1:1000000000", "--out",
+  const ChildResult r = run_cotrack({"analyze", "--no-empirical", "--sweep-period", "0.01:1:1000000000", "--out",
                              (tmp.path() / "out").string()});
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(one_line_with(r.err, {"--sweep-period: ", "1000000000 simulations", "--force"}));
@@ -127,7 +122,7 @@ TEST(ResourceBoundsCli, APeriodSweepOfABillionPoints) {
 
 TEST(ResourceBoundsCli, TenToTheNineSamplesAreRefusedNamingThePeriod) {
   TempDir tmp;
-  const ChildResult r = cli({"run", "--set", "controller.period=1e-7", "--out", (tmp.path() / "out").string()});
+  const ChildResult r = run_cotrack({"run", "--set", "controller.period=1e-7", "--out", (tmp.path() / "out").string()});
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(one_line_with(r.err, {"controller.period: ", "4e+09 robot-samples", "--force"}));
   EXPECT_LT(r.elapsed_s, 5.0);
@@ -140,7 +135,7 @@ TEST(ResourceBoundsCli, ForcedThenInterruptedRunLeavesNothing) {
   ChildLimits limits;
   limits.timeout_s = 30;
   limits.send_sigint_after_ms = 1500;
-  const ChildResult r = cli({"run", "--force", "--set", "controller.period=1e-7", "--out", out.string()}, limits);
+  const ChildResult r = run_cotrack({"run", "--force", "--set", "controller.period=1e-7", "--out", out.string()}, limits);
   EXPECT_FALSE(r.timed_out);
   EXPECT_EQ(r.status, 130) << r.err;
   EXPECT_NE(r.err.find("4e+09 robot-samples"), std::string::npos) << r.err;  // said up front
@@ -158,7 +153,7 @@ TEST(ResourceBoundsCli, AnInterruptedSweepKeepsItsCompleteRowsAndSaysHowMany) {
   limits.timeout_s = 60;
   limits.send_sigint_after_ms = 1500;
   // 10^6 paper runs from random initial states (about 1 ms each): far more than fit in 1.5 s.
-  const ChildResult r = cli({"sweep", "--runs", "1000000", "--seed", "1", "--initial", "random:2", "--threads", "1",
+  const ChildResult r = run_cotrack({"sweep", "--runs", "1000000", "--seed", "1", "--initial", "random:2", "--threads", "1",
                              "--out", csv.string()},
                             limits);
   EXPECT_FALSE(r.timed_out);
@@ -185,7 +180,7 @@ TEST(ResourceBoundsCli, AFullDiskLeavesNoHalfWrittenRun) {
   const fs::path out = tmp.path() / "out";
   ChildLimits limits;
   limits.file_size_bytes = 256 << 10;  // the paper's run writes about 2.6 MB
-  const ChildResult r = cli({"run", "--out", out.string()}, limits);
+  const ChildResult r = run_cotrack({"run", "--out", out.string()}, limits);
   EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal;  // SIGXFSZ is ignored: the write fails
   EXPECT_EQ(r.status, 2);
   // Named as the user knows it (out/...), not by the staging folder, which is gone.
@@ -198,7 +193,7 @@ TEST(ResourceBoundsCli, AFullDiskLeavesNoHalfWrittenFleet) {
   const fs::path out = tmp.path() / "out";
   ChildLimits limits;
   limits.file_size_bytes = 64 << 10;
-  const ChildResult r = cli({"fleet", "--record", "0,1,2,3,4", "--out", out.string()}, limits);
+  const ChildResult r = run_cotrack({"fleet", "--record", "0,1,2,3,4", "--out", out.string()}, limits);
   EXPECT_EQ(r.signal, 0);
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(one_line_with(r.err, {(out / "record.csv").string() + ": --out: ", "write failed: File too large"}));
@@ -210,7 +205,7 @@ TEST(ResourceBoundsCli, AFullDiskStopsASweepWithItsCompleteRows) {
   const fs::path out = tmp.path() / "mc.csv";
   ChildLimits limits;
   limits.file_size_bytes = 4 << 10;
-  const ChildResult r = cli({"sweep", "--runs", "200", "--initial", "random:1", "--set", "simulation.t_final=2",
+  const ChildResult r = run_cotrack({"sweep", "--runs", "200", "--initial", "random:1", "--set", "simulation.t_final=2",
                              "--threads", "1", "--out", out.string()},
                             limits);
   EXPECT_EQ(r.signal, 0);
@@ -218,7 +213,7 @@ TEST(ResourceBoundsCli, AFullDiskStopsASweepWithItsCompleteRows) {
   EXPECT_TRUE(one_line_with(r.err, {"mc.csv: --out: write failed: File too large", "--resume continues"}));
   EXPECT_LE(fs::file_size(out), 4u << 10);
   // --resume without the limit completes it: the rows kept were complete.
-  const ChildResult resumed = cli({"sweep", "--runs", "200", "--initial", "random:1", "--set", "simulation.t_final=2",
+  const ChildResult resumed = run_cotrack({"sweep", "--runs", "200", "--initial", "random:1", "--set", "simulation.t_final=2",
                                    "--threads", "1", "--resume", "--out", out.string()});
   EXPECT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_EQ(cotrack::testing::lines_of(cotrack::testing::slurp(out)).size(), 201u);
@@ -229,7 +224,7 @@ TEST(ResourceBoundsCli, AnUnwritableOutFolder) {
   std::ofstream(tmp.path() / "file") << "x";
   // Below a regular file nothing can be created (root ignores permission bits, not this).
   const fs::path out = tmp.path() / "file" / "out";
-  const ChildResult r = cli({"run", "--out", out.string()});
+  const ChildResult r = run_cotrack({"run", "--out", out.string()});
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(one_line_with(r.err, {out.string() + ": --out: ", "cannot write the output folder"}));
   EXPECT_EQ(entries(tmp.path()), std::vector<std::string>{"file"});

@@ -17,16 +17,10 @@ namespace {
 namespace fs = std::filesystem;
 using cotrack::testing::ChildLimits;
 using cotrack::testing::ChildResult;
-using cotrack::testing::run_child;
+using cotrack::testing::run_cotrack;
 using cotrack::testing::slurp;
 using cotrack::testing::TempDir;
 
-ChildResult cli(std::vector<std::string> args) {
-  args.insert(args.begin(), COTRACK_CLI);
-  ChildLimits limits;
-  limits.timeout_s = 60;
-  return run_child(args, limits);
-}
 
 bool has(const std::string& text, const std::string& fragment) { return text.find(fragment) != std::string::npos; }
 
@@ -40,9 +34,9 @@ std::vector<std::string> times_of(const std::string& csv) {
 TEST(RunEngineCli, AutoTakesTheFleetEngineOnThePaperScenarioWithTheSameOutputTimes) {
   TempDir tmp;
   const std::string paper = std::string(COTRACK_SOURCE_DIR) + "/scenarios/paper.yaml";
-  const ChildResult a = cli({"run", paper, "--set", "simulation.t_final=10", "--out", (tmp.path() / "auto").string()});
+  const ChildResult a = run_cotrack({"run", paper, "--set", "simulation.t_final=10", "--out", (tmp.path() / "auto").string()});
   ASSERT_EQ(a.status, 0) << a.err;
-  const ChildResult g = cli({"run", paper, "--set", "simulation.t_final=10", "--engine", "general", "--out",
+  const ChildResult g = run_cotrack({"run", paper, "--set", "simulation.t_final=10", "--engine", "general", "--out",
                              (tmp.path() / "general").string()});
   ASSERT_EQ(g.status, 0) << g.err;
   // `engine` names the run summary's schema; `run_engine` the fleet engine, when it ran.
@@ -64,7 +58,7 @@ TEST(RunEngineCli, AutoTakesTheFleetEngineOnThePaperScenarioWithTheSameOutputTim
 
 TEST(RunEngineCli, AutoTakesTheGeneralSimulatorWhereTheFleetIsNotExact) {
   TempDir tmp;
-  const ChildResult r = cli({"run", "--set", "controller.law=continuous", "--set", "simulation.t_final=2", "--out",
+  const ChildResult r = run_cotrack({"run", "--set", "controller.law=continuous", "--set", "simulation.t_final=2", "--out",
                              (tmp.path() / "out").string()});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(has(slurp(tmp.path() / "out" / "summary.json"), "run_engine"));
@@ -86,14 +80,14 @@ TEST(RunEngineCli, FleetOnAScenarioItCannotRunExactlyIsOneLineNamingTheKey) {
   for (const Case& c : cases) {
     std::vector<std::string> args = {"run", "--engine", "fleet", "--out", (tmp.path() / "out").string()};
     for (const std::string& s : c.sets) args.insert(args.end(), {"--set", s});
-    const ChildResult r = cli(args);
+    const ChildResult r = run_cotrack(args);
     EXPECT_EQ(r.status, 2) << c.key << ": " << r.err;
     const std::vector<std::string> lines = cotrack::testing::lines_of(r.err);
     ASSERT_EQ(lines.size(), 1u) << r.err;
     EXPECT_TRUE(has(lines[0], "<embedded paper scenario>: " + c.key + ": --engine fleet: ")) << lines[0];
     EXPECT_FALSE(fs::exists(tmp.path() / "out"));
   }
-  const ChildResult bad = cli({"run", "--engine", "fast", "--out", (tmp.path() / "out").string()});
+  const ChildResult bad = run_cotrack({"run", "--engine", "fast", "--out", (tmp.path() / "out").string()});
   EXPECT_EQ(bad.status, 2);
   EXPECT_TRUE(has(bad.err, "--engine: ")) << bad.err;
   EXPECT_TRUE(has(bad.err, "expected auto, general or fleet")) << bad.err;
@@ -103,7 +97,7 @@ TEST(RunEngineCli, FleetOnAScenarioItCannotRunExactlyIsOneLineNamingTheKey) {
 TEST(RunEngineCli, ADivergingRunOnTheFleetEngineKeepsItsOutputsAndExitsOne) {
   TempDir tmp;
   const fs::path out = tmp.path() / "out";
-  const ChildResult r = cli({"run", "--engine", "fleet", "--set", "controller.period=3", "--set",
+  const ChildResult r = run_cotrack({"run", "--engine", "fleet", "--set", "controller.period=3", "--set",
                              "simulation.output_period=3", "--set", "simulation.t_final=600", "--out", out.string()});
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_TRUE(has(r.out, "DIVERGED at t = ")) << r.out;

@@ -32,44 +32,22 @@
 
 #include "cli/cli_support.hpp"
 #include "cotrack/model/error_coordinates.hpp"
+#include "support/csv_files.hpp"
+#include "support/text_files.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using cotrack::testing::CommandResult;
 using cotrack::testing::run_command;
+using cotrack::testing::csv_column;
+using cotrack::testing::csv_rows;
+using cotrack::testing::read_json;
+using cotrack::testing::slurp;
 using cotrack::testing::TempDir;
 using json = nlohmann::json;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
-json read_json(const fs::path& p) { return json::parse(slurp(p)); }
-
-std::vector<std::vector<std::string>> csv(const fs::path& p) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(slurp(p));
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::string cell;
-    std::istringstream l(line);
-    while (std::getline(l, cell, ',')) cells.push_back(cell);
-    if (!line.empty() && line.back() == ',') cells.push_back("");
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
-std::size_t column(const std::vector<std::string>& header, const std::string& name) {
-  for (std::size_t c = 0; c < header.size(); ++c)
-    if (header[c] == name) return c;
-  ADD_FAILURE() << "no column " << name;
-  return 0;
-}
 
 /// A double as --set text that reads back as the same double.
 std::string exact(double v) {
@@ -89,7 +67,7 @@ double number(const std::string& text) {
 
 /// E(t_j) = max_i ‖(ex, ey, etheta)_i‖ of errors.csv, by output time in file order.
 std::vector<std::pair<double, double>> max_errors(const fs::path& errors_csv) {
-  const auto rows = csv(errors_csv);
+  const auto rows = csv_rows(errors_csv);
   EXPECT_EQ(rows.at(0), (std::vector<std::string>{"t", "robot", "ex", "ey", "etheta", "xbar", "ybar", "thetabar"}));
   std::vector<std::pair<double, double>> out;
   for (std::size_t r = 1; r < rows.size(); ++r) {
@@ -236,23 +214,23 @@ TEST_P(ScenarioEndToEnd, EveryCommandTerminatesAndTheOutputsAgree) {
     const std::string grid = exact(c.period) + ":" + exact(theta_limit * 0.99) + ":4";
     const CommandResult r = run_command("sweep " + scenario + " --param controller.period=" + grid + " --out " + out.string());
     expect_documented(r, {0}, "sweep");
-    const auto rows = csv(out);
+    const auto rows = csv_rows(out);
     ASSERT_EQ(rows.size(), 5u);
     const auto& h = rows[0];
     bool some_diverged = false;
     for (std::size_t k = 1; k < rows.size(); ++k) {
-      const double final_error = number(rows[k][column(h, "final_error")]);
-      const bool diverged = rows[k][column(h, "diverged")] == "1";
+      const double final_error = number(rows[k][csv_column(h, "final_error")]);
+      const bool diverged = rows[k][csv_column(h, "diverged")] == "1";
       some_diverged |= diverged;
-      EXPECT_EQ(number(rows[k][column(h, "threshold")]), threshold);
-      EXPECT_EQ(diverged, std::isnan(final_error)) << rows[k][column(h, "final_error")];
-      EXPECT_EQ(!rows[k][column(h, "settling_time")].empty(), !diverged && final_error < threshold);
+      EXPECT_EQ(number(rows[k][csv_column(h, "threshold")]), threshold);
+      EXPECT_EQ(diverged, std::isnan(final_error)) << rows[k][csv_column(h, "final_error")];
+      EXPECT_EQ(!rows[k][csv_column(h, "settling_time")].empty(), !diverged && final_error < threshold);
     }
     EXPECT_TRUE(some_diverged);  // 0.99 of the θ-limit is past the empirical limit of every scenario here
     // The first point is the scenario's own period: exactly cotrack run's numbers.
-    EXPECT_EQ(number(rows[1][column(h, "controller.period")]), c.period);
-    EXPECT_EQ(number(rows[1][column(h, "final_error")]), run["final_max_error"].get<double>());
-    EXPECT_EQ(number(rows[1][column(h, "settling_time")]), run["settling_time_s"].get<double>());
+    EXPECT_EQ(number(rows[1][csv_column(h, "controller.period")]), c.period);
+    EXPECT_EQ(number(rows[1][csv_column(h, "final_error")]), run["final_max_error"].get<double>());
+    EXPECT_EQ(number(rows[1][csv_column(h, "settling_time")]), run["settling_time_s"].get<double>());
   }
 
   // ---- compare: the sampled row is cotrack run's; settled ⇔ below the threshold.
@@ -260,21 +238,21 @@ TEST_P(ScenarioEndToEnd, EveryCommandTerminatesAndTheOutputsAgree) {
     const fs::path out = d / "compare";
     const CommandResult r = run_command("compare " + scenario + " --out " + out.string());
     expect_documented(r, {0, 1}, "compare");
-    const auto rows = csv(out / "compare.csv");
+    const auto rows = csv_rows(out / "compare.csv");
     ASSERT_EQ(rows.size(), 5u);
     const auto& h = rows[0];
     bool any_diverged = false;
     for (std::size_t k = 1; k < rows.size(); ++k) {
-      const bool diverged = rows[k][column(h, "diverged")] == "1";
+      const bool diverged = rows[k][csv_column(h, "diverged")] == "1";
       any_diverged |= diverged;
       for (const auto& [err, settle] : {std::pair{"final_error", "settling_time_s"},
                                         std::pair{"final_error_mod2pi", "settling_time_mod2pi_s"}}) {
-        const double e = number(rows[k][column(h, err)]);
-        EXPECT_EQ(!rows[k][column(h, settle)].empty(), !diverged && e < threshold) << rows[k][0] << " " << err;
+        const double e = number(rows[k][csv_column(h, err)]);
+        EXPECT_EQ(!rows[k][csv_column(h, settle)].empty(), !diverged && e < threshold) << rows[k][0] << " " << err;
       }
       if (rows[k][0] == "sampled") {
-        EXPECT_EQ(number(rows[k][column(h, "final_error")]), run["final_max_error"].get<double>());
-        EXPECT_EQ(number(rows[k][column(h, "settling_time_s")]), run["settling_time_s"].get<double>());
+        EXPECT_EQ(number(rows[k][csv_column(h, "final_error")]), run["final_max_error"].get<double>());
+        EXPECT_EQ(number(rows[k][csv_column(h, "settling_time_s")]), run["settling_time_s"].get<double>());
       }
     }
     EXPECT_EQ(r.status, any_diverged ? 1 : 0) << r.output;

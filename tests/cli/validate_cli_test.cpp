@@ -7,24 +7,25 @@
 #include <string>
 
 #include "cli/cli_support.hpp"
+#include "support/source_files.hpp"
 
 namespace {
 
 using cotrack::testing::run_command;
 using cotrack::testing::TempDir;
 
-const std::string kPaper = COTRACK_SOURCE_DIR "/scenarios/paper.yaml";
+using cotrack::testing::kPaperYaml;
 
 std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 TEST(ValidateCli, TheIdealPaperScenarioHasNoImperfectionBlock) {
-  const auto r = run_command("validate " + quoted(kPaper));
+  const auto r = run_command("validate " + quoted(kPaperYaml));
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output.find("imperfections"), std::string::npos) << r.output;
 }
 
 TEST(ValidateCli, PrintsTheImperfectionsThatAreOn) {
-  const auto r = run_command("validate " + quoted(kPaper) +
+  const auto r = run_command("validate " + quoted(kPaperYaml) +
                              " --set seed=5 --set network.delay=0.02 --set network.loss=0.3"
                              " --set 'sensing.noise={x: 0.01}' --set 'clocks.phase={uniform: [0, 0.04]}'");
   EXPECT_EQ(r.status, 0) << r.output;

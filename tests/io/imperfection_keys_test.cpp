@@ -15,6 +15,7 @@
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/study/sweep.hpp"
 #include "io/scenario_test_support.hpp"
+#include "support/source_files.hpp"
 
 namespace cotrack {
 namespace {
@@ -24,7 +25,7 @@ using test::edit;
 using test::kValid;
 using test::load;
 
-const std::string kPaperPath = COTRACK_SOURCE_DIR "/scenarios/paper.yaml";
+using cotrack::testing::kPaperYaml;
 
 
 /// kValid's static graph replaced by a schedule of two modes (lines 9-16).
@@ -49,7 +50,7 @@ TEST(ImperfectionKeys, AbsentKeysGiveTheIdealLoop) {
 }
 
 TEST(ImperfectionKeys, ThePaperFileIsIdeal) {
-  const Scenario s = load_scenario_file(kPaperPath);
+  const Scenario s = load_scenario_file(kPaperYaml);
   EXPECT_EQ(s.seed, 0u);
   EXPECT_EQ(dump(s.imperfections), dump(Imperfections{}));
 }

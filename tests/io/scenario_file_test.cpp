@@ -12,6 +12,7 @@
 #include "cotrack/embedded_scenarios.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "io/scenario_test_support.hpp"
+#include "support/source_files.hpp"
 
 namespace cotrack {
 namespace {
@@ -21,12 +22,12 @@ using test::edit;
 using test::kValid;
 
 constexpr double pi = std::numbers::pi;
-const std::string kPaperPath = COTRACK_SOURCE_DIR "/scenarios/paper.yaml";
+using cotrack::testing::kPaperYaml;
 
 TEST(PaperScenario, HasTheLeaderOfSectionFour) {
-  const Scenario s = load_scenario_file(kPaperPath);
+  const Scenario s = load_scenario_file(kPaperYaml);
   EXPECT_EQ(s.name, "paper");
-  EXPECT_EQ(s.source, kPaperPath);
+  EXPECT_EQ(s.source, kPaperYaml);
   EXPECT_EQ(s.leader.initial_pose().x, 0.0);
   EXPECT_EQ(s.leader.initial_pose().y, -6.25);
   EXPECT_EQ(s.leader.initial_pose().theta, 0.0);
@@ -36,7 +37,7 @@ TEST(PaperScenario, HasTheLeaderOfSectionFour) {
 }
 
 TEST(PaperScenario, HasTheRobotsOfTableOne) {
-  const Scenario s = load_scenario_file(kPaperPath);
+  const Scenario s = load_scenario_file(kPaperYaml);
   ASSERT_EQ(s.num_robots(), 4);
   struct Row { double x, y, theta, px, py; };
   const Row table[] = {{-0.33, -0.4, -pi / 6, -1, 0},
@@ -56,7 +57,7 @@ TEST(PaperScenario, HasTheRobotsOfTableOne) {
 }
 
 TEST(PaperScenario, HasTheGraphControllerAndSimulation) {
-  const Scenario s = load_scenario_file(kPaperPath);
+  const Scenario s = load_scenario_file(kPaperYaml);
   const std::vector<std::pair<int, int>> expected = {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 1}, {1, 3}};
   ASSERT_EQ(s.graph.edges().size(), 6u);
   for (std::size_t k = 0; k < expected.size(); ++k) {
@@ -79,7 +80,7 @@ TEST(PaperScenario, HasTheGraphControllerAndSimulation) {
 }
 
 TEST(PaperScenario, EmbeddedCopyLoadsTheSame) {
-  const Scenario from_file = load_scenario_file(kPaperPath);
+  const Scenario from_file = load_scenario_file(kPaperYaml);
   const Scenario embedded =
       load_scenario_text(embedded::kPaperScenario, "<embedded paper scenario>");
   EXPECT_EQ(embedded.source, "<embedded paper scenario>");
@@ -257,7 +258,7 @@ TEST(ScenarioOverrides, WholeSection) {
 }
 
 TEST(ScenarioOverrides, ApplyToFilesToo) {
-  const Scenario s = load_scenario_file(kPaperPath, {"controller.law=continuous"});
+  const Scenario s = load_scenario_file(kPaperYaml, {"controller.law=continuous"});
   EXPECT_EQ(s.controller.law, Law::continuous);
   EXPECT_EQ(s.controller.period_s, 0.04);
   EXPECT_EQ(s.robots[2].initial_pose.theta, 2 * pi / 3);

@@ -18,6 +18,7 @@
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/sim/leader_path.hpp"
 #include "support/loopback_dds.hpp"
+#include "support/source_files.hpp"
 
 namespace cotrack::runtime {
 namespace {
@@ -28,7 +29,7 @@ using cotrack::testing::LoopbackDomain;
 using cotrack::testing::TempDir;
 using cotrack::testing::wait_for;
 
-const std::string kPaper = std::string(COTRACK_SOURCE_DIR) + "/scenarios/paper.yaml";
+using cotrack::testing::kPaperYaml;
 constexpr std::int64_t kNsPerS = 1'000'000'000;
 
 /// The leader's pose at t_k from its own broadcast, against leader_path() — the reference
@@ -122,11 +123,11 @@ std::vector<std::int64_t> check_leader(const Heard& h, const Scenario& s, const 
 TEST(Processes, PlantAndLeaderOnTheSystemClock) {
   LoopbackDomain domain;
   TempDir dir;
-  const Scenario s = load_scenario_file(kPaper);
+  const Scenario s = load_scenario_file(kPaperYaml);
   const Participant p(domain.id());
   Listener listen(p, s.num_robots(), false);
-  ChildProcess plant({COTRACK_CLI, "plant", kPaper, "--domain", domain.arg()}, dir.path() / "plant.log");
-  ChildProcess leader({COTRACK_CLI, "leader", kPaper, "--domain", domain.arg(), "--start-delay", "0.5", "--duration", "2"},
+  ChildProcess plant({COTRACK_CLI, "plant", kPaperYaml, "--domain", domain.arg()}, dir.path() / "plant.log");
+  ChildProcess leader({COTRACK_CLI, "leader", kPaperYaml, "--domain", domain.arg(), "--start-delay", "0.5", "--duration", "2"},
                       dir.path() / "leader.log");
 
   const std::optional<TimeOrigin> origin = listen.origin.wait(30s);
@@ -197,12 +198,12 @@ TEST(Processes, PlantAndLeaderOnTheSystemClock) {
 TEST(Processes, ThePlantIsTheClockUnderSimTime) {
   LoopbackDomain domain;
   TempDir dir;
-  const Scenario s = load_scenario_file(kPaper);
+  const Scenario s = load_scenario_file(kPaperYaml);
   const Participant p(domain.id());
   Listener listen(p, s.num_robots(), true);
-  ChildProcess plant({COTRACK_CLI, "plant", kPaper, "--domain", domain.arg(), "--sim-time", "--real-time-factor", "2"},
+  ChildProcess plant({COTRACK_CLI, "plant", kPaperYaml, "--domain", domain.arg(), "--sim-time", "--real-time-factor", "2"},
                      dir.path() / "plant.log");
-  ChildProcess leader({COTRACK_CLI, "leader", kPaper, "--domain", domain.arg(), "--sim-time", "--start-delay", "0.5",
+  ChildProcess leader({COTRACK_CLI, "leader", kPaperYaml, "--domain", domain.arg(), "--sim-time", "--start-delay", "0.5",
                        "--duration", "1.2"},
                       dir.path() / "leader.log");
   const std::optional<TimeOrigin> origin = listen.origin.wait(30s);
@@ -247,7 +248,7 @@ TEST(Processes, TheLeaderGivesUpWhenTheSimClockStandsStill) {
   TempDir dir;
   const Participant p(domain.id());
   Writer<wire::Clock> sim(p, TopicNames::clock(), QosProfile::publish_default());
-  ChildProcess leader({COTRACK_CLI, "leader", kPaper, "--domain", domain.arg(), "--sim-time", "--start-delay", "0.5",
+  ChildProcess leader({COTRACK_CLI, "leader", kPaperYaml, "--domain", domain.arg(), "--sim-time", "--start-delay", "0.5",
                        "--clock-wait", "1"},
                       dir.path() / "leader.log");
   ASSERT_TRUE(wait_for([&] { return sim.matched_readers() >= 1; }, 10s)) << leader.log();
@@ -341,7 +342,7 @@ TEST(Processes, ALaunchNamesWhatNeverBecameReadyAndWritesNothing) {
   const TempDir dir;
   const auto out = dir.path() / "out";
   const auto start = std::chrono::steady_clock::now();
-  const auto r = cotrack::testing::run_command("launch " + kPaper + " --no-plant --sim-time --duration 1 --ready-wait 3 --out " +
+  const auto r = cotrack::testing::run_command("launch " + kPaperYaml + " --no-plant --sim-time --duration 1 --ready-wait 3 --out " +
                                                out.string() + " --domain " + domain.arg());
   const double waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(r.status, 1) << r.output;

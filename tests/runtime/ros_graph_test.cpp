@@ -24,6 +24,7 @@
 #include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/tf.hpp"
 #include "support/loopback_dds.hpp"
+#include "support/source_files.hpp"
 
 namespace cotrack::runtime {
 namespace {
@@ -34,7 +35,7 @@ using cotrack::testing::LoopbackDomain;
 using cotrack::testing::TempDir;
 using cotrack::testing::wait_for;
 
-const std::string kPaper = std::string(COTRACK_SOURCE_DIR) + "/scenarios/paper.yaml";
+using cotrack::testing::kPaperYaml;
 
 // ---- What the peer printed ----
 
@@ -129,7 +130,7 @@ class RosGraphPeer : public ::testing::TestWithParam<const char*> {
 TEST_P(RosGraphPeer, SeesTheFleetAsRosNodesWhoseGidsAreTheirRealEndpointsAndItsTfTree) {
   LoopbackDomain domain;
   TempDir dir;
-  const Scenario scenario = load_scenario_file(kPaper);
+  const Scenario scenario = load_scenario_file(kPaperYaml);
   const int n = scenario.num_robots();
   ASSERT_EQ(n, 4);
   // Six nodes (the plant, four controllers in one process, the leader); nine child frames
@@ -143,9 +144,9 @@ TEST_P(RosGraphPeer, SeesTheFleetAsRosNodesWhoseGidsAreTheirRealEndpointsAndItsT
     v.insert(v.begin() + 3, dds.begin(), dds.end());
     return v;
   };
-  ChildProcess plant(cli({"plant", kPaper}), dir.path() / "plant.log");
-  ChildProcess nodes(cli({"node", kPaper, "--robots", "1-4", "--duration", "4"}), dir.path() / "nodes.log");
-  ChildProcess leader(cli({"leader", kPaper, "--start-delay", "0.5", "--duration", "4"}), dir.path() / "leader.log");
+  ChildProcess plant(cli({"plant", kPaperYaml}), dir.path() / "plant.log");
+  ChildProcess nodes(cli({"node", kPaperYaml, "--robots", "1-4", "--duration", "4"}), dir.path() / "nodes.log");
+  ChildProcess leader(cli({"leader", kPaperYaml, "--start-delay", "0.5", "--duration", "4"}), dir.path() / "leader.log");
   const std::optional<TimeOrigin> origin = origin_listener.wait(60s);
   ASSERT_TRUE(origin) << leader.log();
   ASSERT_TRUE(observer.wait_exit(120s)) << "the peer is bounded by its own 90 s";
@@ -298,7 +299,7 @@ TEST(RosGraphLaunch, TheLaunchIsANodeToo) {
   LoopbackDomain domain;
   TempDir dir;
   ChildProcess observer({COTRACK_ROS_GRAPH_PEER_HUMBLE, domain.arg(), "90", "7", "9"}, dir.path() / "peer.log");
-  ChildProcess launch({COTRACK_CLI, "launch", kPaper, "--out", (dir.path() / "out").string(), "--domain", domain.arg(),
+  ChildProcess launch({COTRACK_CLI, "launch", kPaperYaml, "--out", (dir.path() / "out").string(), "--domain", domain.arg(),
                        "--ros-distro", "humble", "--sim-time", "--duration", "4"},
                       dir.path() / "launch.log");
   ASSERT_TRUE(observer.wait_exit(120s));

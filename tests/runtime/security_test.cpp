@@ -28,12 +28,14 @@
 #include "support/child_process.hpp"
 #include "support/loopback_dds.hpp"
 #include "support/text_files.hpp"
+#include "support/source_files.hpp"
 
 namespace fs = std::filesystem;
 namespace rt = cotrack::runtime;
 namespace sec = cotrack::runtime::security;
 using cotrack::testing::ChildProcess;
 using cotrack::testing::LoopbackDomain;
+using cotrack::testing::run_cotrack;
 using cotrack::testing::run_child;
 using cotrack::testing::slurp;
 
@@ -70,19 +72,14 @@ class Env {
   std::optional<std::string> old_;
 };
 
-cotrack::testing::ChildResult cli(const std::vector<std::string>& args, double timeout_s = 60) {
-  std::vector<std::string> argv{COTRACK_CLI};
-  argv.insert(argv.end(), args.begin(), args.end());
-  return run_child(argv, {.timeout_s = timeout_s});
-}
 
-const std::string kPaper = std::string(COTRACK_SOURCE_DIR) + "/scenarios/paper.yaml";
+using cotrack::testing::kPaperYaml;
 
 /// `cotrack security init` of the paper's fleet into `dir`/keys.
 fs::path make_keystore(const fs::path& dir, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args{"security", "init", (dir / "keys").string(), kPaper};
+  std::vector<std::string> args{"security", "init", (dir / "keys").string(), kPaperYaml};
   args.insert(args.end(), extra.begin(), extra.end());
-  const auto r = cli(args);
+  const auto r = run_cotrack(args);
   EXPECT_EQ(r.status, 0) << r.out << r.err;
   return dir / "keys";
 }
@@ -134,7 +131,7 @@ TEST(SecurityKeystore, InitLaysOutSros2sKeystoreAndOpensslVerifiesEveryFile) {
         << e;
     EXPECT_EQ(sec::openssl::cert_subject(dir / "cert.pem"), std::string("CN=/cotrack/") + e);
   }
-  const auto check = cli({"security", "check", k.string()});
+  const auto check = run_cotrack({"security", "check", k.string()});
   EXPECT_EQ(check.status, 0) << check.out << check.err;
   EXPECT_NE(check.out.find("/cotrack/robot3"), std::string::npos);
   EXPECT_NE(check.out.find("rt/robot3/cmd_vel"), std::string::npos);
@@ -148,7 +145,7 @@ TEST(SecurityKeystore, SignOnlyGovernanceSignsAndHostsGetTheirEnclaves) {
   EXPECT_EQ(slurp(k / "enclaves/governance.xml").find("ENCRYPT"), std::string::npos);
   EXPECT_TRUE(fs::is_regular_file(k / "enclaves/cotrack/robot1_to_2/permissions.p7s"));
   EXPECT_TRUE(fs::is_regular_file(k / "enclaves/cotrack/robot3_to_4/permissions.p7s"));
-  const auto check = cli({"security", "check", k.string()});
+  const auto check = run_cotrack({"security", "check", k.string()});
   EXPECT_EQ(check.status, 0) << check.out;
   EXPECT_NE(check.out.find("12 enclaves, governance sign"), std::string::npos) << check.out;
 }
@@ -162,19 +159,19 @@ TEST(SecurityKeystore, BadInputExitsTwoAndWritesNothing) {
     for (const auto& e : fs::directory_iterator(d.path())) n += e.path() != k;
     return n;
   };
-  const auto again = cli({"security", "init", k.string(), kPaper});
+  const auto again = run_cotrack({"security", "init", k.string(), kPaperYaml});
   EXPECT_EQ(again.status, 2);
   EXPECT_NE(again.err.find(k.string()), std::string::npos) << again.err;
   EXPECT_EQ(slurp(k / "enclaves/cotrack/robot1/cert.pem"), before);
-  const auto bad_scenario = cli({"security", "init", (d.path() / "other").string(), (d.path() / "missing.yaml").string()});
+  const auto bad_scenario = run_cotrack({"security", "init", (d.path() / "other").string(), (d.path() / "missing.yaml").string()});
   EXPECT_EQ(bad_scenario.status, 2);
   EXPECT_FALSE(fs::exists(d.path() / "other"));
-  const auto bad_prefix = cli({"security", "init", (d.path() / "other").string(), "--robot-prefix", "9x"});
+  const auto bad_prefix = run_cotrack({"security", "init", (d.path() / "other").string(), "--robot-prefix", "9x"});
   EXPECT_EQ(bad_prefix.status, 2);
   EXPECT_NE(bad_prefix.err.find("--robot-prefix"), std::string::npos) << bad_prefix.err;
-  const auto not_a_keystore = cli({"security", "check", d.path().string()});
+  const auto not_a_keystore = run_cotrack({"security", "check", d.path().string()});
   EXPECT_EQ(not_a_keystore.status, 2);
-  const auto no_such = cli({"security", "revoke", k.string(), "/cotrack/robot9"});
+  const auto no_such = run_cotrack({"security", "revoke", k.string(), "/cotrack/robot9"});
   EXPECT_EQ(no_such.status, 2);
   EXPECT_NE(no_such.err.find("/cotrack/robot9"), std::string::npos) << no_such.err;
   EXPECT_EQ(siblings(), 0u) << "a temporary folder was left beside the keystore";
@@ -190,7 +187,7 @@ TEST(SecurityKeystore, CheckFindsATamperedPermissionsFile) {
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 17, "rt/robot3/cmd_vel");  // robot 2 grants itself robot 3's commands
   std::ofstream(p7s, std::ios::trunc) << text;
-  const auto check = cli({"security", "check", k.string()});
+  const auto check = run_cotrack({"security", "check", k.string()});
   EXPECT_EQ(check.status, 1) << check.out;
   EXPECT_NE(check.out.find("problem: permissions.p7s"), std::string::npos) << check.out;
   EXPECT_NE(check.out.find("1 enclave(s) FAILED"), std::string::npos) << check.out;
@@ -202,21 +199,21 @@ TEST(SecurityKeystore, AddRobotKeepsKeysAndRevokeVoidsTheRevokedFiles) {
   const std::string robot1_key = slurp(k / "enclaves/cotrack/robot1/key.pem");
   const std::string robot4_permissions = slurp(k / "enclaves/cotrack/robot4/permissions.xml");
   const std::string chain = std::string(COTRACK_SOURCE_DIR) + "/scenarios/chain20.yaml";
-  const auto add = cli({"security", "add-robot", k.string(), chain}, 120);
+  const auto add = run_cotrack({"security", "add-robot", k.string(), chain}, 120);
   ASSERT_EQ(add.status, 0) << add.out << add.err;
   EXPECT_NE(add.out.find("created /cotrack/robot5"), std::string::npos) << add.out;
   EXPECT_TRUE(fs::is_regular_file(k / "enclaves/cotrack/robot20/cert.pem"));
   EXPECT_EQ(slurp(k / "enclaves/cotrack/robot1/key.pem"), robot1_key);
   EXPECT_NE(slurp(k / "enclaves/cotrack/plant/permissions.xml").find("rt/robot20/cmd_vel"), std::string::npos);
   (void)robot4_permissions;
-  const auto again = cli({"security", "add-robot", k.string(), chain}, 120);
+  const auto again = run_cotrack({"security", "add-robot", k.string(), chain}, 120);
   EXPECT_EQ(again.status, 0);
   EXPECT_NE(again.out.find("nothing to change"), std::string::npos) << again.out;
 
   // Revoke robot 3: its old files verify against the old CAs, not the new ones.
   const fs::path old = d.path() / "robot3-stolen";
   fs::copy(k / "enclaves/cotrack/robot3", old);
-  const auto revoke = cli({"security", "revoke", k.string(), "/cotrack/robot3"}, 120);
+  const auto revoke = run_cotrack({"security", "revoke", k.string(), "/cotrack/robot3"}, 120);
   ASSERT_EQ(revoke.status, 0) << revoke.out << revoke.err;
   EXPECT_FALSE(fs::exists(k / "enclaves/cotrack/robot3"));
   const std::string id_ca = (k / "public/identity_ca.cert.pem").string(),
@@ -227,7 +224,7 @@ TEST(SecurityKeystore, AddRobotKeepsKeysAndRevokeVoidsTheRevokedFiles) {
                          "/dev/null"}));
   EXPECT_EQ(slurp(k / "enclaves/cotrack/robot1/key.pem"), robot1_key);
   EXPECT_TRUE(verifies({"verify", "-CAfile", id_ca, (k / "enclaves/cotrack/robot1/cert.pem").string()}));
-  const auto check = cli({"security", "check", k.string()}, 120);
+  const auto check = run_cotrack({"security", "check", k.string()}, 120);
   EXPECT_EQ(check.status, 0) << check.out;
 }
 
@@ -236,10 +233,10 @@ TEST(SecuredProcesses, EnforceWithAMissingOrWrongKeystoreExitsTwoNamingTheFile) 
   Scratch d;
   const fs::path k = make_keystore(d.path());
   const Env enable("ROS_SECURITY_ENABLE", "true"), enforce("ROS_SECURITY_STRATEGY", "Enforce");
-  const std::vector<std::string> plant{"plant", kPaper, "--domain", domain.arg(), "--duration", "0.5"};
+  const std::vector<std::string> plant{"plant", kPaperYaml, "--domain", domain.arg(), "--duration", "0.5"};
   {
     const Env none("ROS_SECURITY_KEYSTORE", nullptr);
-    const auto r = cli(plant);
+    const auto r = run_cotrack(plant);
     EXPECT_EQ(r.status, 2) << r.out << r.err;
     EXPECT_NE(r.err.find("ROS_SECURITY_KEYSTORE"), std::string::npos) << r.err;
   }
@@ -247,13 +244,13 @@ TEST(SecuredProcesses, EnforceWithAMissingOrWrongKeystoreExitsTwoNamingTheFile) 
   {
     auto args = plant;
     args.insert(args.end(), {"--enclave", "/cotrack/nobody"});
-    const auto r = cli(args);
+    const auto r = run_cotrack(args);
     EXPECT_EQ(r.status, 2) << r.out << r.err;
     EXPECT_NE(r.err.find((k / "enclaves/cotrack/nobody").string()), std::string::npos) << r.err;
   }
   {
     fs::remove(k / "enclaves/cotrack/plant/permissions.p7s");
-    const auto r = cli(plant);
+    const auto r = run_cotrack(plant);
     EXPECT_EQ(r.status, 2) << r.out << r.err;
     EXPECT_NE(r.err.find((k / "enclaves/cotrack/plant/permissions.p7s").string()), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -263,7 +260,7 @@ TEST(SecuredProcesses, EnforceWithAMissingOrWrongKeystoreExitsTwoNamingTheFile) 
     Scratch other;
     const fs::path k2 = make_keystore(other.path());
     fs::copy_file(k2 / "enclaves/cotrack/plant/permissions.p7s", k / "enclaves/cotrack/plant/permissions.p7s");
-    const auto r = cli(plant);
+    const auto r = run_cotrack(plant);
     EXPECT_EQ(r.status, 2) << r.out << r.err;
     EXPECT_NE(r.err.find((k / "enclaves/cotrack/plant").string()), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("DDS Security refused enclave /cotrack/plant"), std::string::npos) << r.err;
@@ -272,11 +269,11 @@ TEST(SecuredProcesses, EnforceWithAMissingOrWrongKeystoreExitsTwoNamingTheFile) 
     // ROS_SECURITY_ENCLAVE_OVERRIDE wins over --enclave, as in ROS 2: the files are the
     // override's (here missing), the process's own enclave name is not looked up.
     const Env override_enclave("ROS_SECURITY_ENCLAVE_OVERRIDE", "/cotrack/elsewhere");
-    const auto r = cli(plant);
+    const auto r = run_cotrack(plant);
     EXPECT_EQ(r.status, 2) << r.out << r.err;
     EXPECT_NE(r.err.find((k / "enclaves/cotrack/elsewhere").string()), std::string::npos) << r.err;
     const Env bad("ROS_SECURITY_ENCLAVE_OVERRIDE", "not/an/enclave");
-    const auto b = cli(plant);
+    const auto b = run_cotrack(plant);
     EXPECT_EQ(b.status, 2);
     EXPECT_NE(b.err.find("ROS_SECURITY_ENCLAVE_OVERRIDE"), std::string::npos) << b.err;
   }
@@ -284,7 +281,7 @@ TEST(SecuredProcesses, EnforceWithAMissingOrWrongKeystoreExitsTwoNamingTheFile) 
     const Env override_enclave("ROS_SECURITY_ENCLAVE_OVERRIDE", "/cotrack/monitor");
     auto args = plant;
     args.insert(args.end(), {"--enclave", "/cotrack/nobody"});
-    const auto r = cli(args);
+    const auto r = run_cotrack(args);
     // The monitor's files, not /cotrack/nobody's: secured, and refused the plant's odometry.
     EXPECT_EQ(r.status, 2) << r.out << r.err;
     EXPECT_NE(r.err.find((k / "enclaves/cotrack/monitor/permissions.p7s").string() +
@@ -297,7 +294,7 @@ TEST(SecuredProcesses, EnforceWithAMissingOrWrongKeystoreExitsTwoNamingTheFile) 
     const Env permissive("ROS_SECURITY_STRATEGY", "Permissive");
     auto args = plant;
     args.insert(args.end(), {"--enclave", "/cotrack/nobody"});
-    const auto r = cli(args);
+    const auto r = run_cotrack(args);
     EXPECT_EQ(r.status, 0) << r.out << r.err;
     EXPECT_NE(r.err.find("running unsecured"), std::string::npos) << r.err;
   }
@@ -343,7 +340,7 @@ TEST(SecuredProcesses, ASecuredPlantNeverHearsAnUnauthenticatedWriter) {
   {
     const Env enable("ROS_SECURITY_ENABLE", "true"), enforce("ROS_SECURITY_STRATEGY", "Enforce"),
         keystore("ROS_SECURITY_KEYSTORE", k.c_str());
-    plant.emplace(std::vector<std::string>{COTRACK_CLI, "plant", kPaper, "--domain", domain.arg()}, d.path() / "plant.log");
+    plant.emplace(std::vector<std::string>{COTRACK_CLI, "plant", kPaperYaml, "--domain", domain.arg()}, d.path() / "plant.log");
   }
   // This process is robot 3's node (its enclave): it reads robot 3's odometry and may write
   // its cmd_vel. (Cyclone gives a process one identity per domain, see below; the attacker is
@@ -395,7 +392,7 @@ TEST(SecuredProcesses, ASecuredPlantNeverHearsAnUnauthenticatedWriter) {
 
 /// A lockstep launch (deterministic): its summary.json.
 nlohmann::json lockstep_launch(const fs::path& out, const LoopbackDomain& domain) {
-  const auto r = run_child({"/usr/bin/nice", "-n", "19", COTRACK_CLI, "launch", kPaper, "--out", out.string(), "--domain",
+  const auto r = run_child({"/usr/bin/nice", "-n", "19", COTRACK_CLI, "launch", kPaperYaml, "--out", out.string(), "--domain",
                             domain.arg(), "--sim-time", "--duration", "5", "--rate", "25", "--real-time-factor", "0"},
                            {.timeout_s = 120});
   EXPECT_EQ(r.status, 0) << r.out << r.err;
@@ -472,9 +469,9 @@ TEST(Secured, RealTimeFleetOfFourStaysWithinTheLaunchTestsBound) {
   Scratch d;
   const fs::path k = make_keystore(d.path());
   for (const auto& [name, sets] : std::vector<std::pair<std::string, std::string>>{{"ideal", ""}, {"stale", "network.delay=0.04"}}) {
-    std::vector<std::string> args{"run", kPaper, "--set", "simulation.t_final=5", "--out", (d.path() / name).string()};
+    std::vector<std::string> args{"run", kPaperYaml, "--set", "simulation.t_final=5", "--out", (d.path() / name).string()};
     if (!sets.empty()) args.insert(args.end(), {"--set", sets});
-    ASSERT_EQ(cli(args).status, 0);
+    ASSERT_EQ(run_cotrack(args).status, 0);
   }
   const auto ideal = last_positions(d.path() / "ideal"), stale = last_positions(d.path() / "stale");
   double one_sample_old = 0;
@@ -485,7 +482,7 @@ TEST(Secured, RealTimeFleetOfFourStaysWithinTheLaunchTestsBound) {
   {
     const Env enable("ROS_SECURITY_ENABLE", "true"), enforce("ROS_SECURITY_STRATEGY", "Enforce"),
         keystore("ROS_SECURITY_KEYSTORE", k.c_str());
-    r = cli({"launch", kPaper, "--out", (d.path() / "secured").string(), "--domain", domain.arg(), "--duration", "5"}, 120);
+    r = run_cotrack({"launch", kPaperYaml, "--out", (d.path() / "secured").string(), "--domain", domain.arg(), "--duration", "5"}, 120);
   }
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   std::ifstream in(d.path() / "secured" / "summary.json");

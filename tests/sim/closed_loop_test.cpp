@@ -12,27 +12,15 @@
 #include "cotrack/sim/closed_loop.hpp"
 #include "sim/reference_solution.hpp"
 #include "support/paper_scenario.hpp"
+#include "support/sim_record.hpp"
 
 namespace cotrack {
 namespace {
 
 using testing::paper_scenario;
+using testing::record_simulation;
+using testing::SimRecord;
 
-struct Recorded {
-  std::vector<double> t;
-  std::vector<std::vector<Pose>> shifted;
-  std::vector<std::vector<Velocity>> inputs;
-};
-
-Recorded record(const Scenario& s) {
-  Recorded r;
-  simulate(s, [&](const Sample& x) {
-    r.t.push_back(x.t);
-    r.shifted.emplace_back(x.shifted_poses.begin(), x.shifted_poses.end());
-    r.inputs.emplace_back(x.inputs.begin(), x.inputs.end());
-  });
-  return r;
-}
 
 Eigen::VectorXd thetabar(const std::vector<Pose>& shifted) {
   Eigen::VectorXd v(static_cast<Eigen::Index>(shifted.size() - 1));
@@ -45,7 +33,7 @@ TEST(Simulate, OutputTimesAreExactMultiplesOfTheOutputPeriod) {
     Scenario s = paper_scenario(law);
     s.simulation.t_final_s = 3.0;
     s.simulation.output_period_s = 0.1;  // not a multiple of T0 = 0.04
-    const Recorded r = record(s);
+    const SimRecord r = record_simulation(s);
     ASSERT_EQ(r.t.size(), 31u);
     for (std::size_t j = 0; j < r.t.size(); ++j) EXPECT_EQ(r.t[j], std::min(j * 0.1, 3.0));
   }
@@ -58,7 +46,7 @@ TEST(Simulate, PosesSatisfyMb02AndErrorSysAlongARun) {
     Scenario s = paper_scenario(law);
     s.simulation.t_final_s = 4.0;
     s.simulation.output_period_s = 0.04 / 16;
-    const Recorded r = record(s);
+    const SimRecord r = record_simulation(s);
     const double h = s.simulation.output_period_s;
     double worst_mb02 = 0, worst_err = 0;
     for (std::size_t k = 1; k + 1 < r.t.size(); ++k) {
@@ -89,7 +77,7 @@ TEST(Simulate, ContinuousHeadingErrorIsTheMatrixExponential) {
   Scenario s = paper_scenario(Law::continuous);
   s.simulation.t_final_s = 20.0;
   s.simulation.output_period_s = 0.5;
-  const Recorded r = record(s);
+  const SimRecord r = record_simulation(s);
   const Eigen::MatrixXd H = s.graph.H();
   const Eigen::VectorXd th0 = thetabar(r.shifted.front());
   double worst = 0;
@@ -106,7 +94,7 @@ TEST(Simulate, SampledHeadingErrorIsTheMatrixPower) {
   Scenario s = paper_scenario(Law::sampled);
   s.simulation.t_final_s = 20.0;
   s.simulation.output_period_s = s.controller.period_s;
-  const Recorded r = record(s);
+  const SimRecord r = record_simulation(s);
   const Eigen::MatrixXd A =
       Eigen::MatrixXd::Identity(4, 4) - s.controller.gains.komega * s.controller.period_s * s.graph.H();
   Eigen::VectorXd exact = thetabar(r.shifted.front());

@@ -9,29 +9,15 @@
 #include "cotrack/sim/closed_loop.hpp"
 #include "support/drive_scenarios.hpp"
 #include "support/paper_scenario.hpp"
+#include "support/sim_record.hpp"
 
 namespace cotrack {
 namespace {
 
 using testing::paper_scenario;
+using testing::record_simulation;
+using testing::SimRecord;
 
-/// Every output of a run: times, poses, applied and commanded inputs.
-struct Recorded {
-  std::vector<double> t;
-  std::vector<std::vector<Pose>> poses;
-  std::vector<std::vector<Velocity>> applied, commanded;
-};
-
-Recorded record(const Scenario& s) {
-  Recorded r;
-  simulate(s, [&](const Sample& x) {
-    r.t.push_back(x.t);
-    r.poses.emplace_back(x.poses.begin(), x.poses.end());
-    r.applied.emplace_back(x.inputs.begin(), x.inputs.end());
-    r.commanded.emplace_back(x.commanded.begin(), x.commanded.end());
-  });
-  return r;
-}
 
 using testing::straight_line;
 using testing::wheels;
@@ -42,15 +28,15 @@ TEST(DriveRun, AHugeLimitIsTheUnsaturatedRunBitForBit) {
   for (Law law : {Law::sampled, Law::continuous, Law::naive_hold}) {
     Scenario s = paper_scenario(law);
     s.simulation.t_final_s = 10;
-    const Recorded plain = record(s);
-    const Recorded huge = record(with_drive(s, wheels(1e300)));
+    const SimRecord plain = record_simulation(s);
+    const SimRecord huge = record_simulation(with_drive(s, wheels(1e300)));
     ASSERT_EQ(plain.t.size(), huge.t.size());
     for (std::size_t j = 0; j < plain.t.size(); ++j)
       for (std::size_t i = 0; i < plain.poses[j].size(); ++i) {
         ASSERT_EQ(plain.poses[j][i].x, huge.poses[j][i].x) << law_name(law) << " t = " << plain.t[j];
         ASSERT_EQ(plain.poses[j][i].y, huge.poses[j][i].y);
         ASSERT_EQ(plain.poses[j][i].theta, huge.poses[j][i].theta);
-        ASSERT_EQ(plain.applied[j][i].v, huge.applied[j][i].v);
+        ASSERT_EQ(plain.inputs[j][i].v, huge.inputs[j][i].v);
       }
   }
 }
@@ -60,16 +46,16 @@ TEST(DriveRun, ASaturatedStraightLineRunsAtTheLimitExactly) {
   // ever more (v = 2 + k_v·(lag)), both wheels stay clipped at m and it runs at r·m = 1 m/s.
   for (Law law : {Law::sampled, Law::continuous}) {
     const Scenario s = with_drive(straight_line(law, "2", 5.0, 0.1), wheels(10));
-    const Recorded r = record(s);
+    const SimRecord r = record_simulation(s);
     const double limit = s.robots[0].drive->max_speed();
     for (std::size_t j = 0; j < r.t.size(); ++j) {
-      EXPECT_EQ(r.applied[j][1].v, limit) << law_name(law) << " t = " << r.t[j];
-      EXPECT_EQ(r.applied[j][1].omega, 0.0);
+      EXPECT_EQ(r.inputs[j][1].v, limit) << law_name(law) << " t = " << r.t[j];
+      EXPECT_EQ(r.inputs[j][1].omega, 0.0);
       EXPECT_GE(r.commanded[j][1].v, 2.0);  // the law's command is not saturated
       EXPECT_NEAR(r.poses[j][1].x, limit * r.t[j], 1e-12);
       EXPECT_EQ(r.poses[j][1].y, 0.0);
       EXPECT_EQ(r.poses[j][1].theta, 0.0);
-      EXPECT_EQ(r.applied[j][0].v, 2.0);  // the leader is never saturated
+      EXPECT_EQ(r.inputs[j][0].v, 2.0);  // the leader is never saturated
     }
   }
 }
@@ -78,7 +64,7 @@ TEST(DriveRun, ASaturatedStraightLineRunsAtTheLimitExactly) {
 double ramp_error(Law law, double tolerance) {
   Scenario s = with_drive(straight_line(law, "t", 3.0, 0.1), wheels(9.5));
   s.simulation.abs_tolerance = s.simulation.rel_tolerance = tolerance;
-  const Recorded r = record(s);
+  const SimRecord r = record_simulation(s);
   const double vm = s.robots[0].drive->max_speed();
   double worst = 0.0;
   for (std::size_t j = 0; j < r.t.size(); ++j) {
@@ -113,11 +99,11 @@ TEST(DriveRun, TheContinuousLoopCrossesAKinkWithinAHundredTolerances) {
 TEST(DriveRun, KeepCurvatureKeepsTheCommandedCurvature) {
   Scenario s = with_drive(paper_scenario(Law::sampled), wheels(50, Saturation::keep_curvature));
   s.simulation.t_final_s = 5;
-  const Recorded r = record(s);
+  const SimRecord r = record_simulation(s);
   int saturated = 0;
   for (std::size_t j = 0; j < r.t.size(); ++j)
-    for (std::size_t i = 1; i < r.applied[j].size(); ++i) {
-      const Velocity& a = r.applied[j][i];
+    for (std::size_t i = 1; i < r.inputs[j].size(); ++i) {
+      const Velocity& a = r.inputs[j][i];
       const Velocity& c = r.commanded[j][i];
       if (a.v == c.v && a.omega == c.omega) continue;
       ++saturated;

@@ -17,6 +17,7 @@
 #include "cotrack/sim/fleet_engine.hpp"
 #include "support/engine_runs.hpp"
 #include "support/paper_scenario.hpp"
+#include "support/random_fleet.hpp"
 
 namespace cotrack {
 namespace {
@@ -28,21 +29,14 @@ using testing::engine_run;
 using testing::max_deviation;
 using testing::paper_scenario;
 
-/// n robots with offsets around the paper leader on random:3, random headings.
-Scenario random_fleet(int n, std::uint64_t seed, double t_final) {
-  Scenario s = paper_scenario(Law::sampled);
-  s.robots.clear();
-  SplitMix64 rng(seed);
-  for (int i = 1; i <= n; ++i) {
-    const Offset off{4 * rng.uniform() - 2, 4 * rng.uniform() - 2};
-    s.robots.push_back({i, {off.px + rng.uniform() - 0.5, -6.25 + off.py + rng.uniform() - 0.5,
-                            (2 * rng.uniform() - 1) * 3.14159}, off});
-  }
-  s.graph = random_graph(n, 3, seed).to_digraph();
-  s.simulation.t_final_s = t_final;
+/// The random fleet at tolerances 1e-13, so that the general simulator is within rounding
+/// of the fleet engine.
+Scenario tight_random_fleet(int n, std::uint64_t seed, double t_final) {
+  Scenario s = testing::random_fleet(n, seed, t_final);
   s.simulation.abs_tolerance = s.simulation.rel_tolerance = 1e-13;
   return s;
 }
+
 
 void lossy_noisy(Scenario& s, double delay_in_periods) {
   s.imperfections.network.loss_model = LossModel::bernoulli;
@@ -104,13 +98,13 @@ TEST(ChannelKeys, KeyedDrawsAreTheChannelsDrawsBitForBit) {
 
 TEST(FleetEngineNetwork, AgreesWithTheGeneralSimulatorUnderLossDelayAndNoise) {
   // 100 robots, random:3, 30 % Bernoulli loss, a constant delay of 0.5·T0, noise on x, y, θ.
-  Scenario s = random_fleet(100, 21, 2.0);
+  Scenario s = tight_random_fleet(100, 21, 2.0);
   lossy_noisy(s, 0.5);
   expect_agreement(s, "loss 0.3, delay 0.5 T0, noise");
 }
 
 TEST(FleetEngineNetwork, AgreesWithTheGeneralSimulatorUnderUniformDelayAndGilbertElliottLoss) {
-  Scenario s = random_fleet(100, 22, 2.0);
+  Scenario s = tight_random_fleet(100, 22, 2.0);
   lossy_noisy(s, 0.0);
   s.imperfections.network.loss_model = LossModel::gilbert_elliott;
   s.imperfections.network.gilbert_elliott = {0.1, 0.3, 0.05, 0.7};
@@ -119,7 +113,7 @@ TEST(FleetEngineNetwork, AgreesWithTheGeneralSimulatorUnderUniformDelayAndGilber
 }
 
 TEST(FleetEngineNetwork, AgreesWithTheGeneralSimulatorUnderEachImperfectionAlone) {
-  Scenario base = random_fleet(60, 23, 1.6);  // t_final on the output grid: the core outputs it
+  Scenario base = tight_random_fleet(60, 23, 1.6);  // t_final on the output grid: the core outputs it
   base.seed = 5;
   {
     Scenario s = base;
@@ -149,7 +143,7 @@ TEST(FleetEngineNetwork, AgreesWithTheGeneralSimulatorUnderEachImperfectionAlone
 
 TEST(FleetEngineNetwork, OneAndFourThreadsGiveIdenticalBits) {
   // ≥ 2048 robots per thread, so four threads really split the fleet.
-  Scenario s = random_fleet(8400, 31, 0.6);
+  Scenario s = tight_random_fleet(8400, 31, 0.6);
   lossy_noisy(s, 1.5);
   s.imperfections.network.loss_model = LossModel::gilbert_elliott;
   s.imperfections.network.gilbert_elliott = {0.2, 0.3, 0.1, 0.9};
@@ -167,7 +161,7 @@ TEST(FleetEngineNetwork, OneAndFourThreadsGiveIdenticalBits) {
 }
 
 TEST(FleetEngineNetwork, RunningInPiecesEqualsOneRun) {
-  Scenario s = random_fleet(50, 3, 1.0);
+  Scenario s = tight_random_fleet(50, 3, 1.0);
   lossy_noisy(s, 1.5);
   FleetEngine a = FleetEngine::from_scenario(s), b = FleetEngine::from_scenario(s);
   a.run();
@@ -180,7 +174,7 @@ TEST(FleetEngineNetwork, RunningInPiecesEqualsOneRun) {
 }
 
 TEST(FleetEngineNetwork, NoImperfectionIsTheIdealEngineAndItsTraffic) {
-  const Scenario s = random_fleet(300, 4, 1.0);
+  const Scenario s = tight_random_fleet(300, 4, 1.0);
   Scenario zero = s;  // loss 0 and delay 0 switched on: the channel runs, changes no bit
   zero.imperfections.network.loss_model = LossModel::bernoulli;
   zero.imperfections.network.loss_probability = 0.0;

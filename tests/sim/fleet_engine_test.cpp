@@ -14,11 +14,13 @@
 #include "cotrack/sim/fleet_engine.hpp"
 #include "sim/reference_solution.hpp"
 #include "support/paper_scenario.hpp"
+#include "support/random_fleet.hpp"
 
 namespace cotrack {
 namespace {
 
 using testing::paper_scenario;
+using testing::random_fleet;
 
 double pose_distance(const Pose& a, const Pose& b) {
   return std::max({std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.theta - b.theta)});
@@ -50,20 +52,6 @@ double max_path_difference(const std::vector<std::vector<Pose>>& a, const std::v
   return worst;
 }
 
-/// A fleet of n robots on random:3 around the paper leader, random headings.
-Scenario random_fleet(int n, std::uint64_t seed, double t_final) {
-  Scenario s = paper_scenario(Law::sampled);
-  s.robots.clear();
-  SplitMix64 rng(seed);
-  for (int i = 1; i <= n; ++i) {
-    const Offset off{4 * rng.uniform() - 2, 4 * rng.uniform() - 2};
-    s.robots.push_back({i, {off.px + rng.uniform() - 0.5, -6.25 + off.py + rng.uniform() - 0.5,
-                            (2 * rng.uniform() - 1) * 3.14159}, off});
-  }
-  s.graph = random_graph(n, 3, seed).to_digraph();
-  s.simulation.t_final_s = t_final;
-  return s;
-}
 
 TEST(Quadrature, GaussLegendreIntegratesPolynomialsOfDegreeUpTo2mMinus1Exactly) {
   for (int m = 1; m <= 12; ++m) {

@@ -13,11 +13,13 @@
 #include "cotrack/sim/channel.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/leader_path.hpp"
+#include "support/engine_runs.hpp"
 #include "support/paper_scenario.hpp"
 
 namespace cotrack {
 namespace {
 
+using testing::max_deviation;
 using testing::paper_scenario;
 
 Scenario short_paper(double t_final = 10.0, Law law = Law::sampled) {
@@ -48,12 +50,6 @@ std::vector<Pose> final_poses(const Scenario& s) {
   return last;
 }
 
-double max_deviation(const std::vector<Pose>& a, const std::vector<Pose>& b) {
-  double d = 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    d = std::max({d, std::abs(a[i].x - b[i].x), std::abs(a[i].y - b[i].y), std::abs(a[i].theta - b[i].theta)});
-  return d;
-}
 
 void expect_same_bits(const std::vector<Pose>& a, const std::vector<Pose>& b) {
   ASSERT_EQ(a.size(), b.size());

@@ -8,15 +8,13 @@
 #include <vector>
 
 #include "cotrack/sim/sincos_batch.hpp"
+#include "support/ulps.hpp"
 
 namespace cotrack {
 namespace {
 
-double ulps(double a, long double b) {
-  const double ref = static_cast<double>(b);
-  const double ulp = std::nextafter(std::fabs(ref), INFINITY) - std::fabs(ref);
-  return static_cast<double>(std::fabs(static_cast<long double>(a) - b)) / ulp;
-}
+using testing::ulps;
+
 
 std::vector<double> angles(std::size_t n) {
   std::mt19937_64 rng(11);

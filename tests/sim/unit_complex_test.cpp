@@ -6,15 +6,13 @@
 #include <random>
 
 #include "cotrack/sim/unit_complex.hpp"
+#include "support/ulps.hpp"
 
 namespace cotrack {
 namespace {
 
-/// |a − b| in units of the last place of b.
-double ulps(double a, long double b) {
-  const double ulp = std::nextafter(std::fabs(static_cast<double>(b)), INFINITY) - std::fabs(static_cast<double>(b));
-  return static_cast<double>(std::fabs(static_cast<long double>(a) - b)) / ulp;
-}
+using testing::ulps;
+
 
 TEST(UnitComplex, TaylorBranchIsWithinTwoUlpsOfLongDoubleOnAMillionSmallAngles) {
   std::mt19937_64 rng(3);

@@ -118,4 +118,19 @@ inline ChildResult run_child(const std::vector<std::string>& args, const ChildLi
   return r;
 }
 
+#ifdef COTRACK_CLI
+/// The cotrack executable under test (COTRACK_CLI) with `args`, killed after `timeout_s`.
+inline ChildResult run_cotrack(std::vector<std::string> args, double timeout_s = 60) {
+  args.insert(args.begin(), COTRACK_CLI);
+  ChildLimits limits;
+  limits.timeout_s = timeout_s;
+  return run_child(args, limits);
+}
+/// The same with every limit given.
+inline ChildResult run_cotrack(std::vector<std::string> args, const ChildLimits& limits) {
+  args.insert(args.begin(), COTRACK_CLI);
+  return run_child(args, limits);
+}
+#endif
+
 }  // namespace cotrack::testing

@@ -13,6 +13,10 @@ namespace cotrack::testing {
 inline constexpr const char* kPaperV0 = "4 + 1/sqrt(100*t + 200)";
 inline constexpr const char* kPaperOmega0 = "0.8 - 1/sqrt(400*t + 800)";
 
+/// kPaperOmega0 in closed form, ω0(t) = 0.8 − (400t + 800)^(−1/2), and its derivative.
+inline double paper_omega0(double t) { return 0.8 - 1.0 / std::sqrt(400.0 * t + 800.0); }
+inline double paper_omega0_dot(double t) { return 200.0 * std::pow(400.0 * t + 800.0, -1.5); }
+
 inline Scenario paper_scenario(Law law, const char* v0 = kPaperV0, const char* omega0 = kPaperOmega0) {
   constexpr double pi = std::numbers::pi;
   Scenario s{

@@ -17,6 +17,7 @@
 #include "cli/cli_support.hpp"
 #include "cotrack/error.hpp"
 #include "cotrack/io/scenario_file.hpp"
+#include "support/text_files.hpp"
 
 namespace cotrack::view {
 namespace {
@@ -26,17 +27,10 @@ namespace asio = boost::asio;
 namespace beast = boost::beast;
 namespace http = beast::http;
 using tcp = asio::ip::tcp;
+using cotrack::testing::slurp;
+using cotrack::testing::write_text;
 
-void write(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 constexpr const char* kSecret = "TOP-SECRET-outside-the-run";
 
@@ -49,17 +43,17 @@ class Server : public ::testing::Test {
     web_ = tmp_.path() / "web";
     fs::create_directories(run_);
     fs::create_directories(web_ / "assets");
-    write(tmp_.path() / "secret.txt", kSecret);
-    write(run_ / "trajectory.csv", "t,robot,x,y,theta,v,omega\n0,0,0,-6.25,0,4,0.8\n0,1,-0.33,-0.4,-0.5,1,0\n");
-    write(run_ / "summary.json", R"({"engine": "simulator", "scenario": "paper", "num_robots": 4})");
-    write(run_ / "scenario.yaml",
+    write_text(tmp_.path() / "secret.txt", kSecret);
+    write_text(run_ / "trajectory.csv", "t,robot,x,y,theta,v,omega\n0,0,0,-6.25,0,4,0.8\n0,1,-0.33,-0.4,-0.5,1,0\n");
+    write_text(run_ / "summary.json", R"({"engine": "simulator", "scenario": "paper", "num_robots": 4})");
+    write_text(run_ / "scenario.yaml",
           scenario_yaml(read_scenario_file(COTRACK_SOURCE_DIR "/scenarios/paper.yaml"), "paper.yaml",
                         {"controller.period=0.1"}));
-    write(run_ / ".hidden", kSecret);
+    write_text(run_ / ".hidden", kSecret);
     fs::create_symlink(tmp_.path() / "secret.txt", run_ / "link.txt");
-    write(web_ / "index.html", "<!doctype html><title>v</title>");
-    write(web_ / "viewer.js", "console.log(1)");
-    write(web_ / "assets" / "a.css", "body{}");
+    write_text(web_ / "index.html", "<!doctype html><title>v</title>");
+    write_text(web_ / "viewer.js", "console.log(1)");
+    write_text(web_ / "assets" / "a.css", "body{}");
     server_ = std::make_unique<ViewServer>(catalog_runs({run_}),
                                            ServerOptions{.address = "127.0.0.1", .port = 0, .web_root = web_});
     thread_ = std::thread([this] { server_->run(); });
@@ -105,15 +99,15 @@ class Server : public ::testing::Test {
 TEST_F(Server, ServesTheRunsFilesByteForByte) {
   const Reply r = get("/api/runs/0/files/trajectory.csv");
   EXPECT_EQ(r.status, 200u);
-  EXPECT_EQ(r.body, read(run_ / "trajectory.csv"));
+  EXPECT_EQ(r.body, slurp(run_ / "trajectory.csv"));
   EXPECT_EQ(r.type, "text/csv; charset=utf-8");
   const Reply y = get("/api/runs/0/files/scenario.yaml");
-  EXPECT_EQ(y.body, read(run_ / "scenario.yaml"));
+  EXPECT_EQ(y.body, slurp(run_ / "scenario.yaml"));
 }
 
 TEST_F(Server, ServesTheWebFolder) {
-  EXPECT_EQ(get("/").body, read(web_ / "index.html"));
-  EXPECT_EQ(get("/index.html").body, read(web_ / "index.html"));
+  EXPECT_EQ(get("/").body, slurp(web_ / "index.html"));
+  EXPECT_EQ(get("/index.html").body, slurp(web_ / "index.html"));
   EXPECT_EQ(get("/viewer.js").type, "text/javascript; charset=utf-8");
   EXPECT_EQ(get("/assets/a.css").body, "body{}");
   EXPECT_EQ(get("/assets%2Fa.css").body, "body{}");  // the decoded path is the one looked up
@@ -231,7 +225,7 @@ TEST_F(Server, APortTakenIsAnInputErrorUnlessTheNextFreeOneWillDo) {
 TEST(ViewServerWeb, AFolderWithoutIndexHtmlIsAnInputError) {
   cotrack::testing::TempDir tmp;
   fs::create_directories(tmp.path() / "run");
-  write(tmp.path() / "run" / "trajectory.csv", "t,robot,x,y,theta,v,omega\n");
+  write_text(tmp.path() / "run" / "trajectory.csv", "t,robot,x,y,theta,v,omega\n");
   try {
     ViewServer s(catalog_runs({tmp.path() / "run"}), ServerOptions{.port = 0, .web_root = tmp.path() / "nothing"});
     ADD_FAILURE();

@@ -10,6 +10,7 @@
 #include "cli/cli_support.hpp"
 #include "cotrack/error.hpp"
 #include "cotrack/io/scenario_file.hpp"
+#include "support/text_files.hpp"
 
 namespace cotrack::view {
 namespace {
@@ -17,20 +18,20 @@ namespace {
 namespace fs = std::filesystem;
 using cotrack::testing::run_command;
 using cotrack::testing::TempDir;
+using cotrack::testing::write_text;
 
-void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
 TEST(RunCatalog, KindsFromTheFilesEachCommandWrites) {
   TempDir tmp;
   const fs::path a = tmp.path() / "a", b = tmp.path() / "b", c = tmp.path() / "c", d = tmp.path() / "d";
   for (const fs::path& p : {a, b, c, d}) fs::create_directories(p);
-  write(a / "trajectory.csv", "t,robot,x,y,theta,v,omega\n");
-  write(b / "trajectory.csv", "t,robot,x,y,theta,v,omega\n");
-  write(b / "summary.json", R"({"engine": "network"})");
-  write(c / "summary.json", R"({"engine": "fleet"})");
-  write(d / "compare.csv", "law\n");
-  write(d / "curves.csv", "law,run,t,error,error_mod2pi\n");
-  write(tmp.path() / "sweep.csv", "run,seed,final_error\n");
+  write_text(a / "trajectory.csv", "t,robot,x,y,theta,v,omega\n");
+  write_text(b / "trajectory.csv", "t,robot,x,y,theta,v,omega\n");
+  write_text(b / "summary.json", R"({"engine": "network"})");
+  write_text(c / "summary.json", R"({"engine": "fleet"})");
+  write_text(d / "compare.csv", "law\n");
+  write_text(d / "curves.csv", "law,run,t,error,error_mod2pi\n");
+  write_text(tmp.path() / "sweep.csv", "run,seed,final_error\n");
   const std::vector<ViewRun> runs = catalog_runs({a, b, c, d, tmp.path() / "sweep.csv"});
   ASSERT_EQ(runs.size(), 5u);
   EXPECT_EQ(runs[0].kind, "run");
@@ -49,7 +50,7 @@ TEST(RunCatalog, TwoFoldersOfOneNameGetTheirParentsInTheLabel) {
   TempDir tmp;
   for (const char* p : {"x/out", "y/out"}) {
     fs::create_directories(tmp.path() / p);
-    write(tmp.path() / p / "trajectory.csv", "t,robot,x,y,theta,v,omega\n");
+    write_text(tmp.path() / p / "trajectory.csv", "t,robot,x,y,theta,v,omega\n");
   }
   const std::vector<ViewRun> runs = catalog_runs({tmp.path() / "x/out", tmp.path() / "y/out/"});
   EXPECT_EQ(runs[0].label, "x/out");
@@ -59,7 +60,7 @@ TEST(RunCatalog, TwoFoldersOfOneNameGetTheirParentsInTheLabel) {
 TEST(RunCatalog, BadPathsAreInputErrorsNamingThem) {
   TempDir tmp;
   fs::create_directories(tmp.path() / "empty");
-  write(tmp.path() / "notes.txt", "x");
+  write_text(tmp.path() / "notes.txt", "x");
   for (const fs::path& p : {tmp.path() / "missing", tmp.path() / "empty", tmp.path() / "notes.txt"}) {
     try {
       (void)catalog_runs({p});
@@ -73,8 +74,8 @@ TEST(RunCatalog, BadPathsAreInputErrorsNamingThem) {
 
 TEST(RunCatalog, AScenarioYamlThatDoesNotLoadIsANote) {
   TempDir tmp;
-  write(tmp.path() / "trajectory.csv", "t,robot,x,y,theta,v,omega\n");
-  write(tmp.path() / "scenario.yaml", "robots: [\n");
+  write_text(tmp.path() / "trajectory.csv", "t,robot,x,y,theta,v,omega\n");
+  write_text(tmp.path() / "scenario.yaml", "robots: [\n");
   const std::vector<ViewRun> runs = catalog_runs({tmp.path()});
   EXPECT_TRUE(runs[0].meta["scenario"].is_null());
   ASSERT_EQ(runs[0].meta["notes"].size(), 1u);
