@@ -8,6 +8,16 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(COTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(COTRACK_BUILD_BENCH "Build the Google Benchmark suite" ON)
+# Unity builds: each target's sources compiled in batches of 8 (CMake's UNITY_BUILD). Every
+# command-line file instantiates CLI11's header-only parser and every test gtest's, so a batch
+# pays for them once: a cold build on 2 cores takes about half the CPU time
+# (docs/performance.md, "Build time"). The price: names at file scope — anonymous namespaces,
+# statics — must not repeat across a target's files; shared test helpers live in tests/support.
+option(COTRACK_UNITY_BUILD "Compile each target's sources in batches (faster cold builds)" ON)
+if(COTRACK_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 if(COTRACK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
