@@ -49,6 +49,7 @@ struct LaunchArgs {
   std::string nodes_per_process = "auto";  // robots' controllers hosted by one node process
   std::optional<double> odom_lead;  // the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  // ROBOT@T
+  std::vector<std::string> prefixes;  // --prefix ROLE=COMMAND
   std::string mcap;                 // --mcap FILE: every topic as it went over DDS
   std::string cpu_latency = "0";    // --cpu-latency US|off: the PM QoS request on the system clock
 };
@@ -100,6 +101,7 @@ runtime::LaunchOptions launch_options(const LaunchArgs& a) {
   o.odom_lead_s = a.odom_lead;
   o.kill_nodes = a.kill_nodes;
   o.restart_nodes = a.restart_nodes;
+  o.prefixes = a.prefixes;
   o.mcap_path = a.mcap;
   o.cpu_latency_us = runtime::parse_cpu_latency(a.cpu_latency);
   // DDS Security (docs/security.md): the launch's own enclave, the recorder's, and each
@@ -210,6 +212,13 @@ Action add_launch_command(CLI::App& app) {
   cmd->add_option("--restart-node", args->restart_nodes,
                   "Start a killed node again at T s (repeatable), e.g. --restart-node 3@15")
       ->type_name("I@T");
+  cmd->add_option("--prefix", args->prefixes,
+                  "Run a role's processes under a command, as ROS 2 launch's prefix (repeatable; the\n"
+                  "later wins): ROLE is plant, leader, nodes or node:I (the process hosting robot I);\n"
+                  "COMMAND is split at blanks, no shell, and must exec what follows it (ip netns exec,\n"
+                  "taskset, nice, chrt), e.g. --prefix 'node:3=ip netns exec lab3' --prefix\n"
+                  "'plant=taskset -c 1' (docs/deploy.md)")
+      ->type_name("ROLE=COMMAND");
   cmd->add_option("--mcap", args->mcap,
                   "Also record every topic of the fleet as it goes over DDS (odometry, cmd_vel, broadcasts,\n"
                   "the leader, the origin; /clock under --sim-time) into an MCAP file for Foxglove or\n"

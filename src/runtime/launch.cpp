@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -59,6 +61,27 @@ std::string log_tail(const fs::path& log, const std::string& name, std::size_t l
   return out;
 }
 
+/// `name` as execve needs it: as given when it holds a '/', else the first executable of that
+/// name on PATH, as a shell finds it. InputError ("--prefix") when there is none.
+std::string executable_path(const std::string& name) {
+  if (name.find('/') != std::string::npos) {
+    if (::access(name.c_str(), X_OK) == 0) return name;
+  } else if (const char* path = std::getenv("PATH")) {
+    std::istringstream dirs(path);
+    for (std::string dir; std::getline(dirs, dir, ':');) {
+      const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/" + name;
+      if (::access(candidate.c_str(), X_OK) == 0 && !fs::is_directory(candidate)) return candidate;
+    }
+  }
+  throw InputError({"--prefix", 0, ""}, fmt::format("no executable '{}' (not on PATH, or not executable)", name));
+}
+
+/// Every process's prefix command resolved to its executable (InputError before anything starts).
+void resolve_prefixes(LaunchPlan& plan) {
+  for (PlannedProcess& pp : plan.processes)
+    if (!pp.prefix.empty()) pp.prefix.front() = executable_path(pp.prefix.front());
+}
+
 /// The processes a launch runs and the first failure among them.
 struct Processes {
   Supervisor sup;
@@ -68,7 +91,8 @@ struct Processes {
 
   void start(std::size_t p, const std::string& exe) {
     const PlannedProcess& pp = plan.processes[p];
-    std::vector<std::string> argv{exe};
+    std::vector<std::string> argv = pp.prefix;  // --prefix: e.g. ip netns exec ns1
+    argv.push_back(exe);
     argv.insert(argv.end(), pp.args.begin(), pp.args.end());
     const std::size_t index = sup.start(pp.name, argv, logs / pp.log, pp.env);
     (void)index;  // the supervisor's index is the plan's: both count the processes started, in order
@@ -87,11 +111,15 @@ struct Processes {
 
 int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, const std::string& exe,
                const LaunchConsole& console, const std::function<void(LaunchPlan&)>& adjust) {
-  plan_launch(s, o, "logs");  // the options checked before anything is created
+  {
+    LaunchPlan checked = plan_launch(s, o, "logs");  // the options checked before anything is created
+    resolve_prefixes(checked);
+  }
   StagedDirectory staged(out);  // fails early (exit 2) if it cannot be written
   const fs::path logs = staged.staging() / "logs";
   LaunchPlan plan = plan_launch(s, o, logs);
   if (adjust) adjust(plan);
+  resolve_prefixes(plan);
   fs::create_directories(logs);
   const double duration = plan.duration_s;
   const int n = s.num_robots();

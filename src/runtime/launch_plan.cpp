@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "cotrack/error.hpp"
@@ -196,7 +197,50 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
   }
   for (PlannedFault& f : faults) f.process = plan.process_of_robot(f.robot);
   plan.faults = std::move(faults);
+  for (const std::string& text : o.prefixes) {
+    const ProcessPrefix p = parse_process_prefix(text, n);
+    for (PlannedProcess& pp : plan.processes) {
+      const bool named = p.target == ProcessPrefix::Target::plant    ? pp.role == LaunchRole::plant
+                         : p.target == ProcessPrefix::Target::leader ? pp.role == LaunchRole::leader
+                         : p.target == ProcessPrefix::Target::nodes
+                             ? pp.role == LaunchRole::node
+                             : pp.role == LaunchRole::node && pp.first_robot <= p.robot && p.robot <= pp.last_robot;
+      if (named) pp.prefix = p.command;
+    }
+    if (p.target == ProcessPrefix::Target::plant && o.no_plant)
+      throw InputError({"--prefix", 0, ""}, fmt::format("'{}' names the plant, but --no-plant starts none", text));
+  }
   return plan;
+}
+
+ProcessPrefix parse_process_prefix(const std::string& text, int num_robots) {
+  const std::size_t eq = text.find('=');
+  const std::string role = text.substr(0, eq);
+  auto bad = [&](const std::string& why) {
+    return InputError({"--prefix", 0, ""}, fmt::format("{} in '{}' (expected ROLE=COMMAND, ROLE one of plant, leader, "
+                                                       "nodes, node:I)", why, text));
+  };
+  if (eq == std::string::npos) throw bad("no '='");
+  ProcessPrefix p;
+  if (role == "plant") {
+    p.target = ProcessPrefix::Target::plant;
+  } else if (role == "leader") {
+    p.target = ProcessPrefix::Target::leader;
+  } else if (role == "nodes") {
+    p.target = ProcessPrefix::Target::nodes;
+  } else if (role.rfind("node:", 0) == 0) {
+    p.target = ProcessPrefix::Target::robot;
+    const std::string id = role.substr(5);
+    const bool digits = !id.empty() && id.size() < 10 && std::all_of(id.begin(), id.end(), [](char c) { return c >= '0' && c <= '9'; });
+    p.robot = digits ? std::stoi(id) : 0;
+    if (p.robot < 1 || p.robot > num_robots) throw bad(fmt::format("no robot '{}' among 1..{}", id, num_robots));
+  } else {
+    throw bad(fmt::format("unknown role '{}'", role));
+  }
+  std::istringstream words(text.substr(eq + 1));
+  for (std::string w; words >> w;) p.command.push_back(w);
+  if (p.command.empty()) throw bad("an empty command");
+  return p;
 }
 
 }  // namespace cotrack::runtime

@@ -18,6 +18,7 @@
 
 #include "support/loopback_dds.hpp"
 #include "support/text_files.hpp"
+#include "support/trajectory_files.hpp"
 
 namespace cotrack {
 namespace {
@@ -81,32 +82,8 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
-/// (t, node) → position, from a trajectory.csv of `cotrack run` or `cotrack launch`.
-std::map<std::pair<long long, int>, std::pair<double, double>> positions(const fs::path& dir) {
-  std::map<std::pair<long long, int>, std::pair<double, double>> out;
-  const std::vector<std::string> rows = testing::lines_of(testing::slurp(dir / "trajectory.csv"));
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    double t, x, y;
-    int node;
-    if (std::sscanf(rows[i].c_str(), "%lf,%d,%lf,%lf", &t, &node, &x, &y) == 4)
-      out[{std::llround(t * 1e6), node}] = {x, y};
-  }
-  return out;
-}
-
-/// The largest distance between the same node at the same time in two trajectory.csv files,
-/// over the rows of `a` (every one of which must be in `b`), at times ≥ from_s.
-double largest_distance(const fs::path& a_dir, const fs::path& b_dir, double from_s = 0.0) {
-  const auto a = positions(a_dir), b = positions(b_dir);
-  double d = 0;
-  for (const auto& [key, p] : a) {
-    if (key.first < std::llround(from_s * 1e6)) continue;
-    const auto it = b.find(key);
-    if (it == b.end()) return HUGE_VAL;
-    d = std::max(d, std::hypot(p.first - it->second.first, p.second - it->second.second));
-  }
-  return a.empty() ? HUGE_VAL : d;
-}
+using testing::largest_distance;
+using testing::positions;
 
 /// The distance between the same node's positions at the last output time of two run folders.
 double distance_at_end(const fs::path& a_dir, const fs::path& b_dir) {

@@ -55,7 +55,8 @@ target_compile_definitions(test_runtime PRIVATE
 # `cotrack launch` end to end (tests/launch): six processes paced by the wall clock, so these
 # run alone (RUN_SERIAL) — another test's load on 2 cores would add scheduling lag to the
 # deviation they measure (docs/runtime.md, "The tolerance of a network run").
-add_executable(test_launch ${CMAKE_CURRENT_SOURCE_DIR}/launch/launch_test.cpp)
+add_executable(test_launch ${CMAKE_CURRENT_SOURCE_DIR}/launch/launch_test.cpp
+                           ${CMAKE_CURRENT_SOURCE_DIR}/launch/netns_fleet_test.cpp)
 target_include_directories(test_launch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_launch PRIVATE cotrack GTest::gtest_main)
 target_compile_definitions(test_launch PRIVATE

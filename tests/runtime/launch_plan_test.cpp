@@ -205,6 +205,29 @@ TEST(LaunchPlan, OptionsThatCannotWorkAreRefusedNamingTheOption) {
   EXPECT_EQ(with([](LaunchOptions& o) { o.restart_nodes = {"2@3"}; }), "--restart-node");  // never killed
   EXPECT_EQ(with([](LaunchOptions& o) { o.kill_nodes = {"2@3"}, o.restart_nodes = {"2@1"}; }), "--restart-node");
   EXPECT_EQ(with([](LaunchOptions& o) { o.kill_nodes = {"2@3"}, o.nodes_per_process = 2; }), "--kill-node");
+  for (const char* bad : {"plant", "robot=nice", "node:5=nice", "node:0=nice", "node:x=nice", "leader=", "nodes=  "})
+    EXPECT_EQ(with([&](LaunchOptions& o) { o.prefixes = {bad}; }), "--prefix") << bad;
+  EXPECT_EQ(with([](LaunchOptions& o) { o.no_plant = true, o.prefixes = {"plant=nice"}; }), "--prefix");
+}
+
+// --prefix puts a command before the cotrack executable of the processes its role names: the
+// node process hosting robot I for node:I, every node process for nodes, and the later wins.
+TEST(LaunchPlan, PrefixesGoToTheProcessesTheirRoleNamesAndTheLaterWins) {
+  const Scenario s = testing::paper_scenario(Law::sampled);
+  LaunchOptions o = options();
+  o.nodes_per_process = 2;  // node 1-2, node 3-4
+  o.prefixes = {"nodes=ip netns exec lab", "node:4=ip  netns exec lab34", "plant=taskset -c 1", "leader=nice -n 5"};
+  const LaunchPlan plan = plan_launch(s, o, "L");
+  ASSERT_EQ(plan.processes.size(), 4u);
+  EXPECT_EQ(plan.processes[0].prefix, (Args{"taskset", "-c", "1"}));
+  EXPECT_EQ(plan.processes[1].name, "node 1-2");
+  EXPECT_EQ(plan.processes[1].prefix, (Args{"ip", "netns", "exec", "lab"}));
+  EXPECT_EQ(plan.processes[2].prefix, (Args{"ip", "netns", "exec", "lab34"}));  // hosts robot 4
+  EXPECT_EQ(plan.processes[3].prefix, (Args{"nice", "-n", "5"}));
+  o.prefixes = {"node:1=nice"};
+  const LaunchPlan one = plan_launch(s, o, "L");
+  EXPECT_EQ(one.processes[1].prefix, Args{"nice"});
+  EXPECT_TRUE(one.processes[0].prefix.empty() && one.processes[2].prefix.empty() && one.processes[3].prefix.empty());
 }
 
 }  // namespace

@@ -64,6 +64,9 @@ struct LaunchOptions {
   bool pass_enclaves = false;
   ParticipantSecurity security;           ///< the launch's own participant (/cotrack/launch)
   ParticipantSecurity recorder_security;  ///< --mcap's recorder (/cotrack/recorder)
+  /// --prefix ROLE=COMMAND: run ROLE's processes under COMMAND, as ROS 2 launch's `prefix`
+  /// (parse_process_prefix below). Later entries win for a process more than one names.
+  std::vector<std::string> prefixes;
 };
 
 enum class LaunchRole { plant, node, leader };
@@ -76,7 +79,23 @@ struct PlannedProcess {
   std::vector<std::pair<std::string, std::string>> env;  ///< set in its environment, on top of the launch's
   std::string log;                ///< its output's file name in the logs folder
   int first_robot = 0, last_robot = 0;  ///< node: the robots it hosts (0 otherwise)
+  /// Words run before the cotrack executable (--prefix): e.g. {"ip", "netns", "exec", "ns1"}.
+  /// The command must exec what follows it in the same process (as `ip netns exec`, `taskset`,
+  /// `nice`, `chrt` do), so that the launch's stop and planned faults reach it by its pid.
+  std::vector<std::string> prefix;
 };
+
+/// One --prefix: the processes it names and the command's words.
+///   plant | leader | nodes (every node process) | node:I (the node process hosting robot I)
+struct ProcessPrefix {
+  enum class Target { plant, leader, nodes, robot } target = Target::nodes;
+  int robot = 0;  ///< Target::robot
+  std::vector<std::string> command;
+};
+/// "plant=ip netns exec ns1" → {plant, {"ip", "netns", "exec", "ns1"}}: the command is split
+/// at blanks (no shell: no quotes, no variables). InputError ("--prefix") for an unknown role,
+/// a robot outside 1..num_robots, or an empty command.
+ProcessPrefix parse_process_prefix(const std::string& text, int num_robots);
 
 /// A planned fault: robot's node killed (or restarted) once the fleet's clock passes t_s.
 struct PlannedFault {

@@ -1,0 +1,153 @@
+// A fleet across machines, made of network namespaces on this one (issue 20 §3): the launch
+// and its recorder in one, the bases (the plant) in another, the leader in a third, the nodes
+// split over two more — each joined to a bridge by its own veth pair, with Cyclone DDS's
+// default configuration (multicast discovery on the one interface each namespace has; no
+// loopback file). `cotrack launch --prefix ROLE='ip netns exec NS'` starts each process in its
+// namespace, as a deployment starts one per machine.
+//
+// Every address lives on the test's own veth pairs and bridge, inside namespaces the test
+// creates and removes; the bridge is itself in a namespace, so nothing is added to this
+// machine's own network stack and no traffic leaves the namespaces. Without the right to
+// create namespaces (not root, no `ip`), the test skips with one line.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "support/child_process.hpp"
+#include "support/loopback_dds.hpp"
+#include "support/text_files.hpp"
+#include "support/trajectory_files.hpp"
+
+namespace cotrack {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ip_executable() {
+  for (const char* p : {"/usr/sbin/ip", "/sbin/ip", "/usr/bin/ip", "/bin/ip"})
+    if (::access(p, X_OK) == 0) return p;
+  return "";
+}
+
+/// Namespaces joined by a bridge (in a namespace of its own), made at construction and removed
+/// at destruction; ok() false, with why(), when they could not be made.
+class NetnsLab {
+ public:
+  NetnsLab(const std::string& tag, const std::vector<std::string>& members) : ip_(ip_executable()) {
+    if (ip_.empty()) {
+      why_ = "no ip(8) on this machine";
+      return;
+    }
+    hub_ = tag + "-hub";
+    if (!run({"netns", "add", hub_})) {
+      why_ = "cannot create network namespaces here (needs root: " + last_error_ + ")";
+      hub_.clear();
+      return;
+    }
+    ok_ = run({"-n", hub_, "link", "add", "br0", "type", "bridge", "mcast_snooping", "0"}) &&
+          run({"-n", hub_, "link", "set", "br0", "up"});
+    for (std::size_t i = 0; ok_ && i < members.size(); ++i) {
+      const std::string ns = tag + "-" + members[i], port = "v" + std::to_string(i);
+      if (!run({"netns", "add", ns})) {
+        ok_ = false;
+        break;
+      }
+      names_[members[i]] = ns;
+      const std::string address = "10.213.0." + std::to_string(10 + i) + "/24";
+      ok_ = run({"-n", hub_, "link", "add", port, "type", "veth", "peer", "name", "eth0", "netns", ns}) &&
+            run({"-n", hub_, "link", "set", port, "master", "br0", "up"}) &&
+            run({"-n", ns, "addr", "add", address, "dev", "eth0"}) && run({"-n", ns, "link", "set", "eth0", "up"}) &&
+            run({"-n", ns, "link", "set", "lo", "up"}) &&
+            run({"-n", ns, "route", "add", "224.0.0.0/4", "dev", "eth0"});
+    }
+    if (!ok_) why_ = "could not build the namespaces: " + last_error_;
+  }
+  ~NetnsLab() {
+    for (const auto& [member, ns] : names_) run({"netns", "del", ns});  // takes its veth pair with it
+    if (!hub_.empty()) run({"netns", "del", hub_});
+  }
+  NetnsLab(const NetnsLab&) = delete;
+  NetnsLab& operator=(const NetnsLab&) = delete;
+
+  bool ok() const { return ok_; }
+  const std::string& why() const { return why_; }
+  const std::string& ip() const { return ip_; }
+  /// The namespace of `member`.
+  std::string ns(const std::string& member) const { return names_.at(member); }
+  /// `ip netns exec NS`, as a launch's --prefix.
+  std::string exec_prefix(const std::string& member) const { return ip_ + " netns exec " + ns(member); }
+  /// Packets `member` sent ("tx") or received ("rx") on its link so far.
+  long long packets(const std::string& member, const std::string& direction) {
+    const auto r = cotrack::testing::run_child(
+        {ip_, "netns", "exec", ns(member), "cat", "/sys/class/net/eth0/statistics/" + direction + "_packets"});
+    return r.status == 0 ? std::stoll(r.out) : -1;
+  }
+
+ private:
+  bool run(std::vector<std::string> args) {
+    args.insert(args.begin(), ip_);
+    const auto r = cotrack::testing::run_child(args);
+    if (r.status != 0) last_error_ = r.err.empty() ? "status " + std::to_string(r.status) : r.err;
+    while (!last_error_.empty() && last_error_.back() == '\n') last_error_.pop_back();
+    return r.status == 0;
+  }
+  std::string ip_, hub_, why_, last_error_;
+  std::map<std::string, std::string> names_;
+  bool ok_ = false;
+};
+
+// In lockstep at one command per sample the launch is the naive hold to rounding (the loopback
+// launch tests, tests/launch/launch_test.cpp, say why), wherever its processes run: across
+// namespaces it must be the same fleet, message for message.
+TEST(NetnsFleet, AFleetSpreadOverFiveNamespacesOnABridgeIsTheLoopbackFleet) {
+  const std::string tag = "ctk" + std::to_string(::getpid());
+  NetnsLab lab(tag, {"launch", "bases", "leader", "nodes12", "nodes34"});
+  if (!lab.ok()) GTEST_SKIP() << "network namespaces: " << lab.why();
+
+  const fs::path scratch = fs::temp_directory_path() / (tag + "-netns");
+  fs::remove_all(scratch);
+  fs::create_directories(scratch);
+  const fs::path naive = scratch / "naive", out = scratch / "fleet";
+  const auto run = testing::run_child({COTRACK_CLI, "run", "--set", "simulation.t_final=10", "--set",
+                                       "controller.law=naive-hold", "--out", naive.string()},
+                                      {.timeout_s = 120});
+  ASSERT_EQ(run.status, 0) << run.err;
+
+  testing::LoopbackDomain domain;  // the id is claimed as by every test; the file is not used
+  const std::vector<std::string> argv{
+      "/usr/bin/env", "-u", "CYCLONEDDS_URI", "-u", "ROS_DOMAIN_ID", lab.ip(), "netns", "exec", lab.ns("launch"),
+      COTRACK_CLI, "launch", "--out", out.string(), "--domain", domain.arg(), "--sim-time", "--duration", "10",
+      "--rate", "25", "--real-time-factor", "0", "--nodes-per-process", "2",
+      "--prefix", "plant=" + lab.exec_prefix("bases"), "--prefix", "leader=" + lab.exec_prefix("leader"),
+      "--prefix", "node:1=" + lab.exec_prefix("nodes12"), "--prefix", "node:3=" + lab.exec_prefix("nodes34")};
+  testing::ChildProcess launch(argv, scratch / "launch.log");
+  const std::optional<int> status = launch.wait_exit(std::chrono::seconds(240));
+  const int code = status ? *status : launch.stop();
+  const std::string log = launch.log();
+  ASSERT_EQ(code, 0) << log;
+
+  // Each namespace took part. The ones that host a process sent at least one message per
+  // output time on their own link (the leader its broadcast, each node its robots' broadcasts
+  // and commands, the bases their odometry); the launch, a reader only, heard at least one
+  // odometry per output time on its link. Had a process run anywhere else, its namespace would
+  // have sent only discovery's few dozen packets (the launch's own: 63 here).
+  for (const char* m : {"bases", "leader", "nodes12", "nodes34"}) EXPECT_GT(lab.packets(m, "tx"), 251) << m;
+  EXPECT_GT(lab.packets("launch", "rx"), 251);
+
+  const nlohmann::json summary = nlohmann::json::parse(testing::slurp(out / "summary.json"));
+  const auto& l = summary["launch"];
+  EXPECT_EQ(l["outputs"].get<int>(), 251);  // t = 0, 0.04, …, 10
+  EXPECT_EQ(l["messages"]["missed_at_latch"].get<int>(), 0);
+  EXPECT_EQ(testing::positions(out).size(), 251u * 5);  // the leader and four robots at each output
+  EXPECT_LT(testing::largest_distance(out, naive), 1e-9) << log;
+  fs::remove_all(scratch);
+}
+
+}  // namespace
+}  // namespace cotrack
