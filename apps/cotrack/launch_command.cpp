@@ -50,6 +50,7 @@ struct LaunchArgs {
   std::optional<double> odom_lead;  // the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  // ROBOT@T
   std::vector<std::string> prefixes;  // --prefix ROLE=COMMAND
+  std::vector<std::string> exec_at;   // --exec-at T=COMMAND
   std::string mcap;                 // --mcap FILE: every topic as it went over DDS
   std::string cpu_latency = "0";    // --cpu-latency US|off: the PM QoS request on the system clock
 };
@@ -102,6 +103,7 @@ runtime::LaunchOptions launch_options(const LaunchArgs& a) {
   o.kill_nodes = a.kill_nodes;
   o.restart_nodes = a.restart_nodes;
   o.prefixes = a.prefixes;
+  o.exec_at = a.exec_at;
   o.mcap_path = a.mcap;
   o.cpu_latency_us = runtime::parse_cpu_latency(a.cpu_latency);
   // DDS Security (docs/security.md): the launch's own enclave, the recorder's, and each
@@ -219,6 +221,12 @@ Action add_launch_command(CLI::App& app) {
                   "taskset, nice, chrt), e.g. --prefix 'node:3=ip netns exec lab3' --prefix\n"
                   "'plant=taskset -c 1' (docs/deploy.md)")
       ->type_name("ROLE=COMMAND");
+  cmd->add_option("--exec-at", args->exec_at,
+                  "Run COMMAND once the fleet's clock passes T s and wait for it (at most 10 s; output in\n"
+                  "logs/exec-at.log; status in summary.json's launch.commands), e.g. a partition:\n"
+                  "--exec-at '8=ip -n hub link set v3 down' --exec-at '10=ip -n hub link set v3 up'\n"
+                  "(repeatable; split at blanks, no shell; docs/deploy.md)")
+      ->type_name("T=COMMAND");
   cmd->add_option("--mcap", args->mcap,
                   "Also record every topic of the fleet as it goes over DDS (odometry, cmd_vel, broadcasts,\n"
                   "the leader, the origin; /clock under --sim-time) into an MCAP file for Foxglove or\n"

@@ -1,6 +1,9 @@
 #include "cotrack/runtime/launch.hpp"
 
 #include <fmt/format.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -76,10 +79,40 @@ std::string executable_path(const std::string& name) {
   throw InputError({"--prefix", 0, ""}, fmt::format("no executable '{}' (not on PATH, or not executable)", name));
 }
 
-/// Every process's prefix command resolved to its executable (InputError before anything starts).
-void resolve_prefixes(LaunchPlan& plan) {
+/// Every process's prefix command and every --exec-at command resolved to its executable
+/// (InputError before anything starts).
+void resolve_commands(LaunchPlan& plan) {
   for (PlannedProcess& pp : plan.processes)
     if (!pp.prefix.empty()) pp.prefix.front() = executable_path(pp.prefix.front());
+  for (PlannedCommand& c : plan.commands) c.argv.front() = executable_path(c.argv.front());
+}
+
+/// Runs an --exec-at command to its end, its output appended to `log`: at most `limit` (then
+/// SIGKILL). Its exit status, or −1 when it did not exit by itself.
+int run_command(const std::vector<std::string>& argv, const fs::path& log, std::chrono::milliseconds limit) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const std::string log_path = log.string();
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {  // only async-signal-safe calls until exec
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (fd >= 0) ::dup2(fd, 1), ::dup2(fd, 2);
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  const auto deadline = Clock::now() + limit;
+  int raw = 0;
+  while (::waitpid(pid, &raw, WNOHANG) == 0) {
+    if (Clock::now() > deadline) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &raw, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
 
 /// The processes a launch runs and the first failure among them.
@@ -113,13 +146,13 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
                const LaunchConsole& console, const std::function<void(LaunchPlan&)>& adjust) {
   {
     LaunchPlan checked = plan_launch(s, o, "logs");  // the options checked before anything is created
-    resolve_prefixes(checked);
+    resolve_commands(checked);
   }
   StagedDirectory staged(out);  // fails early (exit 2) if it cannot be written
   const fs::path logs = staged.staging() / "logs";
   LaunchPlan plan = plan_launch(s, o, logs);
   if (adjust) adjust(plan);
-  resolve_prefixes(plan);
+  resolve_commands(plan);
   fs::create_directories(logs);
   const double duration = plan.duration_s;
   const int n = s.num_robots();
@@ -240,6 +273,8 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   // 2. The run.
   std::vector<LaunchReport::Fault> faults;
   for (const PlannedFault& f : plan.faults) faults.push_back({f, false});
+  std::vector<LaunchReport::Command> commands;
+  for (const PlannedCommand& c : plan.commands) commands.push_back({c, std::nullopt, -1});
   bool clock_stalled = false;
   if (origin) {
     auto last_change = Clock::now();
@@ -259,6 +294,13 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
                                  f.planned.restart ? "restarted" : "killed", f.planned.robot,
                                  f.planned.restart ? fmt::format(" (pid {})", procs.sup.pids()[f.planned.process])
                                                    : std::string()));
+      }
+      for (LaunchReport::Command& c : commands) {
+        if (c.ran_at_s || !now || t < c.planned.t_s) continue;
+        c.ran_at_s = t;
+        c.status = run_command(c.planned.argv, logs / "exec-at.log", std::chrono::seconds(10));
+        console.info(fmt::format("cotrack launch: t = {:.3f} s: ran '{}' (status {})", t,
+                                 c.planned.text.substr(c.planned.text.find('=') + 1), c.status));
       }
       if (now && t > duration) {
         // The odometry of the last instants may still be on its way (the leader publishes its
@@ -384,6 +426,7 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
                                      h.empty() ? std::nullopt : std::optional<double>(h.back().t)});
   }
   report.faults = faults;
+  report.commands = commands;
   const NodeTotals totals = node_totals(report.nodes);
   nlohmann::ordered_json summary = summary_json(rec, metrics.summary(), facts);
   summary["launch"] = to_json(report);

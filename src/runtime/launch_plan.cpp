@@ -197,6 +197,9 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
   }
   for (PlannedFault& f : faults) f.process = plan.process_of_robot(f.robot);
   plan.faults = std::move(faults);
+  for (const std::string& text : o.exec_at) plan.commands.push_back(parse_exec_at(text));
+  std::stable_sort(plan.commands.begin(), plan.commands.end(),
+                   [](const PlannedCommand& a, const PlannedCommand& b) { return a.t_s < b.t_s; });
   for (const std::string& text : o.prefixes) {
     const ProcessPrefix p = parse_process_prefix(text, n);
     for (PlannedProcess& pp : plan.processes) {
@@ -211,6 +214,29 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
       throw InputError({"--prefix", 0, ""}, fmt::format("'{}' names the plant, but --no-plant starts none", text));
   }
   return plan;
+}
+
+PlannedCommand parse_exec_at(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  auto bad = [&](const std::string& why) {
+    return InputError({"--exec-at", 0, ""}, fmt::format("{} in '{}' (expected SECONDS=COMMAND, e.g. "
+                                                        "'8=ip link set eth0 down')", why, text));
+  };
+  if (eq == std::string::npos) throw bad("no '='");
+  PlannedCommand c;
+  c.text = text;
+  const std::string t = text.substr(0, eq);
+  std::size_t used = 0;
+  try {
+    c.t_s = std::stod(t, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (t.empty() || used != t.size() || !(c.t_s >= 0) || !std::isfinite(c.t_s)) throw bad(fmt::format("'{}' is not seconds ≥ 0", t));
+  std::istringstream words(text.substr(eq + 1));
+  for (std::string w; words >> w;) c.argv.push_back(w);
+  if (c.argv.empty()) throw bad("an empty command");
+  return c;
 }
 
 ProcessPrefix parse_process_prefix(const std::string& text, int num_robots) {

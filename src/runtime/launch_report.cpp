@@ -45,6 +45,10 @@ Json to_json(const LaunchReport& r) {
   for (const LaunchReport::Fault& f : r.faults)
     faults.push_back({{"robot", f.planned.robot}, {"t_s", f.planned.t_s},
                       {"action", f.planned.restart ? "restart" : "kill"}, {"done", f.done}});
+  Json commands = Json::array();
+  for (const LaunchReport::Command& c : r.commands)
+    commands.push_back({{"t_s", c.planned.t_s}, {"command", c.planned.text.substr(c.planned.text.find('=') + 1)},
+                        {"ran_at_s", json_of(c.ran_at_s)}, {"status", c.status}});
   Json nodes = Json::array();
   for (const NodeReport& n : r.nodes) nodes.push_back(to_json(n));
   return {{"clock", r.clock},
@@ -75,6 +79,7 @@ Json to_json(const LaunchReport& r) {
           {"leader", r.leader},
           {"odometry_heard", heard},
           {"faults", faults},
+          {"commands", commands},
           {"nodes", nodes}};
 }
 

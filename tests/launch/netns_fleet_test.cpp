@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -59,6 +60,7 @@ class NetnsLab {
         break;
       }
       names_[members[i]] = ns;
+      ports_[members[i]] = port;
       const std::string address = "10.213.0." + std::to_string(10 + i) + "/24";
       ok_ = run({"-n", hub_, "link", "add", port, "type", "veth", "peer", "name", "eth0", "netns", ns}) &&
             run({"-n", hub_, "link", "set", port, "master", "br0", "up"}) &&
@@ -80,6 +82,11 @@ class NetnsLab {
   const std::string& ip() const { return ip_; }
   /// The namespace of `member`.
   std::string ns(const std::string& member) const { return names_.at(member); }
+  /// The bridge's port of `member` (in the hub namespace), as `ip -n HUB link set PORT down`
+  /// takes the member's link down.
+  std::string port_command(const std::string& member, const std::string& state) const {
+    return ip_ + " -n " + hub_ + " link set " + ports_.at(member) + " " + state;
+  }
   /// `ip netns exec NS`, as a launch's --prefix.
   std::string exec_prefix(const std::string& member) const { return ip_ + " netns exec " + ns(member); }
   /// Packets `member` sent ("tx") or received ("rx") on its link so far.
@@ -98,7 +105,7 @@ class NetnsLab {
     return r.status == 0;
   }
   std::string ip_, hub_, why_, last_error_;
-  std::map<std::string, std::string> names_;
+  std::map<std::string, std::string> names_, ports_;
   bool ok_ = false;
 };
 
@@ -146,6 +153,78 @@ TEST(NetnsFleet, AFleetSpreadOverFiveNamespacesOnABridgeIsTheLoopbackFleet) {
   EXPECT_EQ(l["messages"]["missed_at_latch"].get<int>(), 0);
   EXPECT_EQ(testing::positions(out).size(), 251u * 5);  // the leader and four robots at each output
   EXPECT_LT(testing::largest_distance(out, naive), 1e-9) << log;
+  fs::remove_all(scratch);
+}
+
+/// The first event of robot `robot`'s node of `kind` about `neighbour`, at or after `from_s`
+/// (its t_s; NaN when there is none).
+double event_time(const nlohmann::json& launch, int robot, const std::string& kind, int neighbour, double from_s) {
+  for (const auto& node : launch["nodes"]) {
+    if (node["robot"].get<int>() != robot || !node["events"].is_array()) continue;
+    for (const auto& e : node["events"])
+      if (e["kind"] == kind && e.value("neighbour", -1) == neighbour && e["t_s"].get<double>() >= from_s)
+        return e["t_s"].get<double>();
+  }
+  return NAN;
+}
+
+// A partition (issue 20 §3): robot 3's node alone in its namespace, its link down for 2 s at
+// t = 8 s and back up, on the system clock. Robot 4, its out-neighbour, must report it stale
+// and then speaking again, and the formation must come back to the run it would have been.
+//
+// Bounds, from the node's rules (runtime.md, "Faults"): robot 3's last broadcast before the cut
+// is of sample 8.00 (or 8.04 in flight); robot 4 leaves it out at its first sample whose age
+// passes stale_after = 3·T0 = 0.12 s, so by t_down + 0.12 + 2·T0 = 8.2 s (measured: 8.16). Once
+// the link is back, the next broadcast, T0 later, gets through: recovered by t_up + 0.5 s, 6
+// times the 0.08 s measured. The formation: the deviation from `cotrack run` peaks after the
+// cut (1.33 m measured) and then decays with the loop (measured: 0.098 m at 25 s, 13.6 times
+// below the peak); at 25 s it must be 4 times below it.
+TEST(NetnsFleet, ARobotCutOffForTwoSecondsIsReportedStaleAndTheFormationRecovers) {
+  const std::string tag = "ctk" + std::to_string(::getpid());
+  NetnsLab lab(tag, {"launch", "bases", "leader", "nodes", "robot3"});
+  if (!lab.ok()) GTEST_SKIP() << "network namespaces: " << lab.why();
+
+  const fs::path scratch = fs::temp_directory_path() / (tag + "-partition");
+  fs::remove_all(scratch);
+  fs::create_directories(scratch);
+  const fs::path reference = scratch / "run", out = scratch / "fleet";
+  const auto run = testing::run_child({COTRACK_CLI, "run", "--set", "simulation.t_final=25", "--out", reference.string()},
+                                      {.timeout_s = 120});
+  ASSERT_EQ(run.status, 0) << run.err;
+
+  constexpr double kDown = 8.0, kUp = 10.0;
+  testing::LoopbackDomain domain;
+  const std::vector<std::string> argv{
+      "/usr/bin/env", "-u", "CYCLONEDDS_URI", "-u", "ROS_DOMAIN_ID", lab.ip(), "netns", "exec", lab.ns("launch"),
+      COTRACK_CLI, "launch", "--out", out.string(), "--domain", domain.arg(), "--duration", "25",
+      "--nodes-per-process", "1",
+      "--prefix", "plant=" + lab.exec_prefix("bases"), "--prefix", "leader=" + lab.exec_prefix("leader"),
+      "--prefix", "nodes=" + lab.exec_prefix("nodes"), "--prefix", "node:3=" + lab.exec_prefix("robot3"),
+      "--exec-at", "8=" + lab.port_command("robot3", "down"), "--exec-at", "10=" + lab.port_command("robot3", "up")};
+  testing::ChildProcess launch(argv, scratch / "launch.log");
+  const std::optional<int> status = launch.wait_exit(std::chrono::seconds(240));
+  const int code = status ? *status : launch.stop();
+  const std::string log = launch.log();
+  ASSERT_EQ(code, 0) << log;
+
+  const nlohmann::json summary = nlohmann::json::parse(testing::slurp(out / "summary.json"));
+  const auto& l = summary["launch"];
+  ASSERT_EQ(l["commands"].size(), 2u);
+  for (const auto& c : l["commands"]) EXPECT_EQ(c["status"].get<int>(), 0) << c.dump();
+  const double down_s = l["commands"][0]["ran_at_s"].get<double>(), up_s = l["commands"][1]["ran_at_s"].get<double>();
+  EXPECT_NEAR(down_s, kDown, 0.1);
+  EXPECT_NEAR(up_s, kUp, 0.1);
+
+  const double stale = event_time(l, 4, "stale", 3, down_s), back = event_time(l, 4, "recovered", 3, down_s);
+  EXPECT_GE(stale, down_s) << log;
+  EXPECT_LE(stale, down_s + 0.12 + 2 * 0.04) << log;
+  EXPECT_GE(back, up_s) << log;
+  EXPECT_LE(back, up_s + 0.5) << log;
+
+  const double after_cut = testing::largest_distance(out, reference, kDown);
+  const double at_end = testing::largest_distance(out, reference, 24.9);
+  EXPECT_GT(after_cut, 0.1);  // the cut did cost something to recover from
+  EXPECT_LT(at_end, after_cut / 4) << after_cut << " → " << at_end << "\n" << log;
   fs::remove_all(scratch);
 }
 

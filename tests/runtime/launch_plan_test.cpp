@@ -208,6 +208,23 @@ TEST(LaunchPlan, OptionsThatCannotWorkAreRefusedNamingTheOption) {
   for (const char* bad : {"plant", "robot=nice", "node:5=nice", "node:0=nice", "node:x=nice", "leader=", "nodes=  "})
     EXPECT_EQ(with([&](LaunchOptions& o) { o.prefixes = {bad}; }), "--prefix") << bad;
   EXPECT_EQ(with([](LaunchOptions& o) { o.no_plant = true, o.prefixes = {"plant=nice"}; }), "--prefix");
+  for (const char* bad : {"8", "=true", "x=true", "-1=true", "nan=true", "8s=true", "8=", "8=   "})
+    EXPECT_EQ(with([&](LaunchOptions& o) { o.exec_at = {bad}; }), "--exec-at") << bad;
+}
+
+// --exec-at commands are run by the fleet's clock: in time order, equal times as given.
+TEST(LaunchPlan, CommandsAtTimesAreOrderedByTimeAndSplitAtBlanks) {
+  const Scenario s = testing::paper_scenario(Law::sampled);
+  LaunchOptions o = options();
+  o.exec_at = {"10=ip -n hub link set v3 up", "8=ip -n hub link set v3 down", "10=true", "0.5=  sleep   1 "};
+  const LaunchPlan plan = plan_launch(s, o, "L");
+  ASSERT_EQ(plan.commands.size(), 4u);
+  EXPECT_EQ(plan.commands[0].t_s, 0.5);
+  EXPECT_EQ(plan.commands[0].argv, (Args{"sleep", "1"}));
+  EXPECT_EQ(plan.commands[1].t_s, 8.0);
+  EXPECT_EQ(plan.commands[1].argv, (Args{"ip", "-n", "hub", "link", "set", "v3", "down"}));
+  EXPECT_EQ(plan.commands[2].text, "10=ip -n hub link set v3 up");
+  EXPECT_EQ(plan.commands[3].argv, Args{"true"});
 }
 
 // --prefix puts a command before the cotrack executable of the processes its role names: the

@@ -67,6 +67,9 @@ struct LaunchOptions {
   /// --prefix ROLE=COMMAND: run ROLE's processes under COMMAND, as ROS 2 launch's `prefix`
   /// (parse_process_prefix below). Later entries win for a process more than one names.
   std::vector<std::string> prefixes;
+  /// --exec-at T=COMMAND: run COMMAND once the fleet's clock passes T s (a fault outside the
+  /// processes: a link taken down and up again, a delay added).
+  std::vector<std::string> exec_at;
 };
 
 enum class LaunchRole { plant, node, leader };
@@ -105,6 +108,16 @@ struct PlannedFault {
   std::size_t process = 0;  ///< the index of its node process in LaunchPlan::processes
 };
 
+/// A command the launch runs once the fleet's clock passes t_s (--exec-at), and waits for.
+struct PlannedCommand {
+  double t_s = 0.0;
+  std::vector<std::string> argv;  ///< split at blanks, the first resolved on PATH when it starts
+  std::string text;               ///< as given, for messages and the summary
+};
+/// "8.5=ip link set eth0 down" → {8.5, {"ip", "link", "set", "eth0", "down"}}. InputError
+/// ("--exec-at") without '=', for a time that is not seconds ≥ 0, or an empty command.
+PlannedCommand parse_exec_at(const std::string& text);
+
 /// How the robots are spread over node processes, and why.
 struct NodeLayout {
   int robots_per_process = 1;
@@ -129,6 +142,7 @@ struct LaunchPlan {
   std::optional<double> odom_lead_s;      ///< the plant's lead on the system clock (else none)
   std::vector<PlannedProcess> processes;  ///< in start order, the leader last
   std::vector<PlannedFault> faults;       ///< by time
+  std::vector<PlannedCommand> commands;   ///< --exec-at, by time (equal times: as given)
   std::size_t node_processes = 0;
   NodeLayout layout;
 

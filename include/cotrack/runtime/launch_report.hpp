@@ -59,6 +59,12 @@ struct LaunchReport {
     bool done = false;
   };
   std::vector<Fault> faults;
+  struct Command {
+    PlannedCommand planned;
+    std::optional<double> ran_at_s;  ///< the fleet's clock when it ran (none: never reached)
+    int status = -1;                 ///< its exit status (−1: did not exit by itself)
+  };
+  std::vector<Command> commands;  ///< --exec-at
   std::vector<NodeReport> nodes;  ///< in robot order, the robots whose report was read
 };
 
