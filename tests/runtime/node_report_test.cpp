@@ -152,6 +152,8 @@ TEST(LaunchReport, WritesTheLaunchObjectsKeysInOrderWithNullsForNoValue) {
   r.leader = nullptr;
   r.odometry_heard = {{0, 3, 0.0, 0.08}, {1, 0, std::nullopt, std::nullopt}};
   r.faults = {{{2, 4.5, false, 2}, true}};
+  r.commands = {{{8.0, {"/usr/sbin/ip", "link", "set", "eth0", "down"}, "8=ip link set eth0 down"}, 8.003, 0},
+                {{30.0, {"/bin/true"}, "30=true"}, std::nullopt, -1}};
   r.nodes = {a_report()};
   const Json j = to_json(r);
   std::vector<std::string> keys;
@@ -161,11 +163,14 @@ TEST(LaunchReport, WritesTheLaunchObjectsKeysInOrderWithNullsForNoValue) {
                                             "latencies_clock", "odom_to_cmd_vel_p50_s", "odom_to_cmd_vel_p99_s", "sample_jitter_p99_s",
                                             "latch_lag_p99_s", "rt_priority", "nodes_per_process", "layout",
                                             "nodes_under_sched_fifo", "control_threads", "sched_slice_s",
-                                            "nodes_with_sched_slice", "cpu_latency_us", "leader", "odometry_heard", "faults", "nodes"}));
+                                            "nodes_with_sched_slice", "cpu_latency_us", "leader", "odometry_heard", "faults", "commands",
+                                            "nodes"}));
   EXPECT_TRUE(j["odom_lead_s"].is_null());
   EXPECT_EQ(j["odometry_heard"].dump(),
             R"([{"node":0,"messages":3,"first_t_s":0.0,"last_t_s":0.08},{"node":1,"messages":0,"first_t_s":null,"last_t_s":null}])");
   EXPECT_EQ(j["faults"].dump(), R"([{"robot":2,"t_s":4.5,"action":"kill","done":true}])");
+  EXPECT_EQ(j["commands"].dump(), R"([{"t_s":8.0,"command":"ip link set eth0 down","ran_at_s":8.003,"status":0},)"
+                                  R"({"t_s":30.0,"command":"true","ran_at_s":null,"status":-1}])");
   EXPECT_EQ(j["messages"].dump(), R"({"received":250,"dropped":3,"missed_at_latch":2,"samples":100})");
   EXPECT_EQ(j["nodes"][0].dump(), to_json(a_report()).dump());
   EXPECT_EQ(j["latencies_clock"], "sim");
