@@ -58,16 +58,17 @@ endforeach()
 
 set(COTRACK_RUNTIME_SOURCES
   cdr.cpp clock.cpp cmd_vel.cpp control_threads.cpp conversions.cpp cpu_latency.cpp dds.cpp domain.cpp
-  fleet_monitor.cpp launch.cpp launch_plan.cpp launch_report.cpp leader_process.cpp mcap_recorder.cpp
+  fleet_monitor.cpp fleet_topics.cpp foxglove_server.cpp launch.cpp launch_plan.cpp launch_report.cpp leader_process.cpp mcap_recorder.cpp
   monitor_process.cpp monitor_report.cpp node_core.cpp node_process.cpp
-  node_report.cpp odometry_recorder.cpp plant.cpp ros2_mcap.cpp ros_graph.cpp run_recording.cpp stop.cpp
+  live_bridge.cpp node_report.cpp odometry_recorder.cpp plant.cpp ros2_mcap.cpp ros_graph.cpp run_recording.cpp stop.cpp
   supervisor.cpp tf.cpp
   security/environment.cpp security/keystore.cpp security/openssl.cpp security/policy.cpp)
 list(TRANSFORM COTRACK_RUNTIME_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/src/runtime/)
 add_library(cotrack_runtime STATIC ${COTRACK_RUNTIME_SOURCES} ${COTRACK_IDL_SOURCES})
 target_include_directories(cotrack_runtime PRIVATE ${COTRACK_IDL_OUT})
 # Above io, beside view; it uses no use case (use/) and no view.
-target_link_libraries(cotrack_runtime PUBLIC cotrack_io CycloneDDS::ddsc)
+# The Foxglove WebSocket server (foxglove_server.cpp) is Boost.Beast, header-only, with a thread.
+target_link_libraries(cotrack_runtime PUBLIC cotrack_io CycloneDDS::ddsc Threads::Threads)
 add_dependencies(cotrack_runtime cotrack_layer_check)
 
 # cotrack_msgs' .msg files, embedded for the ros2msg schemas of MCAP recordings

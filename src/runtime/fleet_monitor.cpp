@@ -97,7 +97,7 @@ std::uint64_t FleetMonitor::violations(const std::string& rule) const {
   return 0;
 }
 
-std::vector<MonitorEvent> FleetMonitor::advance(double until_s) {
+std::vector<MonitorEvent> FleetMonitor::advance(double until_s, const std::function<void(const MonitorSample&)>& on_sample) {
   std::vector<MonitorEvent> out;
   out.swap(pending_);
   const std::size_t n = tracks_.size();
@@ -171,6 +171,7 @@ std::vector<MonitorEvent> FleetMonitor::advance(double until_s) {
         st.stale = false;
       }
     }
+    if (on_sample) on_sample(ms);
     last_ = std::move(ms);
   }
   return out;

@@ -33,6 +33,10 @@ const std::map<std::string, std::string, std::less<>>& msg_files() {
        "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/PoseWithCovariance pose\n"
        "geometry_msgs/TwistWithCovariance twist\n"},
       {"rosgraph_msgs/Clock", "builtin_interfaces/Time clock\n"},
+      {"geometry_msgs/Transform", "geometry_msgs/Vector3 translation\ngeometry_msgs/Quaternion rotation\n"},
+      {"geometry_msgs/TransformStamped",
+       "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/Transform transform\n"},
+      {"tf2_msgs/TFMessage", "geometry_msgs/TransformStamped[] transforms\n"},
       {"cotrack_msgs/Broadcast", std::string(embedded::kBroadcastMsg)},
       {"cotrack_msgs/Ready", std::string(embedded::kReadyMsg)},
       {"cotrack_msgs/Origin", std::string(embedded::kOriginMsg)},
@@ -93,6 +97,8 @@ template <>
 const char* ros_type_name<wire::Odometry>() noexcept { return "nav_msgs/msg/Odometry"; }
 template <>
 const char* ros_type_name<wire::Clock>() noexcept { return "rosgraph_msgs/msg/Clock"; }
+template <>
+const char* ros_type_name<wire::TFMessage>() noexcept { return "tf2_msgs/msg/TFMessage"; }
 template <>
 const char* ros_type_name<wire::Broadcast>() noexcept { return "cotrack_msgs/msg/Broadcast"; }
 template <>

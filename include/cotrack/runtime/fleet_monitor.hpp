@@ -26,6 +26,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -95,7 +96,8 @@ class FleetMonitor {
 
   /// Evaluates every sampling instant up to `until_s` that the odometry covers and returns the
   /// events fired (also kept: events()). Instants before a node's first odometry are skipped.
-  std::vector<MonitorEvent> advance(double until_s);
+  /// `on_sample`, if given, sees each sample evaluated, in order (the live bridge publishes it).
+  std::vector<MonitorEvent> advance(double until_s, const std::function<void(const MonitorSample&)>& on_sample = {});
 
   std::size_t samples() const noexcept { return samples_; }
   std::size_t skipped() const noexcept { return skipped_; }

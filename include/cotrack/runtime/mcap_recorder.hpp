@@ -68,7 +68,6 @@ class McapRecorder {
   std::size_t robot_odometry_matched() const;
 
  private:
-  struct Topic;
   struct State;
   void run();
   void take_all();
