@@ -22,6 +22,7 @@
 #include "cotrack/runtime/launch.hpp"
 #include "cotrack/runtime/security/environment.hpp"
 #include "cotrack/runtime/security/policy.hpp"
+#include "cotrack/view/run_catalog.hpp"
 #include "control_thread_args.hpp"
 #include "dds_args.hpp"
 
@@ -50,6 +51,7 @@ struct LaunchArgs {
   std::optional<double> odom_lead;  // the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  // ROBOT@T
   std::string mcap;                 // --mcap FILE: every topic as it went over DDS
+  int view = -1;                    // --view PORT: served live (Foxglove WebSocket) during the launch
   std::string cpu_latency = "0";    // --cpu-latency US|off: the PM QoS request on the system clock
 };
 
@@ -101,6 +103,8 @@ runtime::LaunchOptions launch_options(const LaunchArgs& a) {
   o.kill_nodes = a.kill_nodes;
   o.restart_nodes = a.restart_nodes;
   o.mcap_path = a.mcap;
+  if (a.view < -1 || a.view > 65535) throw InputError({"--view", 0, "--view"}, "expected a port 0..65535");
+  o.view_port = a.view;
   o.cpu_latency_us = runtime::parse_cpu_latency(a.cpu_latency);
   // DDS Security (docs/security.md): the launch's own enclave, the recorder's, and each
   // process told its own; under Enforce every enclave is checked before anything starts.
@@ -134,7 +138,8 @@ int run(const LaunchArgs& a) {
                                          std::fflush(stdout);
                                        },
                                        [](const std::string& line) { fmt::print(stderr, "{}\n", line); }};
-  const runtime::LaunchOptions o = launch_options(a);
+  runtime::LaunchOptions o = launch_options(a);
+  if (o.view_port >= 0) o.view_scenario_json = view::scenario_view_json(s).dump();
   check_enclaves(s, o);
   return runtime::run_launch(s, o, a.out, self_exe(), console);
 }
@@ -215,6 +220,14 @@ Action add_launch_command(CLI::App& app) {
                   "the leader, the origin; /clock under --sim-time) into an MCAP file for Foxglove or\n"
                   "`ros2 bag` (docs/recording.md)")
       ->type_name("FILE");
+  cmd->add_option("--view", args->view,
+                  "Serve the fleet live on this port while it runs, over the Foxglove WebSocket protocol\n"
+                  "(foxglove.websocket.v1, 127.0.0.1 only; 8765 is Foxglove's usual port, 0 lets the system\n"
+                  "pick): every topic as cdr with ros2msg schemas, as ROS 2's foxglove_bridge, plus the\n"
+                  "formation errors and the monitor's alarms as JSON. Connect Foxglove or Lichtblick\n"
+                  "(Open connection, Foxglove WebSocket, ws://127.0.0.1:PORT) or `cotrack view --live`'s page\n"
+                  "(docs/viewer.md, \"Live\")")
+      ->type_name("PORT");
   add_dds_options(cmd, args->dds);
   cmd->footer(kDdsFooter);
   return [args] { return run(*args); };

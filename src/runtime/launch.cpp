@@ -19,6 +19,7 @@
 #include "cotrack/runtime/clock.hpp"
 #include "cotrack/runtime/cpu_latency.hpp"
 #include "cotrack/runtime/launch_report.hpp"
+#include "cotrack/runtime/live_bridge.hpp"
 #include "cotrack/runtime/mcap_recorder.hpp"
 #include "cotrack/runtime/node_report.hpp"
 #include "cotrack/runtime/odometry_recorder.hpp"
@@ -113,6 +114,15 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
     mcap.emplace(o.domain, ids, staged_output_path(o.mcap_path, staged),
                  McapRecorderOptions{o.robot_prefix, parse_cmd_vel_type(o.cmd_vel), o.sim_time, true, o.recorder_security});
   }
+  // --view PORT: the fleet over the Foxglove WebSocket protocol, subscribed before any process starts.
+  std::optional<LiveBridge> live;
+  if (o.view_port >= 0) {
+    FoxgloveServerOptions server{o.view_address, static_cast<unsigned short>(o.view_port), "cotrack launch", 4096, "--view"};
+    live.emplace(s, LiveBridgeOptions{o.domain, o.robot_prefix, parse_cmd_vel_type(o.cmd_vel), o.recorder_security, server,
+                                      o.view_scenario_json});
+    console.info(fmt::format("cotrack launch: Foxglove WebSocket (foxglove.websocket.v1) at ws://{}:{}", o.view_address,
+                             live->port()));
+  }
   // /cotrack_launch in ROS 2's graph with its readers (runtime/ros_graph.hpp).
   RosGraph graph(participant);
   {
@@ -154,7 +164,8 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
         bool ready = true;
         // The plant is ready once every base's odometry is matched, by --mcap's recorder too.
         if (pp.role == LaunchRole::plant)
-          ready = unheard.empty() && (!mcap || mcap->robot_odometry_matched() == static_cast<std::size_t>(n));
+          ready = unheard.empty() && (!mcap || mcap->robot_odometry_matched() == static_cast<std::size_t>(n)) &&
+                  (!live || live->robot_odometry_matched() == static_cast<std::size_t>(n));
         for (int i = pp.first_robot; pp.role == LaunchRole::node && i <= pp.last_robot; ++i)
           ready = ready && up[static_cast<std::size_t>(i)];
         if (!ready) unready.push_back(p);
@@ -255,6 +266,12 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
     return 1;
   }
   if (mcap) mcap->close();
+  if (live) {
+    live->stop();
+    const LiveBridgeStats st = live->stats();
+    console.info(fmt::format("cotrack launch: --view: {} samples forwarded, {} frames sent, {} dropped", st.samples,
+                             st.sent, st.dropped));
+  }
 
   // 3. The outputs, at the scenario's output times the odometry covers.
   const std::vector<OdometryTrack>& heard = recorder.tracks();

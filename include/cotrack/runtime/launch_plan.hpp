@@ -55,6 +55,11 @@ struct LaunchOptions {
   std::optional<double> odom_lead_s;  ///< the plant's --odom-lead (its default when absent)
   std::vector<std::string> kill_nodes, restart_nodes;  ///< ROBOT@T
   std::string mcap_path;  ///< --mcap FILE: every topic recorded (runtime/mcap_recorder.hpp); empty: none
+  /// --view PORT: the fleet served live over the Foxglove WebSocket protocol during the launch
+  /// (runtime/live_bridge.hpp); -1: not. 0: a port the system picks.
+  int view_port = -1;
+  std::string view_address = "127.0.0.1";
+  std::string view_scenario_json;  ///< the scenario as the viewer draws it, for /cotrack/fleet
   /// On the system clock, the CPU wake-up latency the launch asks for while the fleet runs
   /// (runtime/cpu_latency.hpp); nullopt: none asked. Never asked under sim time.
   std::optional<int> cpu_latency_us = 0;
