@@ -22,3 +22,15 @@ set_tests_properties(mcap_reader_run PROPERTIES FIXTURES_REQUIRED mcap_npm SKIP_
 add_test(NAME mcap_reader_launch COMMAND ${mcap_check} launch ${PROJECT_SOURCE_DIR} ${mcap_work} $<TARGET_FILE:cotrack_cli>)
 set_tests_properties(mcap_reader_launch PROPERTIES FIXTURES_REQUIRED mcap_npm SKIP_RETURN_CODE 77 TIMEOUT 600
                      RUN_SERIAL TRUE LABELS "mcap;launch")
+
+# The live server (`cotrack view --live`) read by an independent Foxglove client from the npm
+# registry (tests/live: @foxglove/ws-protocol, @foxglove/rosmsg2-serialization; docs/viewer.md,
+# "Live"), installed like tests/mcap's; each check skips (one line) without Node or the packages.
+set(live_work ${CMAKE_CURRENT_BINARY_DIR}/live)
+set(live_check ${CMAKE_CURRENT_SOURCE_DIR}/live/check.sh)
+add_test(NAME live_npm_install COMMAND ${live_check} install ${PROJECT_SOURCE_DIR} ${live_work})
+set_tests_properties(live_npm_install PROPERTIES FIXTURES_SETUP live_npm SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS live)
+# A lockstep sim-time launch (six processes) and the server: alone, as tests/launch.
+add_test(NAME live_foxglove_client COMMAND ${live_check} client ${PROJECT_SOURCE_DIR} ${live_work} $<TARGET_FILE:cotrack_cli>)
+set_tests_properties(live_foxglove_client PROPERTIES FIXTURES_REQUIRED live_npm SKIP_RETURN_CODE 77 TIMEOUT 600
+                     RUN_SERIAL TRUE LABELS "live;launch")
