@@ -109,7 +109,7 @@ void FleetTopicReaders::take_all(const Sink& sink) {
           ddsi_serdata_to_ser(samples[i], 0, bytes_.size(), bytes_.data());
         }
         ddsi_serdata_unref(samples[i]);
-        if (valid) sink(ti, bytes_, infos[i].source_timestamp, taken_ns);
+        if (valid) sink(ti, bytes_, infos[i].source_timestamp, taken_ns, infos[i].publication_handle);
       }
       if (static_cast<std::size_t>(n) < kBatch) break;
     }

@@ -120,7 +120,7 @@ struct FoxgloveServer::Impl {
 
   mutable std::mutex mutex;  // guards what follows and every Session's queue, subscriptions, flags
   std::vector<std::shared_ptr<Session>> sessions;
-  std::map<std::uint32_t, Latched> latched;
+  std::map<std::pair<std::uint32_t, std::uint64_t>, Latched> latched;  // (channel, publisher) → newest
   std::uint64_t dropped_closed = 0;  // by sessions that have ended
   std::atomic<std::uint64_t> sent{0};
   std::uint64_t next_session = 1;
@@ -232,11 +232,9 @@ struct Session : std::enable_shared_from_this<Session> {
           continue;
         }
         channel_of[sub] = ch;
-        if (const auto it = server.latched.find(ch); it != server.latched.end()) {
-          const Latched& l = it->second;
+        for (auto it = server.latched.lower_bound({ch, 0}); it != server.latched.end() && it->first.first == ch; ++it)
           queue.push({false, std::make_shared<const std::vector<std::uint8_t>>(
-                                 foxglove_message_data(sub, l.time_ns, l.payload))});
-        }
+                                 foxglove_message_data(sub, it->second.time_ns, it->second.payload))});
       }
     } else if (op == "unsubscribe" && j.contains("subscriptionIds") && j["subscriptionIds"].is_array()) {
       for (const json& id : j["subscriptionIds"])
@@ -347,12 +345,13 @@ unsigned short FoxgloveServer::port() const noexcept {
 const std::vector<FoxgloveChannel>& FoxgloveServer::channels() const noexcept { return impl_->channels; }
 
 void FoxgloveServer::publish(std::uint32_t channel_id, std::uint64_t receive_time_ns,
-                             std::span<const std::uint8_t> payload) {
+                             std::span<const std::uint8_t> payload, std::uint64_t publisher) {
   Impl& m = *impl_;
   const auto at = m.index_of.find(channel_id);
   if (at == m.index_of.end()) return;
   const std::lock_guard lock(m.mutex);
-  if (m.channels[at->second].latched) m.latched[channel_id] = {receive_time_ns, {payload.begin(), payload.end()}};
+  if (m.channels[at->second].latched)
+    m.latched[{channel_id, publisher}] = {receive_time_ns, {payload.begin(), payload.end()}};
   for (const auto& s : m.sessions)
     for (const auto& [sub, ch] : s->channel_of)
       if (ch == channel_id) {
@@ -362,9 +361,10 @@ void FoxgloveServer::publish(std::uint32_t channel_id, std::uint64_t receive_tim
       }
 }
 
-void FoxgloveServer::publish(std::uint32_t channel_id, std::uint64_t receive_time_ns, const std::string& text) {
+void FoxgloveServer::publish(std::uint32_t channel_id, std::uint64_t receive_time_ns, const std::string& text,
+                             std::uint64_t publisher) {
   publish(channel_id, receive_time_ns,
-          std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+          std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()), publisher);
 }
 
 std::size_t FoxgloveServer::clients() const {

@@ -126,8 +126,9 @@ void LiveBridge::run() {
   State& st = *state_;
   const auto& topics = st.readers.topics();
   auto seconds_since_origin = [&](std::int64_t ns) { return 1e-9 * static_cast<double>(ns - st.origin->ns); };
-  auto on_sample = [&](std::size_t ti, std::span<const std::uint8_t> bytes, std::int64_t, std::int64_t taken_ns) {
-    st.server->publish(static_cast<std::uint32_t>(ti + 1), static_cast<std::uint64_t>(taken_ns), bytes);
+  auto on_sample = [&](std::size_t ti, std::span<const std::uint8_t> bytes, std::int64_t, std::int64_t taken_ns,
+                       std::uint64_t publisher) {
+    st.server->publish(static_cast<std::uint32_t>(ti + 1), static_cast<std::uint64_t>(taken_ns), bytes, publisher);
     ++st.samples;
     const FleetTopic& t = topics[ti];
     switch (t.kind) {

@@ -43,7 +43,8 @@ std::size_t McapRecorder::robot_odometry_matched() const { return state_->reader
 
 void McapRecorder::take_all() {
   State& st = *state_;
-  st.readers.take_all([&](std::size_t ti, std::span<const std::uint8_t> bytes, std::int64_t source_ns, std::int64_t taken_ns) {
+  st.readers.take_all([&](std::size_t ti, std::span<const std::uint8_t> bytes, std::int64_t source_ns, std::int64_t taken_ns,
+                         std::uint64_t) {
     const FleetTopic& t = st.readers.topics()[ti];
     if (t.kind == FleetTopicKind::clock)
       if (const wire::Decoded<wire::Clock> c = wire::decode<wire::Clock>(bytes.data(), bytes.size()); c.message)

@@ -119,6 +119,8 @@ TEST(FoxgloveServer, HandshakeAdvertiseSubscribeMessageDataUnsubscribe) {
   ASSERT_NE(server.port(), 0);
   const std::string fleet = R"({"scenario":null})";
   server.publish(2, 42, fleet);  // latched before anyone connects
+  server.publish(2, 43, std::string("a"), 5);  // a second publisher: its newest is kept too
+  server.publish(2, 44, std::string("b"), 5);
   Client c(server.port());
   EXPECT_EQ(c.subprotocol, kFoxgloveSubprotocol);
   const auto info = c.next();
@@ -137,6 +139,9 @@ TEST(FoxgloveServer, HandshakeAdvertiseSubscribeMessageDataUnsubscribe) {
   const std::vector<std::uint8_t> fleet_bytes(fleet.begin(), fleet.end());
   const auto expected_latched = foxglove_message_data(8, 42, fleet_bytes);
   EXPECT_EQ(latched.second, std::string(expected_latched.begin(), expected_latched.end()));
+  const auto latched_b = c.next();
+  const auto expected_b = foxglove_message_data(8, 44, std::vector<std::uint8_t>{'b'});
+  EXPECT_EQ(latched_b.second, std::string(expected_b.begin(), expected_b.end()));
   // The latched message came back: the subscriptions are in place.
   const std::vector<std::uint8_t> cdr{0x00, 0x01, 0x00, 0x00, 1, 2, 3, 4};
   server.publish(1, 1234567890123ull, cdr);
@@ -144,7 +149,7 @@ TEST(FoxgloveServer, HandshakeAdvertiseSubscribeMessageDataUnsubscribe) {
   ASSERT_FALSE(m.first);
   const auto expected = foxglove_message_data(7, 1234567890123ull, cdr);
   EXPECT_EQ(m.second, std::string(expected.begin(), expected.end()));
-  EXPECT_TRUE(eventually([&] { return server.sent() == 2; }));
+  EXPECT_TRUE(eventually([&] { return server.sent() == 3; }));
 
   // A bad request: a status warning, and the connection stays.
   c.send({{"op", "subscribe"}, {"subscriptions", {{{"id", 9}, {"channelId", 99}}}}});

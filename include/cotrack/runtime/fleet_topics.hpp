@@ -59,10 +59,10 @@ class FleetTopicReaders {
   /// Waits until a sample is waiting on any reader, at most `timeout_ns`.
   void wait(std::int64_t timeout_ns);
 
-  /// A sample: which topic (index into topics()), its bytes, the writer's source timestamp and
-  /// when it was taken (system clock, ns).
+  /// A sample: which topic (index into topics()), its bytes, the writer's source timestamp,
+  /// when it was taken (system clock, ns) and which writer sent it (DDS's publication handle).
   using Sink = std::function<void(std::size_t topic, std::span<const std::uint8_t> bytes, std::int64_t source_ns,
-                                  std::int64_t taken_ns)>;
+                                  std::int64_t taken_ns, std::uint64_t publisher)>;
   /// Takes every sample waiting, topic by topic in order, each handed to `sink`.
   void take_all(const Sink& sink);
 

@@ -17,7 +17,8 @@
 //   `cdr` channels the payload is the serialized sample with its 4-byte encapsulation header,
 //   as foxglove_bridge forwards it; for `json` channels the JSON text.
 // - A latched channel (transient-local topics: the origin, /tf_static, the fleet's
-//   description) keeps its newest message and hands it to each new subscription at once.
+//   description) keeps the newest message of each publisher and hands them to each new
+//   subscription at once (/tf_static has one message per node).
 //
 // Slow clients never block the publisher: publish() only appends to each subscribed client's
 // queue under a mutex and wakes the server's thread. A queue holds at most `queue_limit`
@@ -105,9 +106,11 @@ class FoxgloveServer {
   unsigned short port() const noexcept;
   const std::vector<FoxgloveChannel>& channels() const noexcept;
   /// Thread-safe, never blocks on a socket: queues `payload` for every subscription of
-  /// `channel_id` (unknown ids are ignored).
-  void publish(std::uint32_t channel_id, std::uint64_t receive_time_ns, std::span<const std::uint8_t> payload);
-  void publish(std::uint32_t channel_id, std::uint64_t receive_time_ns, const std::string& text);
+  /// `channel_id` (unknown ids are ignored). `publisher` tells a latched channel's senders apart.
+  void publish(std::uint32_t channel_id, std::uint64_t receive_time_ns, std::span<const std::uint8_t> payload,
+               std::uint64_t publisher = 0);
+  void publish(std::uint32_t channel_id, std::uint64_t receive_time_ns, const std::string& text,
+               std::uint64_t publisher = 0);
   /// Clients connected now.
   std::size_t clients() const;
   /// Message frames dropped from full client queues, over every client so far.

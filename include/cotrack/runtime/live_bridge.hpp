@@ -7,8 +7,8 @@
 // over DDS, on a `cdr` channel of its ROS name with the `ros2msg` schema a recording carries
 // (runtime/ros2_mcap.hpp's ros2msg_definition: the text rosbag2 and foxglove_bridge give).
 // Channel id = 1 + the topic's index in FleetTopicReaders::topics(). The transient-local
-// topics (the origin, /tf_static, the nodes' started) are latched: a client that subscribes
-// later still gets their newest message.
+// topics (the origin, /tf_static) are latched: a client that subscribes later still gets the
+// newest message of each of their publishers.
 //
 // It also feeds what it hears to a FleetMonitor (runtime/fleet_monitor.hpp, the computation of
 // `cotrack monitor`) and publishes cotrack's own `json` channels:
