@@ -34,3 +34,6 @@ set_tests_properties(live_npm_install PROPERTIES FIXTURES_SETUP live_npm SKIP_RE
 add_test(NAME live_foxglove_client COMMAND ${live_check} client ${PROJECT_SOURCE_DIR} ${live_work} $<TARGET_FILE:cotrack_cli>)
 set_tests_properties(live_foxglove_client PROPERTIES FIXTURES_REQUIRED live_npm SKIP_RETURN_CODE 77 TIMEOUT 600
                      RUN_SERIAL TRUE LABELS "live;launch")
+add_test(NAME live_launch_view COMMAND ${live_check} launch-view ${PROJECT_SOURCE_DIR} ${live_work} $<TARGET_FILE:cotrack_cli>)
+set_tests_properties(live_launch_view PROPERTIES FIXTURES_REQUIRED live_npm SKIP_RETURN_CODE 77 TIMEOUT 600
+                     RUN_SERIAL TRUE LABELS "live;launch")

@@ -3,6 +3,7 @@
 # docs/viewer.md "Live").
 #   check.sh install SOURCE_DIR WORK_DIR           npm ci of package-lock.json into WORK_DIR/npm
 #   check.sh client  SOURCE_DIR WORK_DIR COTRACK   `cotrack view --live` and a lockstep sim-time launch
+#   check.sh launch-view SOURCE_DIR WORK_DIR COTRACK   `cotrack launch --view 0` serving the fleet itself
 #   check.sh bench   SOURCE_DIR WORK_DIR COTRACK   a real-time launch of scenarios/chain20.yaml (bench)
 #   check.sh browser SOURCE_DIR WORK_DIR COTRACK CHROMIUM   the page's live mode (tests/view/browser_live_test.mjs)
 # Exits 77 (ctest: skipped) with one line when Node, npm or the registry's packages are missing.
@@ -41,6 +42,7 @@ done
 [ -n "$domain" ] || { echo "no free DDS domain id in 211..229"; exit 1; }
 mkdir -p "$work"
 case "$mode" in
+  launch-view) exec timeout 400 node "$npm_dir/check_live.mjs" --launch-view --cli "$cli" --source "$src" --work "$work" --domain "$domain" ;;
   client) exec timeout 400 node "$npm_dir/check_live.mjs" --cli "$cli" --source "$src" --work "$work" --domain "$domain" ;;
   bench) exec timeout 400 node "$npm_dir/check_live.mjs" --bench --cli "$cli" --source "$src" --work "$work" --domain "$domain" "${@:5}" ;;
   browser) exec timeout 400 node "$src/tests/view/browser_live_test.mjs" --cli "$cli" --web-src "$src/web" --chromium "$5" \

@@ -11,6 +11,10 @@
 //     message decodes with its advertised schema; every row of the launch's trajectory.csv is
 //     an odometry message stamped origin + t with that pose; /cotrack/errors equals the launch's
 //     errors.csv at the same t_k; /cotrack/events holds robot 2's stale alarm.
+//   node check_live.mjs --launch-view --cli COTRACK --source SRC --work DIR --domain D
+//     `cotrack launch --view 0` (a sim-time launch paced at real time, 3 s) serving the fleet
+//     itself: the client connects once the launch prints its address, subscribes to every
+//     channel; every message decodes, every robot's odometry and the errors arrive.
 //   node check_live.mjs --bench --cli COTRACK --source SRC --work DIR --domain D [--scenario F] [--duration S]
 //     a real-time launch of scenarios/chain20.yaml: the latency from each broadcast's stamp (set
 //     by its node when it sends it) to this client's receipt, and from the server's take of the
@@ -31,6 +35,7 @@ const opt = (name, dflt) => {
   return i >= 0 ? args[i + 1] : dflt;
 };
 const bench = args.includes("--bench");
+const launchView = args.includes("--launch-view");
 const cli = opt("--cli");
 const src = opt("--source");
 const work = opt("--work");
@@ -67,12 +72,21 @@ function exited(child, ms, what) {
 }
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-// ---- the server ---------------------------------------------------------------------------
-const view = spawn(cli, ["view", "--live", "--domain", domain, "--port", "0", "--http-port", "0", "--scenario", scenario],
+// ---- the server: cotrack view --live, or the launch itself ----------------------------------
+const launchViewOut = join(work, "launch-view");
+let launch = null, launchLog = "";
+if (launchView) {
+  launch = spawn(cli, ["launch", scenario, "--sim-time", "--duration", "3", "--domain", domain, "--view", "0",
+                       "--out", launchViewOut], { stdio: ["ignore", "pipe", "pipe"] });
+  launch.stdout.on("data", (d) => (launchLog += d));
+  launch.stderr.on("data", (d) => (launchLog += d));
+}
+const view = launchView ? launch : spawn(cli, ["view", "--live", "--domain", domain, "--port", "0", "--http-port", "0", "--scenario", scenario],
   { stdio: ["ignore", "pipe", "inherit"] });
 let viewOut = "";
 view.stdout.on("data", (d) => (viewOut += d));
-const [, wsUrl] = await lineMatching(view, /Foxglove WebSocket: (ws:\/\/[^ )]+)/, 30000, "cotrack view --live");
+const [, wsUrl] = await lineMatching(view, /Foxglove WebSocket(?::| \(foxglove\.websocket\.v1\) at) (ws:\/\/[^ )\n]+)/,
+  30000, launchView ? "cotrack launch --view" : "cotrack view --live");
 
 // ---- the client ---------------------------------------------------------------------------
 const client = new FoxgloveClient({ ws: new WebSocket(wsUrl, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
@@ -115,8 +129,25 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
   }
 });
 await Promise.race([advertised, sleep(10000).then(() => { throw new Error("no advertise within 10 s"); })]);
-check(serverInfo && serverInfo.name === "cotrack view", `serverInfo: ${JSON.stringify(serverInfo)}`);
+check(serverInfo && serverInfo.name === (launchView ? "cotrack launch" : "cotrack view"), `serverInfo: ${JSON.stringify(serverInfo)}`);
 await sleep(300); // the subscriptions reach the server (loopback: well under a millisecond)
+
+if (launchView) {
+  const code = await exited(launch, 120000, "cotrack launch --view");
+  if (code !== 0) console.error(launchLog);
+  check(code === 0, `cotrack launch --view exited with ${code}`);
+  const dropped = launchLog.match(/--view: \d+ samples forwarded, (\d+) frames sent, (\d+) dropped/);
+  check(dropped && Number(dropped[1]) > 0 && dropped[2] === "0", `frames sent and dropped: ${launchLog}`);
+  const fleet = byTopic.get("/cotrack/fleet")?.[0]?.value;
+  check(fleet && fleet.scenario && fleet.scenario.robots.length === 4, "/cotrack/fleet: the paper scenario");
+  for (const [topic, robot] of Object.entries(fleet?.odometry ?? {}))
+    check(byTopic.get(topic).length > 25, `robot ${robot}: ${byTopic.get(topic).length} odometry messages on ${topic}`);
+  check(byTopic.get("/cotrack/errors").length > 25, `${byTopic.get("/cotrack/errors").length} /cotrack/errors messages`);
+  if (failures) process.exit(1);
+  console.log(`ok: cotrack launch --view served ${channels.size} channels, ` +
+    [...byTopic].map(([t, m]) => `${t} ${m.length}`).join(", "));
+  process.exit(0);
+}
 
 // ---- the fleet ----------------------------------------------------------------------------
 const out = join(work, bench ? "bench-launch" : "launch");
@@ -130,8 +161,7 @@ const cpuOf = (pid) => {
   return Number(fields[11]) + Number(fields[12]); // utime + stime, clock ticks
 };
 const cpu0 = cpuOf(view.pid), wall0 = performance.now();
-const launch = spawn(cli, launchArgs, { stdio: ["ignore", "pipe", "pipe"] });
-let launchLog = "";
+launch = spawn(cli, launchArgs, { stdio: ["ignore", "pipe", "pipe"] });
 launch.stdout.on("data", (d) => (launchLog += d));
 launch.stderr.on("data", (d) => (launchLog += d));
 const code = await exited(launch, 300000, "cotrack launch");
