@@ -2,6 +2,8 @@
 
 #include <dds/ddsi/ddsi_serdata.h>
 
+#include <algorithm>
+
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/ros2_mcap.hpp"
@@ -74,8 +76,10 @@ FleetTopicReaders::FleetTopicReaders(const Participant& participant, const std::
         QosProfile::tf_static(), K::tf_static, -1);
   }
   waitset_ = Entity(checked(dds_create_waitset(participant_.handle()), "cannot create a DDS waitset"));
-  for (const FleetTopic& t : topics_)
-    checked(dds_waitset_attach(waitset_.get(), t.condition.get(), 0), "cannot attach to a DDS waitset");
+  for (std::size_t i = 0; i < topics_.size(); ++i)
+    checked(dds_waitset_attach(waitset_.get(), topics_[i].condition.get(), static_cast<dds_attach_t>(i)),
+            "cannot attach to a DDS waitset");
+  triggered_.resize(topics_.size());
 }
 
 std::size_t FleetTopicReaders::robot_odometry_matched() const {
@@ -87,14 +91,27 @@ std::size_t FleetTopicReaders::robot_odometry_matched() const {
   return n;
 }
 
-void FleetTopicReaders::wait(std::int64_t timeout_ns) {
-  const dds_return_t n = dds_waitset_wait(waitset_.get(), nullptr, 0, timeout_ns);
+const std::vector<std::size_t>& FleetTopicReaders::wait(std::int64_t timeout_ns) {
+  const dds_return_t n = dds_waitset_wait(waitset_.get(), triggered_.data(), triggered_.size(), timeout_ns);
   if (n < 0) throw DdsError("cannot wait on a DDS waitset", n);
+  ready_.clear();
+  for (dds_return_t i = 0; i < n && static_cast<std::size_t>(i) < triggered_.size(); ++i)
+    ready_.push_back(static_cast<std::size_t>(triggered_[static_cast<std::size_t>(i)]));
+  std::sort(ready_.begin(), ready_.end());  // topic order, as take_all
+  return ready_;
 }
 
 void FleetTopicReaders::take_all(const Sink& sink) {
+  for (std::size_t ti = 0; ti < topics_.size(); ++ti) take_topic(ti, sink);
+}
+
+void FleetTopicReaders::take(const std::vector<std::size_t>& which, const Sink& sink) {
+  for (const std::size_t ti : which) take_topic(ti, sink);
+}
+
+void FleetTopicReaders::take_topic(std::size_t ti, const Sink& sink) {
   constexpr std::size_t kBatch = 64;
-  for (std::size_t ti = 0; ti < topics_.size(); ++ti) {
+  {
     const FleetTopic& t = topics_[ti];
     for (;;) {
       ddsi_serdata* samples[kBatch] = {nullptr};

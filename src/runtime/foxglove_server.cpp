@@ -142,6 +142,7 @@ struct Session : std::enable_shared_from_this<Session> {
   std::map<std::uint32_t, std::uint32_t> channel_of;  // subscription id → channel id
   bool open = false;
   bool writing = false;
+  std::deque<FoxgloveFrameQueue::Frame> batch;  // taken from the queue, being written (the server's thread only)
 
   void start() {
     beast::get_lowest_layer(ws).expires_after(std::chrono::seconds(30));
@@ -251,16 +252,19 @@ struct Session : std::enable_shared_from_this<Session> {
     asio::post(ws.get_executor(), [self = shared_from_this()] { self->write_next(); });
   }
 
+  /// Writes what waits: every frame queued is taken at once (one lock for a burst, not one per
+  /// frame), then written one after the other; then it looks again.
   void write_next() {
-    FoxgloveFrameQueue::Frame f;
-    {
+    if (batch.empty()) {
       const std::lock_guard lock(server.mutex);
       if (!open || queue.empty()) {
         writing = false;
         return;
       }
-      f = queue.pop();
+      while (!queue.empty()) batch.push_back(queue.pop());
     }
+    const FoxgloveFrameQueue::Frame f = std::move(batch.front());
+    batch.pop_front();
     ws.text(f.text);
     ws.async_write(asio::buffer(*f.bytes), [self = shared_from_this(), f](beast::error_code ec, std::size_t) {
       if (ec) {
@@ -293,6 +297,10 @@ void FoxgloveServer::Impl::remove(const Session* s) {
 void FoxgloveServer::Impl::accept() {
   acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
     if (ec) return;  // closed: stopping
+    // Each message is a frame of its own, written at once: no Nagle delay (40 ms with the
+    // peer's delayed ACK) between a small frame and the next.
+    beast::error_code ignored;
+    socket.set_option(tcp::no_delay(true), ignored);
     std::make_shared<Session>(std::move(socket), *this)->start();
     accept();
   });

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -21,6 +22,8 @@ namespace cotrack::runtime {
 namespace {
 
 using nlohmann::json;
+
+constexpr std::chrono::milliseconds kGather{2};
 
 const char* kFleetSchema = R"({"type":"object","properties":{"scenario":{"type":["object","null"]},)"
                            R"("odometry":{"type":"object","additionalProperties":{"type":"integer"}},)"
@@ -174,8 +177,14 @@ void LiveBridge::run() {
   };
   try {
     while (!stop_) {
-      st.readers.wait(DDS_MSECS(20));
-      st.readers.take_all(on_sample);
+      // A fleet publishes in bursts (every robot at each tick): once woken, a short gather lets
+      // the burst arrive, so that it is taken and written together — one wake-up of this thread
+      // and of the server's per burst rather than per sample (a 20-robot fleet sends ~3000
+      // samples a second). It adds at most kGather to the latency.
+      if (!st.readers.wait(DDS_MSECS(20)).empty()) {
+        std::this_thread::sleep_for(kGather);
+        st.readers.take(st.readers.wait(0), on_sample);
+      }
       if (!st.origin) continue;
       std::optional<std::int64_t> now = st.origin->source == ClockSource::sim ? st.clock_ns : system_now_ns();
       if (!now) continue;

@@ -42,8 +42,14 @@ McapRecorder::~McapRecorder() {
 std::size_t McapRecorder::robot_odometry_matched() const { return state_->readers.robot_odometry_matched(); }
 
 void McapRecorder::take_all() {
+  std::vector<std::size_t> all(state_->readers.topics().size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  take(all);
+}
+
+void McapRecorder::take(const std::vector<std::size_t>& which) {
   State& st = *state_;
-  st.readers.take_all([&](std::size_t ti, std::span<const std::uint8_t> bytes, std::int64_t source_ns, std::int64_t taken_ns,
+  st.readers.take(which, [&](std::size_t ti, std::span<const std::uint8_t> bytes, std::int64_t source_ns, std::int64_t taken_ns,
                          std::uint64_t) {
     const FleetTopic& t = st.readers.topics()[ti];
     if (t.kind == FleetTopicKind::clock)
@@ -57,10 +63,8 @@ void McapRecorder::take_all() {
 
 void McapRecorder::run() {
   try {
-    while (!stop_) {
-      state_->readers.wait(DDS_MSECS(50));
-      take_all();
-    }
+    // Woken by a sample (or every 50 ms): only the topics the wait names hold samples.
+    while (!stop_) take(state_->readers.wait(DDS_MSECS(50)));
   } catch (...) {
     state_->error = std::current_exception();
   }

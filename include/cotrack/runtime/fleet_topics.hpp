@@ -56,8 +56,10 @@ class FleetTopicReaders {
   const std::vector<FleetTopic>& topics() const noexcept { return topics_; }
   /// The robots' odometry readers that have matched a writer.
   std::size_t robot_odometry_matched() const;
-  /// Waits until a sample is waiting on any reader, at most `timeout_ns`.
-  void wait(std::int64_t timeout_ns);
+  /// Waits until a sample is waiting on any reader, at most `timeout_ns`; returns the topics
+  /// (indices into topics()) that have one, so that only those are taken (a fleet of 20 robots
+  /// has 100 readers: looking into each at every wake-up costs more than the samples).
+  const std::vector<std::size_t>& wait(std::int64_t timeout_ns);
 
   /// A sample: which topic (index into topics()), its bytes, the writer's source timestamp,
   /// when it was taken (system clock, ns) and which writer sent it (DDS's publication handle).
@@ -65,6 +67,8 @@ class FleetTopicReaders {
                                   std::int64_t taken_ns, std::uint64_t publisher)>;
   /// Takes every sample waiting, topic by topic in order, each handed to `sink`.
   void take_all(const Sink& sink);
+  /// Takes every sample waiting on the topics `which` (as wait() returns them).
+  void take(const std::vector<std::size_t>& which, const Sink& sink);
 
  private:
   const Participant& participant_;
@@ -72,6 +76,9 @@ class FleetTopicReaders {
   std::vector<std::size_t> robot_odometry_;
   Entity waitset_;
   std::vector<std::uint8_t> bytes_;
+  std::vector<dds_attach_t> triggered_;
+  std::vector<std::size_t> ready_;
+  void take_topic(std::size_t index, const Sink& sink);
 };
 
 }  // namespace cotrack::runtime

@@ -23,8 +23,9 @@
 // the system clock otherwise; nothing is evaluated before the origin is heard.
 //
 // Receive timestamps (messageData) are when the bridge took the sample, on the system clock.
-// One thread takes the samples (a waitset woken by any reader, at most every 20 ms) and hands
-// them to the server, whose per-client queues are bounded (a slow client loses its oldest
+// One thread takes the samples (a waitset woken by any reader, at most every 20 ms; once woken it
+// gathers for 2 ms, so a burst of the fleet is taken and written at once) and hands them to the
+// server, whose per-client queues are bounded (a slow client loses its oldest
 // messages, counted), so no client can hold DDS reception up.
 
 #include <atomic>

@@ -71,6 +71,7 @@ class McapRecorder {
   struct State;
   void run();
   void take_all();
+  void take(const std::vector<std::size_t>& which);
 
   Participant participant_;
   std::unique_ptr<State> state_;
