@@ -103,7 +103,7 @@ runtime::LaunchOptions launch_options(const LaunchArgs& a) {
   o.kill_nodes = a.kill_nodes;
   o.restart_nodes = a.restart_nodes;
   o.mcap_path = a.mcap;
-  if (a.view < -1 || a.view > 65535) throw InputError({"--view", 0, "--view"}, "expected a port 0..65535");
+  if (a.view < -1 || a.view > 65535) throw InputError({"--view", 0, ""}, "expected a port 0..65535");
   o.view_port = a.view;
   o.cpu_latency_us = runtime::parse_cpu_latency(a.cpu_latency);
   // DDS Security (docs/security.md): the launch's own enclave, the recorder's, and each

@@ -79,9 +79,9 @@ std::string url_host(const std::string& address) {
 /// the page, whose live mode is a client of it.
 int view_live(const ViewArgs& a) {
   if (!a.paths.empty())
-    throw InputError({"DIR", 0, "DIR"}, "--live watches a running fleet and takes no run folder");
+    throw InputError({"DIR", 0, ""}, "--live watches a running fleet and takes no run folder");
   if (a.http_port < -1 || a.http_port > 65535)
-    throw InputError({"--http-port", 0, "--http-port"}, "expected a port 0..65535");
+    throw InputError({"--http-port", 0, ""}, "expected a port 0..65535");
   const Scenario scenario = load_scenario(a.scenario);
   runtime::LiveBridgeOptions o;
   o.domain = runtime::resolve_domain_id(a.dds.domain);
@@ -116,7 +116,7 @@ int view_live(const ViewArgs& a) {
 int view(const ViewArgs& a) {
   if (a.port < -1 || a.port > 65535) throw InputError({"--port", 0, "--port"}, "expected a port 0..65535");
   if (a.live) return view_live(a);
-  if (a.paths.empty()) throw InputError({"DIR", 0, "DIR"}, "expected run folders to replay, or --live");
+  if (a.paths.empty()) throw InputError({"DIR", 0, ""}, "expected run folders to replay, or --live");
   std::vector<fs::path> paths(a.paths.begin(), a.paths.end());
   std::vector<view::ViewRun> runs = view::catalog_runs(paths);
   for (const view::ViewRun& r : runs)

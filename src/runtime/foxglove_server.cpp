@@ -314,14 +314,14 @@ FoxgloveServer::FoxgloveServer(std::vector<FoxgloveChannel> channels, FoxgloveSe
   for (std::size_t i = 0; i < m.channels.size(); ++i) m.index_of[m.channels[i].id] = i;
   beast::error_code ec;
   const asio::ip::address address = asio::ip::make_address(m.options.address, ec);
-  if (ec) throw InputError({"--address", 0, "--address"}, fmt::format("'{}' is not an IP address", m.options.address));
+  if (ec) throw InputError({"--address", 0, ""}, fmt::format("'{}' is not an IP address", m.options.address));
   const tcp::endpoint endpoint(address, m.options.port);
   m.acceptor.open(endpoint.protocol(), ec);
   if (!ec) m.acceptor.set_option(asio::socket_base::reuse_address(true), ec);
   if (!ec) m.acceptor.bind(endpoint, ec);
   if (!ec) m.acceptor.listen(asio::socket_base::max_listen_connections, ec);
   if (ec)
-    throw InputError({m.options.key, 0, m.options.key},
+    throw InputError({m.options.key, 0, ""},
                      fmt::format("cannot serve the Foxglove WebSocket on {}:{}: {}", m.options.address, m.options.port,
                                  ec.message()));
   m.accept();

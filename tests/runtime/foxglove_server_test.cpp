@@ -200,7 +200,7 @@ TEST(FoxgloveServer, RefusesAClientWithoutTheSubprotocolAndAPortInUse) {
     FoxgloveServer second(test_channels(), {"127.0.0.1", server.port(), "test", 8, "--view"});
     ADD_FAILURE() << "bound a port in use";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.where().key, "--view");
+    EXPECT_EQ(e.where().file, "--view");
   }
 }
 

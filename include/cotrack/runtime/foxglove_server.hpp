@@ -97,7 +97,7 @@ struct FoxgloveServerOptions {
 
 class FoxgloveServer {
  public:
-  /// Binds, listens and starts its thread. InputError (key options.key) if it cannot bind.
+  /// Binds, listens and starts its thread. InputError naming options.key if it cannot bind.
   FoxgloveServer(std::vector<FoxgloveChannel> channels, FoxgloveServerOptions options);
   ~FoxgloveServer();
   FoxgloveServer(const FoxgloveServer&) = delete;

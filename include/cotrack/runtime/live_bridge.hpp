@@ -69,7 +69,7 @@ struct LiveBridgeStats {
 class LiveBridge {
  public:
   /// Joins the domain, subscribes, binds the server and starts. InputError for a port that
-  /// cannot be bound (key options.server.key) or DDS that cannot start.
+  /// cannot be bound (naming options.server.key) or DDS that cannot start.
   LiveBridge(const Scenario& scenario, LiveBridgeOptions options);
   ~LiveBridge();
   LiveBridge(const LiveBridge&) = delete;
