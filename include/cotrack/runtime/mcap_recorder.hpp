@@ -68,10 +68,10 @@ class McapRecorder {
   std::size_t robot_odometry_matched() const;
 
  private:
-  struct Topic;
   struct State;
   void run();
   void take_all();
+  void take(const std::vector<std::size_t>& which);
 
   Participant participant_;
   std::unique_ptr<State> state_;
