@@ -50,7 +50,7 @@ set(COTRACK_analysis_SOURCES
 set(COTRACK_study_SOURCES compare.cpp period_sweep.cpp resume.cpp sweep.cpp)
 set(COTRACK_io_SOURCES
   analysis_json.cpp body_report.cpp mcap_writer.cpp message_text.cpp network_report.cpp run_writer.cpp
-  scenario_file.cpp scenario_overrides.cpp scenario_schema.cpp scenario_sections.cpp
+  ros_names.cpp scenario_file.cpp scenario_overrides.cpp scenario_ros.cpp scenario_schema.cpp scenario_sections.cpp
   staged_directory.cpp yaml_guard.cpp yaml_reader.cpp)
 set(COTRACK_use_SOURCES fleet_run.cpp requests.cpp run_report.cpp)
 

@@ -30,11 +30,13 @@ inline void add_dds_options(CLI::App* cmd, DdsArgs& a, bool with_prefix = true) 
                   "DDS Security enclave of this process, e.g. /cotrack/robot1, when ROS_SECURITY_ENABLE=true\n"
                   "(files in $ROS_SECURITY_KEYSTORE/enclaves/E; ROS_SECURITY_ENCLAVE_OVERRIDE wins; docs/security.md)")
       ->type_name("E");
-  cmd->add_flag("--ros-args", a.ros_args, "Accepted and ignored, so that ROS 2's `--ros-args --enclave E` works");
+  cmd->add_flag("--ros-args", a.ros_args,
+                "Where ROS 2's arguments begin: accepted, so that `--ros-args --enclave E` (and, for node,\n"
+                "`--ros-args -r FROM:=TO`) work as in ROS 2");
   if (with_prefix)
     cmd->add_option("--robot-prefix", a.robot_prefix,
                     "Robot I is named <prefix>I: topics rt/<prefix>I/cmd_vel, rt/<prefix>I/odom "
-                    "(default robot; e.g. tb3_)")
+                    "(default robot; e.g. tb3_),\nunless the scenario's robots[k].ros.namespace names it")
         ->type_name("NAME");
 }
 

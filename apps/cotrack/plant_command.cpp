@@ -30,6 +30,7 @@ struct PlantArgs {
   double startup_timeout = 30.0;
   std::uint32_t odom_readers = 0;
   std::string cmd_vel = "twist";
+  double cmd_vel_timeout = runtime::kDiffDriveCmdVelTimeoutS;
   double duration = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
 };
 
@@ -53,12 +54,15 @@ int run(const PlantArgs& a) {
   o.odom_readers = a.odom_readers;
   o.cmd_vel = runtime::parse_cmd_vel_type(a.cmd_vel);
   o.robot_prefix = a.dds.robot_prefix;
+  o.cmd_vel_timeout_s = a.cmd_vel_timeout;
   if (!std::isnan(a.duration)) o.duration_s = a.duration;
   runtime::validate(o, scenario);
+  o.bindings = runtime::resolve_ros_bindings(
+      scenario, {a.dds.robot_prefix, o.cmd_vel, runtime::parse_ros_distro(a.dds.ros_distro)});
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
 
   runtime::install_stop_handlers();
-  const runtime::Participant participant(domain, runtime::parse_ros_distro(a.dds.ros_distro),
+  const runtime::Participant participant(domain, o.bindings->distro,
                                          participant_security(a.dds, runtime::security::kPlantEnclave, "cotrack plant"));
   if (participant.secured()) fmt::print("cotrack plant: secured as {}\n", participant.enclave());
   fmt::print("cotrack plant: {} robot(s) of {} on DDS domain {}, cmd_vel as {}, odometry at {} Hz, {}\n",
@@ -73,8 +77,8 @@ int run(const PlantArgs& a) {
   std::fflush(stdout);
   const runtime::PlantReport r = runtime::run_plant(participant, scenario, o, log_line);
   fmt::print("cotrack plant: stopped after {:.3f} s: {} commands applied ({} saturated by a drive), {} rejected, {} odometry, "
-             "{} clock messages{}\n",
-             r.ran_s, r.commands, r.saturated, r.rejected, r.odometry, r.clock,
+             "{} clock messages, {} stop(s) for a timed-out command{}\n",
+             r.ran_s, r.commands, r.saturated, r.rejected, r.odometry, r.clock, r.timed_out,
              a.lockstep ? fmt::format(", {} answers from the nodes, {} time(s) a node was left behind", r.ready, r.left_behind)
                         : std::string());
   return 0;
@@ -86,9 +90,12 @@ Action add_plant_command(CLI::App& app) {
   auto args = std::make_shared<PlantArgs>();
   CLI::App* cmd = app.add_subcommand(
       "plant",
-      "Simulated bases over DDS: each robot holds its latest cmd_vel until the next one, moving\n"
-      "exactly along the arc of (v, ω), and publishes its odometry (nav_msgs/Odometry, world\n"
-      "frame) at a fixed rate, from the scenario's initial poses.\n\n"
+      "Simulated bases over DDS that behave like real ones: each robot holds its latest cmd_vel\n"
+      "until the next one, moving exactly along the arc of (v, ω), and stops when that command is\n"
+      "--cmd-vel-timeout old. It starts at the scenario's initial pose and publishes its odometry at\n"
+      "a fixed rate as REP 105 says: nav_msgs/Odometry in <ns>/odom from zero where it booted, child\n"
+      "<ns>/base_link, and <ns>/odom → <ns>/base_link on /tf. The scenario's runtime.ros and\n"
+      "robots[k].ros bind other topics, types, frames or sources (docs/scenario-format.md).\n\n"
       "Examples:\n"
       "  cotrack plant scenarios/paper.yaml                      # every robot, system clock\n"
       "  cotrack plant scenarios/paper.yaml --robots 1,3-4 --rate 50\n"
@@ -125,9 +132,15 @@ Action add_plant_command(CLI::App& app) {
                   "subscribers (default 0; cotrack launch asks 2: the node and its recorder)")
       ->type_name("N");
   cmd->add_option("--cmd-vel", args->cmd_vel,
-                  "Type of cmd_vel: twist (geometry_msgs/Twist, Humble-style) or twist-stamped\n"
-                  "(geometry_msgs/TwistStamped, Jazzy-style); default twist")
+                  "Type of cmd_vel for robots whose ros.cmd_vel.type the scenario does not set: twist\n"
+                  "(geometry_msgs/Twist: TurtleBot3's own node on Humble; default) or twist-stamped\n"
+                  "(geometry_msgs/TwistStamped: ros2_control's diff_drive_controller on Humble and Jazzy,\n"
+                  "Jazzy's TurtleBot3 and Nav2)")
       ->type_name("TYPE");
+  cmd->add_option("--cmd-vel-timeout", args->cmd_vel_timeout,
+                  "A base whose last command is this many seconds old stops, as diff_drive_controller's\n"
+                  "cmd_vel_timeout (default 0.5; 0: hold a command until the next)")
+      ->type_name("S");
   cmd->add_option("--duration", args->duration, "Stop after S seconds of its clock (default: until stopped)")
       ->type_name("S");
   add_dds_options(cmd, args->dds);

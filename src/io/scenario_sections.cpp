@@ -17,6 +17,7 @@
 #include "cotrack/graph/digraph.hpp"
 #include "cotrack/sim/clock_draws.hpp"
 #include "message_text.hpp"
+#include "scenario_ros.hpp"
 
 namespace cotrack::io_internal {
 namespace {
@@ -103,6 +104,7 @@ std::vector<RobotSpec> read_robots(const Reader& r, const YAML::Node& node) {
       spec.offset = {p[0], p[1]};
     }
     if (robot["drive"].IsDefined()) spec.drive = read_drive(r, robot["drive"], key + ".drive");
+    spec.ros = read_ros_robot(r, robot["ros"], key + ".ros");
   }
   return robots;
 }
@@ -448,6 +450,7 @@ RuntimeSpec read_runtime(const Reader& r, const YAML::Node& node) {
       r.fail("runtime.initial_branch", node["initial_branch"],
              "unknown branch \"" + b + "\"; expected nearest-leader or as-is");
   }
+  spec.ros = read_ros_fleet(r, node["ros"]);
   return spec;
 }
 

@@ -34,6 +34,11 @@ bool is_valid(const Odometry& m) noexcept {
          finite(p.orientation.w) && finite(m.pose.covariance) && is_valid(m.twist.twist) &&
          finite(m.twist.covariance);
 }
+bool is_valid(const PoseStamped& m) noexcept {
+  const Pose& p = m.pose;
+  return is_valid(m.header) && finite(p.position.x) && finite(p.position.y) && finite(p.position.z) &&
+         finite(p.orientation.x) && finite(p.orientation.y) && finite(p.orientation.z) && finite(p.orientation.w);
+}
 bool is_valid(const Origin& m) noexcept {
   return is_valid(m.stamp) && (m.clock == Origin::kSystem || m.clock == Origin::kSim);
 }

@@ -80,10 +80,24 @@ TopicNames::TopicNames(std::string robot_prefix) : prefix_(std::move(robot_prefi
                      "starting with a letter (e.g. robot, tb3_)");
 }
 
-std::string TopicNames::robot_name(int robot) const { return prefix_ + std::to_string(robot); }
+void TopicNames::bind(int robot, std::string ros_namespace, std::string cmd_vel, std::string pose) {
+  if (!ros_namespace.empty() && ros_namespace.front() == '/') ros_namespace.erase(0, 1);
+  bound_[robot] = {std::move(ros_namespace), std::move(cmd_vel), std::move(pose)};
+}
+
+std::string TopicNames::robot_name(int robot) const {
+  if (const auto b = bound_.find(robot); b != bound_.end()) return b->second.name;
+  return prefix_ + std::to_string(robot);
+}
 std::string TopicNames::ros_namespace(int robot) const { return "/" + robot_name(robot); }
-std::string TopicNames::cmd_vel(int robot) const { return "rt/" + robot_name(robot) + "/cmd_vel"; }
-std::string TopicNames::odom(int robot) const { return "rt/" + robot_name(robot) + "/odom"; }
+std::string TopicNames::cmd_vel(int robot) const {
+  if (const auto b = bound_.find(robot); b != bound_.end()) return b->second.cmd_vel;
+  return "rt/" + robot_name(robot) + "/cmd_vel";
+}
+std::string TopicNames::odom(int robot) const {
+  if (const auto b = bound_.find(robot); b != bound_.end()) return b->second.pose;
+  return "rt/" + robot_name(robot) + "/odom";
+}
 std::string TopicNames::ready(int robot) const { return "rt/" + robot_name(robot) + "/cotrack/ready"; }
 std::string TopicNames::started(int robot) const { return "rt/" + robot_name(robot) + "/cotrack/started"; }
 std::string TopicNames::broadcast(int robot) const {

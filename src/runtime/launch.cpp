@@ -22,6 +22,7 @@
 #include "cotrack/runtime/mcap_recorder.hpp"
 #include "cotrack/runtime/node_report.hpp"
 #include "cotrack/runtime/odometry_recorder.hpp"
+#include "cotrack/runtime/ros_bindings.hpp"
 #include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/stop.hpp"
 #include "cotrack/runtime/supervisor.hpp"
@@ -97,9 +98,14 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
   const int n = s.num_robots();
 
   install_stop_handlers();
-  const Participant participant(o.domain, parse_ros_distro(o.ros_distro), o.security);
-  const TopicNames topics(o.robot_prefix);
-  OdometryRecorder recorder(participant, topics, n);
+  // Every process reads the same scenario and command-line defaults, so resolves the same
+  // bindings (runtime/ros_bindings.hpp); the recorder makes the robots' poses world poses as
+  // their nodes do.
+  const RosBindings bindings =
+      resolve_ros_bindings(s, {o.robot_prefix, parse_cmd_vel_type(o.cmd_vel), parse_ros_distro(o.ros_distro)});
+  const Participant participant(o.domain, bindings.distro, o.security);
+  const TopicNames topics = bindings.topics();
+  OdometryRecorder recorder(participant, bindings, s);
   OriginListener origin_listener(participant);
   FleetClock clock(participant, o.sim_time ? ClockSource::sim : ClockSource::system);
   // Each robot's node announces itself once up (transient-local: heard however late we look).
@@ -224,7 +230,15 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
       const double t = now ? 1e-9 * static_cast<double>(*now - origin->ns) : 0.0;
       for (LaunchReport::Fault& f : faults) {
         if (f.done || !now || t < f.planned.t_s) continue;
-        if (f.planned.restart) procs.sup.restart(f.planned.process);
+        // A restarted node gets its odometry origin back from the launch (the one its first
+        // instance fixed, which the recorder fixed alike from the same odometry): after t_0 it
+        // cannot fix it again, the robot being elsewhere by then.
+        if (f.planned.restart) {
+          std::vector<std::string> extra;
+          if (const std::optional<Pose>& origin = recorder.odom_origin(f.planned.robot))
+            extra = {"--odom-origin", odom_origin_text(f.planned.robot, *origin)};
+          procs.sup.restart(f.planned.process, extra);
+        }
         else procs.sup.kill(f.planned.process);
         f.done = true;
         console.info(fmt::format("cotrack launch: t = {:.3f} s: {} node {}{}", t,

@@ -10,6 +10,7 @@
 #include "cotrack/runtime/cmd_vel.hpp"
 #include "cotrack/runtime/node_process.hpp"
 #include "cotrack/runtime/plant.hpp"
+#include "cotrack/runtime/ros_bindings.hpp"
 #include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/security/policy.hpp"
 
@@ -137,7 +138,8 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
   LaunchPlan plan;
   plan.duration_s = std::isnan(o.duration_s) ? s.simulation.t_final_s : o.duration_s;
   check(s, o, plan.duration_s);
-  (void)parse_ros_distro(o.ros_distro);  // InputError (--ros-distro) before any process starts
+  // InputError (--ros-distro, --cmd-vel, the scenario's ros keys) before any process starts.
+  (void)resolve_ros_bindings(s, {o.robot_prefix, parse_cmd_vel_type(o.cmd_vel), parse_ros_distro(o.ros_distro)});
   const int n = s.num_robots();
   std::vector<PlannedFault> faults = parse_faults(o, n);
   plan.layout = choose_layout(n, o, !faults.empty());

@@ -44,12 +44,13 @@ NodeOptions core_options(const NodeProcessOptions& o, const Scenario& s) {
 /// One hosted robot's controller and its topics, and what its loop keeps between wake-ups.
 struct HostedRobot {
   HostedRobot(const Participant& participant, const Scenario& s, int robot, const NodeProcessOptions& o,
-              const TopicNames& topics)
+              const TopicNames& topics, const RosBinding& binding)
       : i(robot),
         core(s, robot, core_options(o, s)),  // checks the robot id and the law first
-        odom(participant, topics.odom(robot), QosProfile::subscribe_best_effort()),
+        odom(participant, binding),
+        input(binding, s.robots[static_cast<std::size_t>(robot - 1)].initial_pose),
         own(participant, topics.broadcast(robot), QosProfile::broadcast()),
-        cmd(participant, topics.cmd_vel(robot), o.cmd_vel, robot_frames(topics, robot).base),
+        cmd(participant, binding.cmd_vel_dds(), binding.cmd_vel_type, binding.base_frame),
         name(topics.robot_name(robot)) {
     for (const InNeighbour& nb : s.graph.in_neighbours(robot))
       heard.emplace_back(participant, nb.j == 0 ? TopicNames::leader_broadcast() : topics.broadcast(nb.j),
@@ -69,7 +70,9 @@ struct HostedRobot {
 
   int i;
   NodeCore core;
-  Reader<wire::Odometry> odom;
+  PoseReader odom;
+  PoseInput input;  // the binding's frame check and odometry origin
+  bool origin_published = false;  // world → odom on /tf_static
   std::vector<Reader<wire::Broadcast>> heard;
   Writer<wire::Broadcast> own;
   CmdVelWriter cmd;
@@ -127,9 +130,14 @@ struct HostWait {
 
 std::vector<NodeProcessReport> run_nodes(const Participant& participant, const Scenario& s,
                                          const NodeProcessOptions& o, void (*log)(const std::string&)) {
-  const TopicNames topics(o.robot_prefix);
+  const RosBindings bindings = o.bindings ? *o.bindings : resolve_ros_bindings(s, {o.robot_prefix, o.cmd_vel});
+  const TopicNames topics = bindings.topics();
   std::vector<std::unique_ptr<HostedRobot>> robots;
-  for (int i : o.robots) robots.push_back(std::make_unique<HostedRobot>(participant, s, i, o, topics));
+  for (int i : o.robots)
+    robots.push_back(std::make_unique<HostedRobot>(participant, s, i, o, topics, bindings.robot(i)));
+  for (const auto& [i, origin] : o.odom_origins)
+    for (auto& h : robots)
+      if (h->i == i) h->input.set_origin(origin);
   auto reports = [&] {
     std::vector<NodeProcessReport> out;
     for (auto& h : robots) out.push_back(h->report);
@@ -165,9 +173,11 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
 
   // In ROS 2's graph and TF (runtime/ros_graph.hpp, runtime/tf.hpp): a node per hosted robot,
   // /<namespace>/cotrack_node, with its endpoints; what the process shares (the origin, the
-  // clock, /tf_static) under the first. And world → <ns>/odom per robot, static: the identity
-  // while the plant's odometry is in the world frame. Stamped with the fleet clock's now (0
-  // under sim time before a /clock), so never in the future.
+  // clock, /tf_static) under the first. And world → <odom frame> per robot whose pose is
+  // odometry, static, once its origin is known (given, or fixed from its first odometry:
+  // runtime/ros_bindings.hpp), all of them in one message as tf2's static broadcaster does,
+  // stamped with the fleet clock's now (0 under sim time before a /clock), so never in the
+  // future. Transient-local: a viewer that joins later gets them.
   RosGraph graph(participant);
   TfWriter tf_static(participant, TfWriter::Kind::static_);
   for (std::size_t r = 0; r < robots.size(); ++r) {
@@ -186,13 +196,23 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
     }
   }
   graph.publish();
-  {
+  auto publish_origins = [&] {
+    bool news = false;
+    for (const auto& h : robots) news = news || (h->input.origin() && !h->origin_published);
+    if (!news) return;
     const wire::Time stamp = time_from_nanoseconds(clock.now_ns().value_or(0));
     wire::TFMessage statics;
-    for (const auto& h : robots)
-      statics.transforms.push_back(planar_transform(Pose{}, stamp, kWorldFrame, robot_frames(topics, h->i).odom));
+    for (auto& h : robots)
+      if (const std::optional<Pose>& origin = h->input.origin()) {
+        if (!h->origin_published)
+          say(fmt::format("robot {}: {} stands in the world at ({:.17g}, {:.17g}, {:.17g})", h->i,
+                          h->input.binding().pose_frame, origin->x, origin->y, origin->theta));
+        statics.transforms.push_back(planar_transform(*origin, stamp, kWorldFrame, h->input.binding().pose_frame));
+        h->origin_published = true;
+      }
     tf_static.write(statics);
-  }
+  };
+  publish_origins();
 
   std::optional<TimeOrigin> origin;
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::nanoseconds(nanoseconds_from_seconds(o.origin_wait_s));
@@ -271,11 +291,26 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
   // clock and logs its events (act).
   auto sense = [&](HostedRobot& h, std::int64_t now_ns) {
     const double t = seconds(now_ns);
-    for (const Received<wire::Odometry>& m : h.odom.take()) {
-      const std::optional<PlanarOdometry> p = planar_of(m.message);
-      if (!p) continue;
-      if (!h.unwrap) h.unwrap = unwrapper_for(seconds(p->stamp_ns));
-      h.core.on_odometry(seconds(p->stamp_ns), {p->x, p->y, h.unwrap->feed(p->yaw)}, t);
+    for (const HeardPose& p : h.odom.take()) {
+      const double stamp_s = seconds(p.stamp_ns);
+      const PoseInput::Result in = h.input.take(p.frame, p.pose, stamp_s);
+      const RosBinding& b = h.input.binding();
+      if (in.verdict == PoseInput::Verdict::wrong_frame) {
+        if (h.input.wrong_frames() == 1)
+          say(fmt::format("robot {}: refused a pose on {} in frame '{}': expected '{}' (pose.frame); every such "
+                          "message is refused and counted",
+                          h.i, b.pose_topic, p.frame, b.pose_frame));
+        continue;
+      }
+      if (in.verdict == PoseInput::Verdict::no_origin) {
+        if (h.input.without_origin() == 1)
+          say(fmt::format("robot {}: odometry on {} after t_0 and no origin of {} known: not used (give "
+                          "ros.odom_origin, or --odom-origin to a restarted node)",
+                          h.i, b.pose_topic, b.pose_frame));
+        continue;
+      }
+      if (!h.unwrap) h.unwrap = unwrapper_for(stamp_s);
+      h.core.on_odometry(stamp_s, {in.world.x, in.world.y, h.unwrap->feed(in.world.theta)}, t);
     }
     for (auto& r : h.heard)
       for (const Received<wire::Broadcast>& m : r.take()) {
@@ -295,6 +330,7 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
                                 time_from_nanoseconds(std::max(now_ns, origin->ns + nanoseconds_from_seconds(
                                                                                          out.broadcast->sent_at_s)))));
     if (out.command) h.cmd.write(*out.command, time_from_nanoseconds(now_ns));
+    if (h.input.origin() && !h.origin_published) publish_origins();
     if (h.ready) answer_clock(h, now_ns, seconds(now_ns));
     for (const NodeEvent& e : h.core.take_events()) {
       h.report.events.push_back(e);
@@ -397,6 +433,9 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
     h->report.realtime = got.realtime;
     h->report.control_threads = got.threads;
     h->report.sched_slice_s = got.sched_slice_s;
+    h->report.pose_wrong_frame = h->input.wrong_frames();
+    h->report.pose_without_origin = h->input.without_origin();
+    h->report.odom_origin = h->input.origin();
     h->report.stats = h->core.stats();
     h->report.clock_offset_s =
         h->report.offset_samples ? h->offset_sum / static_cast<double>(h->report.offset_samples) : 0.0;

@@ -76,6 +76,8 @@ NodeReport node_report_of(const NodeProcessReport& r, std::size_t hosted, double
   o.realtime = r.realtime;
   o.control_threads = r.control_threads;
   o.sched_slice_s = r.sched_slice_s;
+  o.pose_wrong_frame = r.pose_wrong_frame;
+  o.pose_without_origin = r.pose_without_origin;
   o.events = r.events;
   o.cpu_s = process_cpu_s / static_cast<double>(hosted);
   o.robots_in_process = hosted;
@@ -122,6 +124,8 @@ Json to_json(const NodeReport& r) {
           {"realtime", r.realtime},
           {"control_threads", r.control_threads},
           {"sched_slice_s", r.sched_slice_s},
+          {"pose_wrong_frame", r.pose_wrong_frame},
+          {"pose_without_origin", r.pose_without_origin},
           {"events", events},
           // A robot's share of its process's CPU (the process's, when it hosts only this robot).
           {"cpu_s", r.cpu_s},
@@ -177,6 +181,8 @@ NodeReport node_report_from_json(const Json& j, const std::string& source) {
   read(j, "realtime", r.realtime, source);
   read(j, "control_threads", r.control_threads, source);
   read(j, "sched_slice_s", r.sched_slice_s, source);
+  read(j, "pose_wrong_frame", r.pose_wrong_frame, source);
+  read(j, "pose_without_origin", r.pose_without_origin, source);
   if (const auto ev = j.find("events"); ev != j.end() && ev->is_array())
     for (const Json& e : *ev) {
       NodeEvent x{NodeEvent::Kind::stale};

@@ -24,18 +24,27 @@ std::optional<HeardOdometry> OdometryTrack::at(double t) const {
   return HeardOdometry{t, {mix(a.pose.x, b.pose.x), mix(a.pose.y, b.pose.y), mix(a.pose.theta, b.pose.theta)}, a.u};
 }
 
-OdometryRecorder::OdometryRecorder(const Participant& participant, const TopicNames& topics, int num_robots)
-    : tracks_(static_cast<std::size_t>(num_robots + 1)) {
-  readers_.emplace_back(participant, TopicNames::leader_odom(), QosProfile::subscribe_best_effort(2000));
-  for (int i = 1; i <= num_robots; ++i)
-    readers_.emplace_back(participant, topics.odom(i), QosProfile::subscribe_best_effort(2000));
+OdometryRecorder::OdometryRecorder(const Participant& participant, const RosBindings& bindings, const Scenario& s)
+    : tracks_(s.robots.size() + 1) {
+  readers_.emplace_back(participant, TopicNames::leader_odom(), PoseSource::world, 2000);
+  for (const RosBinding& b : bindings.robots) {
+    readers_.emplace_back(participant, b, 2000);
+    inputs_.emplace_back(b, s.robots.at(static_cast<std::size_t>(b.robot - 1)).initial_pose);
+  }
 }
 
 void OdometryRecorder::take(std::int64_t origin_ns) {
   for (std::size_t r = 0; r < readers_.size(); ++r)
-    for (const auto& m : readers_[r].take())
-      if (const auto p = planar_of(m.message))
-        tracks_[r].add(1e-9 * static_cast<double>(p->stamp_ns - origin_ns), p->x, p->y, p->yaw, p->velocity);
+    for (const HeardPose& m : readers_[r].take()) {
+      const double t = 1e-9 * static_cast<double>(m.stamp_ns - origin_ns);
+      Pose world = m.pose;
+      if (r > 0) {
+        const PoseInput::Result in = inputs_[r - 1].take(m.frame, m.pose, t);
+        if (in.verdict != PoseInput::Verdict::used) continue;
+        world = in.world;
+      }
+      tracks_[r].add(t, world.x, world.y, world.theta, m.u.value_or(Velocity{}));
+    }
 }
 
 std::vector<int> OdometryRecorder::robots_unheard() const {
@@ -46,7 +55,7 @@ std::vector<int> OdometryRecorder::robots_unheard() const {
 }
 
 void OdometryRecorder::attach_matched(WaitSet& waitset) const {
-  for (std::size_t r = 1; r < readers_.size(); ++r) waitset.attach_matched(readers_[r]);
+  for (std::size_t r = 1; r < readers_.size(); ++r) readers_[r].attach_matched_to(waitset);
 }
 
 }  // namespace cotrack::runtime

@@ -19,6 +19,7 @@
 namespace cotrack::runtime {
 
 Pose SimulatedBase::pose_at(std::int64_t t_ns) const {
+  if (timeout_ns_) t_ns = std::min(t_ns, since_ns_ + *timeout_ns_);  // stands still once timed out
   return advance_along_arc(pose_, u_, 1e-9 * static_cast<double>(t_ns - since_ns_));
 }
 
@@ -53,6 +54,8 @@ void validate(const PlantOptions& o, const Scenario& s) {
   } else if (o.lockstep) {
     throw InputError({"--lockstep", 0, ""}, "lockstep needs the plant to be the clock (--sim-time)");
   }
+  if (!(o.cmd_vel_timeout_s >= 0) || !std::isfinite(o.cmd_vel_timeout_s))
+    throw InputError({"--cmd-vel-timeout", 0, ""}, "expected seconds >= 0 (0: a command is held until the next)");
   if (o.duration_s && (!(*o.duration_s > 0) || !std::isfinite(*o.duration_s)))
     throw InputError({"--duration", 0, ""}, "expected a positive number of seconds");
   for (int id : o.robots)
@@ -76,9 +79,11 @@ struct NodeAnswer {
 struct PlantRobot {
   int id;
   SimulatedBase base;
-  Writer<wire::Odometry> odom;
+  PoseWriter odom;
   CmdVelReader cmd_vel;
-  RobotFrames frames;  // odometry's child frame, and the TF odom → base_link
+  RosBinding binding;  // its pose's frame and source, its base frame (the TF odom → base_link)
+  Pose boot;           // source odom: the world pose where it booted, its odometry's origin
+  bool was_timed_out = false;
   std::unique_ptr<Reader<wire::Ready>> ready;  // lockstep only
   std::uint64_t taken = 0;                     // commands applied
   NodeAnswer answer;
@@ -88,16 +93,27 @@ class Plant {
  public:
   Plant(const Participant& p, const Scenario& s, const PlantOptions& o, void (*log)(const std::string&))
       : participant_(p), options_(o), log_(log), waitset_(p), graph_(p), tf_(p, TfWriter::Kind::dynamic) {
-    const TopicNames names(o.robot_prefix);
+    const RosBindings bindings = o.bindings ? *o.bindings : resolve_ros_bindings(s, {o.robot_prefix, o.cmd_vel});
+    const TopicNames names = bindings.topics();
     std::vector<int> ids = o.robots;
     if (ids.empty())
       for (int i = 1; i <= s.num_robots(); ++i) ids.push_back(i);
     robots_.reserve(ids.size());
+    std::optional<std::int64_t> timeout;
+    if (o.cmd_vel_timeout_s > 0) timeout = nanoseconds_from_seconds(o.cmd_vel_timeout_s);
     for (int id : ids) {
       const RobotSpec& spec = s.robots[static_cast<std::size_t>(id - 1)];
-      PlantRobot r{id, SimulatedBase(spec.initial_pose, 0, spec.drive),
-                   Writer<wire::Odometry>(p, names.odom(id), QosProfile::publish_default()),
-                   CmdVelReader(p, names.cmd_vel(id), o.cmd_vel), robot_frames(names, id), nullptr, 0, NodeAnswer{}};
+      const RosBinding& b = bindings.robot(id);
+      PlantRobot r{id,
+                   SimulatedBase(spec.initial_pose, 0, spec.drive, timeout),
+                   PoseWriter(p, b),
+                   CmdVelReader(p, b.cmd_vel_dds(), b.cmd_vel_type),
+                   b,
+                   b.odom_origin.value_or(spec.initial_pose),
+                   false,
+                   nullptr,
+                   0,
+                   NodeAnswer{}};
       r.cmd_vel.attach_to(waitset_);
       if (o.lockstep) {
         r.ready = std::make_unique<Reader<wire::Ready>>(p, names.ready(id), QosProfile::ready());
@@ -137,21 +153,30 @@ class Plant {
     }
   }
 
-  /// The odometry of t_ns, and each base's <ns>/odom → <ns>/base_link on /tf as a real base's
-  /// driver publishes it, stamped alike (t_ns is never ahead of the clock here). The odometry
-  /// is in the world frame today (so world → <ns>/odom, the nodes' static TF, is the
-  /// identity). A repeat of the same instant (lockstep) repeats the odometry but not the TF:
-  /// tf2 warns of a transform repeated with the same stamp.
+  /// The odometry of t_ns, and each base's <pose frame> → <base frame> on /tf as a real base's
+  /// driver publishes it, stamped alike (t_ns is never ahead of the clock here). By default the
+  /// odometry is in the base's own odom frame, from zero where it booted (the nodes publish
+  /// world → odom on /tf_static); with `pose.source: world` or `pose` it is the world pose. A
+  /// repeat of the same instant (lockstep) repeats the odometry but not the TF: tf2 warns of a
+  /// transform repeated with the same stamp.
   void publish_odometry(std::int64_t t_ns) {
     last_odometry_ns_ = t_ns;
     const wire::Time stamp = time_from_nanoseconds(t_ns);
     const bool tf_due = t_ns > last_tf_ns_;
     wire::TFMessage tf;
     for (PlantRobot& r : robots_) {
-      const Pose pose = r.base.pose_at(t_ns);
-      r.odom.write(odometry_of(pose, r.base.velocity(), stamp, "world", r.frames.base));
+      const bool timed_out = r.base.timed_out(t_ns) && (r.base.velocity().v != 0 || r.base.velocity().omega != 0);
+      if (timed_out && !r.was_timed_out) {
+        ++report_.timed_out;
+        say(fmt::format("cotrack plant: t = {:.3f} s: robot {}'s last command is {} s old: stopped (cmd_vel timeout)",
+                        1e-9 * static_cast<double>(t_ns), r.id, options_.cmd_vel_timeout_s));
+      }
+      r.was_timed_out = timed_out;
+      const Pose world = r.base.pose_at(t_ns);
+      const Pose pose = r.binding.pose_source == PoseSource::odom ? odom_of(r.boot, world) : world;
+      r.odom.write(pose, r.base.velocity_at(t_ns), stamp);
       ++report_.odometry;
-      if (tf_due) tf.transforms.push_back(planar_transform(pose, stamp, r.frames.odom, r.frames.base));
+      if (tf_due) tf.transforms.push_back(planar_transform(pose, stamp, r.binding.pose_frame, r.binding.base_frame));
     }
     if (tf_due) {
       tf_.write(tf);

@@ -36,10 +36,12 @@ void Supervisor::kill(std::size_t index) {
   c.status = decode(status);
 }
 
-void Supervisor::restart(std::size_t index) {
+void Supervisor::restart(std::size_t index, const std::vector<std::string>& extra_args) {
   Child& c = children_.at(index);
   if (c.running) return;
-  c.pid = spawn(c, true);
+  Child again = c;
+  again.argv.insert(again.argv.end(), extra_args.begin(), extra_args.end());
+  c.pid = spawn(again, true);
   c.running = true;
   c.status = 0;
 }

@@ -11,6 +11,7 @@
 #include "cotrack_msgs/msg/Broadcast.h"
 #include "cotrack_msgs/msg/Origin.h"
 #include "cotrack_msgs/msg/Ready.h"
+#include "geometry_msgs/msg/PoseStamped.h"
 #include "geometry_msgs/msg/Twist.h"
 #include "geometry_msgs/msg/TwistStamped.h"
 #include "nav_msgs/msg/Odometry.h"
@@ -66,6 +67,21 @@ inline wire::Odometry from_c(const nav_msgs_msg_dds__Odometry_& c) {
   return m;
 }
 
+inline geometry_msgs_msg_dds__PoseStamped_ to_c(const wire::PoseStamped& m) {
+  geometry_msgs_msg_dds__PoseStamped_ c{};
+  c.header = to_c(m.header);
+  c.pose.position = {m.pose.position.x, m.pose.position.y, m.pose.position.z};
+  c.pose.orientation = {m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z, m.pose.orientation.w};
+  return c;
+}
+inline wire::PoseStamped from_c(const geometry_msgs_msg_dds__PoseStamped_& c) {
+  wire::PoseStamped m;
+  m.header = from_c(c.header);
+  m.pose.position = {c.pose.position.x, c.pose.position.y, c.pose.position.z};
+  m.pose.orientation = {c.pose.orientation.x, c.pose.orientation.y, c.pose.orientation.z, c.pose.orientation.w};
+  return m;
+}
+
 inline rosgraph_msgs_msg_dds__Clock_ to_c(const wire::Clock& c) { return {to_c(c.clock)}; }
 inline wire::Clock from_c(const rosgraph_msgs_msg_dds__Clock_& c) { return {from_c(c.clock)}; }
 
@@ -103,6 +119,10 @@ template <> struct TypeSupport<wire::TwistStamped> {
 template <> struct TypeSupport<wire::Odometry> {
   using C = nav_msgs_msg_dds__Odometry_;
   static const dds_topic_descriptor_t* descriptor() { return &nav_msgs_msg_dds__Odometry__desc; }
+};
+template <> struct TypeSupport<wire::PoseStamped> {
+  using C = geometry_msgs_msg_dds__PoseStamped_;
+  static const dds_topic_descriptor_t* descriptor() { return &geometry_msgs_msg_dds__PoseStamped__desc; }
 };
 template <> struct TypeSupport<wire::Clock> {
   using C = rosgraph_msgs_msg_dds__Clock_;

@@ -332,6 +332,23 @@ TEST(Launch, AKilledNodeIsReportedStaleByItsNeighbourAndTheFormationRecoversAfte
   ASSERT_GT(at_kill, 0.0);
   EXPECT_LT(at_end, at_kill / 5) << at_kill << " → " << at_end;
   EXPECT_LT(at_end, at_25);
+  // REP 105: robot 3's odometry is in robot3/odom, from zero where its base booted. The first
+  // node fixed that frame's world pose from its first odometry before t_0; the restarted one,
+  // which first hears it at 15 s with the robot elsewhere, gets the same one back from the
+  // launch (--odom-origin), to the bit, and uses its odometry from its first message on.
+  const std::string node3 = testing::slurp(out / "logs" / "node-3.log");
+  std::vector<std::string> origins;
+  for (const std::string& line : testing::lines_of(node3))
+    if (line.find("robot 3: robot3/odom stands in the world at") != std::string::npos) origins.push_back(line);
+  ASSERT_EQ(origins.size(), 2u) << node3;
+  EXPECT_EQ(origins[0], origins[1]);
+  std::smatch at;  // robot 3's scenario pose, (-0.15, 0.88, 2π/3): its base booted there
+  ASSERT_TRUE(std::regex_search(origins[0], at, std::regex("at \\(([^,]+), ([^,]+), ([^)]+)\\)"))) << origins[0];
+  EXPECT_EQ(std::stod(at[1].str()), -0.15);
+  EXPECT_EQ(std::stod(at[2].str()), 0.88);
+  EXPECT_NEAR(std::stod(at[3].str()), 2 * M_PI / 3, 1e-15);
+  EXPECT_EQ(node3.find("no origin"), std::string::npos) << node3;
+  EXPECT_EQ(l["nodes"][2]["pose_without_origin"].get<int>(), 0) << l["nodes"][2].dump();
   // The restarted node's new pid is named, and nothing outlives the launch.
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.log, m, std::regex("restarted node 3 \\(pid ([0-9]+)\\)"))) << r.log;

@@ -25,6 +25,8 @@ NodeReport a_report() {
   p.realtime = true;
   p.control_threads = 2;
   p.sched_slice_s = 1e-4;
+  p.pose_wrong_frame = 3;
+  p.pose_without_origin = 2;
   p.events = {{NodeEvent::Kind::stale, 1.25, 2, 0}, {NodeEvent::Kind::skipped_samples, 2.5, 0, 4},
               {NodeEvent::Kind::odom_back, 3.0, 0, 0}};
   NodeStats& s = p.stats;
@@ -71,8 +73,8 @@ TEST(NodeReport, RoundTripsThroughItsJsonKeyForKey) {
                       "first_latch_wait_s", "latch_lag_p50_s", "latch_lag_p99_s", "sample_jitter_p50_s",
                       "sample_jitter_p99_s", "odom_to_cmd_vel_p50_s", "odom_to_cmd_vel_p99_s", "late_arrivals",
                       "late_written_p50_s", "late_written_max_s", "gathers_extended", "stamp_offset_mean_s",
-                      "ready_sent", "holds_expired", "realtime", "control_threads", "sched_slice_s", "events", "cpu_s",
-                      "robots_in_process", "process_cpu_s"}));
+                      "ready_sent", "holds_expired", "realtime", "control_threads", "sched_slice_s", "pose_wrong_frame",
+                      "pose_without_origin", "events", "cpu_s", "robots_in_process", "process_cpu_s"}));
   EXPECT_EQ(j["missed_by_neighbour"].dump(), R"({"2":1,"leader":1})");
   EXPECT_EQ(j["events"].dump(),
             R"([{"t_s":1.25,"kind":"stale","neighbour":2},{"t_s":2.5,"kind":"skipped-samples","count":4},)"

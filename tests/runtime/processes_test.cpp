@@ -9,6 +9,9 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <tuple>
+
+#include <nlohmann/json.hpp>
 
 #include "cli/cli_support.hpp"
 #include "cotrack/io/scenario_file.hpp"
@@ -18,6 +21,7 @@
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/sim/leader_path.hpp"
 #include "support/loopback_dds.hpp"
+#include "support/text_files.hpp"
 
 namespace cotrack::runtime {
 namespace {
@@ -147,17 +151,17 @@ TEST(Processes, PlantAndLeaderOnTheSystemClock) {
   EXPECT_EQ(ks.back(), 50);
   EXPECT_GE(listen.heard.leader_odom.size(), 45u);
 
-  // The bases stand still at the scenario's initial poses until commanded.
+  // The bases stand still where they booted until commanded: as a real base's (REP 105), their
+  // odometry is zero in their own odom frame, which starts there.
   for (int i = 1; i <= s.num_robots(); ++i) {
     const auto& msgs = listen.heard.odom[i];
     ASSERT_GE(msgs.size(), 20u) << "robot " << i << ": " << plant.log();
-    const Pose& init = s.robots[static_cast<std::size_t>(i - 1)].initial_pose;
     for (const wire::Odometry& o : msgs) {
       const PlanarOdometry q = *planar_of(o);
-      EXPECT_EQ(q.x, init.x);
-      EXPECT_EQ(q.y, init.y);
-      EXPECT_NEAR(q.yaw, wrap_angle(init.theta), 1e-15);
-      EXPECT_EQ(o.header.frame_id, "world");
+      EXPECT_EQ(q.x, 0.0);
+      EXPECT_EQ(q.y, 0.0);
+      EXPECT_EQ(q.yaw, 0.0);
+      EXPECT_EQ(o.header.frame_id, "robot" + std::to_string(i) + "/odom");
       EXPECT_EQ(o.child_frame_id, "robot" + std::to_string(i) + "/base_link");
     }
   }
@@ -356,6 +360,110 @@ TEST(Processes, ALaunchNamesWhatNeverBecameReadyAndWritesNothing) {
   // Bounded: the 3 s wait, then the processes' start and stop (3.08 s in all, measured here on
   // two cores; 20 s leaves a loaded CI machine 6x that).
   EXPECT_LT(waited_s, 20.0);
+}
+
+/// What DDS announces of every writer on the domain (DCPSPublication): topic → type.
+class Publications {
+ public:
+  explicit Publications(const Participant& p)
+      : reader_(dds_create_reader(p.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr)) {}
+  ~Publications() { dds_delete(reader_); }
+  void take() {
+    void* samples[64] = {nullptr};
+    dds_sample_info_t infos[64];
+    for (dds_return_t n; (n = dds_take(reader_, samples, infos, 64, 64)) > 0;) {
+      for (dds_return_t i = 0; i < n; ++i)
+        if (infos[i].valid_data) {
+          const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+          seen[e->topic_name] = e->type_name;
+        }
+      dds_return_loan(reader_, samples, n);
+    }
+  }
+  std::map<std::string, std::string> seen;
+
+ private:
+  dds_entity_t reader_;
+};
+
+// Bases bound as real ones are (runtime/ros_bindings.hpp): robot 1 in namespace tb3_0, taking
+// Twist, with TurtleBot3's base_footprint; the others TwistStamped (the file's runtime.ros, set
+// here with --set). DDS shows each robot's topics under its namespace with its type, an
+// independent reader sees the commands' stamps and frames and the odometry's REP 105 frames,
+// and the network run is the default bindings' to rounding: both in the world frame, where the
+// launch compares them with `cotrack run` (tests/launch: the naive hold, to 1e-9 m).
+TEST(Processes, ALaunchOfNamespacedBasesUsesTheBoundTopicsTypesAndFrames) {
+  LoopbackDomain domain;
+  TempDir dir;
+  const Participant p(domain.id());
+  Publications pubs(p);
+  Reader<wire::Twist> twist(p, "rt/tb3_0/cmd_vel", QosProfile::subscribe_best_effort(1000));
+  Reader<wire::TwistStamped> stamped(p, "rt/robot2/cmd_vel", QosProfile::subscribe_best_effort(1000));
+  Reader<wire::Odometry> odom(p, "rt/tb3_0/odom", QosProfile::subscribe_best_effort(1000));
+  const std::vector<std::string> common{"--domain", domain.arg(), "--sim-time", "--duration", "4", "--rate", "25",
+                                        "--real-time-factor", "0", "--nodes-per-process", "1"};
+  auto launch = [&](const std::string& name, std::vector<std::string> sets) {
+    std::vector<std::string> argv{COTRACK_CLI, "launch", kPaper, "--out", (dir.path() / name).string()};
+    argv.insert(argv.end(), common.begin(), common.end());
+    for (const std::string& set : sets) argv.insert(argv.end(), {"--set", set});
+    ChildProcess run(argv, dir.path() / (name + ".log"));
+    std::vector<wire::Twist> twists;
+    std::vector<wire::TwistStamped> stamps;
+    std::vector<wire::Odometry> odoms;
+    EXPECT_TRUE(wait_for([&] {
+      pubs.take();
+      for (auto& m : twist.take()) twists.push_back(m.message);
+      for (auto& m : stamped.take()) stamps.push_back(m.message);
+      for (auto& m : odom.take()) odoms.push_back(m.message);
+      return !run.running();
+    }, 180s)) << run.log();
+    EXPECT_EQ(run.poll(), 0) << run.log();
+    return std::make_tuple(twists, stamps, odoms, run.log());
+  };
+  const auto [twists, stamps, odoms, log] =
+      launch("bound", {"robots[0].ros.namespace=tb3_0", "robots[0].ros.cmd_vel.type=twist",
+                       "robots[0].ros.base_frame=tb3_0/base_footprint", "runtime.ros.cmd_vel.type=twist-stamped"});
+  EXPECT_EQ(pubs.seen["rt/tb3_0/cmd_vel"], "geometry_msgs::msg::dds_::Twist_");
+  EXPECT_EQ(pubs.seen["rt/tb3_0/odom"], "nav_msgs::msg::dds_::Odometry_");
+  EXPECT_EQ(pubs.seen["rt/tb3_0/cotrack/broadcast"], "cotrack_msgs::msg::dds_::Broadcast_");
+  for (int i = 2; i <= 4; ++i) {
+    const std::string ns = "rt/robot" + std::to_string(i);
+    EXPECT_EQ(pubs.seen[ns + "/cmd_vel"], "geometry_msgs::msg::dds_::TwistStamped_") << i;
+    EXPECT_EQ(pubs.seen[ns + "/odom"], "nav_msgs::msg::dds_::Odometry_") << i;
+  }
+  EXPECT_FALSE(pubs.seen.count("rt/robot1/cmd_vel")) << "robot 1 is bound elsewhere";
+  EXPECT_FALSE(pubs.seen.count("rt/robot1/odom"));
+  // 4 s at 25 Hz: about 100 commands each way (the lockstep clock loses none).
+  EXPECT_GE(twists.size(), 100u);
+  ASSERT_GE(stamps.size(), 100u);
+  std::int64_t last = -1;
+  for (const wire::TwistStamped& c : stamps) {
+    EXPECT_EQ(c.header.frame_id, "robot2/base_link");
+    const std::int64_t t = nanoseconds_of(c.header.stamp);
+    EXPECT_GT(t, 0) << "the fleet clock's now (sim time)";
+    EXPECT_GE(t, last);
+    last = t;
+  }
+  ASSERT_FALSE(odoms.empty());
+  for (const wire::Odometry& o : odoms) {
+    EXPECT_EQ(o.header.frame_id, "tb3_0/odom");
+    EXPECT_EQ(o.child_frame_id, "tb3_0/base_footprint");
+  }
+  const PlanarOdometry first = *planar_of(odoms.front());  // where it booted: zero
+  EXPECT_EQ(std::make_tuple(first.x, first.y, first.yaw), std::make_tuple(0.0, 0.0, 0.0));
+  const std::string node1 = cotrack::testing::slurp(dir.path() / "bound" / "logs" / "node-1.log");
+  EXPECT_NE(node1.find("robot 1: tb3_0/odom stands in the world at"), std::string::npos) << node1 << log;
+
+  const auto plain = launch("default", {});
+  auto deviation = [&](const std::string& name) {
+    const auto j = nlohmann::json::parse(cotrack::testing::slurp(dir.path() / name / "summary.json"));
+    return j["launch"]["deviation_from_simulation_m"].get<double>();
+  };
+  const double bound = deviation("bound"), default_bindings = deviation("default");
+  EXPECT_GT(default_bindings, 1e-4);  // the naive hold's ripple (tests/launch)
+  // Both lockstep runs are exact arcs of the same commands; only the frames' rounding differs
+  // (odometry through an origin and back: ~1e-16 relative), far below 1e-9 m.
+  EXPECT_NEAR(bound, default_bindings, 1e-9) << std::get<3>(plain);
 }
 
 TEST(Processes, HelpTeachesTheWireFormat) {

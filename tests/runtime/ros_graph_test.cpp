@@ -232,9 +232,10 @@ TEST_P(RosGraphPeer, SeesTheFleetAsRosNodesWhoseGidsAreTheirRealEndpointsAndItsT
   EXPECT_EQ(seen.endpoints.at(guid_of_gid(nodes_seen.at({"/", "cotrack_leader"})->writers.back(), g)).type,
             "cotrack_msgs::msg::dds_::Origin_");
 
-  // TF: the tree world → robotI/odom (static, the identity today) → robotI/base_link (the
-  // plant), world → leader/base_link; nothing stamped after it arrived (same machine, one
-  // system clock).
+  // TF: the tree world → robotI/odom (static, from the node: where the base booted, its
+  // scenario pose, fixed from its first odometry) → robotI/base_link (the plant, REP 105: from
+  // zero where it booted), world → leader/base_link; nothing stamped after it arrived (same
+  // machine, one system clock).
   std::map<std::string, std::vector<const Tf*>> by_child;
   for (const Tf& t : seen.tf) {
     by_child[t.child].push_back(&t);
@@ -243,11 +244,14 @@ TEST_P(RosGraphPeer, SeesTheFleetAsRosNodesWhoseGidsAreTheirRealEndpointsAndItsT
   for (int i = 1; i <= n; ++i) {
     const std::string ns = "robot" + std::to_string(i);
     ASSERT_TRUE(by_child.count(ns + "/odom")) << ns;
+    const Pose& p = scenario.robots[static_cast<std::size_t>(i - 1)].initial_pose;
     for (const Tf* t : by_child.at(ns + "/odom")) {
       EXPECT_EQ(t->topic, "rt/tf_static");
       EXPECT_EQ(t->parent, "world");
-      EXPECT_EQ(std::make_tuple(t->tx, t->ty, t->tz, t->qx, t->qy, t->qz, t->qw),
-                std::make_tuple(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0));
+      // O = P ⊕ p₀⁻¹ with p₀ = 0: the scenario pose P itself, to the bit in the translation.
+      EXPECT_EQ(std::make_tuple(t->tx, t->ty, t->tz, t->qx, t->qy), std::make_tuple(p.x, p.y, 0.0, 0.0, 0.0));
+      EXPECT_NEAR(t->qz, std::sin(p.theta / 2), 1e-15);
+      EXPECT_NEAR(t->qw, std::cos(p.theta / 2), 1e-15);
     }
     ASSERT_TRUE(by_child.count(ns + "/base_link")) << ns;
     const std::vector<const Tf*>& base = by_child.at(ns + "/base_link");
@@ -255,19 +259,11 @@ TEST_P(RosGraphPeer, SeesTheFleetAsRosNodesWhoseGidsAreTheirRealEndpointsAndItsT
       EXPECT_EQ(t->topic, "rt/tf");
       EXPECT_EQ(t->parent, ns + "/odom");
     }
-    // Before t = 0 the base stands at its scenario pose: translation (x, y, 0) and the
-    // rotation (0, 0, sin θ/2, cos θ/2) about z.
+    // Before t = 0 the base stands where it booted: the identity in its odom frame.
     const Tf& first = *base.front();
-    if (first.stamp_ns < origin->ns) {
-      const Pose& p = scenario.robots[static_cast<std::size_t>(i - 1)].initial_pose;
-      EXPECT_EQ(first.tx, p.x);
-      EXPECT_EQ(first.ty, p.y);
-      EXPECT_EQ(first.tz, 0.0);
-      EXPECT_NEAR(first.qz, std::sin(p.theta / 2), 1e-15);
-      EXPECT_NEAR(first.qw, std::cos(p.theta / 2), 1e-15);
-      EXPECT_EQ(first.qx, 0.0);
-      EXPECT_EQ(first.qy, 0.0);
-    }
+    if (first.stamp_ns < origin->ns)
+      EXPECT_EQ(std::make_tuple(first.tx, first.ty, first.tz, first.qx, first.qy, first.qz, first.qw),
+                std::make_tuple(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0));
   }
   ASSERT_TRUE(by_child.count("leader/base_link"));
   const std::int64_t period_ns = std::llround(scenario.controller.period_s * 1e9);

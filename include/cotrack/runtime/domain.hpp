@@ -6,7 +6,10 @@
 // recommends 0..101 on Linux). Anything else is an InputError naming where it came from.
 //
 // Topics: ROS 2's `rt/` prefix before the ROS name. Robot I of a fleet whose robots are named
-// `<prefix>I` (prefix "robot" by default, e.g. "tb3_" for tb3_1, tb3_2, …):
+// `<prefix>I` (prefix "robot" by default, e.g. "tb3_" for tb3_1, tb3_2, …), unless its binding
+// (runtime/ros_bindings.hpp: the scenario's `ros` keys) names its namespace, its cmd_vel and its
+// pose topic otherwise (bind()): <ns> below is then its namespace, and cmd_vel and odom the
+// topics it names:
 //   rt/<prefix>I/cmd_vel            geometry_msgs/Twist or TwistStamped   (node → base)
 //   rt/<prefix>I/odom               nav_msgs/Odometry                     (base → node)
 //   rt/<prefix>I/cotrack/broadcast  cotrack_msgs/Broadcast                (node → neighbours)
@@ -21,6 +24,7 @@
 //   ros_discovery_info              rmw_dds_common/ParticipantEntitiesInfo (every participant; no rt/)
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,13 +48,17 @@ class TopicNames {
   explicit TopicNames(std::string robot_prefix = "robot");
 
   const std::string& robot_prefix() const noexcept { return prefix_; }
-  /// `<prefix>I`, the robot's ROS namespace.
+  /// Robot `robot`'s names from its binding: `ros_namespace` absolute ("/tb3_0", not "/"),
+  /// `cmd_vel` and `pose` as DDS topics ("rt/tb3_0/cmd_vel", "rt/vrpn_mocap/robot1/pose").
+  void bind(int robot, std::string ros_namespace, std::string cmd_vel, std::string pose);
+  /// `<prefix>I`, or its bound namespace without the leading '/': the robot's ROS namespace.
   std::string robot_name(int robot) const;
   /// The robot's ROS namespace as ROS 2's graph shows it, `/<prefix>I`: where its node
   /// (cotrack_node) appears in `ros2 node list` (runtime/ros_graph.hpp). The one place a
   /// robot's namespace is made, so that per-robot bindings can change it.
   std::string ros_namespace(int robot) const;
   std::string cmd_vel(int robot) const;
+  /// Its pose topic: odometry (nav_msgs/Odometry) or, bound so, a pose (geometry_msgs/PoseStamped).
   std::string odom(int robot) const;
   /// Robot `robot`'s broadcasts; robot 0 is the leader: rt/leader/cotrack/broadcast.
   std::string broadcast(int robot) const;
@@ -70,7 +78,11 @@ class TopicNames {
   static std::string discovery() { return "ros_discovery_info"; }
 
  private:
+  struct Bound {
+    std::string name, cmd_vel, pose;
+  };
   std::string prefix_;
+  std::map<int, Bound> bound_;
 };
 
 }  // namespace cotrack::runtime

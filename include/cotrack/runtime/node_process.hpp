@@ -21,9 +21,10 @@
 // connect_wait_s). Before t_0 it tells each base to stand still (a zero cmd_vel), and on the
 // system clock each robot's broadcast of sample 0 goes out T0/2 ahead, stamped t_0
 // (NodeOptions::start_lead_s: at rest, its pose at t_0 is its pose then). Then, on the
-// fleet's clock (system, or rt/clock under --sim-time), reads its own odometry
-// (rt/<prefix>I/odom, nav_msgs/Odometry: the heading unwrapped from the first message on,
-// runtime.initial_branch), the broadcasts of its in-neighbours only (rt/<prefix>j/cotrack/
+// fleet's clock (system, or rt/clock under --sim-time), reads its own pose as its binding says
+// (runtime/ros_bindings.hpp; by default rt/<prefix>I/odom, nav_msgs/Odometry in <prefix>I/odom,
+// REP 105, made a world pose through the odometry origin: the heading unwrapped from the first
+// message on, runtime.initial_branch; a message in another frame refused and counted), the broadcasts of its in-neighbours only (rt/<prefix>j/cotrack/
 // broadcast, rt/leader/cotrack/broadcast for j = 0), and publishes its own broadcast at each
 // t_k and cmd_vel (Twist or TwistStamped) at the command rate. Times inside are seconds since
 // the origin: a message stamped s (ns) is at (s − origin)·1e-9.
@@ -49,6 +50,7 @@
 #include "cotrack/runtime/dds.hpp"
 #include "cotrack/runtime/node_core.hpp"
 #include "cotrack/runtime/quantile.hpp"  // the report's p50 and p99
+#include "cotrack/runtime/ros_bindings.hpp"
 
 namespace cotrack::runtime {
 
@@ -57,6 +59,11 @@ struct NodeProcessOptions {
   ClockSource clock = ClockSource::system;
   CmdVelType cmd_vel = CmdVelType::twist;
   std::string robot_prefix = "robot";
+  /// Every robot's binding (remappings applied); none: resolved from the scenario with
+  /// robot_prefix and cmd_vel as the command line's defaults.
+  std::optional<RosBindings> bindings;
+  /// Odometry origins given (a restarted node's, `--odom-origin`): robot → world pose of its odom frame.
+  std::vector<std::pair<int, Pose>> odom_origins;
   NodeOptions core;                  ///< command rate, receive-step loss
   std::optional<double> duration_s;  ///< stop once the fleet's clock passes it
   double origin_wait_s = 30.0;       ///< give up (exit 1) without an origin
@@ -76,6 +83,9 @@ struct NodeProcessReport {
   bool realtime = false;            ///< every control thread ran under SCHED_FIFO (rt_priority granted)
   std::size_t control_threads = 1;  ///< the threads that took this host's turns
   double sched_slice_s = 0.0;       ///< the slice every control thread got (0: the kernel's default)
+  std::uint64_t pose_wrong_frame = 0;     ///< pose messages refused: frame_id not the binding's pose.frame
+  std::uint64_t pose_without_origin = 0;  ///< odometry unused: after t_0 with no odometry origin known
+  std::optional<Pose> odom_origin;        ///< the world pose of its odometry frame, once known
   NodeStats stats;
 };
 

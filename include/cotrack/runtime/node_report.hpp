@@ -48,6 +48,8 @@ struct NodeReport {
   bool realtime = false;
   std::size_t control_threads = 1;
   double sched_slice_s = 0.0;
+  std::uint64_t pose_wrong_frame = 0;     ///< pose messages refused for their frame_id
+  std::uint64_t pose_without_origin = 0;  ///< odometry unused for want of an odometry origin
   std::vector<NodeEvent> events;
   double cpu_s = 0.0;  ///< this robot's share of its process's CPU time
   std::size_t robots_in_process = 1;

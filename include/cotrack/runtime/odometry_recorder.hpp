@@ -1,7 +1,11 @@
 #pragma once
 // What `cotrack launch` hears of the fleet: the odometry of the leader (rt/leader/odom, node 0)
-// and of every robot's base (rt/<prefix>I/odom), kept per node as a track of (t, pose, twist)
-// on the fleet's time since the origin, and read back at any output time.
+// and of every robot's base (its binding's pose topic, rt/<prefix>I/odom by default), kept per
+// node as a track of (t, world pose, twist) on the fleet's time since the origin, and read back
+// at any output time. A robot's poses are made world poses as its node makes them
+// (runtime/ros_bindings.hpp's PoseInput): the frame checked, REP 105 odometry through its
+// origin — given, or fixed by the same rule from the same first odometry before t_0 — so
+// trajectory.csv and the deviation from `cotrack run` are in the world frame.
 //
 // OdometryTrack is the pure part (no DDS): messages in stamp order, headings unwrapped from
 // the first on, a message not newer than the last (or before t = 0) dropped; at(t) is the
@@ -18,6 +22,7 @@
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/dds.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/ros_bindings.hpp"
 
 namespace cotrack::runtime {
 
@@ -42,9 +47,9 @@ class OdometryTrack {
 
 class OdometryRecorder {
  public:
-  /// Readers for the leader's odometry and robots 1..num_robots' (best effort, deep enough
-  /// for the messages between two takes).
-  OdometryRecorder(const Participant& participant, const TopicNames& topics, int num_robots);
+  /// Readers for the leader's odometry and every robot's pose as bound (best effort, deep
+  /// enough for the messages between two takes); `scenario`: the robots' initial poses.
+  OdometryRecorder(const Participant& participant, const RosBindings& bindings, const Scenario& scenario);
 
   /// Takes every message waiting into the tracks, stamps relative to `origin_ns`.
   void take(std::int64_t origin_ns);
@@ -62,9 +67,14 @@ class OdometryRecorder {
     for (const auto& r : readers_) out.push_back(r.handle());
     return out;
   }
+  /// Robot i's (1..N) odometry origin in the world once known (what a restarted node is given).
+  const std::optional<Pose>& odom_origin(int robot) const { return inputs_.at(static_cast<std::size_t>(robot - 1)).origin(); }
+  /// Robot i's messages refused for their frame.
+  std::uint64_t wrong_frames(int robot) const { return inputs_.at(static_cast<std::size_t>(robot - 1)).wrong_frames(); }
 
  private:
-  std::vector<Reader<wire::Odometry>> readers_;
+  std::vector<PoseReader> readers_;  // [0]: the leader's odometry (world frame)
+  std::vector<PoseInput> inputs_;    // robots 1..N
   std::vector<OdometryTrack> tracks_;
 };
 

@@ -2,9 +2,16 @@
 // Simulated bases for robots that have no hardware (`cotrack plant`).
 //
 // Each base starts at the scenario's initial world pose and holds each velocity command it
-// receives on rt/<prefix>I/cmd_vel until the next one; between commands it moves exactly
-// along the arc of (v, ω) (model/arc.hpp). Its odometry goes out on rt/<prefix>I/odom at a
-// fixed rate, pose in the world frame ("world"), body twist in "<prefix>I/base_link".
+// receives on its cmd_vel (rt/<prefix>I/cmd_vel unless its binding says otherwise:
+// runtime/ros_bindings.hpp) until the next one, or until that command is cmd_vel_timeout_s old
+// (0.5 s, as ros2_control's diff_drive_controller): then it stops. Between commands it moves
+// exactly along the arc of (v, ω) (model/arc.hpp). Its pose goes out at a fixed rate as a real
+// base's does: by default (REP 105) nav_msgs/Odometry on rt/<prefix>I/odom in <prefix>I/odom,
+// which starts from zero where the base booted — at its odometry origin, ros.odom_origin if
+// the scenario gives one, else its initial pose — body twist in <prefix>I/base_link, and the
+// transform odom → base_link on /tf; `pose.source: world` publishes the world pose in
+// "world" (as this plant did before bindings), `pose.source: pose` a geometry_msgs/PoseStamped
+// in the world frame, as motion capture.
 //
 // Real time (ClockSource::system): a command applies from the moment the plant takes it
 // (it waits on the command readers, so that is within microseconds of its arrival). Odometry
@@ -51,6 +58,7 @@
 #include "cotrack/runtime/clock.hpp"
 #include "cotrack/runtime/cmd_vel.hpp"
 #include "cotrack/runtime/dds.hpp"
+#include "cotrack/runtime/ros_bindings.hpp"
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack::runtime {
@@ -58,16 +66,26 @@ namespace cotrack::runtime {
 /// One base: a unicycle holding each command until the next, exactly — through its drive's
 /// wheel limits when it has one (the scenario's `drive`, model/drive.hpp: the command as the
 /// wheels give it, clip or keep-curvature, as `cotrack run` applies it).
+/// ros2_control diff_drive_controller's default cmd_vel_timeout: a base without a command for
+/// this long stops.
+inline constexpr double kDiffDriveCmdVelTimeoutS = 0.5;
+
 class SimulatedBase {
  public:
-  SimulatedBase(const Pose& initial, std::int64_t t_ns, std::optional<DriveSpec> drive = std::nullopt)
-      : pose_(initial), since_ns_(t_ns), drive_(std::move(drive)) {}
-  /// The pose at t_ns ≥ the last command's time, along the current arc.
+  /// `cmd_vel_timeout_ns`: a command older than this stops the base (none: held for ever).
+  SimulatedBase(const Pose& initial, std::int64_t t_ns, std::optional<DriveSpec> drive = std::nullopt,
+                std::optional<std::int64_t> cmd_vel_timeout_ns = std::nullopt)
+      : pose_(initial), since_ns_(t_ns), drive_(std::move(drive)), timeout_ns_(cmd_vel_timeout_ns) {}
+  /// The pose at t_ns ≥ the last command's time, along the current arc — which ends, standing
+  /// still, once the command is cmd_vel_timeout old.
   Pose pose_at(std::int64_t t_ns) const;
   /// From t_ns on (clamped to the last command's time), the base applies u (saturated).
   void command(const Velocity& u, std::int64_t t_ns);
   /// The velocity it applies (after saturation).
   const Velocity& velocity() const noexcept { return u_; }
+  /// The velocity it applies at t_ns: zero once the last command has timed out.
+  Velocity velocity_at(std::int64_t t_ns) const noexcept { return timed_out(t_ns) ? Velocity{} : u_; }
+  bool timed_out(std::int64_t t_ns) const noexcept { return timeout_ns_ && t_ns - since_ns_ >= *timeout_ns_; }
   std::int64_t since_ns() const noexcept { return since_ns_; }
   /// Commands its wheels could not give as asked.
   std::uint64_t saturated() const noexcept { return saturated_; }
@@ -77,6 +95,7 @@ class SimulatedBase {
   Velocity u_;            // applied since since_ns_
   std::int64_t since_ns_;
   std::optional<DriveSpec> drive_;
+  std::optional<std::int64_t> timeout_ns_;
   std::uint64_t saturated_ = 0;
 };
 
@@ -96,6 +115,10 @@ struct PlantOptions {
   std::uint32_t odom_readers = 0;
   CmdVelType cmd_vel = CmdVelType::twist;
   std::string robot_prefix = "robot";
+  /// Every robot's binding; none: resolved from the scenario with robot_prefix and cmd_vel.
+  std::optional<RosBindings> bindings;
+  /// A base whose last command is this old stops (0: never), as diff_drive's cmd_vel_timeout.
+  double cmd_vel_timeout_s = kDiffDriveCmdVelTimeoutS;
   std::optional<double> duration_s;  ///< stop after this long on its clock (else: on a stop signal)
 };
 
@@ -107,6 +130,7 @@ struct PlantReport {
   std::uint64_t clock = 0;             ///< clock messages published (sim time)
   std::uint64_t ready = 0;             ///< lockstep: Ready answers received
   std::uint64_t left_behind = 0;       ///< lockstep: times a node did not answer in time
+  std::uint64_t timed_out = 0;         ///< times a base stopped for a command older than cmd_vel_timeout_s
   double ran_s = 0.0;                  ///< on its clock
 };
 

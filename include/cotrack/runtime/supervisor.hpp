@@ -43,8 +43,9 @@ class Supervisor {
   /// A planned fault: SIGKILL to child `index` by its pid, reaped at once (poll_exit() will
   /// not report it as a failure).
   void kill(std::size_t index);
-  /// Starts a stopped child again with its argv, its output appended to its log.
-  void restart(std::size_t index);
+  /// Starts a stopped child again with its argv and `extra_args` after it (what the child's
+  /// first run left for the next, e.g. a node's odometry origin), its output appended to its log.
+  void restart(std::size_t index, const std::vector<std::string>& extra_args = {});
   std::vector<pid_t> pids() const;
   bool running(std::size_t index) const { return children_[index].running; }
   const std::string& name(std::size_t index) const { return children_[index].name; }

@@ -47,6 +47,12 @@ struct Pose {
   Quaternion orientation;
 };
 
+/// geometry_msgs::msg::dds_::PoseStamped_ (motion capture: a body's pose in header.frame_id)
+struct PoseStamped {
+  Header header;
+  Pose pose;
+};
+
 /// geometry_msgs::msg::dds_::PoseWithCovariance_ (row-major 6×6: x, y, z, rot x, rot y, rot z)
 struct PoseWithCovariance {
   Pose pose;
@@ -159,6 +165,7 @@ bool is_valid(const Header& m) noexcept;
 bool is_valid(const Twist& m) noexcept;
 bool is_valid(const TwistStamped& m) noexcept;
 bool is_valid(const Odometry& m) noexcept;
+bool is_valid(const PoseStamped& m) noexcept;
 bool is_valid(const Clock& m) noexcept;
 bool is_valid(const Broadcast& m) noexcept;
 bool is_valid(const Ready& m) noexcept;

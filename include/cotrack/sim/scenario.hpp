@@ -7,9 +7,11 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cotrack/control/laws.hpp"
+#include "cotrack/error.hpp"
 #include "cotrack/control/trigger.hpp"
 #include "cotrack/graph/digraph.hpp"
 #include "cotrack/leader/reference.hpp"
@@ -19,6 +21,37 @@
 
 namespace cotrack {
 
+/// A robot's ROS 2 binding as the file writes it (`runtime.ros` for the fleet, `robots[k].ros`
+/// per robot; docs/scenario-format.md): every field optional, checked for its own syntax by the
+/// reader, resolved per robot — with the command line's defaults and the precedence robot, file,
+/// command line — by the runtime (runtime/ros_bindings.hpp), which also refuses what only the
+/// whole fleet shows (two robots on one topic).
+struct RosBindingSpec {
+  std::optional<std::string> ros_namespace;  ///< `namespace`: "tb3_0" or "/fleet/tb3_0"
+  std::optional<std::string> cmd_vel_topic;  ///< `cmd_vel.topic`: relative (under the namespace) or /absolute
+  std::optional<std::string> cmd_vel_type;   ///< `cmd_vel.type`: "twist" | "twist-stamped"
+  std::optional<std::string> pose_source;    ///< `pose.source`: "odom" | "world" | "pose"
+  std::optional<std::string> pose_topic;     ///< `pose.topic`, as cmd_vel.topic
+  std::optional<std::string> pose_frame;     ///< `pose.frame`: the frame_id its messages must carry
+  std::optional<std::string> base_frame;     ///< `base_frame`: the base's body frame
+  std::optional<Pose> odom_origin;           ///< `odom_origin`: the world pose of the odometry's origin
+  /// Where each key given was written ("namespace", "cmd_vel.topic", "pose.topic", …), for the
+  /// errors found on resolution.
+  std::vector<std::pair<std::string, SourceLocation>> written_at;
+  const SourceLocation* where(const std::string& key) const {
+    for (const auto& [k, at] : written_at)
+      if (k == key) return &at;
+    return nullptr;
+  }
+};
+
+/// `runtime.ros`: the fleet's defaults, and the ROS 2 distribution.
+struct RosFleetSpec {
+  std::optional<std::string> distro;  ///< "jazzy" | "humble" (the Gid's size in ROS 2's graph)
+  std::optional<SourceLocation> distro_at;
+  RosBindingSpec defaults;
+};
+
 struct RobotSpec {
   int id = 0;            ///< 1..N
   Pose initial_pose;     ///< world pose at t = 0 (not shifted)
@@ -26,6 +59,8 @@ struct RobotSpec {
   /// Its differential-drive base (`robots[k].drive`, else the file's `drive`); none: the
   /// paper's unicycle, whose commands are applied as they are (model/drive.hpp).
   std::optional<DriveSpec> drive;
+  /// `robots[k].ros`: its own binding, over runtime.ros (runtime/ros_bindings.hpp).
+  RosBindingSpec ros;
 };
 
 struct ControllerSpec {
@@ -74,6 +109,8 @@ struct RuntimeSpec {
   /// The branch of 2π a node's unwrapped heading starts on: nearest the leader's initial
   /// heading, or the odometry's yaw in (−π, π] as it is.
   InitialBranch initial_branch = InitialBranch::nearest_leader;
+  /// `runtime.ros`: the fleet's ROS 2 bindings (runtime/ros_bindings.hpp).
+  RosFleetSpec ros;
 
   double gather(double period_s) const { return gather_s.value_or(period_s / 10); }
   double stale_after(double period_s) const { return stale_after_s.value_or(3 * period_s); }
