@@ -124,5 +124,7 @@ COTRACK_CDR_INSTANTIATE(Broadcast)
 COTRACK_CDR_INSTANTIATE(Ready)
 COTRACK_CDR_INSTANTIATE(Origin)
 #undef COTRACK_CDR_INSTANTIATE
+// Read only: the static transforms a monitor joining late takes from the nodes' /tf_static.
+template Decoded<TFMessage> decode<TFMessage>(const std::uint8_t* data, std::size_t size) noexcept;
 
 }  // namespace cotrack::runtime::wire

@@ -39,6 +39,15 @@ bool is_valid(const PoseStamped& m) noexcept {
   return is_valid(m.header) && finite(p.position.x) && finite(p.position.y) && finite(p.position.z) &&
          finite(p.orientation.x) && finite(p.orientation.y) && finite(p.orientation.z) && finite(p.orientation.w);
 }
+bool is_valid(const TFMessage& m) noexcept {
+  for (const TransformStamped& t : m.transforms) {
+    const Quaternion& q = t.transform.rotation;
+    if (!is_valid(t.header) || !finite(t.transform.translation) || !finite(q.x) || !finite(q.y) || !finite(q.z) ||
+        !finite(q.w))
+      return false;
+  }
+  return true;
+}
 bool is_valid(const Origin& m) noexcept {
   return is_valid(m.stamp) && (m.clock == Origin::kSystem || m.clock == Origin::kSim);
 }

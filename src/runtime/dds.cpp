@@ -269,5 +269,6 @@ COTRACK_RUNTIME_INSTANTIATE(wire::Broadcast)
 COTRACK_RUNTIME_INSTANTIATE(wire::Ready)
 COTRACK_RUNTIME_INSTANTIATE(wire::Origin)
 #undef COTRACK_RUNTIME_INSTANTIATE
+template class Reader<wire::TFMessage>;  // read only (TfWriter writes it: runtime/tf.hpp)
 
 }  // namespace cotrack::runtime

@@ -117,7 +117,8 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
     std::vector<int> ids;
     for (const RobotSpec& r : s.robots) ids.push_back(r.id);
     mcap.emplace(o.domain, ids, staged_output_path(o.mcap_path, staged),
-                 McapRecorderOptions{o.robot_prefix, parse_cmd_vel_type(o.cmd_vel), o.sim_time, true, o.recorder_security});
+                 McapRecorderOptions{o.robot_prefix, parse_cmd_vel_type(o.cmd_vel), o.sim_time, true, o.recorder_security,
+                                     bindings});
   }
   // /cotrack_launch in ROS 2's graph with its readers (runtime/ros_graph.hpp).
   RosGraph graph(participant);

@@ -50,7 +50,13 @@ McapRecorder::McapRecorder(std::uint32_t domain_id, const std::vector<int>& robo
     : participant_(domain_id, RosDistro::jazzy, options.security), state_(std::make_unique<State>(std::move(file), options.chunked, std::move(key))) {
   State& st = *state_;
   st.sim_time = options.sim_time;
-  const TopicNames names(options.robot_prefix);
+  const TopicNames names = options.bindings ? options.bindings->topics() : TopicNames(options.robot_prefix);
+  auto cmd_vel_type = [&](int id) {
+    return options.bindings ? options.bindings->robot(id).cmd_vel_type : options.cmd_vel;
+  };
+  auto pose_is_stamped = [&](int id) {
+    return options.bindings && options.bindings->robot(id).pose_source == PoseSource::pose;
+  };
   auto add = [&]<class M>(const std::string& dds_topic, const QosProfile& offered, bool is_clock = false) {
     Topic t{dds_topic, ros_type_name<M>(), offered, is_clock, {}, {}, {}, 0};
     const dds_entity_t topic =
@@ -76,12 +82,14 @@ McapRecorder::McapRecorder(std::uint32_t domain_id, const std::vector<int>& robo
   };
   if (options.sim_time) add.operator()<wire::Clock>(TopicNames::clock(), QosProfile::publish_default(), true);
   add.operator()<wire::Odometry>(TopicNames::leader_odom(), QosProfile::publish_default());
-  for (const int id : robot_ids) add.operator()<wire::Odometry>(names.odom(id), QosProfile::publish_default());
+  for (const int id : robot_ids)
+    if (pose_is_stamped(id)) add.operator()<wire::PoseStamped>(names.odom(id), QosProfile::publish_default());
+    else add.operator()<wire::Odometry>(names.odom(id), QosProfile::publish_default());
   st.robot_odometry_topics = robot_ids.size();
   add.operator()<wire::Origin>(TopicNames::origin(), QosProfile::origin());
   add.operator()<wire::Broadcast>(TopicNames::leader_broadcast(), QosProfile::broadcast());
   for (const int id : robot_ids) {
-    if (options.cmd_vel == CmdVelType::twist)
+    if (cmd_vel_type(id) == CmdVelType::twist)
       add.operator()<wire::Twist>(names.cmd_vel(id), QosProfile::publish_default());
     else
       add.operator()<wire::TwistStamped>(names.cmd_vel(id), QosProfile::publish_default());

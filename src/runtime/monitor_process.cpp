@@ -13,6 +13,7 @@
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/dds.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/ros_bindings.hpp"
 #include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/stop.hpp"
 
@@ -47,14 +48,23 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
                            const std::function<void(const MonitorEvent&)>& on_event,
                            const std::function<void(const std::string&)>& info) {
   install_stop_handlers();
-  const Participant participant(o.domain, parse_ros_distro(o.ros_distro));
-  const TopicNames topics(o.robot_prefix);
+  const RosBindings bindings =
+      resolve_ros_bindings(s, {o.robot_prefix, CmdVelType::twist, parse_ros_distro(o.ros_distro)});
+  const Participant participant(o.domain, bindings.distro);
+  const TopicNames topics = bindings.topics();
   const int n = s.num_robots();
   OriginListener origin_listener(participant);
+  OdomOriginListener odom_origins(participant);
   FleetClock clock(participant, o.sim_time ? ClockSource::sim : ClockSource::system);
-  std::vector<Reader<wire::Odometry>> odom;
-  odom.emplace_back(participant, TopicNames::leader_odom(), QosProfile::subscribe_best_effort(kDepth));
-  for (int i = 1; i <= n; ++i) odom.emplace_back(participant, topics.odom(i), QosProfile::subscribe_best_effort(kDepth));
+  std::vector<PoseReader> odom;  // [0]: the leader's odometry (world frame)
+  std::vector<PoseInput> inputs;  // robots 1..N
+  std::vector<std::string> odom_topics{TopicNames::leader_odom()};
+  odom.emplace_back(participant, TopicNames::leader_odom(), PoseSource::world, kDepth);
+  for (const RosBinding& b : bindings.robots) {
+    odom.emplace_back(participant, b, kDepth);
+    inputs.emplace_back(b, s.robots.at(static_cast<std::size_t>(b.robot - 1)).initial_pose);
+    odom_topics.push_back(b.pose_dds());
+  }
   // Broadcasts are published best effort, keep-last 1; a reader may keep more (history depth
   // plays no part in matching), so none is overwritten between two looks.
   std::vector<Reader<wire::Broadcast>> casts;
@@ -62,7 +72,7 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
     casts.emplace_back(participant, j == 0 ? TopicNames::leader_broadcast() : topics.broadcast(j),
                        QosProfile::subscribe_best_effort(kDepth));
   WaitSet waitset(participant);
-  for (const auto& r : odom) waitset.attach(r);
+  for (const auto& r : odom) r.attach_data_to(waitset);
   for (const auto& r : casts) waitset.attach(r);
   clock.attach_to(waitset);
   RosGraph graph(participant);
@@ -71,6 +81,7 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
     for (const auto& r : odom) graph.add_reader(node, r.handle());
     for (const auto& r : casts) graph.add_reader(node, r.handle());
     graph.add_reader(node, origin_listener.handle());
+    graph.add_reader(node, odom_origins.handle());
     if (clock.handle()) graph.add_reader(node, clock.handle());
     graph.publish();
   }
@@ -90,7 +101,7 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
     if (o.sim_time && !clock.now_ns()) what.push_back(fmt::format("no {} message", TopicNames::clock()));
     std::vector<std::string> unheard;
     for (std::size_t r = 0; r < odom.size(); ++r)
-      if (!odom_heard[r]) unheard.push_back(odom[r].topic());
+      if (!odom_heard[r]) unheard.push_back(odom_topics[r]);
     if (!unheard.empty()) what.push_back("no odometry on " + joined(unheard));
     return joined(what);
   };
@@ -99,14 +110,20 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
   auto take = [&]() -> double {
     const std::optional<std::int64_t> now = clock.now_ns();
     const double now_s = now ? 1e-9 * static_cast<double>(*now - origin->ns) : -std::numeric_limits<double>::infinity();
+    odom_origins.update(inputs);
     for (std::size_t r = 0; r < odom.size(); ++r)
-      for (const auto& m : odom[r].take())
-        if (const auto p = planar_of(m.message)) {
-          monitor.on_odometry(static_cast<int>(r), 1e-9 * static_cast<double>(p->stamp_ns - origin->ns), p->x, p->y,
-                              p->yaw, p->velocity);
-          odom_heard[r] = true;
-          last_odom = Wall::now();
+      for (const HeardPose& m : odom[r].take()) {
+        const double t_s = 1e-9 * static_cast<double>(m.stamp_ns - origin->ns);
+        Pose world = m.pose;
+        if (r > 0) {
+          const PoseInput::Result in = inputs[r - 1].take(m.frame, m.pose, t_s);
+          if (in.verdict != PoseInput::Verdict::used) continue;
+          world = in.world;
         }
+        monitor.on_odometry(static_cast<int>(r), t_s, world.x, world.y, world.theta, m.u.value_or(Velocity{}));
+        odom_heard[r] = true;
+        last_odom = Wall::now();
+      }
     for (std::size_t c = 0; c < casts.size(); ++c)
       for (const auto& m : casts[c].take()) {
         const double stamp_s = 1e-9 * static_cast<double>(nanoseconds_of(m.message.header.stamp) - origin->ns);
@@ -174,6 +191,7 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
     }
   }
   for (const auto& r : odom) out.rejected += r.rejected();
+  for (const PoseInput& in : inputs) out.wrong_frames += in.wrong_frames();
   for (const auto& r : casts) out.rejected += r.rejected();
   return out;
 }

@@ -25,6 +25,7 @@ const std::map<std::string, std::string, std::less<>>& msg_files() {
       {"geometry_msgs/Point", "float64 x\nfloat64 y\nfloat64 z\n"},
       {"geometry_msgs/Quaternion", "float64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1\n"},
       {"geometry_msgs/Pose", "geometry_msgs/Point position\ngeometry_msgs/Quaternion orientation\n"},
+      {"geometry_msgs/PoseStamped", "std_msgs/Header header\ngeometry_msgs/Pose pose\n"},
       {"geometry_msgs/PoseWithCovariance", "geometry_msgs/Pose pose\nfloat64[36] covariance\n"},
       {"geometry_msgs/Twist", "geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n"},
       {"geometry_msgs/TwistWithCovariance", "geometry_msgs/Twist twist\nfloat64[36] covariance\n"},
@@ -99,6 +100,8 @@ template <>
 const char* ros_type_name<wire::Ready>() noexcept { return "cotrack_msgs/msg/Ready"; }
 template <>
 const char* ros_type_name<wire::Origin>() noexcept { return "cotrack_msgs/msg/Origin"; }
+template <>
+const char* ros_type_name<wire::PoseStamped>() noexcept { return "geometry_msgs/msg/PoseStamped"; }
 
 std::string ros2msg_definition(const std::string& ros_type) {
   // The root's text, then each type it uses not written yet, depth first, a type's own

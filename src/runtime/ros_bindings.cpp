@@ -247,6 +247,25 @@ PoseInput::Result PoseInput::take(std::string_view frame, const Pose& pose, doub
   return {Verdict::used, w};
 }
 
+OdomOriginListener::OdomOriginListener(const Participant& participant)
+    // Transient-local and reliable, as tf2's static listener: each node's last message (all its
+    // robots') is handed over on matching; deep enough for every node process's.
+    : reader_(participant, TopicNames::tf_static(),
+              QosProfile{QosProfile::Reliability::reliable, QosProfile::Durability::transient_local, 100}) {}
+
+void OdomOriginListener::update(std::vector<PoseInput>& inputs) {
+  for (const Received<wire::TFMessage>& m : reader_.take())
+    for (const wire::TransformStamped& t : m.message.transforms) {
+      const std::optional<double> yaw = yaw_from_quaternion(t.transform.rotation);
+      if (t.header.frame_id != kWorldFrame || !yaw) continue;
+      heard_.emplace_back(t.child_frame_id, Pose{t.transform.translation.x, t.transform.translation.y, *yaw});
+    }
+  for (PoseInput& in : inputs)
+    if (!in.origin() && in.binding().pose_source == PoseSource::odom)
+      for (const auto& [frame, origin] : heard_)
+        if (frame == in.binding().pose_frame) in.set_origin(origin);
+}
+
 PoseReader::PoseReader(const Participant& participant, const RosBinding& b, int depth)
     : PoseReader(participant, b.pose_dds(), b.pose_source, depth) {}
 
@@ -288,6 +307,12 @@ void PoseReader::attach_matched_to(WaitSet& waitset) const {
   if (odometry_) waitset.attach_matched(*odometry_);
   else waitset.attach_matched(*pose_);
 }
+
+void PoseReader::attach_data_to(WaitSet& waitset) const {
+  if (odometry_) waitset.attach(*odometry_);
+  else waitset.attach(*pose_);
+}
+std::uint64_t PoseReader::rejected() const noexcept { return odometry_ ? odometry_->rejected() : pose_->rejected(); }
 
 std::pair<std::optional<int>, Pose> parse_odom_origin(std::string_view text) {
   auto fail = [&] {

@@ -17,6 +17,7 @@
 #include "nav_msgs/msg/Odometry.h"
 #include "rosgraph_msgs/msg/Clock.h"
 #include "std_msgs/msg/Header.h"
+#include "tf2_msgs/msg/TFMessage.h"
 
 namespace cotrack::runtime::detail {
 
@@ -102,6 +103,22 @@ inline wire::Ready from_c(const cotrack_msgs_msg_dds__Ready_& r) {
 inline cotrack_msgs_msg_dds__Origin_ to_c(const wire::Origin& o) { return {to_c(o.stamp), o.clock}; }
 inline wire::Origin from_c(const cotrack_msgs_msg_dds__Origin_& o) { return {from_c(o.stamp), o.clock}; }
 
+/// Read only (TfWriter writes its own C sample: runtime/tf.cpp).
+inline wire::TFMessage from_c(const tf2_msgs_msg_dds__TFMessage_& c) {
+  wire::TFMessage m;
+  for (std::uint32_t i = 0; i < c.transforms._length; ++i) {
+    const geometry_msgs_msg_dds__TransformStamped_& t = c.transforms._buffer[i];
+    wire::TransformStamped w;
+    w.header = from_c(t.header);
+    w.child_frame_id = cpp_string(t.child_frame_id);
+    w.transform.translation = from_c(t.transform.translation);
+    w.transform.rotation = {t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
+                            t.transform.rotation.w};
+    m.transforms.push_back(std::move(w));
+  }
+  return m;
+}
+
 /// The C type and descriptor of each message.
 template <class M> struct TypeSupport;
 template <> struct TypeSupport<wire::Header> {
@@ -123,6 +140,10 @@ template <> struct TypeSupport<wire::Odometry> {
 template <> struct TypeSupport<wire::PoseStamped> {
   using C = geometry_msgs_msg_dds__PoseStamped_;
   static const dds_topic_descriptor_t* descriptor() { return &geometry_msgs_msg_dds__PoseStamped__desc; }
+};
+template <> struct TypeSupport<wire::TFMessage> {
+  using C = tf2_msgs_msg_dds__TFMessage_;
+  static const dds_topic_descriptor_t* descriptor() { return &tf2_msgs_msg_dds__TFMessage__desc; }
 };
 template <> struct TypeSupport<wire::Clock> {
   using C = rosgraph_msgs_msg_dds__Clock_;

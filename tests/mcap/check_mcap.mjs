@@ -18,6 +18,9 @@
 //     the recording, stamped origin + t, with its pose (trajectory.csv is made of the odometry
 //     the launch heard: at an output time it is the message stamped there), and each broadcast
 //     of a sample at an output time carries that odometry's pose, shifted (lockstep sim time).
+//     A robot's odometry is REP 105's, in <prefix>I/odom from zero where its base booted — at
+//     its scenario pose P — so its world pose is P ⊕ q, computed here from the scenario's own
+//     numbers (to rounding: 1e-12).
 // Exit status 0 if everything holds, 1 with the failures listed otherwise.
 
 import { readFileSync } from "node:fs";
@@ -141,6 +144,17 @@ const offsets = new Map();
 for (const m of readFileSync(scenarioPath, "utf8").matchAll(/id:\s*(\d+)[^}\n]*offset:\s*\[([^\],]+),([^\]]+)\]/g))
   offsets.set(Number(m[1]), [Number(m[2]), Number(m[3])]);
 
+// Initial poses, `{id: I, pose: [x, y, theta], ...}`, theta an expression of pi (-pi/6, 2*pi/3).
+const poses = new Map();
+for (const m of readFileSync(scenarioPath, "utf8").matchAll(/id:\s*(\d+),\s*pose:\s*\[([^\]]+)\]/g))
+  poses.set(Number(m[1]), m[2].split(",").map((e) => Function("pi", `return (${e});`)(Math.PI)));
+// The world pose of q in the odom frame whose origin stands at P: P ⊕ q.
+const worldOf = (r, q) => {
+  const [px, py, pt] = poses.get(r);
+  return { x: px + Math.cos(pt) * q.x - Math.sin(pt) * q.y, y: py + Math.sin(pt) * q.x + Math.cos(pt) * q.y,
+           yaw: pt + yawOf(q.o) };
+};
+
 const nsOf = (stamp) => BigInt(stamp.sec) * 1000000000n + BigInt(stamp.nanosec);
 const ns = (t) => BigInt(Math.round(t * 1e9));
 const wrap = (a) => Math.atan2(Math.sin(a), Math.cos(a));
@@ -166,12 +180,17 @@ for (const row of rows) {
     continue;
   }
   const p = o.value.pose.pose;
-  check(p.position.x === row.x && p.position.y === row.y && p.position.z === 0,
-    `${odomOf(row.robot)} at t = ${row.t}: position (${p.position.x}, ${p.position.y}), trajectory.csv (${row.x}, ${row.y})`);
-  check(p.orientation.x === 0 && p.orientation.y === 0 && angleNear(yawOf(p.orientation), row.theta, 1e-12) &&
+  const inOdom = launch && row.robot !== 0;  // REP 105: the base's own odom frame
+  const w = inOdom ? worldOf(row.robot, { x: p.position.x, y: p.position.y, o: p.orientation })
+                   : { x: p.position.x, y: p.position.y, yaw: yawOf(p.orientation) };
+  const near = (a, b) => (inOdom ? Math.abs(a - b) <= 1e-12 : a === b);
+  check(near(w.x, row.x) && near(w.y, row.y) && p.position.z === 0,
+    `${odomOf(row.robot)} at t = ${row.t}: position (${w.x}, ${w.y}) in the world, trajectory.csv (${row.x}, ${row.y})`);
+  check(p.orientation.x === 0 && p.orientation.y === 0 && angleNear(w.yaw, row.theta, 1e-12) &&
         Math.abs(Math.hypot(p.orientation.z, p.orientation.w) - 1) < 1e-15,
-    `${odomOf(row.robot)} at t = ${row.t}: yaw ${yawOf(p.orientation)}, theta ${row.theta}`);
-  check(o.value.header.frame_id === "world", `${odomOf(row.robot)}: frame ${o.value.header.frame_id}`);
+    `${odomOf(row.robot)} at t = ${row.t}: yaw ${w.yaw}, theta ${row.theta}`);
+  const frame = inOdom ? `${prefix}${row.robot}/odom` : "world";
+  check(o.value.header.frame_id === frame, `${odomOf(row.robot)}: frame ${o.value.header.frame_id}, expected ${frame}`);
   check(o.value.child_frame_id === (row.robot === 0 ? "leader" : `${prefix}${row.robot}/base_link`),
     `${odomOf(row.robot)}: child frame ${o.value.child_frame_id}`);
   ++compared;

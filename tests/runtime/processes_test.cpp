@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <map>
 #include <set>
+#include <fstream>
+#include <thread>
 #include <tuple>
 
 #include <nlohmann/json.hpp>
@@ -464,6 +466,66 @@ TEST(Processes, ALaunchOfNamespacedBasesUsesTheBoundTopicsTypesAndFrames) {
   // Both lockstep runs are exact arcs of the same commands; only the frames' rounding differs
   // (odometry through an origin and back: ~1e-16 relative), far below 1e-9 m.
   EXPECT_NEAR(bound, default_bindings, 1e-9) << std::get<3>(plain);
+}
+
+// A base that names its odometry's frame otherwise than the binding says (here "world" where
+// REP 105's default expects base1/odom): the node refuses every such message, counts them in
+// its report, logs the first once with the topic and both frames, and without a pose it may
+// use commands nothing but zero. Its cmd_vel goes where `--ros-args -r` remapped it, resolved
+// in the robot's namespace as ROS 2 resolves a relative name.
+TEST(Processes, ANodeRefusesPosesInAnotherFrameAndSendsItsCommandsWhereTheyAreRemapped) {
+  LoopbackDomain domain;
+  TempDir dir;
+  const std::string scenario = (dir.path() / "one.yaml").string();
+  {
+    std::ofstream f(scenario);
+    f << "name: one\n"
+         "leader: {pose: [0, 0, 0], v: 0.5, omega: 0}\n"
+         "robots:\n"
+         "  - {id: 1, pose: [0, -1, 0], offset: [0, -1], ros: {namespace: base1}}\n"
+         "graph: {edges: [[0, 1]]}\n"
+         "controller: {law: sampled, kv: 1, komega: 1, period: 0.04}\n"
+         "simulation: {t_final: 5}\n";
+  }
+  const Participant p(domain.id());
+  Writer<wire::Odometry> odom(p, "rt/base1/odom", QosProfile::publish_default());
+  Reader<wire::Twist> remapped(p, "rt/base1/diff_drive_controller/cmd_vel", QosProfile::subscribe_best_effort(1000));
+  Reader<wire::Twist> unmapped(p, "rt/base1/cmd_vel", QosProfile::subscribe_best_effort(1000));
+  const std::string report = (dir.path() / "node.json").string();
+  ChildProcess leader({COTRACK_CLI, "leader", scenario, "--domain", domain.arg(), "--start-delay", "0.5", "--duration", "3"},
+                      dir.path() / "leader.log");
+  ChildProcess node({COTRACK_CLI, "node", scenario, "--robot", "1", "--domain", domain.arg(), "--duration", "2",
+                     "--report", report, "--ros-args", "-r", "cmd_vel:=diff_drive_controller/cmd_vel", "--"},
+                    dir.path() / "node.log");
+  std::vector<wire::Twist> commands;
+  std::size_t sent = 0;
+  ASSERT_TRUE(wait_for([&] {
+    odom.write(odometry_of({0, 0, 0}, {}, time_from_nanoseconds(system_now_ns()), "world", "base1/base_link"));
+    ++sent;
+    for (auto& m : remapped.take()) commands.push_back(m.message);
+    std::this_thread::sleep_for(10ms);
+    return !node.running();
+  }, 60s)) << node.log();
+  EXPECT_EQ(node.poll(), 0) << node.log();
+  const std::string log = node.log();
+  const std::string refusal = "robot 1: refused a pose on /base1/odom in frame 'world': expected 'base1/odom'";
+  const std::size_t first = log.find(refusal);
+  ASSERT_NE(first, std::string::npos) << log;
+  EXPECT_EQ(log.find(refusal, first + 1), std::string::npos) << "said once: " << log;
+  const auto r = nlohmann::json::parse(cotrack::testing::slurp(report));
+  // Every message the node took was refused: none used, all counted (it takes them from its
+  // start on, so fewer than the test sent, but most of 2.5 s at 100 Hz).
+  EXPECT_GT(r["pose_wrong_frame"].get<std::uint64_t>(), 100u) << r.dump();
+  EXPECT_LE(r["pose_wrong_frame"].get<std::uint64_t>(), sent);
+  EXPECT_EQ(r["pose_without_origin"].get<std::uint64_t>(), 0u);
+  // Without a pose it may use, the node never latches and commands nothing but the zero it
+  // sends before t_0 (runtime/node_process.hpp): the base stands still.
+  EXPECT_EQ(r["samples"].get<std::uint64_t>(), 0u) << r.dump();
+  ASSERT_GE(commands.size(), 1u) << log;
+  for (const wire::Twist& c : commands) EXPECT_EQ(std::make_tuple(c.linear.x, c.angular.z), std::make_tuple(0.0, 0.0));
+  EXPECT_TRUE(unmapped.take().empty());
+  EXPECT_EQ(unmapped.matched_writers(), 0u);
+  leader.stop();
 }
 
 TEST(Processes, HelpTeachesTheWireFormat) {

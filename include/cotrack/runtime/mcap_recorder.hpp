@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "cotrack/runtime/cmd_vel.hpp"
+#include "cotrack/runtime/ros_bindings.hpp"
 #include "cotrack/runtime/dds.hpp"
 
 namespace cotrack::runtime {
@@ -45,6 +46,11 @@ struct McapRecorderOptions {
   bool sim_time = false;  ///< log times on rt/clock; also records rt/clock and the nodes' Ready
   bool chunked = true;
   ParticipantSecurity security;  ///< its participant's (enclave /cotrack/recorder when secured)
+  /// The robots' bindings (runtime/ros_bindings.hpp): their topics and types as bound; none:
+  /// robot_prefix and cmd_vel for every robot. The poses are recorded as they travel, in
+  /// their own frames (REP 105: each robot's odom frame; its world pose is in the nodes'
+  /// /tf_static and in the launch's trajectory.csv).
+  std::optional<RosBindings> bindings;
 };
 
 class McapRecorder {

@@ -1,6 +1,9 @@
 #pragma once
 // `cotrack monitor`'s transport: a participant that subscribes to a running fleet — the
-// leader's origin (rt/cotrack/origin), the odometry of the leader and of every robot, the
+// leader's origin (rt/cotrack/origin), the odometry of the leader and of every robot as the
+// scenario's bindings say (runtime/ros_bindings.hpp: its topic, frame and source; REP 105
+// odometry made a world pose through the origin its node publishes on /tf_static, or, heard
+// before t_0, fixed as the node fixes it), the
 // broadcasts of every sender on the scenario's edges, and rt/clock under sim time — and feeds
 // what it hears to a FleetMonitor (runtime/fleet_monitor.hpp), which computes the errors and
 // the alarms. It joins ROS 2's graph as /cotrack_monitor (readers only: it never writes to the
@@ -38,6 +41,7 @@ struct MonitorOutcome {
   std::string missing;        ///< End::never_came: what never came, in words
   double last_clock_s = 0.0;  ///< the fleet's clock when it ended (since the origin)
   std::uint64_t rejected = 0;  ///< samples the readers dropped as invalid
+  std::uint64_t wrong_frames = 0;  ///< robots' poses refused: frame_id not their binding's pose.frame
 };
 const char* end_name(MonitorOutcome::End e) noexcept;
 

@@ -150,6 +150,20 @@ class PoseInput {
   std::uint64_t wrong_frames_ = 0, without_origin_ = 0;
 };
 
+/// The odometry origins the nodes publish on /tf_static (world → <odom frame>, transient-local):
+/// for a process that joins after t_0 and so cannot fix them itself (`cotrack monitor`).
+class OdomOriginListener {
+ public:
+  explicit OdomOriginListener(const Participant& participant);
+  /// Gives each input still without an origin the one heard for its frame, if any.
+  void update(std::vector<PoseInput>& inputs);
+  dds_entity_t handle() const noexcept { return reader_.handle(); }
+
+ private:
+  Reader<wire::TFMessage> reader_;
+  std::vector<std::pair<std::string, Pose>> heard_;  // odom frame → its world pose
+};
+
 /// A robot's pose as it comes off the wire, whichever the message type.
 struct HeardPose {
   std::string frame;
@@ -173,6 +187,10 @@ class PoseReader {
   std::uint32_t matched_writers() const;
   dds_entity_t handle() const noexcept;
   void attach_matched_to(WaitSet& waitset) const;
+  /// Wakes `waitset` when a message is waiting.
+  void attach_data_to(WaitSet& waitset) const;
+  /// Messages dropped as invalid (wire::is_valid).
+  std::uint64_t rejected() const noexcept;
 
  private:
   std::unique_ptr<Reader<wire::Odometry>> odometry_;

@@ -166,6 +166,7 @@ bool is_valid(const Twist& m) noexcept;
 bool is_valid(const TwistStamped& m) noexcept;
 bool is_valid(const Odometry& m) noexcept;
 bool is_valid(const PoseStamped& m) noexcept;
+bool is_valid(const TFMessage& m) noexcept;
 bool is_valid(const Clock& m) noexcept;
 bool is_valid(const Broadcast& m) noexcept;
 bool is_valid(const Ready& m) noexcept;
