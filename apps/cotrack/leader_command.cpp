@@ -14,6 +14,7 @@
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/leader_process.hpp"
+#include "cotrack/runtime/ros_bindings.hpp"
 #include "cotrack/runtime/stop.hpp"
 #include "cotrack/runtime/security/policy.hpp"
 #include "dds_args.hpp"
@@ -70,7 +71,9 @@ int run(const LeaderArgs& a) {
   const std::uint32_t domain = runtime::resolve_domain_id(a.dds.domain);
 
   runtime::install_stop_handlers();
-  const runtime::Participant participant(domain, runtime::parse_ros_distro(a.dds.ros_distro),
+  // The scenario's runtime.ros.distro over --ros-distro, as the other processes of the fleet.
+  const runtime::Participant participant(domain,
+                                         runtime::fleet_distro(scenario, runtime::parse_ros_distro(a.dds.ros_distro)),
                                          participant_security(a.dds, runtime::security::kLeaderEnclave, "cotrack leader"));
   if (participant.secured()) fmt::print("cotrack leader: secured as {}\n", participant.enclave());
   fmt::print("cotrack leader: {} on DDS domain {}, T0 = {} s, {} clock; broadcasts on {}\n", scenario.name, domain,
