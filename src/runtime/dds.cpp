@@ -263,10 +263,12 @@ COTRACK_RUNTIME_INSTANTIATE(wire::Header)
 COTRACK_RUNTIME_INSTANTIATE(wire::Twist)
 COTRACK_RUNTIME_INSTANTIATE(wire::TwistStamped)
 COTRACK_RUNTIME_INSTANTIATE(wire::Odometry)
+COTRACK_RUNTIME_INSTANTIATE(wire::PoseStamped)
 COTRACK_RUNTIME_INSTANTIATE(wire::Clock)
 COTRACK_RUNTIME_INSTANTIATE(wire::Broadcast)
 COTRACK_RUNTIME_INSTANTIATE(wire::Ready)
 COTRACK_RUNTIME_INSTANTIATE(wire::Origin)
 #undef COTRACK_RUNTIME_INSTANTIATE
+template class Reader<wire::TFMessage>;  // read only (TfWriter writes it: runtime/tf.hpp)
 
 }  // namespace cotrack::runtime

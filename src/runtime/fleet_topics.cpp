@@ -25,7 +25,11 @@ constexpr int kDepth = 1000;
 FleetTopicReaders::FleetTopicReaders(const Participant& participant, const std::vector<int>& robot_ids,
                                      const FleetTopicOptions& options)
     : participant_(participant) {
-  const TopicNames names(options.robot_prefix);
+  const TopicNames names = options.bindings ? options.bindings->topics() : TopicNames(options.robot_prefix);
+  auto cmd_vel_type = [&](int id) { return options.bindings ? options.bindings->robot(id).cmd_vel_type : options.cmd_vel; };
+  auto pose_is_stamped = [&](int id) {
+    return options.bindings && options.bindings->robot(id).pose_source == PoseSource::pose;
+  };
   auto add = [&](const dds_topic_descriptor_t* descriptor, const std::string& ros_type, const std::string& dds_topic,
                  const QosProfile& offered, FleetTopicKind kind, int robot) {
     FleetTopic t{dds_topic, ros_type, offered, kind, robot, {}, {}, {}};
@@ -57,12 +61,13 @@ FleetTopicReaders::FleetTopicReaders(const Participant& participant, const std::
   typed.operator()<wire::Odometry>(TopicNames::leader_odom(), QosProfile::publish_default(), K::odometry, 0);
   for (const int id : robot_ids) {
     robot_odometry_.push_back(topics_.size());
-    typed.operator()<wire::Odometry>(names.odom(id), QosProfile::publish_default(), K::odometry, id);
+    if (pose_is_stamped(id)) typed.operator()<wire::PoseStamped>(names.odom(id), QosProfile::publish_default(), K::odometry, id);
+    else typed.operator()<wire::Odometry>(names.odom(id), QosProfile::publish_default(), K::odometry, id);
   }
   typed.operator()<wire::Origin>(TopicNames::origin(), QosProfile::origin(), K::origin, -1);
   typed.operator()<wire::Broadcast>(TopicNames::leader_broadcast(), QosProfile::broadcast(), K::broadcast, 0);
   for (const int id : robot_ids) {
-    if (options.cmd_vel == CmdVelType::twist)
+    if (cmd_vel_type(id) == CmdVelType::twist)
       typed.operator()<wire::Twist>(names.cmd_vel(id), QosProfile::publish_default(), K::cmd_vel, id);
     else
       typed.operator()<wire::TwistStamped>(names.cmd_vel(id), QosProfile::publish_default(), K::cmd_vel, id);

@@ -11,11 +11,13 @@
 #include "cotrack_msgs/msg/Broadcast.h"
 #include "cotrack_msgs/msg/Origin.h"
 #include "cotrack_msgs/msg/Ready.h"
+#include "geometry_msgs/msg/PoseStamped.h"
 #include "geometry_msgs/msg/Twist.h"
 #include "geometry_msgs/msg/TwistStamped.h"
 #include "nav_msgs/msg/Odometry.h"
 #include "rosgraph_msgs/msg/Clock.h"
 #include "std_msgs/msg/Header.h"
+#include "tf2_msgs/msg/TFMessage.h"
 
 namespace cotrack::runtime::detail {
 
@@ -66,6 +68,21 @@ inline wire::Odometry from_c(const nav_msgs_msg_dds__Odometry_& c) {
   return m;
 }
 
+inline geometry_msgs_msg_dds__PoseStamped_ to_c(const wire::PoseStamped& m) {
+  geometry_msgs_msg_dds__PoseStamped_ c{};
+  c.header = to_c(m.header);
+  c.pose.position = {m.pose.position.x, m.pose.position.y, m.pose.position.z};
+  c.pose.orientation = {m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z, m.pose.orientation.w};
+  return c;
+}
+inline wire::PoseStamped from_c(const geometry_msgs_msg_dds__PoseStamped_& c) {
+  wire::PoseStamped m;
+  m.header = from_c(c.header);
+  m.pose.position = {c.pose.position.x, c.pose.position.y, c.pose.position.z};
+  m.pose.orientation = {c.pose.orientation.x, c.pose.orientation.y, c.pose.orientation.z, c.pose.orientation.w};
+  return m;
+}
+
 inline rosgraph_msgs_msg_dds__Clock_ to_c(const wire::Clock& c) { return {to_c(c.clock)}; }
 inline wire::Clock from_c(const rosgraph_msgs_msg_dds__Clock_& c) { return {from_c(c.clock)}; }
 
@@ -86,6 +103,22 @@ inline wire::Ready from_c(const cotrack_msgs_msg_dds__Ready_& r) {
 inline cotrack_msgs_msg_dds__Origin_ to_c(const wire::Origin& o) { return {to_c(o.stamp), o.clock}; }
 inline wire::Origin from_c(const cotrack_msgs_msg_dds__Origin_& o) { return {from_c(o.stamp), o.clock}; }
 
+/// Read only (TfWriter writes its own C sample: runtime/tf.cpp).
+inline wire::TFMessage from_c(const tf2_msgs_msg_dds__TFMessage_& c) {
+  wire::TFMessage m;
+  for (std::uint32_t i = 0; i < c.transforms._length; ++i) {
+    const geometry_msgs_msg_dds__TransformStamped_& t = c.transforms._buffer[i];
+    wire::TransformStamped w;
+    w.header = from_c(t.header);
+    w.child_frame_id = cpp_string(t.child_frame_id);
+    w.transform.translation = from_c(t.transform.translation);
+    w.transform.rotation = {t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
+                            t.transform.rotation.w};
+    m.transforms.push_back(std::move(w));
+  }
+  return m;
+}
+
 /// The C type and descriptor of each message.
 template <class M> struct TypeSupport;
 template <> struct TypeSupport<wire::Header> {
@@ -103,6 +136,14 @@ template <> struct TypeSupport<wire::TwistStamped> {
 template <> struct TypeSupport<wire::Odometry> {
   using C = nav_msgs_msg_dds__Odometry_;
   static const dds_topic_descriptor_t* descriptor() { return &nav_msgs_msg_dds__Odometry__desc; }
+};
+template <> struct TypeSupport<wire::PoseStamped> {
+  using C = geometry_msgs_msg_dds__PoseStamped_;
+  static const dds_topic_descriptor_t* descriptor() { return &geometry_msgs_msg_dds__PoseStamped__desc; }
+};
+template <> struct TypeSupport<wire::TFMessage> {
+  using C = tf2_msgs_msg_dds__TFMessage_;
+  static const dds_topic_descriptor_t* descriptor() { return &tf2_msgs_msg_dds__TFMessage__desc; }
 };
 template <> struct TypeSupport<wire::Clock> {
   using C = rosgraph_msgs_msg_dds__Clock_;

@@ -20,12 +20,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "cotrack/runtime/cmd_vel.hpp"
 #include "cotrack/runtime/dds.hpp"
+#include "cotrack/runtime/ros_bindings.hpp"
 
 namespace cotrack::runtime {
 
@@ -47,6 +49,9 @@ struct FleetTopicOptions {
   bool ready = false;    ///< the nodes' Ready to a lockstep simulator
   bool started = true;   ///< the nodes' announcements
   bool tf = false;       ///< rt/tf, rt/tf_static
+  /// The robots' bindings (runtime/ros_bindings.hpp): each robot's topics and types as bound
+  /// (a motion-capture pose as geometry_msgs/PoseStamped); none: robot_prefix and cmd_vel.
+  std::optional<RosBindings> bindings;
 };
 
 class FleetTopicReaders {
