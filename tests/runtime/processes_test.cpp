@@ -406,7 +406,7 @@ TEST(Processes, ALaunchOfNamespacedBasesUsesTheBoundTopicsTypesAndFrames) {
   const std::vector<std::string> common{"--domain", domain.arg(), "--sim-time", "--duration", "4", "--rate", "25",
                                         "--real-time-factor", "0", "--nodes-per-process", "1"};
   auto launch = [&](const std::string& name, std::vector<std::string> sets) {
-    std::vector<std::string> argv{COTRACK_CLI, "launch", kPaper, "--out", (dir.path() / name).string()};
+    std::vector<std::string> argv{COTRACK_CLI, "launch", kPaperYaml, "--out", (dir.path() / name).string()};
     argv.insert(argv.end(), common.begin(), common.end());
     for (const std::string& set : sets) argv.insert(argv.end(), {"--set", set});
     ChildProcess run(argv, dir.path() / (name + ".log"));
