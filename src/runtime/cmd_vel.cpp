@@ -42,10 +42,11 @@ CmdVelReader::CmdVelReader(const Participant& p, const std::string& topic, CmdVe
 std::vector<CmdVelReader::Command> CmdVelReader::take() {
   std::vector<Command> out;
   if (twist_) {
-    for (const auto& r : twist_->take()) out.push_back({velocity_of(r.message), std::nullopt, r.taken_at_ns});
+    for (const auto& r : twist_->take()) out.push_back({velocity_of(r.message), std::nullopt, r.taken_at_ns, r.publication_handle});
   } else {
     for (const auto& r : stamped_->take())
-      out.push_back({velocity_of(r.message.twist), nanoseconds_of(r.message.header.stamp), r.taken_at_ns});
+      out.push_back({velocity_of(r.message.twist), nanoseconds_of(r.message.header.stamp), r.taken_at_ns,
+                     r.publication_handle});
   }
   return out;
 }

@@ -10,6 +10,7 @@
 #include "cotrack/error.hpp"
 #include "cotrack/runtime/cdr.hpp"
 #include "cotrack/runtime/conversions.hpp"
+#include "serialized_take.hpp"
 #include "type_support.hpp"
 
 namespace cotrack::runtime {
@@ -195,31 +196,21 @@ std::vector<Received<M>> Reader<M>::take() {
   // Cyclone's dds_take: Cyclone 0.10.2 accepts an XCDR2-encapsulated sample of a final type
   // on receipt, and its deserializer then reads past an Odometry whose normalized body is
   // short (288 bytes beyond the sample). decode refuses anything but XCDR1.
-  constexpr std::size_t kBatch = 32;
   std::vector<Received<M>> out;
-  std::vector<unsigned char> bytes;
   for (;;) {
-    ddsi_serdata* samples[kBatch] = {nullptr};
-    dds_sample_info_t infos[kBatch];
-    const dds_return_t n = dds_takecdr(reader_.get(), samples, kBatch, infos, DDS_ANY_STATE);
-    if (n < 0) throw DdsError("cannot take from " + topic_name_, n);
     const std::int64_t now = system_now_ns();
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (infos[i].valid_data) {
-        bytes.resize(ddsi_serdata_size(samples[i]));
-        ddsi_serdata_to_ser(samples[i], 0, bytes.size(), bytes.data());
-      }
-      ddsi_serdata_unref(samples[i]);
-      if (!infos[i].valid_data) continue;
-      wire::Decoded<M> d = wire::decode<M>(bytes.data(), bytes.size());
-      if (!d.message) {
-        ++rejected_;
-        continue;
-      }
-      ++accepted_;
-      out.push_back({std::move(*d.message), infos[i].source_timestamp, now});
-    }
-    if (static_cast<std::size_t>(n) < kBatch) break;
+    const dds_return_t n =
+        detail::take_serialized_batch(reader_.get(), [&](const unsigned char* data, std::size_t size, const dds_sample_info_t& info) {
+          wire::Decoded<M> d = wire::decode<M>(data, size);
+          if (!d.message) {
+            ++rejected_;
+            return;
+          }
+          ++accepted_;
+          out.push_back({std::move(*d.message), info.source_timestamp, now, info.publication_handle});
+        });
+    if (n < 0) throw DdsError("cannot take from " + topic_name_, n);
+    if (n < detail::kSerializedBatch) break;
   }
   return out;
 }
@@ -237,6 +228,27 @@ std::uint32_t Reader<M>::matched_writers() const {
   if (dds_get_subscription_matched_status(reader_.get(), &s) < 0) return 0;
   return s.current_count;
 }
+
+namespace detail {
+
+dds_return_t take_serialized_batch(
+    dds_entity_t reader, const std::function<void(const unsigned char*, std::size_t, const dds_sample_info_t&)>& each) {
+  ddsi_serdata* samples[kSerializedBatch] = {nullptr};
+  dds_sample_info_t infos[kSerializedBatch];
+  const dds_return_t n = dds_takecdr(reader, samples, kSerializedBatch, infos, DDS_ANY_STATE);
+  std::vector<unsigned char> bytes;
+  for (dds_return_t i = 0; i < n; ++i) {
+    if (infos[i].valid_data) {
+      bytes.resize(ddsi_serdata_size(samples[i]));
+      ddsi_serdata_to_ser(samples[i], 0, bytes.size(), bytes.data());
+    }
+    ddsi_serdata_unref(samples[i]);
+    if (infos[i].valid_data) each(bytes.data(), bytes.size(), infos[i]);
+  }
+  return n;
+}
+
+}  // namespace detail
 
 WaitSet::WaitSet(const Participant& participant)
     : waitset_(checked(dds_create_waitset(participant.handle()), "cannot create a DDS waitset")) {}

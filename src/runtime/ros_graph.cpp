@@ -110,10 +110,12 @@ wire::Gid gid_of(const std::array<std::uint8_t, 16>& guid, RosDistro d) {
   return gid;
 }
 
+const dds_topic_descriptor_t* discovery_descriptor(RosDistro d) {
+  return d == RosDistro::humble ? humble_descriptor() : &rmw_dds_common_msg_dds__ParticipantEntitiesInfo__desc;
+}
+
 RosGraph::RosGraph(const Participant& participant) : distro_(participant.ros_distro()) {
-  const dds_topic_descriptor_t* desc = distro_ == RosDistro::humble
-                                           ? humble_descriptor()
-                                           : &rmw_dds_common_msg_dds__ParticipantEntitiesInfo__desc;
+  const dds_topic_descriptor_t* desc = discovery_descriptor(distro_);
   const std::string name = TopicNames::discovery();
   const dds_entity_t t = dds_create_topic(participant.handle(), desc, name.c_str(), nullptr, nullptr);
   refuse_if_not_allowed(t, participant, "publish or subscribe", name);

@@ -51,6 +51,7 @@ class CmdVelReader {
     Velocity u;
     std::optional<std::int64_t> stamp_ns;  ///< TwistStamped only: its header stamp
     std::int64_t taken_at_ns = 0;          ///< system clock when taken
+    std::uint64_t publication_handle = 0;  ///< its writer's (DDS sample info)
   };
   /// Every command waiting, oldest first (invalid ones dropped and counted).
   std::vector<Command> take();

@@ -156,6 +156,8 @@ struct Received {
   M message;
   std::int64_t source_timestamp_ns = 0;  ///< the writer's clock when it wrote (DDS sample info)
   std::int64_t taken_at_ns = 0;          ///< this machine's system clock when take() returned it
+  /// The writer's publication handle (DDS sample info; runtime/foreign_writers.hpp tells writers apart by it).
+  std::uint64_t publication_handle = 0;
 };
 
 /// A topic and a writer of M on it.

@@ -42,6 +42,8 @@ std::size_t gid_size(RosDistro d) noexcept;
 std::array<std::uint8_t, 16> guid_of(dds_entity_t entity);
 /// The GUID as the distro's Gid: its 16 bytes, then zeros up to gid_size(d).
 wire::Gid gid_of(const std::array<std::uint8_t, 16>& guid, RosDistro d);
+/// ros_discovery_info's DDS type in the distro's layout (for a reader of it: foreign_writers.hpp).
+const dds_topic_descriptor_t* discovery_descriptor(RosDistro d);
 
 /// The names cotrack's nodes have in the graph (namespace "/" for those not per robot).
 inline constexpr const char* kNodeName = "cotrack_node";
