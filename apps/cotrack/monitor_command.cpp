@@ -22,6 +22,7 @@
 #include "cotrack/runtime/monitor_process.hpp"
 #include "cotrack/runtime/monitor_report.hpp"
 #include "cotrack/runtime/ros_graph.hpp"
+#include "cotrack/runtime/security/policy.hpp"
 #include "dds_args.hpp"
 
 namespace cotrack::cli {
@@ -37,6 +38,7 @@ struct MonitorArgs {
   double sampling_tolerance = std::numeric_limits<double>::quiet_NaN();
   double error_limit = std::numeric_limits<double>::quiet_NaN();
   std::string report, events, fail_on;
+  std::string cmd_vel = "twist";
 };
 
 std::vector<std::string> parse_fail_on(const std::string& text) {
@@ -81,6 +83,8 @@ int run(const MonitorArgs& a) {
   if (!std::isnan(a.duration)) o.duration_s = a.duration;
   o.wait_s = a.wait;
   o.clock_timeout_s = a.quiet_after;
+  o.cmd_vel = runtime::parse_cmd_vel_type(a.cmd_vel);
+  o.security = participant_security(a.dds, runtime::security::kMonitorEnclave, "cotrack monitor");
 
   // Written under a temporary name, renamed at the end: a failed run leaves neither file.
   std::optional<TextFile> events;
@@ -89,9 +93,13 @@ int run(const MonitorArgs& a) {
   std::set<std::string> fired;
   auto on_event = [&](const runtime::MonitorEvent& e) {
     fired.insert(e.rule);
-    fmt::print(stderr, "cotrack monitor: t = {:.3f} s: {} {}{}: {:.6g} > {:.6g}\n", e.t_s, e.rule,
-               e.robot == 0 ? "leader" : "robot ", e.robot == 0 ? std::string() : std::to_string(e.robot), e.value,
-               e.limit);
+    if (!e.detail.empty())
+      fmt::print(stderr, "cotrack monitor: t = {:.3f} s: {} {}{}: {}\n", e.t_s, e.rule, e.robot == 0 ? "leader" : "robot ",
+                 e.robot == 0 ? std::string() : std::to_string(e.robot), e.detail);
+    else
+      fmt::print(stderr, "cotrack monitor: t = {:.3f} s: {} {}{}: {:.6g} > {:.6g}\n", e.t_s, e.rule,
+                 e.robot == 0 ? "leader" : "robot ", e.robot == 0 ? std::string() : std::to_string(e.robot), e.value,
+                 e.limit);
     std::fflush(stderr);
     if (events) events->write(runtime::to_json(e).dump() + "\n");
   };
@@ -104,6 +112,7 @@ int run(const MonitorArgs& a) {
              scenario.name, o.domain, a.sim_time ? "sim (rt/clock)" : "system", limits.period_s, limits.stale_after_s,
              limits.sampling_tolerance_s, limits.error_limit);
   std::fflush(stdout);
+  if (!o.security.properties.empty()) info("cotrack monitor: secured as " + o.security.enclave);
   const runtime::MonitorOutcome outcome = runtime::run_monitor(scenario, o, monitor, on_event, info);
   if (outcome.end == runtime::MonitorOutcome::End::never_came) {
     fmt::print(stderr, "cotrack monitor: no fleet after {} s on domain {}: {}; nothing written\n", a.wait, o.domain,
@@ -131,11 +140,13 @@ Action add_monitor_command(CLI::App& app) {
       "Watches a running fleet (cotrack launch, or any fleet on the scenario's topics): at every\n"
       "t_k = k·T0 the formation errors and E(t) as `cotrack run` computes them, each sender's\n"
       "sampling instants from its broadcasts' stamps against T0, and the age of its messages;\n"
-      "alarms (rules stale, sampling, error; docs/runtime.md) as events. Waits for a fleet that\n"
+      "alarms (rules stale, sampling, error, foreign; docs/runtime.md) as events: foreign is a writer\n"
+      "on a robot's cmd_vel or broadcast that is not its own node (docs/security.md). Waits for a fleet that\n"
       "has not started yet; runs until --duration, SIGINT/SIGTERM or the fleet goes quiet.\n\n"
       "Examples:\n"
       "  cotrack monitor scenarios/paper.yaml --domain 7 --events events.jsonl --report monitor.json\n"
-      "  cotrack monitor --sim-time --duration 10 --fail-on stale,error");
+      "  cotrack monitor --sim-time --duration 10 --fail-on stale,error,foreign\n"
+      "  ROS_SECURITY_ENABLE=true ROS_SECURITY_KEYSTORE=keys cotrack monitor --ros-args --enclave /cotrack/monitor");
   add_scenario_options(cmd, args->scenario);
   cmd->add_flag("--sim-time", args->sim_time, "Follow rt/clock (as ROS 2's use_sim_time) instead of the system clock");
   cmd->add_option("--duration", args->duration,
@@ -162,8 +173,12 @@ Action add_monitor_command(CLI::App& app) {
                   "the end) to this JSON file")
       ->type_name("FILE");
   cmd->add_option("--fail-on", args->fail_on,
-                  "Exit 1 if an alarm of one of these rules fired (comma-separated: stale, sampling, error)")
+                  "Exit 1 if an alarm of one of these rules fired (comma-separated: stale, sampling, error, foreign)")
       ->type_name("RULE,...");
+  cmd->add_option("--cmd-vel", args->cmd_vel,
+                  "The fleet's cmd_vel type, twist or twist-stamped (default twist): the monitor watches who\n"
+                  "writes on each robot's cmd_vel (rule foreign) and reads none of it")
+      ->type_name("TYPE");
   add_dds_options(cmd, args->dds);
   cmd->footer(std::string(kDdsFooter) +
               "\nmonitor: 1 also when a --fail-on rule fired or the fleet never came (nothing written then).");

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "commands.hpp"
+#include "cotrack/io/run_writer.hpp"
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/plant.hpp"
@@ -31,11 +32,13 @@ struct PlantArgs {
   std::uint32_t odom_readers = 0;
   std::string cmd_vel = "twist";
   double duration = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
+  std::string report;
 };
 
+// Its events (a node left behind, a foreign writer on cmd_vel) on stderr, one line each.
 void log_line(const std::string& line) {
-  fmt::print("{}\n", line);
-  std::fflush(stdout);
+  fmt::print(stderr, "{}\n", line);
+  std::fflush(stderr);
 }
 
 int run(const PlantArgs& a) {
@@ -77,6 +80,10 @@ int run(const PlantArgs& a) {
              r.ran_s, r.commands, r.saturated, r.rejected, r.odometry, r.clock,
              a.lockstep ? fmt::format(", {} answers from the nodes, {} time(s) a node was left behind", r.ready, r.left_behind)
                         : std::string());
+  if (r.foreign_writers > 0 || r.refused_foreign > 0)
+    fmt::print("cotrack plant: {} foreign writer(s) on cmd_vel, {} of their commands dropped\n", r.foreign_writers,
+               r.refused_foreign);
+  if (!a.report.empty()) write_json(a.report, runtime::to_json(r));
   return 0;
 }
 
@@ -130,6 +137,11 @@ Action add_plant_command(CLI::App& app) {
       ->type_name("TYPE");
   cmd->add_option("--duration", args->duration, "Stop after S seconds of its clock (default: until stopped)")
       ->type_name("S");
+  cmd->add_option("--report", args->report,
+                  "At exit write its counts to this JSON file: commands applied, rejected, saturated, odometry,\n"
+                  "foreign_writers (cmd_vel writers that are not the robot's node, docs/security.md) and\n"
+                  "refused_foreign (their commands dropped under runtime.accept_foreign: false)")
+      ->type_name("FILE");
   add_dds_options(cmd, args->dds);
   cmd->footer(kDdsFooter);
   return [args] { return run(*args); };

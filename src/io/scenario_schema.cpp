@@ -42,7 +42,7 @@ const std::vector<std::string> kSchema = {
     "clocks.drift_ppm", "clocks.drift_ppm.uniform", "clocks.drift_ppm.uniform[]", "clocks.jitter",
     "clocks.robots", "clocks.robots[]", "clocks.robots[].id", "clocks.robots[].phase",
     "clocks.robots[].drift_ppm", "clocks.robots[].jitter",
-    "runtime", "runtime.gather", "runtime.stale_after", "runtime.odom_timeout", "runtime.initial_branch",
+    "runtime", "runtime.gather", "runtime.stale_after", "runtime.odom_timeout", "runtime.initial_branch", "runtime.accept_foreign",
     "drive", "drive.wheel_radius", "drive.axle_length", "drive.max_wheel_speed", "drive.saturation",
     "safety", "safety.radius",
     "arena", "arena.x", "arena.x[]", "arena.y", "arena.y[]",

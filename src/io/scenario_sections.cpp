@@ -448,6 +448,7 @@ RuntimeSpec read_runtime(const Reader& r, const YAML::Node& node) {
       r.fail("runtime.initial_branch", node["initial_branch"],
              "unknown branch \"" + b + "\"; expected nearest-leader or as-is");
   }
+  if (node["accept_foreign"].IsDefined()) spec.accept_foreign = r.boolean(node["accept_foreign"], "runtime.accept_foreign");
   return spec;
 }
 

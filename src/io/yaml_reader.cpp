@@ -98,6 +98,15 @@ std::string Reader::text(const YAML::Node& node, const std::string& key) const {
   return node.Scalar();
 }
 
+bool Reader::boolean(const YAML::Node& node, const std::string& key) const {
+  if (node.IsScalar()) {
+    const std::string& s = node.Scalar();
+    if (s == "true" || s == "True" || s == "TRUE") return true;
+    if (s == "false" || s == "False" || s == "FALSE") return false;
+  }
+  fail(key, node, "expected true or false, got " + describe(node));
+}
+
 double Reader::number(const YAML::Node& node, const std::string& key) const {
   if (!node.IsScalar())
     fail(key, node, "expected a number, got " + describe(node));

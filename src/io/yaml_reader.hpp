@@ -55,6 +55,8 @@ class Reader {
                const std::string& expected) const;
 
   std::string text(const YAML::Node& node, const std::string& key) const;
+  /// true or false (YAML 1.2's core schema: also True, TRUE, False, FALSE).
+  bool boolean(const YAML::Node& node, const std::string& key) const;
 
   /// A finite number, written plainly (0.04, 1e-12) or as a constant expression (-pi/6).
   double number(const YAML::Node& node, const std::string& key) const;

@@ -67,7 +67,7 @@ bool FleetMonitor::on_broadcast(int robot, std::int64_t k, double stamp_s, doubl
         ++sampling_violations_;
         if (!st.sampling_bad) {
           st.sampling_bad = true;
-          MonitorEvent e{stamp_s, robot, "sampling", off, limits_.sampling_tolerance_s};
+          MonitorEvent e{stamp_s, robot, "sampling", off, limits_.sampling_tolerance_s, {}};
           events_.push_back(e);
           pending_.push_back(e);
         }
@@ -85,6 +85,14 @@ bool FleetMonitor::on_broadcast(int robot, std::int64_t k, double stamp_s, doubl
   return true;
 }
 
+void FleetMonitor::on_foreign(double t_s, int robot, const std::string& topic, std::string detail) {
+  ++foreign_violations_;
+  const std::uint64_t on_topic = ++foreign_by_topic_[topic];
+  MonitorEvent e{t_s, robot, "foreign", static_cast<double>(on_topic), 0.0, std::move(detail)};
+  events_.push_back(e);
+  pending_.push_back(std::move(e));
+}
+
 void FleetMonitor::fire(std::vector<MonitorEvent>& out, MonitorEvent e) {
   events_.push_back(e);
   out.push_back(std::move(e));
@@ -94,6 +102,7 @@ std::uint64_t FleetMonitor::violations(const std::string& rule) const {
   if (rule == "stale") return stale_violations_;
   if (rule == "sampling") return sampling_violations_;
   if (rule == "error") return error_violations_;
+  if (rule == "foreign") return foreign_violations_;
   return 0;
 }
 
@@ -147,7 +156,7 @@ std::vector<MonitorEvent> FleetMonitor::advance(double until_s) {
       ++error_violations_;
       if (!error_high_) {
         error_high_ = true;
-        fire(out, {t, scenario_.robots[worst - 1].id, "error", ms.max_error, limits_.error_limit});
+        fire(out, {t, scenario_.robots[worst - 1].id, "error", ms.max_error, limits_.error_limit, {}});
       }
     } else {
       error_high_ = false;
@@ -165,7 +174,7 @@ std::vector<MonitorEvent> FleetMonitor::advance(double until_s) {
         ++stale_violations_;
         if (!st.stale) {
           st.stale = true;
-          fire(out, {t, senders_[i], "stale", age, limits_.stale_after_s});
+          fire(out, {t, senders_[i], "stale", age, limits_.stale_after_s, {}});
         }
       } else {
         st.stale = false;

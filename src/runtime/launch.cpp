@@ -350,6 +350,11 @@ int run_launch(const Scenario& s, const LaunchOptions& o, const fs::path& out, c
     report.leader = nlohmann::ordered_json::parse(in, nullptr, false);
     if (report.leader.is_discarded()) report.leader = nullptr;
   }
+  report.plant = nullptr;
+  if (std::ifstream in(logs / "plant.json"); in) {
+    report.plant = nlohmann::ordered_json::parse(in, nullptr, false);
+    if (report.plant.is_discarded()) report.plant = nullptr;
+  }
   for (std::size_t r = 0; r < heard.size(); ++r) {
     const auto& h = heard[r].heard();
     report.odometry_heard.push_back({r, h.size(), h.empty() ? std::nullopt : std::optional<double>(h.front().t),

@@ -169,6 +169,7 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
     if (o.sim_time) v.insert(v.end(), {"--real-time-factor", fmt::format("{}", o.real_time_factor)});
     if (!o.sim_time) v.insert(v.end(), {"--odom-lead", fmt::format("{}", odom_lead_s)});
     if (o.sim_time && !o.paced) v.insert(v.end(), {"--lockstep", "--odom-readers", "2"});
+    v.insert(v.end(), {"--report", (logs / "plant.json").string()});
     if (o.pass_enclaves) v.insert(v.end(), {"--enclave", security::kPlantEnclave});
     plan.processes.push_back({"plant", LaunchRole::plant, args("plant", v), {}, "plant.log", 0, 0});
   }

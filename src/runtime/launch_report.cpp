@@ -28,6 +28,9 @@ NodeTotals node_totals(const std::vector<NodeReport>& nodes) {
     t.dropped += r.dropped;
     t.missed_at_latch += r.missed;
     t.samples += r.samples;
+    t.foreign_writers += r.foreign_writers;
+    t.refused_foreign += r.refused_foreign;
+    t.refused_implausible += r.refused_ahead + r.refused_jump;
     t.nodes_under_sched_fifo += r.realtime ? 1 : 0;
     t.control_threads = std::max(t.control_threads, r.control_threads);
     t.nodes_with_sched_slice += r.sched_slice_s > 0 ? 1 : 0;
@@ -37,6 +40,10 @@ NodeTotals node_totals(const std::vector<NodeReport>& nodes) {
 
 Json to_json(const LaunchReport& r) {
   const NodeTotals t = node_totals(r.nodes);
+  auto plant_count = [&](const char* key) -> std::uint64_t {
+    if (!r.plant.is_object() || !r.plant.contains(key) || !r.plant[key].is_number_integer()) return std::uint64_t{0};
+    return static_cast<std::uint64_t>(std::max<std::int64_t>(0, r.plant[key].get<std::int64_t>()));
+  };
   Json heard = Json::array();
   for (const OdometryHeardSummary& h : r.odometry_heard)
     heard.push_back({{"node", h.node}, {"messages", h.messages}, {"first_t_s", json_of(h.first_t_s)},
@@ -56,7 +63,12 @@ Json to_json(const LaunchReport& r) {
           {"deviation_from_simulation_m", r.deviation_from_simulation_m},
           {"reference", r.reference},
           {"messages", {{"received", t.received}, {"dropped", t.dropped}, {"missed_at_latch", t.missed_at_latch},
-                        {"samples", t.samples}}},
+                        {"samples", t.samples},
+                        // Foreign writers found by the nodes (broadcasts) and the plant (cmd_vel),
+                        // their samples dropped, broadcasts refused as implausible.
+                        {"foreign_writers", t.foreign_writers + plant_count("foreign_writers")},
+                        {"refused_foreign", t.refused_foreign + plant_count("refused_foreign")},
+                        {"refused_implausible", t.refused_implausible}}},
           // The clock the latencies and jitter below are measured on: "sim" (the fleet's
           // /clock, so a lockstep run reads 0) or "system" (wall time).
           {"latencies_clock", latencies_clock(r.clock)},
@@ -73,6 +85,7 @@ Json to_json(const LaunchReport& r) {
           {"nodes_with_sched_slice", t.nodes_with_sched_slice},
           {"cpu_latency_us", r.cpu_latency_us ? Json(*r.cpu_latency_us) : Json(nullptr)},
           {"leader", r.leader},
+          {"plant", r.plant},
           {"odometry_heard", heard},
           {"faults", faults},
           {"nodes", nodes}};

@@ -10,9 +10,11 @@
 #include <vector>
 
 #include "cotrack/runtime/clock.hpp"
+#include "cotrack/runtime/cmd_vel.hpp"
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/dds.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/foreign_writers.hpp"
 #include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/stop.hpp"
 
@@ -47,7 +49,7 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
                            const std::function<void(const MonitorEvent&)>& on_event,
                            const std::function<void(const std::string&)>& info) {
   install_stop_handlers();
-  const Participant participant(o.domain, parse_ros_distro(o.ros_distro));
+  const Participant participant(o.domain, parse_ros_distro(o.ros_distro), o.security);
   const TopicNames topics(o.robot_prefix);
   const int n = s.num_robots();
   OriginListener origin_listener(participant);
@@ -61,6 +63,21 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
   for (const int j : monitor.senders())
     casts.emplace_back(participant, j == 0 ? TopicNames::leader_broadcast() : topics.broadcast(j),
                        QosProfile::subscribe_best_effort(kDepth));
+  // Who writes on each robot's cmd_vel and on the broadcasts (runtime/foreign_writers.hpp).
+  // The cmd_vel readers are never taken from: depth 1, only their matches count.
+  std::vector<CmdVelReader> cmd_vel;
+  ForeignWriterWatch foreign(participant);
+  for (int i = 1; i <= n; ++i) {
+    cmd_vel.emplace_back(participant, topics.cmd_vel(i), o.cmd_vel);
+    foreign.watch(cmd_vel.back().handle(), topics.cmd_vel(i), i, topics.ros_namespace(i) + "/" + kNodeName,
+                  WatchedKind::cmd_vel);
+  }
+  for (std::size_t c = 0; c < casts.size(); ++c) {
+    const int j = monitor.senders()[c];
+    foreign.watch(casts[c].handle(), casts[c].topic(), j,
+                  j == 0 ? std::string("/") + kLeaderNodeName : topics.ros_namespace(j) + "/" + kNodeName,
+                  WatchedKind::broadcast);
+  }
   WaitSet waitset(participant);
   for (const auto& r : odom) waitset.attach(r);
   for (const auto& r : casts) waitset.attach(r);
@@ -70,6 +87,7 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
     const std::size_t node = graph.add_node("/", kMonitorNodeName);
     for (const auto& r : odom) graph.add_reader(node, r.handle());
     for (const auto& r : casts) graph.add_reader(node, r.handle());
+    for (const auto& r : cmd_vel) graph.add_reader(node, r.handle());
     graph.add_reader(node, origin_listener.handle());
     if (clock.handle()) graph.add_reader(node, clock.handle());
     graph.publish();
@@ -126,6 +144,12 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
     if (stop_requested()) {
       out.end = MonitorOutcome::End::interrupted;
       break;
+    }
+    // Foreign writers are watched from the start, before the fleet's origin too (at t = 0 then).
+    for (const ForeignWriter& f : foreign.poll()) {
+      const std::optional<std::int64_t> now = clock.now_ns();
+      const double t_s = origin && now ? 1e-9 * static_cast<double>(*now - origin->ns) : 0.0;
+      monitor.on_foreign(t_s, f.robot, f.topic, foreign_writer_line(f));
     }
     if (!origin) {
       origin = origin_listener.wait(std::chrono::milliseconds(100));

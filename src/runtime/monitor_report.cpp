@@ -24,7 +24,9 @@ std::vector<double> abs_of(std::vector<double> v) {
 }  // namespace
 
 nlohmann::ordered_json to_json(const MonitorEvent& e) {
-  return {{"t_s", e.t_s}, {"robot", e.robot}, {"rule", e.rule}, {"value", e.value}, {"limit", e.limit}};
+  nlohmann::ordered_json j{{"t_s", e.t_s}, {"robot", e.robot}, {"rule", e.rule}, {"value", e.value}, {"limit", e.limit}};
+  if (!e.detail.empty()) j["detail"] = e.detail;
+  return j;
 }
 
 nlohmann::ordered_json monitor_report_json(const Scenario& s, bool sim_time, const FleetMonitor& m,

@@ -56,6 +56,7 @@ NodeCore::NodeCore(const Scenario& s, int robot, NodeOptions options)
       gather_(s.runtime.gather(s.controller.period_s)), odom_timeout_(s.runtime.odom_timeout(s.controller.period_s)),
       command_period_(1.0 / options.command_rate_hz), drive_(robot_spec(s, robot).drive), stale_after_(s.runtime.stale_after(s.controller.period_s)), options_(std::move(options)),
       controller_(robot, s.graph.in_neighbours(robot), controller_options(s, options_)),
+      plausibility_(runtime::PlausibilityLimits::of(s)),
       channel_(options_.receive_channel, options_.seed) {
   if (!(options_.command_rate_hz > 0) || !std::isfinite(options_.command_rate_hz))
     throw std::invalid_argument("the command rate must be positive");
@@ -94,6 +95,12 @@ void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s, double writ
   if (!controller_.hears(m.sender) || !plausible(m.pose) || !std::isfinite(m.sent_at_s)) {
     ++stats_.ignored;
     return;
+  }
+  // Not a pose its sender could have sent now (runtime/plausibility.hpp).
+  switch (plausibility_.check(m.sender, m.k, m.pose, now_s)) {
+    case runtime::Plausibility::ahead: ++stats_.refused_ahead; return;
+    case runtime::Plausibility::jump: ++stats_.refused_jump; return;
+    case runtime::Plausibility::ok: break;
   }
   for (auto& [j, k] : seen_k_)
     if (j == m.sender) k = std::max(k, m.k);

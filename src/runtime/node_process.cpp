@@ -15,6 +15,7 @@
 #include "cotrack/error.hpp"
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/foreign_writers.hpp"
 #include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/stop.hpp"
 #include "cotrack/runtime/tf.hpp"
@@ -86,6 +87,11 @@ struct HostedRobot {
   NodeProcessReport report;
 };
 
+/// The node that owns robot j's broadcast (0: the leader's), as ros_discovery_info names it.
+std::string owner_node(const TopicNames& topics, int j) {
+  return j == 0 ? std::string("/") + kLeaderNodeName : topics.ros_namespace(j) + "/" + kNodeName;
+}
+
 void log_event(const NodeEvent& e, int i, const Scenario& s, const std::function<void(const std::string&)>& say) {
   switch (e.kind) {
     case NodeEvent::Kind::stale:
@@ -137,6 +143,21 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
   };
   auto say = [&](const std::string& line) {
     if (log) log(line);
+  };
+
+  // Who writes on the broadcasts its robots read (runtime/foreign_writers.hpp).
+  ForeignWriterWatch foreign(participant);
+  for (const auto& h : robots)
+    for (std::size_t e = 0; e < h->heard.size(); ++e) {  // heard[e]: the e-th in-neighbour's
+      const int j = s.graph.in_neighbours(h->i)[e].j;
+      foreign.watch(h->heard[e].handle(), h->heard[e].topic(), j, owner_node(topics, j), WatchedKind::broadcast);
+    }
+  auto report_foreign = [&] {
+    for (const ForeignWriter& f : foreign.poll()) {
+      say(foreign_writer_line(f));
+      for (auto& h : robots)
+        for (const auto& r : h->heard) h->report.foreign_writers += r.topic() == f.topic ? 1 : 0;
+    }
   };
 
   OriginListener origin_listener(participant);
@@ -198,6 +219,7 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::nanoseconds(nanoseconds_from_seconds(o.origin_wait_s));
   while (!origin && !stop_requested()) {
     origin = origin_listener.wait(std::chrono::milliseconds(100));
+    report_foreign();  // a stranger already there is said before the fleet starts
     if (!origin && std::chrono::steady_clock::now() > give_up) {
       for (auto& h : robots) h->report.origin_missing = true;
       return reports();
@@ -213,8 +235,10 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
       return std::all_of(robots.begin(), robots.end(), [](const auto& h) { return h->connected(); });
     };
     const auto limit = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.connect_wait_s);
-    while (!connected() && !stop_requested() && std::chrono::steady_clock::now() < limit)
+    while (!connected() && !stop_requested() && std::chrono::steady_clock::now() < limit) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      report_foreign();
+    }
     for (const auto& h : robots)
       if (!h->connected())
         say(fmt::format("robot {}: not every neighbour or its base is on the network after {} s; going on", h->i,
@@ -279,6 +303,10 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
     }
     for (auto& r : h.heard)
       for (const Received<wire::Broadcast>& m : r.take()) {
+        if (!s.runtime.accept_foreign && !foreign.accepts(r.handle(), m.publication_handle)) {
+          ++h.report.refused_foreign;
+          continue;
+        }
         const double sent = seconds(nanoseconds_of(m.message.header.stamp));
         h.offset_sum += t - sent;
         ++h.report.offset_samples;
@@ -323,6 +351,7 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
       turns[sensed] = {now_ns, sense(*robots[sensed], now_ns)};
     }
     for (std::size_t r = 0; r < sensed; ++r) act(*robots[r], turns[r].step, turns[r].now_ns);
+    report_foreign();  // after the outputs: a look at DDS's matches delays no command
     if (sensed < robots.size()) return {HostWait::Kind::done};  // past the duration
     // Sleep until the next thing due to any robot, or (in a gather, and under sim time) a
     // message.
@@ -393,6 +422,7 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
         return w;
       },
       wait_for, [&](const std::string& line) { say(fmt::format("robot {}: {}", robot_list_text(o.robots), line)); });
+  report_foreign();
   for (auto& h : robots) {
     h->report.realtime = got.realtime;
     h->report.control_threads = got.threads;

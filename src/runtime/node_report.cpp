@@ -55,6 +55,10 @@ NodeReport node_report_of(const NodeProcessReport& r, std::size_t hosted, double
   o.received = s.received;
   o.dropped = s.dropped;
   o.ignored = s.ignored;
+  o.refused_ahead = s.refused_ahead;
+  o.refused_jump = s.refused_jump;
+  o.foreign_writers = r.foreign_writers;
+  o.refused_foreign = r.refused_foreign;
   o.commands = s.commands;
   o.safe_stops = s.safe_stops;
   o.own_pose_advanced = s.own_pose_advanced;
@@ -101,6 +105,10 @@ Json to_json(const NodeReport& r) {
           {"received", r.received},
           {"dropped", r.dropped},
           {"ignored", r.ignored},
+          {"refused_ahead", r.refused_ahead},
+          {"refused_jump", r.refused_jump},
+          {"foreign_writers", r.foreign_writers},
+          {"refused_foreign", r.refused_foreign},
           {"commands", r.commands},
           {"safe_stops", r.safe_stops},
           {"own_pose_advanced", r.own_pose_advanced},
@@ -156,6 +164,10 @@ NodeReport node_report_from_json(const Json& j, const std::string& source) {
   read(j, "received", r.received, source);
   read(j, "dropped", r.dropped, source);
   read(j, "ignored", r.ignored, source);
+  read(j, "refused_ahead", r.refused_ahead, source);
+  read(j, "refused_jump", r.refused_jump, source);
+  read(j, "foreign_writers", r.foreign_writers, source);
+  read(j, "refused_foreign", r.refused_foreign, source);
   read(j, "commands", r.commands, source);
   read(j, "safe_stops", r.safe_stops, source);
   read(j, "own_pose_advanced", r.own_pose_advanced, source);

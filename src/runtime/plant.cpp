@@ -12,6 +12,7 @@
 #include "cotrack/model/arc.hpp"
 #include "cotrack/runtime/conversions.hpp"
 #include "cotrack/runtime/domain.hpp"
+#include "cotrack/runtime/foreign_writers.hpp"
 #include "cotrack/runtime/ros_graph.hpp"
 #include "cotrack/runtime/stop.hpp"
 #include "cotrack/runtime/tf.hpp"
@@ -87,7 +88,8 @@ struct PlantRobot {
 class Plant {
  public:
   Plant(const Participant& p, const Scenario& s, const PlantOptions& o, void (*log)(const std::string&))
-      : participant_(p), options_(o), log_(log), waitset_(p), graph_(p), tf_(p, TfWriter::Kind::dynamic) {
+      : participant_(p), options_(o), log_(log), accept_foreign_(s.runtime.accept_foreign), waitset_(p), graph_(p),
+        tf_(p, TfWriter::Kind::dynamic), foreign_(p) {
     const TopicNames names(o.robot_prefix);
     std::vector<int> ids = o.robots;
     if (ids.empty())
@@ -99,6 +101,9 @@ class Plant {
                    Writer<wire::Odometry>(p, names.odom(id), QosProfile::publish_default()),
                    CmdVelReader(p, names.cmd_vel(id), o.cmd_vel), robot_frames(names, id), nullptr, 0, NodeAnswer{}};
       r.cmd_vel.attach_to(waitset_);
+      // Only robot id's node drives it (runtime/foreign_writers.hpp).
+      foreign_.watch(r.cmd_vel.handle(), names.cmd_vel(id), id, names.ros_namespace(id) + "/" + kNodeName,
+                     WatchedKind::cmd_vel);
       if (o.lockstep) {
         r.ready = std::make_unique<Reader<wire::Ready>>(p, names.ready(id), QosProfile::ready());
         waitset_.attach(*r.ready);
@@ -128,8 +133,16 @@ class Plant {
  private:
   /// Applies every command waiting; at_ns: when (nullopt: when each was taken).
   void take_commands(std::optional<std::int64_t> at_ns) {
+    for (const ForeignWriter& f : foreign_.poll()) {
+      say("cotrack plant: " + foreign_writer_line(f));
+      ++report_.foreign_writers;
+    }
     for (PlantRobot& r : robots_) {
       for (const CmdVelReader::Command& c : r.cmd_vel.take()) {
+        if (!accept_foreign_ && !foreign_.accepts(r.cmd_vel.handle(), c.publication_handle)) {
+          ++report_.refused_foreign;
+          continue;
+        }
         r.base.command(c.u, at_ns ? *at_ns : c.taken_at_ns);
         ++report_.commands;
         ++r.taken;
@@ -357,6 +370,7 @@ class Plant {
   const Participant& participant_;
   PlantOptions options_;
   void (*log_)(const std::string&);
+  bool accept_foreign_;
   std::int64_t last_odometry_ns_ = INT64_MIN;
   std::int64_t last_tf_ns_ = INT64_MIN;
   std::int64_t next_odom_ns_ = 0;  // sim time: the next odometry instant, odom_index_ periods on
@@ -368,6 +382,7 @@ class Plant {
   RosGraph graph_;
   std::size_t node_ = 0;
   TfWriter tf_;
+  ForeignWriterWatch foreign_;
   PlantReport report_;
 };
 
@@ -378,6 +393,19 @@ PlantReport run_plant(const Participant& participant, const Scenario& scenario, 
   validate(options, scenario);
   Plant plant(participant, scenario, options, log);
   return plant.run();
+}
+
+nlohmann::ordered_json to_json(const PlantReport& r) {
+  return {{"commands", r.commands},
+          {"rejected", r.rejected},
+          {"saturated", r.saturated},
+          {"odometry", r.odometry},
+          {"clock", r.clock},
+          {"ready", r.ready},
+          {"left_behind", r.left_behind},
+          {"foreign_writers", r.foreign_writers},
+          {"refused_foreign", r.refused_foreign},
+          {"ran_s", r.ran_s}};
 }
 
 void check_odom_lead(double lead_s, double odom_rate_hz) {

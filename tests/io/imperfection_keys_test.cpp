@@ -486,6 +486,16 @@ simulation: {t_final: 1}
     EXPECT_EQ(e.where().key, "runtime.initial_branch");
     EXPECT_EQ(e.where().line, 7);
   }
+  EXPECT_TRUE(d.runtime.accept_foreign);  // the default: foreign writers reported, not refused
+  EXPECT_FALSE(load_scenario_text(base + "runtime: {accept_foreign: false}\n", "rt.yaml").runtime.accept_foreign);
+  EXPECT_TRUE(load_scenario_text(base + "runtime: {accept_foreign: True}\n", "rt.yaml").runtime.accept_foreign);
+  try {
+    load_scenario_text(base + "runtime: {accept_foreign: no}\n", "rt.yaml");  // YAML 1.1's boolean, not 1.2's
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().key, "runtime.accept_foreign");
+    EXPECT_EQ(e.where().line, 7);
+  }
   EXPECT_THROW(load_scenario_text(base + "runtime: {stale_after: -1}\n", "rt.yaml"), InputError);
   EXPECT_THROW(load_scenario_text(base + "runtime: {gather: 1, wait: 2}\n", "rt.yaml"), InputError);
 }

@@ -46,7 +46,27 @@ TEST(FleetMonitor, TheLimitsAreTheScenariosAndTheSendersAreTheEdgesSources) {
   EXPECT_TRUE(is_monitor_rule("stale"));
   EXPECT_TRUE(is_monitor_rule("sampling"));
   EXPECT_TRUE(is_monitor_rule("error"));
+  EXPECT_TRUE(is_monitor_rule("foreign"));
   EXPECT_FALSE(is_monitor_rule("loss"));
+}
+
+TEST(FleetMonitor, EachForeignWriterFiresOnceWithItsDetailAtTheNextAdvance) {
+  Fleet f;
+  f.m.on_foreign(0.5, 3, "rt/robot3/cmd_vel", "foreign writer on rt/robot3/cmd_vel: …");
+  f.m.on_foreign(0.7, 3, "rt/robot3/cmd_vel", "another");
+  f.m.on_foreign(0.7, 2, "rt/robot2/cotrack/broadcast", "a forger");
+  const std::vector<MonitorEvent> e = f.m.advance(0.0);
+  ASSERT_EQ(e.size(), 3u);
+  EXPECT_EQ(e[0].rule, "foreign");
+  EXPECT_EQ(e[0].robot, 3);
+  EXPECT_EQ(e[0].value, 1.0);  // the first on its topic
+  EXPECT_EQ(e[1].value, 2.0);
+  EXPECT_EQ(e[2].value, 1.0);
+  EXPECT_EQ(e[0].limit, 0.0);
+  EXPECT_EQ(e[2].detail, "a forger");
+  EXPECT_EQ(f.m.violations("foreign"), 3u);
+  EXPECT_TRUE(f.m.advance(0.0).empty());  // handed out once
+  EXPECT_EQ(f.m.events().size(), 3u);
 }
 
 TEST(FleetMonitor, ACleanFleetRaisesNoAlarm) {

@@ -40,7 +40,7 @@ TEST(LaunchPlan, ThePlantTheNodesInRobotOrderThenTheLeaderEachWithItsArguments) 
   EXPECT_EQ(plant.role, LaunchRole::plant);
   EXPECT_EQ(plant.log, "plant.log");
   EXPECT_EQ(plant.args, (Args{"plant", "paper.yaml", "--set", "controller.kv=2", "--domain", "77", "--ros-distro", "jazzy", "--cmd-vel", "twist",
-                              "--robot-prefix", "robot", "--odom-lead", "0.005"}));
+                              "--robot-prefix", "robot", "--odom-lead", "0.005", "--report", "L/plant.json"}));
   const Args control{"--rt-priority", "0", "--control-threads", "0", "--sched-slice", "0.0001"};
   for (int i = 1; i <= 4; ++i) {
     const PlannedProcess& node = plan.processes[static_cast<std::size_t>(i)];
@@ -79,7 +79,7 @@ TEST(LaunchPlan, SimTimeGoesToEveryProcessAndTheLockstepPlantWaitsForTwoOdometry
   for (const PlannedProcess& p : plan.processes) EXPECT_EQ(p.args.back(), "--sim-time") << p.name;
   EXPECT_EQ(plan.processes[0].args, (Args{"plant", "paper.yaml", "--set", "controller.kv=2", "--domain", "77", "--ros-distro", "jazzy",
                                           "--cmd-vel", "twist", "--robot-prefix", "robot", "--real-time-factor", "0",
-                                          "--lockstep", "--odom-readers", "2", "--sim-time"}));
+                                          "--lockstep", "--odom-readers", "2", "--report", "L/plant.json", "--sim-time"}));
   o.paced = true;
   o.real_time_factor = 1;
   EXPECT_EQ(plan_launch(s, o, "L").clock, "sim, paced");

@@ -6,7 +6,9 @@
 #include <map>
 #include <vector>
 
+#include "cotrack/io/scenario_file.hpp"
 #include "cotrack/model/arc.hpp"
+#include "cotrack/model/drive.hpp"
 #include "cotrack/runtime/node_core.hpp"
 #include "cotrack/sim/closed_loop.hpp"
 #include "cotrack/sim/leader_path.hpp"
@@ -75,8 +77,11 @@ FleetRun run_fleet(const Scenario& s, double rate_hz, NodeOptions base = {}, int
     if (m == steps) break;
     // The bases apply their latest command over the tick; the leader follows its reference.
     world[0] = advance_along_leader(s.leader, world[0], t, t + tick);
-    for (int i = 1; i <= n; ++i)
-      world[static_cast<std::size_t>(i)] = advance_along_arc(world[static_cast<std::size_t>(i)], cmd[static_cast<std::size_t>(i)], tick);
+    for (int i = 1; i <= n; ++i) {  // through its drive's wheel limits, as a base does
+      const std::optional<DriveSpec>& drive = s.robots[static_cast<std::size_t>(i - 1)].drive;
+      const Velocity& u = cmd[static_cast<std::size_t>(i)];
+      world[static_cast<std::size_t>(i)] = advance_along_arc(world[static_cast<std::size_t>(i)], drive ? apply_drive(*drive, u).applied : u, tick);
+    }
   }
   out.final_world = world;
   for (int i = 1; i <= n; ++i)
@@ -439,6 +444,51 @@ TEST(NodeCore, ANeighbourWithAbsurdButFiniteNumbersIsIgnored) {
   const auto [just_inside, ignored_inside] = first_command(Pose{kAbsurdPosition_m, 0.0, 0.0});
   EXPECT_EQ(ignored_inside, 0u);  // the bound is inclusive: 10^7 m is still a pose
   EXPECT_NE(just_inside.v, without.v);
+}
+
+}  // namespace
+}  // namespace cotrack
+
+namespace cotrack {
+namespace {
+
+// The plausibility rules (runtime/plausibility.hpp) on a fleet of nodes: TurtleBot3 bases whose
+// wheels saturate for the first seconds (the law asks for far more than 0.22 m/s) — every
+// broadcast is its sender's real pose, none is refused.
+TEST(NodeCore, AFleetOnSaturatingDrivesNeverTripsThePlausibilityRules) {
+  const Scenario s = load_scenario_file(std::string(COTRACK_SOURCE_DIR) + "/scenarios/turtlebot3.yaml",
+                                        {"simulation.t_final=20"});
+  const FleetRun run = run_fleet(s, 10.0);
+  std::uint64_t received = 0;
+  for (const NodeStats& st : run.stats) {
+    EXPECT_EQ(st.refused_ahead, 0u);
+    EXPECT_EQ(st.refused_jump, 0u);
+    received += st.received;
+  }
+  EXPECT_GT(received, 4u * 190u);  // 200 samples, each robot hears at least one neighbour
+}
+
+// A forged broadcast: robot 2's sender id, an index far ahead, or a pose robot 2's drive could
+// not have reached since its last one. Both refused and counted; the genuine ones are received.
+TEST(NodeCore, AForgedBroadcastAheadOrJumpingIsRefusedAndCounted) {
+  const Scenario s = load_scenario_file(std::string(COTRACK_SOURCE_DIR) + "/scenarios/turtlebot3.yaml");
+  NodeCore node(s, 3);  // robot 3 hears robots 1 and 2
+  const Pose p2 = shift_by_offset(s.robots[1].initial_pose, s.robots[1].offset);
+  node.on_odometry(0.0, s.robots[2].initial_pose, 0.0);
+  ASSERT_TRUE(node.poll(0.0).broadcast);
+  node.on_broadcast(message_of(2, 0, 0.0, p2), 0.001);
+  EXPECT_EQ(node.stats().received, 1u);
+  node.on_broadcast(message_of(2, 1000000, 0.0, p2), 0.001);  // a million samples ahead
+  EXPECT_EQ(node.stats().refused_ahead, 1u);
+  ASSERT_TRUE(node.poll(0.01).latched);  // sample 0, at the gather's end (robot 1 silent)
+  node.on_odometry(0.1, s.robots[2].initial_pose, 0.1);
+  ASSERT_TRUE(node.poll(0.1).broadcast);  // sample 1
+  // T0 = 0.1 s later robot 2 is at most 22 mm away (66 mm with its estimates' slack): 0.5 m is a forgery.
+  node.on_broadcast(message_of(2, 1, 0.1, {p2.x + 0.5, p2.y, p2.theta}), 0.1);
+  EXPECT_EQ(node.stats().refused_jump, 1u);
+  node.on_broadcast(message_of(2, 1, 0.1, {p2.x + 0.02, p2.y, p2.theta}), 0.1);
+  EXPECT_EQ(node.stats().received, 2u);
+  EXPECT_EQ(node.stats().ignored, 0u);  // counted apart from the other refusals
 }
 
 }  // namespace

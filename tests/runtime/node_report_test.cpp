@@ -34,6 +34,10 @@ NodeReport a_report() {
   s.missed_by_neighbour = {{2, 1}, {0, 1}};  // the graph's in-edge order, not sorted
   s.received = 250;
   s.dropped = 3;
+  s.refused_ahead = 5;
+  s.refused_jump = 6;
+  p.foreign_writers = 1;
+  p.refused_foreign = 9;
   s.commands = 500;
   s.first_latch_wait_s = 0.0;
   s.latch_lag_s = {0.001, 0.003, 0.002};     // p50 0.002
@@ -53,6 +57,10 @@ TEST(NodeReport, IsBuiltFromTheProcessReportWithItsQuantilesAndCpuShare) {
   EXPECT_DOUBLE_EQ(*r.odom_to_cmd_vel_p50_s, 0.003);     // halfway between the two
   EXPECT_DOUBLE_EQ(*r.odom_to_cmd_vel_p99_s, 0.00398);   // 0.002 + 0.99·0.002
   EXPECT_EQ(r.late_arrivals, 4u);
+  EXPECT_EQ(r.refused_ahead, 5u);
+  EXPECT_EQ(r.refused_jump, 6u);
+  EXPECT_EQ(r.foreign_writers, 1u);
+  EXPECT_EQ(r.refused_foreign, 9u);
   EXPECT_DOUBLE_EQ(*r.late_written_p50_s, 0.0051);
   EXPECT_DOUBLE_EQ(*r.late_written_max_s, 0.012);
   EXPECT_EQ(r.cpu_s, 0.75);                              // half of 1.5 s: two robots in the process
@@ -67,7 +75,7 @@ TEST(NodeReport, RoundTripsThroughItsJsonKeyForKey) {
   for (const auto& [k, v] : j.items()) keys.push_back(k);
   EXPECT_EQ(keys, (std::vector<std::string>{
                       "robot", "samples", "gathered_all", "missed", "missed_by_neighbour", "received", "dropped",
-                      "ignored", "commands", "safe_stops", "own_pose_advanced", "sample_0_sent_ahead",
+                      "ignored", "refused_ahead", "refused_jump", "foreign_writers", "refused_foreign", "commands", "safe_stops", "own_pose_advanced", "sample_0_sent_ahead",
                       "first_latch_wait_s", "latch_lag_p50_s", "latch_lag_p99_s", "sample_jitter_p50_s",
                       "sample_jitter_p99_s", "odom_to_cmd_vel_p50_s", "odom_to_cmd_vel_p99_s", "late_arrivals",
                       "late_written_p50_s", "late_written_max_s", "gathers_extended", "stamp_offset_mean_s",
@@ -161,14 +169,33 @@ TEST(LaunchReport, WritesTheLaunchObjectsKeysInOrderWithNullsForNoValue) {
                                             "latencies_clock", "odom_to_cmd_vel_p50_s", "odom_to_cmd_vel_p99_s", "sample_jitter_p99_s",
                                             "latch_lag_p99_s", "rt_priority", "nodes_per_process", "layout",
                                             "nodes_under_sched_fifo", "control_threads", "sched_slice_s",
-                                            "nodes_with_sched_slice", "cpu_latency_us", "leader", "odometry_heard", "faults", "nodes"}));
+                                            "nodes_with_sched_slice", "cpu_latency_us", "leader", "plant", "odometry_heard", "faults",
+                                            "nodes"}));
   EXPECT_TRUE(j["odom_lead_s"].is_null());
   EXPECT_EQ(j["odometry_heard"].dump(),
             R"([{"node":0,"messages":3,"first_t_s":0.0,"last_t_s":0.08},{"node":1,"messages":0,"first_t_s":null,"last_t_s":null}])");
   EXPECT_EQ(j["faults"].dump(), R"([{"robot":2,"t_s":4.5,"action":"kill","done":true}])");
-  EXPECT_EQ(j["messages"].dump(), R"({"received":250,"dropped":3,"missed_at_latch":2,"samples":100})");
+  EXPECT_EQ(j["messages"].dump(), R"({"received":250,"dropped":3,"missed_at_latch":2,"samples":100,)"
+                                  R"("foreign_writers":1,"refused_foreign":9,"refused_implausible":11})");
   EXPECT_EQ(j["nodes"][0].dump(), to_json(a_report()).dump());
   EXPECT_EQ(j["latencies_clock"], "sim");
+}
+
+TEST(LaunchReport, ForeignWritersAreTheNodesAndThePlantsSummed) {
+  NodeReport a = a_report(), b = a_report();
+  b.foreign_writers = 2, b.refused_foreign = 0, b.refused_ahead = 1, b.refused_jump = 0;
+  LaunchReport r;
+  r.clock = "sim (lockstep)";
+  r.nodes = {a, b};
+  r.plant = {{"commands", 10}, {"foreign_writers", 4}, {"refused_foreign", 7}};
+  const Json j = to_json(r);
+  EXPECT_EQ(j["messages"]["foreign_writers"].get<std::uint64_t>(), 1u + 2u + 4u);
+  EXPECT_EQ(j["messages"]["refused_foreign"].get<std::uint64_t>(), 9u + 0u + 7u);
+  EXPECT_EQ(j["messages"]["refused_implausible"].get<std::uint64_t>(), 11u + 1u);
+  EXPECT_EQ(j["plant"]["commands"].get<int>(), 10);
+  r.plant = nullptr;  // no plant report (--no-plant, or it was killed): the nodes' alone
+  EXPECT_EQ(to_json(r)["messages"]["foreign_writers"].get<std::uint64_t>(), 3u);
+  EXPECT_TRUE(to_json(r)["plant"].is_null());
 }
 
 TEST(LaunchReport, LatenciesAreLabelledWithTheirClock) {

@@ -27,6 +27,7 @@
 #include "cotrack/runtime/wire.hpp"
 #include "support/child_process.hpp"
 #include "support/loopback_dds.hpp"
+#include "support/scratch_dir.hpp"
 #include "support/text_files.hpp"
 
 namespace fs = std::filesystem;
@@ -39,22 +40,8 @@ using cotrack::testing::slurp;
 
 namespace {
 
-/// A fresh folder under the build tree, removed afterwards.
-class Scratch {
- public:
-  Scratch() {
-    std::string pattern = (fs::temp_directory_path() / "cotrack-security-XXXXXX").string();
-    dir_ = ::mkdtemp(pattern.data());
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  const fs::path& path() const { return dir_; }
-
- private:
-  fs::path dir_;
-};
+/// A fresh folder for the test, removed afterwards.
+using Scratch = cotrack::testing::ScratchDir;
 
 /// Sets (or unsets, for nullptr) an environment variable for the scope.
 class Env {
@@ -423,6 +410,10 @@ TEST(Secured, FleetInLockstepEqualsTheUnsecuredOneEncryptedOrSigned) {
                 secured["launch"]["deviation_from_simulation_m"].get<double>(), 1e-9);
     EXPECT_NEAR(open["final_max_error"].get<double>(), secured["final_max_error"].get<double>(), 1e-9);
     EXPECT_EQ(slurp(d.path() / "open" / "trajectory.csv"), slurp(out / "trajectory.csv"));
+    // Secured, every process still finds the others' writers in ros_discovery_info: no foreign
+    // writer, no implausible broadcast (runtime/foreign_writers.hpp).
+    EXPECT_EQ(secured["launch"]["messages"]["foreign_writers"].get<std::uint64_t>(), 0u);
+    EXPECT_EQ(secured["launch"]["messages"]["refused_implausible"].get<std::uint64_t>(), 0u);
     // Each process ran secured under its own enclave.
     EXPECT_NE(slurp(out / "logs" / "plant.log").find("secured as /cotrack/plant"), std::string::npos);
     EXPECT_NE(slurp(out / "logs" / "node-3.log").find("secured as /cotrack/robot3"), std::string::npos);

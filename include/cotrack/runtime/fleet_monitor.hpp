@@ -20,12 +20,17 @@
 //             at the first bad interval, again only after a good one.
 //   error     E(t_k) above the limit (default simulation.divergence_bound). Fires when E
 //             rises past it, again only after it came back below.
+//   foreign   a writer on a robot's cmd_vel or on a sender's broadcast that is not the
+//             robot's (or the leader's) own node (runtime/foreign_writers.hpp, told by the
+//             transport: on_foreign). Fires for each such writer, once. value = the foreign
+//             writers found on that topic so far, limit 0.
 //
 // Each firing is one MonitorEvent; counts of every violation (not only the firings) are kept.
 
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,7 +42,7 @@
 namespace cotrack::runtime {
 
 /// The rules' names, in the order of the report.
-inline constexpr const char* kMonitorRules[] = {"stale", "sampling", "error"};
+inline constexpr const char* kMonitorRules[] = {"stale", "sampling", "error", "foreign"};
 /// Whether `name` is one of kMonitorRules.
 bool is_monitor_rule(const std::string& name) noexcept;
 
@@ -57,6 +62,7 @@ struct MonitorEvent {
   std::string rule;
   double value = 0.0;
   double limit = 0.0;
+  std::string detail;  ///< foreign: the topic, the writer's GUID and why (empty otherwise)
 };
 
 /// Per sender (0: the leader): what its broadcasts said of its sampling.
@@ -92,6 +98,9 @@ class FleetMonitor {
   /// edge, or not newer by k than its last: ignored (false). A `sampling` event it fires is
   /// returned by the next advance().
   bool on_broadcast(int robot, std::int64_t k, double stamp_s, double taken_s);
+  /// A foreign writer found at `t_s` on a topic of `robot` (0: the leader's broadcast); `detail`
+  /// names the topic, the writer and why. Returned by the next advance().
+  void on_foreign(double t_s, int robot, const std::string& topic, std::string detail);
 
   /// Evaluates every sampling instant up to `until_s` that the odometry covers and returns the
   /// events fired (also kept: events()). Instants before a node's first odometry are skipped.
@@ -132,7 +141,8 @@ class FleetMonitor {
   std::optional<MonitorSample> last_;
   bool error_high_ = false;
   double peak_error_ = 0.0;
-  std::uint64_t stale_violations_ = 0, sampling_violations_ = 0, error_violations_ = 0;
+  std::uint64_t stale_violations_ = 0, sampling_violations_ = 0, error_violations_ = 0, foreign_violations_ = 0;
+  std::map<std::string, std::uint64_t> foreign_by_topic_;
   std::vector<MonitorEvent> events_;
   std::vector<MonitorEvent> pending_;  ///< fired by on_broadcast, handed out by advance
 };

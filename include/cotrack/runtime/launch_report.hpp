@@ -23,6 +23,8 @@ namespace cotrack::runtime {
 /// of their `missed`), quantiles the worst node's.
 struct NodeTotals {
   std::uint64_t received = 0, dropped = 0, missed_at_latch = 0, samples = 0;
+  /// runtime/foreign_writers.hpp and runtime/plausibility.hpp, summed over the nodes.
+  std::uint64_t foreign_writers = 0, refused_foreign = 0, refused_implausible = 0;
   double odom_to_cmd_vel_p50_s = 0.0, odom_to_cmd_vel_p99_s = 0.0;  ///< the worst node's (0: none)
   double sample_jitter_p99_s = 0.0, latch_lag_p99_s = 0.0;
   int nodes_under_sched_fifo = 0;
@@ -60,6 +62,9 @@ struct LaunchReport {
   };
   std::vector<Fault> faults;
   std::vector<NodeReport> nodes;  ///< in robot order, the robots whose report was read
+  /// The plant's report (`cotrack plant --report`) as it wrote it (null: none); its foreign
+  /// writers on cmd_vel count in messages.foreign_writers.
+  nlohmann::ordered_json plant;
 };
 
 /// The clock a launch's latencies are measured on, from LaunchReport::clock: "sim" for a

@@ -8,7 +8,11 @@
 //
 // It waits for a fleet that has not started yet: the origin, the first /clock (sim time) and
 // the odometry of every node, at most `wait_s` of wall time; whatever never came is named and
-// the run ends with End::never_came. Then it runs until the fleet's clock passes `duration_s`
+// the run ends with End::never_came.
+//
+// It also watches who writes on every robot's cmd_vel and on the broadcasts it reads
+// (runtime/foreign_writers.hpp, readers of cmd_vel that it never takes from): a writer that is
+// not the robot's (or the leader's) own node is the `foreign` rule's event. Then it runs until the fleet's clock passes `duration_s`
 // (if given), SIGINT/SIGTERM (runtime/stop.hpp), or the clock stands still for
 // `clock_timeout_s` of wall time (the fleet stopped).
 
@@ -17,6 +21,8 @@
 #include <optional>
 #include <string>
 
+#include "cotrack/runtime/cmd_vel.hpp"
+#include "cotrack/runtime/dds.hpp"
 #include "cotrack/runtime/fleet_monitor.hpp"
 #include "cotrack/sim/scenario.hpp"
 
@@ -30,6 +36,8 @@ struct MonitorOptions {
   std::optional<double> duration_s;  ///< on the fleet's clock since the origin
   double wait_s = 30.0;              ///< wall seconds for the fleet to appear
   double clock_timeout_s = 5.0;      ///< wall seconds the clock may stand still once it ran
+  CmdVelType cmd_vel = CmdVelType::twist;  ///< the fleet's cmd_vel type (its writers are watched)
+  ParticipantSecurity security;      ///< DDS Security (enclave /cotrack/monitor by default; docs/security.md)
 };
 
 struct MonitorOutcome {

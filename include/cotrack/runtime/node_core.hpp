@@ -34,6 +34,10 @@
 // keeps the network loop close to the paper's: data one sample old costs, at the paper's
 // 4 m/s, about a metre of formation error (docs/robustness.md).
 //
+// Plausibility (runtime/plausibility.hpp): a broadcast of a sample more than one period ahead
+// of the node's clock, or whose position jumps farther than its sender's drive could have
+// taken it since its last one, is refused and counted (refused_ahead, refused_jump).
+//
 // Faults: a message whose numbers are finite but absurd — a position beyond kAbsurdPosition_m
 // (10⁷ m) or a heading beyond kAbsurdHeading_rad (10⁹ rad, 1.6·10⁸ turns) — is ignored and
 // counted like a non-finite one: the law's sums of such numbers would command 10³⁰⁸ m/s. A
@@ -54,6 +58,7 @@
 
 #include "cotrack/control/delivery_queue.hpp"
 #include "cotrack/control/robot_controller.hpp"
+#include "cotrack/runtime/plausibility.hpp"
 #include "cotrack/sim/channel.hpp"
 #include "cotrack/sim/sampling_grid.hpp"
 #include "cotrack/sim/scenario.hpp"
@@ -113,6 +118,10 @@ struct NodeStats {
   std::vector<std::pair<int, std::uint64_t>> missed_by_neighbour;
   std::uint64_t dropped = 0;          ///< dropped by the receive-step channel
   std::uint64_t ignored = 0;          ///< refused (not an in-neighbour, non-finite or absurd numbers, …)
+  /// Refused as implausible (runtime/plausibility.hpp): a sample index more than one period
+  /// ahead of the node's clock, a position farther than its sender could have driven.
+  std::uint64_t refused_ahead = 0;
+  std::uint64_t refused_jump = 0;
   std::uint64_t received = 0;
   std::uint64_t commands = 0;
   std::uint64_t safe_stops = 0;       ///< zero commands for want of odometry
@@ -202,6 +211,7 @@ class NodeCore {
   double stale_after_;
   NodeOptions options_;
   RobotController controller_;
+  runtime::BroadcastPlausibility plausibility_;
   Channel channel_;
   std::deque<Odometry> odometry_;
   DeliveryQueue<BroadcastMessage> pending_;  // delayed by the receive-step channel

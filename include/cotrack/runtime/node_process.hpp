@@ -73,6 +73,10 @@ struct NodeProcessReport {
   std::uint64_t ready_sent = 0;   ///< sim time: Ready messages published
   std::uint64_t holds_expired = 0;  ///< sim time: gathers that held the clock for lockstep_hold_s
   std::vector<NodeEvent> events;    ///< what it logged, in order
+  /// Writers found foreign on the broadcasts it reads (runtime/foreign_writers.hpp), and their
+  /// samples dropped under runtime.accept_foreign: false.
+  std::uint64_t foreign_writers = 0;
+  std::uint64_t refused_foreign = 0;
   bool realtime = false;            ///< every control thread ran under SCHED_FIFO (rt_priority granted)
   std::size_t control_threads = 1;  ///< the threads that took this host's turns
   double sched_slice_s = 0.0;       ///< the slice every control thread got (0: the kernel's default)

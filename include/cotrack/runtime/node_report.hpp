@@ -29,6 +29,11 @@ struct NodeReport {
   std::uint64_t received = 0;
   std::uint64_t dropped = 0;
   std::uint64_t ignored = 0;
+  /// Broadcasts refused as implausible (runtime/plausibility.hpp): index ahead, position jump.
+  std::uint64_t refused_ahead = 0, refused_jump = 0;
+  /// Writers found foreign on the broadcasts it reads, and their samples dropped
+  /// (runtime.accept_foreign: false; runtime/foreign_writers.hpp).
+  std::uint64_t foreign_writers = 0, refused_foreign = 0;
   std::uint64_t commands = 0;
   std::uint64_t safe_stops = 0;
   std::uint64_t own_pose_advanced = 0;

@@ -41,6 +41,7 @@
 //     waited for: a node that gathers the leader's broadcast holds the clock itself.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -107,8 +108,15 @@ struct PlantReport {
   std::uint64_t clock = 0;             ///< clock messages published (sim time)
   std::uint64_t ready = 0;             ///< lockstep: Ready answers received
   std::uint64_t left_behind = 0;       ///< lockstep: times a node did not answer in time
+  /// Writers found foreign on the cmd_vel topics it reads (runtime/foreign_writers.hpp: not
+  /// the robot's node), and their commands dropped under runtime.accept_foreign: false.
+  std::uint64_t foreign_writers = 0;
+  std::uint64_t refused_foreign = 0;
   double ran_s = 0.0;                  ///< on its clock
 };
+
+/// The report as `cotrack plant --report` writes it (and `cotrack launch` reads back).
+nlohmann::ordered_json to_json(const PlantReport& report);
 
 /// Checks the options against the scenario (InputError naming the option).
 void validate(const PlantOptions& options, const Scenario& scenario);

@@ -74,6 +74,9 @@ struct RuntimeSpec {
   /// The branch of 2π a node's unwrapped heading starts on: nearest the leader's initial
   /// heading, or the odometry's yaw in (−π, π] as it is.
   InitialBranch initial_branch = InitialBranch::nearest_leader;
+  /// false: a node and the plant drop the samples of writers they do not expect on the
+  /// topics they read (runtime/foreign_writers.hpp); true (default): they only report them.
+  bool accept_foreign = true;
 
   double gather(double period_s) const { return gather_s.value_or(period_s / 10); }
   double stale_after(double period_s) const { return stale_after_s.value_or(3 * period_s); }
