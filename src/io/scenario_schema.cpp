@@ -49,6 +49,7 @@ const std::vector<std::string> kSchema = {
     "runtime.ros", "runtime.ros.distro", "runtime.ros.cmd_vel", "runtime.ros.cmd_vel.topic", "runtime.ros.cmd_vel.type",
     "runtime.ros.pose", "runtime.ros.pose.source", "runtime.ros.pose.topic", "runtime.ros.pose.frame",
     "runtime.ros.base_frame",
+    "runtime", "runtime.gather", "runtime.stale_after", "runtime.odom_timeout", "runtime.initial_branch", "runtime.accept_foreign",
     "drive", "drive.wheel_radius", "drive.axle_length", "drive.max_wheel_speed", "drive.saturation",
     "safety", "safety.radius",
     "arena", "arena.x", "arena.x[]", "arena.y", "arena.y[]",

@@ -451,6 +451,7 @@ RuntimeSpec read_runtime(const Reader& r, const YAML::Node& node) {
              "unknown branch \"" + b + "\"; expected nearest-leader or as-is");
   }
   spec.ros = read_ros_fleet(r, node["ros"]);
+  if (node["accept_foreign"].IsDefined()) spec.accept_foreign = r.boolean(node["accept_foreign"], "runtime.accept_foreign");
   return spec;
 }
 

@@ -27,6 +27,7 @@
 #include "cotrack/runtime/wire.hpp"
 #include "support/child_process.hpp"
 #include "support/loopback_dds.hpp"
+#include "support/scratch_dir.hpp"
 #include "support/text_files.hpp"
 #include "support/source_files.hpp"
 
@@ -41,22 +42,8 @@ using cotrack::testing::slurp;
 
 namespace {
 
-/// A fresh folder under the build tree, removed afterwards.
-class Scratch {
- public:
-  Scratch() {
-    std::string pattern = (fs::temp_directory_path() / "cotrack-security-XXXXXX").string();
-    dir_ = ::mkdtemp(pattern.data());
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  const fs::path& path() const { return dir_; }
-
- private:
-  fs::path dir_;
-};
+/// A fresh folder for the test, removed afterwards.
+using Scratch = cotrack::testing::ScratchDir;
 
 /// Sets (or unsets, for nullptr) an environment variable for the scope.
 class Env {
@@ -249,6 +236,18 @@ TEST(SecuredProcesses, EnforceWithAMissingOrWrongKeystoreExitsTwoNamingTheFile) 
     EXPECT_NE(r.err.find((k / "enclaves/cotrack/nobody").string()), std::string::npos) << r.err;
   }
   {
+    // cotrack monitor too, its enclave given as ROS 2 spells it; by default /cotrack/monitor.
+    const std::vector<std::string> monitor{"monitor", kPaper, "--domain", domain.arg(), "--wait", "1"};
+    auto args = monitor;
+    args.insert(args.end(), {"--ros-args", "--enclave", "/cotrack/nobody"});
+    const auto r = cli(args);
+    EXPECT_EQ(r.status, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find((k / "enclaves/cotrack/nobody").string()), std::string::npos) << r.err;
+    const auto own = cli(monitor);
+    EXPECT_EQ(own.status, 1) << own.out << own.err;  // secured, and no fleet on the domain
+    EXPECT_NE(own.out.find("secured as /cotrack/monitor"), std::string::npos) << own.out << own.err;
+  }
+  {
     fs::remove(k / "enclaves/cotrack/plant/permissions.p7s");
     const auto r = run_cotrack(plant);
     EXPECT_EQ(r.status, 2) << r.out << r.err;
@@ -420,6 +419,10 @@ TEST(Secured, FleetInLockstepEqualsTheUnsecuredOneEncryptedOrSigned) {
                 secured["launch"]["deviation_from_simulation_m"].get<double>(), 1e-9);
     EXPECT_NEAR(open["final_max_error"].get<double>(), secured["final_max_error"].get<double>(), 1e-9);
     EXPECT_EQ(slurp(d.path() / "open" / "trajectory.csv"), slurp(out / "trajectory.csv"));
+    // Secured, every process still finds the others' writers in ros_discovery_info: no foreign
+    // writer, no implausible broadcast (runtime/foreign_writers.hpp).
+    EXPECT_EQ(secured["launch"]["messages"]["foreign_writers"].get<std::uint64_t>(), 0u);
+    EXPECT_EQ(secured["launch"]["messages"]["refused_implausible"].get<std::uint64_t>(), 0u);
     // Each process ran secured under its own enclave.
     EXPECT_NE(slurp(out / "logs" / "plant.log").find("secured as /cotrack/plant"), std::string::npos);
     EXPECT_NE(slurp(out / "logs" / "node-3.log").find("secured as /cotrack/robot3"), std::string::npos);
