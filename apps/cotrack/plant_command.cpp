@@ -38,8 +38,7 @@ struct PlantArgs {
 
 // Its events (a node left behind, a foreign writer on cmd_vel) on stderr, one line each.
 void print_line(const std::string& line) {
-  fmt::print(stderr, "{}
-", line);
+  fmt::print(stderr, "{}\n", line);
   std::fflush(stderr);
 }
 

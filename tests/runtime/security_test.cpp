@@ -237,13 +237,13 @@ TEST(SecuredProcesses, EnforceWithAMissingOrWrongKeystoreExitsTwoNamingTheFile) 
   }
   {
     // cotrack monitor too, its enclave given as ROS 2 spells it; by default /cotrack/monitor.
-    const std::vector<std::string> monitor{"monitor", kPaper, "--domain", domain.arg(), "--wait", "1"};
+    const std::vector<std::string> monitor{"monitor", kPaperYaml, "--domain", domain.arg(), "--wait", "1"};
     auto args = monitor;
     args.insert(args.end(), {"--ros-args", "--enclave", "/cotrack/nobody"});
-    const auto r = cli(args);
+    const auto r = run_cotrack(args);
     EXPECT_EQ(r.status, 2) << r.out << r.err;
     EXPECT_NE(r.err.find((k / "enclaves/cotrack/nobody").string()), std::string::npos) << r.err;
-    const auto own = cli(monitor);
+    const auto own = run_cotrack(monitor);
     EXPECT_EQ(own.status, 1) << own.out << own.err;  // secured, and no fleet on the domain
     EXPECT_NE(own.out.find("secured as /cotrack/monitor"), std::string::npos) << own.out << own.err;
   }
