@@ -122,7 +122,16 @@ ControlThreadsReport run_control_threads(std::size_t threads, const ControlThrea
         {
           const std::lock_guard<std::mutex> hold(turn_lock);
           if (finished) return;
-          w = turn();
+          // A failed turn ends the others while the lock is still held: caught outside, the
+          // lock would be free between the throw and the catch, and another thread could run
+          // a turn after the failure.
+          try {
+            w = turn();
+          } catch (...) {
+            if (!failure) failure = std::current_exception();
+            finished = true;
+            return;
+          }
           if (!w) {
             finished = true;
             return;
