@@ -59,7 +59,7 @@ endforeach()
 set(COTRACK_RUNTIME_SOURCES
   cdr.cpp clock.cpp cmd_vel.cpp control_threads.cpp conversions.cpp cpu_latency.cpp dds.cpp domain.cpp
   fleet_monitor.cpp launch.cpp launch_plan.cpp launch_report.cpp leader_process.cpp mcap_recorder.cpp
-  monitor_process.cpp monitor_report.cpp node_core.cpp node_process.cpp
+  monitor_process.cpp monitor_report.cpp monitor_rules.cpp node_core.cpp node_process.cpp
   node_report.cpp odometry_recorder.cpp plant.cpp ros2_mcap.cpp ros_graph.cpp run_recording.cpp stop.cpp
   supervisor.cpp tf.cpp
   security/environment.cpp security/keystore.cpp security/openssl.cpp security/policy.cpp)

@@ -21,6 +21,7 @@
 #include "cotrack/runtime/fleet_monitor.hpp"
 #include "cotrack/runtime/monitor_process.hpp"
 #include "cotrack/runtime/monitor_report.hpp"
+#include "cotrack/runtime/monitor_rules.hpp"
 #include "cotrack/runtime/ros_graph.hpp"
 #include "dds_args.hpp"
 
@@ -37,6 +38,10 @@ struct MonitorArgs {
   double sampling_tolerance = std::numeric_limits<double>::quiet_NaN();
   double error_limit = std::numeric_limits<double>::quiet_NaN();
   std::string report, events, fail_on;
+  std::string analysis, cmd_vel = "twist";
+  std::vector<std::string> robustness;
+  double twin_limit = std::numeric_limits<double>::quiet_NaN();
+  bool no_twin = false;
 };
 
 std::vector<std::string> parse_fail_on(const std::string& text) {
@@ -71,11 +76,18 @@ int run(const MonitorArgs& a) {
   runtime::MonitorLimits limits = runtime::MonitorLimits::of(scenario);
   if (!std::isnan(a.sampling_tolerance)) limits.sampling_tolerance_s = a.sampling_tolerance;
   if (!std::isnan(a.error_limit)) limits.error_limit = a.error_limit;
+  positive(a.twin_limit, "--twin-limit");
+  runtime::TheoryOptions theory;
+  if (!a.analysis.empty()) theory.empirical_limit_s = runtime::empirical_limit_of_analysis(a.analysis);
+  for (const std::string& f : a.robustness) runtime::read_breaking_point(f, theory);
+  if (!std::isnan(a.twin_limit)) theory.twin_limit = a.twin_limit;
+  theory.twin = !a.no_twin;
   runtime::MonitorOptions o;
   o.domain = runtime::resolve_domain_id(a.dds.domain);
   o.ros_distro = a.dds.ros_distro;
   (void)runtime::parse_ros_distro(a.dds.ros_distro);
   o.robot_prefix = a.dds.robot_prefix;
+  o.cmd_vel = runtime::parse_cmd_vel_type(a.cmd_vel);
   (void)runtime::TopicNames(a.dds.robot_prefix);
   o.sim_time = a.sim_time;
   if (!std::isnan(a.duration)) o.duration_s = a.duration;
@@ -85,7 +97,7 @@ int run(const MonitorArgs& a) {
   // Written under a temporary name, renamed at the end: a failed run leaves neither file.
   std::optional<TextFile> events;
   if (!a.events.empty()) events.emplace(a.events);
-  runtime::FleetMonitor monitor(scenario, limits);
+  runtime::FleetMonitor monitor(scenario, limits, theory);
   std::set<std::string> fired;
   auto on_event = [&](const runtime::MonitorEvent& e) {
     fired.insert(e.rule);
@@ -103,6 +115,14 @@ int run(const MonitorArgs& a) {
              "error limit {}\n",
              scenario.name, o.domain, a.sim_time ? "sim (rt/clock)" : "system", limits.period_s, limits.stale_after_s,
              limits.sampling_tolerance_s, limits.error_limit);
+  {
+    const auto lim = monitor.theory().sampling_limit_s();
+    fmt::print("cotrack monitor: sampling limit {} ({}); loss breaking point {}; twin {}\n",
+               lim ? fmt::format("{:.6g} s", *lim) : std::string("none"),
+               theory.empirical_limit_s ? "empirical, --analysis" : "theta limit",
+               theory.loss_breaking_point ? fmt::format("{:g}", *theory.loss_breaking_point) : std::string("none"),
+               theory.twin ? "running alongside" : "off");
+  }
   std::fflush(stdout);
   const runtime::MonitorOutcome outcome = runtime::run_monitor(scenario, o, monitor, on_event, info);
   if (outcome.end == runtime::MonitorOutcome::End::never_came) {
@@ -131,11 +151,19 @@ Action add_monitor_command(CLI::App& app) {
       "Watches a running fleet (cotrack launch, or any fleet on the scenario's topics): at every\n"
       "t_k = k·T0 the formation errors and E(t) as `cotrack run` computes them, each sender's\n"
       "sampling instants from its broadcasts' stamps against T0, and the age of its messages;\n"
-      "alarms (rules stale, sampling, error; docs/runtime.md) as events. Waits for a fleet that\n"
-      "has not started yet; runs until --duration, SIGINT/SIGTERM or the fleet goes quiet.\n\n"
+      "alarms as events. Also the paper's hypotheses: its Lyapunov functions (as run --lyapunov),\n"
+      "the intervals against the theta-limit or analyze's empirical limit (--analysis), loss\n"
+      "against a robustness study's breaking point (--robustness), omega0's persistent excitation\n"
+      "against Assumption 2's mu, wheel saturation and close approaches (a drive, a safety radius),\n"
+      "and a digital twin: the in-process run of the scenario, its E(t) against the observed.\n"
+      "Rules: stale, sampling, loss, pe, saturation, approach, twin, error (docs/runtime.md).\n"
+      "Waits for a fleet that has not started yet; runs until --duration, SIGINT/SIGTERM or the\n"
+      "fleet goes quiet.\n\n"
       "Examples:\n"
       "  cotrack monitor scenarios/paper.yaml --domain 7 --events events.jsonl --report monitor.json\n"
-      "  cotrack monitor --sim-time --duration 10 --fail-on stale,error");
+      "  cotrack monitor --sim-time --duration 10 --fail-on stale,error\n"
+      "  cotrack analyze --json a.json && cotrack monitor --analysis a.json \\\n"
+      "      --robustness docs/robustness/loss.csv --fail-on sampling,loss,twin");
   add_scenario_options(cmd, args->scenario);
   cmd->add_flag("--sim-time", args->sim_time, "Follow rt/clock (as ROS 2's use_sim_time) instead of the system clock");
   cmd->add_option("--duration", args->duration,
@@ -162,8 +190,27 @@ Action add_monitor_command(CLI::App& app) {
                   "the end) to this JSON file")
       ->type_name("FILE");
   cmd->add_option("--fail-on", args->fail_on,
-                  "Exit 1 if an alarm of one of these rules fired (comma-separated: stale, sampling, error)")
+                  "Exit 1 if an alarm of one of these rules fired (comma-separated: stale, sampling, loss,\n"
+      "pe, saturation, approach, twin, error)")
       ->type_name("RULE,...");
+  cmd->add_option("--analysis", args->analysis,
+                  "Rule sampling: also an interval above analyze's empirical limit, read from this\n"
+                  "`cotrack analyze --json` file (default: the theta-limit, computed as analyze does)")
+      ->type_name("FILE");
+  cmd->add_option("--robustness", args->robustness,
+                  "A `cotrack sweep` CSV of a robustness study (docs/robustness.md) with a network.loss or\n"
+                  "network.delay column: its breaking point (first value whose median final_error > 0.1 m)\n"
+                  "is the limit of rule loss (loss), or reported against the message ages (delay). Repeatable")
+      ->type_name("FILE");
+  cmd->add_option("--twin-limit", args->twin_limit,
+                  "Rule twin: |E observed - E of the in-process run| allowed (default: a tenth of what data\n"
+                  "one sample old costs, the twin run again with network.delay = T0)")
+      ->type_name("E");
+  cmd->add_flag("--no-twin", args->no_twin, "Do not run the digital twin (no rule twin)");
+  cmd->add_option("--cmd-vel", args->cmd_vel,
+                  "cmd_vel's shape, read for rule saturation when a robot has a drive: twist (default) or\n"
+                  "twist-stamped")
+      ->type_name("TYPE");
   add_dds_options(cmd, args->dds);
   cmd->footer(std::string(kDdsFooter) +
               "\nmonitor: 1 also when a --fail-on rule fired or the fleet never came (nothing written then).");

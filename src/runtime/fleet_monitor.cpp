@@ -26,7 +26,7 @@ MonitorLimits MonitorLimits::of(const Scenario& s) {
   return MonitorLimits{T0, s.runtime.stale_after(T0), s.runtime.gather(T0), s.simulation.divergence_bound};
 }
 
-FleetMonitor::FleetMonitor(const Scenario& scenario, const MonitorLimits& limits)
+FleetMonitor::FleetMonitor(const Scenario& scenario, const MonitorLimits& limits, const TheoryOptions& theory)
     : scenario_(scenario), limits_(limits), tracks_(static_cast<std::size_t>(scenario.num_robots() + 1)) {
   if (!(limits.period_s > 0) || !(limits.stale_after_s > 0) || !(limits.sampling_tolerance_s >= 0) ||
       !(limits.error_limit > 0))
@@ -36,6 +36,7 @@ FleetMonitor::FleetMonitor(const Scenario& scenario, const MonitorLimits& limits
   senders_.assign(from.begin(), from.end());
   state_.resize(senders_.size());
   for (int j : senders_) stats_.push_back(SenderStats{.robot = j});
+  theory_ = std::make_unique<MonitorTheory>(scenario, senders_, theory);
 }
 
 std::size_t FleetMonitor::sender_index(int robot) const {
@@ -55,14 +56,15 @@ bool FleetMonitor::on_broadcast(int robot, std::int64_t k, double stamp_s, doubl
   SenderStats& stats = stats_[i];
   if (st.last_k && k <= *st.last_k) return false;
   const double T0 = limits_.period_s;
+  std::optional<double> interval;
   stats.broadcasts++;
   stats.offsets_s.push_back(stamp_s - static_cast<double>(k) * T0);
   if (std::isfinite(taken_s)) stats.latencies_s.push_back(taken_s - stamp_s);
   if (st.last_k && st.last_stamp) {
     if (k == *st.last_k + 1) {
-      const double interval = stamp_s - *st.last_stamp;
-      stats.intervals_s.push_back(interval);
-      const double off = std::abs(interval - T0);
+      interval = stamp_s - *st.last_stamp;
+      stats.intervals_s.push_back(*interval);
+      const double off = std::abs(*interval - T0);
       if (off > limits_.sampling_tolerance_s + kTimeEps) {
         ++sampling_violations_;
         if (!st.sampling_bad) {
@@ -78,11 +80,24 @@ bool FleetMonitor::on_broadcast(int robot, std::int64_t k, double stamp_s, doubl
       stats.gaps += static_cast<std::uint64_t>(k - *st.last_k - 1);
     }
   }
+  {
+    std::vector<MonitorEvent> fired;
+    theory_->on_broadcast(i, k, stamp_s, interval, fired);
+    events_.insert(events_.end(), fired.begin(), fired.end());
+    pending_.insert(pending_.end(), fired.begin(), fired.end());
+  }
   st.last_k = k;
   st.last_stamp = stamp_s;
   stats.last_stamp_s = stamp_s;
   st.pending.push_back(stamp_s);
   return true;
+}
+
+void FleetMonitor::on_command(int robot, double t_s, const Velocity& command) {
+  std::vector<MonitorEvent> fired;
+  theory_->on_command(robot, t_s, command, fired);
+  events_.insert(events_.end(), fired.begin(), fired.end());
+  pending_.insert(pending_.end(), fired.begin(), fired.end());
 }
 
 void FleetMonitor::fire(std::vector<MonitorEvent>& out, MonitorEvent e) {
@@ -92,9 +107,9 @@ void FleetMonitor::fire(std::vector<MonitorEvent>& out, MonitorEvent e) {
 
 std::uint64_t FleetMonitor::violations(const std::string& rule) const {
   if (rule == "stale") return stale_violations_;
-  if (rule == "sampling") return sampling_violations_;
+  if (rule == "sampling") return sampling_violations_ + theory_->violations(rule);
   if (rule == "error") return error_violations_;
-  return 0;
+  return theory_->violations(rule);
 }
 
 std::vector<MonitorEvent> FleetMonitor::advance(double until_s) {
@@ -170,6 +185,11 @@ std::vector<MonitorEvent> FleetMonitor::advance(double until_s) {
       } else {
         st.stale = false;
       }
+    }
+    {
+      std::vector<MonitorEvent> fired;
+      theory_->on_sample(next_k_ - 1, sample, ms.max_error, fired);
+      for (MonitorEvent& e : fired) fire(out, std::move(e));
     }
     last_ = std::move(ms);
   }

@@ -56,8 +56,13 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
   for (const int j : monitor.senders())
     casts.emplace_back(participant, j == 0 ? TopicNames::leader_broadcast() : topics.broadcast(j),
                        QosProfile::subscribe_best_effort(kMonitorDepth));
+  // The commands, for the drives' wheel limits (rule saturation): only robots with a drive.
+  std::vector<std::pair<int, CmdVelReader>> commands;
+  for (int i = 1; i <= n; ++i)
+    if (s.robots[static_cast<std::size_t>(i - 1)].drive) commands.emplace_back(i, CmdVelReader(participant, topics.cmd_vel(i), o.cmd_vel));
   WaitSet waitset(participant);
   for (const auto& r : odom) waitset.attach(r);
+  for (const auto& [i, r] : commands) r.attach_to(waitset);
   for (const auto& r : casts) waitset.attach(r);
   clock.attach_to(waitset);
   RosGraph graph(participant);
@@ -65,6 +70,7 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
     const std::size_t node = graph.add_node("/", kMonitorNodeName);
     for (const auto& r : odom) graph.add_reader(node, r.handle());
     for (const auto& r : casts) graph.add_reader(node, r.handle());
+    for (const auto& [i, r] : commands) graph.add_reader(node, r.handle());
     graph.add_reader(node, origin_listener.handle());
     if (clock.handle()) graph.add_reader(node, clock.handle());
     graph.publish();
@@ -111,6 +117,10 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
         const double taken_s = o.sim_time ? now_s : 1e-9 * static_cast<double>(m.taken_at_ns - origin->ns);
         monitor.on_broadcast(m.message.robot_id, m.message.k, stamp_s, taken_s);
       }
+    for (auto& [i, r] : commands)
+      for (const auto& c : r.take())  // a command counts from when the monitor took it
+        if (std::isfinite(now_s) || !o.sim_time)
+          monitor.on_command(i, o.sim_time ? now_s : 1e-9 * static_cast<double>(c.taken_at_ns - origin->ns), c.u);
     return now_s;
   };
   auto hand_out = [&](double until_s) {
@@ -170,6 +180,7 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
   }
   for (const auto& r : odom) out.rejected += r.rejected();
   for (const auto& r : casts) out.rejected += r.rejected();
+  for (const auto& [i, r] : commands) out.rejected += r.rejected();
   return out;
 }
 

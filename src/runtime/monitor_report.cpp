@@ -95,6 +95,7 @@ nlohmann::ordered_json monitor_report_json(const Scenario& s, bool sim_time, con
     alarms[rule] = {{"fired", fired}, {"violations", m.violations(rule)}};
   }
   j["alarms"] = alarms;
+  j["theory"] = m.theory().summary_json();
   j["fail_on"] = fail_on;
   j["failed"] = failed;
   j["rejected_messages"] = outcome.rejected;

@@ -19,12 +19,15 @@ constexpr double T0 = 0.04;
 /// 0.004 s, senders 0..4.
 struct Fleet {
   Scenario s = testing::paper_scenario(Law::sampled);
-  FleetMonitor m{s, MonitorLimits::of(s)};
+  /// The twin (monitor_rules_test.cpp tests it) would compare these made-up poses with the
+  /// paper's run: off here.
+  FleetMonitor m{s, MonitorLimits::of(s), TheoryOptions{.twin = false}};
 
   /// Every node's odometry at t: the leader on the x axis at 4 m/s, each robot exactly at its
-  /// offset from it (E = 0), robot `displaced` moved by dx.
+  /// offset from it (E = 0), robot `displaced` moved by dx; the leader's twist says the
+  /// paper's ω0(t), persistently exciting (rule pe).
   void odometry(double t, int displaced = 0, double dx = 0.0) {
-    m.on_odometry(0, t, 4 * t, 0.0, 0.0, {4.0, 0.0});
+    m.on_odometry(0, t, 4 * t, 0.0, 0.0, {4.0, testing::paper_omega0(t)});
     for (const RobotSpec& r : s.robots)
       m.on_odometry(r.id, t, 4 * t + r.offset.px + (r.id == displaced ? dx : 0.0), r.offset.py, 0.0, {4.0, 0.0});
   }
@@ -46,7 +49,7 @@ TEST(FleetMonitor, TheLimitsAreTheScenariosAndTheSendersAreTheEdgesSources) {
   EXPECT_TRUE(is_monitor_rule("stale"));
   EXPECT_TRUE(is_monitor_rule("sampling"));
   EXPECT_TRUE(is_monitor_rule("error"));
-  EXPECT_FALSE(is_monitor_rule("loss"));
+  EXPECT_FALSE(is_monitor_rule("bogus"));
 }
 
 TEST(FleetMonitor, ACleanFleetRaisesNoAlarm) {
@@ -126,7 +129,7 @@ TEST(FleetMonitor, TheErrorIsErrorsCsvsAndFiresWhenEPassesTheLimit) {
   Fleet f;
   MonitorLimits l = MonitorLimits::of(f.s);
   l.error_limit = 1.0;
-  FleetMonitor m(f.s, l);
+  FleetMonitor m(f.s, l, TheoryOptions{.twin = false});
   for (std::int64_t k = 0; k <= 50; ++k) {
     const double t = static_cast<double>(k) * T0;
     // Robot 4 is 2 m ahead of its place from t = 1 to t = 1.4, 0.5 m later.

@@ -22,22 +22,36 @@
 //             rises past it, again only after it came back below.
 //
 // Each firing is one MonitorEvent; counts of every violation (not only the firings) are kept.
+// The paper's hypotheses (sampling against the θ- and empirical limits, loss, pe, saturation,
+// approach, twin, and the Lyapunov functions) are runtime/monitor_rules.hpp's MonitorTheory,
+// fed from here.
 
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "cotrack/model/error_coordinates.hpp"
+#include "cotrack/runtime/monitor_rules.hpp"
 #include "cotrack/runtime/odometry_recorder.hpp"
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack::runtime {
 
 /// The rules' names, in the order of the report.
-inline constexpr const char* kMonitorRules[] = {"stale", "sampling", "error"};
+inline constexpr const char* kMonitorRules[] = {
+    "stale",
+    "sampling",
+    "loss",
+    "pe",
+    "saturation",
+    "approach",
+    "twin",
+    "error",
+};
 /// Whether `name` is one of kMonitorRules.
 bool is_monitor_rule(const std::string& name) noexcept;
 
@@ -80,7 +94,7 @@ struct MonitorSample {
 
 class FleetMonitor {
  public:
-  FleetMonitor(const Scenario& scenario, const MonitorLimits& limits);
+  FleetMonitor(const Scenario& scenario, const MonitorLimits& limits, const TheoryOptions& theory = {});
 
   /// The senders on the scenario's edges (ascending, 0 the leader): whose broadcasts count.
   const std::vector<int>& senders() const noexcept { return senders_; }
@@ -92,6 +106,9 @@ class FleetMonitor {
   /// edge, or not newer by k than its last: ignored (false). A `sampling` event it fires is
   /// returned by the next advance().
   bool on_broadcast(int robot, std::int64_t k, double stamp_s, double taken_s);
+
+  /// Robot r's cmd_vel (v, ω), taken at t_s on the fleet's clock (rule saturation).
+  void on_command(int robot, double t_s, const Velocity& command);
 
   /// Evaluates every sampling instant up to `until_s` that the odometry covers and returns the
   /// events fired (also kept: events()). Instants before a node's first odometry are skipped.
@@ -108,6 +125,8 @@ class FleetMonitor {
   const std::vector<SenderStats>& sender_stats() const noexcept { return stats_; }
   const std::vector<OdometryTrack>& tracks() const noexcept { return tracks_; }
   double peak_error() const noexcept { return peak_error_; }
+  MonitorTheory& theory() noexcept { return *theory_; }
+  const MonitorTheory& theory() const noexcept { return *theory_; }
 
  private:
   struct SenderState {
@@ -135,6 +154,7 @@ class FleetMonitor {
   std::uint64_t stale_violations_ = 0, sampling_violations_ = 0, error_violations_ = 0;
   std::vector<MonitorEvent> events_;
   std::vector<MonitorEvent> pending_;  ///< fired by on_broadcast, handed out by advance
+  std::unique_ptr<MonitorTheory> theory_;
 };
 
 }  // namespace cotrack::runtime

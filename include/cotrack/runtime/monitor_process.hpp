@@ -17,6 +17,7 @@
 #include <optional>
 #include <string>
 
+#include "cotrack/runtime/cmd_vel.hpp"
 #include "cotrack/runtime/fleet_monitor.hpp"
 #include "cotrack/sim/scenario.hpp"
 
@@ -26,6 +27,8 @@ struct MonitorOptions {
   std::uint32_t domain = 0;
   std::string ros_distro = "jazzy";
   std::string robot_prefix = "robot";
+  /// cmd_vel's shape; read (rule saturation) only when a robot has a drive.
+  CmdVelType cmd_vel = CmdVelType::twist;
   bool sim_time = false;
   std::optional<double> duration_s;  ///< on the fleet's clock since the origin
   double wait_s = 30.0;              ///< wall seconds for the fleet to appear
