@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
@@ -36,19 +37,19 @@ struct Watched {
   std::vector<nlohmann::json> events;
 };
 
-/// `cotrack monitor --sim-time --duration 10` started first, then `cotrack launch --sim-time
-/// --real-time-factor 0 --duration 10` plus `launch_extra` on the same domain. Both bounded.
+/// `cotrack monitor --sim-time --duration D` started first, then `cotrack launch --sim-time
+/// --real-time-factor 0 --duration D` plus `launch_extra` on the same domain. Both bounded.
 Watched watch(const std::string& name, const std::vector<std::string>& launch_extra,
-              const std::vector<std::string>& monitor_extra) {
+              const std::vector<std::string>& monitor_extra, const std::string& duration = "10") {
   testing::LoopbackDomain d;
   const fs::path dir = scratch(name);
-  std::vector<std::string> mon{COTRACK_CLI, "monitor", "--domain", d.arg(), "--sim-time", "--duration", "10",
+  std::vector<std::string> mon{COTRACK_CLI, "monitor", "--domain", d.arg(), "--sim-time", "--duration", duration,
                                "--report", (dir / "monitor.json").string(), "--events",
                                (dir / "events.jsonl").string(), "--wait", "60"};  // bounded, and room for a sanitizer build
   mon.insert(mon.end(), monitor_extra.begin(), monitor_extra.end());
   testing::ChildProcess monitor(mon, dir / "monitor.log");
   std::vector<std::string> launch{COTRACK_CLI, "launch", "--out", (dir / "run").string(), "--domain", d.arg(),
-                                  "--sim-time", "--real-time-factor", "0", "--duration", "10"};
+                                  "--sim-time", "--real-time-factor", "0", "--duration", duration};
   launch.insert(launch.end(), launch_extra.begin(), launch_extra.end());
   testing::ChildProcess fleet(launch, dir / "launch.log");
   Watched w;
@@ -105,8 +106,25 @@ TEST(Monitor, ReportsAKilledNodeStaleWithinStaleAfterOfTheKill) {
   EXPECT_GT(r["final"]["max_error"].get<double>(), 5.0) << r.dump();
 }
 
+/// `cotrack analyze --json` of the paper's scenario (with its empirical limit), once.
+const nlohmann::json& paper_analysis(fs::path* file = nullptr) {
+  static const fs::path path = fs::temp_directory_path() / ("cotrack-monitor-analysis-" + std::to_string(::getpid()) + ".json");
+  static const nlohmann::json j = [] {
+    const testing::ChildResult r = testing::run_child({COTRACK_CLI, "analyze", "--json", path.string()});
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(testing::slurp(path));
+  }();
+  if (file) *file = path;
+  return j;
+}
+
+const std::string kEveryRule = "stale,sampling,loss,pe,saturation,approach,twin,error";
+const std::string kLossStudy = COTRACK_SOURCE_DIR "/docs/robustness/loss-fine.csv";
+
 TEST(Monitor, ACleanLockstepRunRaisesNoAlarm) {
-  const Watched w = watch("clean", {}, {"--fail-on", "stale,error"});
+  fs::path analysis;
+  (void)paper_analysis(&analysis);
+  const Watched w = watch("clean", {}, {"--fail-on", kEveryRule, "--analysis", analysis.string(), "--robustness", kLossStudy});
   ASSERT_EQ(w.launch_status, 0) << w.launch_log;
   EXPECT_EQ(w.monitor_status, 0) << w.monitor_log;
   EXPECT_TRUE(w.events.empty()) << w.monitor_log;
@@ -124,6 +142,83 @@ TEST(Monitor, ACleanLockstepRunRaisesNoAlarm) {
   // E(10) is the launch's, from the same odometry: 3.52 m (the paper's example is still converging).
   EXPECT_NEAR(r["final"]["max_error"].get<double>(), w.summary["final_max_error"].get<double>(), 1e-9);
   EXPECT_LT(r["final"]["max_error"].get<double>(), 4.0) << r.dump();
+  // The hypotheses, every rule armed: the Lyapunov functions at every sample, T0 far inside
+  // the empirical limit, no index missing, ω0 exciting, the twin (the sampled law) within its
+  // limit of the fleet (the naive hold at the plant's 100 Hz: 0.7 mm, docs/runtime.md).
+  const auto& th = r["theory"];
+  EXPECT_TRUE(th["lyapunov"]["available"].get<bool>()) << th.dump();
+  EXPECT_EQ(th["lyapunov"]["samples"].get<int>(), 251);
+  EXPECT_NEAR(th["sampling_limits"]["empirical_limit_s"].get<double>(),
+              paper_analysis()["sampling"]["empirical_limit"].get<double>(), 1e-12);
+  EXPECT_DOUBLE_EQ(th["sampling_limits"]["loss_breaking_point"].get<double>(), 0.08);
+  for (const auto& s : th["sampling_limits"]["senders"]) EXPECT_EQ(s["sample_indices_missing"].get<int>(), 0) << s;
+  EXPECT_TRUE(th["pe"]["checked"].get<bool>());
+  EXPECT_GE(th["pe"]["min_integral"].get<double>(), th["pe"]["mu"].get<double>());
+  ASSERT_TRUE(th["twin"]["available"].get<bool>()) << th.dump();
+  EXPECT_EQ(th["twin"]["samples_compared"].get<int>(), 251);
+  EXPECT_LT(th["twin"]["max_difference"].get<double>(), 0.01) << th.dump();
+}
+
+// --loss drops at the receiving node's receive step: the monitor hears every broadcast
+// itself, so what it observes of the senders (gaps in their sample indices) is 0 lost, and
+// the rate is measured where the drops happen — the nodes' own missed_by_neighbour in the
+// launch's summary.json (lockstep: a message lost on edge j → i is exactly a latch of i
+// without j's sample). n Bernoulli trials, SE = √(p(1−p)/n).
+TEST(Monitor, ThirtyPercentLossIsMeasuredAtTheReceiversWithinFourStandardErrors) {
+  const Watched w = watch("loss", {"--loss", "0.3", "--seed", "7"}, {"--robustness", kLossStudy});
+  ASSERT_EQ(w.launch_status, 0) << w.launch_log;
+  const auto& r = w.report;
+  ASSERT_TRUE(r.is_object()) << w.monitor_log;
+  for (const auto& s : r["theory"]["sampling_limits"]["senders"]) {
+    EXPECT_EQ(s["sample_indices_missing"].get<int>(), 0) << s;
+    EXPECT_EQ(s["sample_indices_heard"].get<int>(), 251) << s;
+  }
+  EXPECT_EQ(r["alarms"]["loss"]["fired"].get<int>(), 0);  // the senders lost nothing
+  double missed = 0, trials = 0;
+  const auto& nodes = w.summary["launch"]["nodes"];
+  ASSERT_EQ(nodes.size(), 4u) << w.summary.dump();
+  for (const auto& n : nodes)
+    for (const auto& [j, c] : n["missed_by_neighbour"].items()) {
+      missed += c.get<double>();
+      trials += n["samples"].get<double>();
+    }
+  ASSERT_GT(trials, 1000);
+  const double p = missed / trials, se = std::sqrt(0.3 * 0.7 / trials);
+  EXPECT_NEAR(p, 0.3, 4 * se) << missed << " of " << trials;
+}
+
+// controller.period beyond the empirical limit (and the θ-limit: the headings diverge), from
+// analyze's own JSON: the sampling alarm fires at the first interval, long before E passes the
+// divergence bound (lowered to 1000 so that 30 s of the run reach it: E(t) of `cotrack run` at
+// T0 = 4 s passes 1000 at about 21 s).
+TEST(Monitor, APeriodBeyondTheEmpiricalLimitFiresBeforeTheErrorPassesTheDivergenceBound) {
+  fs::path analysis;
+  const nlohmann::json& a = paper_analysis(&analysis);
+  const double empirical = a["sampling"]["empirical_limit"].get<double>(), theta = a["sampling"]["theta_limit"].get<double>();
+  const double period = 4.0;
+  ASSERT_GT(period, theta);
+  ASSERT_GT(theta, empirical);
+  const std::vector<std::string> set{"--set", "controller.period=4", "--set", "simulation.divergence_bound=1000"};
+  std::vector<std::string> mon = set;
+  for (const std::string& x : {std::string("--analysis"), analysis.string(), std::string("--fail-on"), std::string("sampling")})
+    mon.push_back(x);
+  const Watched w = watch("diverge", set, mon, "30");
+  EXPECT_EQ(w.launch_status, 1) << w.launch_log;  // the launch says the fleet diverged
+  EXPECT_NE(w.launch_log.find("DIVERGED"), std::string::npos) << w.launch_log;
+  EXPECT_EQ(w.monitor_status, 1) << w.monitor_log;
+  std::optional<double> sampling_at, error_at;
+  for (const auto& e : w.events) {
+    if (e["rule"] == "sampling" && !sampling_at && e["limit"].get<double>() == empirical) {
+      sampling_at = e["t_s"].get<double>();
+      EXPECT_DOUBLE_EQ(e["value"].get<double>(), period);
+    }
+    if (e["rule"] == "error" && !error_at) error_at = e["t_s"].get<double>();
+  }
+  ASSERT_TRUE(sampling_at) << w.monitor_log;
+  ASSERT_TRUE(error_at) << w.monitor_log;  // it did diverge
+  EXPECT_NEAR(*sampling_at, period, 1e-9);  // sample 1's stamp
+  EXPECT_LT(*sampling_at, *error_at);
+  EXPECT_NE(w.monitor_log.find("sampling robot"), std::string::npos) << w.monitor_log;
 }
 
 TEST(Monitor, SigtermWhileItWatchesWritesItsFiles) {
