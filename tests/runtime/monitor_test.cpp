@@ -269,5 +269,20 @@ TEST(Monitor, AnUnknownRuleIsBadInputNamingTheOption) {
   EXPECT_NE(r.err.find("bogus"), std::string::npos) << r.err;
 }
 
+TEST(Monitor, ABadAnalysisOrRobustnessFileIsBadInputNamingFileAndKey) {
+  const fs::path dir = scratch("badfiles");
+  testing::write_text(dir / "a.json", "{\"sampling\": {\"theta_limit\": 1.8}}");
+  testing::write_text(dir / "r.csv", "run,seed,network.loss,final_error\n0,1,0.1,oops\n");
+  testing::ChildResult r = testing::run_child({COTRACK_CLI, "monitor", "--analysis", (dir / "a.json").string()});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("a.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sampling.empirical_limit"), std::string::npos) << r.err;
+  r = testing::run_child({COTRACK_CLI, "monitor", "--robustness", (dir / "r.csv").string()});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("r.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("network.loss"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace cotrack
