@@ -161,9 +161,11 @@ TEST(Monitor, ACleanLockstepRunRaisesNoAlarm) {
 
 // --loss drops at the receiving node's receive step: the monitor hears every broadcast
 // itself, so what it observes of the senders (gaps in their sample indices) is 0 lost, and
-// the rate is measured where the drops happen — the nodes' own missed_by_neighbour in the
-// launch's summary.json (lockstep: a message lost on edge j → i is exactly a latch of i
-// without j's sample). n Bernoulli trials, SE = √(p(1−p)/n).
+// the rate is measured where the drops happen — the nodes' own counts in the launch's
+// summary.json (launch.nodes): of the broadcasts that reached a node, `dropped` by --loss and
+// `received` (kept). n = received + dropped Bernoulli trials, SE = √(p(1−p)/n). (The nodes'
+// missed_by_neighbour, latches without j's sample, runs a little higher — 574 against 535
+// drops with seed 1 — and is not the drop rate.)
 TEST(Monitor, ThirtyPercentLossIsMeasuredAtTheReceiversWithinFourStandardErrors) {
   const Watched w = watch("loss", {"--loss", "0.3", "--seed", "7"}, {"--robustness", kLossStudy});
   ASSERT_EQ(w.launch_status, 0) << w.launch_log;
@@ -174,17 +176,16 @@ TEST(Monitor, ThirtyPercentLossIsMeasuredAtTheReceiversWithinFourStandardErrors)
     EXPECT_EQ(s["sample_indices_heard"].get<int>(), 251) << s;
   }
   EXPECT_EQ(r["alarms"]["loss"]["fired"].get<int>(), 0);  // the senders lost nothing
-  double missed = 0, trials = 0;
+  double dropped = 0, trials = 0;
   const auto& nodes = w.summary["launch"]["nodes"];
   ASSERT_EQ(nodes.size(), 4u) << w.summary.dump();
-  for (const auto& n : nodes)
-    for (const auto& [j, c] : n["missed_by_neighbour"].items()) {
-      missed += c.get<double>();
-      trials += n["samples"].get<double>();
-    }
+  for (const auto& n : nodes) {
+    dropped += n["dropped"].get<double>();
+    trials += n["received"].get<double>() + n["dropped"].get<double>();
+  }
   ASSERT_GT(trials, 1000);
-  const double p = missed / trials, se = std::sqrt(0.3 * 0.7 / trials);
-  EXPECT_NEAR(p, 0.3, 4 * se) << missed << " of " << trials;
+  const double p = dropped / trials, se = std::sqrt(0.3 * 0.7 / trials);
+  EXPECT_NEAR(p, 0.3, 4 * se) << dropped << " of " << trials;
 }
 
 // controller.period beyond the empirical limit (and the θ-limit: the headings diverge), from
