@@ -270,6 +270,35 @@ TEST(Monitor, AnUnknownRuleIsBadInputNamingTheOption) {
   EXPECT_NE(r.err.find("bogus"), std::string::npos) << r.err;
 }
 
+// TurtleBot3 Burgers (wheels up to 0.22/0.033 rad/s, a safety radius of 0.105 m): the law asks
+// more than the wheels give for the first seconds, and robots 1 and 3 start close
+// (scenarios/turtlebot3.yaml). The monitor reads the robots' cmd_vel over DDS for it.
+TEST(Monitor, SaturatingBurgersFireSaturationFromTheirCmdVelAndTheirCloseStartFiresApproach) {
+  const std::string tb3 = COTRACK_SOURCE_DIR "/scenarios/turtlebot3.yaml";
+  const Watched w = watch("tb3", {tb3}, {tb3, "--fail-on", "saturation"});
+  ASSERT_EQ(w.launch_status, 0) << w.launch_log;
+  EXPECT_EQ(w.monitor_status, 1) << w.monitor_log;
+  const double limit = 0.22 / 0.033;
+  std::size_t saturation = 0, approach = 0;
+  for (const auto& e : w.events) {
+    if (e["rule"] == "saturation") {
+      ++saturation;
+      EXPECT_GT(e["value"].get<double>(), limit);
+      EXPECT_NEAR(e["limit"].get<double>(), limit, 1e-12);
+    }
+    if (e["rule"] == "approach") {
+      ++approach;
+      EXPECT_LT(e["value"].get<double>(), 0.21);
+    }
+  }
+  EXPECT_GE(saturation, 1u) << w.monitor_log;
+  EXPECT_GE(approach, 1u) << w.monitor_log;
+  const auto& th = w.report["theory"];
+  ASSERT_TRUE(th.contains("saturation")) << w.report.dump();
+  EXPECT_GT(th["saturation"]["commands"].get<int>(), 100) << th.dump();  // at least one per robot and sample (10 Hz)
+  EXPECT_DOUBLE_EQ(th["approach"]["safety_radius_m"].get<double>(), 0.105);
+}
+
 TEST(Monitor, ABadAnalysisOrRobustnessFileIsBadInputNamingFileAndKey) {
   const fs::path dir = scratch("badfiles");
   testing::write_text(dir / "a.json", "{\"sampling\": {\"theta_limit\": 1.8}}");
