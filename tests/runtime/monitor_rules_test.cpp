@@ -58,7 +58,7 @@ struct PaperRun {
   std::size_t outputs() const { return rec.t.size(); }
 };
 
-std::size_t count(const std::vector<MonitorEvent>& ev, const std::string& rule) {
+std::size_t count_rule(const std::vector<MonitorEvent>& ev, const std::string& rule) {
   std::size_t n = 0;
   for (const auto& e : ev) n += e.rule == rule;
   return n;
@@ -129,7 +129,7 @@ TEST(MonitorRules, TwinFiresWhenTheObservedErrorLeavesThePredictionByMoreThanIts
   // at every sample from there (E < 49 on this run), and 0 before.
   for (std::size_t j = 0; j < run.outputs(); ++j) run.feed(m, j, run.rec.t[j] >= 10.0 - 1e-9 ? 2 : -1, 100.0);
   const std::vector<MonitorEvent> ev = m.advance(run.rec.t.back());
-  ASSERT_EQ(count(ev, "twin"), 1u);
+  ASSERT_EQ(count_rule(ev, "twin"), 1u);
   for (const auto& e : ev)
     if (e.rule == "twin") {
       EXPECT_NEAR(e.t_s, 10.0, 1e-9);
@@ -145,7 +145,7 @@ TEST(MonitorRules, PeFiresWhenTheLeaderStopsTurningForAWindow) {
   for (std::size_t j = 0; j < run.outputs(); ++j)
     run.feed(m, j, -1, 0.0, run.rec.t[j] >= 10.0 - 1e-9 ? std::optional<double>(0.0) : std::nullopt);
   const std::vector<MonitorEvent> ev = m.advance(run.rec.t.back());
-  ASSERT_EQ(count(ev, "pe"), 1u);
+  ASSERT_EQ(count_rule(ev, "pe"), 1u);
   const nlohmann::ordered_json th = m.theory().summary_json();
   const double T = th["pe"]["T_s"].get<double>(), mu = th["pe"]["mu"].get<double>();
   for (const auto& e : ev)
@@ -168,11 +168,11 @@ TEST(MonitorRules, SamplingFiresAtAnIntervalBeyondTheEmpiricalLimitAndTheThetaLi
     m.on_broadcast(1, 0, 0.0, 0.0);
     m.on_broadcast(1, 1, 0.04, 0.04);
     std::vector<MonitorEvent> ev = m.advance(-1.0);  // only what the broadcasts fired
-    EXPECT_EQ(count(ev, "sampling"), 0u);
+    EXPECT_EQ(count_rule(ev, "sampling"), 0u);
     m.on_broadcast(1, 2, 0.04 + 1.01 * limit, 0.04 + 1.01 * limit);
     ev = m.advance(-1.0);
     // Both sampling checks broke: |interval − T0| > tolerance, and the interval > the limit.
-    ASSERT_EQ(count(ev, "sampling"), 2u);
+    ASSERT_EQ(count_rule(ev, "sampling"), 2u);
     EXPECT_NEAR(ev.back().value, 1.01 * limit, 1e-9);
     EXPECT_DOUBLE_EQ(ev.back().limit, limit);
   }
@@ -191,7 +191,7 @@ TEST(MonitorRules, LossFiresWhenAWindowMissesMoreThanTheBreakingPointAndNotWitho
         m.on_broadcast(2, k, 0.04 * static_cast<double>(k), 0.04 * static_cast<double>(k));
         const auto e = m.advance(-1.0);
         ev.insert(ev.end(), e.begin(), e.end());
-        if (k < 200) EXPECT_EQ(count(e, "loss"), 0u) << k;
+        if (k < 200) EXPECT_EQ(count_rule(e, "loss"), 0u) << k;
       }
     const nlohmann::ordered_json th = m.theory().summary_json();
     const auto& st = th["sampling_limits"]["senders"][2];
@@ -199,10 +199,10 @@ TEST(MonitorRules, LossFiresWhenAWindowMissesMoreThanTheBreakingPointAndNotWitho
     EXPECT_EQ(st["sample_indices_missing"].get<int>(), 99);  // 201, 203, …, 397
     EXPECT_NEAR(st["max_window_loss"].get<double>(), 0.5, 0.01);
     if (!with_limit) {
-      EXPECT_EQ(count(ev, "loss"), 0u);
+      EXPECT_EQ(count_rule(ev, "loss"), 0u);
       continue;
     }
-    ASSERT_EQ(count(ev, "loss"), 1u);
+    ASSERT_EQ(count_rule(ev, "loss"), 1u);
     // The window's loss passes 0.08 at the 9th missing index within the last 100: k = 218.
     for (const auto& e : ev)
       if (e.rule == "loss") {
@@ -246,14 +246,14 @@ TEST(MonitorRules, ApproachFiresOncePerCloseApproachAndNotForAFormationApart) {
   };
   FleetMonitor quiet(s, MonitorLimits::of(s), TheoryOptions{.twin = false});
   for (std::int64_t k = 0; k <= 100; ++k) feed(quiet, k, 0.0);
-  EXPECT_EQ(count(quiet.advance(4.0), "approach"), 0u);
+  EXPECT_EQ(count_rule(quiet.advance(4.0), "approach"), 0u);
   EXPECT_EQ(quiet.violations("approach"), 0u);
 
   FleetMonitor close(s, MonitorLimits::of(s), TheoryOptions{.twin = false});
   // Moved from k = 40 to 59, twice: at k = 40..59 and 80..89 (two approaches, two events).
   for (std::int64_t k = 0; k <= 100; ++k) feed(close, k, (k >= 40 && k < 60) || (k >= 80 && k < 90) ? 1.9 : 0.0);
   const std::vector<MonitorEvent> ev = close.advance(4.0);
-  ASSERT_EQ(count(ev, "approach"), 2u) << close.theory().summary_json().dump();
+  ASSERT_EQ(count_rule(ev, "approach"), 2u) << close.theory().summary_json().dump();
   for (const auto& e : ev)
     if (e.rule == "approach") {
       EXPECT_EQ(e.robot, 1);
