@@ -26,24 +26,39 @@
 //             writers found on that topic so far, limit 0.
 //
 // Each firing is one MonitorEvent; counts of every violation (not only the firings) are kept.
+// The paper's hypotheses (sampling against the θ- and empirical limits, loss, pe, saturation,
+// approach, twin, and the Lyapunov functions) are runtime/monitor_rules.hpp's MonitorTheory,
+// fed from here.
 
 #include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "cotrack/model/error_coordinates.hpp"
+#include "cotrack/runtime/monitor_rules.hpp"
 #include "cotrack/runtime/odometry_recorder.hpp"
 #include "cotrack/sim/scenario.hpp"
 
 namespace cotrack::runtime {
 
 /// The rules' names, in the order of the report.
-inline constexpr const char* kMonitorRules[] = {"stale", "sampling", "error", "foreign"};
+inline constexpr const char* kMonitorRules[] = {
+    "stale",
+    "sampling",
+    "loss",
+    "pe",
+    "saturation",
+    "approach",
+    "twin",
+    "error",
+    "foreign",
+};
 /// Whether `name` is one of kMonitorRules.
 bool is_monitor_rule(const std::string& name) noexcept;
 
@@ -87,7 +102,7 @@ struct MonitorSample {
 
 class FleetMonitor {
  public:
-  FleetMonitor(const Scenario& scenario, const MonitorLimits& limits);
+  FleetMonitor(const Scenario& scenario, const MonitorLimits& limits, const TheoryOptions& theory = {});
 
   /// The senders on the scenario's edges (ascending, 0 the leader): whose broadcasts count.
   const std::vector<int>& senders() const noexcept { return senders_; }
@@ -102,6 +117,9 @@ class FleetMonitor {
   /// A foreign writer found at `t_s` on a topic of `robot` (0: the leader's broadcast); `detail`
   /// names the topic, the writer and why. Returned by the next advance().
   void on_foreign(double t_s, int robot, const std::string& topic, std::string detail);
+
+  /// Robot r's cmd_vel (v, ω), taken at t_s on the fleet's clock (rule saturation).
+  void on_command(int robot, double t_s, const Velocity& command);
 
   /// Evaluates every sampling instant up to `until_s` that the odometry covers and returns the
   /// events fired (also kept: events()). Instants before a node's first odometry are skipped.
@@ -119,6 +137,8 @@ class FleetMonitor {
   const std::vector<SenderStats>& sender_stats() const noexcept { return stats_; }
   const std::vector<OdometryTrack>& tracks() const noexcept { return tracks_; }
   double peak_error() const noexcept { return peak_error_; }
+  MonitorTheory& theory() noexcept { return *theory_; }
+  const MonitorTheory& theory() const noexcept { return *theory_; }
 
  private:
   struct SenderState {
@@ -147,6 +167,7 @@ class FleetMonitor {
   std::map<std::string, std::uint64_t> foreign_by_topic_;
   std::vector<MonitorEvent> events_;
   std::vector<MonitorEvent> pending_;  ///< fired by on_broadcast, handed out by advance
+  std::unique_ptr<MonitorTheory> theory_;
 };
 
 }  // namespace cotrack::runtime
