@@ -94,7 +94,6 @@ int run(const MonitorArgs& a) {
   if (!std::isnan(a.duration)) o.duration_s = a.duration;
   o.wait_s = a.wait;
   o.clock_timeout_s = a.quiet_after;
-  o.cmd_vel = runtime::parse_cmd_vel_type(a.cmd_vel);
   o.security = participant_security(a.dds, runtime::security::kMonitorEnclave, "cotrack monitor");
 
   // Written under a temporary name, renamed at the end: a failed run leaves neither file.

@@ -35,13 +35,13 @@ struct MonitorOptions {
   std::uint32_t domain = 0;
   std::string ros_distro = "jazzy";
   std::string robot_prefix = "robot";
-  /// cmd_vel's shape; read (rule saturation) only when a robot has a drive.
+  /// The fleet's cmd_vel type: its writers are watched (rule foreign), and it is read (rule
+  /// saturation) when a robot has a drive.
   CmdVelType cmd_vel = CmdVelType::twist;
   bool sim_time = false;
   std::optional<double> duration_s;  ///< on the fleet's clock since the origin
   double wait_s = 30.0;              ///< wall seconds for the fleet to appear
   double clock_timeout_s = 5.0;      ///< wall seconds the clock may stand still once it ran
-  CmdVelType cmd_vel = CmdVelType::twist;  ///< the fleet's cmd_vel type (its writers are watched)
   ParticipantSecurity security;      ///< DDS Security (enclave /cotrack/monitor by default; docs/security.md)
 };
 
