@@ -17,6 +17,8 @@
 #include "cotrack/runtime/fleet_topics.hpp"
 #include "cotrack/runtime/monitor_report.hpp"
 #include "cotrack/runtime/ros2_mcap.hpp"
+#include "cotrack/runtime/ros_bindings.hpp"
+#include "cotrack/runtime/tf.hpp"
 
 namespace cotrack::runtime {
 namespace {
@@ -41,8 +43,9 @@ std::vector<int> robot_ids_of(const Scenario& s) {
   return ids;
 }
 
-FleetTopicOptions topic_options(const LiveBridgeOptions& o) {
+FleetTopicOptions topic_options(const LiveBridgeOptions& o, const RosBindings& bindings) {
   FleetTopicOptions t;
+  t.bindings = bindings;
   t.robot_prefix = o.robot_prefix;
   t.cmd_vel = o.cmd_vel;
   t.clock = true;  // the monitor's clock under sim time; a channel of its own
@@ -57,10 +60,18 @@ FleetTopicOptions topic_options(const LiveBridgeOptions& o) {
 struct LiveBridge::State {
   State(const Scenario& s, const LiveBridgeOptions& o)
       : scenario(s),
+        bindings(resolve_ros_bindings(scenario, {o.robot_prefix, o.cmd_vel})),
         participant(o.domain, RosDistro::jazzy, o.security),
-        readers(participant, robot_ids_of(scenario), topic_options(o)),
-        monitor(scenario, MonitorLimits::of(scenario)) {}
+        readers(participant, robot_ids_of(scenario), topic_options(o, bindings)),
+        monitor(scenario, MonitorLimits::of(scenario)) {
+    for (const RosBinding& b : bindings.robots)
+      inputs.emplace(b.robot, PoseInput(b, scenario.robots.at(static_cast<std::size_t>(b.robot - 1)).initial_pose));
+  }
   Scenario scenario;  // the monitor refers to it
+  RosBindings bindings;
+  /// Each robot's poses made world poses as its node makes them (REP 105: the odom frame's
+  /// origin from its node's /tf_static, or fixed by the same rule from its first odometry).
+  std::map<int, PoseInput> inputs;
   Participant participant;
   FleetTopicReaders readers;
   FleetMonitor monitor;
@@ -147,9 +158,16 @@ void LiveBridge::run() {
       case FleetTopicKind::odometry:
         if (!st.origin) break;
         if (const auto m = wire::decode<wire::Odometry>(bytes.data(), bytes.size()); m.message)
-          if (const auto p = planar_of(*m.message); p && st.node_of_robot.count(t.robot))
-            st.monitor.on_odometry(st.node_of_robot[t.robot], seconds_since_origin(p->stamp_ns), p->x, p->y, p->yaw,
-                                   p->velocity);
+          if (const auto p = planar_of(*m.message); p && st.node_of_robot.count(t.robot)) {
+            const double t_s = seconds_since_origin(p->stamp_ns);
+            Pose world{p->x, p->y, p->yaw};
+            if (const auto in = st.inputs.find(t.robot); in != st.inputs.end()) {
+              const PoseInput::Result r = in->second.take(m.message->header.frame_id, world, t_s);
+              if (r.verdict != PoseInput::Verdict::used) break;
+              world = r.world;
+            }
+            st.monitor.on_odometry(st.node_of_robot[t.robot], t_s, world.x, world.y, world.theta, p->velocity);
+          }
         break;
       case FleetTopicKind::broadcast:
         if (!st.origin) break;
@@ -160,6 +178,16 @@ void LiveBridge::run() {
           st.monitor.on_broadcast(m.message->robot_id, m.message->k,
                                   seconds_since_origin(nanoseconds_of(m.message->header.stamp)), taken_s);
         }
+        break;
+      case FleetTopicKind::tf_static:
+        if (const auto m = wire::decode<wire::TFMessage>(bytes.data(), bytes.size()); m.message)
+          for (const wire::TransformStamped& tr : m.message->transforms) {
+            const std::optional<double> yaw = yaw_from_quaternion(tr.transform.rotation);
+            if (tr.header.frame_id != kWorldFrame || !yaw) continue;
+            for (auto& [robot, in] : st.inputs)
+              if (!in.origin() && in.binding().pose_source == PoseSource::odom && in.binding().pose_frame == tr.child_frame_id)
+                in.set_origin(Pose{tr.transform.translation.x, tr.transform.translation.y, *yaw});
+          }
         break;
       default: break;
     }

@@ -219,6 +219,13 @@ const rows = csv("trajectory.csv").slice(1).map((l) => {
   return { t, robot, x, y, theta };
 });
 const wrap = (a) => Math.atan2(Math.sin(a), Math.cos(a));
+// world → <odom frame> of each robot, from every node's /tf_static.
+const worldOf = new Map();
+for (const m of byTopic.get("/tf_static") ?? [])
+  for (const t of m.value.transforms)
+    if (t.header.frame_id === "world")
+      worldOf.set(t.child_frame_id, { x: t.transform.translation.x, y: t.transform.translation.y,
+                                      yaw: 2 * Math.atan2(t.transform.rotation.z, t.transform.rotation.w) });
 const odomAt = new Map();
 for (const [topic, robot] of odomTopics)
   for (const m of byTopic.get(topic) ?? []) odomAt.set(`${robot}@${nsOf(m.value.header.stamp) - origin}`, m.value);
@@ -229,10 +236,20 @@ for (const row of rows) {
     fail(`robot ${row.robot}: no odometry stamped t = ${row.t}`);
     continue;
   }
+  // REP 105: the odometry is in the robot's own odom frame; /tf_static's world → odom (from
+  // its node) places it. trajectory.csv holds the same composition done in C++: equal to
+  // 1e-9 m (two libms' cos and sin may differ in the last place).
   const p = o.pose.pose;
-  const yaw = 2 * Math.atan2(p.orientation.z, p.orientation.w);
-  check(p.position.x === row.x && p.position.y === row.y && Math.abs(wrap(yaw - row.theta)) <= 1e-12,
-    `robot ${row.robot} at t = ${row.t}: (${p.position.x}, ${p.position.y}, ${yaw}), trajectory.csv (${row.x}, ${row.y}, ${row.theta})`);
+  const f = worldOf.get(o.header.frame_id);
+  if (o.header.frame_id !== "world" && !f) {
+    fail(`robot ${row.robot}: no world → ${o.header.frame_id} on /tf_static`);
+    continue;
+  }
+  const q = { x: p.position.x, y: p.position.y, yaw: 2 * Math.atan2(p.orientation.z, p.orientation.w) };
+  const w = f ? { x: f.x + Math.cos(f.yaw) * q.x - Math.sin(f.yaw) * q.y, y: f.y + Math.sin(f.yaw) * q.x + Math.cos(f.yaw) * q.y,
+                  yaw: f.yaw + q.yaw } : q;
+  check(Math.abs(w.x - row.x) <= 1e-9 && Math.abs(w.y - row.y) <= 1e-9 && Math.abs(wrap(w.yaw - row.theta)) <= 1e-9,
+    `robot ${row.robot} at t = ${row.t}: (${w.x}, ${w.y}, ${w.yaw}), trajectory.csv (${row.x}, ${row.y}, ${row.theta})`);
   ++matched;
 }
 check(matched === rows.length && rows.length > 0, `${matched} of ${rows.length} trajectory rows matched an odometry message`);

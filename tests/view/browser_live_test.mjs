@@ -100,7 +100,10 @@ try {
       assert.ok(tc !== undefined, `trajectory.csv has no t = ${r.t}`);
       for (const robot of r.robots) {
         const want = csv.poses.get(`${tc}|${robot.id}`);
-        assert.deepEqual([robot.x, robot.y], want.slice(0, 2), `robot ${robot.id} at t = ${tc}`);
+        // The page places REP 105 odometry by /tf_static as the recorder does, in JavaScript's
+        // cos and sin: equal to 1e-9 m.
+        assert.ok(Math.abs(robot.x - want[0]) < 1e-9 && Math.abs(robot.y - want[1]) < 1e-9,
+          `robot ${robot.id} at t = ${tc}: (${robot.x}, ${robot.y}), trajectory.csv (${want[0]}, ${want[1]})`);
         assert.ok(Math.abs(robot.theta - want[2]) < 1e-9, `robot ${robot.id} at t = ${tc}: θ ${robot.theta}, ${want[2]}`);
         ++compared;
       }

@@ -49,13 +49,30 @@ class Cdr {
 export function decodeOdometry(bytes) {
   const r = new Cdr(bytes);
   const stamp = r.time();
-  r.string(); // header.frame_id
+  const frame = r.string(); // header.frame_id
   r.string(); // child_frame_id
   const x = r.float64(), y = r.float64();
   r.float64(); // z
   const qx = r.float64(), qy = r.float64(), qz = r.float64(), qw = r.float64();
   const yaw = Math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz));
-  return { stamp, x, y, yaw };
+  return { stamp, frame, x, y, yaw };
+}
+
+/** tf2_msgs/msg/TFMessage's planar transforms: [{parent, child, x, y, yaw}]. */
+export function decodeTransforms(bytes) {
+  const r = new Cdr(bytes);
+  const n = r.uint32();
+  const out = [];
+  for (let i = 0; i < n; i++) {
+    r.time();
+    const parent = r.string();
+    const child = r.string();
+    const x = r.float64(), y = r.float64();
+    r.float64(); // z
+    const qx = r.float64(), qy = r.float64(), qz = r.float64(), qw = r.float64();
+    out.push({ parent, child, x, y, yaw: Math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz)) });
+  }
+  return out;
 }
 
 /** cotrack_msgs/msg/Origin: t = 0 (ns) and its clock (0 system, 1 sim). */
@@ -83,6 +100,9 @@ export class LiveSource {
     this.robotOfTopic = new Map();
     this.origin = null;
     this.history = new Map(); // robot id → [{t, x, y, th}] (θ unwrapped), oldest first
+    // REP 105: world → <odom frame> of each robot, from its node's /tf_static: a base's odometry
+    // is in its own odom frame, placed in the world by this transform.
+    this.worldOf = new Map();
     this.events = [];
     this.lastErrors = null;
     this.counts = { messages: 0, odometry: new Map(), errors: 0, events: 0, undecodable: 0 };
@@ -118,7 +138,7 @@ export class LiveSource {
       for (const c of msg.channels) {
         this.channels.set(c.id, c);
         const wanted = ['/cotrack/fleet', '/cotrack/origin', '/cotrack/errors', '/cotrack/events'].includes(c.topic) ||
-          c.schemaName === 'nav_msgs/msg/Odometry';
+          c.schemaName === 'nav_msgs/msg/Odometry' || c.topic === '/tf_static';
         if (!wanted) continue;
         const id = this.subscriptions.size + 1;
         this.subscriptions.set(id, c);
@@ -138,7 +158,9 @@ export class LiveSource {
     try {
       if (channel.encoding === 'json') this.#json(channel.topic, JSON.parse(new TextDecoder().decode(payload)));
       else if (channel.topic === '/cotrack/origin') this.origin = decodeOrigin(payload);
-      else if (channel.schemaName === 'nav_msgs/msg/Odometry') this.#odometry(channel.topic, decodeOdometry(payload));
+      else if (channel.topic === '/tf_static') {
+        for (const t of decodeTransforms(payload)) if (t.parent === 'world') this.worldOf.set(t.child, t);
+      } else if (channel.schemaName === 'nav_msgs/msg/Odometry') this.#odometry(channel.topic, decodeOdometry(payload));
     } catch (err) {
       this.counts.undecodable++;
       console.warn(`live: ${channel.topic}: ${err.message}`);
@@ -180,6 +202,12 @@ export class LiveSource {
   #odometry(topic, o) {
     const robot = this.robotOfTopic.get(topic);
     if (robot === undefined || !this.origin) return;
+    if (o.frame !== 'world') {
+      const f = this.worldOf.get(o.frame);
+      if (!f) return; // its odom frame is not placed yet (its node's /tf_static comes at t_0)
+      o = { stamp: o.stamp, x: f.x + Math.cos(f.yaw) * o.x - Math.sin(f.yaw) * o.y,
+            y: f.y + Math.sin(f.yaw) * o.x + Math.cos(f.yaw) * o.y, yaw: f.yaw + o.yaw };
+    }
     const t = (o.stamp - this.origin.stamp) / 1e9;
     let h = this.history.get(robot);
     if (!h) this.history.set(robot, (h = []));
