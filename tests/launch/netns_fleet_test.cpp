@@ -170,16 +170,20 @@ double event_time(const nlohmann::json& launch, int robot, const std::string& ki
 
 // A partition (issue 20 §3): robot 3's node alone in its namespace, its link down for 2 s at
 // t = 8 s and back up, on the system clock. Robot 4, its out-neighbour, must report it stale
-// and then speaking again, and the formation must come back to the run it would have been.
+// and then speaking again; robot 3's base, cut off from its node, must stop by its cmd_vel
+// timeout; and the formation must come back to the run it would have been.
 //
 // Bounds, from the node's rules (runtime.md, "Faults"): robot 3's last broadcast before the cut
 // is of sample 8.00 (or 8.04 in flight); robot 4 leaves it out at its first sample whose age
 // passes stale_after = 3·T0 = 0.12 s, so by t_down + 0.12 + 2·T0 = 8.2 s (measured: 8.16). Once
 // the link is back, the next broadcast, T0 later, gets through: recovered by t_up + 0.5 s, 6
-// times the 0.08 s measured. The formation: the deviation from `cotrack run` peaks after the
-// cut (1.33 m measured) and then decays with the loop (measured: 0.098 m at 25 s, 13.6 times
-// below the peak); at 25 s it must be 4 times below it.
-TEST(NetnsFleet, ARobotCutOffForTwoSecondsIsReportedStaleAndTheFormationRecovers) {
+// times the 0.08 s measured. The base: its last command left the node at most one command
+// period (20 ms) before the cut, so it stops at most cmd_vel_timeout = 0.5 s after t_down, and
+// trajectory.csv shows it at the next output, T0 later (measured: v = 0 from 8.52 s). The
+// formation: the deviation from `cotrack run` peaks after the cut (4.74 m measured, the base
+// standing still for 1.5 s) and then decays with the loop
+// (measured: 0.363 m at 25 s, 13 times below the peak); at 25 s it must be 4 times below it.
+TEST(NetnsFleet, ARobotCutOffForTwoSecondsIsReportedStaleItsBaseStopsAndTheFormationRecovers) {
   const std::string tag = "ctk" + std::to_string(::getpid());
   NetnsLab lab(tag, {"launch", "bases", "leader", "nodes", "robot3"});
   if (!lab.ok()) GTEST_SKIP() << "network namespaces: " << lab.why();
@@ -220,6 +224,19 @@ TEST(NetnsFleet, ARobotCutOffForTwoSecondsIsReportedStaleAndTheFormationRecovers
   EXPECT_LE(stale, down_s + 0.12 + 2 * 0.04) << log;
   EXPECT_GE(back, up_s) << log;
   EXPECT_LE(back, up_s + 0.5) << log;
+
+  int stopped_rows = 0;
+  for (const std::string& row : testing::lines_of(testing::slurp(out / "trajectory.csv"))) {
+    double t, x, y, theta, v;
+    int robot;
+    if (std::sscanf(row.c_str(), "%lf,%d,%lf,%lf,%lf,%lf", &t, &robot, &x, &y, &theta, &v) != 6 || robot != 3) continue;
+    if (t >= down_s + 0.5 + 0.04 + 0.02 && t <= up_s) {
+      EXPECT_EQ(v, 0.0) << "robot 3's base still moving at t = " << t;
+      ++stopped_rows;
+    }
+    if (t > 1 && t < down_s) EXPECT_GT(std::abs(v), 0.1) << "robot 3 at t = " << t;  // it drove before the cut
+  }
+  EXPECT_GE(stopped_rows, 30);  // [8.56, 10] on the 0.04 s grid
 
   const double after_cut = testing::largest_distance(out, reference, kDown);
   const double at_end = testing::largest_distance(out, reference, 24.9);
