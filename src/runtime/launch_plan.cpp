@@ -186,7 +186,8 @@ LaunchPlan plan_launch(const Scenario& s, const LaunchOptions& o, const std::fil
                                fmt::format("{}", o.loss), "--seed", std::to_string(o.seed), "--report",
                                (logs / "node-{}.json").string()};
     v.insert(v.end(), control.begin(), control.end());
-    if (o.pass_enclaves) v.insert(v.end(), {"--enclave", security::host_enclave(TopicNames(o.robot_prefix), first, last)});
+    if (o.pass_enclaves)
+      v.insert(v.end(), {"--enclave", security::host_enclave(resolve_ros_bindings(s, {o.robot_prefix}).topics(), first, last)});
     plan.processes.push_back(
         {fmt::format("node {}", ids), LaunchRole::node, args("node", v), {}, fmt::format("node-{}.log", ids), first, last});
     ++plan.node_processes;

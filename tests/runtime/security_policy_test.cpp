@@ -77,6 +77,22 @@ TEST(SecurityPolicy, TheFleetHasAnEnclavePerProcessAndObserversPublishOnlyTheGra
   EXPECT_EQ(leader.subscribe, (std::vector<std::string>{"ros_discovery_info", "rt/clock"}));
 }
 
+// A robot's own binding (robots[].ros) names its enclave and its grants: namespace tb3_0 is
+// /cotrack/tb3_0, granted the cmd_vel and odometry topics it is bound to.
+TEST(SecurityPolicy, ARobotsBindingNamesItsEnclaveAndTheTopicsItIsGranted) {
+  cotrack::Scenario s = cotrack::testing::paper_scenario(cotrack::Law::sampled);
+  s.robots[0].ros.ros_namespace = "tb3_0";
+  s.robots[0].ros.cmd_vel_topic = "/base0/cmd_vel";
+  const std::vector<sec::Grant> all = sec::fleet_grants(s, {"robot", 1});
+  const sec::Grant& r1 = find(all, "/cotrack/tb3_0");
+  EXPECT_TRUE(has(r1.publish, "rt/base0/cmd_vel"));
+  EXPECT_TRUE(has(r1.publish, "rt/tb3_0/cotrack/broadcast"));
+  EXPECT_TRUE(has(r1.subscribe, "rt/tb3_0/odom"));
+  EXPECT_FALSE(has(r1.publish, "rt/robot1/cmd_vel"));
+  EXPECT_TRUE(has(find(all, "/cotrack/robot2").subscribe, "rt/tb3_0/cotrack/broadcast"));  // 1 → 2
+  EXPECT_TRUE(has(find(all, "/cotrack/plant").subscribe, "rt/base0/cmd_vel"));
+}
+
 TEST(SecurityPolicy, AHostOfSeveralRobotsHasTheUnionOfTheirGrants) {
   const cotrack::Scenario s = cotrack::testing::paper_scenario(cotrack::Law::sampled);
   const std::vector<sec::Grant> all = sec::fleet_grants(s, {"robot", 3});

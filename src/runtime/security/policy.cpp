@@ -7,6 +7,7 @@
 #include <set>
 
 #include "cotrack/error.hpp"
+#include "cotrack/runtime/ros_bindings.hpp"
 
 namespace cotrack::runtime::security {
 namespace {
@@ -116,7 +117,9 @@ Grant union_grant(std::string enclave, const std::vector<Grant>& parts) {
 }
 
 std::vector<Grant> fleet_grants(const Scenario& s, const PolicyOptions& o) {
-  const TopicNames t(o.robot_prefix);
+  // The robots' own names and topics (runtime.ros, robots[].ros): a robot bound to namespace
+  // tb3_0 is enclave /cotrack/tb3_0 and is granted the topics it is bound to.
+  const TopicNames t = resolve_ros_bindings(s, {o.robot_prefix}).topics();
   const int n = s.num_robots();
   if (o.nodes_per_process < 1)
     throw InputError({"--nodes-per-process", 0, ""}, "expected a number of robots per node process, 1 or more");
