@@ -13,6 +13,7 @@
 #include "cotrack/runtime/cmd_vel.hpp"
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/live_bridge.hpp"
+#include "cotrack/runtime/security/policy.hpp"
 #include "cotrack/view/http_server.hpp"
 #include "cotrack/view/run_catalog.hpp"
 #include "dds_args.hpp"
@@ -87,7 +88,7 @@ int view_live(const ViewArgs& a) {
   o.domain = runtime::resolve_domain_id(a.dds.domain);
   o.robot_prefix = runtime::TopicNames(a.dds.robot_prefix).robot_prefix();
   o.cmd_vel = runtime::parse_cmd_vel_type(a.cmd_vel);
-  o.security = participant_security(a.dds, "/cotrack/view", "cotrack view");
+  o.security = participant_security(a.dds, runtime::security::kViewEnclave, "cotrack view");
   o.server = {a.address, static_cast<unsigned short>(a.port < 0 ? runtime::kFoxgloveDefaultPort : a.port),
               "cotrack view", 4096, "--port"};
   o.scenario_json = view::scenario_view_json(scenario).dump();
