@@ -5,7 +5,10 @@
 // loopback file). `cotrack launch --prefix ROLE='ip netns exec NS'` starts each process in its
 // namespace, as a deployment starts one per machine.
 //
-// Every address lives on the test's own veth pairs and bridge, inside namespaces the test
+// The one place a test leaves 127.0.0.1: the project's rule allows DDS beyond loopback only
+// inside network namespaces the test creates and removes. Every DDS process here is started by
+// `ip netns exec` into one of them (the launch too), so multicast never reaches this machine's
+// own interfaces. Every address lives on the test's own veth pairs and bridge, inside namespaces the test
 // creates and removes; the bridge is itself in a namespace, so nothing is added to this
 // machine's own network stack and no traffic leaves the namespaces. Without the right to
 // create namespaces (not root, no `ip`), the test skips with one line.

@@ -185,7 +185,10 @@ TEST(FoxgloveServer, AClientThatDoesNotReadLosesItsOldestMessagesAndBlocksNoOne)
   for (int i = 0; i < 64; ++i) server.publish(1, static_cast<std::uint64_t>(i), big);
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(eventually([&] { return server.dropped() > 0; }));
-  // Each publish copies 1 MB once (~0.1-1 ms here); 10 s only fails if publish waited on the socket.
+  // Not a speed claim: a publish that waited on the socket would block for good (the client
+  // never reads), so the bound only has to separate "returns" from "hangs". Each publish
+  // copies 1 MB once: the 64 took 0.043-0.045 s here (3 runs, optimised), 220 times under
+  // the 10 s bound, which leaves room for ASan and a loaded machine.
   EXPECT_LT(elapsed_s, 10.0);
 }
 
