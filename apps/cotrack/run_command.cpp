@@ -237,8 +237,10 @@ Action add_run_command(CLI::App& app) {
                   "it cannot run the scenario exactly). docs/outputs.md")
       ->type_name("auto|general|fleet");
   cmd->add_option("--mcap", args->mcap,
-                  "Also write the run as the fleet's ROS 2 topics (odometry, cmd_vel, broadcasts, the leader)\n"
-                  "at its output times in an MCAP file, for Foxglove or `ros2 bag` (docs/recording.md)")
+                  "Also write the run as the fleet's ROS 2 topics at its output times in an MCAP file, for\n"
+                  "Foxglove or `ros2 bag`: each robot's odometry (REP 105: in its odom frame, placed in the\n"
+                  "world by /tf_static), cmd_vel and broadcasts as the scenario's runtime.ros binds them,\n"
+                  "the leader, /tf (docs/recording.md)")
       ->type_name("FILE");
   cmd->add_flag("--force", args->force,
                 "Run even above the limits on output size and work (docs/reliability.md)");

@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #include "type_support.hpp"
 
@@ -87,12 +88,12 @@ Decoded<M> decode(const std::uint8_t* data, std::size_t size) noexcept {
   return {std::move(m), Refusal::none};
 }
 
-template <class M>
-std::vector<std::uint8_t> encode(const M& message, ByteOrder order) {
-  const typename detail::TypeSupport<M>::C c = detail::to_c(message);
+namespace {
+/// The C sample `c` of ops' type, serialized as Cyclone's writer sends it (header included).
+std::vector<std::uint8_t> encode_c(const void* c, const std::uint32_t* type_ops, ByteOrder order) {
   dds_ostream_t os;
   dds_ostream_init(&os, 0, 1);
-  if (!dds_stream_write_with_byte_order(&os, reinterpret_cast<const char*>(&c), ops<M>(),
+  if (!dds_stream_write_with_byte_order(&os, static_cast<const char*>(c), type_ops,
                                         order == ByteOrder::little ? DDSRT_BOSEL_LE : DDSRT_BOSEL_BE)) {
     dds_ostream_fini(&os);
     throw std::runtime_error("cannot serialize a message");
@@ -110,6 +111,18 @@ std::vector<std::uint8_t> encode(const M& message, ByteOrder order) {
   dds_ostream_fini(&os);
   return out;
 }
+}  // namespace
+
+template <class M>
+std::vector<std::uint8_t> encode(const M& message, ByteOrder order) {
+  if constexpr (std::is_same_v<M, TFMessage>) {  // a sequence: its C struct needs storage
+    const detail::TfMessageC c(message);
+    return encode_c(&c.get(), ops<M>(), order);
+  } else {
+    const typename detail::TypeSupport<M>::C c = detail::to_c(message);
+    return encode_c(&c, ops<M>(), order);
+  }
+}
 
 #define COTRACK_CDR_INSTANTIATE(M)                                                    \
   template Decoded<M> decode<M>(const std::uint8_t* data, std::size_t size) noexcept; \
@@ -123,8 +136,7 @@ COTRACK_CDR_INSTANTIATE(Clock)
 COTRACK_CDR_INSTANTIATE(Broadcast)
 COTRACK_CDR_INSTANTIATE(Ready)
 COTRACK_CDR_INSTANTIATE(Origin)
+COTRACK_CDR_INSTANTIATE(TFMessage)
 #undef COTRACK_CDR_INSTANTIATE
-// Read only: the static transforms a monitor joining late takes from the nodes' /tf_static.
-template Decoded<TFMessage> decode<TFMessage>(const std::uint8_t* data, std::size_t size) noexcept;
 
 }  // namespace cotrack::runtime::wire

@@ -27,7 +27,7 @@ struct McapRecorder::State {
 McapRecorder::McapRecorder(std::uint32_t domain_id, const std::vector<int>& robot_ids, std::filesystem::path file,
                            McapRecorderOptions options, std::string key)
     : participant_(domain_id, RosDistro::jazzy, options.security) {
-  FleetTopicOptions topics{options.robot_prefix, options.cmd_vel, options.sim_time, options.sim_time, true, false, std::nullopt};
+  FleetTopicOptions topics{options.robot_prefix, options.cmd_vel, options.sim_time, options.sim_time, true, true, std::nullopt};
   topics.bindings = options.bindings;
   state_ = std::make_unique<State>(participant_, robot_ids, topics, std::move(file), options.chunked, std::move(key));
   state_->sim_time = options.sim_time;

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "cotrack/runtime/conversions.hpp"
-#include "tf2_msgs/msg/TFMessage.h"
+#include "type_support.hpp"
 
 namespace cotrack::runtime {
 
@@ -47,24 +47,8 @@ TfWriter::TfWriter(const Participant& participant, Kind kind)
 TfWriter::~TfWriter() = default;
 
 void TfWriter::write(const wire::TFMessage& m) {
-  // The C sample's strings and sequence point into `m` and `items` for this one write.
-  std::vector<geometry_msgs_msg_dds__TransformStamped_> items(m.transforms.size());
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    const wire::TransformStamped& w = m.transforms[i];
-    geometry_msgs_msg_dds__TransformStamped_& c = items[i];
-    c.header.stamp = {w.header.stamp.sec, w.header.stamp.nanosec};
-    c.header.frame_id = const_cast<char*>(w.header.frame_id.c_str());
-    c.child_frame_id = const_cast<char*>(w.child_frame_id.c_str());
-    c.transform.translation = {w.transform.translation.x, w.transform.translation.y, w.transform.translation.z};
-    c.transform.rotation = {w.transform.rotation.x, w.transform.rotation.y, w.transform.rotation.z,
-                            w.transform.rotation.w};
-  }
-  tf2_msgs_msg_dds__TFMessage_ c;
-  std::memset(&c, 0, sizeof c);
-  c.transforms._length = c.transforms._maximum = static_cast<std::uint32_t>(items.size());
-  c.transforms._buffer = items.empty() ? nullptr : items.data();
-  c.transforms._release = false;
-  const dds_return_t rc = dds_write(writer_.get(), &c);
+  const detail::TfMessageC c(m);  // points into m for this one write
+  const dds_return_t rc = dds_write(writer_.get(), &c.get());
   if (rc < 0) throw DdsError("cannot write on " + topic_name_, rc);
 }
 

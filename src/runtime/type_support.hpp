@@ -6,6 +6,8 @@
 // from_c copies a received C struct into a C++ message.
 
 #include <algorithm>
+#include <cstdint>
+#include <vector>
 
 #include "cotrack/runtime/wire.hpp"
 #include "cotrack_msgs/msg/Broadcast.h"
@@ -118,6 +120,33 @@ inline wire::TFMessage from_c(const tf2_msgs_msg_dds__TFMessage_& c) {
   }
   return m;
 }
+
+/// A TFMessage as its C struct, whose sequence points into this object's own array and whose
+/// strings point into `m` (both valid while this object lives: one write or one encode).
+class TfMessageC {
+ public:
+  explicit TfMessageC(const wire::TFMessage& m) : items_(m.transforms.size()) {
+    for (std::size_t i = 0; i < items_.size(); ++i) {
+      const wire::TransformStamped& w = m.transforms[i];
+      geometry_msgs_msg_dds__TransformStamped_& c = items_[i];
+      c.header = to_c(w.header);
+      c.child_frame_id = c_string(w.child_frame_id);
+      c.transform.translation = to_c(w.transform.translation);
+      c.transform.rotation = {w.transform.rotation.x, w.transform.rotation.y, w.transform.rotation.z,
+                              w.transform.rotation.w};
+    }
+    c_.transforms._length = c_.transforms._maximum = static_cast<std::uint32_t>(items_.size());
+    c_.transforms._buffer = items_.empty() ? nullptr : items_.data();
+    c_.transforms._release = false;
+  }
+  TfMessageC(const TfMessageC&) = delete;
+  TfMessageC& operator=(const TfMessageC&) = delete;
+  const tf2_msgs_msg_dds__TFMessage_& get() const noexcept { return c_; }
+
+ private:
+  std::vector<geometry_msgs_msg_dds__TransformStamped_> items_;
+  tf2_msgs_msg_dds__TFMessage_ c_{};
+};
 
 /// The C type and descriptor of each message.
 template <class M> struct TypeSupport;

@@ -18,9 +18,9 @@
 //     the recording, stamped origin + t, with its pose (trajectory.csv is made of the odometry
 //     the launch heard: at an output time it is the message stamped there), and each broadcast
 //     of a sample at an output time carries that odometry's pose, shifted (lockstep sim time).
-//     A robot's odometry is REP 105's, in <prefix>I/odom from zero where its base booted — at
-//     its scenario pose P — so its world pose is P ⊕ q, computed here from the scenario's own
-//     numbers (to rounding: 1e-12).
+//   In both, a robot's odometry is REP 105's, in <prefix>I/odom from zero where its base booted
+//   — at its scenario pose P, which /tf_static's world → <prefix>I/odom must say exactly — so its
+//   world pose is P ⊕ q, computed here from the scenario's own numbers (to rounding: 1e-12).
 // Exit status 0 if everything holds, 1 with the failures listed otherwise.
 
 import { readFileSync } from "node:fs";
@@ -81,7 +81,7 @@ for (const [id, channel] of reader.channelsById) {
   check(schema !== undefined, `${channel.topic}: no schema ${channel.schemaId}`);
   if (!schema) continue;
   check(schema.encoding === "ros2msg", `${schema.name}: schema encoding ${schema.encoding}`);
-  check(/^[a-z_]+\/msg\/[A-Za-z0-9]+$/.test(schema.name), `schema name ${schema.name} is not pkg/msg/Type`);
+  check(/^[a-z][a-z0-9_]*\/msg\/[A-Za-z0-9]+$/.test(schema.name), `schema name ${schema.name} is not pkg/msg/Type`);
   const definition = new TextDecoder().decode(schema.data);
   decoders.set(id, new MessageReader(parseMessageDefinition(definition, { ros2: true })));
 }
@@ -172,6 +172,24 @@ const odomAt = new Map();
 for (const r of new Set(rows.map((x) => x.robot)))
   for (const o of byTopic.get(odomOf(r)) ?? []) odomAt.set(`${r}@${nsOf(o.value.header.stamp) - origin}`, o);
 
+// /tf_static: world → <prefix>I/odom stands at robot I's scenario pose, where its base booted
+// (a run writes it once; in a launch each node process publishes its robots').
+const staticOrigins = new Map();
+for (const m of byTopic.get("/tf_static") ?? [])
+  for (const tr of m.value.transforms) staticOrigins.set(tr.child_frame_id, tr);
+for (const r of new Set(rows.map((x) => x.robot).filter((x) => x !== 0))) {
+  const tr = staticOrigins.get(`${prefix}${r}/odom`);
+  if (!tr) {
+    fail(`/tf_static: no transform world → ${prefix}${r}/odom`);
+    continue;
+  }
+  const [px, py, pt] = poses.get(r);
+  const q = tr.transform.rotation;
+  check(tr.header.frame_id === "world" && tr.transform.translation.x === px && tr.transform.translation.y === py &&
+        angleNear(yawOf(q), pt, 1e-15),
+    `/tf_static: ${tr.header.frame_id} → ${tr.child_frame_id} at (${tr.transform.translation.x}, ${tr.transform.translation.y}, ${yawOf(q)}), the scenario's pose (${px}, ${py}, ${pt})`);
+}
+
 let compared = 0;
 for (const row of rows) {
   const o = odomAt.get(`${row.robot}@${ns(row.t)}`);
@@ -180,7 +198,7 @@ for (const row of rows) {
     continue;
   }
   const p = o.value.pose.pose;
-  const inOdom = launch && row.robot !== 0;  // REP 105: the base's own odom frame
+  const inOdom = row.robot !== 0;  // REP 105: the base's own odom frame
   const w = inOdom ? worldOf(row.robot, { x: p.position.x, y: p.position.y, o: p.orientation })
                    : { x: p.position.x, y: p.position.y, yaw: yawOf(p.orientation) };
   const near = (a, b) => (inOdom ? Math.abs(a - b) <= 1e-12 : a === b);

@@ -22,6 +22,7 @@
 #include "cotrack/runtime/domain.hpp"
 #include "cotrack/runtime/mcap_recorder.hpp"
 #include "cotrack/runtime/ros2_mcap.hpp"
+#include "cotrack/runtime/ros_bindings.hpp"
 #include "cotrack/runtime/run_recording.hpp"
 #include "cotrack/io/scenario_file.hpp"
 #include "cotrack/sim/run.hpp"
@@ -246,7 +247,8 @@ TEST(McapRecorder, RecordsEverySampleAsItWasSent) {
 }
 
 /// The topics and message counts of `cotrack run --mcap` on the paper scenario (1 s) with `sets`.
-ReadBack recorded_run(const std::vector<std::string>& sets, std::size_t* outputs, RunRecordingOptions options = {}) {
+ReadBack recorded_run(const std::vector<std::string>& sets, std::size_t* outputs, RunRecordingOptions options = {},
+                      std::vector<std::vector<Pose>>* poses = nullptr) {
   std::vector<std::string> all{"simulation.t_final=1"};
   all.insert(all.end(), sets.begin(), sets.end());
   const Scenario s =
@@ -257,6 +259,7 @@ ReadBack recorded_run(const std::vector<std::string>& sets, std::size_t* outputs
   stream_run(s, [&](const Sample& x) {
     rec.add(x);
     ++*outputs;
+    if (poses) poses->emplace_back(x.poses.begin(), x.poses.end());  // a Sample views the run's arrays
   });
   rec.close();
   ReadBack r = read_back(file);
@@ -299,6 +302,90 @@ TEST(RunRecording, CmdVelAsTwistStampedCarriesTheBaseFrameAndTheOutputTime) {
   EXPECT_EQ(d.message->header.frame_id, "tb3_2/base_link");
   EXPECT_EQ(d.message->header.stamp.sec, 0);
   EXPECT_EQ(d.message->header.stamp.nanosec, 200'000'000u);  // output 5: t = 0.2 s
+}
+
+/// The one message of `topic` decoded as M.
+template <class M>
+M decoded(const ReadBack& r, const std::string& topic, std::size_t at) {
+  const Bytes& b = r.by_topic.at(topic).at(at);
+  const auto d = wire::decode<M>(b.data(), b.size());
+  EXPECT_TRUE(d.message) << topic;
+  return d.message ? *d.message : M{};
+}
+
+double yaw_of(const wire::Quaternion& q) { return yaw_from_quaternion(q).value_or(NAN); }
+Pose pose_of(const wire::Pose& p) { return {p.position.x, p.position.y, yaw_of(p.orientation)}; }
+
+// REP 105, the default binding: each robot's odometry is in its own odom frame, from zero where
+// it stood at t = 0, and /tf_static says where that frame stands in the world — so that the world
+// pose the run computed is, to rounding, the static origin ⊕ the recorded odometry, as a node
+// reads a real base (runtime/ros_bindings.hpp).
+TEST(RunRecording, OdometryIsInEachRobotsOdomFrameFromZeroAndTfStaticPlacesItInTheWorld) {
+  std::size_t n = 0;
+  std::vector<std::vector<Pose>> poses;
+  const ReadBack r = recorded_run({}, &n, {}, &poses);
+  ASSERT_EQ(poses.size(), n);
+  ASSERT_EQ(r.by_topic.at("/tf_static").size(), 1u);
+  const auto statics = decoded<wire::TFMessage>(r, "/tf_static", 0);
+  ASSERT_EQ(statics.transforms.size(), 4u);
+  EXPECT_EQ(r.by_topic.at("/tf").size(), 2 * n);  // the leader's and the bases' per output time
+  for (int id = 1; id <= 4; ++id) {
+    const std::string ns = "robot" + std::to_string(id);
+    const wire::TransformStamped& o = statics.transforms[static_cast<std::size_t>(id - 1)];
+    EXPECT_EQ(o.header.frame_id, "world");
+    ASSERT_EQ(o.child_frame_id, ns + "/odom");
+    const Pose origin{o.transform.translation.x, o.transform.translation.y, yaw_of(o.transform.rotation)};
+    const Pose& start = poses[0][static_cast<std::size_t>(id)];
+    EXPECT_NEAR(origin.x, start.x, 1e-15);
+    EXPECT_NEAR(origin.y, start.y, 1e-15);
+    EXPECT_NEAR(std::remainder(origin.theta - start.theta, 2 * M_PI), 0.0, 1e-15);
+    for (std::size_t k : {std::size_t{0}, std::size_t{5}, n - 1}) {
+      const auto odom = decoded<wire::Odometry>(r, "/" + ns + "/odom", k);
+      EXPECT_EQ(odom.header.frame_id, ns + "/odom");
+      EXPECT_EQ(odom.child_frame_id, ns + "/base_link");
+      const Pose q = pose_of(odom.pose.pose);
+      if (k == 0) {  // the base booted here
+        EXPECT_NEAR(q.x, 0.0, 1e-15);
+        EXPECT_NEAR(q.y, 0.0, 1e-15);
+        EXPECT_NEAR(q.theta, 0.0, 1e-15);
+      }
+      const Pose world = compose(origin, q);
+      const Pose& truth = poses[k][static_cast<std::size_t>(id)];
+      EXPECT_NEAR(world.x, truth.x, 1e-12) << ns << " at output " << k;
+      EXPECT_NEAR(world.y, truth.y, 1e-12) << ns << " at output " << k;
+      EXPECT_NEAR(std::remainder(world.theta - truth.theta, 2 * M_PI), 0.0, 1e-12) << ns << " at output " << k;
+    }
+  }
+}
+
+// Bindings of the scenario's own: a namespace, a world-frame odometry, motion capture. Each
+// robot's topics are what its binding names, of the type it says, in its frame.
+TEST(RunRecording, EachRobotsTopicsTypesAndFramesAreItsBindings) {
+  std::size_t n = 0;
+  std::vector<std::vector<Pose>> poses;
+  const ReadBack r = recorded_run({"robots[0].ros.namespace=tb3_0", "robots[0].ros.cmd_vel.type=twist-stamped",
+                                   "robots[1].ros.pose.source=world",
+                                   "robots[2].ros.pose={source: pose, topic: /vrpn_mocap/r3/pose}"},
+                                  &n, {}, &poses);
+  EXPECT_EQ(r.type_of_topic.at("/tb3_0/odom"), "nav_msgs/msg/Odometry");
+  EXPECT_EQ(r.type_of_topic.at("/tb3_0/cmd_vel"), "geometry_msgs/msg/TwistStamped");
+  EXPECT_EQ(decoded<wire::TwistStamped>(r, "/tb3_0/cmd_vel", 3).header.frame_id, "tb3_0/base_link");
+  EXPECT_EQ(r.type_of_topic.at("/robot2/cmd_vel"), "geometry_msgs/msg/Twist");
+  EXPECT_EQ(r.type_of_topic.count("/robot1/odom"), 0u);
+  EXPECT_EQ(r.by_topic.at("/tb3_0/cotrack/broadcast").size(), n);
+  // robot 2: world-frame odometry, the run's pose itself; robot 3: PoseStamped in the world.
+  const auto w = decoded<wire::Odometry>(r, "/robot2/odom", 7);
+  EXPECT_EQ(w.header.frame_id, "world");
+  EXPECT_EQ(w.pose.pose.position.x, poses[7][2].x);
+  EXPECT_EQ(r.type_of_topic.at("/vrpn_mocap/r3/pose"), "geometry_msgs/msg/PoseStamped");
+  const auto m = decoded<wire::PoseStamped>(r, "/vrpn_mocap/r3/pose", 7);
+  EXPECT_EQ(m.header.frame_id, "world");
+  EXPECT_EQ(m.pose.position.y, poses[7][3].y);
+  // Only the odometry frames (tb3_0's and robot 4's) stand on /tf_static.
+  const auto statics = decoded<wire::TFMessage>(r, "/tf_static", 0);
+  ASSERT_EQ(statics.transforms.size(), 2u);
+  EXPECT_EQ(statics.transforms[0].child_frame_id, "tb3_0/odom");
+  EXPECT_EQ(statics.transforms[1].child_frame_id, "robot4/odom");
 }
 
 TEST(McapRecorder, ARecorderNotClosedLeavesNoFile) {

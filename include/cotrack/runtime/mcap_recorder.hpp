@@ -5,7 +5,9 @@
 // Subscribed, on a participant of its own, for robots I of the scenario and the leader:
 //   rt/<prefix>I/odom, rt/<prefix>I/cmd_vel (Twist or TwistStamped), rt/<prefix>I/cotrack/broadcast,
 //   rt/<prefix>I/cotrack/started (a node's announcement, transient-local), rt/leader/odom,
-//   rt/leader/cotrack/broadcast, rt/cotrack/origin, and under sim time rt/clock and
+//   rt/leader/cotrack/broadcast, rt/cotrack/origin, rt/tf (the bases' odom → base_link, the
+//   leader's world → leader/base_link), rt/tf_static (each node's world → <prefix>I/odom: where
+//   the robot's odometry stands in the world, REP 105), and under sim time rt/clock and
 //   rt/<prefix>I/cotrack/ready.
 // Each sample is stored as the bytes it arrived in (dds_takecdr: the serialized payload with its
 // 4-byte encapsulation header, which is what rosbag2 stores), undecoded and unchecked: a
@@ -18,7 +20,7 @@
 //
 // QoS: every reader subscribes best effort, volatile, keep-last 1000: it matches any publisher
 // and never slows a reliable one down. The transient-local topics (the origin, the nodes'
-// started) are read reliable and transient-local, so that what was sent before the recorder
+// started, /tf_static) are read reliable and transient-local, so that what was sent before the recorder
 // matched is had too. The channels' offered_qos_profiles are the
 // profiles cotrack's processes publish with (runtime/dds.hpp), not discovered from the writers.
 //

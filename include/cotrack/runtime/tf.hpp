@@ -8,8 +8,8 @@
 //          │                                 odom → base_link on /tf, from its base (the plant)
 //          └─ leader/base_link               the leader's reference pose, on /tf, from the leader
 //
-// Today the plant's odometry is in the world frame, so world → <ns>/odom is the identity
-// (per-robot odometry origins come with the per-robot bindings of issue 20 §1).
+// Each robot's world → odom is where its odometry starts in the world: its binding's
+// odom_origin, or fixed by its node from the first odometry (runtime/ros_bindings.hpp).
 // /tf_static: reliable, transient-local, keep-last 1, as tf2_ros's StaticTransformBroadcaster:
 // one message holds all of a publisher's static transforms. /tf: reliable, volatile,
 // keep-last 100. No transform is stamped after the moment it is published (a TF from the
