@@ -39,10 +39,12 @@ LyapunovRow LyapunovMonitor::add(const Sample& sample) {
   // violations are counted only where the paper proves the claim. A margin that is not
   // finite (a side was not) is no comparison.
   auto update = [](ClaimCheck& c, double margin, double t) {
+    c.last_margin = NAN;
     if (!std::isfinite(margin)) {
       ++c.not_compared;
       return;
     }
+    c.last_margin = margin;
     ++c.comparisons;
     if (c.applies && margin > 0) ++c.violations;
     if (margin > c.worst_margin) c.worst_margin = margin, c.worst_at_s = t;

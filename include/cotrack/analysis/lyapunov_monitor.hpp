@@ -40,6 +40,10 @@ struct ClaimCheck {
   std::size_t violations = 0;     ///< failed comparisons, counted only where the claim applies
   double worst_margin = -HUGE_VAL;  ///< over the comparisons (−∞ if none): > 0 means violated
   double worst_at_s = 0.0;        ///< time of the worst margin
+  /// The margin of the latest comparison (NaN before the first, or when the latest sample was
+  /// no comparison): what a caller watching the run as it goes (`cotrack monitor`'s rule
+  /// lyapunov) states as the broken comparison's two sides.
+  double last_margin = NAN;
 
   /// The claim applies, was compared at least once, and never failed.
   bool held() const noexcept { return applies && comparisons > 0 && violations == 0; }
