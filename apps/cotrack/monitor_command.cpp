@@ -43,6 +43,8 @@ struct MonitorArgs {
   std::vector<std::string> robustness;
   double twin_limit = std::numeric_limits<double>::quiet_NaN();
   bool no_twin = false;
+  double loss = 0.0;
+  std::uint64_t seed = 0;
 };
 
 std::vector<std::string> parse_fail_on(const std::string& text) {
@@ -83,6 +85,8 @@ int run(const MonitorArgs& a) {
   for (const std::string& f : a.robustness) runtime::read_breaking_point(f, theory);
   if (!std::isnan(a.twin_limit)) theory.twin_limit = a.twin_limit;
   theory.twin = !a.no_twin;
+  if (!(a.loss >= 0 && a.loss <= 1)) throw InputError({"--loss", 0, ""}, "expected a probability in [0, 1]");
+  if (a.loss > 0) theory.fleet_loss = runtime::TheoryOptions::FleetLoss{a.loss, a.seed};
   runtime::MonitorOptions o;
   o.domain = runtime::resolve_domain_id(a.dds.domain);
   o.ros_distro = a.dds.ros_distro;
@@ -103,7 +107,11 @@ int run(const MonitorArgs& a) {
   std::set<std::string> fired;
   auto on_event = [&](const runtime::MonitorEvent& e) {
     fired.insert(e.rule);
-    if (!e.detail.empty())
+    if (!e.detail.empty() && e.rule != "foreign")  // the claim broken (lyapunov): both sides, and which
+      fmt::print(stderr, "cotrack monitor: t = {:.3f} s: {} {}{}: {:.6g} > {:.6g}: {}\n", e.t_s, e.rule,
+                 e.robot == 0 ? "leader" : "robot ", e.robot == 0 ? std::string() : std::to_string(e.robot), e.value,
+                 e.limit, e.detail);
+    else if (!e.detail.empty())
       fmt::print(stderr, "cotrack monitor: t = {:.3f} s: {} {}{}: {}\n", e.t_s, e.rule, e.robot == 0 ? "leader" : "robot ",
                  e.robot == 0 ? std::string() : std::to_string(e.robot), e.detail);
     else
@@ -123,11 +131,19 @@ int run(const MonitorArgs& a) {
              limits.sampling_tolerance_s, limits.error_limit);
   {
     const auto lim = monitor.theory().sampling_limit_s();
-    fmt::print("cotrack monitor: sampling limit {} ({}); loss breaking point {}; twin {}\n",
+    const runtime::MonitorTheory& th = monitor.theory();
+    fmt::print("cotrack monitor: sampling limit {} ({}); delay breaking point {}; loss breaking point {}; lyapunov {}; "
+               "twin {}\n",
                lim ? fmt::format("{:.6g} s", *lim) : std::string("none"),
                theory.empirical_limit_s ? "empirical, --analysis" : "theta limit",
+               theory.delay_breaking_point_s ? fmt::format("{:g} s", *theory.delay_breaking_point_s)
+                                             : std::string("none (ages reported)"),
                theory.loss_breaking_point ? fmt::format("{:g}", *theory.loss_breaking_point) : std::string("none"),
-               theory.twin ? "running alongside" : "off");
+               th.lyapunov_applies() ? std::string("checked") : "not applicable (" + th.lyapunov_why_not() + ")",
+               !theory.twin        ? std::string("off")
+               : theory.fleet_loss ? fmt::format("running alongside, losing {:g} of what each node receives (seed {})",
+                                                 theory.fleet_loss->probability, theory.fleet_loss->seed)
+                                   : std::string("running alongside"));
   }
   std::fflush(stdout);
   if (!o.security.properties.empty()) info("cotrack monitor: secured as " + o.security.enclave);
@@ -163,15 +179,22 @@ Action add_monitor_command(CLI::App& app) {
       "the intervals against the theta-limit or analyze's empirical limit (--analysis), loss\n"
       "against a robustness study's breaking point (--robustness), omega0's persistent excitation\n"
       "against Assumption 2's mu, wheel saturation and close approaches (a drive, a safety radius),\n"
-      "and a digital twin: the in-process run of the scenario, its E(t) against the observed.\n"
-      "Rules: stale, sampling, loss, pe, saturation, approach, twin, error, foreign (docs/runtime.md).\n"
+      "the age of each sender's messages against a delay study's breaking point (--robustness),\n"
+      "the claims the Lyapunov functions certify where they apply (V0 contracting by rho^2 per sample\n"
+      "for the sampled law with T0 < T1*), and a digital twin: the in-process run of the scenario,\n"
+      "its E(t) against the observed (with the nodes' seeded --loss when given).\n"
+      "Rules: stale, sampling, age, loss, lyapunov, pe, saturation, approach, twin, error, foreign\n"
+      "(docs/runtime.md).\n"
       "Waits for a fleet that has not started yet; runs until --duration, SIGINT/SIGTERM or the\n"
       "fleet goes quiet.\n\n"
       "Examples:\n"
       "  cotrack monitor scenarios/paper.yaml --domain 7 --events events.jsonl --report monitor.json\n"
       "  cotrack monitor --sim-time --duration 10 --fail-on stale,error\n"
       "  cotrack analyze --json a.json && cotrack monitor --analysis a.json \\\n"
-      "      --robustness docs/robustness/loss.csv --fail-on sampling,loss,twin\n"
+      "      --robustness docs/robustness/loss.csv --robustness docs/robustness/delay.csv \\\n"
+      "      --fail-on sampling,age,loss,twin\n"
+      "  cotrack monitor --sim-time --set controller.period=0.02 --fail-on lyapunov   # T0 < T1*: (sp-rho) applies\n"
+      "  cotrack monitor --sim-time --loss 0.3 --seed 7   # the fleet of cotrack launch --loss 0.3 --seed 7\n"
       "  ROS_SECURITY_ENABLE=true ROS_SECURITY_KEYSTORE=keys cotrack monitor --ros-args --enclave /cotrack/monitor");
   add_scenario_options(cmd, args->scenario);
   cmd->add_flag("--sim-time", args->sim_time, "Follow rt/clock (as ROS 2's use_sim_time) instead of the system clock");
@@ -199,8 +222,8 @@ Action add_monitor_command(CLI::App& app) {
                   "the end) to this JSON file")
       ->type_name("FILE");
   cmd->add_option("--fail-on", args->fail_on,
-                  "Exit 1 if an alarm of one of these rules fired (comma-separated: stale, sampling, loss,\n"
-      "pe, saturation, approach, twin, error, foreign)")
+                  "Exit 1 if an alarm of one of these rules fired (comma-separated: stale, sampling, age,\n"
+                  "loss, lyapunov, pe, saturation, approach, twin, error, foreign)")
       ->type_name("RULE,...");
   cmd->add_option("--analysis", args->analysis,
                   "Rule sampling: also an interval above analyze's empirical limit, read from this\n"
@@ -209,13 +232,20 @@ Action add_monitor_command(CLI::App& app) {
   cmd->add_option("--robustness", args->robustness,
                   "A `cotrack sweep` CSV of a robustness study (docs/robustness.md) with a network.loss or\n"
                   "network.delay column: its breaking point (first value whose median final_error > 0.1 m)\n"
-                  "is the limit of rule loss (loss), or reported against the message ages (delay). Repeatable")
+                  "is the limit of rule loss (loss) or of rule age (delay: a broadcast older on arrival).\n"
+                  "Repeatable")
       ->type_name("FILE");
   cmd->add_option("--twin-limit", args->twin_limit,
                   "Rule twin: |E observed - E of the in-process run| allowed (default: a tenth of what data\n"
                   "one sample old costs, the twin run again with network.delay = T0)")
       ->type_name("E");
   cmd->add_flag("--no-twin", args->no_twin, "Do not run the digital twin (no rule twin)");
+  cmd->add_option("--loss", args->loss,
+                  "The fleet's nodes drop this fraction of the broadcasts they receive, seeded (as `cotrack\n"
+                  "launch --loss P --seed S`): the twin runs with network.loss = P, seed = S and so loses the\n"
+                  "same messages (default 0: the scenario's own network section)")
+      ->type_name("P");
+  cmd->add_option("--seed", args->seed, "Seed of --loss, the launch's --seed (default 0)")->type_name("S");
   cmd->add_option("--cmd-vel", args->cmd_vel,
                   "cmd_vel's shape, twist (default) or twist-stamped: read for rule saturation when a robot\n"
                   "has a drive; the monitor also watches who writes on each robot's cmd_vel (rule foreign)")

@@ -49,7 +49,8 @@ void FleetMonitor::on_odometry(int node, double t_s, double x, double y, double 
   tracks_[static_cast<std::size_t>(node)].add(t_s, x, y, wrapped_yaw, u);
 }
 
-bool FleetMonitor::on_broadcast(int robot, std::int64_t k, double stamp_s, double taken_s) {
+bool FleetMonitor::on_broadcast(int robot, std::int64_t k, double stamp_s, double taken_s,
+                                std::optional<double> age_s) {
   const std::size_t i = sender_index(robot);
   if (i == senders_.size() || !std::isfinite(stamp_s)) return false;
   SenderState& st = state_[i];
@@ -82,7 +83,7 @@ bool FleetMonitor::on_broadcast(int robot, std::int64_t k, double stamp_s, doubl
   }
   {
     std::vector<MonitorEvent> fired;
-    theory_->on_broadcast(i, k, stamp_s, interval, fired);
+    theory_->on_broadcast(i, k, stamp_s, interval, age_s.value_or(taken_s - stamp_s), fired);
     events_.insert(events_.end(), fired.begin(), fired.end());
     pending_.insert(pending_.end(), fired.begin(), fired.end());
   }

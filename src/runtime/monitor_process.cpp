@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "cotrack/runtime/clock.hpp"
@@ -123,11 +124,17 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
     if (!unheard.empty()) what.push_back("no odometry on " + fmt::format("{}", fmt::join(unheard, ", ")));
     return fmt::format("{}", fmt::join(what, ", "));
   };
+  // The fleet's clock at the previous look (sim time): a broadcast taken now was not there
+  // then, so it arrived at that clock or later — its age on arrival is at least that − its
+  // stamp (rule age). The clock at this look would bound it from above, but by the monitor's
+  // own lag too: an unpaced lockstep fleet runs ahead of it (0.12 s measured on the paper).
+  double previous_look_s = std::numeric_limits<double>::quiet_NaN();
   // Everything waiting, into the monitor; returns the fleet's clock now (seconds since the
   // origin; -inf before the first /clock).
   auto take = [&]() -> double {
     const std::optional<std::int64_t> now = clock.now_ns();
     const double now_s = now ? 1e-9 * static_cast<double>(*now - origin->ns) : -std::numeric_limits<double>::infinity();
+    const double arrived_after_s = std::exchange(previous_look_s, std::isfinite(now_s) ? now_s : NAN);
     odom_origins.update(inputs);
     for (std::size_t r = 0; r < odom.size(); ++r)
       for (const HeardPose& m : odom[r].take()) {
@@ -149,7 +156,10 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
         // When the monitor heard it, on the fleet's clock: sim time has no finer clock than
         // the newest /clock; the system clock's is DDS's take time.
         const double taken_s = o.sim_time ? now_s : 1e-9 * static_cast<double>(m.taken_at_ns - origin->ns);
-        monitor.on_broadcast(m.message.robot_id, m.message.k, stamp_s, taken_s);
+        // Its age on arrival: on the system clock the take time − the stamp (the monitor's
+        // wake-up adds to it); under sim time the lower bound above.
+        monitor.on_broadcast(m.message.robot_id, m.message.k, stamp_s, taken_s,
+                             o.sim_time ? arrived_after_s - stamp_s : taken_s - stamp_s);
       }
     for (auto& [i, r] : commands)
       for (const auto& c : r.take())  // a command counts from when the monitor took it

@@ -98,6 +98,11 @@ nlohmann::ordered_json monitor_report_json(const Scenario& s, bool sim_time, con
   }
   j["alarms"] = alarms;
   j["theory"] = m.theory().summary_json();
+  j["theory"]["age"]["measure"] =
+      sim_time ? "a lower bound: the fleet's clock at the monitor's look before it took the broadcast - its stamp "
+                 "(the monitor's own lag behind the fleet does not enter; a delay shorter than one look is not seen)"
+               : "an upper bound: the monitor's take time - its stamp, on the system clock (the monitor's wake-up adds "
+                 "to it)";
   j["fail_on"] = fail_on;
   j["failed"] = failed;
   j["rejected_messages"] = outcome.rejected;

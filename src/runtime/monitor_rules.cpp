@@ -52,6 +52,18 @@ std::vector<double> twin_errors(const Scenario& s) {
 
 }  // namespace
 
+Scenario twin_scenario(const Scenario& s, const TheoryOptions& options) {
+  Scenario twin = s;
+  if (options.fleet_loss && options.fleet_loss->probability > 0) {
+    // As `cotrack launch`'s reference: the nodes drop on receipt with the simulator's channel,
+    // on the same key (sender, receiver, k) and seed, so the twin loses the same messages.
+    twin.imperfections.network.loss_model = LossModel::bernoulli;
+    twin.imperfections.network.loss_probability = options.fleet_loss->probability;
+    twin.seed = options.fleet_loss->seed;
+  }
+  return twin;
+}
+
 double empirical_limit_of_analysis(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError({path, 0, ""}, "cannot read the file");
@@ -120,10 +132,18 @@ MonitorTheory::MonitorTheory(const Scenario& s, const std::vector<int>& senders,
   analysis::AnalyzeOptions ao;
   ao.empirical_limit = false;  // the empirical limit is analyze's to search (--analysis reads it)
   analysis_ = analysis::analyze_scenario(s, ao);
-  if (analysis_.constants)
+  if (analysis_.constants) {
     lyapunov_monitor_.emplace(s, analysis_);
-  else
+    // Rule lyapunov watches the claims the library proves for this run; none: why not, each.
+    const analysis::LyapunovChecks& c = lyapunov_monitor_->checks();
+    if (!c.omega_nonincreasing.applies && !c.v0_contraction.applies && !c.kexp_bound.applies)
+      for (const analysis::ClaimCheck* k : {&c.v0_contraction, &c.omega_nonincreasing, &c.kexp_bound})
+        lyapunov_why_not_ += (lyapunov_why_not_.empty() ? "" : "; ") + k->why_not;
+  } else {
     for (const std::string& u : analysis_.unavailable) lyapunov_reason_ += (lyapunov_reason_.empty() ? "" : "; ") + u;
+    lyapunov_why_not_ = "no Lyapunov functions: " + lyapunov_reason_;
+  }
+  age_bad_.assign(senders.size(), false);
   for (int j : senders) senders_.push_back(SenderTheory{.robot = j});
   heard_k_.resize(senders.size());
   interval_bad_.assign(senders.size(), false);
@@ -140,7 +160,7 @@ MonitorTheory::MonitorTheory(const Scenario& s, const std::vector<int>& senders,
   if (options.twin) {
     // In the background, so the monitor's readers are up before a fleet starting at once
     // sends its first samples; joined at the first comparison.
-    twin_future_ = std::async(std::launch::async, [s, lim = options.twin_limit]() {
+    twin_future_ = std::async(std::launch::async, [s = twin_scenario(s, options), lim = options.twin_limit]() {
       Twin t;
       try {
         t.E = twin_errors(s);
@@ -193,13 +213,25 @@ std::optional<double> MonitorTheory::sampling_limit_s() const noexcept {
 }
 
 void MonitorTheory::fire(std::vector<MonitorEvent>& out, double t, int robot, const char* rule, double value,
-                         double limit) {
-  out.push_back(MonitorEvent{t, robot, rule, value, limit});
+                         double limit, std::string detail) {
+  out.push_back(MonitorEvent{t, robot, rule, value, limit, std::move(detail)});
 }
 
 void MonitorTheory::on_broadcast(std::size_t i, std::int64_t k, double stamp_s, std::optional<double> interval_s,
-                                 std::vector<MonitorEvent>& out) {
+                                 double age_s, std::vector<MonitorEvent>& out) {
   SenderTheory& st = senders_[i];
+  if (std::isfinite(age_s)) {
+    st.ages_s.push_back(age_s);
+    if (options_.delay_breaking_point_s) {
+      if (age_s > *options_.delay_breaking_point_s + kRuleEps) {
+        ++v_age_;
+        if (!age_bad_[i]) fire(out, stamp_s, st.robot, "age", age_s, *options_.delay_breaking_point_s);
+        age_bad_[i] = true;
+      } else {
+        age_bad_[i] = false;
+      }
+    }
+  }
   if (interval_s) {
     st.max_interval_s = std::max(st.max_interval_s, *interval_s);
     if (const std::optional<double> lim = sampling_limit_s()) {
@@ -252,7 +284,11 @@ void MonitorTheory::on_command(int robot, double t_s, const Velocity& command, s
 
 void MonitorTheory::on_sample(std::int64_t k, const Sample& s, double max_error, std::vector<MonitorEvent>& out) {
   const double t = s.t;
-  if (lyapunov_monitor_) lyapunov_rows_.push_back(lyapunov_monitor_->add(s));
+  if (lyapunov_monitor_) {
+    const analysis::LyapunovChecks before = lyapunov_monitor_->checks();
+    lyapunov_rows_.push_back(lyapunov_monitor_->add(s));
+    check_lyapunov(before, lyapunov_rows_.back(), out);
+  }
   // pe: the trapezoid over the last pe_intervals_ intervals of the leader's ω0 at t_k.
   if (pe_mu_) {
     const double w = s.inputs[0].omega;
@@ -304,7 +340,53 @@ void MonitorTheory::on_sample(std::int64_t k, const Sample& s, double max_error,
   }
 }
 
+void MonitorTheory::check_lyapunov(const analysis::LyapunovChecks& before, const analysis::LyapunovRow& row,
+                                   std::vector<MonitorEvent>& out) {
+  if (!lyapunov_applies()) return;
+  const analysis::LyapunovChecks& now = lyapunov_monitor_->checks();
+  // The library's comparison of this sample, if one of the claims that apply made one: its
+  // margin is (left side − right side), so the right side is the left − the margin.
+  struct Claim {
+    const analysis::ClaimCheck& was;
+    const analysis::ClaimCheck& is;
+    double left;
+    const char* name;
+    bool ratio;  ///< the K-exponential check's margin is norm/bound − 1
+  };
+  const Claim claims[] = {
+      {before.v0_contraction, now.v0_contraction, row.V0, "V0(t_k+m) <= rho^2m V0(t_k) (sp-rho)", false},
+      {before.omega_nonincreasing, now.omega_nonincreasing, row.Omega, "Omega non-increasing (der-omega)", false},
+      {before.kexp_bound, now.kexp_bound, row.norm, "norm <= M0 exp(-C3 t) (Theorem 2)", true},
+  };
+  bool compared = false, broken = false;
+  for (const Claim& c : claims) {
+    if (!c.is.applies || c.is.comparisons == c.was.comparisons) continue;
+    compared = true;
+    if (c.is.violations == c.was.violations) continue;
+    ++v_lyapunov_;
+    if (!lyapunov_bad_ && !broken)
+      fire(out, row.t, 0, "lyapunov", c.left, c.ratio ? row.kexp_bound : c.left - c.is.last_margin, c.name);
+    broken = true;
+  }
+  if (compared) lyapunov_bad_ = broken;
+}
+
+nlohmann::ordered_json MonitorTheory::lyapunov_rule_json() const {
+  nlohmann::ordered_json claims = nlohmann::ordered_json::array();
+  if (lyapunov_monitor_) {
+    const analysis::LyapunovChecks& c = lyapunov_monitor_->checks();
+    if (c.v0_contraction.applies) claims.push_back("v0_contraction");
+    if (c.omega_nonincreasing.applies) claims.push_back("omega_nonincreasing");
+    if (c.kexp_bound.applies) claims.push_back("kexp_bound");
+  }
+  nlohmann::ordered_json r = {{"applies", lyapunov_applies()}, {"claims", claims}};
+  if (!lyapunov_applies()) r["why_not"] = lyapunov_why_not_;
+  return r;
+}
+
 std::uint64_t MonitorTheory::violations(const std::string& rule) const {
+  if (rule == "age") return v_age_;
+  if (rule == "lyapunov") return v_lyapunov_;
   if (rule == "sampling") return v_sampling_;
   if (rule == "loss") return v_loss_;
   if (rule == "pe") return v_pe_;
@@ -324,9 +406,10 @@ nlohmann::ordered_json MonitorTheory::summary_json() const {
                     {"norm", r.norm}, {"kexp_bound", r.kexp_bound}};
     }
     l["checks"] = lyapunov_checks_json(lyapunov_monitor_->checks());
+    l["rule"] = lyapunov_rule_json();
     j["lyapunov"] = l;
   } else {
-    j["lyapunov"] = {{"available", false}, {"reason", lyapunov_reason_}};
+    j["lyapunov"] = {{"available", false}, {"reason", lyapunov_reason_}, {"rule", lyapunov_rule_json()}};
   }
   nlohmann::ordered_json per = nlohmann::ordered_json::array();
   for (const SenderTheory& st : senders_) {
@@ -350,6 +433,22 @@ nlohmann::ordered_json MonitorTheory::summary_json() const {
                           {"delay_breaking_point_s", number_or_null(options_.delay_breaking_point_s)},
                           {"loss_window", kLossWindow},
                           {"senders", per}};
+  {
+    // Per edge j → i: the ages of j's broadcasts as the monitor received them (every edge out
+    // of j shares them: the monitor sees one copy, not each receiver's).
+    nlohmann::ordered_json edges = nlohmann::ordered_json::array();
+    for (const Edge& e : scenario_.graph.edges())
+      for (const SenderTheory& st : senders_)
+        if (st.robot == e.from)
+          edges.push_back({{"from", e.from},
+                           {"to", e.to},
+                           {"ages", st.ages_s.size()},
+                           {"max_age_s", number_or_null(quantile(st.ages_s, 1.0))},
+                           {"p99_age_s", number_or_null(quantile(st.ages_s, 0.99))}});
+    j["age"] = {{"delay_breaking_point_s", number_or_null(options_.delay_breaking_point_s)},
+                {"checked", options_.delay_breaking_point_s.has_value()},
+                {"edges", edges}};
+  }
   j["pe"] = {{"T_s", number_or_null(pe_T_)},
              {"mu", number_or_null(pe_mu_)},
              {"window_intervals", pe_intervals_},
@@ -383,6 +482,20 @@ nlohmann::ordered_json MonitorTheory::summary_json() const {
                    {"max_difference_at_s", twin_max_at_}};
     else
       j["twin"] = {{"available", false}, {"reason", tw.why_not}};
+    // What loss the twin ran with, and what the monitor measured on the wire that it does not
+    // model (rule loss).
+    const Scenario ts = twin_scenario(scenario_, options_);
+    double wire = 0;
+    for (const SenderTheory& st : senders_) wire = std::max(wire, st.max_window_loss);
+    const NetworkSpec& net = ts.imperfections.network;
+    j["twin"]["loss_modelled"] = !net.has_loss()                        ? nlohmann::ordered_json(0.0)
+                                 : net.loss_model == LossModel::bernoulli ? nlohmann::ordered_json(net.loss_probability)
+                                                                          : nlohmann::ordered_json(nullptr);
+    j["twin"]["loss_source"] = options_.fleet_loss && options_.fleet_loss->probability > 0
+                                   ? "--loss, --seed (the nodes' receive step)"
+                               : net.has_loss() ? "the scenario's network section"
+                                                : "none";
+    j["twin"]["wire_loss_max_window"] = wire;
   }
   return j;
 }

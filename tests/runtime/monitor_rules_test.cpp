@@ -10,6 +10,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 
 #include "cotrack/analysis/lyapunov_monitor.hpp"
 #include "cotrack/error.hpp"
@@ -28,8 +30,10 @@ namespace fs = std::filesystem;
 struct PaperRun {
   Scenario s;
   RunRecord rec;
-  PaperRun() : s(testing::paper_scenario(Law::sampled)) {
+  /// `tweak` changes the scenario before the run (a period, a network).
+  explicit PaperRun(const std::function<void(Scenario&)>& tweak = {}) : s(testing::paper_scenario(Law::sampled)) {
     s.simulation.t_final_s = 20.0;
+    if (tweak) tweak(s);
     RunOptions o;
     o.outputs_at_samples = true;
     rec = simulate_run(s, o);
@@ -41,15 +45,15 @@ struct PaperRun {
     return rec.inputs[j * static_cast<std::size_t>(rec.nodes) + static_cast<std::size_t>(r)];
   }
   /// Feeds output j (its odometry, every sender's broadcast) to `m`; robot `moved` displaced by
-  /// dx (−1: none), the leader's ω replaced by `leader_omega` when given.
+  /// dx and turned by dtheta (−1: none), the leader's ω replaced by `leader_omega` when given.
   void feed(FleetMonitor& m, std::size_t j, int moved = -1, double dx = 0.0,
-            std::optional<double> leader_omega = std::nullopt) const {
+            std::optional<double> leader_omega = std::nullopt, double dtheta = 0.0) const {
     const double t = rec.t[j];
     for (int r = 0; r < rec.nodes; ++r) {
       const Pose& p = pose(j, r);
       Velocity u = input(j, r);
       if (r == 0 && leader_omega) u.omega = *leader_omega;
-      m.on_odometry(r, t, p.x + (r == moved ? dx : 0.0), p.y, p.theta, u);
+      m.on_odometry(r, t, p.x + (r == moved ? dx : 0.0), p.y, p.theta + (r == moved ? dtheta : 0.0), u);
     }
     const auto k = static_cast<std::int64_t>(std::llround(t / s.controller.period_s));
     for (const int sender : m.senders()) m.on_broadcast(sender, k, t, t);
@@ -65,9 +69,11 @@ std::size_t count_rule(const std::vector<MonitorEvent>& ev, const std::string& r
 }
 
 TEST(MonitorRules, TheRuleListNamesEveryRuleOnce) {
-  for (const char* r : {"stale", "sampling", "loss", "pe", "saturation", "approach", "twin", "error"})
-    EXPECT_TRUE(is_monitor_rule(r)) << r;
-  EXPECT_FALSE(is_monitor_rule("lyapunov"));
+  const std::vector<std::string> names{"stale", "sampling", "age",  "loss",  "lyapunov", "pe",
+                                       "saturation", "approach", "twin", "error", "foreign"};
+  for (const std::string& r : names) EXPECT_TRUE(is_monitor_rule(r)) << r;
+  EXPECT_EQ(std::size(kMonitorRules), names.size());
+  EXPECT_FALSE(is_monitor_rule("delay"));
 }
 
 TEST(MonitorRules, TheLibrarysRunRaisesNoAlarmAndItsLyapunovFunctionsAreTheLibrarys) {
@@ -293,6 +299,177 @@ TEST(MonitorRules, TheBreakingPointOfARobustnessCsvIsItsFirstValueWithMedianAbov
   ASSERT_TRUE(paper.loss_breaking_point);
   EXPECT_NEAR(*paper.loss_breaking_point, 0.08, 1e-12);
   fs::remove_all(dir);
+}
+
+// Robot 2's broadcasts k = 0..199 stamped k·T0 and taken 1 ms later, except k = 100..109
+// (taken 50 ms late) and k = 150 (80 ms): ages on arrival known to the bit of their sums.
+TEST(MonitorRules, AgeFiresAtABroadcastOlderOnArrivalThanTheDelayBreakingPointAndIsReportedWithoutOne) {
+  const Scenario s = testing::paper_scenario(Law::sampled);
+  auto age_of = [](std::int64_t k) { return k == 150 ? 0.08 : k >= 100 && k < 110 ? 0.05 : 0.001; };
+  for (const bool with_limit : {true, false}) {
+    TheoryOptions o;
+    o.twin = false;
+    if (with_limit) o.delay_breaking_point_s = 0.02;  // delay-fine.csv's: the first grid point
+    FleetMonitor m(s, MonitorLimits::of(s), o);
+    std::vector<MonitorEvent> ev;
+    for (std::int64_t k = 0; k < 200; ++k) {
+      const double stamp = 0.04 * static_cast<double>(k);
+      m.on_broadcast(2, k, stamp, stamp + age_of(k));
+      const auto e = m.advance(-1.0);
+      ev.insert(ev.end(), e.begin(), e.end());
+    }
+    const nlohmann::ordered_json age = m.theory().summary_json()["age"];
+    EXPECT_EQ(age["checked"].get<bool>(), with_limit);
+    // The paper's graph has one edge out of robot 2, 2 → 3: it carries robot 2's ages.
+    std::size_t edges = 0;
+    for (const auto& e : age["edges"])
+      if (e["from"].get<int>() == 2) {
+        ++edges;
+        EXPECT_EQ(e["to"].get<int>(), 3);
+        EXPECT_EQ(e["ages"].get<int>(), 200);
+        EXPECT_NEAR(e["max_age_s"].get<double>(), 0.08, 1e-12);
+        // Type 7 at 0.99·199 = 197.01: between the 198th and 199th smallest, both 0.05.
+        EXPECT_NEAR(e["p99_age_s"].get<double>(), 0.05, 1e-12);
+      } else {
+        EXPECT_EQ(e["ages"].get<int>(), 0) << e;  // nobody else spoke
+      }
+    EXPECT_EQ(edges, 1u);
+    if (!with_limit) {
+      EXPECT_EQ(count_rule(ev, "age"), 0u);
+      EXPECT_EQ(m.violations("age"), 0u);
+      continue;
+    }
+    // Once when the ages rose past 0.02 (k = 100), again after they held (k = 150).
+    ASSERT_EQ(count_rule(ev, "age"), 2u);
+    EXPECT_EQ(m.violations("age"), 11u);
+    std::vector<MonitorEvent> fired;
+    for (const auto& e : ev)
+      if (e.rule == "age") fired.push_back(e);
+    EXPECT_EQ(fired[0].robot, 2);
+    EXPECT_DOUBLE_EQ(fired[0].t_s, 0.04 * 100);
+    EXPECT_NEAR(fired[0].value, 0.05, 1e-12);
+    EXPECT_DOUBLE_EQ(fired[0].limit, 0.02);
+    EXPECT_DOUBLE_EQ(fired[1].t_s, 0.04 * 150);
+    EXPECT_NEAR(fired[1].value, 0.08, 1e-12);
+  }
+}
+
+TEST(MonitorRules, AnAgeTheTransportGivesReplacesTheTakeTimeAndAnUnknownOneIsNotCounted) {
+  const Scenario s = testing::paper_scenario(Law::sampled);
+  TheoryOptions o;
+  o.twin = false;
+  o.delay_breaking_point_s = 0.02;
+  FleetMonitor m(s, MonitorLimits::of(s), o);
+  m.on_broadcast(1, 0, 0.0, 0.5, 0.01);  // taken 0.5 s after its stamp, but at most 0.01 s old on arrival
+  m.on_broadcast(1, 1, 0.04, 0.04, NAN);  // under sim time before the monitor's first look
+  m.on_broadcast(1, 2, 0.08, 0.08, 0.03);
+  const std::vector<MonitorEvent> ev = m.advance(-1.0);
+  ASSERT_EQ(count_rule(ev, "age"), 1u);
+  EXPECT_NEAR(ev.back().value, 0.03, 1e-15);
+  const nlohmann::ordered_json age = m.theory().summary_json()["age"];
+  for (const auto& e : age["edges"])
+    if (e["from"].get<int>() == 1) {
+      EXPECT_EQ(e["ages"].get<int>(), 2) << e;
+      EXPECT_NEAR(e["max_age_s"].get<double>(), 0.03, 1e-15);
+    }
+}
+
+// T0 = 0.02 < T1* = 0.0297: the sampled law's (sp-rho), V0(t_{k+1}) ≤ ϱ²V0(t_k), applies. On the
+// library's own run it holds at every sample; a heading off by 0.5 rad at one output breaks it
+// there (V0 jumps), once per spike.
+TEST(MonitorRules, LyapunovFiresWhereTheLibrarysCheckOfSpRhoBreaksAndNeverOnTheLibrarysRun) {
+  const PaperRun run([](Scenario& s) { s.controller.period_s = 0.02; });
+  ASSERT_FALSE(run.rec.outcome.diverged);
+  TheoryOptions o;
+  o.twin = false;
+  {
+    FleetMonitor m(run.s, MonitorLimits::of(run.s), o);
+    ASSERT_TRUE(m.theory().lyapunov_applies()) << m.theory().lyapunov_why_not();
+    for (std::size_t j = 0; j < run.outputs(); ++j) run.feed(m, j);
+    EXPECT_EQ(count_rule(m.advance(run.rec.t.back()), "lyapunov"), 0u);
+    const nlohmann::ordered_json l = m.theory().summary_json()["lyapunov"];
+    EXPECT_EQ(l["rule"]["claims"], nlohmann::ordered_json::array({"v0_contraction"})) << l.dump();
+    EXPECT_EQ(l["checks"]["v0_contraction"]["comparisons"].get<std::size_t>(), run.outputs() - 1) << l.dump();
+    EXPECT_EQ(m.violations("lyapunov"), 0u);
+  }
+  FleetMonitor m(run.s, MonitorLimits::of(run.s), o);
+  auto spiked = [&](std::size_t j) { return std::abs(run.rec.t[j] - 10.0) < 1e-9 || std::abs(run.rec.t[j] - 15.0) < 1e-9; };
+  for (std::size_t j = 0; j < run.outputs(); ++j) run.feed(m, j, spiked(j) ? 2 : -1, 0.0, std::nullopt, 0.5);
+  const std::vector<MonitorEvent> ev = m.advance(run.rec.t.back());
+  ASSERT_EQ(count_rule(ev, "lyapunov"), 2u);
+  EXPECT_EQ(m.violations("lyapunov"), 2u);  // the spikes; the sample after each contracts again
+  const auto& rows = m.theory().lyapunov();
+  const double rho = m.theory().summary_json()["lyapunov"]["checks"]["rho"].get<double>();
+  for (const auto& e : ev)
+    if (e.rule == "lyapunov") {
+      EXPECT_TRUE(std::abs(e.t_s - 10.0) < 1e-9 || std::abs(e.t_s - 15.0) < 1e-9) << e.t_s;
+      EXPECT_EQ(e.robot, 0);
+      const auto j = static_cast<std::size_t>(std::llround(e.t_s / 0.02));
+      // The two sides of (sp-rho) at m = 1, with the library's tolerance (relative 1e-9 plus 1e-12).
+      EXPECT_DOUBLE_EQ(e.value, rows[j].V0);
+      EXPECT_NEAR(e.limit, rho * rho * rows[j - 1].V0 + 1e-9 * rows[j - 1].V0 + 1e-12, 1e-15);
+      EXPECT_GT(e.value, e.limit);
+      EXPECT_NE(e.detail.find("sp-rho"), std::string::npos) << e.detail;
+    }
+}
+
+// The paper's T0 = 0.04 > T1*: no claim of the paper applies to the sampled law there, so the
+// rule is reported not applicable, and the same spike fires nothing.
+TEST(MonitorRules, LyapunovIsNotApplicableAboveT1StarAndThenNeverFires) {
+  const PaperRun run;
+  TheoryOptions o;
+  o.twin = false;
+  FleetMonitor m(run.s, MonitorLimits::of(run.s), o);
+  EXPECT_FALSE(m.theory().lyapunov_applies());
+  EXPECT_NE(m.theory().lyapunov_why_not().find("T0 ≥ T1*"), std::string::npos) << m.theory().lyapunov_why_not();
+  for (std::size_t j = 0; j < run.outputs(); ++j)
+    run.feed(m, j, std::abs(run.rec.t[j] - 10.0) < 1e-9 ? 2 : -1, 0.0, std::nullopt, 0.5);
+  EXPECT_EQ(count_rule(m.advance(run.rec.t.back()), "lyapunov"), 0u);
+  const nlohmann::ordered_json rule = m.theory().summary_json()["lyapunov"]["rule"];
+  EXPECT_FALSE(rule["applies"].get<bool>());
+  EXPECT_TRUE(rule["claims"].empty());
+  EXPECT_EQ(m.violations("lyapunov"), 0u);
+}
+
+// A fleet whose nodes drop 30 % of what they receive with seed 7 (`cotrack launch --loss 0.3
+// --seed 7`) is, at its best, the library's run with network.loss = 0.3 and seed = 7. Told so,
+// the twin is that run (the same messages lost): E equal to rounding; left loss-free, it is
+// the run without the losses and fires.
+TEST(MonitorRules, TheTwinToldTheNodesSeededLossLosesTheSameMessages) {
+  const PaperRun lossy([](Scenario& s) {
+    s.imperfections.network.loss_model = LossModel::bernoulli;
+    s.imperfections.network.loss_probability = 0.3;
+    s.seed = 7;
+  });
+  const Scenario clean = testing::paper_scenario(Law::sampled);
+  TheoryOptions told;
+  told.fleet_loss = TheoryOptions::FleetLoss{0.3, 7};
+  const Scenario ts = twin_scenario(clean, told);
+  EXPECT_EQ(ts.imperfections.network.loss_model, LossModel::bernoulli);
+  EXPECT_DOUBLE_EQ(ts.imperfections.network.loss_probability, 0.3);
+  EXPECT_EQ(ts.seed, 7u);
+  EXPECT_TRUE(twin_scenario(clean, TheoryOptions{}).imperfections.network.loss_model == LossModel::none);
+
+  Scenario watched = clean;
+  watched.simulation.t_final_s = 20.0;
+  for (const bool is_told : {true, false}) {
+    TheoryOptions o;
+    o.twin_limit = 0.05;
+    if (is_told) o.fleet_loss = told.fleet_loss;
+    FleetMonitor m(watched, MonitorLimits::of(watched), o);
+    for (std::size_t j = 0; j < lossy.outputs(); ++j) lossy.feed(m, j);
+    const std::vector<MonitorEvent> ev = m.advance(lossy.rec.t.back());
+    const nlohmann::ordered_json tw = m.theory().summary_json()["twin"];
+    if (is_told) {
+      EXPECT_EQ(count_rule(ev, "twin"), 0u) << tw.dump();
+      EXPECT_LT(tw["max_difference"].get<double>(), 1e-9) << tw.dump();
+      EXPECT_DOUBLE_EQ(tw["loss_modelled"].get<double>(), 0.3);
+    } else {
+      EXPECT_GE(count_rule(ev, "twin"), 1u) << tw.dump();  // 5 episodes above 0.05 m (max 0.50 m)
+      EXPECT_GT(tw["max_difference"].get<double>(), 0.05) << tw.dump();
+      EXPECT_DOUBLE_EQ(tw["loss_modelled"].get<double>(), 0.0);
+    }
+  }
 }
 
 }  // namespace

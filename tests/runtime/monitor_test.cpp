@@ -1,6 +1,8 @@
 // `cotrack monitor` end to end on a loopback DDS domain: started before a sim-time launch of
 // the paper's fleet, it hears it, reports a killed node stale within runtime.stale_after of the
-// kill, and says nothing of a clean run; without a fleet it names what never came.
+// kill, and says nothing of a clean run (ages checked, the Lyapunov rule not applicable at the
+// paper's T0); below T1* the Lyapunov rule holds on a clean launch and fires after a kill; the
+// twin told the nodes' loss stays within its limit; without a fleet it names what never came.
 
 #include <gtest/gtest.h>
 
@@ -118,13 +120,15 @@ const nlohmann::json& paper_analysis(fs::path* file = nullptr) {
   return j;
 }
 
-const std::string kEveryRule = "stale,sampling,loss,pe,saturation,approach,twin,error";
+const std::string kEveryRule = "stale,sampling,age,loss,lyapunov,pe,saturation,approach,twin,error";
 const std::string kLossStudy = COTRACK_SOURCE_DIR "/docs/robustness/loss-fine.csv";
+const std::string kDelayStudy = COTRACK_SOURCE_DIR "/docs/robustness/delay-fine.csv";  // breaks at 0.02 s
 
 TEST(Monitor, ACleanLockstepRunRaisesNoAlarm) {
   fs::path analysis;
   (void)paper_analysis(&analysis);
-  const Watched w = watch("clean", {}, {"--fail-on", kEveryRule, "--analysis", analysis.string(), "--robustness", kLossStudy});
+  const Watched w = watch("clean", {}, {"--fail-on", kEveryRule, "--analysis", analysis.string(), "--robustness", kLossStudy,
+                                        "--robustness", kDelayStudy});
   ASSERT_EQ(w.launch_status, 0) << w.launch_log;
   EXPECT_EQ(w.monitor_status, 0) << w.monitor_log;
   EXPECT_TRUE(w.events.empty()) << w.monitor_log;
@@ -157,6 +161,52 @@ TEST(Monitor, ACleanLockstepRunRaisesNoAlarm) {
   ASSERT_TRUE(th["twin"]["available"].get<bool>()) << th.dump();
   EXPECT_EQ(th["twin"]["samples_compared"].get<int>(), 251);
   EXPECT_LT(th["twin"]["max_difference"].get<double>(), 0.01) << th.dump();
+  // Ages checked against delay-fine.csv's breaking point on every edge, each sender's every
+  // broadcast but its first (taken before the monitor's first look at the clock, or on it).
+  EXPECT_TRUE(th["age"]["checked"].get<bool>());
+  EXPECT_NEAR(th["age"]["delay_breaking_point_s"].get<double>(), 0.02, 1e-12);
+  ASSERT_EQ(th["age"]["edges"].size(), 6u) << th.dump();
+  for (const auto& e : th["age"]["edges"]) {
+    EXPECT_GE(e["ages"].get<int>(), 240) << e;
+    EXPECT_LE(e["max_age_s"].get<double>(), 0.02) << e;
+  }
+  // T0 = 0.04 is above T1* = 0.0297: (sp-rho) is not proven there, so no claim is checked.
+  EXPECT_FALSE(th["lyapunov"]["rule"]["applies"].get<bool>()) << th.dump();
+  EXPECT_NE(th["lyapunov"]["rule"]["why_not"].get<std::string>().find("T1*"), std::string::npos);
+}
+
+// T0 = 0.02 < T1* (the paper's example at half its period): (sp-rho) applies, and the fleet's
+// V0 contracts by ϱ² at every sample as the theorem says — until a node is killed, when robot
+// 3's base runs on alone on its last command and V0 grows.
+TEST(Monitor, BelowT1StarTheLyapunovRuleHoldsOnACleanLaunchAndFiresOnceANodeIsKilled) {
+  const std::vector<std::string> half{"--set", "controller.period=0.02"};
+  const Watched clean = watch("lyap-clean", half, {"--set", "controller.period=0.02", "--fail-on", "lyapunov"});
+  ASSERT_EQ(clean.launch_status, 0) << clean.launch_log;
+  EXPECT_EQ(clean.monitor_status, 0) << clean.monitor_log;
+  const auto& l = clean.report["theory"]["lyapunov"];
+  ASSERT_TRUE(l["rule"]["applies"].get<bool>()) << clean.report.dump();
+  EXPECT_EQ(l["checks"]["v0_contraction"]["comparisons"].get<int>(), 500) << l.dump();  // t = 0, 0.02, …, 10
+  EXPECT_EQ(l["checks"]["v0_contraction"]["violations"].get<int>(), 0) << l.dump();
+  EXPECT_EQ(clean.report["alarms"]["lyapunov"]["fired"].get<int>(), 0);
+
+  std::vector<std::string> kill = half;
+  kill.insert(kill.end(), {"--kill-node", "3@4"});
+  const Watched killed = watch("lyap-kill", kill, {"--set", "controller.period=0.02", "--fail-on", "lyapunov"});
+  ASSERT_EQ(killed.launch_status, 0) << killed.launch_log;
+  EXPECT_EQ(killed.monitor_status, 1) << killed.monitor_log;
+  std::smatch at;
+  ASSERT_TRUE(std::regex_search(killed.launch_log, at, std::regex("t = ([0-9.]+) s: killed node 3"))) << killed.launch_log;
+  const double kill_s = std::stod(at[1].str());
+  std::optional<double> first;
+  for (const auto& e : killed.events)
+    if (e["rule"] == "lyapunov" && !first) {
+      first = e["t_s"].get<double>();
+      EXPECT_GT(e["value"].get<double>(), e["limit"].get<double>()) << e;
+      EXPECT_NE(e["detail"].get<std::string>().find("sp-rho"), std::string::npos) << e;
+    }
+  ASSERT_TRUE(first) << killed.monitor_log;
+  EXPECT_GT(*first, kill_s - 0.02) << killed.monitor_log;  // not before robot 3 stopped listening
+  EXPECT_NE(killed.monitor_log.find("lyapunov leader"), std::string::npos) << killed.monitor_log;
 }
 
 // --loss drops at the receiving node's receive step: the monitor hears every broadcast
@@ -166,8 +216,16 @@ TEST(Monitor, ACleanLockstepRunRaisesNoAlarm) {
 // `received` (kept). n = received + dropped Bernoulli trials, SE = √(p(1−p)/n). (The nodes'
 // missed_by_neighbour, latches without j's sample, runs a little higher — 574 against 535
 // drops with seed 1 — and is not the drop rate.)
+//
+// The twin, told the nodes' --loss and --seed, is `cotrack run` with the same messages lost. The
+// nodes' stale rule is the one thing it does not run (a neighbour silent for more than
+// runtime.stale_after = 3·T0, four drops in a row, 0.3⁴ of the latches, is left out of the
+// sums; the simulator keeps it): at the default the fleet left the twin by 0.40 m against a
+// limit of 0.116 (seed 7), so this test sets stale_after long, on the launch and the monitor.
 TEST(Monitor, ThirtyPercentLossIsMeasuredAtTheReceiversWithinFourStandardErrors) {
-  const Watched w = watch("loss", {"--loss", "0.3", "--seed", "7"}, {"--robustness", kLossStudy});
+  const Watched w = watch("loss", {"--loss", "0.3", "--seed", "7", "--set", "runtime.stale_after=1e9"},
+                          {"--robustness", kLossStudy, "--loss", "0.3", "--seed", "7", "--set",
+                           "runtime.stale_after=1e9", "--fail-on", "twin"});
   ASSERT_EQ(w.launch_status, 0) << w.launch_log;
   const auto& r = w.report;
   ASSERT_TRUE(r.is_object()) << w.monitor_log;
@@ -186,6 +244,15 @@ TEST(Monitor, ThirtyPercentLossIsMeasuredAtTheReceiversWithinFourStandardErrors)
   ASSERT_GT(trials, 1000);
   const double p = dropped / trials, se = std::sqrt(0.3 * 0.7 / trials);
   EXPECT_NEAR(p, 0.3, 4 * se) << dropped << " of " << trials;
+  // The twin lost what the nodes lost: within its limit at every sample (measured 0.022 m
+  // against 0.116), so `twin` did not fire.
+  const auto& tw = r["theory"]["twin"];
+  ASSERT_TRUE(tw["available"].get<bool>()) << tw.dump();
+  EXPECT_DOUBLE_EQ(tw["loss_modelled"].get<double>(), 0.3);
+  EXPECT_EQ(tw["samples_compared"].get<int>(), 251);
+  EXPECT_LT(tw["max_difference"].get<double>(), tw["limit"].get<double>()) << tw.dump();
+  EXPECT_EQ(r["alarms"]["twin"]["fired"].get<int>(), 0) << w.monitor_log;
+  EXPECT_EQ(w.monitor_status, 0) << w.monitor_log;
 }
 
 // controller.period beyond the empirical limit (and the θ-limit: the headings diverge), from
@@ -220,6 +287,13 @@ TEST(Monitor, APeriodBeyondTheEmpiricalLimitFiresBeforeTheErrorPassesTheDivergen
   EXPECT_NEAR(*sampling_at, period, 1e-9);  // sample 1's stamp
   EXPECT_LT(*sampling_at, *error_at);
   EXPECT_NE(w.monitor_log.find("sampling robot"), std::string::npos) << w.monitor_log;
+  // Beyond T1* no claim of the Lyapunov functions is proven for the sampled law: the rule is
+  // not applicable, so a diverging fleet fires `sampling` and `error`, never `lyapunov`.
+  const auto& rule = w.report["theory"]["lyapunov"]["rule"];
+  EXPECT_FALSE(rule["applies"].get<bool>()) << w.report.dump();
+  EXPECT_NE(rule["why_not"].get<std::string>().find("T1*"), std::string::npos) << rule;
+  EXPECT_EQ(w.report["alarms"]["lyapunov"]["fired"].get<int>(), 0);
+  EXPECT_NE(w.monitor_log.find("lyapunov not applicable"), std::string::npos) << w.monitor_log;
 }
 
 TEST(Monitor, SigtermWhileItWatchesWritesItsFiles) {

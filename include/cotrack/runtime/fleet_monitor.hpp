@@ -26,9 +26,9 @@
 //             writers found on that topic so far, limit 0.
 //
 // Each firing is one MonitorEvent; counts of every violation (not only the firings) are kept.
-// The paper's hypotheses (sampling against the θ- and empirical limits, loss, pe, saturation,
-// approach, twin, and the Lyapunov functions) are runtime/monitor_rules.hpp's MonitorTheory,
-// fed from here.
+// The paper's hypotheses (sampling against the θ- and empirical limits, message age, loss, the
+// Lyapunov functions and the claims they certify, pe, saturation, approach, twin) are
+// runtime/monitor_rules.hpp's MonitorTheory, fed from here.
 
 #include <cstddef>
 #include <cstdint>
@@ -51,7 +51,9 @@ namespace cotrack::runtime {
 inline constexpr const char* kMonitorRules[] = {
     "stale",
     "sampling",
+    "age",
     "loss",
+    "lyapunov",
     "pe",
     "saturation",
     "approach",
@@ -111,9 +113,11 @@ class FleetMonitor {
   /// Node r's odometry (0: the leader), wrapped yaw as it travels.
   void on_odometry(int node, double t_s, double x, double y, double wrapped_yaw, const Velocity& u);
   /// A broadcast of `robot` (sample k) stamped stamp_s, taken at taken_s. Not a sender on an
-  /// edge, or not newer by k than its last: ignored (false). A `sampling` event it fires is
-  /// returned by the next advance().
-  bool on_broadcast(int robot, std::int64_t k, double stamp_s, double taken_s);
+  /// edge, or not newer by k than its last: ignored (false). A `sampling`, `age` or `loss`
+  /// event it fires is returned by the next advance(). `age_s`: its age on arrival as the
+  /// transport can bound it (rule age; runtime/monitor_rules.hpp); none: taken_s − stamp_s.
+  bool on_broadcast(int robot, std::int64_t k, double stamp_s, double taken_s,
+                    std::optional<double> age_s = std::nullopt);
   /// A foreign writer found at `t_s` on a topic of `robot` (0: the leader's broadcast); `detail`
   /// names the topic, the writer and why. Returned by the next advance().
   void on_foreign(double t_s, int robot, const std::string& topic, std::string detail);
