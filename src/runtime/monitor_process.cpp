@@ -127,7 +127,8 @@ MonitorOutcome run_monitor(const Scenario& s, const MonitorOptions& o, FleetMoni
   // The fleet's clock at the previous look (sim time): a broadcast taken now was not there
   // then, so it arrived at that clock or later — its age on arrival is at least that − its
   // stamp (rule age). The clock at this look would bound it from above, but by the monitor's
-  // own lag too: an unpaced lockstep fleet runs ahead of it (0.12 s measured on the paper).
+  // own lag too: an unpaced lockstep fleet runs ahead of it (0.12 s measured on the paper's
+  // example at T0 = 0.02 s).
   double previous_look_s = std::numeric_limits<double>::quiet_NaN();
   // Everything waiting, into the monitor; returns the fleet's clock now (seconds since the
   // origin; -inf before the first /clock).
