@@ -96,8 +96,9 @@ void NodeCore::on_broadcast(const BroadcastMessage& m, double now_s, double writ
     ++stats_.ignored;
     return;
   }
-  // Not a pose its sender could have sent now (runtime/plausibility.hpp).
-  switch (plausibility_.check(m.sender, m.k, m.pose, now_s)) {
+  // Not a pose its sender could have sent now (runtime/plausibility.hpp): now on the fleet's
+  // clock, which under lockstep may be ahead of the last clock message this node has taken.
+  switch (plausibility_.check(m.sender, m.k, m.pose, std::max(now_s, clock_may_reach_s_))) {
     case runtime::Plausibility::ahead: ++stats_.refused_ahead; return;
     case runtime::Plausibility::jump: ++stats_.refused_jump; return;
     case runtime::Plausibility::ok: break;
@@ -287,6 +288,10 @@ NodeStep NodeCore::poll(double now_s) {
     }
   }
   return step;
+}
+
+void NodeCore::clock_may_reach(double t_s) noexcept {
+  if (std::isfinite(t_s)) clock_may_reach_s_ = std::max(clock_may_reach_s_, t_s);
 }
 
 bool NodeCore::awaiting_odometry(double now_s) const noexcept {

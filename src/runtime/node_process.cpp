@@ -305,6 +305,11 @@ std::vector<NodeProcessReport> run_nodes(const Participant& participant, const S
         nanoseconds_of(r.until) != nanoseconds_of(h.last_ready.until) || r.commands != h.last_ready.commands;
     // Repeated now and then, for a simulator that (re)started after the last one.
     if (!changed && wall - h.ready_sent_at < std::chrono::milliseconds(200)) return;
+    // Once written, the clock may move to `until` without this node: its peers elsewhere can be
+    // there, and broadcast from there, before this node's clock messages arrive. Across network
+    // namespaces one did: a node whose first answer said t_0 still read t_0 − 0.6 s when its
+    // in-neighbours' broadcasts of sample 0 came, and refused them as ahead of its clock.
+    h.core.clock_may_reach(seconds(until));
     h.ready->write(r);
     ++h.report.ready_sent;
     h.last_ready = r;

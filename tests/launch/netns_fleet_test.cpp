@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -115,10 +116,19 @@ class NetnsLab {
 // In lockstep at one command per sample the launch is the naive hold to rounding (the loopback
 // launch tests, tests/launch/launch_test.cpp, say why), wherever its processes run: across
 // namespaces it must be the same fleet, message for message.
-// DISABLED until its one flake is understood: in 1 of 9 runs (2026-12-24) two latches missed
-// a broadcast across the namespaces and the fleet left the naive hold by 0.156 m, where a
-// lockstep fleet must miss none. Run it with --gtest_also_run_disabled_tests.
-TEST(NetnsFleet, DISABLED_AFleetSpreadOverFiveNamespacesOnABridgeIsTheLoopbackFleet) {
+//
+// It once flaked (disabled 2026-12-24): in 7 of 21 runs on the loaded 2-core machine one or two
+// latches of sample 0 missed a broadcast (robot 3 those of robots 1 and 2; robot 1 the leader's
+// or robot 4's) and the fleet left the naive hold by 0.039–0.155 m. Each miss was a broadcast
+// refused as ahead of the receiver's clock (refused_ahead = missed in every failed run): a
+// node's first answer to the lockstep clock
+// says nothing is due to it before t_0, the plant ran the clock there without it, and an
+// in-neighbour in another namespace broadcast sample 0 before the receiver had taken the clock
+// messages of the last 0.06–0.6 s (the clock comes by multicast, the broadcast by unicast, on
+// other sockets and receive threads). A node now judges "ahead" against the clock its answer
+// let the fleet reach (NodeCore::clock_may_reach); since then 0 refused and 0 missed in every
+// run (docs/deploy.md gives the runs).
+TEST(NetnsFleet, AFleetSpreadOverFiveNamespacesOnABridgeIsTheLoopbackFleet) {
   const std::string tag = "ctk" + std::to_string(::getpid());
   NetnsLab lab(tag, {"launch", "bases", "leader", "nodes12", "nodes34"});
   if (!lab.ok()) GTEST_SKIP() << "network namespaces: " << lab.why();
@@ -157,9 +167,12 @@ TEST(NetnsFleet, DISABLED_AFleetSpreadOverFiveNamespacesOnABridgeIsTheLoopbackFl
   const auto& l = summary["launch"];
   EXPECT_EQ(l["outputs"].get<int>(), 251);  // t = 0, 0.04, …, 10
   EXPECT_EQ(l["messages"]["missed_at_latch"].get<int>(), 0);
+  EXPECT_EQ(l["messages"]["refused_implausible"].get<int>(), 0);  // every broadcast was its sender's
   EXPECT_EQ(testing::positions(out).size(), 251u * 5);  // the leader and four robots at each output
   EXPECT_LT(testing::largest_distance(out, naive), 1e-9) << log;
-  fs::remove_all(scratch);
+  // A failed run keeps its folder (summary.json, the node logs and reports) to be read.
+  if (::testing::Test::HasFailure()) std::cerr << "kept: " << scratch.string() << "\n";
+  else fs::remove_all(scratch);
 }
 
 /// The first event of robot `robot`'s node of `kind` about `neighbour`, at or after `from_s`

@@ -493,3 +493,49 @@ TEST(NodeCore, AForgedBroadcastAheadOrJumpingIsRefusedAndCounted) {
 
 }  // namespace
 }  // namespace cotrack
+
+namespace cotrack {
+namespace {
+
+// Lockstep across machines (docs/runtime.md, "--sim-time"): a node answered the clock that
+// nothing is due to it before t_0, so the simulator may run the clock to t_0 without it, and
+// its in-neighbours elsewhere broadcast sample 0 there. Their broadcasts can reach it before
+// its own clock messages do: across network namespaces robot 3 still read t_0 − 0.6 s when
+// robots 1's and 2's came. Judged against that stale reading they were refused as ahead, and
+// its first latch missed both. Judged against the clock its answer let the fleet reach, they
+// are held and latched at t_0, with nothing missing; an index beyond that is still refused.
+TEST(NodeCore, UnderLockstepABroadcastOfASampleTheClockMayHaveReachedIsLatchedNotRefused) {
+  const Scenario s = paper(1.0);
+  const Pose p1 = shift_by_offset(s.robots[0].initial_pose, s.robots[0].offset);
+  const Pose p2 = shift_by_offset(s.robots[1].initial_pose, s.robots[1].offset);
+  auto at_start = [&](NodeCore& node) {
+    node.on_odometry(-0.6, s.robots[2].initial_pose, -0.6);
+    EXPECT_FALSE(node.poll(-0.6).broadcast);
+    EXPECT_EQ(node.next_wakeup_s(), 0.0);  // what its answer to the clock says: until t_0
+  };
+  NodeCore unaware(s, 3), aware(s, 3);  // robot 3 hears robots 1 and 2
+  at_start(unaware);
+  at_start(aware);
+  aware.clock_may_reach(0.0);
+  for (NodeCore* n : {&unaware, &aware}) {
+    n->on_broadcast(message_of(1, 0, 0.0, p1), -0.6);
+    n->on_broadcast(message_of(2, 0, 0.0, p2), -0.6);
+  }
+  EXPECT_EQ(unaware.stats().refused_ahead, 2u);  // what the netns fleet did
+  EXPECT_EQ(aware.stats().refused_ahead, 0u);
+  aware.on_broadcast(message_of(2, 2, 0.08, p2), -0.6);  // 0.08 s > t_0 + T0: no peer is there
+  EXPECT_EQ(aware.stats().refused_ahead, 1u);
+
+  aware.on_odometry(0.0, s.robots[2].initial_pose, 0.0);
+  const NodeStep first = aware.poll(0.0);
+  EXPECT_TRUE(first.broadcast);
+  EXPECT_TRUE(first.latched);  // both in already: no gather
+  EXPECT_EQ(aware.stats().gathered_all, 1u);
+  EXPECT_EQ(aware.stats().missed, 0u);
+  unaware.on_odometry(0.0, s.robots[2].initial_pose, 0.0);
+  EXPECT_FALSE(unaware.poll(0.0).latched);  // gathers for messages it has refused
+  EXPECT_EQ(unaware.awaiting_from_network(), 2);
+}
+
+}  // namespace
+}  // namespace cotrack

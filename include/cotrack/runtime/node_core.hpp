@@ -35,8 +35,11 @@
 // 4 m/s, about a metre of formation error (docs/robustness.md).
 //
 // Plausibility (runtime/plausibility.hpp): a broadcast of a sample more than one period ahead
-// of the node's clock, or whose position jumps farther than its sender's drive could have
-// taken it since its last one, is refused and counted (refused_ahead, refused_jump).
+// of the fleet's clock as the node knows it, or whose position jumps farther than its sender's
+// drive could have taken it since its last one, is refused and counted (refused_ahead,
+// refused_jump). Under a lockstep clock the node knows more than the clock it last read: the
+// simulator moves the clock up to the `until` of the node's answer without it, so its peers
+// may already be there (clock_may_reach).
 //
 // Faults: a message whose numbers are finite but absurd — a position beyond kAbsurdPosition_m
 // (10⁷ m) or a heading beyond kAbsurdHeading_rad (10⁹ rad, 1.6·10⁸ turns) — is ignored and
@@ -153,6 +156,13 @@ class NodeCore {
   void on_broadcast(const BroadcastMessage& message, double now_s, double written_s = NAN);
   /// Does what is due at `now` (the fleet's clock).
   NodeStep poll(double now_s);
+  /// Lockstep sim time: the fleet's clock may already read `t_s`, though this node has not
+  /// heard it yet — its answer to the simulator said nothing is due to it before `t_s`, and the
+  /// simulator moves the clock that far without waiting for it (runtime/plant.hpp). Its
+  /// in-neighbours, on other machines, may then broadcast samples up to `t_s` before this
+  /// node's clock messages arrive, and the ahead rule judges a broadcast against the later of
+  /// `t_s` and the node's own clock. Only ever moves forward.
+  void clock_may_reach(double t_s) noexcept;
   /// When poll() should next be called at the latest.
   double next_wakeup_s() const noexcept;
   /// Between its broadcast of a sample and the latch: waiting for its in-neighbours' messages.
@@ -225,6 +235,7 @@ class NodeCore {
   bool sent_sample_0_ahead_ = false;  // the broadcast of sample 0 went out before t_0
   double first_sample_s_ = HUGE_VAL;  // t_k of the first sample this node took
   double last_poll_s_ = -HUGE_VAL;
+  double clock_may_reach_s_ = -HUGE_VAL;  // lockstep: how far the fleet's clock may be (clock_may_reach)
   std::int64_t jitter_seen_k_ = -1;   // the sample whose jitter is recorded
   bool lost_path_ = false;
   bool stopped_ = false;

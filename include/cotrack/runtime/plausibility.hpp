@@ -8,7 +8,10 @@
 //          leader's go T0/2 early, and so does every node's sample 0 on the system clock), and
 //          the fleet shares one clock (system time, or /clock), so a legitimate one is always
 //          within; a forged index far ahead would otherwise be held until the receiver gets
-//          there and then latched.
+//          there and then latched. `now` is the fleet's clock as far as the receiver knows it
+//          may be: under lockstep sim time the later of the last clock message it took and
+//          the `until` it last answered (NodeCore::clock_may_reach), since a peer that heard the
+//          clock first may broadcast before the receiver's own clock message arrives.
 //
 //   jump   its position is farther from the same sender's last accepted one than the sender
 //          could have driven in between plus what sensing noise can add:
