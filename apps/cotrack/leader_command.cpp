@@ -48,7 +48,9 @@ nlohmann::ordered_json report_json(const runtime::LeaderReport& r) {
           {"send_delay_max_s", r.worst_lateness_s},
           {"realtime", r.threads.realtime},
           {"control_threads", r.threads.threads},
-          {"sched_slice_s", r.threads.sched_slice_s}};
+          {"sched_slice_s", r.threads.sched_slice_s},
+          {"odometry_ack_wait_s", r.odometry_ack_wait_s},
+          {"odometry_unacknowledged", r.odometry_unacknowledged}};
 }
 
 void print_origin(const runtime::TimeOrigin& o) {
@@ -83,6 +85,9 @@ int run(const LeaderArgs& a) {
   const runtime::LeaderReport r = runtime::run_leader(participant, scenario, o, &print_origin, &log_refused);
   if (r.subscribers_missing)
     fmt::print(stderr, "cotrack leader: went on after {} s without every subscriber it waited for\n", a.subscriber_wait);
+  if (r.odometry_unacknowledged)
+    fmt::print(stderr, "cotrack leader: went on at t_0 before every reader of {} had acknowledged it (0.4 s)\n",
+               runtime::TopicNames::leader_odom());
   if (r.clock_missing) {
     fmt::print(stderr, "cotrack leader: no rt/clock message in {} s (is a simulator running on domain {}?)\n",
                a.clock_wait, domain);
@@ -130,7 +135,9 @@ Action add_leader_command(CLI::App& app) {
                   "has subscribed to its broadcasts (and --odom-readers to its odometry); default 0: no wait")
       ->type_name("S");
   cmd->add_option("--odom-readers", args->odom_readers,
-                  "With --subscriber-wait: also wait for this many subscribers of rt/leader/odom")
+                  "With --subscriber-wait: also wait for this many subscribers of rt/leader/odom, then send\n"
+                  "the odometry of t_0 once ahead and wait until every reliable one has acknowledged it\n"
+                  "(it has matched the leader on its side too)")
       ->type_name("N");
   cmd->add_option("--clock-wait", args->clock_wait,
                   "Sim time: exit 1 if no rt/clock message arrives in S seconds, or if the clock then "

@@ -171,6 +171,11 @@ void Writer<M>::write(const M& m) {
 }
 
 template <class M>
+bool Writer<M>::wait_for_acks(std::chrono::nanoseconds timeout) const {
+  return dds_wait_for_acks(writer_.get(), std::max<std::int64_t>(0, timeout.count())) == DDS_RETCODE_OK;
+}
+
+template <class M>
 std::uint32_t Writer<M>::matched_readers() const {
   dds_publication_matched_status_t s{};
   if (dds_get_publication_matched_status(writer_.get(), &s) < 0) return 0;

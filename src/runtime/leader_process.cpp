@@ -23,6 +23,11 @@ namespace {
 constexpr std::int64_t kNsPerS = 1'000'000'000;
 /// Without a duration, the leader runs until stopped: its stepper gets a horizon no run reaches.
 constexpr double kEndlessHorizonS = 1e9;
+/// Sim time: the longest the leader waits at t_0 for its odometry's readers to acknowledge it
+/// (wall time). Below the lockstep hold of a node (NodeProcessOptions::lockstep_hold_s, 0.5 s):
+/// the robot pinned to the leader holds the clock at t_1 that long for the leader's next
+/// sample, which the leader sends after this wait. Ten times the 18–45 ms measured.
+constexpr double kOdometryAckWaitS = 0.4;
 
 std::int64_t round_up_to_second(std::int64_t ns) {
   const std::int64_t r = ns % kNsPerS;
@@ -53,7 +58,7 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
   LeaderReport report;
   FleetClock clock(participant, options.clock);
   Writer<wire::Broadcast> broadcast(participant, TopicNames::leader_broadcast(), QosProfile::broadcast());
-  Writer<wire::Odometry> odom(participant, TopicNames::leader_odom(), QosProfile::publish_default());
+  Writer<wire::Odometry> odom(participant, TopicNames::leader_odom(), QosProfile::leader_odometry());
   TfWriter tf(participant, TfWriter::Kind::dynamic);
   RosGraph graph(participant);  // /cotrack_leader in ROS 2's graph (runtime/ros_graph.hpp)
   const std::size_t node = graph.add_node("/", kLeaderNodeName);
@@ -83,16 +88,18 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
     return report;
   }
   report.origin = {round_up_to_second(*now + nanoseconds_from_seconds(options.start_delay_s)), options.clock};
-  const OriginAnnouncer announcer(participant, report.origin);
-  graph.add_writer(node, announcer.handle());
-  graph.publish();
-  if (on_origin) on_origin(report.origin);
-
   const double T0 = scenario.controller.period_s;
   const LeaderStepper stepper(scenario.leader, T0, options.duration_s.value_or(kEndlessHorizonS));
   LeaderInterval current = stepper.first();
   LeaderInterval next;
   auto instant_of = [&](std::size_t k) { return report.origin.ns + nanoseconds_from_seconds(stepper.time(k)); };
+  auto odometry_at = [&](const LeaderInterval& i, std::int64_t t_k) {
+    return odometry_of(i.pose, {i.broadcast.v0, i.broadcast.omega0}, time_from_nanoseconds(t_k), "world", "leader");
+  };
+  const OriginAnnouncer announcer(participant, report.origin);
+  graph.add_writer(node, announcer.handle());
+  graph.publish();
+  if (on_origin) on_origin(report.origin);
   // When sample k goes out: on the system clock T0/2 before t_k, stamped t_k. The leader is a
   // reference whose pose at t_k is known before t_k, so a robot pinned to it holds the sample
   // when its own t_k comes (NodeCore holds a sample it has not reached), its gather never waits
@@ -116,6 +123,26 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
       send_tf(*pending_tf);
       pending_tf.reset();
     }
+  };
+  // Under sim time, at t_0: its odometry's readers matched on their side too. The wait above
+  // counts the leader's side of each match only, and a reader drops what a writer it has not
+  // matched yet sends: across network namespaces the launch's recorder matched 18–45 ms after
+  // the leader, when the lockstep clock had run 0.5–1.4 s past t_0 (wall time the clock does
+  // not wait for the leader), and lost the leader's first odometry. So after writing the
+  // odometry of t_0 the leader waits, at most kOdometryAckWaitS, until every reliable reader
+  // has acknowledged it, which a reader does only once it has matched the leader; the
+  // odometry is transient-local (QosProfile::leader_odometry), so one that matched after the
+  // write still receives it. On the system clock the start delay is that time, in wall time.
+  const bool handshake = options.clock == ClockSource::sim && options.odom_readers > 0;
+  auto await_odometry_readers = [&] {
+    const auto began = std::chrono::steady_clock::now();
+    const auto limit = began + std::chrono::duration<double>(kOdometryAckWaitS);
+    while (!stop_requested() && !odom.wait_for_acks(std::chrono::milliseconds(50)))
+      if (std::chrono::steady_clock::now() > limit) {
+        report.odometry_unacknowledged = true;
+        break;
+      }
+    report.odometry_ack_wait_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
   };
   std::int64_t target = due_of(current.k);
   // A simulator that dies or hangs stops the clock: the wait is bounded by clock_wait_s of
@@ -146,8 +173,8 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
     const std::size_t k = current.k;
     const std::int64_t t_k = instant_of(k), sent_ns = *clock.now_ns();
     broadcast.write(broadcast_msg(0, static_cast<std::int64_t>(k), current.pose, time_from_nanoseconds(std::max(sent_ns, t_k))));
-    odom.write(odometry_of(current.pose, {current.broadcast.v0, current.broadcast.omega0},
-                           time_from_nanoseconds(t_k), "world", "leader"));
+    odom.write(odometry_at(current, t_k));
+    if (k == 0 && handshake) await_odometry_readers();
     flush_tf(sent_ns);  // sample k − 1's, due since t_{k−1}
     pending_tf = PendingTf{current.pose, t_k};
     flush_tf(sent_ns);  // sample k's, when t_k is already here

@@ -26,7 +26,13 @@ std::optional<HeardOdometry> OdometryTrack::at(double t) const {
 
 OdometryRecorder::OdometryRecorder(const Participant& participant, const RosBindings& bindings, const Scenario& s)
     : tracks_(s.robots.size() + 1) {
-  readers_.emplace_back(participant, TopicNames::leader_odom(), PoseSource::world, 2000);
+  // Reliable and transient-local, as the leader publishes it: under sim time the leader waits
+  // at t_0 for this reader to acknowledge its odometry (runtime/leader_process.hpp), since a
+  // reader drops what a writer it has not matched yet sends and only an acknowledgement tells
+  // the writer; matched after the write, it still receives it from the leader's history.
+  QosProfile leader = QosProfile::leader_odometry();
+  leader.depth = 2000;
+  readers_.emplace_back(participant, TopicNames::leader_odom(), PoseSource::world, leader);
   for (const RosBinding& b : bindings.robots) {
     readers_.emplace_back(participant, b, 2000);
     inputs_.emplace_back(b, s.robots.at(static_cast<std::size_t>(b.robot - 1)).initial_pose);

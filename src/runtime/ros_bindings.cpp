@@ -269,8 +269,11 @@ void OdomOriginListener::update(std::vector<PoseInput>& inputs) {
 PoseReader::PoseReader(const Participant& participant, const RosBinding& b, int depth)
     : PoseReader(participant, b.pose_dds(), b.pose_source, depth) {}
 
-PoseReader::PoseReader(const Participant& participant, const std::string& topic, PoseSource source, int depth) {
-  const QosProfile qos = QosProfile::subscribe_best_effort(depth);
+PoseReader::PoseReader(const Participant& participant, const std::string& topic, PoseSource source, int depth)
+    : PoseReader(participant, topic, source, QosProfile::subscribe_best_effort(depth)) {}
+
+PoseReader::PoseReader(const Participant& participant, const std::string& topic, PoseSource source,
+                       const QosProfile& qos) {
   if (source == PoseSource::pose)
     pose_ = std::make_unique<Reader<wire::PoseStamped>>(participant, topic, qos);
   else

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -168,6 +169,10 @@ TEST(NetnsFleet, AFleetSpreadOverFiveNamespacesOnABridgeIsTheLoopbackFleet) {
   EXPECT_EQ(l["outputs"].get<int>(), 251);  // t = 0, 0.04, …, 10
   EXPECT_EQ(l["messages"]["missed_at_latch"].get<int>(), 0);
   EXPECT_EQ(l["messages"]["refused_implausible"].get<int>(), 0);  // every broadcast was its sender's
+  // The launch's recorder acknowledged the leader's odometry of t_0 before the leader went on.
+  EXPECT_FALSE(l["leader"]["odometry_unacknowledged"].get<bool>()) << l["leader"].dump();
+  std::printf("netns fleet: the leader waited %.4f s at t_0 for its odometry's readers\n",
+              l["leader"]["odometry_ack_wait_s"].get<double>());
   EXPECT_EQ(testing::positions(out).size(), 251u * 5);  // the leader and four robots at each output
   EXPECT_LT(testing::largest_distance(out, naive), 1e-9) << log;
   // A failed run keeps its folder (summary.json, the node logs and reports) to be read.

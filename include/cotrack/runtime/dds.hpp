@@ -126,6 +126,11 @@ struct QosProfile {
   static QosProfile broadcast() { return {Reliability::best_effort, Durability::volatile_, 1}; }
   /// cmd_vel, odom and /clock published: ROS 2's default, reliable, volatile, keep-last 10.
   static QosProfile publish_default() { return {Reliability::reliable, Durability::volatile_, 10}; }
+  /// The leader's odometry (rt/leader/odom), published, and read by the launch's recorder:
+  /// reliable, transient-local, keep-last 10. A volatile subscriber (ROS 2's default) still
+  /// matches; a transient-local one that matches after a write still receives it, which the
+  /// leader's handshake at t_0 needs (runtime/leader_process.hpp).
+  static QosProfile leader_odometry() { return {Reliability::reliable, Durability::transient_local, 10}; }
   /// cmd_vel and odom subscribed: best effort, volatile, keep-last 10 (matches any publisher).
   static QosProfile subscribe_best_effort(int depth = 10) {
     return {Reliability::best_effort, Durability::volatile_, depth};
@@ -169,6 +174,11 @@ class Writer {
   void write(const M& m);
   /// Readers matched so far (as DDS discovery knows them).
   std::uint32_t matched_readers() const;
+  /// Waits at most `timeout` until every reliable reader matched has acknowledged everything
+  /// written (true), as DDS's wait_for_acknowledgments. A reader acknowledges only a writer it
+  /// has matched itself, so this is the writer's one sign that its readers' side of the match
+  /// is done too: matched_readers() counts only its own side.
+  bool wait_for_acks(std::chrono::nanoseconds timeout) const;
   const std::string& topic() const noexcept { return topic_name_; }
   dds_entity_t handle() const noexcept { return writer_.get(); }
 

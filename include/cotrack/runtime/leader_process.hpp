@@ -3,7 +3,11 @@
 //
 // 0. If asked (subscriber_wait_s > 0), it waits at most that long (wall time) until the robots pinned to it have
 //    subscribed to its broadcasts and `odom_readers` subscribers to its odometry, so that
-//    nothing it sends from t = 0 on is lost to DDS discovery.
+//    nothing it sends from t = 0 on is lost to DDS discovery. Under sim time with
+//    odom_readers > 0 it also waits, at t_0 after its odometry of t_0 (at most 0.4 s of wall
+//    time), until every reliable reader of its odometry has acknowledged it: only then has
+//    each reader matched the leader on its own side (a robot pinned to it checks its side
+//    itself before its first sample). Its odometry is transient-local for that reason.
 // 1. It fixes the fleet's time origin: on its clock (system or /clock), the current time plus
 //    start_delay_s, rounded up to a whole second (so that an odometry rate that divides one
 //    second stamps the sampling instants exactly under sim time), and announces it on
@@ -57,6 +61,8 @@ struct LeaderReport {
   bool clock_missing = false;         ///< sim time: no /clock arrived in clock_wait_s
   std::optional<std::int64_t> clock_stalled_ns;  ///< sim time: the clock stood here for clock_wait_s
   bool subscribers_missing = false;   ///< went on without every subscriber it waited for
+  bool odometry_unacknowledged = false;  ///< sim time: a reader had not acknowledged the odometry of t_0 in time
+  double odometry_ack_wait_s = 0.0;      ///< sim time: how long the leader waited at t_0 for those acknowledgements
 };
 
 /// InputError naming the option when the options cannot work with the scenario.

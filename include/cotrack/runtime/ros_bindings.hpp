@@ -178,6 +178,9 @@ class PoseReader {
  public:
   PoseReader(const Participant& participant, const RosBinding& binding, int depth = 10);
   PoseReader(const Participant& participant, const std::string& dds_topic, PoseSource source, int depth = 10);
+  /// With a QoS of its own instead of best effort (which matches any publisher): where the
+  /// writer must see this reader acknowledge it (OdometryRecorder's leader reader).
+  PoseReader(const Participant& participant, const std::string& dds_topic, PoseSource source, const QosProfile& qos);
   ~PoseReader();
   PoseReader(PoseReader&&) noexcept;
   PoseReader& operator=(PoseReader&&) noexcept;
