@@ -88,18 +88,16 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
     return report;
   }
   report.origin = {round_up_to_second(*now + nanoseconds_from_seconds(options.start_delay_s)), options.clock};
+  const OriginAnnouncer announcer(participant, report.origin);
+  graph.add_writer(node, announcer.handle());
+  graph.publish();
+  if (on_origin) on_origin(report.origin);
+
   const double T0 = scenario.controller.period_s;
   const LeaderStepper stepper(scenario.leader, T0, options.duration_s.value_or(kEndlessHorizonS));
   LeaderInterval current = stepper.first();
   LeaderInterval next;
   auto instant_of = [&](std::size_t k) { return report.origin.ns + nanoseconds_from_seconds(stepper.time(k)); };
-  auto odometry_at = [&](const LeaderInterval& i, std::int64_t t_k) {
-    return odometry_of(i.pose, {i.broadcast.v0, i.broadcast.omega0}, time_from_nanoseconds(t_k), "world", "leader");
-  };
-  const OriginAnnouncer announcer(participant, report.origin);
-  graph.add_writer(node, announcer.handle());
-  graph.publish();
-  if (on_origin) on_origin(report.origin);
   // When sample k goes out: on the system clock T0/2 before t_k, stamped t_k. The leader is a
   // reference whose pose at t_k is known before t_k, so a robot pinned to it holds the sample
   // when its own t_k comes (NodeCore holds a sample it has not reached), its gather never waits
@@ -173,7 +171,8 @@ LeaderReport run_leader(const Participant& participant, const Scenario& scenario
     const std::size_t k = current.k;
     const std::int64_t t_k = instant_of(k), sent_ns = *clock.now_ns();
     broadcast.write(broadcast_msg(0, static_cast<std::int64_t>(k), current.pose, time_from_nanoseconds(std::max(sent_ns, t_k))));
-    odom.write(odometry_at(current, t_k));
+    odom.write(odometry_of(current.pose, {current.broadcast.v0, current.broadcast.omega0},
+                           time_from_nanoseconds(t_k), "world", "leader"));
     if (k == 0 && handshake) await_odometry_readers();
     flush_tf(sent_ns);  // sample k − 1's, due since t_{k−1}
     pending_tf = PendingTf{current.pose, t_k};

@@ -118,17 +118,21 @@ class NetnsLab {
 // launch tests, tests/launch/launch_test.cpp, say why), wherever its processes run: across
 // namespaces it must be the same fleet, message for message.
 //
-// It once flaked (disabled 2026-12-24): in 7 of 21 runs on the loaded 2-core machine one or two
-// latches of sample 0 missed a broadcast (robot 3 those of robots 1 and 2; robot 1 the leader's
-// or robot 4's) and the fleet left the naive hold by 0.039–0.155 m. Each miss was a broadcast
-// refused as ahead of the receiver's clock (refused_ahead = missed in every failed run): a
-// node's first answer to the lockstep clock
-// says nothing is due to it before t_0, the plant ran the clock there without it, and an
-// in-neighbour in another namespace broadcast sample 0 before the receiver had taken the clock
-// messages of the last 0.06–0.6 s (the clock comes by multicast, the broadcast by unicast, on
-// other sockets and receive threads). A node now judges "ahead" against the clock its answer
-// let the fleet reach (NodeCore::clock_may_reach); since then 0 refused and 0 missed in every
-// run (docs/deploy.md gives the runs).
+// It once flaked, and was disabled (2026-12-24) until two start-up races were found, both
+// absent on loopback (docs/deploy.md, "Lockstep across machines", has the runs):
+// - 7 of 21 runs on the loaded 2-core machine missed one or two latches of sample 0 (robot 3
+//   those of robots 1 and 2; robot 1 the leader's or robot 4's) and left the naive hold by
+//   0.039–0.155 m. Each miss was a broadcast refused as ahead of the receiver's clock
+//   (refused_ahead = missed in every failed run): a node's first answer to the lockstep clock
+//   says nothing is due to it before t_0, the plant ran the clock there without it, and an
+//   in-neighbour in another namespace broadcast sample 0 while the receiver still read
+//   t_0 − 0.06 to 0.6 s (the clock comes by multicast, the broadcast by unicast). A node now
+//   judges "ahead" against the clock its answer let the fleet reach (NodeCore::clock_may_reach).
+// - Then 5 of 150 runs lacked 5–35 output times: the launch's recorder matched the leader's
+//   odometry 18–45 ms after the leader's side had, when the clock was 0.5–1.4 s past t_0. The
+//   leader now waits at t_0 until its odometry's readers acknowledge it (transient-local, so
+//   one that matched after the write still gets it).
+// Since: 140 runs in a row, 0.9–1.4 s each.
 TEST(NetnsFleet, AFleetSpreadOverFiveNamespacesOnABridgeIsTheLoopbackFleet) {
   const std::string tag = "ctk" + std::to_string(::getpid());
   NetnsLab lab(tag, {"launch", "bases", "leader", "nodes12", "nodes34"});
