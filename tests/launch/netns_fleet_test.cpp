@@ -17,9 +17,11 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -115,10 +117,23 @@ class NetnsLab {
 // In lockstep at one command per sample the launch is the naive hold to rounding (the loopback
 // launch tests, tests/launch/launch_test.cpp, say why), wherever its processes run: across
 // namespaces it must be the same fleet, message for message.
-// DISABLED until its one flake is understood: in 1 of 9 runs (2026-12-24) two latches missed
-// a broadcast across the namespaces and the fleet left the naive hold by 0.156 m, where a
-// lockstep fleet must miss none. Run it with --gtest_also_run_disabled_tests.
-TEST(NetnsFleet, DISABLED_AFleetSpreadOverFiveNamespacesOnABridgeIsTheLoopbackFleet) {
+//
+// It once flaked, and was disabled (2026-12-24) until two start-up races were found, both
+// absent on loopback (docs/deploy.md, "Lockstep across machines", has the runs):
+// - 7 of 21 runs on the loaded 2-core machine missed one or two latches of sample 0 (robot 3
+//   those of robots 1 and 2; robot 1 the leader's or robot 4's) and left the naive hold by
+//   0.039–0.155 m. Each miss was a broadcast refused as ahead of the receiver's clock
+//   (refused_ahead = missed in every failed run): a node's first answer to the lockstep clock
+//   says nothing is due to it before t_0, the plant ran the clock there without it, and an
+//   in-neighbour in another namespace broadcast sample 0 while the receiver still read
+//   t_0 − 0.06 to 0.6 s (the clock comes by multicast, the broadcast by unicast). A node now
+//   judges "ahead" against the clock its answer let the fleet reach (NodeCore::clock_may_reach).
+// - Then 5 of 150 runs lacked 5–35 output times: the launch's recorder matched the leader's
+//   odometry 18–45 ms after the leader's side had, when the clock was 0.5–1.4 s past t_0. The
+//   leader now waits at t_0 until its odometry's readers acknowledge it (transient-local, so
+//   one that matched after the write still gets it).
+// Since: 140 runs in a row, 0.9–1.4 s each.
+TEST(NetnsFleet, AFleetSpreadOverFiveNamespacesOnABridgeIsTheLoopbackFleet) {
   const std::string tag = "ctk" + std::to_string(::getpid());
   NetnsLab lab(tag, {"launch", "bases", "leader", "nodes12", "nodes34"});
   if (!lab.ok()) GTEST_SKIP() << "network namespaces: " << lab.why();
@@ -157,9 +172,16 @@ TEST(NetnsFleet, DISABLED_AFleetSpreadOverFiveNamespacesOnABridgeIsTheLoopbackFl
   const auto& l = summary["launch"];
   EXPECT_EQ(l["outputs"].get<int>(), 251);  // t = 0, 0.04, …, 10
   EXPECT_EQ(l["messages"]["missed_at_latch"].get<int>(), 0);
+  EXPECT_EQ(l["messages"]["refused_implausible"].get<int>(), 0);  // every broadcast was its sender's
+  // The launch's recorder acknowledged the leader's odometry of t_0 before the leader went on.
+  EXPECT_FALSE(l["leader"]["odometry_unacknowledged"].get<bool>()) << l["leader"].dump();
+  std::printf("netns fleet: the leader waited %.4f s at t_0 for its odometry's readers\n",
+              l["leader"]["odometry_ack_wait_s"].get<double>());
   EXPECT_EQ(testing::positions(out).size(), 251u * 5);  // the leader and four robots at each output
   EXPECT_LT(testing::largest_distance(out, naive), 1e-9) << log;
-  fs::remove_all(scratch);
+  // A failed run keeps its folder (summary.json, the node logs and reports) to be read.
+  if (::testing::Test::HasFailure()) std::cerr << "kept: " << scratch.string() << "\n";
+  else fs::remove_all(scratch);
 }
 
 /// The first event of robot `robot`'s node of `kind` about `neighbour`, at or after `from_s`
