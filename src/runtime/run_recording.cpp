@@ -35,7 +35,7 @@ RunRecording::RunRecording(const Scenario& scenario, std::filesystem::path file,
   origin_ = mcap_.add_topic<wire::Origin>(TopicNames::origin(), QosProfile::origin());
   tf_static_ = mcap_.add_topic<wire::TFMessage>(TopicNames::tf_static(), QosProfile::tf_static());
   tf_ = mcap_.add_topic<wire::TFMessage>(TopicNames::tf(), QosProfile::tf());
-  leader_odom_ = mcap_.add_topic<wire::Odometry>(TopicNames::leader_odom(), QosProfile::publish_default());
+  leader_odom_ = mcap_.add_topic<wire::Odometry>(TopicNames::leader_odom(), QosProfile::leader_odometry());
   if (leader_broadcasts_)
     leader_broadcast_ = mcap_.add_topic<wire::Broadcast>(TopicNames::leader_broadcast(), QosProfile::broadcast());
   for (const RobotSpec& r : scenario.robots) {
