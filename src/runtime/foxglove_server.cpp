@@ -2,12 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <random>
@@ -107,6 +109,149 @@ struct Latched {
 
 }  // namespace
 
+/// A session's websocket's next layer: its TCP stream, with writes gathered in memory (outside
+/// the anonymous namespace: Session, below, holds one). Beast frames each message and writes it
+/// with async_write_some; here that write only appends the bytes to `pending_` and completes
+/// without a system call. The bytes leave in one socket write: for a burst of messages (between
+/// hold() and async_flush()) once the burst is framed; for a write Beast makes by itself (its
+/// handshake answer, a pong, a close frame) at once. One socket write is under way at a time,
+/// as Asio requires of a stream; what is appended meanwhile goes in the next. Loopback TCP runs
+/// the receiver's side of each write in the writer's system call, so one write per message was
+/// most of the server's CPU (docs/viewer.md, "What the server costs").
+class GatheringTcpStream {
+ public:
+  using executor_type = beast::tcp_stream::executor_type;
+  explicit GatheringTcpStream(tcp::socket socket) : next_(std::move(socket)) {}
+
+  executor_type get_executor() noexcept { return next_.get_executor(); }
+  beast::tcp_stream& next_layer() noexcept { return next_; }
+  const beast::tcp_stream& next_layer() const noexcept { return next_; }
+  /// Whom each socket write keeps alive until it completes (the session owning this stream),
+  /// and what counts the socket writes.
+  void set_owner(std::weak_ptr<void> owner, std::atomic<std::uint64_t>* writes) {
+    owner_ = std::move(owner);
+    writes_ = writes;
+  }
+  /// Forgets the async_flush() callbacks still waiting (the server is stopping: they would
+  /// keep their session alive).
+  void abandon() { flushed_.clear(); }
+
+  template <class MutableBufferSequence, class ReadHandler>
+  auto async_read_some(const MutableBufferSequence& buffers, ReadHandler&& handler) {
+    return next_.async_read_some(buffers, std::forward<ReadHandler>(handler));
+  }
+
+  template <class ConstBufferSequence, class WriteHandler>
+  auto async_write_some(const ConstBufferSequence& buffers, WriteHandler&& handler) {
+    return asio::async_initiate<WriteHandler, void(beast::error_code, std::size_t)>(
+        [this](auto h, const ConstBufferSequence& b) {
+          std::size_t n = 0;
+          const beast::error_code ec = error_;
+          if (!ec) {
+            for (auto it = asio::buffer_sequence_begin(b); it != asio::buffer_sequence_end(b); ++it) {
+              const asio::const_buffer c = *it;
+              const auto* p = static_cast<const std::uint8_t*>(c.data());
+              pending_.insert(pending_.end(), p, p + c.size());
+              n += c.size();
+            }
+            if (!holding_) write_pending();
+          }
+          complete_soon([h = std::move(h), ec, n]() mutable { std::move(h)(ec, n); });
+        },
+        handler, buffers);
+  }
+
+  /// Appends wait for async_flush() (a burst being framed).
+  void hold() noexcept { holding_ = true; }
+  /// Ends a hold and writes what waits; `done` runs once every byte appended so far is
+  /// written, or with the error that ended the connection.
+  void async_flush(std::function<void(beast::error_code)> done) {
+    holding_ = false;
+    if (error_ || (!writing_ && pending_.empty())) {
+      asio::post(next_.get_executor(), [f = std::move(done), ec = error_] { f(ec); });
+      return;
+    }
+    flushed_.push_back(std::move(done));
+    write_pending();
+  }
+
+ private:
+  void write_pending() {
+    if (writing_ || pending_.empty() || error_) return;
+    std::shared_ptr<void> keep = owner_.lock();
+    if (!keep) return;  // the session is going away
+    writing_ = true;
+    if (writes_) ++*writes_;
+    std::swap(pending_, in_flight_);
+    asio::async_write(next_, asio::buffer(in_flight_), [this, keep](beast::error_code ec, std::size_t) {
+      writing_ = false;
+      in_flight_.clear();  // keeps its capacity for the next write
+      if (ec) {
+        error_ = ec;
+        beast::error_code ignored;
+        next_.socket().close(ignored);  // the session's read fails and closes it
+      } else if (!holding_ && !pending_.empty()) {
+        write_pending();
+        return;
+      }
+      if (ec || pending_.empty())
+        for (auto& f : std::exchange(flushed_, {})) f(ec);
+    });
+  }
+
+  // Completions of appends, run by one posted handler per burst rather than one each: posting
+  // each would make Asio poll epoll once per frame (it runs its reactor between handlers).
+  // Never run from within the call that started the write, as Asio requires; the posted
+  // handler owns what waits, so that stopping the io_context destroys it.
+  struct Completion {
+    virtual ~Completion() = default;
+    virtual void operator()() = 0;
+  };
+  template <class F>
+  struct CompletionOf final : Completion {
+    explicit CompletionOf(F fn) : f(std::move(fn)) {}
+    void operator()() override { std::move(f)(); }
+    F f;
+  };
+  using Completions = std::deque<std::unique_ptr<Completion>>;
+
+  template <class F>
+  void complete_soon(F f) {
+    std::shared_ptr<Completions> c = completions_.lock();
+    if (!c) {
+      c = std::make_shared<Completions>();
+      completions_ = c;
+      asio::post(next_.get_executor(), [c] {
+        while (!c->empty()) {  // what these run may append more: run here too, in order
+          const std::unique_ptr<Completion> next = std::move(c->front());
+          c->pop_front();
+          (*next)();
+        }
+      });
+    }
+    c->push_back(std::make_unique<CompletionOf<F>>(std::move(f)));
+  }
+
+  beast::tcp_stream next_;
+  std::weak_ptr<void> owner_;
+  std::vector<std::uint8_t> pending_, in_flight_;
+  bool holding_ = false, writing_ = false;
+  beast::error_code error_;
+  std::vector<std::function<void(beast::error_code)>> flushed_;  // async_flush's, waiting
+  std::weak_ptr<Completions> completions_;
+  std::atomic<std::uint64_t>* writes_ = nullptr;  // the server's count of socket writes
+};
+
+/// Beast's websocket ends a connection through these (found by argument-dependent lookup):
+/// what waits is written first (the close frame), then the TCP teardown.
+template <class TeardownHandler>
+void async_teardown(beast::role_type role, GatheringTcpStream& stream, TeardownHandler&& handler) {
+  auto h = std::make_shared<std::decay_t<TeardownHandler>>(std::forward<TeardownHandler>(handler));
+  stream.async_flush([role, &stream, h](beast::error_code) {
+    beast::websocket::async_teardown(role, stream.next_layer().socket(), std::move(*h));
+  });
+}
+
 struct Session;
 
 struct FoxgloveServer::Impl {
@@ -123,6 +268,7 @@ struct FoxgloveServer::Impl {
   std::map<std::pair<std::uint32_t, std::uint64_t>, Latched> latched;  // (channel, publisher) → newest
   std::uint64_t dropped_closed = 0;  // by sessions that have ended
   std::atomic<std::uint64_t> sent{0};
+  std::atomic<std::uint64_t> writes{0};
   std::uint64_t next_session = 1;
 
   void accept();
@@ -133,18 +279,23 @@ struct Session : std::enable_shared_from_this<Session> {
   Session(tcp::socket socket, FoxgloveServer::Impl& server)
       : ws(std::move(socket)), server(server), queue(server.options.queue_limit) {}
 
-  websocket::stream<beast::tcp_stream> ws;
+  websocket::stream<GatheringTcpStream> ws;
   FoxgloveServer::Impl& server;
   beast::flat_buffer buffer;
   http::request<http::string_body> request;
   // Guarded by server.mutex:
   FoxgloveFrameQueue queue;
   std::map<std::uint32_t, std::uint32_t> channel_of;  // subscription id → channel id
+  std::vector<std::vector<std::uint32_t>> subscriptions_of;  // channel index → its subscription ids
   bool open = false;
   bool writing = false;
-  std::deque<FoxgloveFrameQueue::Frame> batch;  // taken from the queue, being written (the server's thread only)
+  // The server's thread only: the burst taken from the queue, being framed, then flushed.
+  std::deque<FoxgloveFrameQueue::Frame> batch;
+  std::uint64_t batch_messages = 0;
 
   void start() {
+    ws.next_layer().set_owner(weak_from_this(), &server.writes);
+    subscriptions_of.resize(server.channels.size());
     beast::get_lowest_layer(ws).expires_after(std::chrono::seconds(30));
     http::async_read(ws.next_layer(), buffer, request,
                      [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_request(ec); });
@@ -159,7 +310,7 @@ struct Session : std::enable_shared_from_this<Session> {
       res->body() = std::string("a Foxglove WebSocket server: connect with the subprotocol ") + kFoxgloveSubprotocol + "\n";
       res->keep_alive(false);
       res->prepare_payload();
-      http::async_write(ws.next_layer(), *res, [self = shared_from_this(), res](beast::error_code, std::size_t) {
+      http::async_write(beast::get_lowest_layer(ws), *res, [self = shared_from_this(), res](beast::error_code, std::size_t) {
         beast::error_code ignored;
         beast::get_lowest_layer(self->ws).socket().shutdown(tcp::socket::shutdown_both, ignored);
       });
@@ -233,13 +384,20 @@ struct Session : std::enable_shared_from_this<Session> {
           continue;
         }
         channel_of[sub] = ch;
+        subscriptions_of[server.index_of.at(ch)].push_back(sub);
         for (auto it = server.latched.lower_bound({ch, 0}); it != server.latched.end() && it->first.first == ch; ++it)
           queue.push({false, std::make_shared<const std::vector<std::uint8_t>>(
                                  foxglove_message_data(sub, it->second.time_ns, it->second.payload))});
       }
     } else if (op == "unsubscribe" && j.contains("subscriptionIds") && j["subscriptionIds"].is_array()) {
-      for (const json& id : j["subscriptionIds"])
-        if (id.is_number_unsigned()) channel_of.erase(id.get<std::uint32_t>());
+      for (const json& id : j["subscriptionIds"]) {
+        if (!id.is_number_unsigned()) continue;
+        const auto at = channel_of.find(id.get<std::uint32_t>());
+        if (at == channel_of.end()) continue;
+        std::vector<std::uint32_t>& subs = subscriptions_of[server.index_of.at(at->second)];
+        subs.erase(std::find(subs.begin(), subs.end(), at->first));
+        channel_of.erase(at);
+      }
     } else {
       warn(op.empty() ? "expected a JSON object with an op" : fmt::format("unsupported op '{}'", op));
     }
@@ -253,9 +411,11 @@ struct Session : std::enable_shared_from_this<Session> {
   }
 
   /// Writes what waits: every frame queued is taken at once (one lock for a burst, not one per
-  /// frame), then written one after the other; then it looks again.
+  /// frame), framed by Beast one after the other into the stream's memory, and flushed in one
+  /// socket write; once that is written, it looks again. A slow client's frames thus wait in
+  /// its bounded queue, never in memory of their own.
   void write_next() {
-    if (batch.empty()) {
+    {
       const std::lock_guard lock(server.mutex);
       if (!open || queue.empty()) {
         writing = false;
@@ -263,19 +423,38 @@ struct Session : std::enable_shared_from_this<Session> {
       }
       while (!queue.empty()) batch.push_back(queue.pop());
     }
+    batch_messages = 0;
+    ws.next_layer().hold();
+    frame_next();
+  }
+
+  void frame_next() {
+    if (batch.empty()) {
+      // Weak: the socket write under way keeps the session alive, not the stream's own callback.
+      ws.next_layer().async_flush([weak = weak_from_this()](beast::error_code ec) {
+        const std::shared_ptr<Session> self = weak.lock();
+        if (!self) return;
+        if (ec) return self->fail();
+        self->server.sent += self->batch_messages;
+        self->write_next();
+      });
+      return;
+    }
     const FoxgloveFrameQueue::Frame f = std::move(batch.front());
     batch.pop_front();
+    if (!f.text) ++batch_messages;
     ws.text(f.text);
     ws.async_write(asio::buffer(*f.bytes), [self = shared_from_this(), f](beast::error_code ec, std::size_t) {
-      if (ec) {
-        const std::lock_guard lock(self->server.mutex);
-        self->writing = false;
-        self->close_locked();
-        return;
-      }
-      if (!f.text) ++self->server.sent;
-      self->write_next();
+      if (ec) return self->fail();
+      self->frame_next();
     });
+  }
+
+  void fail() {
+    batch.clear();
+    const std::lock_guard lock(server.mutex);
+    writing = false;
+    close_locked();
   }
 
   void close_locked() {
@@ -338,6 +517,7 @@ void FoxgloveServer::stop() {
     const std::lock_guard lock(m.mutex);
     for (const auto& s : m.sessions) {
       s->open = false;
+      s->ws.next_layer().abandon();
       m.dropped_closed += s->queue.dropped();
     }
     m.sessions.clear();
@@ -352,27 +532,56 @@ unsigned short FoxgloveServer::port() const noexcept {
 
 const std::vector<FoxgloveChannel>& FoxgloveServer::channels() const noexcept { return impl_->channels; }
 
+void FoxgloveServer::publish(std::span<const FoxgloveMessage> messages) {
+  Impl& m = *impl_;
+  const std::lock_guard lock(m.mutex);
+  for (const FoxgloveMessage& msg : messages) {
+    const auto at = m.index_of.find(msg.channel_id);
+    if (at == m.index_of.end()) continue;
+    if (m.channels[at->second].latched)
+      m.latched[{msg.channel_id, msg.publisher}] = {msg.receive_time_ns, {msg.payload.begin(), msg.payload.end()}};
+    for (const auto& s : m.sessions)
+      for (const std::uint32_t sub : s->subscriptions_of[at->second])
+        s->queue.push({false, std::make_shared<const std::vector<std::uint8_t>>(
+                                  foxglove_message_data(sub, msg.receive_time_ns, msg.payload))});
+  }
+  // One wake-up of the server's thread for the lot.
+  for (const auto& s : m.sessions) s->kick();
+}
+
 void FoxgloveServer::publish(std::uint32_t channel_id, std::uint64_t receive_time_ns,
                              std::span<const std::uint8_t> payload, std::uint64_t publisher) {
-  Impl& m = *impl_;
-  const auto at = m.index_of.find(channel_id);
-  if (at == m.index_of.end()) return;
-  const std::lock_guard lock(m.mutex);
-  if (m.channels[at->second].latched)
-    m.latched[{channel_id, publisher}] = {receive_time_ns, {payload.begin(), payload.end()}};
-  for (const auto& s : m.sessions)
-    for (const auto& [sub, ch] : s->channel_of)
-      if (ch == channel_id) {
-        s->queue.push({false, std::make_shared<const std::vector<std::uint8_t>>(
-                                  foxglove_message_data(sub, receive_time_ns, payload))});
-        s->kick();
-      }
+  const FoxgloveMessage message{channel_id, receive_time_ns, payload, publisher};
+  publish(std::span<const FoxgloveMessage>(&message, 1));
 }
 
 void FoxgloveServer::publish(std::uint32_t channel_id, std::uint64_t receive_time_ns, const std::string& text,
                              std::uint64_t publisher) {
   publish(channel_id, receive_time_ns,
           std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()), publisher);
+}
+
+void FoxgloveServer::every(std::chrono::nanoseconds period, std::function<void()> tick) {
+  struct Ticker : std::enable_shared_from_this<Ticker> {
+    Ticker(asio::io_context& ioc, std::chrono::nanoseconds p, std::function<void()> f)
+        : timer(ioc), period(p), tick(std::move(f)) {}
+    asio::steady_timer timer;
+    std::chrono::nanoseconds period;
+    std::function<void()> tick;
+    void arm(std::chrono::steady_clock::time_point at) {
+      timer.expires_at(at);
+      timer.async_wait([self = shared_from_this()](beast::error_code ec) {
+        if (ec) return;
+        self->tick();
+        const auto now = std::chrono::steady_clock::now();
+        auto next = self->timer.expiry() + self->period;
+        if (next <= now) next = now + self->period;  // late: not made up
+        self->arm(next);
+      });
+    }
+  };
+  auto t = std::make_shared<Ticker>(impl_->ioc, period, std::move(tick));
+  asio::post(impl_->ioc, [t] { t->arm(std::chrono::steady_clock::now() + t->period); });
 }
 
 std::size_t FoxgloveServer::clients() const {
@@ -388,5 +597,7 @@ std::uint64_t FoxgloveServer::dropped() const {
 }
 
 std::uint64_t FoxgloveServer::sent() const { return impl_->sent.load(); }
+
+std::uint64_t FoxgloveServer::socket_writes() const { return impl_->writes.load(); }
 
 }  // namespace cotrack::runtime

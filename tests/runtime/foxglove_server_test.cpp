@@ -1,7 +1,9 @@
 // The Foxglove WebSocket server (runtime/foxglove_server.hpp): the protocol's framing and
 // messages byte by byte, the bounded client queue, and the server on 127.0.0.1 driven by a
 // Boost.Beast websocket client (handshake with the subprotocol, serverInfo, advertise,
-// subscribe, messageData, latched channels, unsubscribe, a client without the subprotocol).
+// subscribe, messageData, latched channels, unsubscribe, a client without the subprotocol),
+// a burst gathered into one socket write, Beast's own writes (a pong, the close handshake)
+// through the gathering stream, and the server's periodic tick.
 
 #include <gtest/gtest.h>
 
@@ -9,9 +11,11 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <atomic>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <vector>
 
 #include "cotrack/error.hpp"
 #include "cotrack/runtime/foxglove_server.hpp"
@@ -190,6 +194,72 @@ TEST(FoxgloveServer, AClientThatDoesNotReadLosesItsOldestMessagesAndBlocksNoOne)
   // copies 1 MB once: the 64 took 0.043-0.045 s here (3 runs, optimised), 220 times under
   // the 10 s bound, which leaves room for ASan and a loaded machine.
   EXPECT_LT(elapsed_s, 10.0);
+}
+
+TEST(FoxgloveServer, ABurstGoesOutInOrderInOneSocketWriteAndBeastsOwnWritesStillFlow) {
+  FoxgloveServer server(test_channels(), {"127.0.0.1", 0, "test", 1024, "--port"});
+  Client c(server.port());
+  c.next(), c.next();  // serverInfo, advertise
+  c.send({{"op", "subscribe"}, {"subscriptions", {{{"id", 3}, {"channelId", 1}}}}});
+  c.send({{"op", "nonsense"}});
+  ASSERT_TRUE(c.next().first);  // the status: the subscription is in place, and written
+  ASSERT_TRUE(eventually([&] { return server.socket_writes() > 0; }));
+
+  // A pong is a write Beast makes by itself, outside any burst: it must leave at once.
+  std::atomic<bool> pong{false};
+  c.ws.control_callback([&](websocket::frame_type kind, beast::string_view) {
+    if (kind == websocket::frame_type::pong) pong = true;
+  });
+  c.ws.ping({});
+  c.send({{"op", "nonsense"}});  // read after the ping: its status is written after the pong
+  ASSERT_TRUE(c.next().first);   // read() handles the pong on its way to the status
+  EXPECT_TRUE(pong);
+  server.publish(1, 7, std::vector<std::uint8_t>{9});
+  const auto first = c.next();
+  const auto expected_first = foxglove_message_data(3, 7, std::vector<std::uint8_t>{9});
+  EXPECT_EQ(first.second, std::string(expected_first.begin(), expected_first.end()));
+  ASSERT_TRUE(eventually([&] { return server.sent() == 1; }));
+
+  // 300 messages published at once are queued under one lock before the server's thread
+  // looks, so it takes them together: framed one by one (Beast), written in one socket write.
+  const std::uint64_t writes_before = server.socket_writes();
+  std::vector<std::vector<std::uint8_t>> payloads;
+  for (int i = 0; i < 300; ++i) payloads.push_back({0x00, 0x01, 0x00, 0x00, static_cast<std::uint8_t>(i), 0x5a});
+  std::vector<FoxgloveMessage> burst;
+  for (int i = 0; i < 300; ++i) burst.push_back({1, static_cast<std::uint64_t>(1000 + i), payloads[i], 0});
+  server.publish(burst);
+  for (int i = 0; i < 300; ++i) {
+    const auto m = c.next();
+    ASSERT_FALSE(m.first);
+    const auto expected = foxglove_message_data(3, static_cast<std::uint64_t>(1000 + i), payloads[i]);
+    ASSERT_EQ(m.second, std::string(expected.begin(), expected.end())) << "message " << i;
+  }
+  EXPECT_TRUE(eventually([&] { return server.sent() == 301; }));
+  EXPECT_EQ(server.socket_writes() - writes_before, 1u);
+
+  // The client closes: Beast answers with its close frame (through the stream) and tears the
+  // connection down; the server forgets the client.
+  beast::get_lowest_layer(c.ws).expires_after(std::chrono::seconds(5));
+  c.ws.close(websocket::close_code::normal);
+  EXPECT_TRUE(eventually([&] { return server.clients() == 0; }));
+  EXPECT_EQ(server.dropped(), 0u);
+}
+
+TEST(FoxgloveServer, RunsItsTickOnItsThreadUntilStopped) {
+  FoxgloveServer server(test_channels(), {"127.0.0.1", 0, "test", 8, "--port"});
+  std::atomic<int> ticks{0};
+  std::atomic<bool> elsewhere{false};
+  const std::thread::id caller = std::this_thread::get_id();
+  server.every(std::chrono::milliseconds(5), [&] {
+    if (std::this_thread::get_id() == caller) elsewhere = true;
+    ++ticks;
+  });
+  EXPECT_TRUE(eventually([&] { return ticks >= 3; }));
+  EXPECT_FALSE(elsewhere);  // never on the caller's thread
+  server.stop();
+  const int at_stop = ticks;
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));  // six periods: none may come
+  EXPECT_EQ(ticks, at_stop);
 }
 
 TEST(FoxgloveServer, RefusesAClientWithoutTheSubprotocolAndAPortInUse) {

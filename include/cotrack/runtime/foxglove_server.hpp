@@ -24,13 +24,19 @@
 // queue under a mutex and wakes the server's thread. A queue holds at most `queue_limit`
 // message frames; when full, its oldest message frame is dropped and counted (dropped()).
 // The server's one thread (Asio) does every socket operation; stop() or the destructor ends it.
+// What a client's queue holds when its previous socket write completes is framed by Beast, one
+// message after the other, into memory and written in one socket write (a burst of a fleet's
+// tick is one system call, not one per message: on loopback each write also runs the
+// receiver's side of TCP in this thread).
 //
 // Bound to 127.0.0.1 unless told otherwise. As with foxglove_bridge, anything that can reach
 // the port may read every channel (it is read-only: no client publishing, services or
 // parameters are offered).
 
+#include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <span>
@@ -86,6 +92,14 @@ class FoxgloveFrameQueue {
   std::uint64_t dropped_ = 0;
 };
 
+/// One message for FoxgloveServer::publish (the payload is copied before publish returns).
+struct FoxgloveMessage {
+  std::uint32_t channel_id = 0;
+  std::uint64_t receive_time_ns = 0;
+  std::span<const std::uint8_t> payload;
+  std::uint64_t publisher = 0;  ///< tells a latched channel's senders apart
+};
+
 struct FoxgloveServerOptions {
   std::string address = "127.0.0.1";
   unsigned short port = kFoxgloveDefaultPort;  ///< 0: one the system picks
@@ -111,12 +125,22 @@ class FoxgloveServer {
                std::uint64_t publisher = 0);
   void publish(std::uint32_t channel_id, std::uint64_t receive_time_ns, const std::string& text,
                std::uint64_t publisher = 0);
+  /// A burst of messages, in order: one lock and one wake-up of the server's thread for all
+  /// (a fleet's tick is ~170 samples for 20 robots).
+  void publish(std::span<const FoxgloveMessage> messages);
+  /// Runs `tick` on the server's thread every `period` (at a fixed rate; a tick that comes late
+  /// is not made up), until stop(). The live bridge takes its DDS samples there, so that they are
+  /// framed and written in the same wake-up of the same thread, with no hand-over between threads.
+  void every(std::chrono::nanoseconds period, std::function<void()> tick);
   /// Clients connected now.
   std::size_t clients() const;
   /// Message frames dropped from full client queues, over every client so far.
   std::uint64_t dropped() const;
   /// Message frames sent (written to a socket), over every client so far.
   std::uint64_t sent() const;
+  /// Socket writes made, over every client so far: the frames queued for a client when its
+  /// previous write completes go out together, in one write.
+  std::uint64_t socket_writes() const;
   /// Ends the thread and closes every connection (the destructor does it too).
   void stop();
 
