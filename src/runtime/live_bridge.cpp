@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <vector>
 
 #include "cotrack/runtime/cdr.hpp"
 #include "cotrack/runtime/clock.hpp"
@@ -25,7 +27,10 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::chrono::milliseconds kGather{2};
+// How often the bridge takes what DDS has for it: every sample waits at most this long, and a
+// 20-robot fleet's ~3400 samples a second are framed and written ~34 at a time, in one wake-up
+// of one thread (docs/viewer.md, "What the server costs").
+constexpr std::chrono::milliseconds kTick{10};
 
 const char* kFleetSchema = R"({"type":"object","properties":{"scenario":{"type":["object","null"]},)"
                            R"("odometry":{"type":"object","additionalProperties":{"type":"integer"}},)"
@@ -82,6 +87,26 @@ struct LiveBridge::State {
   std::optional<std::int64_t> clock_ns;
   std::atomic<std::uint64_t> samples{0}, errors{0}, events{0};
   std::exception_ptr error;
+
+  /// What one tick forwards, handed to the server at once: the messages, their payloads one
+  /// after the other in `burst_bytes`.
+  struct Queued {
+    std::uint32_t channel;
+    std::uint64_t time_ns;
+    std::size_t offset, size;
+    std::uint64_t publisher;
+  };
+  std::vector<Queued> burst;
+  std::vector<std::uint8_t> burst_bytes;
+  std::vector<FoxgloveMessage> messages;
+
+  double seconds_since_origin(std::int64_t ns) const { return 1e-9 * static_cast<double>(ns - origin->ns); }
+  void queue(std::uint32_t channel, std::uint64_t time_ns, std::span<const std::uint8_t> bytes, std::uint64_t publisher);
+  void queue_text(std::uint32_t channel, const std::string& text);
+  void on_sample(std::size_t topic, std::span<const std::uint8_t> bytes, std::int64_t taken_ns, std::uint64_t publisher);
+  void publish_sample(const MonitorSample& s);
+  /// On the server's thread, every kTick: takes what waits, feeds the monitor, publishes.
+  void tick();
 };
 
 LiveBridge::LiveBridge(const Scenario& scenario, LiveBridgeOptions options)
@@ -110,12 +135,10 @@ LiveBridge::LiveBridge(const Scenario& scenario, LiveBridgeOptions options)
                       {"errors", kLiveErrorsTopic},
                       {"events", kLiveEventsTopic}};
   st.server->publish(st.fleet_channel, static_cast<std::uint64_t>(system_now_ns()), fleet.dump());
-  thread_ = std::thread([this] { run(); });
+  st.server->every(kTick, [&st] { st.tick(); });
 }
 
 LiveBridge::~LiveBridge() {
-  stop_ = true;
-  if (thread_.joinable()) thread_.join();
   if (state_->server) state_->server->stop();
 }
 
@@ -130,99 +153,112 @@ LiveBridgeStats LiveBridge::stats() const {
 }
 
 void LiveBridge::stop() {
-  stop_ = true;
-  if (thread_.joinable()) thread_.join();
   state_->server->stop();
   if (state_->error) std::rethrow_exception(std::exchange(state_->error, nullptr));
 }
 
-void LiveBridge::run() {
-  State& st = *state_;
-  const auto& topics = st.readers.topics();
-  auto seconds_since_origin = [&](std::int64_t ns) { return 1e-9 * static_cast<double>(ns - st.origin->ns); };
-  auto on_sample = [&](std::size_t ti, std::span<const std::uint8_t> bytes, std::int64_t, std::int64_t taken_ns,
-                       std::uint64_t publisher) {
-    st.server->publish(static_cast<std::uint32_t>(ti + 1), static_cast<std::uint64_t>(taken_ns), bytes, publisher);
-    ++st.samples;
-    const FleetTopic& t = topics[ti];
-    switch (t.kind) {
-      case FleetTopicKind::clock:
-        if (const auto c = wire::decode<wire::Clock>(bytes.data(), bytes.size()); c.message)
-          st.clock_ns = std::max(st.clock_ns.value_or(INT64_MIN), nanoseconds_of(c.message->clock));
-        break;
-      case FleetTopicKind::origin:
-        if (const auto o = wire::decode<wire::Origin>(bytes.data(), bytes.size()); o.message && !st.origin)
-          st.origin = TimeOrigin{nanoseconds_of(o.message->stamp),
-                                 o.message->clock == wire::Origin::kSim ? ClockSource::sim : ClockSource::system};
-        break;
-      case FleetTopicKind::odometry:
-        if (!st.origin) break;
-        if (const auto m = wire::decode<wire::Odometry>(bytes.data(), bytes.size()); m.message)
-          if (const auto p = planar_of(*m.message); p && st.node_of_robot.count(t.robot)) {
-            const double t_s = seconds_since_origin(p->stamp_ns);
-            Pose world{p->x, p->y, p->yaw};
-            if (const auto in = st.inputs.find(t.robot); in != st.inputs.end()) {
-              const PoseInput::Result r = in->second.take(m.message->header.frame_id, world, t_s);
-              if (r.verdict != PoseInput::Verdict::used) break;
-              world = r.world;
-            }
-            st.monitor.on_odometry(st.node_of_robot[t.robot], t_s, world.x, world.y, world.theta, p->velocity);
+void LiveBridge::State::queue(std::uint32_t channel, std::uint64_t time_ns, std::span<const std::uint8_t> bytes,
+                              std::uint64_t publisher) {
+  burst.push_back({channel, time_ns, burst_bytes.size(), bytes.size(), publisher});
+  burst_bytes.insert(burst_bytes.end(), bytes.begin(), bytes.end());
+}
+
+void LiveBridge::State::queue_text(std::uint32_t channel, const std::string& text) {
+  queue(channel, static_cast<std::uint64_t>(system_now_ns()),
+        std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()), 0);
+}
+
+void LiveBridge::State::on_sample(std::size_t ti, std::span<const std::uint8_t> bytes, std::int64_t taken_ns,
+                                  std::uint64_t publisher) {
+  queue(static_cast<std::uint32_t>(ti + 1), static_cast<std::uint64_t>(taken_ns), bytes, publisher);
+  ++samples;
+  const FleetTopic& t = readers.topics()[ti];
+  switch (t.kind) {
+    case FleetTopicKind::clock:
+      if (const auto c = wire::decode<wire::Clock>(bytes.data(), bytes.size()); c.message)
+        clock_ns = std::max(clock_ns.value_or(INT64_MIN), nanoseconds_of(c.message->clock));
+      break;
+    case FleetTopicKind::origin:
+      if (const auto o = wire::decode<wire::Origin>(bytes.data(), bytes.size()); o.message && !origin)
+        origin = TimeOrigin{nanoseconds_of(o.message->stamp),
+                            o.message->clock == wire::Origin::kSim ? ClockSource::sim : ClockSource::system};
+      break;
+    case FleetTopicKind::odometry:
+      if (!origin) break;
+      if (const auto m = wire::decode<wire::Odometry>(bytes.data(), bytes.size()); m.message)
+        if (const auto p = planar_of(*m.message); p && node_of_robot.count(t.robot)) {
+          const double t_s = seconds_since_origin(p->stamp_ns);
+          Pose world{p->x, p->y, p->yaw};
+          if (const auto in = inputs.find(t.robot); in != inputs.end()) {
+            const PoseInput::Result r = in->second.take(m.message->header.frame_id, world, t_s);
+            if (r.verdict != PoseInput::Verdict::used) break;
+            world = r.world;
           }
-        break;
-      case FleetTopicKind::broadcast:
-        if (!st.origin) break;
-        if (const auto m = wire::decode<wire::Broadcast>(bytes.data(), bytes.size()); m.message) {
-          const bool sim = st.origin->source == ClockSource::sim;
-          if (sim && !st.clock_ns) break;
-          const double taken_s = seconds_since_origin(sim ? *st.clock_ns : taken_ns);
-          st.monitor.on_broadcast(m.message->robot_id, m.message->k,
-                                  seconds_since_origin(nanoseconds_of(m.message->header.stamp)), taken_s);
+          monitor.on_odometry(node_of_robot[t.robot], t_s, world.x, world.y, world.theta, p->velocity);
         }
-        break;
-      case FleetTopicKind::tf_static:
-        if (const auto m = wire::decode<wire::TFMessage>(bytes.data(), bytes.size()); m.message)
-          for (const wire::TransformStamped& tr : m.message->transforms) {
-            const std::optional<double> yaw = yaw_from_quaternion(tr.transform.rotation);
-            if (tr.header.frame_id != kWorldFrame || !yaw) continue;
-            for (auto& [robot, in] : st.inputs)
-              if (!in.origin() && in.binding().pose_source == PoseSource::odom && in.binding().pose_frame == tr.child_frame_id)
-                in.set_origin(Pose{tr.transform.translation.x, tr.transform.translation.y, *yaw});
-          }
-        break;
-      default: break;
-    }
-  };
-  auto publish_sample = [&](const MonitorSample& s) {
-    json errors = json::array();
-    for (std::size_t i = 0; i < s.errors.size(); ++i) {
-      const FormationError& e = s.errors[i];
-      errors.push_back({{"robot", st.scenario.robots[i].id}, {"ex", e.ex}, {"ey", e.ey}, {"etheta", e.etheta},
-                        {"norm", formation_error_norm(e)}});
-    }
-    const json j = {{"t", s.t}, {"E", s.max_error}, {"errors", std::move(errors)}};
-    st.server->publish(st.errors_channel, static_cast<std::uint64_t>(system_now_ns()), j.dump());
-    ++st.errors;
-  };
+      break;
+    case FleetTopicKind::broadcast:
+      if (!origin) break;
+      if (const auto m = wire::decode<wire::Broadcast>(bytes.data(), bytes.size()); m.message) {
+        const bool sim = origin->source == ClockSource::sim;
+        if (sim && !clock_ns) break;
+        const double taken_s = seconds_since_origin(sim ? *clock_ns : taken_ns);
+        monitor.on_broadcast(m.message->robot_id, m.message->k,
+                             seconds_since_origin(nanoseconds_of(m.message->header.stamp)), taken_s);
+      }
+      break;
+    case FleetTopicKind::tf_static:
+      if (const auto m = wire::decode<wire::TFMessage>(bytes.data(), bytes.size()); m.message)
+        for (const wire::TransformStamped& tr : m.message->transforms) {
+          const std::optional<double> yaw = yaw_from_quaternion(tr.transform.rotation);
+          if (tr.header.frame_id != kWorldFrame || !yaw) continue;
+          for (auto& [robot, in] : inputs)
+            if (!in.origin() && in.binding().pose_source == PoseSource::odom && in.binding().pose_frame == tr.child_frame_id)
+              in.set_origin(Pose{tr.transform.translation.x, tr.transform.translation.y, *yaw});
+        }
+      break;
+    default: break;
+  }
+}
+
+void LiveBridge::State::publish_sample(const MonitorSample& s) {
+  json list = json::array();
+  for (std::size_t i = 0; i < s.errors.size(); ++i) {
+    const FormationError& e = s.errors[i];
+    list.push_back({{"robot", scenario.robots[i].id}, {"ex", e.ex}, {"ey", e.ey}, {"etheta", e.etheta},
+                    {"norm", formation_error_norm(e)}});
+  }
+  const json j = {{"t", s.t}, {"E", s.max_error}, {"errors", std::move(list)}};
+  queue_text(errors_channel, j.dump());
+  ++errors;
+}
+
+void LiveBridge::State::tick() {
+  if (error) return;
   try {
-    while (!stop_) {
-      // A fleet publishes in bursts (every robot at each tick): once woken, a short gather lets
-      // the burst arrive, so that it is taken and written together — one wake-up of this thread
-      // and of the server's per burst rather than per sample (a 20-robot fleet sends ~3000
-      // samples a second). It adds at most kGather to the latency.
-      if (!st.readers.wait(DDS_MSECS(20)).empty()) {
-        std::this_thread::sleep_for(kGather);
-        st.readers.take(st.readers.wait(0), on_sample);
-      }
-      if (!st.origin) continue;
-      std::optional<std::int64_t> now = st.origin->source == ClockSource::sim ? st.clock_ns : system_now_ns();
-      if (!now) continue;
-      for (const MonitorEvent& e : st.monitor.advance(seconds_since_origin(*now), publish_sample)) {
-        st.server->publish(st.events_channel, static_cast<std::uint64_t>(system_now_ns()), to_json(e).dump());
-        ++st.events;
-      }
-    }
+    // Only the readers the waitset names have samples (a 20-robot fleet has ~110 readers).
+    readers.take(readers.wait(0), [this](std::size_t ti, std::span<const std::uint8_t> bytes, std::int64_t,
+                                         std::int64_t taken_ns, std::uint64_t publisher) {
+      on_sample(ti, bytes, taken_ns, publisher);
+    });
+    if (origin)
+      if (const std::optional<std::int64_t> now =
+              origin->source == ClockSource::sim ? clock_ns : std::optional(system_now_ns()))
+        for (const MonitorEvent& e :
+             monitor.advance(seconds_since_origin(*now), [this](const MonitorSample& s) { publish_sample(s); })) {
+          queue_text(events_channel, to_json(e).dump());
+          ++events;
+        }
+    if (burst.empty()) return;
+    messages.clear();
+    for (const Queued& q : burst)
+      messages.push_back({q.channel, q.time_ns, std::span<const std::uint8_t>(burst_bytes.data() + q.offset, q.size),
+                          q.publisher});
+    server->publish(messages);
+    burst.clear();
+    burst_bytes.clear();
   } catch (...) {
-    st.error = std::current_exception();
+    error = std::current_exception();  // stop() throws it; the server serves on, without samples
   }
 }
 

@@ -23,17 +23,18 @@
 // the system clock otherwise; nothing is evaluated before the origin is heard.
 //
 // Receive timestamps (messageData) are when the bridge took the sample, on the system clock.
-// One thread takes the samples (a waitset woken by any reader, at most every 20 ms; once woken it
-// gathers for 2 ms, so a burst of the fleet is taken and written at once) and hands them to the
-// server, whose per-client queues are bounded (a slow client loses its oldest
-// messages, counted), so no client can hold DDS reception up.
+// The server's one thread does it all: every 10 ms it takes what waits on the readers the DDS
+// waitset names, feeds the monitor, and queues the lot at once for the clients, whose frames
+// are then written in one socket write each (runtime/foxglove_server.hpp). One wake-up of one
+// thread per 10 ms, however many samples: no hand-over between threads, and nothing for DDS's
+// receive thread to wake. A sample waits at most 10 ms to be taken. The per-client queues are
+// bounded (a slow client loses its oldest messages, counted) and socket writes never block,
+// so no client can hold DDS reception up.
 
-#include <atomic>
 #include <cstdint>
 #include <exception>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "cotrack/runtime/cmd_vel.hpp"
 #include "cotrack/runtime/dds.hpp"
@@ -80,16 +81,13 @@ class LiveBridge {
   /// every base is heard, this bridge's readers included).
   std::size_t robot_odometry_matched() const;
   LiveBridgeStats stats() const;
-  /// Stops the thread and the server; an error of the thread is thrown here.
+  /// Stops the server (and with it the taking); an error met while taking is thrown here.
   void stop();
 
   struct State;
 
  private:
-  void run();
   std::unique_ptr<State> state_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
 };
 
 }  // namespace cotrack::runtime
