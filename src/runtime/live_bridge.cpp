@@ -28,9 +28,10 @@ namespace {
 using nlohmann::json;
 
 // How often the bridge takes what DDS has for it: every sample waits at most this long, and a
-// 20-robot fleet's ~3400 samples a second are framed and written ~34 at a time, in one wake-up
-// of one thread (docs/viewer.md, "What the server costs").
-constexpr std::chrono::milliseconds kTick{10};
+// 20-robot fleet's ~3400 samples a second are framed and written ~70 at a time, in one wake-up
+// of one thread. 10 ms cost ~0.4 % of a core more on the bench for half the wait (docs/viewer.md,
+// "What the server costs").
+constexpr std::chrono::milliseconds kTick{20};
 
 const char* kFleetSchema = R"({"type":"object","properties":{"scenario":{"type":["object","null"]},)"
                            R"("odometry":{"type":"object","additionalProperties":{"type":"integer"}},)"

@@ -23,11 +23,11 @@
 // the system clock otherwise; nothing is evaluated before the origin is heard.
 //
 // Receive timestamps (messageData) are when the bridge took the sample, on the system clock.
-// The server's one thread does it all: every 10 ms it takes what waits on the readers the DDS
+// The server's one thread does it all: every 20 ms it takes what waits on the readers the DDS
 // waitset names, feeds the monitor, and queues the lot at once for the clients, whose frames
 // are then written in one socket write each (runtime/foxglove_server.hpp). One wake-up of one
-// thread per 10 ms, however many samples: no hand-over between threads, and nothing for DDS's
-// receive thread to wake. A sample waits at most 10 ms to be taken. The per-client queues are
+// thread per 20 ms, however many samples: no hand-over between threads, and nothing for DDS's
+// receive thread to wake. A sample waits at most 20 ms to be taken. The per-client queues are
 // bounded (a slow client loses its oldest messages, counted) and socket writes never block,
 // so no client can hold DDS reception up.
 
