@@ -1,14 +1,15 @@
 // A fleet across machines, made of network namespaces on this one (issue 20 §3): the launch
 // and its recorder in one, the bases (the plant) in another, the leader in a third, the nodes
-// split over two more — each joined to a bridge by its own veth pair, with Cyclone DDS's
-// default configuration (multicast discovery on the one interface each namespace has; no
-// loopback file). `cotrack launch --prefix ROLE='ip netns exec NS'` starts each process in its
-// namespace, as a deployment starts one per machine.
+// split over two more — each joined to a bridge by its own veth pair. Cyclone DDS is pinned by
+// the lab's own configuration (NetnsLab::write_cyclone_config) to each namespace's veth end,
+// without multicast: discovery by unicast to the lab's addresses, as docs/deploy.md's
+// "Networks without multicast" configures a real fleet. `cotrack launch --prefix ROLE='ip netns
+// exec NS'` starts each process in its namespace, as a deployment starts one per machine.
 //
 // The one place a test leaves 127.0.0.1: the project's rule allows DDS beyond loopback only
 // inside network namespaces the test creates and removes. Every DDS process here is started by
-// `ip netns exec` into one of them (the launch too), so multicast never reaches this machine's
-// own interfaces. Every address lives on the test's own veth pairs and bridge, inside namespaces the test
+// `ip netns exec` into one of them (the launch too), and speaks only to the lab's addresses on
+// its veth. Every address lives on the test's own veth pairs and bridge, inside namespaces the test
 // creates and removes; the bridge is itself in a namespace, so nothing is added to this
 // machine's own network stack and no traffic leaves the namespaces. Without the right to
 // create namespaces (not root, no `ip`), the test skips with one line.
@@ -70,8 +71,8 @@ class NetnsLab {
       ok_ = run({"-n", hub_, "link", "add", port, "type", "veth", "peer", "name", "eth0", "netns", ns}) &&
             run({"-n", hub_, "link", "set", port, "master", "br0", "up"}) &&
             run({"-n", ns, "addr", "add", address, "dev", "eth0"}) && run({"-n", ns, "link", "set", "eth0", "up"}) &&
-            run({"-n", ns, "link", "set", "lo", "up"}) &&
-            run({"-n", ns, "route", "add", "224.0.0.0/4", "dev", "eth0"});
+            run({"-n", ns, "link", "set", "lo", "up"});
+      addresses_.push_back(address.substr(0, address.find('/')));
     }
     if (!ok_) why_ = "could not build the namespaces: " + last_error_;
   }
@@ -81,6 +82,20 @@ class NetnsLab {
   }
   NetnsLab(const NetnsLab&) = delete;
   NetnsLab& operator=(const NetnsLab&) = delete;
+
+  /// A Cyclone DDS configuration for the namespaces' processes: the interface eth0 (each
+  /// namespace's veth end, its only link besides lo), no multicast, unicast discovery to the
+  /// lab's addresses (16 participant indices per address: a namespace runs at most 3 processes
+  /// here). Returns its CYCLONEDDS_URI.
+  std::string write_cyclone_config(const fs::path& file) const {
+    std::string peers;
+    for (const std::string& a : addresses_) peers += "<Peer address=\"" + a + "\"/>";
+    testing::write_text(file, "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"eth0\"/>"
+                              "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
+                              "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>16</MaxAutoParticipantIndex>"
+                              "<Peers>" + peers + "</Peers></Discovery></Domain></CycloneDDS>\n");
+    return "CYCLONEDDS_URI=file://" + file.string();
+  }
 
   bool ok() const { return ok_; }
   const std::string& why() const { return why_; }
@@ -111,6 +126,7 @@ class NetnsLab {
   }
   std::string ip_, hub_, why_, last_error_;
   std::map<std::string, std::string> names_, ports_;
+  std::vector<std::string> addresses_;  // each member's, on its veth
   bool ok_ = false;
 };
 
@@ -126,7 +142,8 @@ class NetnsLab {
 //   (refused_ahead = missed in every failed run): a node's first answer to the lockstep clock
 //   says nothing is due to it before t_0, the plant ran the clock there without it, and an
 //   in-neighbour in another namespace broadcast sample 0 while the receiver still read
-//   t_0 − 0.06 to 0.6 s (the clock comes by multicast, the broadcast by unicast). A node now
+//   t_0 − 0.06 to 0.6 s (under multicast discovery then, the clock came by multicast, the
+//   broadcast by unicast). A node now
 //   judges "ahead" against the clock its answer let the fleet reach (NodeCore::clock_may_reach).
 // - Then 5 of 150 runs lacked 5–35 output times: the launch's recorder matched the leader's
 //   odometry 18–45 ms after the leader's side had, when the clock was 0.5–1.4 s past t_0. The
@@ -149,7 +166,8 @@ TEST(NetnsFleet, AFleetSpreadOverFiveNamespacesOnABridgeIsTheLoopbackFleet) {
 
   testing::LoopbackDomain domain;  // the id is claimed as by every test; the file is not used
   const std::vector<std::string> argv{
-      "/usr/bin/env", "-u", "CYCLONEDDS_URI", "-u", "ROS_DOMAIN_ID", lab.ip(), "netns", "exec", lab.ns("launch"),
+      "/usr/bin/env", "-u", "ROS_DOMAIN_ID", lab.write_cyclone_config(scratch / "cyclonedds.xml"), lab.ip(), "netns",
+      "exec", lab.ns("launch"),
       COTRACK_CLI, "launch", "--out", out.string(), "--domain", domain.arg(), "--sim-time", "--duration", "10",
       "--rate", "25", "--real-time-factor", "0", "--nodes-per-process", "2",
       "--prefix", "plant=" + lab.exec_prefix("bases"), "--prefix", "leader=" + lab.exec_prefix("leader"),
@@ -227,7 +245,8 @@ TEST(NetnsFleet, ARobotCutOffForTwoSecondsIsReportedStaleItsBaseStopsAndTheForma
   constexpr double kDown = 8.0, kUp = 10.0;
   testing::LoopbackDomain domain;
   const std::vector<std::string> argv{
-      "/usr/bin/env", "-u", "CYCLONEDDS_URI", "-u", "ROS_DOMAIN_ID", lab.ip(), "netns", "exec", lab.ns("launch"),
+      "/usr/bin/env", "-u", "ROS_DOMAIN_ID", lab.write_cyclone_config(scratch / "cyclonedds.xml"), lab.ip(), "netns",
+      "exec", lab.ns("launch"),
       COTRACK_CLI, "launch", "--out", out.string(), "--domain", domain.arg(), "--duration", "25",
       "--nodes-per-process", "1",
       "--prefix", "plant=" + lab.exec_prefix("bases"), "--prefix", "leader=" + lab.exec_prefix("leader"),
