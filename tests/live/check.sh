@@ -10,36 +10,17 @@
 set -euo pipefail
 mode=$1 src=$2 work=$3 cli=${4:-}
 npm_dir=$work/npm
-skip() { echo "skipped: $*"; exit 77; }
+# shellcheck source=../support/npm_driver.sh
+source "$src/tests/support/npm_driver.sh"
 
 command -v node >/dev/null 2>&1 || skip "no node on PATH (Debian's nodejs) for the Foxglove client"
-if [ "$mode" = install ]; then
-  command -v npm >/dev/null 2>&1 || skip "no npm on PATH for @foxglove/ws-protocol"
-  mkdir -p "$npm_dir"
-  if cmp -s "$src/tests/live/package-lock.json" "$npm_dir/package-lock.json" && [ -d "$npm_dir/node_modules/@foxglove/ws-protocol" ]; then
-    exit 0
-  fi
-  cp "$src/tests/live/package.json" "$src/tests/live/package-lock.json" "$npm_dir/"
-  (cd "$npm_dir" && npm ci --no-audit --no-fund --loglevel=error) >"$npm_dir/npm.log" 2>&1 ||
-    skip "npm ci of tests/live failed (is the npm registry reachable?): $npm_dir/npm.log"
-  exit 0
-fi
+[ "$mode" = install ] && npm_install live @foxglove/ws-protocol
 if [ "$mode" != browser ]; then
   [ -d "$npm_dir/node_modules/@foxglove/ws-protocol" ] || skip "@foxglove/ws-protocol is not installed in $npm_dir (the live_npm_install test)"
   # The script beside its node_modules, so that Node resolves the packages from there.
   cp "$src/tests/live/check_live.mjs" "$npm_dir/"
 fi
-# Loopback only, on a domain id of this test's own: the lock protocol of
-# tests/support/loopback_dds.hpp (an exclusive flock held while the test runs).
-export CYCLONEDDS_URI="file://$src/config/cyclonedds-loopback.xml"
-unset ROS_DOMAIN_ID
-domain=""
-for id in $(seq 211 229); do
-  exec 9>"/tmp/cotrack-dds-domain-$id.lock"
-  if flock -n 9; then domain=$id; break; fi
-  exec 9>&-
-done
-[ -n "$domain" ] || { echo "no free DDS domain id in 211..229"; exit 1; }
+claim_loopback_domain
 mkdir -p "$work"
 case "$mode" in
   launch-view) exec timeout 400 node "$npm_dir/check_live.mjs" --launch-view --cli "$cli" --source "$src" --work "$work" --domain "$domain" ;;
